@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.16)
+project(mjls VERSION 0.1.0 LANGUAGES CXX)
+
+option(MJLS_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(MJLS_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(MJLS_WITH_MPI "Reserved: distribute robustness studies with MPI (not implemented)" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_program(MJLS_CCACHE ccache)
+if(MJLS_CCACHE)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${MJLS_CCACHE})
+endif()
+
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(THREADS_PREFER_PTHREAD_FLAG ON)
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.3 REQUIRED CONFIG)
+
+include(GNUInstallDirs)
+
+add_subdirectory(core)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/identification/CMakeLists.txt)
+  add_subdirectory(identification)
+endif()
+add_subdirectory(apps)
+
+if(MJLS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(MJLS_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+
+install(EXPORT mjlsTargets NAMESPACE mjls:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mjls)

@@ -1,0 +1,20 @@
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# Command implementations live in one static library so that tests can link them.
+add_library(mjls_apps STATIC
+  cli_support.cc
+  problem_file.cc
+  design_command.cc
+)
+target_include_directories(mjls_apps PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(mjls_apps PUBLIC mjls::core yaml-cpp nlohmann_json::nlohmann_json CLI11::CLI11)
+target_compile_options(mjls_apps PRIVATE -Wall -Wextra)
+if(TARGET mjls::identification)
+  target_link_libraries(mjls_apps PUBLIC mjls::identification)
+endif()
+
+add_executable(mjls main.cc)
+target_link_libraries(mjls PRIVATE mjls_apps)
+install(TARGETS mjls RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,179 @@
+#include "cli_support.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <unistd.h>
+
+namespace mjls::apps {
+
+void WriteFileAtomically(const std::string& path, const std::string& content) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  if (target.has_parent_path()) fs::create_directories(target.parent_path());
+  const fs::path tmp = target.string() + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+    out << content;
+    out.flush();
+    if (!out) {
+      out.close();
+      fs::remove(tmp);
+      throw std::runtime_error("failed writing " + tmp.string());
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, target, ec);
+  if (ec) {
+    fs::remove(tmp);
+    throw std::runtime_error("cannot rename " + tmp.string() + " to " + path + ": " +
+                             ec.message());
+  }
+}
+
+YAML::Node LoadYamlFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw BadInput(path + ": cannot open file");
+  try {
+    return YAML::Load(in);
+  } catch (const YAML::Exception& e) {
+    throw BadInput(path + ": not valid YAML (" + e.msg + " at line " +
+                   std::to_string(e.mark.line + 1) + ")");
+  }
+}
+
+std::string JoinKey(const std::string& where, const std::string& key) {
+  return where.empty() ? key : where + "." + key;
+}
+
+YAML::Node Require(const YAML::Node& node, const std::string& where, const std::string& key) {
+  if (!node.IsMap()) throw BadInput((where.empty() ? "file" : where) + ": expected a mapping");
+  YAML::Node child = node[key];
+  if (!child) throw BadInput(JoinKey(where, key) + ": missing required key");
+  return child;
+}
+
+double ReadDouble(const YAML::Node& node, const std::string& where) {
+  if (!node.IsScalar()) throw BadInput(where + ": expected a number");
+  const std::string text = node.Scalar();
+  // YAML 1.2 spellings of infinity and NaN; yaml-cpp accepts some, not all.
+  if (text == ".inf" || text == ".Inf" || text == ".INF" || text == "+.inf" || text == "inf")
+    return std::numeric_limits<double>::infinity();
+  if (text == "-.inf" || text == "-.Inf" || text == "-.INF" || text == "-inf")
+    return -std::numeric_limits<double>::infinity();
+  std::size_t used = 0;
+  double value = 0.0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    throw BadInput(where + ": expected a number, got '" + text + "'");
+  }
+  if (used != text.size()) throw BadInput(where + ": expected a number, got '" + text + "'");
+  if (std::isnan(value)) throw BadInput(where + ": expected a number, got NaN");
+  return value;
+}
+
+int ReadInt(const YAML::Node& node, const std::string& where) {
+  const double value = ReadDouble(node, where);
+  if (!std::isfinite(value) || value != std::floor(value) || std::abs(value) > 2e9)
+    throw BadInput(where + ": expected an integer, got " + node.Scalar());
+  return static_cast<int>(value);
+}
+
+std::string ReadString(const YAML::Node& node, const std::string& where) {
+  if (!node.IsScalar()) throw BadInput(where + ": expected a string");
+  return node.Scalar();
+}
+
+Eigen::MatrixXd ReadMatrix(const YAML::Node& node, const std::string& where) {
+  if (node.IsScalar()) return Eigen::MatrixXd::Constant(1, 1, ReadDouble(node, where));
+  if (!node.IsSequence() || node.size() == 0)
+    throw BadInput(where + ": expected a matrix as a non-empty list of rows");
+  const bool flat = node[0].IsScalar();
+  if (flat) {
+    const Eigen::VectorXd row = ReadVector(node, where);
+    return row.transpose();
+  }
+  const std::size_t rows = node.size();
+  std::size_t cols = 0;
+  Eigen::MatrixXd M;
+  for (std::size_t r = 0; r < rows; ++r) {
+    const std::string row_where = where + "[" + std::to_string(r) + "]";
+    const YAML::Node row = node[r];
+    if (!row.IsSequence() || row.size() == 0)
+      throw BadInput(row_where + ": expected a row (a non-empty list of numbers)");
+    if (r == 0) {
+      cols = row.size();
+      M.resize(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
+    } else if (row.size() != cols) {
+      throw BadInput(row_where + ": expected " + std::to_string(cols) + " entries like row 0, got " +
+                     std::to_string(row.size()));
+    }
+    for (std::size_t c = 0; c < cols; ++c)
+      M(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) =
+          ReadDouble(row[c], row_where + "[" + std::to_string(c) + "]");
+  }
+  return M;
+}
+
+Eigen::VectorXd ReadVector(const YAML::Node& node, const std::string& where) {
+  if (node.IsScalar()) return Eigen::VectorXd::Constant(1, ReadDouble(node, where));
+  if (!node.IsSequence() || node.size() == 0)
+    throw BadInput(where + ": expected a non-empty list of numbers");
+  Eigen::VectorXd v(static_cast<Eigen::Index>(node.size()));
+  for (std::size_t k = 0; k < node.size(); ++k)
+    v(static_cast<Eigen::Index>(k)) = ReadDouble(node[k], where + "[" + std::to_string(k) + "]");
+  return v;
+}
+
+void RejectUnknownKeys(const YAML::Node& node, const std::string& where,
+                       const std::vector<std::string>& allowed) {
+  if (!node.IsMap()) throw BadInput((where.empty() ? "file" : where) + ": expected a mapping");
+  for (const auto& entry : node) {
+    const std::string key = entry.first.as<std::string>();
+    bool known = false;
+    for (const auto& a : allowed) known = known || a == key;
+    if (!known) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      throw BadInput(JoinKey(where, key) + ": unknown key (expected one of: " + list + ")");
+    }
+  }
+}
+
+void EmitMatrix(YAML::Emitter& out, const Eigen::MatrixXd& M) {
+  out << YAML::DoublePrecision(17) << YAML::Flow << YAML::BeginSeq;
+  for (Eigen::Index r = 0; r < M.rows(); ++r) {
+    out << YAML::Flow << YAML::BeginSeq;
+    for (Eigen::Index c = 0; c < M.cols(); ++c) out << M(r, c);
+    out << YAML::EndSeq;
+  }
+  out << YAML::EndSeq;
+}
+
+nlohmann::json ToJson(const Eigen::MatrixXd& M) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (Eigen::Index r = 0; r < M.rows(); ++r) {
+    nlohmann::json row = nlohmann::json::array();
+    for (Eigen::Index c = 0; c < M.cols(); ++c) row.push_back(M(r, c));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+nlohmann::json ToJson(const Eigen::VectorXd& v) {
+  nlohmann::json list = nlohmann::json::array();
+  for (Eigen::Index k = 0; k < v.size(); ++k) list.push_back(v(k));
+  return list;
+}
+
+std::string DumpJson(const nlohmann::json& j) {
+  // nlohmann writes non-finite doubles as null already; indent for humans.
+  return j.dump(2) + "\n";
+}
+
+}  // namespace mjls::apps

@@ -1,0 +1,65 @@
+#pragma once
+
+// Shared by every `mjls` subcommand: exit codes, atomic output, and reading
+// YAML fields with errors that name the field.
+
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
+
+namespace mjls::apps {
+
+/// Exit codes of every subcommand.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitNumericalFailure = 3;
+
+/// Thrown by a command after it has written its (failure) output, to make
+/// main() exit with kExitNumericalFailure and print the message.
+class NumericalFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Bad user input is std::invalid_argument (exit 2); this alias reads better
+/// at call sites in the apps.
+using BadInput = std::invalid_argument;
+
+/// Writes `content` to `path` through a temporary file in the same directory
+/// and a rename, so a reader never sees a partial file. Creates missing parent
+/// directories. Throws std::runtime_error on I/O failure.
+void WriteFileAtomically(const std::string& path, const std::string& content);
+
+/// Loads a YAML file; throws BadInput("<path>: <parser message>") on failure.
+YAML::Node LoadYamlFile(const std::string& path);
+
+/// Field access with errors of the form "<where>.<key>: expected ...".
+/// `where` is the dotted path of `node` in the file ("" for the root).
+std::string JoinKey(const std::string& where, const std::string& key);
+YAML::Node Require(const YAML::Node& node, const std::string& where, const std::string& key);
+double ReadDouble(const YAML::Node& node, const std::string& where);  // accepts 1e10, .inf
+int ReadInt(const YAML::Node& node, const std::string& where);
+std::string ReadString(const YAML::Node& node, const std::string& where);
+/// A matrix as a list of rows (a scalar is accepted as 1×1, a flat list as one row).
+Eigen::MatrixXd ReadMatrix(const YAML::Node& node, const std::string& where);
+/// A list of numbers.
+Eigen::VectorXd ReadVector(const YAML::Node& node, const std::string& where);
+/// Throws BadInput naming every key of `node` not in `allowed` (catches typos).
+void RejectUnknownKeys(const YAML::Node& node, const std::string& where,
+                       const std::vector<std::string>& allowed);
+
+/// Writes a matrix to YAML flow style (list of rows) with full precision.
+void EmitMatrix(YAML::Emitter& out, const Eigen::MatrixXd& M);
+
+/// JSON conversions (matrices as lists of rows).
+nlohmann::json ToJson(const Eigen::MatrixXd& M);
+nlohmann::json ToJson(const Eigen::VectorXd& v);
+/// Serializes with non-finite numbers written as null (JSON has no inf/NaN).
+std::string DumpJson(const nlohmann::json& j);
+
+}  // namespace mjls::apps

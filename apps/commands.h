@@ -1,0 +1,13 @@
+#pragma once
+
+// Each subcommand of `mjls` registers itself on the application. Callbacks
+// throw std::invalid_argument for bad input (exit 2) and NumericalFailure for a
+// numerical failure after writing their output (exit 3); main() maps them.
+
+#include <CLI/CLI.hpp>
+
+namespace mjls::apps {
+
+void RegisterDesignCommand(CLI::App& app);
+
+}  // namespace mjls::apps

@@ -1,0 +1,21 @@
+add_library(mjls_core
+  src/markov_chain.cc
+  src/jump_linear_system.cc
+  src/discretization.cc
+  src/types.cc
+  src/riccati.cc
+  src/robust_regulator.cc
+  src/stability.cc
+)
+add_library(mjls::core ALIAS mjls_core)
+set_target_properties(mjls_core PROPERTIES EXPORT_NAME core)
+target_compile_features(mjls_core PUBLIC cxx_std_17)
+target_include_directories(mjls_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(mjls_core PUBLIC Eigen3::Eigen Threads::Threads)
+target_compile_options(mjls_core PRIVATE -Wall -Wextra)
+
+install(TARGETS mjls_core EXPORT mjlsTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

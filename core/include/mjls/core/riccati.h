@@ -1,0 +1,115 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "mjls/core/jump_linear_system.h"
+#include "mjls/core/types.h"
+
+namespace mjls::core {
+
+/// Options of the backward recursions (LQR-DMJLS and RR-DMJLS).
+struct RecursionOptions {
+  /// Maximum number of backward steps N.
+  int max_iterations = 100000;
+  /// Stop when max_i ||K_i(k) − K_i(k+1)||_F / max(||K_i(k)||_F, 1e-300) is below
+  /// this. Zero runs exactly max_iterations steps (a finite-horizon design).
+  double tolerance = 1e-13;
+  /// Declare divergence when some ||P_i||_F exceeds this (or is not finite).
+  double divergence_bound = 1e150;
+  /// Keep the whole gain sequence (memory N·s·m·n doubles).
+  bool keep_sequence = false;
+
+  bool IsValid(std::string* why) const;
+};
+
+/// Result of a backward recursion: the k = 0 gains and cost matrices.
+struct RecursionResult {
+  Termination termination = Termination::kMaxIterations;
+  /// Backward steps taken.
+  int iterations = 0;
+  /// u = K_i x (the paper's sign), m×n per mode, at k = 0.
+  std::vector<Eigen::MatrixXd> K;
+  /// P_i(0), n×n per mode.
+  std::vector<Eigen::MatrixXd> P;
+  /// Relative gain change of the last step (the convergence measure).
+  double gain_change = 0.0;
+  /// Relative residual of the fixed-point equation at the returned P:
+  /// max_i ||P_i − 𝓡_i(P)||_F / ||P_i||_F, with 𝓡 one more step of the recursion.
+  double residual = 0.0;
+  /// If requested: sequence[k][i] = K_i(k), k = 0..iterations−1 in forward time.
+  std::vector<std::vector<Eigen::MatrixXd>> sequence;
+  std::string message;
+
+  bool converged() const { return termination == Termination::kConverged; }
+};
+
+/// P_i(N) = scale · I_n for every mode.
+std::vector<Eigen::MatrixXd> ScaledIdentityTerminal(const JumpLinearSystem& system,
+                                                    double scale);
+
+/// LQR-DMJLS backward recursion (paper eqs. 4–6; Costa, Fragoso & Marques 2005,
+/// ch. 4), from P_i(N) = terminal[i] (symmetric PSD, n×n):
+///   Ψ_i = Σ_j p_ij P_j,  S_i = R_i + B_iᵀΨ_iB_i,  K_i = −S_i⁻¹B_iᵀΨ_iF_i,
+///   P_i ← F_iᵀ(Ψ_i − Ψ_iB_iS_i⁻¹B_iᵀΨ_i)F_i + Q_i.
+/// Throws std::invalid_argument for inconsistent sizes or invalid options;
+/// non-convergence and divergence are reported in the result.
+[[nodiscard]] RecursionResult SolveLqrRecursion(const JumpLinearSystem& system,
+                                                const QuadraticWeights& weights,
+                                                const std::vector<Eigen::MatrixXd>& terminal,
+                                                const RecursionOptions& options = {});
+
+/// Options of the steady-state (coupled algebraic Riccati) solver.
+struct CoupledRiccatiOptions {
+  /// Newton (Kleinman) iterations.
+  int max_iterations = 50;
+  /// Stop when the relative change of P is below this.
+  double tolerance = 1e-12;
+  /// Value-iteration steps allowed to find an initial mean-square stabilizing gain.
+  int max_warmup_iterations = 10000;
+  /// A closed loop is mean-square stable when r_σ(𝒯) < 1 − stability_tolerance.
+  double stability_tolerance = 1e-9;
+
+  bool IsValid(std::string* why) const;
+};
+
+struct CoupledRiccatiResult {
+  Termination termination = Termination::kMaxIterations;
+  int iterations = 0;         ///< Newton steps
+  int warmup_iterations = 0;  ///< value-iteration steps before Newton
+  std::vector<Eigen::MatrixXd> K;
+  std::vector<Eigen::MatrixXd> P;
+  /// max_i ||P_i − 𝓡_i(P)||_F / ||P_i||_F.
+  double residual = 0.0;
+  /// r_σ(𝒯) of the closed loop with K.
+  double mss_radius = 0.0;
+  bool stabilizing = false;
+  std::string message;
+
+  bool converged() const { return termination == Termination::kConverged; }
+};
+
+/// Mean-square stabilizing solution of the coupled algebraic Riccati equations
+///   P_i = F_iᵀ(Ψ_i − Ψ_iB_iS_i⁻¹B_iᵀΨ_i)F_i + Q_i
+/// by Newton–Kleinman: from a stabilizing K, solve the coupled Lyapunov
+/// equations P_i = A_iᵀ Ψ_i A_i + Q_i + K_iᵀR_iK_i (A_i = F_i + B_iK_i), then update K.
+/// The initial gain comes from value iteration (from P = Q) once it is
+/// mean-square stabilizing. Converges quadratically near the solution.
+[[nodiscard]] CoupledRiccatiResult SolveCoupledRiccati(const JumpLinearSystem& system,
+                                                       const QuadraticWeights& weights,
+                                                       const CoupledRiccatiOptions& options = {});
+
+/// The coupled Lyapunov solve used by Newton–Kleinman, exposed for tests:
+/// P_i = A_iᵀ(Σ_j p_ij P_j)A_i + W_i, solved as one linear system of size s·n².
+/// Requires r_σ(𝒯) < 1 for a unique solution (not checked).
+std::vector<Eigen::MatrixXd> SolveCoupledLyapunov(const MarkovChain& chain,
+                                                  const std::vector<Eigen::MatrixXd>& A,
+                                                  const std::vector<Eigen::MatrixXd>& W);
+
+/// Relative residual of P as a fixed point of one LQR-DMJLS step.
+double LqrRiccatiResidual(const JumpLinearSystem& system, const QuadraticWeights& weights,
+                          const std::vector<Eigen::MatrixXd>& P);
+
+}  // namespace mjls::core

@@ -1,0 +1,70 @@
+#pragma once
+
+#include <complex>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "mjls/core/jump_linear_system.h"
+#include "mjls/core/markov_chain.h"
+
+namespace mjls::core {
+
+/// max |eig(A)|.
+double SpectralRadius(const Eigen::MatrixXd& A);
+
+/// r_σ(A_i) for each mode.
+std::vector<double> ModeSpectralRadii(const std::vector<Eigen::MatrixXd>& A);
+
+/// The second-moment operator (Costa, Fragoso & Marques 2005, ch. 3)
+///   𝒯 = (Pᵀ ⊗ I_{n²}) · blkdiag(A_1 ⊗ A_1, …, A_s ⊗ A_s),
+/// an s·n² square matrix acting on [vec(X_1); …; vec(X_s)], X_i = E[x xᵀ 1{θ=i}].
+Eigen::MatrixXd SecondMomentOperator(const MarkovChain& chain,
+                                     const std::vector<Eigen::MatrixXd>& A);
+
+/// r_σ(𝒯): the closed loop x_{k+1} = A_θ x_k is mean-square stable iff < 1.
+/// Computed on the invariant subspace of symmetric X_i (size s·n(n+1)/2), which
+/// holds the spectral radius (𝒯 is positive on the PSD cone).
+double MeanSquareRadius(const MarkovChain& chain, const std::vector<Eigen::MatrixXd>& A);
+
+enum class StabilityCriterion {
+  kPerMode,     ///< the paper's eq. (19): max_i r_σ(A_i) ≤ 1 + tolerance
+  kMeanSquare,  ///< r_σ(𝒯) < 1 − tolerance (Costa et al. 2005, Thm 3.9)
+};
+const char* ToString(StabilityCriterion criterion);  // "per_mode", "mean_square"
+bool FromString(const std::string& name, StabilityCriterion* criterion);
+
+/// A stability verdict that records how it was reached.
+struct StabilityVerdict {
+  StabilityCriterion criterion = StabilityCriterion::kMeanSquare;
+  double tolerance = 1e-9;
+  double radius = 0.0;  ///< the radius the criterion compares with 1
+  bool stable = false;
+};
+
+/// Default tolerance of every verdict: round-off never decides 1 ± 1e-15.
+inline constexpr double kStabilityTolerance = 1e-9;
+
+StabilityVerdict Assess(const MarkovChain& chain, const std::vector<Eigen::MatrixXd>& A,
+                        StabilityCriterion criterion, double tolerance = kStabilityTolerance);
+/// Verdict from an already computed radius.
+StabilityVerdict Assess(double radius, StabilityCriterion criterion,
+                        double tolerance = kStabilityTolerance);
+
+/// An eigenvalue of F_i that no input can move (PBH: rank[λI − F_i, B_i] < n).
+struct UncontrollableMode {
+  int mode = 0;  ///< 0-based
+  std::complex<double> eigenvalue;
+  /// Smallest singular value of [λI − F_i, B_i] relative to its largest.
+  double rank_margin = 0.0;
+};
+
+/// PBH test on every eigenvalue with |λ| ≥ min_magnitude (default 1 − 1e-9:
+/// marginal and unstable ones). rank_tolerance is relative to the largest
+/// singular value.
+std::vector<UncontrollableMode> FindUncontrollableModes(const JumpLinearSystem& system,
+                                                        double min_magnitude = 1.0 - 1e-9,
+                                                        double rank_tolerance = 1e-9);
+
+}  // namespace mjls::core

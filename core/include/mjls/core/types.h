@@ -1,0 +1,24 @@
+#pragma once
+
+#include <string>
+
+namespace mjls::core {
+
+/// How an iterative solver stopped.
+enum class Termination {
+  kConverged,      ///< relative change below the tolerance
+  kMaxIterations,  ///< iteration budget exhausted before convergence
+  kDiverged,       ///< non-finite or exploding iterate
+  kNotStabilizing, ///< converged, but the solution does not stabilize the system
+};
+
+const char* ToString(Termination termination);
+/// Returns false (and leaves *termination unchanged) for an unknown name.
+bool FromString(const std::string& name, Termination* termination);
+
+/// Which design a controller comes from (the CLI's --method).
+enum class DesignMethod { kLqr, kRobust };
+const char* ToString(DesignMethod method);  // "lqr", "rr"
+bool FromString(const std::string& name, DesignMethod* method);
+
+}  // namespace mjls::core

@@ -1,0 +1,30 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Shared test helpers (CompareMatrices and friends).
+add_library(mjls_test_utils INTERFACE)
+target_include_directories(mjls_test_utils INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(mjls_test_utils INTERFACE mjls::core GTest::gtest GTest::gtest_main)
+
+# mjls_add_test(NAME name SOURCES a.cc... LIBS libs... [LABELS labels...])
+# One executable per test file; CTest runs each GoogleTest case separately.
+function(mjls_add_test)
+  cmake_parse_arguments(T "" "NAME" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${T_NAME} ${T_SOURCES})
+  target_link_libraries(${T_NAME} PRIVATE mjls_test_utils ${T_LIBS})
+  target_compile_definitions(${T_NAME} PRIVATE
+    MJLS_BINARY="$<TARGET_FILE:mjls>"
+    MJLS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(${T_NAME} mjls)
+  if(T_LABELS)
+    gtest_discover_tests(${T_NAME} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+  else()
+    gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60)
+  endif()
+endfunction()
+
+foreach(dir core identification apps)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
