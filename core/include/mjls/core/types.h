@@ -10,6 +10,7 @@ enum class Termination {
   kMaxIterations,  ///< iteration budget exhausted before convergence
   kDiverged,       ///< non-finite or exploding iterate
   kNotStabilizing, ///< converged, but the solution does not stabilize the system
+  kHorizonReached, ///< finite-horizon run (tolerance 0) completed all N steps
 };
 
 const char* ToString(Termination termination);

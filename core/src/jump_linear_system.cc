@@ -1,0 +1,148 @@
+#include "mjls/core/jump_linear_system.h"
+
+#include <sstream>
+#include <stdexcept>
+
+#include <Eigen/Eigenvalues>
+
+namespace mjls::core {
+namespace {
+
+std::string Shape(Eigen::Index rows, Eigen::Index cols) {
+  return std::to_string(rows) + "x" + std::to_string(cols);
+}
+
+// Throws unless M is rows×cols with finite entries. `mode` is 0-based.
+void CheckMatrix(const Eigen::MatrixXd& M, const char* field, int mode, Eigen::Index rows,
+                 Eigen::Index cols) {
+  if (M.rows() != rows || M.cols() != cols) {
+    throw std::invalid_argument(std::string(field) + " of mode " + std::to_string(mode + 1) +
+                                ": expected " + Shape(rows, cols) + ", got " +
+                                Shape(M.rows(), M.cols()));
+  }
+  if (!M.allFinite()) {
+    throw std::invalid_argument(std::string(field) + " of mode " + std::to_string(mode + 1) +
+                                ": expected finite entries");
+  }
+}
+
+void CheckCount(std::size_t count, int modes, const char* field) {
+  if (static_cast<int>(count) != modes) {
+    throw std::invalid_argument(std::string(field) + ": expected one matrix per mode (" +
+                                std::to_string(modes) + "), got " + std::to_string(count));
+  }
+}
+
+// Relative symmetry tolerance: entries of M − Mᵀ small against ||M||.
+constexpr double kSymmetryTolerance = 1e-10;
+
+void CheckSymmetric(const Eigen::MatrixXd& M, const char* field, int mode) {
+  const double scale = std::max(1.0, M.cwiseAbs().maxCoeff());
+  if ((M - M.transpose()).cwiseAbs().maxCoeff() > kSymmetryTolerance * scale) {
+    throw std::invalid_argument(std::string(field) + " of mode " + std::to_string(mode + 1) +
+                                ": expected a symmetric matrix");
+  }
+}
+
+double MinEigenvalue(const Eigen::MatrixXd& M) {
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (M + M.transpose()),
+                                                     Eigen::EigenvaluesOnly);
+  return eig.eigenvalues().minCoeff();
+}
+
+}  // namespace
+
+JumpLinearSystem::JumpLinearSystem(MarkovChain chain, std::vector<Eigen::MatrixXd> F,
+                                   std::vector<Eigen::MatrixXd> B,
+                                   std::vector<ModeUncertainty> uncertainty)
+    : chain_(std::move(chain)),
+      F_(std::move(F)),
+      B_(std::move(B)),
+      uncertainty_(std::move(uncertainty)) {
+  const int s = chain_.num_modes();
+  CheckCount(F_.size(), s, "F");
+  CheckCount(B_.size(), s, "B");
+  const Eigen::Index n = F_[0].rows();
+  const Eigen::Index m = B_[0].cols();
+  if (n == 0) throw std::invalid_argument("F of mode 1: expected at least one state");
+  if (m == 0) throw std::invalid_argument("B of mode 1: expected at least one input");
+  for (int i = 0; i < s; ++i) {
+    CheckMatrix(F_[i], "F", i, n, n);
+    CheckMatrix(B_[i], "B", i, n, m);
+  }
+  if (uncertainty_.empty()) return;
+  CheckCount(uncertainty_.size(), s, "uncertainty");
+  for (int i = 0; i < s; ++i) {
+    const ModeUncertainty& u = uncertainty_[i];
+    const Eigen::Index q = u.H.cols();
+    const Eigen::Index l = u.E_F.rows();
+    if (q == 0) throw std::invalid_argument("H of mode " + std::to_string(i + 1) +
+                                            ": expected n x q with q >= 1, got " +
+                                            Shape(u.H.rows(), u.H.cols()));
+    if (l == 0) throw std::invalid_argument("E_F of mode " + std::to_string(i + 1) +
+                                            ": expected l x n with l >= 1, got " +
+                                            Shape(u.E_F.rows(), u.E_F.cols()));
+    CheckMatrix(u.H, "H", i, n, q);
+    CheckMatrix(u.E_F, "E_F", i, l, n);
+    CheckMatrix(u.E_B, "E_B", i, l, m);
+  }
+}
+
+const ModeUncertainty& JumpLinearSystem::uncertainty(int i) const {
+  if (uncertainty_.empty())
+    throw std::invalid_argument("uncertainty: the system has no H, E_F, E_B matrices");
+  return uncertainty_.at(i);
+}
+
+QuadraticWeights::QuadraticWeights(std::vector<Eigen::MatrixXd> Q, std::vector<Eigen::MatrixXd> R)
+    : Q_(std::move(Q)), R_(std::move(R)) {
+  if (Q_.empty()) throw std::invalid_argument("Q: expected one matrix per mode, got none");
+  CheckCount(R_.size(), static_cast<int>(Q_.size()), "R");
+  const Eigen::Index n = Q_[0].rows();
+  const Eigen::Index m = R_[0].rows();
+  for (int i = 0; i < num_modes(); ++i) {
+    CheckMatrix(Q_[i], "Q", i, n, n);
+    CheckMatrix(R_[i], "R", i, m, m);
+    CheckSymmetric(Q_[i], "Q", i);
+    CheckSymmetric(R_[i], "R", i);
+    const double scale_q = std::max(1.0, Q_[i].cwiseAbs().maxCoeff());
+    if (MinEigenvalue(Q_[i]) < -1e-12 * scale_q) {
+      throw std::invalid_argument("Q of mode " + std::to_string(i + 1) +
+                                  ": expected positive semidefinite");
+    }
+    if (!(MinEigenvalue(R_[i]) > 0.0) || R_[i].llt().info() != Eigen::Success) {
+      throw std::invalid_argument("R of mode " + std::to_string(i + 1) +
+                                  ": expected positive definite");
+    }
+  }
+}
+
+void QuadraticWeights::CheckCompatible(const JumpLinearSystem& system) const {
+  CheckCount(Q_.size(), system.num_modes(), "Q");
+  for (int i = 0; i < num_modes(); ++i) {
+    CheckMatrix(Q_[i], "Q", i, system.num_states(), system.num_states());
+    CheckMatrix(R_[i], "R", i, system.num_inputs(), system.num_inputs());
+  }
+}
+
+void QuadraticWeights::CheckQPositiveDefinite() const {
+  for (int i = 0; i < num_modes(); ++i) {
+    if (!(MinEigenvalue(Q_[i]) > 0.0) || Q_[i].llt().info() != Eigen::Success) {
+      throw std::invalid_argument("Q of mode " + std::to_string(i + 1) +
+                                  ": expected positive definite (the robust regulator uses Q⁻¹)");
+    }
+  }
+}
+
+std::vector<Eigen::MatrixXd> ClosedLoop(const JumpLinearSystem& system,
+                                        const std::vector<Eigen::MatrixXd>& K) {
+  CheckCount(K.size(), system.num_modes(), "K");
+  std::vector<Eigen::MatrixXd> A(K.size());
+  for (int i = 0; i < system.num_modes(); ++i) {
+    CheckMatrix(K[i], "K", i, system.num_inputs(), system.num_states());
+    A[i] = system.F(i) + system.B(i) * K[i];
+  }
+  return A;
+}
+
+}  // namespace mjls::core
