@@ -1,0 +1,145 @@
+#include "mjls/core/srpar.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "mjls/core/discretization.h"
+
+namespace mjls::core {
+namespace {
+
+void RequireFinite(double value, const std::string& field) {
+  if (!std::isfinite(value)) throw std::invalid_argument(field + ": expected a finite number");
+}
+void RequirePositive(double value, const std::string& field) {
+  RequireFinite(value, field);
+  if (!(value > 0.0))
+    throw std::invalid_argument(field + ": expected a positive number, got " + std::to_string(value));
+}
+void RequireNonNegative(double value, const std::string& field) {
+  RequireFinite(value, field);
+  if (value < 0.0)
+    throw std::invalid_argument(field + ": expected a number >= 0, got " + std::to_string(value));
+}
+
+}  // namespace
+
+void RobotParameters::Validate() const {
+  RequirePositive(K_s, "robot.K_s");
+  RequirePositive(jacobian, "robot.jacobian");
+  RequirePositive(J_plat, "robot.J_plat");
+  RequireNonNegative(C_plat, "robot.C_plat");
+  RequireNonNegative(J_m, "robot.J_m");
+  RequireNonNegative(C_m, "robot.C_m");
+  RequireNonNegative(J_p, "robot.J_p");
+  RequireNonNegative(C_p, "robot.C_p");
+  RequirePositive(N_p, "robot.N_p");
+  RequirePositive(rho, "robot.rho");
+  if (!(J_m + J_p > 0.0))
+    throw std::invalid_argument("robot.J_m: J_m + J_p must be positive (the motor side needs inertia)");
+}
+
+void HumanParameters::Validate(const std::string& where) const {
+  RequirePositive(J_h, where + ".J_h");
+  RequireNonNegative(C_h, where + ".C_h");
+  RequireNonNegative(K_h, where + ".K_h");
+}
+
+SrparContinuous BuildSrparContinuous(const RobotParameters& r, const HumanParameters& h) {
+  r.Validate();
+  h.Validate("human");
+  const double J_l = r.J_plat + h.J_h;
+  const double C_l = r.C_plat + h.C_h;
+  const double K_l = h.K_h;
+  const double M = r.M_meq();
+  const double Bm = r.B_meq();
+  const double J = r.jacobian;
+  const double rn = r.rho * r.N_p;
+  SrparContinuous c;
+  c.A = Eigen::MatrixXd::Zero(3, 3);
+  c.A(0, 0) = -C_l / J_l;
+  c.A(0, 1) = -r.K_s / M - (K_l + r.K_s * J * J) / J_l;
+  c.A(1, 0) = 1.0;
+  c.A(2, 0) = -1.0 / (r.K_s * J);
+  c.B = Eigen::MatrixXd::Zero(3, 1);
+  c.B(0, 0) = r.K_s / rn * (C_l / J_l - Bm / M) + rn * r.K_s * r.C_m / M;
+  c.B(2, 0) = 1.0 / (rn * J);
+  c.B_tau_h = Eigen::MatrixXd::Zero(3, 1);
+  c.B_tau_h(0, 0) = r.K_s * J / J_l;
+  c.C2 = Eigen::MatrixXd::Zero(2, 3);
+  c.C2(0, 0) = -1.0 / (r.K_s * J);
+  c.C2(1, 2) = 1.0;
+  c.D2 = Eigen::MatrixXd::Zero(2, 1);
+  c.D2(0, 0) = 1.0 / (rn * J);
+  return c;
+}
+
+SrparDiscrete BuildSrparDiscrete(const RobotParameters& robot, const HumanParameters& human,
+                                 double sample_time) {
+  const SrparContinuous c = BuildSrparContinuous(robot, human);
+  // One ZOH for both inputs (ω_m and τ_h): exp of the 5×5 augmented matrix.
+  Eigen::MatrixXd inputs(3, 2);
+  inputs << c.B, c.B_tau_h;
+  const DiscretePair d = ZeroOrderHold(c.A, inputs, sample_time);
+  SrparDiscrete p;
+  p.F = Eigen::MatrixXd::Zero(4, 4);
+  p.F.topLeftCorner(3, 3) = d.F;
+  p.F(3, 1) = -sample_time;  // C_a T_s with C_a = [0 −1 0]
+  p.F(3, 3) = 1.0;
+  p.B = Eigen::MatrixXd::Zero(4, 1);
+  p.B.topRows(3) = d.G.col(0);
+  p.B_tau_h = Eigen::MatrixXd::Zero(4, 1);
+  p.B_tau_h.topRows(3) = d.G.col(1);
+  p.B_r = Eigen::MatrixXd::Zero(4, 1);
+  p.B_r(3, 0) = sample_time;
+  p.C2 = Eigen::MatrixXd::Zero(2, 4);
+  p.C2.leftCols(3) = c.C2;
+  p.D2 = c.D2;
+  return p;
+}
+
+JumpLinearSystem BuildSrparJumpSystem(const RobotParameters& robot,
+                                      const std::vector<HumanParameters>& humans,
+                                      const MarkovChain& chain, double sample_time,
+                                      std::vector<ModeUncertainty> uncertainty) {
+  if (static_cast<int>(humans.size()) != chain.num_modes())
+    throw std::invalid_argument("human_modes: expected one entry per mode of the transition matrix (" +
+                                std::to_string(chain.num_modes()) + "), got " +
+                                std::to_string(humans.size()));
+  std::vector<Eigen::MatrixXd> F, B;
+  for (std::size_t i = 0; i < humans.size(); ++i) {
+    humans[i].Validate("human_modes[" + std::to_string(i) + "]");
+    const SrparDiscrete p = BuildSrparDiscrete(robot, humans[i], sample_time);
+    F.push_back(p.F);
+    B.push_back(p.B);
+  }
+  return JumpLinearSystem(chain, std::move(F), std::move(B), std::move(uncertainty));
+}
+
+const char* ToString(ReferenceConversion conversion) {
+  return conversion == ReferenceConversion::kTorque ? "torque" : "force";
+}
+
+bool FromString(const std::string& name, ReferenceConversion* conversion) {
+  if (name == "torque") {
+    *conversion = ReferenceConversion::kTorque;
+    return true;
+  }
+  if (name == "force") {
+    *conversion = ReferenceConversion::kForce;
+    return true;
+  }
+  return false;
+}
+
+Eigen::MatrixXd ImpedanceClosedLoop(const SrparDiscrete& plant, const Eigen::MatrixXd& K,
+                                    const ImpedanceParameters& impedance, double jacobian) {
+  // z = [ω_l; φ_l] = (C2 + D2 K) x; with zero references τ_d = −B_v ω_l − K_v φ_l
+  // and r = c τ_d enters through B_r (eqs. 16–18).
+  const double c = impedance.reference == ReferenceConversion::kTorque ? 1.0 : 1.0 / jacobian;
+  Eigen::MatrixXd gains(1, 2);
+  gains << -impedance.B_v, -impedance.K_v;
+  return plant.F + plant.B * K + c * plant.B_r * gains * (plant.C2 + plant.D2 * K);
+}
+
+}  // namespace mjls::core
