@@ -116,6 +116,30 @@ JumpLinearSystem BuildSrparJumpSystem(const RobotParameters& robot,
   return JumpLinearSystem(chain, std::move(F), std::move(B), std::move(uncertainty));
 }
 
+std::mt19937_64 PlantStream(std::uint64_t seed, std::uint64_t index) {
+  std::seed_seq sequence{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
+                         static_cast<std::uint32_t>(index), static_cast<std::uint32_t>(index >> 32)};
+  return std::mt19937_64(sequence);
+}
+
+HumanParameters PerturbHuman(const HumanParameters& nominal, const HumanRelativeStd& relative_std,
+                             std::mt19937_64& stream) {
+  // Draw with Box–Muller-free std::normal_distribution, one distribution per
+  // call so no state carries over between plants.
+  auto draw = [&stream](double mean, double rel, bool strictly_positive) {
+    std::normal_distribution<double> normal(mean, std::abs(rel * mean));
+    for (;;) {
+      const double value = normal(stream);
+      if (strictly_positive ? value > 0.0 : value >= 0.0) return value;
+    }
+  };
+  HumanParameters h;
+  h.J_h = draw(nominal.J_h, relative_std.J_h, true);
+  h.C_h = draw(nominal.C_h, relative_std.C_h, false);
+  h.K_h = draw(nominal.K_h, relative_std.K_h, false);
+  return h;
+}
+
 const char* ToString(ReferenceConversion conversion) {
   return conversion == ReferenceConversion::kTorque ? "torque" : "force";
 }

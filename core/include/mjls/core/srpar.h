@@ -4,6 +4,8 @@
 // human ankle, paper eqs. (20)–(22), and the impedance loop of eqs. (1),
 // (15)–(18). Equations in clean form: DESIGN.md.
 
+#include <cstdint>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -44,6 +46,24 @@ struct HumanParameters {
   /// Throws std::invalid_argument("<where>.J_h: ...").
   void Validate(const std::string& where) const;
 };
+
+/// Relative standard deviations of the perturbed plants (paper eq. 23).
+struct HumanRelativeStd {
+  double J_h = 0.08;
+  double C_h = 0.2;
+  double K_h = 0.2;
+};
+
+/// The random stream of plant `index` in a study seeded with `seed`: a
+/// std::mt19937_64 seeded from seed_seq{seed_lo, seed_hi, index_lo, index_hi}, so
+/// every plant's draws depend only on (seed, index), whatever the thread count.
+std::mt19937_64 PlantStream(std::uint64_t seed, std::uint64_t index);
+
+/// One perturbed human (eq. 23): each parameter ~ N(nominal, (rel·nominal)²),
+/// redrawn while J_h ≤ 0 or C_h, K_h < 0 (a truncated normal; with the paper's
+/// 8–20 % spreads a redraw has probability < 1e-6).
+HumanParameters PerturbHuman(const HumanParameters& nominal, const HumanRelativeStd& relative_std,
+                             std::mt19937_64& stream);
 
 /// Continuous model of eq. (20): state x_a = [Ḟ_s, F_s, φ_l], input ω_m.
 struct SrparContinuous {
