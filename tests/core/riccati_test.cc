@@ -1,0 +1,198 @@
+#include "mjls/core/riccati.h"
+
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "mjls/core/stability.h"
+#include "test_utils.h"
+
+namespace mjls::core {
+namespace {
+
+using test::CompareMatrices;
+using test::Tolerance;
+
+constexpr double kTight = 1e-10;
+
+MarkovChain Chain(std::initializer_list<std::initializer_list<double>> rows) {
+  Eigen::MatrixXd P(rows.size(), rows.begin()->size());
+  int r = 0;
+  for (const auto& row : rows) {
+    int c = 0;
+    for (double v : row) P(r, c++) = v;
+    ++r;
+  }
+  return MarkovChain(P);
+}
+
+Eigen::MatrixXd Scalar(double v) { return Eigen::MatrixXd::Constant(1, 1, v); }
+
+// Random problem with open-loop unstable modes (spectral radius up to ~1.5).
+struct RandomProblem {
+  JumpLinearSystem system;
+  QuadraticWeights weights;
+};
+RandomProblem MakeRandomProblem(int s, int n, int m, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  auto random = [&](int r, int c) { return Eigen::MatrixXd(Eigen::MatrixXd::NullaryExpr(r, c, [&] { return u(rng); })); };
+  Eigen::MatrixXd P = random(s, s).cwiseAbs() + Eigen::MatrixXd::Constant(s, s, 0.05);
+  for (int i = 0; i < s; ++i) P.row(i) /= P.row(i).sum();
+  std::vector<Eigen::MatrixXd> F, B, Q, R;
+  for (int i = 0; i < s; ++i) {
+    F.push_back(1.2 * random(n, n));
+    B.push_back(random(n, m));
+    const Eigen::MatrixXd q = random(n, n);
+    Q.push_back(q * q.transpose() + 0.1 * Eigen::MatrixXd::Identity(n, n));
+    const Eigen::MatrixXd r = random(m, m);
+    R.push_back(r * r.transpose() + 0.5 * Eigen::MatrixXd::Identity(m, m));
+  }
+  return {JumpLinearSystem(MarkovChain(P), F, B), QuadraticWeights(Q, R)};
+}
+
+// One mode: the recursion is the ordinary discrete Riccati iteration, whose
+// fixed point for x⁺ = a x + b u, cost q x² + r u² solves
+// b²P² + (r(1 − a²) − q b²) P − q r = 0 (positive root), K = −abP/(r + b²P).
+TEST(LqrRecursionTest, OneModeMatchesScalarDare) {
+  const double a = 1.3, b = 0.7, q = 2.0, r = 0.4;
+  const JumpLinearSystem system(Chain({{1.0}}), {Scalar(a)}, {Scalar(b)});
+  const QuadraticWeights weights({Scalar(q)}, {Scalar(r)});
+  const RecursionResult result = SolveLqrRecursion(system, weights, ScaledIdentityTerminal(system, 1.0));
+  ASSERT_TRUE(result.converged()) << result.message;
+  const double c1 = r * (1 - a * a) - q * b * b;
+  const double P = (-c1 + std::sqrt(c1 * c1 + 4 * b * b * q * r)) / (2 * b * b);
+  const double K = -a * b * P / (r + b * b * P);
+  EXPECT_NEAR(result.P[0](0, 0), P, kTight * P);
+  EXPECT_NEAR(result.K[0](0, 0), K, kTight * std::abs(K));
+  EXPECT_LT(result.residual, 1e-13);
+}
+
+// The first backward step from P(N) = 0 gives K = 0 and P = Q; from P(N) the
+// gain is eq. (6) evaluated by hand for a 2-mode scalar chain.
+TEST(LqrRecursionTest, FirstStepByHand) {
+  const JumpLinearSystem system(Chain({{0.6, 0.4}, {0.4, 0.6}}), {Scalar(1.1), Scalar(0.5)}, {Scalar(1.0), Scalar(2.0)});
+  const QuadraticWeights weights({Scalar(1.0), Scalar(3.0)}, {Scalar(0.5), Scalar(0.5)});
+  RecursionOptions options;
+  options.max_iterations = 1;
+  options.tolerance = 0.0;
+  options.keep_sequence = true;
+  const RecursionResult result = SolveLqrRecursion(system, weights, {Scalar(2.0), Scalar(4.0)}, options);
+  EXPECT_EQ(result.termination, Termination::kHorizonReached);
+  // Ψ_1 = 0.6·2 + 0.4·4 = 2.8, K_1 = −(1·2.8·1.1)/(0.5 + 2.8) = −0.933…
+  EXPECT_NEAR(result.K[0](0, 0), -2.8 * 1.1 / 3.3, 1e-15);
+  // Ψ_2 = 0.4·2 + 0.6·4 = 3.2, K_2 = −(2·3.2·0.5)/(0.5 + 4·3.2)
+  EXPECT_NEAR(result.K[1](0, 0), -3.2 / 13.3, 1e-15);
+  // P_1 = a²Ψ − a²Ψ²b²/S + Q.
+  EXPECT_NEAR(result.P[0](0, 0), 1.21 * 2.8 - 1.21 * 2.8 * 2.8 / 3.3 + 1.0, 1e-14);
+  ASSERT_EQ(result.sequence.size(), 1u);
+}
+
+TEST(LqrRecursionTest, SequenceIsInForwardTimeAndEndsAtFinalGain) {
+  std::mt19937_64 rng(7);
+  const RandomProblem p = MakeRandomProblem(2, 3, 1, rng);
+  RecursionOptions options;
+  options.max_iterations = 50;
+  options.tolerance = 0.0;
+  options.keep_sequence = true;
+  const RecursionResult result = SolveLqrRecursion(p.system, p.weights, ScaledIdentityTerminal(p.system, 1.0), options);
+  ASSERT_EQ(result.sequence.size(), 50u);
+  // sequence[0] is K(0), the returned gain; sequence[49] is K(N−1), the
+  // first backward step, which a 1-step run reproduces.
+  EXPECT_TRUE(CompareMatrices(result.sequence[0][1], result.K[1], 0.0));
+  options.max_iterations = 1;
+  const RecursionResult one = SolveLqrRecursion(p.system, p.weights, ScaledIdentityTerminal(p.system, 1.0), options);
+  EXPECT_TRUE(CompareMatrices(result.sequence[49][0], one.K[0], 0.0));
+}
+
+// At the fixed point the coupled Riccati residual vanishes, and the Newton
+// solver agrees with the converged recursion on random problems.
+TEST(CoupledRiccatiTest, NewtonAgreesWithRecursionOnRandomProblems) {
+  std::mt19937_64 rng(2024);
+  int compared = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    const int s = 2 + trial % 3, n = 2 + trial % 4, m = 1 + trial % 3;
+    const RandomProblem p = MakeRandomProblem(s, n, m, rng);
+    const CoupledRiccatiResult newton = SolveCoupledRiccati(p.system, p.weights);
+    const RecursionResult recursion = SolveLqrRecursion(p.system, p.weights, ScaledIdentityTerminal(p.system, 0.0));
+    if (!newton.converged()) continue;  // not stabilizable: covered below
+    ASSERT_TRUE(recursion.converged()) << recursion.message;
+    ++compared;
+    EXPECT_TRUE(newton.stabilizing);
+    EXPECT_LT(newton.mss_radius, 1.0);
+    EXPECT_LT(newton.residual, 1e-12);
+    // The recursion stops on the gain change (1e-13), P lags slightly.
+    EXPECT_LT(LqrRiccatiResidual(p.system, p.weights, recursion.P), 1e-11);
+    for (int i = 0; i < s; ++i) {
+      EXPECT_TRUE(CompareMatrices(newton.K[i], recursion.K[i], 1e-9, Tolerance::kRelative)) << "trial " << trial;
+      EXPECT_TRUE(CompareMatrices(newton.P[i], recursion.P[i], 1e-9, Tolerance::kRelative)) << "trial " << trial;
+    }
+    EXPECT_LE(newton.iterations, 20);
+  }
+  EXPECT_GE(compared, 15);
+}
+
+TEST(CoupledRiccatiTest, CoupledLyapunovResidual) {
+  std::mt19937_64 rng(3);
+  const RandomProblem p = MakeRandomProblem(3, 3, 1, rng);
+  std::vector<Eigen::MatrixXd> A, W;
+  for (int i = 0; i < 3; ++i) {
+    A.push_back(0.3 * p.system.F(i));
+    W.push_back(p.weights.Q(i));
+  }
+  ASSERT_LT(MeanSquareRadius(p.system.chain(), A), 1.0);
+  const auto P = SolveCoupledLyapunov(p.system.chain(), A, W);
+  for (int i = 0; i < 3; ++i) {
+    Eigen::MatrixXd Psi = Eigen::MatrixXd::Zero(3, 3);
+    for (int j = 0; j < 3; ++j) Psi += p.system.chain().p(i, j) * P[j];
+    EXPECT_TRUE(CompareMatrices(A[i].transpose() * Psi * A[i] + W[i], P[i], 1e-12, Tolerance::kRelative));
+  }
+}
+
+// An unstable mode that no input reaches: the recursion's gains converge but
+// P explodes, and the steady-state solver finds no stabilizing gain.
+TEST(LqrRecursionTest, NotStabilizableIsReportedNotThrown) {
+  Eigen::MatrixXd F(2, 2), B(2, 1);
+  F << 2.0, 0.0, 0.0, 0.5;
+  B << 0.0, 1.0;
+  const JumpLinearSystem system(Chain({{0.5, 0.5}, {0.5, 0.5}}), {F, F}, {B, B});
+  const QuadraticWeights weights({Eigen::MatrixXd::Identity(2, 2), Eigen::MatrixXd::Identity(2, 2)},
+                                 {Scalar(1.0), Scalar(1.0)});
+  const CoupledRiccatiResult newton = SolveCoupledRiccati(system, weights);
+  EXPECT_EQ(newton.termination, Termination::kNotStabilizing);
+  EXPECT_FALSE(newton.stabilizing);
+  const RecursionResult recursion = SolveLqrRecursion(system, weights, ScaledIdentityTerminal(system, 1.0));
+  // P_11 grows by 4× per step: the divergence bound 1e150 is hit after ~250 steps,
+  // unless the gains converge first; either way P is not a fixed point.
+  EXPECT_TRUE(recursion.termination == Termination::kDiverged ||
+              MeanSquareRadius(system.chain(), ClosedLoop(system, recursion.K)) > 1.0);
+  EXPECT_GT(recursion.residual, 0.1);
+}
+
+TEST(LqrRecursionTest, DivergenceDetected) {
+  // With a tiny divergence bound the growing P trips it.
+  const JumpLinearSystem system(Chain({{1.0}}), {Scalar(3.0)}, {Scalar(0.0)});
+  const QuadraticWeights weights({Scalar(1.0)}, {Scalar(1.0)});
+  RecursionOptions options;
+  options.divergence_bound = 1e6;
+  options.tolerance = 0.0;
+  options.max_iterations = 1000;
+  const RecursionResult result = SolveLqrRecursion(system, weights, ScaledIdentityTerminal(system, 1.0), options);
+  EXPECT_EQ(result.termination, Termination::kDiverged);
+  EXPECT_LT(result.iterations, 10);
+}
+
+TEST(LqrRecursionTest, RefusesBadInput) {
+  const JumpLinearSystem system(Chain({{1.0}}), {Scalar(1.0)}, {Scalar(1.0)});
+  const QuadraticWeights weights({Scalar(1.0)}, {Scalar(1.0)});
+  RecursionOptions options;
+  options.max_iterations = 0;
+  EXPECT_THROW((void)SolveLqrRecursion(system, weights, {Scalar(1.0)}, options), std::invalid_argument);
+  EXPECT_THROW((void)SolveLqrRecursion(system, weights, {Scalar(-1.0)}), std::invalid_argument);
+  EXPECT_THROW((void)SolveLqrRecursion(system, weights, {Scalar(1.0), Scalar(1.0)}), std::invalid_argument);
+  const QuadraticWeights wrong({Eigen::MatrixXd::Identity(2, 2)}, {Scalar(1.0)});
+  EXPECT_THROW((void)SolveLqrRecursion(system, wrong, {Scalar(1.0)}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace mjls::core
