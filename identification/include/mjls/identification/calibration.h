@@ -1,0 +1,148 @@
+#pragma once
+
+// Calibration of the SRPAR robot constants (Jutinico et al. 2017, Table I, not
+// available here) so that LQR-DMJLS on the model of paper eqs. (20)–(22)
+// reproduces the published Table 3 gains. Ceres least squares in
+// log-parameters with bounds, numeric (central) derivatives through the
+// backward recursion, several starting points. The fitted values are ours —
+// they are whatever makes the model reproduce Table 3, not the paper's robot.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "mjls/core/srpar.h"
+
+namespace mjls::identification {
+
+/// The robot constants a calibration can free (the fields of core::RobotParameters).
+enum class RobotParameter { kK_s, kJacobian, kJ_plat, kC_plat, kJ_m, kC_m, kJ_p, kC_p, kN_p, kRho };
+const char* ToString(RobotParameter parameter);  // "K_s", "jacobian", ..., "rho"
+bool FromString(const std::string& name, RobotParameter* parameter);
+/// All ten, in the order of core::RobotParameters.
+std::vector<RobotParameter> AllRobotParameters();
+double Get(const core::RobotParameters& robot, RobotParameter parameter);
+void Set(RobotParameter parameter, double value, core::RobotParameters* robot);
+
+/// Which robot parameters the gains can determine. The model depends on the
+/// ten constants only through K_s, 𝒥, J_plat, C_plat, M_meq, ρN_p and
+/// K_s ρ C_p /(N_p M_meq) (C_m cancels from B_a; see calibration.cc), so at most
+/// seven are identifiable. The default frees K_s, jacobian, J_plat, C_plat, J_m,
+/// C_p, rho and keeps C_m, J_p, N_p at their starting values.
+std::vector<RobotParameter> DefaultFreeParameters();
+
+/// The design whose gains are matched (paper Table 2) and the published gains.
+struct CalibrationProblem {
+  /// Starting values of the free parameters, and the values of the fixed ones.
+  core::RobotParameters initial;
+  std::vector<core::HumanParameters> humans;  ///< one per mode (Table 1)
+  Eigen::MatrixXd transition;                 ///< s×s, row-stochastic
+  double sample_time = 0.002;                 ///< T_s [s]
+  Eigen::VectorXd Q_diag;                     ///< 4 entries, ≥ 0
+  double R = 0.5;                             ///< > 0
+  double terminal = 1e10;                     ///< P_i(N) = terminal · I₄, > 0
+  /// Published K_i (1×4 each, one per mode), u = K x.
+  std::vector<Eigen::RowVectorXd> published;
+  /// Half a unit of the last published digit of each entry (1×4 per mode),
+  /// e.g. 0.005 for −5.60 and 0.05 for 239.8: |K − K_pub| ≤ this is "within rounding".
+  std::vector<Eigen::RowVectorXd> half_unit;
+
+  /// Throws std::invalid_argument naming the field unless sizes agree and all
+  /// values are finite and valid (robot and humans as in core::*::Validate).
+  void Validate() const;
+};
+
+/// The paper's problem: Tables 1–3, T_s = 2 ms, with `initial` as the robot start.
+CalibrationProblem PaperCalibrationProblem(const core::RobotParameters& initial);
+
+/// Half a unit of the last digit of `text` as printed ("−5.60" → 0.005, "239.8" → 0.05).
+/// Throws std::invalid_argument when `text` is not a decimal number.
+double HalfUnitOfLastDigit(const std::string& text);
+
+struct CalibrationOptions {
+  /// Parameters fitted (in log space); the others stay at problem.initial.
+  std::vector<RobotParameter> free = DefaultFreeParameters();
+  /// Each free parameter stays in [initial / bound_factor, initial · bound_factor].
+  double bound_factor = 100.0;
+  /// Horizon N of the finite recursion (exactly N backward steps), or the start
+  /// of the horizon fit when fit_horizon is set.
+  int horizon = 2000;
+  /// Also fit N (as a continuous log N with gains interpolated between the
+  /// neighbouring integers, then rounded and polished at the best integer).
+  bool fit_horizon = false;
+  int min_horizon = 50;
+  int max_horizon = 200000;
+  /// Starting points: the first is problem.initial (and `horizon`), the others
+  /// are drawn log-uniformly in [x0 / start_spread, x0 · start_spread] (clipped
+  /// to the bounds) from a std::mt19937_64 seeded with `seed`.
+  int multistarts = 8;
+  double start_spread = 10.0;
+  std::uint64_t seed = 1;
+  /// Ceres trust-region iterations per start.
+  int max_iterations = 200;
+  /// Relative step of the central differences on the log-parameters.
+  double relative_step = 1e-6;
+  int num_threads = 1;
+
+  bool IsValid(std::string* why) const;
+};
+
+/// One entry of the comparison table.
+struct GainComparison {
+  int mode = 0;       ///< 0-based
+  int entry = 0;      ///< 0..3 (K1, K2, K3, K_int)
+  double published = 0.0;
+  double ours = 0.0;
+  double half_unit = 0.0;
+  /// (ours − published) / max(|published|, half_unit): the fitted residual.
+  double residual = 0.0;
+  bool within_rounding = false;  ///< |ours − published| ≤ half_unit
+};
+
+struct StartSummary {
+  core::RobotParameters start;
+  int start_horizon = 0;
+  double cost = 0.0;  ///< ½ Σ residual² at the end of this start
+  int iterations = 0;
+  bool usable = false;  ///< Ceres returned a usable solution
+  std::string message;
+};
+
+struct CalibrationResult {
+  core::RobotParameters robot;  ///< the best fit (free and fixed values)
+  int horizon = 0;              ///< N used for the final gains
+  /// Gains of core::SolveLqrRecursion on core::BuildSrparJumpSystem(robot) with
+  /// tolerance 0 and N steps: the independent check of the fit.
+  std::vector<Eigen::MatrixXd> K;
+  std::vector<GainComparison> table;
+  double cost = 0.0;            ///< ½ Σ residual²
+  double max_abs_residual = 0.0;
+  int within_rounding = 0;      ///< how many entries are within the published rounding
+  bool all_within_rounding = false;
+  int best_start = 0;
+  std::vector<StartSummary> starts;
+  std::vector<RobotParameter> free;
+  /// True when at least one start produced a usable solution.
+  bool success = false;
+  std::string message;
+};
+
+/// Fits the free robot parameters (and N when options.fit_horizon) by
+/// minimizing Σ residual² over every gain entry, with residual as in
+/// GainComparison. Throws std::invalid_argument for an invalid problem or
+/// options; numerical trouble (no usable start) is reported in the result.
+[[nodiscard]] CalibrationResult CalibrateRobot(const CalibrationProblem& problem,
+                                               const CalibrationOptions& options = {});
+
+/// LQR-DMJLS gains for `robot` with the problem's design and exactly `horizon`
+/// backward steps (core::SolveLqrRecursion, tolerance 0), one 1×4 K per mode.
+std::vector<Eigen::MatrixXd> LqrGainsForRobot(const CalibrationProblem& problem,
+                                              const core::RobotParameters& robot, int horizon);
+
+/// The comparison table of `K` against the problem's published gains.
+std::vector<GainComparison> CompareGains(const CalibrationProblem& problem,
+                                         const std::vector<Eigen::MatrixXd>& K);
+
+}  // namespace mjls::identification

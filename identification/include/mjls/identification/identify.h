@@ -1,0 +1,134 @@
+#pragma once
+
+// Identification of the human ankle impedance (J_h, C_h, K_h) per mode from
+// logs of the load side of the platform, in mode θ:
+//   (J_plat + J_h,θ) φ̈_l + (C_plat + C_h,θ) φ̇_l + K_h,θ φ_l = 𝒥 F_s − τ_h.
+// An equation-error least-squares fit starts a Ceres output-error fit; the
+// covariance of the latter gives standard errors and 95% intervals.
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "mjls/identification/log.h"
+
+namespace mjls::identification {
+
+/// Known robot constants of the load side (scenario `robot:` section).
+struct RobotConstants {
+  double J_plat = 0.0;    ///< platform inertia, kg·m², > 0
+  double C_plat = 0.0;    ///< platform damping, N·m·s/rad, ≥ 0
+  double jacobian = 0.0;  ///< 𝒥, m (torque per unit spring force), ≠ 0
+  bool IsValid(std::string* why) const;
+};
+
+/// One mode's human parameters, all > 0.
+struct HumanParameters {
+  double J_h = 0.0;  ///< kg·m²
+  double C_h = 0.0;  ///< N·m·s/rad
+  double K_h = 0.0;  ///< N·m/rad
+};
+
+/// Robust loss on the whitened output residuals.
+enum class RobustLoss { kNone, kHuber, kCauchy };
+const char* ToString(RobustLoss loss);  // "none", "huber", "cauchy"
+bool FromString(const std::string& name, RobustLoss* loss);
+
+/// How the sampled input 𝒥 F_s − τ_h is interpolated between samples in the
+/// output-error simulation. Linear interpolation attenuates the input's content
+/// at frequency f by about (2π f h)²/12 (h the sample interval), which biases
+/// J_h by a few 0.01% at 500 Hz; cubic (Catmull–Rom) makes that O(h⁴).
+enum class InputInterpolation { kLinear, kCubic };
+const char* ToString(InputInterpolation interpolation);  // "linear", "cubic"
+bool FromString(const std::string& name, InputInterpolation* interpolation);
+
+/// How standard errors are computed: white residuals ((J̃ᵀJ̃)⁻¹ s², from
+/// ceres::Covariance) or the Newey–West sandwich that allows for residuals
+/// coloured by force-sensor noise passing through the dynamics.
+enum class CovarianceModel { kWhite, kHac };
+const char* ToString(CovarianceModel model);  // "white", "hac"
+bool FromString(const std::string& name, CovarianceModel* model);
+
+struct IdentificationOptions {
+  /// Number of modes s; labels must lie in 1..s. 0: the largest label seen.
+  int num_modes = 0;
+  /// A time step larger than gap_factor × median step splits a segment.
+  double gap_factor = 3.0;
+  /// Segments shorter than this are dropped (with a warning).
+  int min_segment_samples = 20;
+  /// A mode with fewer samples (after dropping short segments) is refused.
+  int min_mode_samples = 200;
+  /// RK4 sub-steps per sample interval in the output-error simulation.
+  int substeps = 2;
+  InputInterpolation interpolation = InputInterpolation::kCubic;
+  RobustLoss loss = RobustLoss::kHuber;
+  /// Loss scale in units of the estimated noise standard deviation.
+  double loss_scale = 3.0;
+  /// Replace isolated F_s spikes (Hampel filter: |F − median| > hampel_threshold
+  /// robust σ in a window of ±hampel_half_window samples) by interpolation
+  /// before fitting. 0 disables.
+  double hampel_threshold = 5.0;
+  int hampel_half_window = 5;
+  /// Rounds of (fit, re-estimate noise levels) after the first unweighted fit.
+  int noise_rounds = 2;
+  int max_iterations = 100;
+  /// Warn when the reciprocal condition number of the (column-scaled)
+  /// Jacobian of a mode is below this.
+  double ill_conditioned_rcond = 1e-8;
+  /// Warn when a parameter's relative standard error exceeds this.
+  double poorly_identified_rel_std = 0.5;
+  CovarianceModel covariance = CovarianceModel::kHac;
+  /// Longest autocorrelation lag (s) considered for the HAC bandwidth.
+  double max_hac_lag_seconds = 1.0;
+  int num_threads = 1;
+  bool IsValid(std::string* why) const;
+};
+
+/// The fit of one mode.
+struct ModeEstimate {
+  int mode = 0;                        ///< 1-based label
+  HumanParameters estimate;            ///< output-error estimate
+  HumanParameters initial;             ///< equation-error start
+  std::array<double, 3> std_error{};   ///< (J_h, C_h, K_h); NaN when not available
+  std::array<std::array<double, 2>, 3> ci95{};  ///< [lo, hi], from the log-parameter interval
+  std::array<std::array<double, 3>, 3> covariance{};  ///< of (J_h, C_h, K_h), delta method
+  int segments = 0;
+  int samples = 0;
+  double nrmse = 0.0;        ///< RMS(φ_sim − φ_meas) / std(φ_meas)
+  double sigma_phi = 0.0;    ///< estimated φ_l noise level, rad
+  double sigma_omega = 0.0;  ///< estimated ω_l noise level, rad/s (0 when not logged)
+  int replaced_force_samples = 0;  ///< F_s spikes replaced by the Hampel filter
+  double reciprocal_condition = 0.0;
+  int hac_bandwidth = 0;     ///< lags used by the HAC covariance (0 for white)
+  bool covariance_ok = false;
+  bool converged = false;
+  int iterations = 0;
+  std::string message;       ///< Ceres termination message
+};
+
+struct IdentificationResult {
+  std::vector<ModeEstimate> modes;  ///< one per mode, in label order
+  std::vector<std::string> warnings;
+};
+
+/// Checks logs against the options (labels within 1..s, enough data per mode)
+/// and returns s. Throws std::invalid_argument naming the file, line and column.
+int ValidateLogs(const std::vector<ExperimentLog>& logs, const IdentificationOptions& options);
+
+/// Fits every mode. Throws std::invalid_argument for invalid robot constants,
+/// options or logs (see ValidateLogs); numerical trouble is reported in the
+/// result's warnings and per-mode fields, never thrown.
+[[nodiscard]] IdentificationResult Identify(const std::vector<ExperimentLog>& logs,
+                                            const RobotConstants& robot,
+                                            const IdentificationOptions& options = {});
+
+/// Simulates φ_l, ω_l over a segment from (φ0, ω0) exactly as the output-error
+/// fit does (spike repair, options.interpolation of 𝒥 F_s − τ_h, RK4 with
+/// options.substeps sub-steps per sample interval). Returns φ and ω at the
+/// segment's samples.
+void SimulateSegment(const ExperimentLog& log, const Segment& segment, const RobotConstants& robot,
+                     const HumanParameters& human, double phi0, double omega0,
+                     const IdentificationOptions& options, std::vector<double>* phi,
+                     std::vector<double>* omega);
+
+}  // namespace mjls::identification

@@ -1,0 +1,56 @@
+#pragma once
+
+// Synthetic experiment logs for tests and for planning experiments: the load
+// side model driven by a multisine spring force, with a Markov mode sequence,
+// sensor noise, encoder quantization, force outliers and gaps.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "mjls/identification/identify.h"
+#include "mjls/identification/log.h"
+
+namespace mjls::identification {
+
+struct SyntheticLogOptions {
+  double duration = 20.0;        ///< s of logged time (gaps excluded), > 0
+  double sample_rate = 500.0;    ///< Hz, > 0
+  std::uint64_t seed = 1;
+  double segment_min = 1.0;      ///< s, mode dwell time drawn uniformly in [min, max]
+  double segment_max = 3.0;
+  int initial_mode = 1;          ///< 1-based; 0 draws it uniformly
+  double excitation_phi = 0.1;   ///< target RMS of K_h φ_l / K_h: F_s RMS = excitation_phi K_h / 𝒥
+  double f_min = 0.2;            ///< Hz, multisine band
+  double f_max = 12.0;
+  int num_sines = 12;
+  double phi_noise = 0.0;        ///< rad, white noise std on φ_l
+  double encoder_resolution = 0.0;  ///< rad per count; 0: no quantization
+  double force_noise = 0.0;      ///< N, white noise std on F_s
+  double outlier_rate = 0.0;     ///< fraction of F_s samples replaced by a spike
+  double outlier_magnitude = 50.0;  ///< N, spikes of ±[0.5, 1] × this added to F_s
+  int gaps = 0;                  ///< number of gaps (samples dropped, dynamics continue)
+  double gap_duration = 0.3;     ///< s
+  bool log_omega = false;
+  double omega_noise = 0.0;      ///< rad/s
+  double tau_h_amplitude = 0.0;  ///< N·m, RMS of the human's voluntary torque multisine
+  bool log_tau_h = false;
+  int simulation_substeps = 16;  ///< RK4 sub-steps per sample interval (truth)
+  /// Drive the true dynamics with the linear interpolation of the sampled true
+  /// inputs instead of the continuous multisine. The fit interpolates linearly,
+  /// so then a noise-free log is matched exactly (up to RK4 error); with the
+  /// continuous input the fit has a small O((ω h)²) bias, as on a real rig.
+  bool piecewise_linear_input = false;
+  bool IsValid(std::string* why) const;
+};
+
+/// Simulates a log. `human` holds one entry per mode; `transition` is s×s
+/// row-stochastic. Throws std::invalid_argument for invalid inputs.
+[[nodiscard]] ExperimentLog SimulateLog(const RobotConstants& robot,
+                                        const std::vector<HumanParameters>& human,
+                                        const Eigen::MatrixXd& transition,
+                                        const SyntheticLogOptions& options);
+
+}  // namespace mjls::identification
