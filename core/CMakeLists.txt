@@ -7,6 +7,8 @@ add_library(mjls_core
   src/robust_regulator.cc
   src/stability.cc
   src/srpar.cc
+  src/robustness.cc
+  src/interaction.cc
 )
 add_library(mjls::core ALIAS mjls_core)
 set_target_properties(mjls_core PROPERTIES EXPORT_NAME core)

@@ -52,7 +52,7 @@ robustness:                   # Section 6, eq. (23)
   relative_std: {J_h: 0.08, C_h: 0.2, K_h: 0.2}   # eq. (23)
   K_v: [0.0, 100.0]           # variable-impedance range, Section 6
   B_v: [0.0, 20.0]            # Section 6
-  grid: [21, 21]              # inclusive linspace points (nK, nB); not in the paper, our choice (steps 5 and 1)
+  grid: [11, 11]              # inclusive linspace points (nK, nB); not in the paper, our choice (steps 10 and 2)
   seed: 20240601              # our choice; each plant draws from PlantStream(seed, index)
   tolerance: 1.0e-9           # verdict tolerance: per-mode radius <= 1 + tol, MSS radius < 1 - tol
 

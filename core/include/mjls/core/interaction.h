@@ -1,0 +1,81 @@
+#pragma once
+
+// The interaction test of the paper's Section 6.1: the SRPAR with the human in
+// a Markov-switching mode, the impedance law (eq. 1) around an RR-DMJLS (or
+// LQR-DMJLS) force loop, and the RMS stiffness and damping of eqs. (24)-(25).
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "mjls/core/srpar.h"
+
+namespace mjls::core {
+
+/// What the paper leaves open (reference, human torque, duration), with our
+/// defaults; the scenario's `simulation:` section sets them.
+struct InteractionOptions {
+  double duration = 10.0;  ///< [s], > 0
+  /// The chain makes one transition every mode_period seconds (rounded to
+  /// samples, ≥ 1 sample); sample_time gives the per-sample chain of the model.
+  double mode_period = 1.0;
+  int initial_mode = 0;  ///< 0-based
+  std::uint64_t seed = 7;
+  /// φ_d = amplitude·sin(2π·frequency·t), ω_d = dφ_d/dt [rad, Hz].
+  double reference_amplitude = 0.2;
+  double reference_frequency = 0.5;
+  /// τ_h = human_amplitude[θ]·sin(2π·human_frequency·t) [N·m], one per mode.
+  std::vector<double> human_amplitude = {2.0, 0.0};
+  double human_frequency = 0.3;
+  /// Feed back the φ_m disturbance of eq. (20) through the spring relation
+  /// φ_m = ρN_p(𝒥φ_l + F_s/K_s) (the physical plant); false drops it, as the
+  /// design model does.
+  bool phi_m_feedback = true;
+  ImpedanceParameters impedance{50.0, 1.0, 0.03, ReferenceConversion::kForce};
+
+  bool IsValid(std::string* why) const;
+};
+
+/// Time series (one entry per sample k = 0..steps−1, t = k·T_s) and metrics.
+struct InteractionResult {
+  std::vector<double> time;
+  std::vector<int> mode;          ///< 0-based θ_k
+  std::vector<double> tau_plat;   ///< platform torque 𝒥 F_s [N·m]
+  std::vector<double> tau_d;      ///< impedance-law torque reference [N·m]
+  std::vector<double> tau_h;      ///< human torque [N·m]
+  std::vector<double> phi_l, phi_d;      ///< [rad]
+  std::vector<double> omega_l, omega_d;  ///< [rad/s]
+  std::vector<double> u;          ///< motor velocity ω_m [rad/s]
+  /// Eqs. (24)-(25): K_r = RMS{τ_Kv}/RMS{e_φ}, B_r = RMS{τ_Bv}/RMS{e_ω},
+  /// τ_Kv = τ_plat − B_v e_ω, τ_Bv = τ_plat − K_v e_φ, e_φ = φ_d − φ_l + ε φ_l, e_ω = ω_d − ω_l.
+  double K_r = 0.0;
+  double B_r = 0.0;
+  /// RMS of τ_plat − τ_d (torque tracking error).
+  double torque_tracking_rms = 0.0;
+  /// Fraction of samples spent in each mode.
+  std::vector<double> mode_occupancy;
+  bool finite = true;  ///< false if the state blew up (reported, not thrown)
+};
+
+/// The mode sequence: θ_0 = initial_mode, one chain transition every `hold`
+/// samples, uniform draws (53-bit) from std::mt19937_64(seed).
+std::vector<int> MarkovModeSequence(const Eigen::MatrixXd& transition, int initial_mode, int steps,
+                                    int hold, std::uint64_t seed);
+
+/// Simulates the plant x_a = [Ḟ_s, F_s, φ_l] (ZOH of eq. 20 per mode, inputs
+/// ω_m and τ_h), the integrator x_int of eq. (22), u = K_θ [x_a; x_int], and
+/// r = c·τ_d (c = 1 torque, 1/𝒥 force). K: one 1×4 gain per mode. Throws
+/// std::invalid_argument for invalid options or sizes.
+[[nodiscard]] InteractionResult SimulateInteraction(const RobotParameters& robot,
+                                                    const std::vector<HumanParameters>& humans,
+                                                    const Eigen::MatrixXd& transition,
+                                                    double sample_time,
+                                                    const std::vector<Eigen::MatrixXd>& K,
+                                                    const InteractionOptions& options);
+
+/// RMS{·} of eq. (24).
+double Rms(const std::vector<double>& values);
+
+}  // namespace mjls::core

@@ -1,0 +1,125 @@
+#pragma once
+
+// The robustness study of the paper's Section 6: perturbed human-robot plants
+// (eq. 23), gains designed on the nominal plant, the impedance closed loop
+// (eqs. 16-18) on a K_v × B_v grid, and verdicts under both the paper's
+// per-mode criterion (eq. 19) and mean-square stability.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "mjls/core/markov_chain.h"
+#include "mjls/core/srpar.h"
+#include "mjls/core/stability.h"
+
+namespace mjls::core {
+
+/// The fixed part of a study: the nominal plant and the gains designed on it.
+struct RobustnessProblem {
+  RobotParameters robot;
+  /// Nominal human per mode (Table 1); one per mode of `transition`.
+  std::vector<HumanParameters> nominal;
+  /// Row-stochastic s×s transition matrix.
+  Eigen::MatrixXd transition;
+  double sample_time = 0.002;
+  /// u = K_i x, one 1×4 gain per mode (designed on the nominal plant).
+  std::vector<Eigen::MatrixXd> K;
+};
+
+/// Options of a study, with the paper's Section 6 as defaults where it says.
+struct RobustnessOptions {
+  /// Perturbed plants; each plant perturbs every mode independently (eq. 23).
+  int plants = 1000;
+  HumanRelativeStd relative_std;
+  /// Inclusive linspace grids; n = 1 uses the lower end only.
+  double K_v_min = 0.0, K_v_max = 100.0;
+  double B_v_min = 0.0, B_v_max = 20.0;
+  int grid_K = 21, grid_B = 21;
+  double epsilon = 0.03;
+  ReferenceConversion reference = ReferenceConversion::kForce;
+  /// Plant p draws from PlantStream(seed, p): results do not depend on threads.
+  std::uint64_t seed = 1;
+  /// Per-mode stable iff max_i r_σ(A_i) ≤ 1 + tolerance; MSS iff r_σ(𝒯) < 1 − tolerance.
+  double tolerance = kStabilityTolerance;
+  /// Worker threads (≥ 1).
+  int threads = 1;
+  /// Keep every test's radii (plants × grid points doubles, twice).
+  bool keep_radii = true;
+
+  /// The minimal-impedance case: K_v = B_v = 0, a single grid point.
+  static RobustnessOptions MinimalImpedance(const RobustnessOptions& base);
+
+  bool IsValid(std::string* why) const;
+};
+
+/// Per grid point: the worst radii over plants and the stable fractions.
+struct GridPointSummary {
+  double K_v = 0.0;
+  double B_v = 0.0;
+  double worst_per_mode_radius = 0.0;
+  double worst_mss_radius = 0.0;
+  double per_mode_stable_fraction = 0.0;
+  double mss_stable_fraction = 0.0;
+};
+
+/// Result of a study. Test t = plant · num_points + point, point = iK · grid_B + iB.
+struct RobustnessResult {
+  int plants = 0;
+  int grid_K = 0, grid_B = 0;
+  long long tests = 0;
+  std::vector<double> K_v_values, B_v_values;
+  /// Fractions of tests stable under each criterion (the paper's 100 % / 49.16 %).
+  double per_mode_stable_fraction = 0.0;
+  double mss_stable_fraction = 0.0;
+  /// Tests stable under one criterion and not the other.
+  long long per_mode_only = 0;  ///< per-mode stable, not mean-square stable
+  long long mss_only = 0;       ///< mean-square stable, not per-mode stable
+  double worst_per_mode_radius = 0.0;
+  double worst_mss_radius = 0.0;
+  /// Tests whose closed loop is not finite (counted unstable).
+  long long non_finite = 0;
+  /// grid_K · grid_B entries, point = iK · grid_B + iB (Figs. 3-4 data).
+  std::vector<GridPointSummary> grid;
+  /// Per test (if keep_radii): max_i r_σ(A_i) and r_σ(𝒯).
+  std::vector<double> per_mode_radius;
+  std::vector<double> mss_radius;
+  /// The perturbed humans, plants × modes (plant-major).
+  std::vector<HumanParameters> humans;
+  double tolerance = kStabilityTolerance;
+  int threads = 1;
+
+  int num_points() const { return grid_K * grid_B; }
+};
+
+/// Inclusive linspace: n = 1 gives {lo}; n ≥ 2 gives lo + (hi − lo)·k/(n − 1).
+std::vector<double> Linspace(double lo, double hi, int n);
+
+/// The perturbed humans of plant `index` (one per nominal mode, drawn in mode
+/// order from PlantStream(seed, index)).
+std::vector<HumanParameters> PerturbedPlant(const std::vector<HumanParameters>& nominal,
+                                            const HumanRelativeStd& relative_std,
+                                            std::uint64_t seed, std::uint64_t index);
+
+/// Runs the study. Throws std::invalid_argument for invalid options or an
+/// inconsistent problem (sizes, robot, chain). Bit-identical for any thread count.
+[[nodiscard]] RobustnessResult RunRobustnessStudy(const RobustnessProblem& problem,
+                                                  const RobustnessOptions& options);
+
+/// Workspace of the per-test kernel, one per thread: r_σ(𝒯) for s modes of
+/// size n on the symmetric subspace (s·n(n+1)/2 square), without allocation
+/// after the first call.
+class MeanSquareWorkspace {
+ public:
+  /// Same value as core::MeanSquareRadius(chain, A).
+  double Radius(const Eigen::MatrixXd& transition, const std::vector<Eigen::MatrixXd>& A);
+
+ private:
+  Eigen::MatrixXd T_;
+  Eigen::MatrixXd Y_;
+  Eigen::EigenSolver<Eigen::MatrixXd> eig_;
+};
+
+}  // namespace mjls::core

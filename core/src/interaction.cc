@@ -1,0 +1,193 @@
+#include "mjls/core/interaction.h"
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <stdexcept>
+
+#include "mjls/core/discretization.h"
+#include "mjls/core/markov_chain.h"
+
+namespace mjls::core {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Uniform in [0, 1) from the top 53 bits: portable across standard libraries
+// (std::uniform_real_distribution is not specified bit for bit).
+double Uniform01(std::mt19937_64& g) { return static_cast<double>(g() >> 11) * 0x1.0p-53; }
+
+}  // namespace
+
+bool InteractionOptions::IsValid(std::string* why) const {
+  auto fail = [why](const std::string& m) {
+    if (why != nullptr) *why = m;
+    return false;
+  };
+  if (!(duration > 0.0) || !std::isfinite(duration)) return fail("duration: expected a positive number");
+  if (!(mode_period > 0.0) || !std::isfinite(mode_period))
+    return fail("mode_period: expected a positive number");
+  if (initial_mode < 0) return fail("initial_mode: expected a mode number >= 1");
+  for (double v : {reference_amplitude, reference_frequency, human_frequency, impedance.K_v,
+                   impedance.B_v, impedance.epsilon})
+    if (!std::isfinite(v)) return fail("reference, human_torque, K_v, B_v: expected finite numbers");
+  if (reference_frequency < 0.0 || human_frequency < 0.0)
+    return fail("frequency: expected a number >= 0");
+  for (double a : human_amplitude)
+    if (!std::isfinite(a)) return fail("human_torque: expected finite amplitudes");
+  return true;
+}
+
+double Rms(const std::vector<double>& values) {
+  if (values.empty()) return 0.0;
+  double sum = 0.0;
+  for (double v : values) sum += v * v;
+  return std::sqrt(sum / static_cast<double>(values.size()));
+}
+
+std::vector<int> MarkovModeSequence(const Eigen::MatrixXd& transition, int initial_mode, int steps,
+                                    int hold, std::uint64_t seed) {
+  const MarkovChain chain(transition);
+  if (initial_mode < 0 || initial_mode >= chain.num_modes())
+    throw std::invalid_argument("initial_mode: expected a mode between 1 and " +
+                                std::to_string(chain.num_modes()));
+  if (hold < 1) throw std::invalid_argument("mode_period: expected at least one sample");
+  std::mt19937_64 g(seed);
+  std::vector<int> modes(static_cast<std::size_t>(std::max(steps, 0)));
+  int theta = initial_mode;
+  for (int k = 0; k < steps; ++k) {
+    if (k > 0 && k % hold == 0) {
+      const double u = Uniform01(g);
+      double cumulative = 0.0;
+      int next = chain.num_modes() - 1;
+      for (int j = 0; j < chain.num_modes(); ++j) {
+        cumulative += chain.p(theta, j);
+        if (u < cumulative) {
+          next = j;
+          break;
+        }
+      }
+      theta = next;
+    }
+    modes[k] = theta;
+  }
+  return modes;
+}
+
+InteractionResult SimulateInteraction(const RobotParameters& robot,
+                                      const std::vector<HumanParameters>& humans,
+                                      const Eigen::MatrixXd& transition, double sample_time,
+                                      const std::vector<Eigen::MatrixXd>& K,
+                                      const InteractionOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw std::invalid_argument("simulation." + why);
+  robot.Validate();
+  const MarkovChain chain(transition);
+  const int s = chain.num_modes();
+  if (static_cast<int>(humans.size()) != s || static_cast<int>(K.size()) != s)
+    throw std::invalid_argument("human_modes, K: expected one entry per mode");
+  if (static_cast<int>(options.human_amplitude.size()) != s)
+    throw std::invalid_argument("simulation.human_torque: expected one amplitude per mode");
+  if (options.initial_mode >= s)
+    throw std::invalid_argument("simulation.initial_mode: expected a mode between 1 and " + std::to_string(s));
+  for (int i = 0; i < s; ++i)
+    if (K[i].rows() != 1 || K[i].cols() != 4)
+      throw std::invalid_argument("K of mode " + std::to_string(i + 1) + ": expected 1x4");
+  if (!(sample_time > 0.0)) throw std::invalid_argument("sample_time: expected a positive number");
+
+  const double Ts = sample_time;
+  const int steps = static_cast<int>(std::llround(options.duration / Ts));
+  const int hold = std::max(1, static_cast<int>(std::llround(options.mode_period / Ts)));
+  const double c = options.impedance.reference == ReferenceConversion::kTorque ? 1.0 : 1.0 / robot.jacobian;
+  const double Kv = options.impedance.K_v, Bv = options.impedance.B_v, eps = options.impedance.epsilon;
+
+  // Plant per mode: continuous eq. (20), optionally with the φ_m disturbance
+  // closed through the spring: F_s = K_s(φ_m/(ρN_p) − 𝒥φ_l), so
+  //   G_φm φ_m = K_l K_s/(ρN_p J_l) · ρN_p(F_s/K_s + 𝒥φ_l) = (K_l/J_l) F_s + (K_l K_s 𝒥/J_l) φ_l,
+  // which cancels the −K_l/J_l of the F_s column and puts the human's
+  // stiffness on φ_l. Discretized by ZOH with inputs [ω_m, τ_h].
+  std::vector<Eigen::MatrixXd> Fd(s), Gd(s), C2(s), D2(s);
+  for (int i = 0; i < s; ++i) {
+    humans[i].Validate("human_modes[" + std::to_string(i) + "]");
+    const SrparContinuous m = BuildSrparContinuous(robot, humans[i]);
+    Eigen::MatrixXd A = m.A;
+    if (options.phi_m_feedback) {
+      const double J_l = robot.J_plat + humans[i].J_h;
+      A(0, 1) += humans[i].K_h / J_l;
+      A(0, 2) += humans[i].K_h * robot.K_s * robot.jacobian / J_l;
+    }
+    Eigen::MatrixXd inputs(3, 2);
+    inputs << m.B, m.B_tau_h;
+    const DiscretePair d = ZeroOrderHold(A, inputs, Ts);
+    Fd[i] = d.F;
+    Gd[i] = d.G;
+    C2[i] = m.C2;
+    D2[i] = m.D2;
+  }
+
+  InteractionResult out;
+  out.mode = MarkovModeSequence(transition, options.initial_mode, steps, hold, options.seed);
+  auto reserve = [steps](std::vector<double>& v) { v.reserve(static_cast<std::size_t>(steps)); };
+  for (auto* v : {&out.time, &out.tau_plat, &out.tau_d, &out.tau_h, &out.phi_l, &out.phi_d,
+                  &out.omega_l, &out.omega_d, &out.u})
+    reserve(*v);
+  std::vector<double> tau_Kv, tau_Bv, e_phi, e_omega, tracking;
+  for (auto* v : {&tau_Kv, &tau_Bv, &e_phi, &e_omega, &tracking}) reserve(*v);
+
+  Eigen::Vector3d xa = Eigen::Vector3d::Zero();
+  double x_int = 0.0;
+  const double w = 2.0 * kPi * options.reference_frequency;
+  const double wh = 2.0 * kPi * options.human_frequency;
+  for (int k = 0; k < steps; ++k) {
+    const double t = k * Ts;
+    const int theta = out.mode[k];
+    const double phi_d = options.reference_amplitude * std::sin(w * t);
+    const double omega_d = options.reference_amplitude * w * std::cos(w * t);
+    const double tau_h = options.human_amplitude[theta] * std::sin(wh * t);
+    Eigen::Vector4d x;
+    x << xa, x_int;
+    const double u = (K[theta] * x)(0, 0);
+    // z = [ω_l; φ_l] = C2 x_a + D2 ω_m (eq. 21).
+    const Eigen::Vector2d z = C2[theta] * xa + D2[theta] * u;
+    const double omega_l = z(0), phi_l = z(1);
+    // Impedance law, eq. (1): τ_d = B_v(ω_d − ω_l) + K_v(φ_d − φ_l) + K_v ε φ_d.
+    const double tau_d = Bv * (omega_d - omega_l) + Kv * (phi_d - phi_l) + Kv * eps * phi_d;
+    const double r = c * tau_d;
+    const double tau_plat = robot.jacobian * xa(1);
+
+    out.time.push_back(t);
+    out.tau_plat.push_back(tau_plat);
+    out.tau_d.push_back(tau_d);
+    out.tau_h.push_back(tau_h);
+    out.phi_l.push_back(phi_l);
+    out.phi_d.push_back(phi_d);
+    out.omega_l.push_back(omega_l);
+    out.omega_d.push_back(omega_d);
+    out.u.push_back(u);
+    const double ep = phi_d - phi_l + eps * phi_l;  // e_φ as eq. (25) defines it
+    const double ew = omega_d - omega_l;
+    e_phi.push_back(ep);
+    e_omega.push_back(ew);
+    tau_Kv.push_back(tau_plat - Bv * ew);
+    tau_Bv.push_back(tau_plat - Kv * ep);
+    tracking.push_back(tau_plat - tau_d);
+
+    // x_int integrates (r − F_s) (eq. 22 with C_a = [0 −1 0]).
+    x_int += Ts * (r - xa(1));
+    xa = Fd[theta] * xa + Gd[theta].col(0) * u + Gd[theta].col(1) * tau_h;
+    if (!xa.allFinite() || !std::isfinite(x_int)) {
+      out.finite = false;
+      break;
+    }
+  }
+  out.K_r = Rms(tau_Kv) / Rms(e_phi);
+  out.B_r = Rms(tau_Bv) / Rms(e_omega);
+  out.torque_tracking_rms = Rms(tracking);
+  out.mode_occupancy.assign(static_cast<std::size_t>(s), 0.0);
+  for (std::size_t k = 0; k < out.time.size(); ++k) out.mode_occupancy[out.mode[k]] += 1.0;
+  for (auto& o : out.mode_occupancy) o /= std::max<std::size_t>(1, out.time.size());
+  out.mode.resize(out.time.size());
+  return out;
+}
+
+}  // namespace mjls::core

@@ -1,0 +1,316 @@
+#include "mjls/core/robustness.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <thread>
+
+#include <Eigen/Eigenvalues>
+
+namespace mjls::core {
+
+RobustnessOptions RobustnessOptions::MinimalImpedance(const RobustnessOptions& base) {
+  RobustnessOptions o = base;
+  o.K_v_min = o.K_v_max = 0.0;
+  o.B_v_min = o.B_v_max = 0.0;
+  o.grid_K = o.grid_B = 1;
+  return o;
+}
+
+bool RobustnessOptions::IsValid(std::string* why) const {
+  auto fail = [why](const std::string& message) {
+    if (why != nullptr) *why = message;
+    return false;
+  };
+  if (plants < 1) return fail("plants: expected an integer >= 1, got " + std::to_string(plants));
+  if (grid_K < 1 || grid_B < 1) return fail("grid: expected two integers >= 1");
+  for (double v : {K_v_min, K_v_max, B_v_min, B_v_max, epsilon})
+    if (!std::isfinite(v)) return fail("K_v, B_v, epsilon: expected finite numbers");
+  if (K_v_min > K_v_max) return fail("K_v: expected [lo, hi] with lo <= hi");
+  if (B_v_min > B_v_max) return fail("B_v: expected [lo, hi] with lo <= hi");
+  for (double v : {relative_std.J_h, relative_std.C_h, relative_std.K_h})
+    if (!(v >= 0.0) || !std::isfinite(v)) return fail("relative_std: expected numbers >= 0");
+  if (!(tolerance >= 0.0) || !(tolerance < 1.0)) return fail("tolerance: expected a number in [0, 1)");
+  if (threads < 1) return fail("threads: expected an integer >= 1, got " + std::to_string(threads));
+  return true;
+}
+
+std::vector<double> Linspace(double lo, double hi, int n) {
+  if (n < 1) throw std::invalid_argument("grid: expected an integer >= 1");
+  std::vector<double> v(static_cast<std::size_t>(n));
+  if (n == 1) {
+    v[0] = lo;
+    return v;
+  }
+  for (int k = 0; k < n; ++k) v[k] = lo + (hi - lo) * static_cast<double>(k) / (n - 1);
+  v[n - 1] = hi;  // exact end point
+  return v;
+}
+
+std::vector<HumanParameters> PerturbedPlant(const std::vector<HumanParameters>& nominal,
+                                            const HumanRelativeStd& relative_std,
+                                            std::uint64_t seed, std::uint64_t index) {
+  std::mt19937_64 stream = PlantStream(seed, index);
+  std::vector<HumanParameters> humans;
+  humans.reserve(nominal.size());
+  // Modes drawn one after the other from the plant's own stream: independent
+  // perturbations of each mode (eq. 23), reproducible from (seed, index).
+  for (const auto& h : nominal) humans.push_back(PerturbHuman(h, relative_std, stream));
+  return humans;
+}
+
+double MeanSquareWorkspace::Radius(const Eigen::MatrixXd& transition,
+                                   const std::vector<Eigen::MatrixXd>& A) {
+  const Eigen::Index s = static_cast<Eigen::Index>(A.size());
+  const Eigen::Index n = A[0].rows();
+  const Eigen::Index d = n * (n + 1) / 2;
+  for (const auto& Ai : A)
+    if (!Ai.allFinite()) return std::numeric_limits<double>::infinity();
+  if (T_.rows() != s * d) {
+    T_.resize(s * d, s * d);
+    Y_.resize(d, 1);
+    eig_ = Eigen::EigenSolver<Eigen::MatrixXd>(s * d);
+  }
+  // Column (i, ab) of 𝒯 restricted to symmetric tuples: the coordinates
+  // Y(r, c), r ≤ c, of A_i E_ab A_iᵀ with E_ab = e_a e_bᵀ + e_b e_aᵀ (a < b)
+  // or e_a e_aᵀ, i.e. Y(r, c) = A(r,a)A(c,b) + A(r,b)A(c,a) (a < b),
+  // A(r,a)A(c,a) (a = b); block (j, i) is p_ij times that (as MeanSquareRadius).
+  for (Eigen::Index i = 0; i < s; ++i) {
+    const Eigen::MatrixXd& M = A[i];
+    Eigen::Index column = 0;
+    for (Eigen::Index a = 0; a < n; ++a) {
+      for (Eigen::Index b = a; b < n; ++b, ++column) {
+        Eigen::Index k = 0;
+        for (Eigen::Index r = 0; r < n; ++r)
+          for (Eigen::Index c = r; c < n; ++c, ++k)
+            Y_(k, 0) = a == b ? M(r, a) * M(c, a) : M(r, a) * M(c, b) + M(r, b) * M(c, a);
+        for (Eigen::Index j = 0; j < s; ++j)
+          T_.block(j * d, i * d + column, d, 1) = transition(i, j) * Y_;
+      }
+    }
+  }
+  eig_.compute(T_, /*computeEigenvectors=*/false);
+  if (eig_.info() != Eigen::Success) return std::numeric_limits<double>::quiet_NaN();
+  return eig_.eigenvalues().cwiseAbs().maxCoeff();
+}
+
+namespace {
+
+void CheckProblem(const RobustnessProblem& p) {
+  p.robot.Validate();
+  MarkovChain chain(p.transition);  // throws "transition: ..."
+  if (static_cast<int>(p.nominal.size()) != chain.num_modes())
+    throw std::invalid_argument("human_modes: expected one entry per mode of the transition matrix");
+  for (std::size_t i = 0; i < p.nominal.size(); ++i)
+    p.nominal[i].Validate("human_modes[" + std::to_string(i) + "]");
+  if (p.K.size() != p.nominal.size())
+    throw std::invalid_argument("K: expected one gain per mode");
+  for (std::size_t i = 0; i < p.K.size(); ++i)
+    if (p.K[i].rows() != 1 || p.K[i].cols() != 4 || !p.K[i].allFinite())
+      throw std::invalid_argument("K of mode " + std::to_string(i + 1) + ": expected a finite 1x4 gain");
+  if (!(p.sample_time > 0.0) || !std::isfinite(p.sample_time))
+    throw std::invalid_argument("sample_time: expected a positive number");
+}
+
+// The per-test kernel for N states and S modes, fixed-size when both are known
+// at compile time (the SRPAR case: N = 4, S = 2, 𝒯 restricted to symmetric
+// tuples is 20×20) so that the hot loop does not allocate.
+template <int N, int S>
+struct Kernel {
+  static constexpr int kD = (N == Eigen::Dynamic || S == Eigen::Dynamic) ? Eigen::Dynamic : S * N * (N + 1) / 2;
+  using MatN = Eigen::Matrix<double, N, N>;
+  using MatD = Eigen::Matrix<double, kD, kD>;
+
+  Eigen::EigenSolver<MatN> eig_n;
+  Eigen::EigenSolver<MatD> eig_d;
+  MatD T;
+
+  static double Radius(const Eigen::VectorXcd& lambdas) { return lambdas.cwiseAbs().maxCoeff(); }
+
+  double ModeRadius(const MatN& A) {
+    if (!A.allFinite()) return std::numeric_limits<double>::infinity();
+    eig_n.compute(A, false);
+    if (eig_n.info() != Eigen::Success) return std::numeric_limits<double>::quiet_NaN();
+    return eig_n.eigenvalues().cwiseAbs().maxCoeff();
+  }
+
+  // r_σ(𝒯) on the symmetric subspace, as MeanSquareWorkspace::Radius.
+  double MssRadius(const Eigen::MatrixXd& P, const std::vector<MatN>& A) {
+    const Eigen::Index s = static_cast<Eigen::Index>(A.size());
+    const Eigen::Index n = A[0].rows();
+    const Eigen::Index d = n * (n + 1) / 2;
+    for (const auto& Ai : A)
+      if (!Ai.allFinite()) return std::numeric_limits<double>::infinity();
+    T.resize(s * d, s * d);
+    for (Eigen::Index i = 0; i < s; ++i) {
+      const MatN& M = A[i];
+      Eigen::Index column = 0;
+      for (Eigen::Index a = 0; a < n; ++a) {
+        for (Eigen::Index b = a; b < n; ++b, ++column) {
+          Eigen::Index k = 0;
+          for (Eigen::Index r = 0; r < n; ++r) {
+            for (Eigen::Index c = r; c < n; ++c, ++k) {
+              const double y = a == b ? M(r, a) * M(c, a) : M(r, a) * M(c, b) + M(r, b) * M(c, a);
+              for (Eigen::Index j = 0; j < s; ++j) T(j * d + k, i * d + column) = P(i, j) * y;
+            }
+          }
+        }
+      }
+    }
+    eig_d.compute(T, false);
+    if (eig_d.info() != Eigen::Success) return std::numeric_limits<double>::quiet_NaN();
+    return eig_d.eigenvalues().cwiseAbs().maxCoeff();
+  }
+};
+
+// One thread's share of the plants, [begin, end).
+struct Worker {
+  const RobustnessProblem* problem;
+  const RobustnessOptions* options;
+  const std::vector<double>* K_v;
+  const std::vector<double>* B_v;
+  std::vector<HumanParameters>* humans;  // written at disjoint indices
+  std::vector<double>* per_mode;         // per test, disjoint indices
+  std::vector<double>* mss;
+
+  template <int N, int S>
+  void Run(int begin, int end) const {
+    using MatN = typename Kernel<N, S>::MatN;
+    const int s = static_cast<int>(problem->nominal.size());
+    const int nK = options->grid_K, nB = options->grid_B;
+    const long long points = static_cast<long long>(nK) * nB;
+    Kernel<N, S> kernel;
+    std::vector<MatN> A(s), A1(s), Gw(s), Gp(s);
+    // Per mode: A = F + B K + c B_r [−B_v −K_v](C2 + D2 K) = A₁ − c B_r (B_v z_ω + K_v z_φ),
+    // with z_ω, z_φ the rows of C2 + D2 K. A₁ and the two rank-one terms are
+    // computed once per plant; a grid point only combines them.
+    const double c =
+        options->reference == ReferenceConversion::kTorque ? 1.0 : 1.0 / problem->robot.jacobian;
+    for (int p = begin; p < end; ++p) {
+      const std::vector<HumanParameters> h = PerturbedPlant(
+          problem->nominal, options->relative_std, options->seed, static_cast<std::uint64_t>(p));
+      for (int i = 0; i < s; ++i) {
+        (*humans)[static_cast<std::size_t>(p) * s + i] = h[i];
+        const SrparDiscrete plant = BuildSrparDiscrete(problem->robot, h[i], problem->sample_time);
+        const Eigen::MatrixXd& K = problem->K[i];
+        const Eigen::MatrixXd z = plant.C2 + plant.D2 * K;  // 2×4: rows ω_l, φ_l
+        A1[i] = plant.F + plant.B * K;
+        Gw[i] = c * plant.B_r * z.row(0);
+        Gp[i] = c * plant.B_r * z.row(1);
+      }
+      for (int iK = 0; iK < nK; ++iK) {
+        for (int iB = 0; iB < nB; ++iB) {
+          const double kv = (*K_v)[iK], bv = (*B_v)[iB];
+          double worst = 0.0;
+          for (int i = 0; i < s; ++i) {
+            A[i] = A1[i] - bv * Gw[i] - kv * Gp[i];
+            const double r = kernel.ModeRadius(A[i]);
+            worst = (std::isnan(r) || std::isnan(worst)) ? std::numeric_limits<double>::quiet_NaN()
+                                                         : std::max(worst, r);
+          }
+          const long long t = static_cast<long long>(p) * points + iK * nB + iB;
+          (*per_mode)[t] = worst;
+          (*mss)[t] = kernel.MssRadius(problem->transition, A);
+        }
+      }
+    }
+  }
+
+  void Dispatch(int begin, int end) const {
+    if (problem->nominal.size() == 2)
+      Run<4, 2>(begin, end);
+    else
+      Run<Eigen::Dynamic, Eigen::Dynamic>(begin, end);
+  }
+};
+
+}  // namespace
+
+RobustnessResult RunRobustnessStudy(const RobustnessProblem& problem,
+                                    const RobustnessOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw std::invalid_argument("robustness." + why);
+  CheckProblem(problem);
+  const int s = static_cast<int>(problem.nominal.size());
+
+  RobustnessResult result;
+  result.plants = options.plants;
+  result.grid_K = options.grid_K;
+  result.grid_B = options.grid_B;
+  result.K_v_values = Linspace(options.K_v_min, options.K_v_max, options.grid_K);
+  result.B_v_values = Linspace(options.B_v_min, options.B_v_max, options.grid_B);
+  result.tolerance = options.tolerance;
+  const long long points = result.num_points();
+  result.tests = points * options.plants;
+  result.humans.resize(static_cast<std::size_t>(options.plants) * s);
+  std::vector<double> per_mode(static_cast<std::size_t>(result.tests));
+  std::vector<double> mss(static_cast<std::size_t>(result.tests));
+
+  const int threads = std::max(1, std::min(options.threads, options.plants));
+  result.threads = threads;
+  Worker worker{&problem, &options, &result.K_v_values, &result.B_v_values,
+                &result.humans, &per_mode, &mss};
+  if (threads == 1) {
+    worker.Dispatch(0, options.plants);
+  } else {
+    // Static contiguous split of the plants; every test is written to its own
+    // slot, and all reductions happen below in index order, so the result is
+    // bit-identical for any thread count.
+    std::vector<std::thread> pool;
+    for (int k = 0; k < threads; ++k) {
+      const int begin = static_cast<int>(static_cast<long long>(options.plants) * k / threads);
+      const int end = static_cast<int>(static_cast<long long>(options.plants) * (k + 1) / threads);
+      pool.emplace_back([&worker, begin, end] { worker.Dispatch(begin, end); });
+    }
+    for (auto& t : pool) t.join();
+  }
+
+  // Reductions in test order.
+  result.grid.resize(static_cast<std::size_t>(points));
+  std::vector<long long> grid_pm(points, 0), grid_ms(points, 0);
+  for (int iK = 0; iK < options.grid_K; ++iK)
+    for (int iB = 0; iB < options.grid_B; ++iB) {
+      auto& g = result.grid[iK * options.grid_B + iB];
+      g.K_v = result.K_v_values[iK];
+      g.B_v = result.B_v_values[iB];
+    }
+  long long stable_pm = 0, stable_ms = 0;
+  auto worse = [](double current, double r) {
+    // NaN or inf (a failed eigen-solve or a non-finite loop) counts as worst.
+    if (!std::isfinite(r)) return std::numeric_limits<double>::infinity();
+    return std::max(current, r);
+  };
+  for (long long t = 0; t < result.tests; ++t) {
+    const long long point = t % points;
+    const double rp = per_mode[t], rm = mss[t];
+    if (!std::isfinite(rp) || !std::isfinite(rm)) ++result.non_finite;
+    const bool sp = std::isfinite(rp) && Assess(rp, StabilityCriterion::kPerMode, options.tolerance).stable;
+    const bool sm = std::isfinite(rm) && Assess(rm, StabilityCriterion::kMeanSquare, options.tolerance).stable;
+    stable_pm += sp;
+    stable_ms += sm;
+    grid_pm[point] += sp;
+    grid_ms[point] += sm;
+    result.per_mode_only += sp && !sm;
+    result.mss_only += sm && !sp;
+    auto& g = result.grid[point];
+    g.worst_per_mode_radius = worse(g.worst_per_mode_radius, rp);
+    g.worst_mss_radius = worse(g.worst_mss_radius, rm);
+    result.worst_per_mode_radius = worse(result.worst_per_mode_radius, rp);
+    result.worst_mss_radius = worse(result.worst_mss_radius, rm);
+  }
+  const double tests = static_cast<double>(result.tests);
+  result.per_mode_stable_fraction = static_cast<double>(stable_pm) / tests;
+  result.mss_stable_fraction = static_cast<double>(stable_ms) / tests;
+  for (long long point = 0; point < points; ++point) {
+    result.grid[point].per_mode_stable_fraction = static_cast<double>(grid_pm[point]) / options.plants;
+    result.grid[point].mss_stable_fraction = static_cast<double>(grid_ms[point]) / options.plants;
+  }
+  if (options.keep_radii) {
+    result.per_mode_radius = std::move(per_mode);
+    result.mss_radius = std::move(mss);
+  }
+  return result;
+}
+
+}  // namespace mjls::core
