@@ -7,6 +7,7 @@ add_library(mjls_apps STATIC
   cli_support.cc
   problem_file.cc
   design_command.cc
+  identification_commands.cc
 )
 target_include_directories(mjls_apps PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mjls_apps PUBLIC mjls::core yaml-cpp nlohmann_json::nlohmann_json CLI11::CLI11)

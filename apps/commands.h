@@ -9,5 +9,7 @@
 namespace mjls::apps {
 
 void RegisterDesignCommand(CLI::App& app);
+void RegisterIdentifyCommand(CLI::App& app);
+void RegisterSimulateCommand(CLI::App& app);
 
 }  // namespace mjls::apps

@@ -14,6 +14,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "mjls 0.1.0");
   mjls::apps::RegisterDesignCommand(app);
+  mjls::apps::RegisterIdentifyCommand(app);
+  mjls::apps::RegisterSimulateCommand(app);
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,323 @@
+// `mjls identify`: human ankle impedance per mode from logs (identification/).
+// `mjls simulate --log`: synthetic logs for tests and for planning experiments.
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include "cli_support.h"
+#include "commands.h"
+#include "mjls/identification/default_scenario.h"
+#include "mjls/identification/identify.h"
+#include "mjls/identification/log.h"
+#include "mjls/identification/synthetic.h"
+
+namespace mjls::apps {
+namespace {
+
+namespace id = mjls::identification;
+
+struct Scenario {
+  YAML::Node root;
+  std::string name;  ///< file name, or the embedded default's name
+};
+
+Scenario LoadScenario(const std::string& path) {
+  if (!path.empty()) return {LoadYamlFile(path), path};
+  try {
+    return {YAML::Load(id::kDefaultScenarioYaml),
+            std::string(id::kDefaultScenarioName) + " (built in)"};
+  } catch (const YAML::Exception& e) {
+    throw BadInput(std::string(id::kDefaultScenarioName) + " (built in): not valid YAML (" + e.msg + ")");
+  }
+}
+
+// Only robot.{J_plat, C_plat, jacobian} are needed; other keys are tolerated.
+id::RobotConstants ReadRobot(const Scenario& scenario) {
+  const YAML::Node robot = Require(scenario.root, "", "robot");
+  id::RobotConstants r;
+  r.J_plat = ReadDouble(Require(robot, "robot", "J_plat"), "robot.J_plat");
+  r.C_plat = ReadDouble(Require(robot, "robot", "C_plat"), "robot.C_plat");
+  r.jacobian = ReadDouble(Require(robot, "robot", "jacobian"), "robot.jacobian");
+  std::string why;
+  if (!r.IsValid(&why)) throw BadInput(scenario.name + ": " + why);
+  return r;
+}
+
+std::vector<id::HumanParameters> ReadHumanModes(const Scenario& scenario) {
+  const YAML::Node modes = Require(scenario.root, "", "human_modes");
+  if (!modes.IsSequence() || modes.size() == 0) {
+    throw BadInput(scenario.name + ": human_modes: expected a non-empty list of {J_h, C_h, K_h}");
+  }
+  std::vector<id::HumanParameters> out;
+  for (std::size_t i = 0; i < modes.size(); ++i) {
+    const std::string where = "human_modes[" + std::to_string(i) + "]";
+    id::HumanParameters h;
+    h.J_h = ReadDouble(Require(modes[i], where, "J_h"), where + ".J_h");
+    h.C_h = ReadDouble(Require(modes[i], where, "C_h"), where + ".C_h");
+    h.K_h = ReadDouble(Require(modes[i], where, "K_h"), where + ".K_h");
+    out.push_back(h);
+  }
+  return out;
+}
+
+std::string Format(double v, int precision = 6) {
+  if (!std::isfinite(v)) return "n/a";
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*g", precision, v);
+  return buffer;
+}
+
+nlohmann::json Number(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+nlohmann::json ResultJson(const id::IdentificationResult& result) {
+  nlohmann::json modes = nlohmann::json::array();
+  const char* names[3] = {"J_h", "C_h", "K_h"};
+  for (const auto& m : result.modes) {
+    nlohmann::json j;
+    j["mode"] = m.mode;
+    const double value[3] = {m.estimate.J_h, m.estimate.C_h, m.estimate.K_h};
+    nlohmann::json std_error, ci;
+    for (int a = 0; a < 3; ++a) {
+      j[names[a]] = Number(value[a]);
+      std_error[names[a]] = Number(m.std_error[a]);
+      ci[names[a]] = nlohmann::json::array({Number(m.ci95[a][0]), Number(m.ci95[a][1])});
+    }
+    j["std"] = std_error;
+    j["ci95"] = ci;
+    j["segments"] = m.segments;
+    j["samples"] = m.samples;
+    j["nrmse"] = Number(m.nrmse);
+    modes.push_back(j);
+  }
+  return {{"modes", modes}, {"warnings", result.warnings}};
+}
+
+std::string Table(const id::IdentificationResult& result, const std::string& robot_source,
+                  const id::IdentificationOptions& options) {
+  std::ostringstream os;
+  os << "robot constants from " << robot_source << "; loss " << id::ToString(options.loss)
+     << ", covariance " << id::ToString(options.covariance) << ", input interpolation "
+     << id::ToString(options.interpolation) << "\n";
+  const char* names[3] = {"J_h", "C_h", "K_h"};
+  const char* units[3] = {"kg m^2", "N m s/rad", "N m/rad"};
+  for (const auto& m : result.modes) {
+    os << "\nmode " << m.mode << ": " << m.segments << " segment(s), " << m.samples
+       << " samples, NRMSE " << Format(m.nrmse, 3) << ", sigma_phi " << Format(m.sigma_phi, 3)
+       << " rad";
+    if (m.sigma_omega > 0) os << ", sigma_omega " << Format(m.sigma_omega, 3) << " rad/s";
+    os << (m.converged ? "" : " (NOT CONVERGED)") << "\n";
+    char line[256];
+    std::snprintf(line, sizeof line, "  %-4s %-10s %14s %12s   %-29s %12s\n", "", "unit",
+                  "estimate", "std error", "95% CI", "start (EE)");
+    os << line;
+    const double value[3] = {m.estimate.J_h, m.estimate.C_h, m.estimate.K_h};
+    const double start[3] = {m.initial.J_h, m.initial.C_h, m.initial.K_h};
+    for (int a = 0; a < 3; ++a) {
+      const std::string ci = "[" + Format(m.ci95[a][0]) + ", " + Format(m.ci95[a][1]) + "]";
+      std::snprintf(line, sizeof line, "  %-4s %-10s %14s %12s   %-29s %12s\n", names[a],
+                    units[a], Format(value[a], 7).c_str(), Format(m.std_error[a], 3).c_str(),
+                    ci.c_str(), Format(start[a], 5).c_str());
+      os << line;
+    }
+  }
+  os << "\n";
+  if (result.warnings.empty()) os << "no warnings\n";
+  for (const auto& w : result.warnings) os << "warning: " << w << "\n";
+  return os.str();
+}
+
+std::string ScenarioWithModes(const Scenario& scenario, const id::IdentificationResult& result) {
+  YAML::Node root = YAML::Clone(scenario.root);
+  YAML::Node modes(YAML::NodeType::Sequence);
+  for (const auto& m : result.modes) {
+    YAML::Node h;
+    h["J_h"] = m.estimate.J_h;
+    h["C_h"] = m.estimate.C_h;
+    h["K_h"] = m.estimate.K_h;
+    h.SetStyle(YAML::EmitterStyle::Flow);
+    modes.push_back(h);
+  }
+  root["human_modes"] = modes;
+  YAML::Emitter out;
+  out.SetDoublePrecision(17);
+  out << YAML::Comment("human_modes identified by `mjls identify` from the logs; other keys copied from " +
+                       scenario.name);
+  out << root;
+  return std::string(out.c_str()) + "\n";
+}
+
+struct IdentifyArgs {
+  std::vector<std::string> logs;
+  std::string scenario, json, scenario_out;
+  int modes = 0;
+  std::string loss = "huber", covariance = "hac", interpolation = "cubic";
+  double gap_factor = 3.0;
+  int substeps = 2, threads = 1;
+};
+
+void RunIdentify(const IdentifyArgs& args) {
+  id::IdentificationOptions options;
+  if (!id::FromString(args.loss, &options.loss)) {
+    throw BadInput("--loss: expected huber, cauchy or none, got '" + args.loss + "'");
+  }
+  if (!id::FromString(args.covariance, &options.covariance)) {
+    throw BadInput("--covariance: expected hac or white, got '" + args.covariance + "'");
+  }
+  if (!id::FromString(args.interpolation, &options.interpolation)) {
+    throw BadInput("--interpolation: expected cubic or linear, got '" + args.interpolation + "'");
+  }
+  options.gap_factor = args.gap_factor;
+  options.substeps = args.substeps;
+  options.num_threads = args.threads;
+  const Scenario scenario = LoadScenario(args.scenario);
+  const id::RobotConstants robot = ReadRobot(scenario);
+  options.num_modes = args.modes;
+  if (options.num_modes == 0 && scenario.root["human_modes"] &&
+      scenario.root["human_modes"].IsSequence()) {
+    options.num_modes = static_cast<int>(scenario.root["human_modes"].size());
+  }
+  std::string why;
+  if (!options.IsValid(&why)) throw BadInput(why);
+  std::vector<id::ExperimentLog> logs;
+  for (const auto& path : args.logs) logs.push_back(id::ReadLogCsv(path));
+  const id::IdentificationResult result = id::Identify(logs, robot, options);
+
+  // Everything validated and computed: now write.
+  const std::string json = args.json.empty() ? "" : DumpJson(ResultJson(result)) + "\n";
+  const std::string scenario_text =
+      args.scenario_out.empty() ? "" : ScenarioWithModes(scenario, result);
+  std::cout << Table(result, scenario.name, options);
+  if (!args.json.empty()) WriteFileAtomically(args.json, json);
+  if (!args.scenario_out.empty()) WriteFileAtomically(args.scenario_out, scenario_text);
+}
+
+struct SimulateArgs {
+  std::string log, scenario;
+  id::SyntheticLogOptions o;
+  double sample_rate = 0.0;  // 0: from the scenario's sample_time, else 500 Hz
+  double encoder_counts = 0.0;
+};
+
+void RunSimulate(SimulateArgs args) {
+  const Scenario scenario = LoadScenario(args.scenario);
+  const id::RobotConstants robot = ReadRobot(scenario);
+  const std::vector<id::HumanParameters> human = ReadHumanModes(scenario);
+  const Eigen::MatrixXd transition =
+      ReadMatrix(Require(scenario.root, "", "transition"), "transition");
+  if (args.sample_rate > 0) {
+    args.o.sample_rate = args.sample_rate;
+  } else if (scenario.root["sample_time"]) {
+    const double ts = ReadDouble(scenario.root["sample_time"], "sample_time");
+    if (!(ts > 0)) throw BadInput(scenario.name + ": sample_time: expected > 0");
+    args.o.sample_rate = 1.0 / ts;
+  }
+  if (args.encoder_counts < 0) throw BadInput("--encoder-counts: expected >= 0");
+  if (args.encoder_counts > 0) args.o.encoder_resolution = 2.0 * M_PI / args.encoder_counts;
+  std::string why;
+  if (!args.o.IsValid(&why)) throw BadInput("--" + why);
+  id::ExperimentLog log = id::SimulateLog(robot, human, transition, args.o);
+  const std::string text = id::FormatLogCsv(log);
+  WriteFileAtomically(args.log, text);
+  int switches = 0, modes_seen = 0;
+  std::vector<int> count(human.size() + 1, 0);
+  for (std::size_t k = 0; k < log.size(); ++k) {
+    ++count[log.mode[k]];
+    if (k > 0 && log.mode[k] != log.mode[k - 1]) ++switches;
+  }
+  std::cout << "wrote " << args.log << ": " << log.size() << " samples at " << args.o.sample_rate
+            << " Hz, " << switches << " mode switch(es), " << args.o.gaps << " gap(s);";
+  for (std::size_t m = 1; m < count.size(); ++m) {
+    if (count[m] > 0) ++modes_seen;
+    std::cout << " mode " << m << ": " << count[m] << " samples" << (m + 1 < count.size() ? "," : "");
+  }
+  std::cout << " (scenario " << scenario.name << ")\n";
+  (void)modes_seen;
+}
+
+}  // namespace
+
+void RegisterIdentifyCommand(CLI::App& app) {
+  auto args = std::make_shared<IdentifyArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "identify", "Identify the human ankle J_h, C_h, K_h per mode from CSV logs");
+  cmd->add_option("logs", args->logs, "CSV logs (columns t, mode, phi_l, F_s [, omega_l, tau_h])")
+      ->required();
+  cmd->add_option("--scenario", args->scenario,
+                  "scenario with robot: {J_plat, C_plat, jacobian} (default: the built-in " +
+                      std::string(id::kDefaultScenarioName) + ")");
+  cmd->add_option("--json", args->json, "write the estimates as JSON");
+  cmd->add_option("--scenario-out", args->scenario_out,
+                  "write the scenario with human_modes replaced by the estimates");
+  cmd->add_option("--modes", args->modes,
+                  "number of modes s (default: length of the scenario's human_modes, else the "
+                  "largest label)");
+  cmd->add_option("--loss", args->loss, "robust loss: huber, cauchy or none")->capture_default_str();
+  cmd->add_option("--covariance", args->covariance,
+                  "standard errors: hac (coloured residuals) or white")->capture_default_str();
+  cmd->add_option("--interpolation", args->interpolation,
+                  "input interpolation between samples: cubic or linear")->capture_default_str();
+  cmd->add_option("--gap-factor", args->gap_factor,
+                  "a time step above this many median steps splits a segment")->capture_default_str();
+  cmd->add_option("--substeps", args->substeps, "RK4 sub-steps per sample interval")->capture_default_str();
+  cmd->add_option("--threads", args->threads, "threads for Ceres")->capture_default_str();
+  cmd->callback([args] { RunIdentify(*args); });
+}
+
+void RegisterSimulateCommand(CLI::App& app) {
+  auto args = std::make_shared<SimulateArgs>();
+  auto& o = args->o;
+  CLI::App* cmd = app.add_subcommand(
+      "simulate", "Simulate a synthetic experiment log (load side model, multisine F_s)");
+  cmd->add_option("--log", args->log, "output CSV log")->required();
+  cmd->add_option("--scenario", args->scenario,
+                  "scenario with robot, human_modes, transition (default: the built-in " +
+                      std::string(id::kDefaultScenarioName) + ")");
+  cmd->add_option("--duration", o.duration, "logged time [s] (gaps excluded)")->capture_default_str();
+  cmd->add_option("--sample-rate", args->sample_rate,
+                  "[Hz] (default: 1/sample_time of the scenario, else 500)");
+  cmd->add_option("--seed", o.seed, "random seed")->capture_default_str();
+  cmd->add_option("--segment-min", o.segment_min, "shortest mode dwell [s]")->capture_default_str();
+  cmd->add_option("--segment-max", o.segment_max, "longest mode dwell [s]")->capture_default_str();
+  cmd->add_option("--initial-mode", o.initial_mode, "first mode (0: random)")->capture_default_str();
+  cmd->add_option("--excitation", o.excitation_phi,
+                  "F_s RMS = excitation K_h / jacobian, i.e. about this many rad of phi_l")
+      ->capture_default_str();
+  cmd->add_option("--f-min", o.f_min, "lowest multisine frequency [Hz]")->capture_default_str();
+  cmd->add_option("--f-max", o.f_max, "highest multisine frequency [Hz]")->capture_default_str();
+  cmd->add_option("--phi-noise", o.phi_noise, "white noise std on phi_l [rad]")->capture_default_str();
+  cmd->add_option("--encoder-counts", args->encoder_counts,
+                  "quantize phi_l to 2 pi / counts (0: none)");
+  cmd->add_option("--encoder-resolution", o.encoder_resolution,
+                  "quantize phi_l to this step [rad] (0: none)")->capture_default_str();
+  cmd->add_option("--force-noise", o.force_noise, "white noise std on F_s [N]")->capture_default_str();
+  cmd->add_option("--outlier-rate", o.outlier_rate, "fraction of F_s samples with a spike")
+      ->capture_default_str();
+  cmd->add_option("--outlier-magnitude", o.outlier_magnitude,
+                  "spikes of +-[0.5, 1] x this [N]")->capture_default_str();
+  cmd->add_option("--gaps", o.gaps, "number of gaps (no samples, dynamics continue)")
+      ->capture_default_str();
+  cmd->add_option("--gap-duration", o.gap_duration, "[s]")->capture_default_str();
+  cmd->add_flag("--log-omega", o.log_omega, "log omega_l");
+  cmd->add_option("--omega-noise", o.omega_noise, "white noise std on omega_l [rad/s]")
+      ->capture_default_str();
+  cmd->add_option("--tau-h", o.tau_h_amplitude, "RMS of the human torque multisine [N m]")
+      ->capture_default_str();
+  cmd->add_flag("--log-tau-h", o.log_tau_h, "log tau_h (else the torque is unmodelled)");
+  cmd->add_flag("--piecewise-linear-input", o.piecewise_linear_input,
+                "drive the truth with linearly interpolated sampled inputs (exact for "
+                "`identify --interpolation linear`)");
+  cmd->callback([args] { RunSimulate(*args); });
+}
+
+}  // namespace mjls::apps
