@@ -1,0 +1,2 @@
+mjls_add_test(NAME design_command_test SOURCES design_command_test.cc LIBS mjls_apps)
+mjls_add_test(NAME design_cross_check_test SOURCES design_cross_check_test.cc LIBS mjls_apps)
