@@ -7,6 +7,7 @@ add_library(mjls_core
   src/robust_regulator.cc
   src/stability.cc
   src/srpar.cc
+  src/uncertainty_bound.cc
   src/robustness.cc
   src/interaction.cc
 )
