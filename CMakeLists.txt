@@ -35,4 +35,18 @@ if(MJLS_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
 
+# find_package(mjls CONFIG) for downstream projects: mjls::core (and
+# mjls::identification when built).
+include(CMakePackageConfigHelpers)
+if(TARGET mjls_identification)
+  set(MJLS_EXPORT_IDENTIFICATION TRUE)
+else()
+  set(MJLS_EXPORT_IDENTIFICATION FALSE)
+endif()
+configure_package_config_file(cmake/mjlsConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/mjlsConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mjls)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/mjlsConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mjlsConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/mjlsConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mjls)
 install(EXPORT mjlsTargets NAMESPACE mjls:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mjls)
