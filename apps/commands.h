@@ -11,5 +11,7 @@ namespace mjls::apps {
 void RegisterDesignCommand(CLI::App& app);
 void RegisterIdentifyCommand(CLI::App& app);
 void RegisterSimulateCommand(CLI::App& app);
+void RegisterAnalyzeCommand(CLI::App& app);
+void RegisterReproduceCommand(CLI::App& app);
 
 }  // namespace mjls::apps

@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
   mjls::apps::RegisterDesignCommand(app);
   mjls::apps::RegisterIdentifyCommand(app);
   mjls::apps::RegisterSimulateCommand(app);
+  mjls::apps::RegisterAnalyzeCommand(app);
+  mjls::apps::RegisterReproduceCommand(app);
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,122 @@
+// `mjls analyze [--scenario FILE] [--controller lqr|rr] [--case variable|minimal]
+//   [--reference torque|force] [--grid nK,nB] [--plants N] [--threads T]
+//   [--json OUT] [--csv OUT]`: one robustness study of the paper's Section 6.
+
+#include <chrono>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+
+#include "cli_support.h"
+#include "commands.h"
+#include "report.h"
+#include "scenario.h"
+
+namespace mjls::apps {
+namespace {
+
+struct AnalyzeArgs {
+  std::string scenario;
+  std::string controller = "lqr";
+  std::string study_case = "variable";
+  std::string reference;
+  std::string grid;
+  int plants = 0;
+  int threads = 0;
+  std::string json, csv;
+};
+
+int DefaultThreads() { return std::max(1u, std::thread::hardware_concurrency()); }
+
+void ParseGrid(const std::string& text, int grid[2]) {
+  const std::string error = "--grid: expected two integers >= 1 as nK,nB, got '" + text + "'";
+  const auto comma = text.find(',');
+  if (comma == std::string::npos) throw BadInput(error);
+  for (int k = 0; k < 2; ++k) {
+    const std::string part = k == 0 ? text.substr(0, comma) : text.substr(comma + 1);
+    if (part.empty() || part.find_first_not_of("0123456789") != std::string::npos || part.size() > 6)
+      throw BadInput(error);
+    grid[k] = std::stoi(part);
+    if (grid[k] < 1) throw BadInput(error);
+  }
+}
+
+void RunAnalyze(const AnalyzeArgs& args) {
+  core::DesignMethod method;
+  if (!core::FromString(args.controller, &method))
+    throw BadInput("--controller: expected lqr or rr, got '" + args.controller + "'");
+  if (args.study_case != "variable" && args.study_case != "minimal")
+    throw BadInput("--case: expected variable or minimal, got '" + args.study_case + "'");
+  if (args.plants < 0) throw BadInput("--plants: expected an integer >= 1");
+  if (args.threads < 0) throw BadInput("--threads: expected an integer >= 1");
+  Scenario sc = LoadScenario(args.scenario);
+  core::ReferenceConversion reference = sc.impedance.reference;
+  if (!args.reference.empty() && !core::FromString(args.reference, &reference))
+    throw BadInput("--reference: expected torque or force, got '" + args.reference + "'");
+  if (!args.grid.empty()) ParseGrid(args.grid, sc.robustness.grid);
+  if (args.plants > 0) sc.robustness.plants_per_mode = args.plants;
+  const int threads = args.threads > 0 ? args.threads : DefaultThreads();
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const ScenarioDesign design = DesignControllers(sc, method == core::DesignMethod::kRobust);
+  const std::vector<Eigen::MatrixXd>& K = method == core::DesignMethod::kLqr ? design.lqr.K : design.rr.K;
+  core::RobustnessProblem problem{sc.robot, sc.human_modes, sc.transition, sc.sample_time, K};
+  core::RobustnessOptions options = StudyOptions(sc, reference, threads);
+  if (args.study_case == "minimal") options = core::RobustnessOptions::MinimalImpedance(options);
+  options.keep_radii = false;
+  const core::RobustnessResult result = core::RunRobustnessStudy(problem, options);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  nlohmann::json out;
+  out["scenario"] = args.scenario.empty() ? "scenarios/srpar_paper.yaml (embedded)" : args.scenario;
+  out["controller"] = core::ToString(method);
+  out["case"] = args.study_case;
+  out["reference"] = core::ToString(reference);
+  out["gains"] = GainsJson(K);
+  out["horizon"] = sc.lqr.horizon;
+  if (method == core::DesignMethod::kRobust) out["mu"] = sc.rr.mu;
+  out["seed"] = std::to_string(sc.robustness.seed);
+  out["threads"] = result.threads;
+  out["seconds"] = seconds;
+  out["study"] = StudyJson(result, true);
+
+  std::cout << "mjls analyze: " << core::ToString(method) << ", " << args.study_case << " impedance, reference "
+            << core::ToString(reference) << "; " << result.plants << " plants x " << result.num_points()
+            << " grid points = " << result.tests << " tests (" << Format(seconds, 3) << " s, " << result.threads
+            << " threads)\n";
+  std::cout << "  stable (per-mode, max r(A_i) <= 1 + " << result.tolerance
+            << "): " << Format(100.0 * result.per_mode_stable_fraction, 6) << " %, worst radius "
+            << Format(result.worst_per_mode_radius, 10) << "\n";
+  std::cout << "  stable (mean-square, r(T) < 1 - " << result.tolerance
+            << "): " << Format(100.0 * result.mss_stable_fraction, 6) << " %, worst radius "
+            << Format(result.worst_mss_radius, 10) << "\n";
+  std::cout << "  per-mode stable but not MSS: " << result.per_mode_only
+            << " tests; MSS but not per-mode stable: " << result.mss_only << " tests\n";
+
+  if (!args.json.empty()) WriteFileAtomically(args.json, DumpJson(out));
+  if (!args.csv.empty()) WriteFileAtomically(args.csv, StudyGridCsv(result));
+}
+
+}  // namespace
+
+void RegisterAnalyzeCommand(CLI::App& app) {
+  auto args = std::make_shared<AnalyzeArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "analyze", "Robustness study (paper Section 6): perturbed plants x K_v x B_v grid, both stability criteria");
+  cmd->add_option("--scenario", args->scenario, "Scenario file (default: embedded scenarios/srpar_paper.yaml)");
+  cmd->add_option("--controller", args->controller, "lqr or rr")->capture_default_str();
+  cmd->add_option("--case", args->study_case, "variable (the robustness grid) or minimal (K_v = B_v = 0)")
+      ->capture_default_str();
+  cmd->add_option("--reference", args->reference, "torque or force (default: the scenario's impedance.reference)");
+  cmd->add_option("--grid", args->grid, "nK,nB grid points (default: robustness.grid)");
+  cmd->add_option("--plants", args->plants, "perturbed plants (default: robustness.plants_per_mode)");
+  cmd->add_option("--threads", args->threads, "worker threads (default: hardware concurrency)");
+  cmd->add_option("--json", args->json, "write the study (summary and grid) as JSON");
+  cmd->add_option("--csv", args->csv, "write the per-grid-point worst radii and fractions as CSV");
+  cmd->callback([args] { RunAnalyze(*args); });
+}
+
+}  // namespace mjls::apps

@@ -1,0 +1,134 @@
+#include "report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include <sys/wait.h>
+
+#include "mjls/core/srpar.h"
+
+namespace mjls::apps {
+
+std::string Format(double value, int digits) {
+  if (std::isnan(value)) return "nan";
+  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  std::ostringstream os;
+  os << std::setprecision(digits) << value;
+  return os.str();
+}
+
+namespace {
+std::string Full(double v) { return Format(v, 17); }
+}  // namespace
+
+nlohmann::json StudyJson(const core::RobustnessResult& r, bool with_grid) {
+  nlohmann::json j;
+  j["plants"] = r.plants;
+  j["grid"] = {r.grid_K, r.grid_B};
+  j["K_v"] = {r.K_v_values.front(), r.K_v_values.back()};
+  j["B_v"] = {r.B_v_values.front(), r.B_v_values.back()};
+  j["tests"] = r.tests;
+  j["per_mode_stable_fraction"] = r.per_mode_stable_fraction;
+  j["mss_stable_fraction"] = r.mss_stable_fraction;
+  j["per_mode_only"] = r.per_mode_only;
+  j["mss_only"] = r.mss_only;
+  j["worst_per_mode_radius"] = r.worst_per_mode_radius;
+  j["worst_mss_radius"] = r.worst_mss_radius;
+  j["non_finite"] = r.non_finite;
+  j["tolerance"] = r.tolerance;
+  j["criteria"] = {{"per_mode", "max_i r_sigma(A_i) <= 1 + tolerance (paper eq. 19)"},
+                   {"mean_square", "r_sigma(T) < 1 - tolerance (Costa et al. 2005)"}};
+  if (with_grid) {
+    nlohmann::json g = nlohmann::json::array();
+    for (const auto& p : r.grid)
+      g.push_back({{"K_v", p.K_v},
+                   {"B_v", p.B_v},
+                   {"worst_per_mode_radius", p.worst_per_mode_radius},
+                   {"worst_mss_radius", p.worst_mss_radius},
+                   {"per_mode_stable_fraction", p.per_mode_stable_fraction},
+                   {"mss_stable_fraction", p.mss_stable_fraction}});
+    j["grid_points"] = g;
+  }
+  return j;
+}
+
+std::string StudyGridCsv(const core::RobustnessResult& r) {
+  std::ostringstream os;
+  os << "K_v,B_v,worst_per_mode_radius,worst_mss_radius,per_mode_stable_fraction,mss_stable_fraction\n";
+  for (const auto& p : r.grid)
+    os << Full(p.K_v) << "," << Full(p.B_v) << "," << Full(p.worst_per_mode_radius) << ","
+       << Full(p.worst_mss_radius) << "," << Full(p.per_mode_stable_fraction) << ","
+       << Full(p.mss_stable_fraction) << "\n";
+  return os.str();
+}
+
+std::string RadiusHistogramCsv(const core::RobustnessResult& r, int bins) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const auto* v : {&r.per_mode_radius, &r.mss_radius})
+    for (double x : *v)
+      if (std::isfinite(x)) {
+        lo = std::min(lo, x);
+        hi = std::max(hi, x);
+      }
+  std::ostringstream os;
+  os << "lo,hi,count_per_mode,count_mss\n";
+  if (!(lo <= hi) || bins < 1) return os.str();
+  if (hi == lo) hi = lo + 1e-12;
+  std::vector<long long> pm(bins, 0), ms(bins, 0);
+  auto bin = [&](double x) {
+    return std::min(bins - 1, static_cast<int>((x - lo) / (hi - lo) * bins));
+  };
+  for (double x : r.per_mode_radius)
+    if (std::isfinite(x)) ++pm[bin(x)];
+  for (double x : r.mss_radius)
+    if (std::isfinite(x)) ++ms[bin(x)];
+  for (int b = 0; b < bins; ++b)
+    os << Full(lo + (hi - lo) * b / bins) << "," << Full(lo + (hi - lo) * (b + 1) / bins) << "," << pm[b]
+       << "," << ms[b] << "\n";
+  return os.str();
+}
+
+nlohmann::json GainsJson(const std::vector<Eigen::MatrixXd>& K) {
+  nlohmann::json g = nlohmann::json::array();
+  for (const auto& Ki : K) {
+    nlohmann::json row = nlohmann::json::array();
+    for (Eigen::Index c = 0; c < Ki.cols(); ++c) row.push_back(Ki(0, c));
+    g.push_back(row);
+  }
+  return g;
+}
+
+std::string InteractionCsv(const core::InteractionResult& r) {
+  std::ostringstream os;
+  os << "t,mode,tau_plat,tau_d,tau_h,phi_l,phi_d,omega_l,omega_d,u\n";
+  for (std::size_t k = 0; k < r.time.size(); ++k)
+    os << Format(r.time[k], 10) << "," << r.mode[k] + 1 << "," << Full(r.tau_plat[k]) << "," << Full(r.tau_d[k])
+       << "," << Full(r.tau_h[k]) << "," << Full(r.phi_l[k]) << "," << Full(r.phi_d[k]) << ","
+       << Full(r.omega_l[k]) << "," << Full(r.omega_d[k]) << "," << Full(r.u[k]) << "\n";
+  return os.str();
+}
+
+bool GnuplotAvailable() {
+  const int status = std::system("gnuplot --version > /dev/null 2>&1");
+  return status != -1 && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
+
+void RunGnuplot(const std::string& dir, const std::string& script) {
+  const std::string command = "cd '" + dir + "' && gnuplot '" + script + "' 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) throw std::runtime_error("could not run gnuplot");
+  std::string output;
+  char buffer[4096];
+  while (fgets(buffer, sizeof buffer, pipe) != nullptr) output += buffer;
+  const int status = pclose(pipe);
+  if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0))
+    throw std::runtime_error("gnuplot failed on " + script + ": " + output);
+}
+
+}  // namespace mjls::apps

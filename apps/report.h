@@ -1,0 +1,40 @@
+#pragma once
+
+// Shared output of `mjls analyze` and `mjls reproduce`: a robustness study as
+// JSON and CSV, gains as JSON, and the gnuplot figures.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <nlohmann/json.hpp>
+
+#include "mjls/core/interaction.h"
+#include "mjls/core/robustness.h"
+
+namespace mjls::apps {
+
+/// Summary of a study (fractions under both criteria, worst radii, counts);
+/// with_grid adds the per-grid-point worst radii and fractions.
+nlohmann::json StudyJson(const core::RobustnessResult& result, bool with_grid);
+/// One row per grid point: K_v,B_v,worst_per_mode_radius,worst_mss_radius,
+/// per_mode_stable_fraction,mss_stable_fraction (full precision).
+std::string StudyGridCsv(const core::RobustnessResult& result);
+/// Histogram of the per-test radii: rows lo,hi,count_per_mode,count_mss over
+/// `bins` equal bins spanning [min, max] of both radii (finite tests only).
+std::string RadiusHistogramCsv(const core::RobustnessResult& result, int bins);
+/// Gains as a list of rows [[K1, K2, K3, Kint], ...].
+nlohmann::json GainsJson(const std::vector<Eigen::MatrixXd>& K);
+/// Time series of the interaction test as CSV.
+std::string InteractionCsv(const core::InteractionResult& result);
+
+/// Number formatting with `digits` significant digits.
+std::string Format(double value, int digits = 6);
+
+/// True if `gnuplot` can be run (looked up on PATH).
+bool GnuplotAvailable();
+/// Runs gnuplot on `script` in directory `dir`; throws std::runtime_error with
+/// gnuplot's output on failure.
+void RunGnuplot(const std::string& dir, const std::string& script);
+
+}  // namespace mjls::apps
