@@ -18,6 +18,7 @@
 
 #include <Eigen/Dense>
 #include <ceres/ceres.h>
+#include <glog/logging.h>
 
 #include "load_model.h"
 
@@ -28,6 +29,7 @@ constexpr double kZ95 = 1.959963984540054;  // two-sided 95% normal quantile
 constexpr double kMadToSigma = 1.482602218505602;
 constexpr double kEquationErrorWindow = 2.0;  // s, longest window of the integrated regression
 constexpr int kNumParams = 3;
+constexpr double kRankDeficientRcond = 1e-7;  // of the column-scaled Jacobian
 const char* const kParamNames[kNumParams] = {"J_h", "C_h", "K_h"};
 
 // The samples of one segment, with the input u = 𝒥 F_s − τ_h after outlier repair.
@@ -656,7 +658,15 @@ ModeEstimate FitMode(int mode, const std::vector<SegmentData>& data, const Robot
   cov_options.num_threads = options.num_threads;
   ceres::Covariance covariance(cov_options);
   std::vector<std::pair<const double*, const double*>> blocks = {{theta.data(), theta.data()}};
-  est.covariance_ok = covariance.Compute(blocks, problem.get());
+  // A scaled reciprocal condition number below √1e-14 means the normal matrix
+  // is numerically singular: do not ask Ceres (which would log to stderr).
+  est.covariance_ok = est.reciprocal_condition >= kRankDeficientRcond;
+  if (est.covariance_ok) {
+    const int saved = FLAGS_minloglevel;
+    FLAGS_minloglevel = google::GLOG_FATAL;  // failures are reported in the result, not logged
+    est.covariance_ok = covariance.Compute(blocks, problem.get());
+    FLAGS_minloglevel = saved;
+  }
   if (est.covariance_ok) {
     Eigen::Matrix3d cov_log;
     {

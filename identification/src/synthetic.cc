@@ -105,9 +105,14 @@ ExperimentLog SimulateLog(const RobotConstants& robot, const std::vector<HumanPa
                                 " outside 1.." + std::to_string(s));
   }
 
-  std::mt19937_64 rng(options.seed);
-  const Multisine force_shape(options.f_min, options.f_max, options.num_sines, &rng);
-  const Multisine torque_shape(0.1, 2.0, 6, &rng);
+  // Separate streams, so that e.g. adding sensor noise leaves the excitation,
+  // the mode sequence and the gaps of a seed unchanged.
+  std::seed_seq excitation_seed{options.seed, std::uint64_t{1}};
+  std::seed_seq modes_seed{options.seed, std::uint64_t{2}};
+  std::seed_seq noise_seed{options.seed, std::uint64_t{3}};
+  std::mt19937_64 excitation_rng(excitation_seed), rng(modes_seed), noise_rng(noise_seed);
+  const Multisine force_shape(options.f_min, options.f_max, options.num_sines, &excitation_rng);
+  const Multisine torque_shape(0.1, 2.0, 6, &excitation_rng);
   std::normal_distribution<double> normal(0.0, 1.0);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
 
@@ -161,20 +166,20 @@ ExperimentLog SimulateLog(const RobotConstants& robot, const std::vector<HumanPa
     }
     const double F = force_true(t, mode);
     const double tau = torque_true(t);
-    double phi_meas = phi + options.phi_noise * normal(rng);
+    double phi_meas = phi + options.phi_noise * normal(noise_rng);
     if (options.encoder_resolution > 0) {
       phi_meas = options.encoder_resolution * std::round(phi_meas / options.encoder_resolution);
     }
-    double F_meas = F + options.force_noise * normal(rng);
-    if (uniform(rng) < options.outlier_rate) {
-      const double sign = uniform(rng) < 0.5 ? -1.0 : 1.0;
-      F_meas += sign * options.outlier_magnitude * (0.5 + 0.5 * uniform(rng));
+    double F_meas = F + options.force_noise * normal(noise_rng);
+    if (uniform(noise_rng) < options.outlier_rate) {
+      const double sign = uniform(noise_rng) < 0.5 ? -1.0 : 1.0;
+      F_meas += sign * options.outlier_magnitude * (0.5 + 0.5 * uniform(noise_rng));
     }
     log.t.push_back(t);
     log.mode.push_back(mode);
     log.phi_l.push_back(phi_meas);
     log.F_s.push_back(F_meas);
-    if (options.log_omega) log.omega_l.push_back(omega + options.omega_noise * normal(rng));
+    if (options.log_omega) log.omega_l.push_back(omega + options.omega_noise * normal(noise_rng));
     if (options.log_tau_h) log.tau_h.push_back(tau);
     log.line.push_back(static_cast<int>(k + 2));
     // The true dynamics over [t, t + dt] with the exact (continuous) inputs: RK4

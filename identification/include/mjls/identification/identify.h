@@ -74,7 +74,8 @@ struct IdentificationOptions {
   int max_iterations = 100;
   /// Warn when the reciprocal condition number of the (column-scaled)
   /// Jacobian of a mode is below this.
-  double ill_conditioned_rcond = 1e-8;
+  /// (Below 1e-7 the covariance is treated as rank deficient and not reported.)
+  double ill_conditioned_rcond = 1e-4;
   /// Warn when a parameter's relative standard error exceeds this.
   double poorly_identified_rel_std = 0.5;
   CovarianceModel covariance = CovarianceModel::kHac;

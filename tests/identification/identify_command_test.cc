@@ -1,0 +1,162 @@
+// `mjls identify` and `mjls simulate --log` through the binary: exit codes,
+// messages naming line and column, no output on failure, the JSON schema.
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include "test_utils.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using mjls::test::RunMjls;
+
+const std::string kScenario = std::string(MJLS_SOURCE_DIR) + "/scenarios/identification_example.yaml";
+
+class IdentifyCommand : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("mjls_identify_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
+  std::string Write(const std::string& name, const std::string& text) const {
+    std::ofstream(Path(name)) << text;
+    return Path(name);
+  }
+  fs::path dir_;
+};
+
+TEST_F(IdentifyCommand, SimulateThenIdentifyWritesTheJsonSchemaAndAScenario) {
+  const auto sim = RunMjls("simulate --scenario '" + kScenario + "' --log '" + Path("a.csv") +
+                           "' --duration 20 --seed 5 --encoder-counts 16384 --force-noise 1 "
+                           "--outlier-rate 0.005 --gaps 1");
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  const auto run = RunMjls("identify '" + Path("a.csv") + "' --scenario '" + kScenario +
+                           "' --json '" + Path("out.json") + "' --scenario-out '" +
+                           Path("identified.yaml") + "'");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("mode 1:"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("95% CI"), std::string::npos) << run.output;
+  std::ifstream in(Path("out.json"));
+  const nlohmann::json j = nlohmann::json::parse(in);
+  ASSERT_EQ(j.size(), 2u);
+  ASSERT_TRUE(j.contains("warnings"));
+  ASSERT_EQ(j["modes"].size(), 2u);
+  const double truth[2][3] = {{0.08, 5.0, 200.0}, {0.02, 0.5, 20.0}};
+  for (int m = 0; m < 2; ++m) {
+    const auto& mode = j["modes"][m];
+    EXPECT_EQ(mode.size(), 9u) << mode.dump();
+    EXPECT_EQ(mode["mode"], m + 1);
+    const char* names[3] = {"J_h", "C_h", "K_h"};
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_NEAR(mode[names[a]].get<double>(), truth[m][a], 0.03 * truth[m][a]) << names[a];
+      EXPECT_GT(mode["std"][names[a]].get<double>(), 0.0);
+      ASSERT_EQ(mode["ci95"][names[a]].size(), 2u);
+      EXPECT_LT(mode["ci95"][names[a]][0].get<double>(), mode[names[a]].get<double>());
+    }
+    EXPECT_GT(mode["segments"].get<int>(), 1);
+    EXPECT_GT(mode["samples"].get<int>(), 1000);
+    EXPECT_GT(mode["nrmse"].get<double>(), 0.0);
+  }
+  // The identified scenario keeps the robot and carries the estimates.
+  const YAML::Node s = YAML::LoadFile(Path("identified.yaml"));
+  EXPECT_DOUBLE_EQ(s["robot"]["J_plat"].as<double>(), 0.05);
+  ASSERT_EQ(s["human_modes"].size(), 2u);
+  EXPECT_DOUBLE_EQ(s["human_modes"][0]["K_h"].as<double>(), j["modes"][0]["K_h"].get<double>());
+  EXPECT_TRUE(s["transition"]);
+}
+
+TEST_F(IdentifyCommand, ScenarioWithOnlyTheRobotIsEnough) {
+  const std::string robot_only =
+      Write("robot.yaml", "robot: {J_plat: 0.05, C_plat: 0.5, jacobian: 0.1}\n");
+  ASSERT_EQ(RunMjls("simulate --log '" + Path("a.csv") + "' --duration 8 --scenario '" + kScenario +
+                    "'").exit_code, 0);
+  const auto run = RunMjls("identify '" + Path("a.csv") + "' --scenario '" + robot_only + "'");
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  // simulate needs human_modes and transition too.
+  const auto sim = RunMjls("simulate --log '" + Path("b.csv") + "' --scenario '" + robot_only + "'");
+  EXPECT_EQ(sim.exit_code, 2) << sim.output;
+  EXPECT_NE(sim.output.find("human_modes"), std::string::npos) << sim.output;
+  EXPECT_FALSE(fs::exists(Path("b.csv")));
+}
+
+TEST_F(IdentifyCommand, EveryMalformedLogExitsTwoNamingLineAndColumnAndWritesNothing) {
+  ASSERT_EQ(RunMjls("simulate --log '" + Path("good.csv") + "' --duration 8 --scenario '" +
+                    kScenario + "'").exit_code, 0);
+  std::ifstream good_in(Path("good.csv"));
+  std::string header, row1, row2;
+  std::getline(good_in, header);
+  std::getline(good_in, row1);
+  std::getline(good_in, row2);
+  const std::string rows = row1 + "\n" + row2 + "\n";
+  struct Case {
+    std::string name, text, expected;
+  };
+  const Case cases[] = {
+      {"missing_column", "t,mode,F_s\n0,1,0\n", ":1: missing required column 'phi_l'"},
+      {"non_numeric", header + "\n" + row1 + "\n0.002,1,zero,3\n", ":3: column 'phi_l': expected a number"},
+      {"non_finite", header + "\n" + row1 + "\n0.002,1,0,inf\n", ":3: column 'F_s': expected a finite number"},
+      {"time_not_increasing", header + "\n" + row1 + "\n" + row1 + "\n", ":3: column 't': time 0 does not increase"},
+      {"mode_out_of_range", header + "\n" + rows + "0.004,3,0,0\n", ":4: column 'mode': label 3 outside 1..2"},
+      {"too_little_data", header + "\n" + rows, "column 'mode': too little data to identify mode 1"},
+      {"empty", "", "empty log"},
+  };
+  for (const Case& c : cases) {
+    const std::string log = Write(c.name + ".csv", c.text);
+    const std::string json = Path(c.name + ".json");
+    const auto run = RunMjls("identify '" + log + "' --scenario '" + kScenario + "' --json '" +
+                             json + "' --scenario-out '" + Path(c.name + ".yaml") + "'");
+    EXPECT_EQ(run.exit_code, 2) << c.name << ": " << run.output;
+    EXPECT_NE(run.output.find(c.expected), std::string::npos) << c.name << ": " << run.output;
+    EXPECT_EQ(run.output.find('\n'), run.output.size() - 1) << c.name << ": one line expected\n"
+                                                            << run.output;
+    EXPECT_FALSE(fs::exists(json)) << c.name;
+    EXPECT_FALSE(fs::exists(Path(c.name + ".yaml"))) << c.name;
+  }
+  // One bad log among good ones refuses the whole run.
+  const auto run = RunMjls("identify '" + Path("good.csv") + "' '" + Path("non_finite.csv") +
+                           "' --scenario '" + kScenario + "' --json '" + Path("x.json") + "'");
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_FALSE(fs::exists(Path("x.json")));
+}
+
+TEST_F(IdentifyCommand, BadScenarioAndOptionsExitTwo) {
+  ASSERT_EQ(RunMjls("simulate --log '" + Path("a.csv") + "' --duration 8 --scenario '" + kScenario +
+                    "'").exit_code, 0);
+  const std::string no_jacobian = Write("r.yaml", "robot: {J_plat: 0.05, C_plat: 0.5}\n");
+  auto run = RunMjls("identify '" + Path("a.csv") + "' --scenario '" + no_jacobian + "'");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.output.find("robot.jacobian: missing required key"), std::string::npos) << run.output;
+  run = RunMjls("identify '" + Path("a.csv") + "' --scenario '" + kScenario + "' --loss tukey");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.output.find("--loss"), std::string::npos) << run.output;
+  run = RunMjls("identify '" + Path("missing.csv") + "' --scenario '" + kScenario + "'");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.output.find("cannot open log file"), std::string::npos) << run.output;
+  run = RunMjls("simulate --log '" + Path("b.csv") + "' --scenario '" + kScenario +
+                "' --force-noise -1");
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_FALSE(fs::exists(Path("b.csv")));
+}
+
+TEST_F(IdentifyCommand, DefaultScenarioIsTheShippedOne) {
+  ASSERT_EQ(RunMjls("simulate --log '" + Path("a.csv") + "' --duration 8").exit_code, 0);
+  const auto run = RunMjls("identify '" + Path("a.csv") + "'");
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("(built in)"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("scenarios/"), std::string::npos) << run.output;
+}
+
+}  // namespace

@@ -1,0 +1,273 @@
+#include "mjls/identification/identify.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "mjls/identification/synthetic.h"
+
+namespace mjls::identification {
+namespace {
+
+// Robot constants of scenarios/identification_example.yaml; human modes of the
+// paper's Table 1.
+const RobotConstants kRobot{0.05, 0.5, 0.1};
+const std::vector<HumanParameters> kHuman = {{0.08, 5.0, 200.0}, {0.02, 0.5, 20.0}};
+
+Eigen::MatrixXd Chain() {
+  Eigen::MatrixXd P(2, 2);
+  P << 0.6, 0.4, 0.4, 0.6;
+  return P;
+}
+
+constexpr double kExactTol = 1e-6;   // relative, noise-free log with the fit's own input model
+constexpr double kCleanTol = 1e-4;   // relative, noise-free log, continuous input, cubic interpolation
+constexpr double kNoisyTol = 0.03;   // relative, noisy log with outliers ("a few percent")
+
+double RelativeError(double estimate, double truth) { return std::abs(estimate / truth - 1.0); }
+
+void ExpectRecovered(const IdentificationResult& result, const std::vector<HumanParameters>& truth,
+                     double tol) {
+  ASSERT_EQ(result.modes.size(), truth.size());
+  for (const ModeEstimate& m : result.modes) {
+    const HumanParameters& t = truth[m.mode - 1];
+    EXPECT_LT(RelativeError(m.estimate.J_h, t.J_h), tol) << "mode " << m.mode << " J_h " << m.estimate.J_h;
+    EXPECT_LT(RelativeError(m.estimate.C_h, t.C_h), tol) << "mode " << m.mode << " C_h " << m.estimate.C_h;
+    EXPECT_LT(RelativeError(m.estimate.K_h, t.K_h), tol) << "mode " << m.mode << " K_h " << m.estimate.K_h;
+  }
+}
+
+SyntheticLogOptions NoisyOptions(std::uint64_t seed) {
+  SyntheticLogOptions o;
+  o.duration = 30.0;
+  o.seed = seed;
+  o.encoder_resolution = 2.0 * M_PI / 16384;  // 14-bit encoder ×4 quadrature
+  o.force_noise = 1.0;
+  o.outlier_rate = 0.005;
+  o.outlier_magnitude = 50.0;
+  o.gaps = 1;
+  return o;
+}
+
+TEST(Identify, ExactRecoveryOnNoiseFreeLogWithTheFitsInputModel) {
+  SyntheticLogOptions o;
+  o.piecewise_linear_input = true;  // the truth sees exactly the fit's linear interpolation
+  const ExperimentLog log = SimulateLog(kRobot, kHuman, Chain(), o);
+  IdentificationOptions options;
+  options.interpolation = InputInterpolation::kLinear;
+  const IdentificationResult result = Identify({log}, kRobot, options);
+  ExpectRecovered(result, kHuman, kExactTol);
+  for (const auto& m : result.modes) {
+    EXPECT_TRUE(m.converged) << m.message;
+    EXPECT_LT(m.nrmse, 1e-6);
+    EXPECT_EQ(m.replaced_force_samples, 0);
+  }
+}
+
+TEST(Identify, CubicInterpolationRemovesTheSamplingBiasOnAContinuousInput) {
+  SyntheticLogOptions o;  // continuous multisine up to 12 Hz, 500 Hz sampling
+  const ExperimentLog log = SimulateLog(kRobot, kHuman, Chain(), o);
+  const IdentificationResult cubic = Identify({log}, kRobot);
+  ExpectRecovered(cubic, kHuman, kCleanTol);
+  // Linear interpolation attenuates the input by ~(ωh)²/12: a bias above 1e-4 in J_h.
+  IdentificationOptions linear;
+  linear.interpolation = InputInterpolation::kLinear;
+  const IdentificationResult lin = Identify({log}, kRobot, linear);
+  EXPECT_GT(RelativeError(lin.modes[0].estimate.J_h, kHuman[0].J_h), kCleanTol);
+  EXPECT_LT(RelativeError(lin.modes[0].estimate.J_h, kHuman[0].J_h), 5e-3);
+}
+
+TEST(Identify, NoisyLogWithOutliersAndGapWithinAFewPercent) {
+  const ExperimentLog log = SimulateLog(kRobot, kHuman, Chain(), NoisyOptions(11));
+  const IdentificationResult result = Identify({log}, kRobot);
+  ExpectRecovered(result, kHuman, kNoisyTol);
+  int replaced = 0;
+  for (const auto& m : result.modes) {
+    replaced += m.replaced_force_samples;
+    EXPECT_GT(m.sigma_phi, 0.0);
+    EXPECT_TRUE(std::isfinite(m.std_error[0]));
+    EXPECT_LT(m.ci95[0][0], m.estimate.J_h);
+    EXPECT_GT(m.ci95[0][1], m.estimate.J_h);
+  }
+  // 0.5% of 15000 samples are spikes; the repair finds (nearly) all of them.
+  EXPECT_GT(replaced, 50);
+  EXPECT_LT(replaced, 100);
+}
+
+TEST(Identify, SpikeRepairIsWhatMakesOutliersHarmless) {
+  SyntheticLogOptions o = NoisyOptions(12);
+  o.outlier_rate = 0.02;
+  o.outlier_magnitude = 200.0;
+  const ExperimentLog log = SimulateLog(kRobot, kHuman, Chain(), o);
+  const IdentificationResult repaired = Identify({log}, kRobot);
+  IdentificationOptions raw;
+  raw.hampel_threshold = 0.0;  // no repair: spikes drive the simulation
+  const IdentificationResult unrepaired = Identify({log}, kRobot, raw);
+  const double err_repaired = RelativeError(repaired.modes[1].estimate.C_h, kHuman[1].C_h);
+  const double err_raw = RelativeError(unrepaired.modes[1].estimate.C_h, kHuman[1].C_h);
+  EXPECT_LT(err_repaired, kNoisyTol);
+  EXPECT_GT(err_raw, 2.0 * err_repaired);
+}
+
+TEST(Identify, UsesLoggedTauHAndOmega) {
+  SyntheticLogOptions o = NoisyOptions(13);
+  o.tau_h_amplitude = 2.0;
+  o.log_tau_h = true;
+  o.log_omega = true;
+  o.omega_noise = 0.01;
+  const ExperimentLog log = SimulateLog(kRobot, kHuman, Chain(), o);
+  const IdentificationResult result = Identify({log}, kRobot);
+  ExpectRecovered(result, kHuman, kNoisyTol);
+  // The ω residual level: the simulated 0.01 rad/s sensor noise plus the force
+  // noise seen through the dynamics (larger in the compliant passive mode).
+  EXPECT_NEAR(result.modes[0].sigma_omega, 0.01, 0.002);
+  EXPECT_GT(result.modes[1].sigma_omega, 0.01);
+  EXPECT_LT(result.modes[1].sigma_omega, 0.03);
+  // Ignoring the logged τ_h (an unmodelled 2 N·m torque) ruins mode 2, whose K_h is 20.
+  ExperimentLog without = log;
+  without.has_tau_h = false;
+  without.tau_h.clear();
+  const IdentificationResult wrong = Identify({without}, kRobot);
+  EXPECT_GT(RelativeError(wrong.modes[1].estimate.K_h, kHuman[1].K_h), kNoisyTol);
+}
+
+TEST(Identify, SeveralLogsShareTheParametersOfAMode) {
+  SyntheticLogOptions a = NoisyOptions(21), b = NoisyOptions(22);
+  a.duration = b.duration = 15.0;
+  const ExperimentLog la = SimulateLog(kRobot, kHuman, Chain(), a);
+  const ExperimentLog lb = SimulateLog(kRobot, kHuman, Chain(), b);
+  const IdentificationResult one = Identify({la}, kRobot);
+  const IdentificationResult both = Identify({la, lb}, kRobot);
+  ExpectRecovered(both, kHuman, kNoisyTol);
+  for (int m = 0; m < 2; ++m) {
+    EXPECT_GT(both.modes[m].segments, one.modes[m].segments);
+    EXPECT_GT(both.modes[m].samples, one.modes[m].samples);
+    // More data, smaller standard error.
+    EXPECT_LT(both.modes[m].std_error[2], one.modes[m].std_error[2]);
+  }
+}
+
+TEST(Identify, StandardErrorsScaleWithTheNoise) {
+  // Residual check on the covariance: 4× the force noise gives ~4× the standard errors.
+  SyntheticLogOptions quiet = NoisyOptions(31), loud = NoisyOptions(31);
+  quiet.encoder_resolution = loud.encoder_resolution = 0.0;
+  quiet.outlier_rate = loud.outlier_rate = 0.0;
+  quiet.force_noise = 0.5;
+  loud.force_noise = 2.0;
+  const IdentificationResult q = Identify({SimulateLog(kRobot, kHuman, Chain(), quiet)}, kRobot);
+  const IdentificationResult l = Identify({SimulateLog(kRobot, kHuman, Chain(), loud)}, kRobot);
+  for (int m = 0; m < 2; ++m) {
+    for (int j = 0; j < 3; ++j) {
+      const double ratio = l.modes[m].std_error[j] / q.modes[m].std_error[j];
+      EXPECT_GT(ratio, 2.5) << "mode " << m + 1 << " parameter " << j;
+      EXPECT_LT(ratio, 6.0) << "mode " << m + 1 << " parameter " << j;
+    }
+  }
+}
+
+TEST(Identify, WarnsWhenTheDataCannotIdentifyTheParameters) {
+  // F_s constant (a static load): J_h and C_h do not show in φ_l at all.
+  ExperimentLog log;
+  log.source = "static.csv";
+  for (int k = 0; k < 2000; ++k) {
+    log.t.push_back(0.002 * k);
+    log.mode.push_back(1);
+    log.phi_l.push_back(0.1 * (1.0 + 1e-6 * std::sin(0.37 * k)));
+    log.F_s.push_back(200.0);
+    log.line.push_back(k + 2);
+  }
+  const IdentificationResult result = Identify({log}, kRobot);
+  ASSERT_FALSE(result.warnings.empty());
+  bool found = false;
+  for (const auto& w : result.warnings) {
+    found = found || w.find("not identifiable") != std::string::npos ||
+            w.find("ill-conditioned") != std::string::npos ||
+            w.find("poorly identified") != std::string::npos;
+  }
+  EXPECT_TRUE(found) << result.warnings.front();
+}
+
+TEST(ValidateLogs, RefusesLabelsOutsideTheModesAndModesWithTooLittleData) {
+  SyntheticLogOptions o;
+  o.duration = 6.0;
+  const ExperimentLog log = SimulateLog(kRobot, kHuman, Chain(), o);
+  IdentificationOptions options;
+  options.num_modes = 1;
+  try {
+    (void)ValidateLogs({log}, options);
+    FAIL() << "label 2 accepted with s = 1";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("column 'mode': label 2 outside 1..1"), std::string::npos)
+        << e.what();
+  }
+  options.num_modes = 3;
+  try {
+    (void)ValidateLogs({log}, options);
+    FAIL() << "mode 3 without data accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("too little data to identify mode 3"), std::string::npos)
+        << e.what();
+  }
+  options.num_modes = 0;
+  EXPECT_EQ(ValidateLogs({log}, options), 2);
+  EXPECT_THROW((void)ValidateLogs({}, options), std::invalid_argument);
+}
+
+TEST(Identify, RefusesInvalidRobotAndOptions) {
+  const ExperimentLog log = SimulateLog(kRobot, kHuman, Chain(), SyntheticLogOptions{});
+  EXPECT_THROW((void)Identify({log}, RobotConstants{0.0, 0.5, 0.1}), std::invalid_argument);
+  EXPECT_THROW((void)Identify({log}, RobotConstants{0.05, -1.0, 0.1}), std::invalid_argument);
+  EXPECT_THROW((void)Identify({log}, RobotConstants{0.05, 0.5, 0.0}), std::invalid_argument);
+  IdentificationOptions bad;
+  bad.gap_factor = 1.0;
+  EXPECT_THROW((void)Identify({log}, kRobot, bad), std::invalid_argument);
+  std::string why;
+  bad = IdentificationOptions{};
+  bad.substeps = 0;
+  EXPECT_FALSE(bad.IsValid(&why));
+  EXPECT_NE(why.find("substeps"), std::string::npos);
+}
+
+TEST(Enums, RoundTripThroughStrings) {
+  for (RobustLoss l : {RobustLoss::kNone, RobustLoss::kHuber, RobustLoss::kCauchy}) {
+    RobustLoss back = RobustLoss::kNone;
+    ASSERT_TRUE(FromString(ToString(l), &back));
+    EXPECT_EQ(back, l);
+  }
+  for (CovarianceModel c : {CovarianceModel::kWhite, CovarianceModel::kHac}) {
+    CovarianceModel back = CovarianceModel::kWhite;
+    ASSERT_TRUE(FromString(ToString(c), &back));
+    EXPECT_EQ(back, c);
+  }
+  for (InputInterpolation i : {InputInterpolation::kLinear, InputInterpolation::kCubic}) {
+    InputInterpolation back = InputInterpolation::kLinear;
+    ASSERT_TRUE(FromString(ToString(i), &back));
+    EXPECT_EQ(back, i);
+  }
+  RobustLoss l = RobustLoss::kHuber;
+  EXPECT_FALSE(FromString("tukey", &l));
+  EXPECT_EQ(l, RobustLoss::kHuber);
+}
+
+TEST(SimulateSegment, MatchesTheFitAtTheTruth) {
+  // Residual check: at the true parameters and initial state, the fit's own
+  // simulator reproduces a noise-free log generated with the same input model.
+  SyntheticLogOptions o;
+  o.piecewise_linear_input = true;
+  o.initial_mode = 1;
+  const ExperimentLog log = SimulateLog(kRobot, kHuman, Chain(), o);
+  const Segment first = SplitSegments(log, 0, 3.0).front();  // starts at rest at t = 0
+  IdentificationOptions options;
+  options.interpolation = InputInterpolation::kLinear;
+  std::vector<double> phi, omega;
+  SimulateSegment(log, first, kRobot, kHuman[0], 0.0, 0.0, options, &phi, &omega);
+  ASSERT_EQ(phi.size(), first.size());
+  double worst = 0.0;
+  for (std::size_t k = 0; k < phi.size(); ++k) worst = std::max(worst, std::abs(phi[k] - log.phi_l[k]));
+  EXPECT_LT(worst, 1e-7);
+}
+
+}  // namespace
+}  // namespace mjls::identification
