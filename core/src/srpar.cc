@@ -124,8 +124,8 @@ std::mt19937_64 PlantStream(std::uint64_t seed, std::uint64_t index) {
 
 HumanParameters PerturbHuman(const HumanParameters& nominal, const HumanRelativeStd& relative_std,
                              std::mt19937_64& stream) {
-  // Draw with Box–Muller-free std::normal_distribution, one distribution per
-  // call so no state carries over between plants.
+  // A fresh distribution per parameter, so no cached normal carries over
+  // from one plant's draws to the next.
   auto draw = [&stream](double mean, double rel, bool strictly_positive) {
     std::normal_distribution<double> normal(mean, std::abs(rel * mean));
     for (;;) {
