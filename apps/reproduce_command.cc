@@ -111,11 +111,11 @@ std::string HeatmapScript(const std::string& csv, const std::string& png, const 
     << "set xlabel 'K_v [N m/rad]'\nset ylabel 'B_v [N m s/rad]'\n"
     << "set cblabel 'worst radius over plants'\n"
     << "set palette defined (0 'dark-green', 0.5 'yellow', 1 'red')\n"
-    << "set key off\n"
-    << "set title 'per-mode max_i r_{/Symbol s}(A_i) (paper eq. 19)'\n"
-    << "plot '" << csv << "' skip 1 using 1:2:3 with image, '' skip 1 using 1:2:($3 > 1 + 1e-9 ? 1/0 : $3) with points pt 7 ps 0.4 lc 'black'\n"
+    << "set key off\nset autoscale fix\n"
+    << "set title 'per-mode max_i r_{/Symbol s}(A_i) (paper eq. 19); dots: stable for every plant'\n"
+    << "plot '" << csv << "' skip 1 using 1:2:3 with image, '' skip 1 using 1:(($3 <= 1 + 1e-9) ? $2 : 1/0) with points pt 7 ps 0.4 lc 'black'\n"
     << "set title 'mean-square r_{/Symbol s}(T); dots: stable for every plant'\n"
-    << "plot '" << csv << "' skip 1 using 1:2:4 with image, '' skip 1 using 1:2:($4 < 1 - 1e-9 ? $4 : 1/0) with points pt 7 ps 0.4 lc 'black'\n"
+    << "plot '" << csv << "' skip 1 using 1:2:4 with image, '' skip 1 using 1:(($4 < 1 - 1e-9) ? $2 : 1/0) with points pt 7 ps 0.4 lc 'black'\n"
     << "unset multiplot\n";
   return g.str();
 }

@@ -23,7 +23,7 @@ function(mjls_add_test)
   endif()
 endfunction()
 
-foreach(dir core identification apps)
+foreach(dir core identification apps analysis calibration)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

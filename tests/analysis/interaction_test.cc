@@ -1,0 +1,128 @@
+// Tests of mjls/core/interaction.h.
+
+#include "mjls/core/interaction.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "mjls/core/riccati.h"
+#include "test_utils.h"
+
+namespace mjls::core {
+namespace {
+
+RobotParameters Robot() {
+  RobotParameters r;
+  r.K_s = 2.0e5;
+  r.jacobian = 0.1;
+  r.J_plat = 0.05;
+  r.C_plat = 0.5;
+  r.J_m = 1.8e-5;
+  r.C_m = 1.0e-5;
+  r.J_p = 1.0e-6;
+  r.C_p = 0.0;
+  r.N_p = 1.0;
+  r.rho = 1256.6;
+  return r;
+}
+std::vector<HumanParameters> Humans() { return {{0.08, 5.0, 200.0}, {0.02, 0.5, 20.0}}; }
+Eigen::MatrixXd Transition() {
+  Eigen::MatrixXd P(2, 2);
+  P << 0.6, 0.4, 0.4, 0.6;
+  return P;
+}
+std::vector<Eigen::MatrixXd> Gains() {
+  const JumpLinearSystem sys = BuildSrparJumpSystem(Robot(), Humans(), MarkovChain(Transition()), 0.002);
+  const Eigen::MatrixXd Q = Eigen::Vector4d(1.0, 250.0, 1.0, 1e7).asDiagonal();
+  const Eigen::MatrixXd R = Eigen::MatrixXd::Constant(1, 1, 0.5);
+  RecursionOptions o;
+  o.tolerance = 0.0;
+  o.max_iterations = 2500;
+  return SolveLqrRecursion(sys, QuadraticWeights({Q, Q}, {R, R}), ScaledIdentityTerminal(sys, 1e10), o).K;
+}
+
+TEST(Rms, Eq24) {
+  EXPECT_DOUBLE_EQ(Rms({3.0, -4.0}), std::sqrt(12.5));
+  EXPECT_EQ(Rms({}), 0.0);
+}
+
+TEST(MarkovModeSequence, HoldsAndFollowsTheChain) {
+  Eigen::MatrixXd flip(2, 2);
+  flip << 0.0, 1.0, 1.0, 0.0;
+  const std::vector<int> f = MarkovModeSequence(flip, 1, 20, 5, 3);
+  for (int k = 0; k < 20; ++k) EXPECT_EQ(f[k], (1 + k / 5) % 2) << k;
+  const std::vector<int> stay = MarkovModeSequence(Eigen::MatrixXd::Identity(2, 2), 0, 50, 1, 3);
+  for (int m : stay) EXPECT_EQ(m, 0);
+  // Per-sample chain: empirical transition frequencies close to P (20000 steps).
+  const std::vector<int> s = MarkovModeSequence(Transition(), 0, 20001, 1, 11);
+  double from0 = 0, stay0 = 0;
+  for (std::size_t k = 0; k + 1 < s.size(); ++k)
+    if (s[k] == 0) {
+      ++from0;
+      stay0 += s[k + 1] == 0;
+    }
+  EXPECT_NEAR(stay0 / from0, 0.6, 0.02);
+  EXPECT_EQ(MarkovModeSequence(Transition(), 0, 100, 1, 11), MarkovModeSequence(Transition(), 0, 100, 1, 11));
+  EXPECT_THROW(MarkovModeSequence(Transition(), 2, 10, 1, 1), std::invalid_argument);
+}
+
+InteractionOptions Options() {
+  InteractionOptions o;
+  o.duration = 4.0;
+  o.mode_period = 0.5;
+  return o;
+}
+
+// With the physically consistent force reference the platform torque tracks
+// the impedance law, so eq. (25) returns about the commanded stiffness.
+TEST(SimulateInteraction, ForceReferenceTracksTheImpedanceLaw) {
+  const InteractionResult r = SimulateInteraction(Robot(), Humans(), Transition(), 0.002, Gains(), Options());
+  ASSERT_TRUE(r.finite);
+  ASSERT_EQ(r.time.size(), 2000u);
+  EXPECT_LT(r.torque_tracking_rms, 0.25 * Rms(r.tau_d));
+  EXPECT_NEAR(r.K_r, 50.0, 0.15 * 50.0);
+  // The mode sequence is held for mode_period = 250 samples.
+  for (std::size_t k = 1; k < r.mode.size(); ++k)
+    if (r.mode[k] != r.mode[k - 1]) EXPECT_EQ(k % 250, 0u) << k;
+  double occupancy = 0.0;
+  for (double o : r.mode_occupancy) occupancy += o;
+  EXPECT_NEAR(occupancy, 1.0, 1e-12);
+}
+
+// Read literally, eq. (15) commands F_d = τ_d: the platform torque is 𝒥τ_d,
+// and the measured stiffness falls far below K_v.
+TEST(SimulateInteraction, TorqueReferenceScalesThePlatformTorque) {
+  InteractionOptions o = Options();
+  o.impedance.reference = ReferenceConversion::kTorque;
+  const InteractionResult r = SimulateInteraction(Robot(), Humans(), Transition(), 0.002, Gains(), o);
+  ASSERT_TRUE(r.finite);
+  EXPECT_LT(r.K_r, 0.5 * 50.0);
+}
+
+// Zero reference, zero human torque, zero state: nothing moves.
+TEST(SimulateInteraction, RestStaysAtRest) {
+  InteractionOptions o = Options();
+  o.reference_amplitude = 0.0;
+  o.human_amplitude = {0.0, 0.0};
+  const InteractionResult r = SimulateInteraction(Robot(), Humans(), Transition(), 0.002, Gains(), o);
+  for (std::size_t k = 0; k < r.time.size(); ++k) {
+    ASSERT_EQ(r.tau_plat[k], 0.0);
+    ASSERT_EQ(r.phi_l[k], 0.0);
+  }
+}
+
+TEST(SimulateInteraction, RejectsInvalidOptions) {
+  InteractionOptions o = Options();
+  o.duration = 0.0;
+  EXPECT_THROW((void)SimulateInteraction(Robot(), Humans(), Transition(), 0.002, Gains(), o), std::invalid_argument);
+  o = Options();
+  o.human_amplitude = {1.0};
+  EXPECT_THROW((void)SimulateInteraction(Robot(), Humans(), Transition(), 0.002, Gains(), o), std::invalid_argument);
+  o = Options();
+  o.initial_mode = 2;
+  EXPECT_THROW((void)SimulateInteraction(Robot(), Humans(), Transition(), 0.002, Gains(), o), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace mjls::core

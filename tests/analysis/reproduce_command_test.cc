@@ -1,0 +1,143 @@
+// End-to-end tests of `mjls analyze` and `mjls reproduce` through the binary.
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include "scenario.h"
+#include "test_utils.h"
+
+namespace mjls::apps {
+namespace {
+
+std::string TempDir(const std::string& name) {
+  const std::string dir = ::testing::TempDir() + "mjls_analysis_" + name + "_" + std::to_string(::getpid());
+  std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str());
+  return dir;
+}
+
+bool Exists(const std::string& path) { return std::ifstream(path).good(); }
+
+std::string Read(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+// The default scenario made small: 20 plants, a 3×3 grid, a 1 s interaction test.
+YAML::Node Small() {
+  YAML::Node root = YAML::Load(DefaultScenarioText());
+  root["robustness"]["plants_per_mode"] = 20;
+  root["robustness"]["grid"] = YAML::Load("[3, 3]");
+  root["simulation"]["duration"] = 1.0;
+  root["lqr"]["horizon"] = 1500;
+  return root;
+}
+
+std::string Write(const std::string& dir, const std::string& name, const YAML::Node& root) {
+  YAML::Emitter out;
+  out << root;
+  const std::string path = dir + "/" + name;
+  std::ofstream(path) << out.c_str() << "\n";
+  return path;
+}
+
+// Bad scenarios exit 2, name the key, and write nothing.
+TEST(ReproduceCommand, BadScenariosExit2NamingTheKeyAndWriteNothing) {
+  const std::string dir = TempDir("bad");
+  struct Case {
+    std::string name, key;
+    void (*edit)(YAML::Node&);
+  };
+  const std::vector<Case> cases = {
+      {"missing_robot_key", "robot.K_s: missing required key", [](YAML::Node& r) { r["robot"].remove("K_s"); }},
+      {"negative_inertia", "robot.J_plat: expected a positive number", [](YAML::Node& r) { r["robot"]["J_plat"] = -0.05; }},
+      {"non_stochastic", "transition", [](YAML::Node& r) { r["transition"] = YAML::Load("[[0.6, 0.6], [0.4, 0.6]]"); }},
+      {"empty_grid", "robustness.grid: expected two integers >= 1", [](YAML::Node& r) { r["robustness"]["grid"] = YAML::Load("[]"); }},
+  };
+  for (const auto& c : cases) {
+    YAML::Node root = Small();
+    c.edit(root);
+    const std::string path = Write(dir, c.name + ".yaml", root);
+    const std::string out = dir + "/out_" + c.name;
+    const test::CommandResult r = test::RunMjls("reproduce --quiet --scenario '" + path + "' --out '" + out + "'");
+    EXPECT_EQ(r.exit_code, 2) << c.name << ": " << r.output;
+    EXPECT_NE(r.output.find(c.key), std::string::npos) << c.name << ": " << r.output;
+    EXPECT_FALSE(Exists(out + "/report.md")) << c.name;
+    EXPECT_FALSE(Exists(out)) << c.name << ": the output directory was created";
+    const test::CommandResult a = test::RunMjls("analyze --scenario '" + path + "' --json '" + out + ".json'");
+    EXPECT_EQ(a.exit_code, 2) << c.name << ": " << a.output;
+    EXPECT_NE(a.output.find(c.key), std::string::npos) << c.name << ": " << a.output;
+    EXPECT_FALSE(Exists(out + ".json"));
+  }
+  const test::CommandResult g = test::RunMjls("analyze --grid 3 --plants 2");
+  EXPECT_EQ(g.exit_code, 2) << g.output;
+  EXPECT_NE(g.output.find("--grid"), std::string::npos) << g.output;
+}
+
+TEST(AnalyzeCommand, WritesJsonAndCsvWithBothCriteria) {
+  const std::string dir = TempDir("analyze");
+  const std::string path = Write(dir, "small.yaml", Small());
+  const test::CommandResult r = test::RunMjls("analyze --scenario '" + path + "' --controller lqr --grid 2,3 --plants 7 --threads 2 --json '" +
+                                              dir + "/a.json' --csv '" + dir + "/a.csv'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(Read(dir + "/a.json"));
+  EXPECT_EQ(j["study"]["tests"].get<int>(), 42);
+  const double pm = j["study"]["per_mode_stable_fraction"].get<double>();
+  EXPECT_GE(pm, 0.0);
+  EXPECT_LE(pm, 1.0);
+  EXPECT_TRUE(j["study"].contains("mss_stable_fraction"));
+  EXPECT_EQ(j["study"]["grid_points"].size(), 6u);
+  const std::string csv = Read(dir + "/a.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 7);  // header + 6 points
+}
+
+TEST(ReproduceCommand, SmallScenarioEndToEnd) {
+  const std::string dir = TempDir("reproduce");
+  const std::string path = Write(dir, "small.yaml", Small());
+  const std::string out = dir + "/out";
+  const test::CommandResult r = test::RunMjls("reproduce --quiet --threads 2 --scenario '" + path + "' --out '" + out + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(r.output.empty()) << "--quiet printed: " << r.output;
+  for (const char* f : {"report.md", "results.json", "scenario.yaml", "data/lqr_variable_grid.csv",
+                        "data/interaction.csv"})
+    EXPECT_TRUE(Exists(out + "/" + f)) << f;
+  const nlohmann::json j = nlohmann::json::parse(Read(out + "/results.json"));
+  ASSERT_EQ(j["lqr"]["gains"].size(), 2u);
+  EXPECT_EQ(j["lqr"]["gains"][0].size(), 4u);
+  EXPECT_EQ(j["lqr"]["horizon"].get<int>(), 1500);
+  EXPECT_EQ(j["rr"]["gains"].size(), 2u);
+  EXPECT_TRUE(j["rr"].contains("mu"));
+  for (const char* c : {"lqr", "rr"})
+    for (const char* k : {"minimal", "variable", "mss_minimal", "mss_variable", "variable_torque", "mss_variable_torque"}) {
+      ASSERT_TRUE(j["robustness"][c].contains(k)) << c << "." << k;
+      const double f = j["robustness"][c][k].get<double>();
+      EXPECT_GE(f, 0.0);
+      EXPECT_LE(f, 1.0);
+    }
+  EXPECT_TRUE(j["interaction"]["K_r"].is_number());
+  EXPECT_TRUE(j["interaction"].contains("B_r"));
+  const std::string report = Read(out + "/report.md");
+  for (const char* s : {"49.16", "239.8", "80.98", "49.47", "2.97", "Table 3", "Table 5", "mean-square"})
+    EXPECT_NE(report.find(s), std::string::npos) << s;
+  // The effective scenario reproduces the run: same gains from it.
+  const Scenario again = LoadScenario(out + "/scenario.yaml");
+  EXPECT_EQ(again.robustness.plants_per_mode, 20);
+  EXPECT_EQ(again.lqr.horizon, 1500);
+  if (std::system("gnuplot --version > /dev/null 2>&1") == 0) {
+    for (const char* f : {"figures/fig3b_lqr_variable.png", "figures/fig4b_rr_variable.png",
+                          "figures/fig5_interaction.png", "figures/radius_histograms.png"}) {
+      const std::string png = Read(out + "/" + f);
+      ASSERT_GT(png.size(), 8u) << f;
+      EXPECT_EQ(png.substr(1, 3), "PNG") << f;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace mjls::apps

@@ -1,0 +1,297 @@
+// Tests of mjls/core/robustness.h (and the SRPAR model it evaluates).
+
+#include "mjls/core/robustness.h"
+
+#include <cmath>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "mjls/core/riccati.h"
+#include "mjls/core/srpar.h"
+#include "mjls/core/stability.h"
+#include "test_utils.h"
+
+namespace mjls::core {
+namespace {
+
+using test::CompareMatrices;
+
+constexpr double kExact = 1e-12;
+
+// Round numbers so that the model entries can be derived by hand.
+RobotParameters HandRobot() {
+  RobotParameters r;
+  r.K_s = 1000.0;
+  r.jacobian = 0.5;
+  r.J_plat = 0.2;
+  r.C_plat = 1.0;
+  r.J_m = 0.001;
+  r.C_m = 0.01;
+  r.J_p = 0.001;
+  r.C_p = 0.01;
+  r.N_p = 2.0;
+  r.rho = 10.0;
+  return r;
+}
+
+// A ball-screw SEA of the paper's size (the estimates of srpar_paper.yaml at
+// the time of writing; fixed here so the tests do not move with calibration).
+RobotParameters PaperSizeRobot() {
+  RobotParameters r;
+  r.K_s = 2.0e5;
+  r.jacobian = 0.1;
+  r.J_plat = 0.05;
+  r.C_plat = 0.5;
+  r.J_m = 1.8e-5;
+  r.C_m = 1.0e-5;
+  r.J_p = 1.0e-6;
+  r.C_p = 0.0;
+  r.N_p = 1.0;
+  r.rho = 1256.6;
+  return r;
+}
+
+std::vector<HumanParameters> PaperHumans() { return {{0.08, 5.0, 200.0}, {0.02, 0.5, 20.0}}; }
+
+Eigen::MatrixXd PaperTransition() {
+  Eigen::MatrixXd P(2, 2);
+  P << 0.6, 0.4, 0.4, 0.6;
+  return P;
+}
+
+std::vector<Eigen::MatrixXd> LqrGains(const RobotParameters& robot, int horizon = 2500) {
+  const MarkovChain chain(PaperTransition());
+  const JumpLinearSystem sys = BuildSrparJumpSystem(robot, PaperHumans(), chain, 0.002);
+  const Eigen::MatrixXd Q = Eigen::Vector4d(1.0, 250.0, 1.0, 1e7).asDiagonal();
+  const Eigen::MatrixXd R = Eigen::MatrixXd::Constant(1, 1, 0.5);
+  const QuadraticWeights w({Q, Q}, {R, R});
+  RecursionOptions o;
+  o.tolerance = 0.0;
+  o.max_iterations = horizon;
+  return SolveLqrRecursion(sys, w, ScaledIdentityTerminal(sys, 1e10), o).K;
+}
+
+// Hand derivation (DESIGN.md, eq. 20) with the HandRobot and J_h = 0.3,
+// C_h = 1, K_h = 50: J_l = 0.5, C_l = 2, K_l = 50, M_meq = 10²(0.001 + 4·0.001)
+// = 0.5, B_meq = 10²(0.01 + 4·0.01) = 5, ρN_p = 20, K_s𝒥 = 500.
+//   A(0,0) = −C_l/J_l = −4
+//   A(0,1) = −K_s/M − (K_l + K_s𝒥²)/J_l = −2000 − 300/0.5 = −2600
+//   A(2,0) = −1/(K_s𝒥) = −0.002
+//   B(0)   = K_s/(ρN_p)(C_l/J_l − B_meq/M) + ρN_p K_s C_m/M = 50(4 − 10) + 400 = 100
+//   B(2)   = 1/(ρN_p𝒥) = 0.1;  B_τh(0) = K_s𝒥/J_l = 1000.
+TEST(SrparModel, ContinuousMatricesMatchHandDerivation) {
+  const SrparContinuous c = BuildSrparContinuous(HandRobot(), {0.3, 1.0, 50.0});
+  Eigen::MatrixXd A(3, 3), B(3, 1), Bh(3, 1), C2(2, 3), D2(2, 1);
+  A << -4.0, -2600.0, 0.0, 1.0, 0.0, 0.0, -0.002, 0.0, 0.0;
+  B << 100.0, 0.0, 0.1;
+  Bh << 1000.0, 0.0, 0.0;
+  C2 << -0.002, 0.0, 0.0, 0.0, 0.0, 1.0;
+  D2 << 0.1, 0.0;
+  EXPECT_TRUE(CompareMatrices(c.A, A, kExact, test::Tolerance::kRelative));
+  EXPECT_TRUE(CompareMatrices(c.B, B, kExact, test::Tolerance::kRelative));
+  EXPECT_TRUE(CompareMatrices(c.B_tau_h, Bh, kExact, test::Tolerance::kRelative));
+  EXPECT_TRUE(CompareMatrices(c.C2, C2, kExact, test::Tolerance::kRelative));
+  EXPECT_TRUE(CompareMatrices(c.D2, D2, kExact, test::Tolerance::kRelative));
+}
+
+// Eq. (22): the integrator row [0 −T_s 0 1], B_r = [0 0 0 T_s]ᵀ, and for a
+// tiny T_s the ZOH block is I + A T_s to first order.
+TEST(SrparModel, DiscreteAugmentationMatchesEq22) {
+  const double Ts = 1e-7;
+  const SrparDiscrete d = BuildSrparDiscrete(HandRobot(), {0.3, 1.0, 50.0}, Ts);
+  const SrparContinuous c = BuildSrparContinuous(HandRobot(), {0.3, 1.0, 50.0});
+  Eigen::RowVectorXd integrator(4);
+  integrator << 0.0, -Ts, 0.0, 1.0;
+  EXPECT_TRUE(CompareMatrices(d.F.row(3), integrator, kExact));
+  EXPECT_TRUE(CompareMatrices(d.F.topRightCorner(3, 1), Eigen::MatrixXd::Zero(3, 1), kExact));
+  Eigen::MatrixXd Br = Eigen::MatrixXd::Zero(4, 1);
+  Br(3, 0) = Ts;
+  EXPECT_TRUE(CompareMatrices(d.B_r, Br, kExact));
+  const Eigen::MatrixXd first_order = Eigen::MatrixXd::Identity(3, 3) + c.A * Ts;
+  EXPECT_TRUE(CompareMatrices(d.F.topLeftCorner(3, 3), first_order, 1e-8));
+  EXPECT_TRUE(CompareMatrices(d.B.topRows(3), c.B * Ts, 1e-9));
+  EXPECT_EQ(d.B(3, 0), 0.0);
+}
+
+// DESIGN.md: φ_l and the integrator both sit at z = 1 with one input, so one
+// mode at z = 1 is uncontrollable; without impedance (K_v = B_v = 0) every
+// gain leaves r_σ = 1, and K_v > 0 moves it.
+TEST(SrparModel, StructurallyMarginalModeDetectedAtZeroImpedance) {
+  const MarkovChain chain(PaperTransition());
+  const JumpLinearSystem sys = BuildSrparJumpSystem(PaperSizeRobot(), PaperHumans(), chain, 0.002);
+  const std::vector<UncontrollableMode> found = FindUncontrollableModes(sys);
+  std::set<int> modes;
+  for (const auto& u : found) {
+    EXPECT_NEAR(u.eigenvalue.real(), 1.0, 1e-9);
+    EXPECT_NEAR(u.eigenvalue.imag(), 0.0, 1e-12);
+    modes.insert(u.mode);
+  }
+  EXPECT_EQ(modes, (std::set<int>{0, 1}));
+
+  const std::vector<Eigen::MatrixXd> K = LqrGains(PaperSizeRobot());
+  const std::vector<HumanParameters> humans = PaperHumans();
+  for (int i = 0; i < 2; ++i) {
+    const SrparDiscrete plant = BuildSrparDiscrete(PaperSizeRobot(), humans[i], 0.002);
+    const Eigen::MatrixXd A0 = ImpedanceClosedLoop(plant, K[i], {0.0, 0.0, 0.03, ReferenceConversion::kForce}, 0.1);
+    EXPECT_NEAR(SpectralRadius(A0), 1.0, 1e-9) << "mode " << i + 1;
+    // Any other gain too: the mode is structural.
+    const Eigen::MatrixXd A1 = ImpedanceClosedLoop(plant, 0.5 * K[i], {0.0, 0.0, 0.0, ReferenceConversion::kForce}, 0.1);
+    EXPECT_GE(SpectralRadius(A1), 1.0 - 1e-9);
+    // The impedance loop feeds φ_l back and moves it inside the circle.
+    const Eigen::MatrixXd A2 = ImpedanceClosedLoop(plant, K[i], {50.0, 1.0, 0.03, ReferenceConversion::kForce}, 0.1);
+    EXPECT_LT(SpectralRadius(A2), 1.0 - 1e-6) << "mode " << i + 1;
+  }
+}
+
+TEST(Linspace, InclusiveEndsAndSinglePoint) {
+  const std::vector<double> v = Linspace(0.0, 100.0, 11);
+  ASSERT_EQ(v.size(), 11u);
+  EXPECT_EQ(v.front(), 0.0);
+  EXPECT_EQ(v.back(), 100.0);
+  EXPECT_DOUBLE_EQ(v[3], 30.0);
+  EXPECT_EQ(Linspace(2.5, 7.0, 1), std::vector<double>{2.5});
+  EXPECT_THROW(Linspace(0.0, 1.0, 0), std::invalid_argument);
+}
+
+RobustnessProblem Problem() {
+  return {PaperSizeRobot(), PaperHumans(), PaperTransition(), 0.002, LqrGains(PaperSizeRobot())};
+}
+
+RobustnessOptions SmallOptions() {
+  RobustnessOptions o;
+  o.plants = 12;
+  o.grid_K = 3;
+  o.grid_B = 4;
+  o.seed = 42;
+  return o;
+}
+
+// A direct loop with the public building blocks, no shared code with the
+// study's fast path: perturb, discretize, close the loop, Assess.
+TEST(RobustnessStudy, FractionsMatchDirectLoop) {
+  const RobustnessProblem problem = Problem();
+  const RobustnessOptions options = SmallOptions();
+  const RobustnessResult result = RunRobustnessStudy(problem, options);
+  const MarkovChain chain(problem.transition);
+  const std::vector<double> Kv = Linspace(options.K_v_min, options.K_v_max, options.grid_K);
+  const std::vector<double> Bv = Linspace(options.B_v_min, options.B_v_max, options.grid_B);
+  int stable_pm = 0, stable_ms = 0, tests = 0;
+  double worst_pm = 0.0;
+  for (int p = 0; p < options.plants; ++p) {
+    const auto humans = PerturbedPlant(problem.nominal, options.relative_std, options.seed, p);
+    for (int iK = 0; iK < options.grid_K; ++iK) {
+      for (int iB = 0; iB < options.grid_B; ++iB) {
+        std::vector<Eigen::MatrixXd> A;
+        for (int i = 0; i < 2; ++i)
+          A.push_back(ImpedanceClosedLoop(BuildSrparDiscrete(problem.robot, humans[i], problem.sample_time),
+                                          problem.K[i], {Kv[iK], Bv[iB], options.epsilon, options.reference},
+                                          problem.robot.jacobian));
+        const StabilityVerdict pm = Assess(chain, A, StabilityCriterion::kPerMode, options.tolerance);
+        const StabilityVerdict ms = Assess(chain, A, StabilityCriterion::kMeanSquare, options.tolerance);
+        stable_pm += pm.stable;
+        stable_ms += ms.stable;
+        worst_pm = std::max(worst_pm, pm.radius);
+        const long long t = static_cast<long long>(p) * 12 + iK * 4 + iB;
+        EXPECT_NEAR(result.per_mode_radius[t], pm.radius, 1e-9 * pm.radius);
+        EXPECT_NEAR(result.mss_radius[t], ms.radius, 1e-9 * ms.radius);
+        ++tests;
+      }
+    }
+  }
+  ASSERT_EQ(result.tests, tests);
+  EXPECT_DOUBLE_EQ(result.per_mode_stable_fraction, static_cast<double>(stable_pm) / tests);
+  EXPECT_DOUBLE_EQ(result.mss_stable_fraction, static_cast<double>(stable_ms) / tests);
+  EXPECT_NEAR(result.worst_per_mode_radius, worst_pm, 1e-9 * worst_pm);
+  // The grid spans stable and unstable loops (B_v up to 20 destabilizes).
+  EXPECT_GT(stable_pm, 0);
+  EXPECT_LT(stable_pm, tests);
+}
+
+TEST(RobustnessStudy, BitIdenticalForAnyThreadCountAndReproducibleForASeed) {
+  const RobustnessProblem problem = Problem();
+  RobustnessOptions options = SmallOptions();
+  options.threads = 1;
+  const RobustnessResult one = RunRobustnessStudy(problem, options);
+  for (int threads : {2, 3, 5}) {
+    options.threads = threads;
+    const RobustnessResult many = RunRobustnessStudy(problem, options);
+    EXPECT_EQ(many.per_mode_radius, one.per_mode_radius) << threads << " threads";
+    EXPECT_EQ(many.mss_radius, one.mss_radius) << threads << " threads";
+    EXPECT_EQ(many.per_mode_stable_fraction, one.per_mode_stable_fraction);
+    EXPECT_EQ(many.mss_stable_fraction, one.mss_stable_fraction);
+  }
+  options.threads = 1;
+  const RobustnessResult again = RunRobustnessStudy(problem, options);
+  EXPECT_EQ(again.per_mode_radius, one.per_mode_radius);
+  options.seed = 43;
+  const RobustnessResult other = RunRobustnessStudy(problem, options);
+  EXPECT_NE(other.per_mode_radius, one.per_mode_radius);
+}
+
+// Eq. (23): each mode is perturbed with its own draws (not one common factor),
+// around the nominal with the requested spread.
+TEST(RobustnessStudy, ModesPerturbedIndependentlyWithRequestedSpread) {
+  const auto nominal = PaperHumans();
+  const HumanRelativeStd rel;
+  const int n = 4000;
+  double mean_z[2] = {0, 0}, var_z[2] = {0, 0}, cov = 0.0;
+  for (int p = 0; p < n; ++p) {
+    const auto h = PerturbedPlant(nominal, rel, 9, p);
+    double z[2];
+    for (int i = 0; i < 2; ++i) z[i] = (h[i].K_h - nominal[i].K_h) / (rel.K_h * nominal[i].K_h);
+    for (int i = 0; i < 2; ++i) {
+      mean_z[i] += z[i] / n;
+      var_z[i] += z[i] * z[i] / n;
+    }
+    cov += z[0] * z[1] / n;
+  }
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_NEAR(mean_z[i], 0.0, 0.06);  // 4 standard errors
+    EXPECT_NEAR(var_z[i], 1.0, 0.1);
+  }
+  EXPECT_NEAR(cov, 0.0, 0.06);
+}
+
+TEST(RobustnessStudy, MinimalImpedanceIsMarginalUnderThePaperCriterion) {
+  RobustnessOptions options = RobustnessOptions::MinimalImpedance(SmallOptions());
+  const RobustnessResult r = RunRobustnessStudy(Problem(), options);
+  EXPECT_EQ(r.tests, 12);
+  EXPECT_NEAR(r.worst_per_mode_radius, 1.0, 1e-9);
+  EXPECT_EQ(r.per_mode_stable_fraction, 1.0);  // "≤ 1 + tol" accepts the structural 1
+  // Every test sits on the structural eigenvalue 1 (round-off only): the
+  // verdict is decided by the explicit tolerance, never by round-off.
+  for (double radius : r.per_mode_radius) EXPECT_NEAR(radius, 1.0, 1e-9);
+}
+
+TEST(RobustnessStudy, RejectsInvalidInput) {
+  RobustnessOptions o = SmallOptions();
+  o.grid_K = 0;
+  EXPECT_THROW((void)RunRobustnessStudy(Problem(), o), std::invalid_argument);
+  o = SmallOptions();
+  o.plants = 0;
+  EXPECT_THROW((void)RunRobustnessStudy(Problem(), o), std::invalid_argument);
+  o = SmallOptions();
+  o.K_v_min = 10.0;
+  o.K_v_max = 0.0;
+  EXPECT_THROW((void)RunRobustnessStudy(Problem(), o), std::invalid_argument);
+  RobustnessProblem p = Problem();
+  p.K.pop_back();
+  EXPECT_THROW((void)RunRobustnessStudy(p, SmallOptions()), std::invalid_argument);
+  p = Problem();
+  p.transition(0, 0) = 0.7;  // row sums to 1.1
+  EXPECT_THROW((void)RunRobustnessStudy(p, SmallOptions()), std::invalid_argument);
+}
+
+TEST(MeanSquareWorkspace, MatchesCoreMeanSquareRadius) {
+  const MarkovChain chain(PaperTransition());
+  std::vector<Eigen::MatrixXd> A = {Eigen::MatrixXd::Random(4, 4) * 0.6, Eigen::MatrixXd::Random(4, 4) * 0.6};
+  MeanSquareWorkspace w;
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(w.Radius(chain.transition(), A), MeanSquareRadius(chain, A), 1e-12);
+    A[0] *= 1.3;
+  }
+}
+
+}  // namespace
+}  // namespace mjls::core

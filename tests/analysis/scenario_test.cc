@@ -1,0 +1,112 @@
+// Tests of apps/scenario.h: the embedded default, validation errors naming
+// the key, and the effective-scenario round trip.
+
+#include "scenario.h"
+
+#include <gtest/gtest.h>
+
+#include "test_utils.h"
+
+namespace mjls::apps {
+namespace {
+
+YAML::Node Default() { return YAML::Load(DefaultScenarioText()); }
+
+// Expects ParseScenario to throw std::invalid_argument whose message contains `text`.
+void ExpectRejected(const YAML::Node& root, const std::string& text) {
+  try {
+    (void)ParseScenario(root);
+    ADD_FAILURE() << "accepted; expected an error containing '" << text << "'";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
+  }
+}
+
+TEST(Scenario, EmbeddedDefaultHasThePaperInputs) {
+  const Scenario sc = LoadScenario("");
+  EXPECT_EQ(sc.sample_time, 0.002);
+  ASSERT_EQ(sc.human_modes.size(), 2u);
+  EXPECT_EQ(sc.human_modes[0].K_h, 200.0);
+  EXPECT_EQ(sc.human_modes[1].J_h, 0.02);
+  EXPECT_EQ(sc.transition(0, 1), 0.4);
+  EXPECT_EQ(sc.lqr.Q_diag(3), 1e7);
+  EXPECT_EQ(sc.robustness.plants_per_mode, 1000);
+  EXPECT_EQ(sc.robustness.relative_std.J_h, 0.08);
+  EXPECT_EQ(sc.impedance.epsilon, 0.03);
+  EXPECT_EQ(sc.impedance.reference, core::ReferenceConversion::kForce);
+  EXPECT_EQ(sc.simulation.options.impedance.K_v, 50.0);
+  EXPECT_EQ(sc.simulation.controller, core::DesignMethod::kRobust);
+  EXPECT_FALSE(PaperResultsText().empty());
+  EXPECT_EQ(YAML::Load(PaperResultsText())["robustness"]["stable_fraction"]["lqr_variable_impedance"].as<double>(),
+            0.4916);
+}
+
+TEST(Scenario, EmitRoundTripsAtFullPrecision) {
+  YAML::Node root = Default();
+  root["robot"]["K_s"] = 123456.78901234567;
+  root["rr"]["uncertainty"] = YAML::Load("[{H: [[1], [0], [0], [0]], E_F: [[0.1, 0.2, 0, 0]], E_B: [[0.3]]},"
+                                         " {H: [[0.5], [0], [0], [0]], E_F: [[0, 0.1, 0, 0]], E_B: [[1e-7]]}]");
+  const Scenario a = ParseScenario(root);
+  const Scenario b = ParseScenario(YAML::Load(EmitScenario(a)));
+  EXPECT_EQ(b.robot.K_s, 123456.78901234567);
+  EXPECT_EQ(b.lqr.horizon, a.lqr.horizon);
+  EXPECT_EQ(b.robustness.seed, a.robustness.seed);
+  EXPECT_EQ(b.robustness.grid[0], a.robustness.grid[0]);
+  ASSERT_FALSE(b.rr.derived);
+  EXPECT_EQ(b.rr.matrices[1].E_B(0, 0), 1e-7);
+  EXPECT_EQ(b.simulation.options.human_amplitude, a.simulation.options.human_amplitude);
+  EXPECT_EQ(b.simulation.options.initial_mode, a.simulation.options.initial_mode);
+  EXPECT_EQ(EmitScenario(b), EmitScenario(a));
+}
+
+TEST(Scenario, ErrorsNameTheKey) {
+  YAML::Node r = Default();
+  r["robot"].remove("J_plat");
+  ExpectRejected(r, "robot.J_plat: missing required key");
+  r = Default();
+  r["robot"]["J_plat"] = -0.05;
+  ExpectRejected(r, "robot.J_plat: expected a positive number");
+  r = Default();
+  r["transition"] = YAML::Load("[[0.6, 0.5], [0.4, 0.6]]");
+  ExpectRejected(r, "transition");
+  r = Default();
+  r["robustness"]["grid"] = YAML::Load("[]");
+  ExpectRejected(r, "robustness.grid: expected two integers >= 1");
+  r = Default();
+  r["robustness"]["grid"] = YAML::Load("[11, 0]");
+  ExpectRejected(r, "robustness.grid: expected two integers >= 1");
+  r = Default();
+  r["robustness"]["grid"] = YAML::Load("[11, 2.5]");
+  ExpectRejected(r, "robustness.grid: expected two integers >= 1");
+  r = Default();
+  r["impedance"]["reference"] = "newton";
+  ExpectRejected(r, "impedance.reference: expected torque or force");
+  r = Default();
+  r["human_modes"][1]["J_h"] = 0.0;
+  ExpectRejected(r, "human_modes[1].J_h");
+  r = Default();
+  r["robustness"]["B_v"] = YAML::Load("[20, 0]");
+  ExpectRejected(r, "robustness.B_v");
+  r = Default();
+  r["lqr"]["horizon"] = 0;
+  ExpectRejected(r, "lqr.horizon");
+  r = Default();
+  r["rr"]["uncertainty"] = "guessed";
+  ExpectRejected(r, "rr.uncertainty");
+  r = Default();
+  r["robustness"]["grd"] = 3;
+  ExpectRejected(r, "robustness.grd: unknown key");
+}
+
+TEST(Scenario, RobotOnlyFileIsEnoughForTheRobotLoader) {
+  const YAML::Node root = YAML::Load(
+      "robot: {K_s: 1.0e5, jacobian: 0.1, J_plat: 0.05, C_plat: 0.5, J_m: 1.0e-5, C_m: 0.0, J_p: 1.0e-6, C_p: 0.0,"
+      " N_p: 1.0, rho: 1000.0}\n");
+  const core::RobotParameters r = ParseRobot(root["robot"]);
+  EXPECT_EQ(r.rho, 1000.0);
+  EXPECT_THROW((void)ParseScenario(root), std::invalid_argument);  // the full loader needs the rest
+  EXPECT_GT(LoadScenarioRobot("").K_s, 0.0);
+}
+
+}  // namespace
+}  // namespace mjls::apps
