@@ -1,0 +1,94 @@
+// Kernels of the robustness study (core/robustness.h): the mean-square radius
+// (generic core::MeanSquareRadius vs the allocation-free workspace), the
+// per-mode radius, and whole studies per test for 1 and 2 threads.
+// Quote medians and ratios from one run (STYLE.md).
+
+#include <benchmark/benchmark.h>
+
+#include "mjls/core/riccati.h"
+#include "mjls/core/robustness.h"
+#include "mjls/core/srpar.h"
+#include "mjls/core/stability.h"
+
+namespace {
+
+using namespace mjls::core;
+
+RobotParameters Robot() {
+  RobotParameters r;
+  r.K_s = 2.0e5;
+  r.jacobian = 0.1;
+  r.J_plat = 0.05;
+  r.C_plat = 0.5;
+  r.J_m = 1.8e-5;
+  r.C_m = 1.0e-5;
+  r.J_p = 1.0e-6;
+  r.C_p = 0.0;
+  r.N_p = 1.0;
+  r.rho = 1256.6;
+  return r;
+}
+
+struct Setup {
+  Eigen::MatrixXd P;
+  std::vector<HumanParameters> humans{{0.08, 5.0, 200.0}, {0.02, 0.5, 20.0}};
+  std::vector<Eigen::MatrixXd> K, A;
+  Setup() : P(2, 2) {
+    P << 0.6, 0.4, 0.4, 0.6;
+    const JumpLinearSystem sys = BuildSrparJumpSystem(Robot(), humans, MarkovChain(P), 0.002);
+    const Eigen::MatrixXd Q = Eigen::Vector4d(1.0, 250.0, 1.0, 1e7).asDiagonal();
+    const Eigen::MatrixXd R = Eigen::MatrixXd::Constant(1, 1, 0.5);
+    RecursionOptions o;
+    o.tolerance = 0.0;
+    o.max_iterations = 2500;
+    K = SolveLqrRecursion(sys, QuadraticWeights({Q, Q}, {R, R}), ScaledIdentityTerminal(sys, 1e10), o).K;
+    for (int i = 0; i < 2; ++i)
+      A.push_back(ImpedanceClosedLoop(BuildSrparDiscrete(Robot(), humans[i], 0.002), K[i],
+                                      {50.0, 10.0, 0.03, ReferenceConversion::kForce}, 0.1));
+  }
+};
+
+const Setup& S() {
+  static const Setup s;
+  return s;
+}
+
+void BM_MeanSquareRadius(benchmark::State& state) {
+  const MarkovChain chain(S().P);
+  for (auto _ : state) benchmark::DoNotOptimize(MeanSquareRadius(chain, S().A));
+}
+BENCHMARK(BM_MeanSquareRadius);
+
+void BM_MeanSquareWorkspace(benchmark::State& state) {
+  MeanSquareWorkspace w;
+  for (auto _ : state) benchmark::DoNotOptimize(w.Radius(S().P, S().A));
+}
+BENCHMARK(BM_MeanSquareWorkspace);
+
+void BM_PerModeRadius(benchmark::State& state) {
+  for (auto _ : state) benchmark::DoNotOptimize(std::max(SpectralRadius(S().A[0]), SpectralRadius(S().A[1])));
+}
+BENCHMARK(BM_PerModeRadius);
+
+// One study; items = tests, so the report shows time per test.
+void BM_RobustnessStudy(benchmark::State& state) {
+  RobustnessProblem problem{Robot(), S().humans, S().P, 0.002, S().K};
+  RobustnessOptions o;
+  o.plants = 40;
+  o.grid_K = 11;
+  o.grid_B = 11;
+  o.threads = static_cast<int>(state.range(0));
+  o.keep_radii = false;
+  long long tests = 0;
+  for (auto _ : state) {
+    const RobustnessResult r = RunRobustnessStudy(problem, o);
+    benchmark::DoNotOptimize(r.per_mode_stable_fraction);
+    tests += r.tests;
+  }
+  state.SetItemsProcessed(tests);
+}
+BENCHMARK(BM_RobustnessStudy)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();

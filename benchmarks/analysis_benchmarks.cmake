@@ -1,0 +1,2 @@
+# Kernels of the robustness study (issue 3): closed-loop radii and one study test.
+mjls_add_benchmark(analysis_benchmark ${CMAKE_CURRENT_SOURCE_DIR}/analysis_benchmark.cc)
