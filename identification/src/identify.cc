@@ -492,14 +492,12 @@ Eigen::Matrix3d HacCovariance(const std::vector<SegmentData>& data,
   *bandwidth = L;
   Eigen::MatrixXd M = Eigen::MatrixXd::Zero(p, p);
   for (std::size_t s = 0; s < data.size(); ++s) {
-    const auto& g = scores[s];
-    const int n = static_cast<int>(g.size());
-    Eigen::Matrix<double, 5, 5> Ms = Eigen::Matrix<double, 5, 5>::Zero();
-    for (int k = 0; k < n; ++k) Ms += g[k] * g[k].transpose();
-    for (int l = 1; l <= L; ++l) {
+    const int n = static_cast<int>(scores[s].size());
+    const Eigen::Map<const Eigen::Matrix<double, 5, Eigen::Dynamic>> g(scores[s].data()->data(), 5, n);
+    Eigen::Matrix<double, 5, 5> Ms = g * g.transpose();
+    for (int l = 1; l <= std::min(L, n - 1); ++l) {
       const double w = 1.0 - static_cast<double>(l) / (L + 1);
-      Eigen::Matrix<double, 5, 5> G = Eigen::Matrix<double, 5, 5>::Zero();
-      for (int k = 0; k + l < n; ++k) G += g[k] * g[k + l].transpose();
+      const Eigen::Matrix<double, 5, 5> G = g.leftCols(n - l) * g.rightCols(n - l).transpose();
       Ms += w * (G + G.transpose());
     }
     int idx[5] = {0, 1, 2, kNumParams + 2 * static_cast<int>(s), kNumParams + 2 * static_cast<int>(s) + 1};

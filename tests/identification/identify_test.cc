@@ -266,7 +266,7 @@ TEST(SimulateSegment, MatchesTheFitAtTheTruth) {
   ASSERT_EQ(phi.size(), first.size());
   double worst = 0.0;
   for (std::size_t k = 0; k < phi.size(); ++k) worst = std::max(worst, std::abs(phi[k] - log.phi_l[k]));
-  EXPECT_LT(worst, 1e-7);
+  EXPECT_LT(worst, 1e-8) << "worst |φ_sim − φ_log| " << worst;
 }
 
 }  // namespace

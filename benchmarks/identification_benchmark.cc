@@ -1,0 +1,72 @@
+// Time of a fit (equation-error start + Ceres output-error rounds + covariance)
+// against the log length, on a noisy two-mode 500 Hz log of the paper's human
+// modes (encoder quantization, 1 N force noise, 0.5% spikes, one 0.3 s gap).
+// Also the log reader and the simulator, for scale.
+
+#include <sstream>
+
+#include <benchmark/benchmark.h>
+
+#include "mjls/identification/identify.h"
+#include "mjls/identification/log.h"
+#include "mjls/identification/synthetic.h"
+
+namespace {
+
+using namespace mjls::identification;
+
+const RobotConstants kRobot{0.05, 0.5, 0.1};
+const std::vector<HumanParameters> kHuman = {{0.08, 5.0, 200.0}, {0.02, 0.5, 20.0}};
+
+ExperimentLog MakeLog(double seconds) {
+  Eigen::MatrixXd P(2, 2);
+  P << 0.6, 0.4, 0.4, 0.6;
+  SyntheticLogOptions o;
+  o.duration = seconds;
+  o.seed = 42;
+  o.encoder_resolution = 2.0 * M_PI / 16384;
+  o.force_noise = 1.0;
+  o.outlier_rate = 0.005;
+  o.gaps = 1;
+  return SimulateLog(kRobot, kHuman, P, o);
+}
+
+// Argument: logged seconds at 500 Hz.
+void BM_IdentifyFit(benchmark::State& state) {
+  const ExperimentLog log = MakeLog(static_cast<double>(state.range(0)));
+  for (auto _ : state) {
+    IdentificationResult r = Identify({log}, kRobot);
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["samples"] = static_cast<double>(log.size());
+  state.counters["samples/s"] =
+      benchmark::Counter(static_cast<double>(log.size()), benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_IdentifyFit)->Arg(10)->Arg(20)->Arg(40)->Arg(80)->Arg(160)->Unit(benchmark::kMillisecond);
+
+void BM_IdentifyFitWhiteCovariance(benchmark::State& state) {
+  const ExperimentLog log = MakeLog(static_cast<double>(state.range(0)));
+  IdentificationOptions options;
+  options.covariance = CovarianceModel::kWhite;
+  for (auto _ : state) {
+    IdentificationResult r = Identify({log}, kRobot, options);
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["samples"] = static_cast<double>(log.size());
+}
+BENCHMARK(BM_IdentifyFitWhiteCovariance)->Arg(20)->Arg(80)->Unit(benchmark::kMillisecond);
+
+void BM_ParseLogCsv(benchmark::State& state) {
+  const std::string text = FormatLogCsv(MakeLog(static_cast<double>(state.range(0))));
+  for (auto _ : state) {
+    std::istringstream in(text);
+    ExperimentLog log = ParseLogCsv(in, "bench.csv");
+    benchmark::DoNotOptimize(log);
+  }
+  state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * text.size()));
+}
+BENCHMARK(BM_ParseLogCsv)->Arg(20)->Arg(80)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
