@@ -200,6 +200,12 @@ void RunIdentify(const IdentifyArgs& args) {
   std::cout << Table(result, scenario.name, options);
   if (!args.json.empty()) WriteFileAtomically(args.json, json);
   if (!args.scenario_out.empty()) WriteFileAtomically(args.scenario_out, scenario_text);
+  for (const auto& m : result.modes) {
+    if (!std::isfinite(m.estimate.J_h) || !std::isfinite(m.estimate.C_h) ||
+        !std::isfinite(m.estimate.K_h)) {
+      throw NumericalFailure("mode " + std::to_string(m.mode) + ": the fit gave non-finite estimates");
+    }
+  }
 }
 
 struct SimulateArgs {

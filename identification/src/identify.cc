@@ -514,8 +514,21 @@ Eigen::Matrix3d HacCovariance(const std::vector<SegmentData>& data,
   return cov.topLeftCorner<3, 3>();
 }
 
+// Ceres logs through glog; its outcomes are reported in the result instead.
+class QuietGlog {
+ public:
+  QuietGlog() : saved_(FLAGS_minloglevel) { FLAGS_minloglevel = google::GLOG_FATAL; }
+  ~QuietGlog() { FLAGS_minloglevel = saved_; }
+  QuietGlog(const QuietGlog&) = delete;
+  QuietGlog& operator=(const QuietGlog&) = delete;
+
+ private:
+  int saved_;
+};
+
 ModeEstimate FitMode(int mode, const std::vector<SegmentData>& data, const RobotConstants& robot,
                      const IdentificationOptions& options, std::vector<std::string>* warnings) {
+  const QuietGlog quiet;
   ModeEstimate est;
   est.mode = mode;
   est.segments = static_cast<int>(data.size());
@@ -659,12 +672,7 @@ ModeEstimate FitMode(int mode, const std::vector<SegmentData>& data, const Robot
   // A scaled reciprocal condition number below √1e-14 means the normal matrix
   // is numerically singular: do not ask Ceres (which would log to stderr).
   est.covariance_ok = est.reciprocal_condition >= kRankDeficientRcond;
-  if (est.covariance_ok) {
-    const int saved = FLAGS_minloglevel;
-    FLAGS_minloglevel = google::GLOG_FATAL;  // failures are reported in the result, not logged
-    est.covariance_ok = covariance.Compute(blocks, problem.get());
-    FLAGS_minloglevel = saved;
-  }
+  if (est.covariance_ok) est.covariance_ok = covariance.Compute(blocks, problem.get());
   if (est.covariance_ok) {
     Eigen::Matrix3d cov_log;
     {
