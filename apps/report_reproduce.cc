@@ -131,6 +131,25 @@ std::string ReproduceReportMarkdown(const ReproduceData& d, const YAML::Node& pa
                 " with μ = " + Format(sc.rr.mu) + ", α = " + Format(sc.rr.alpha) +
                 "; with one uncertainty row a large μ forces E_F + E_B K = 0, so these gains follow our bound, not "
                 "Q and R.");
+  {
+    // Diagnose the structural effect of the uncertainty on the RR gains.
+    bool no_integral = true;
+    for (std::size_t i = 0; i < d.design.rr.K.size(); ++i)
+      no_integral = no_integral && std::abs(d.design.rr.K[i](0, 3)) < 1e-3 * std::abs(d.design.lqr.K[i](0, 3));
+    bool zero_columns = !d.design.uncertainty.empty();
+    for (const auto& u : d.design.uncertainty)
+      zero_columns = zero_columns && u.E_F.col(2).isZero(1e-12 * std::max(1.0, u.E_F.norm())) &&
+                     u.E_F.col(3).isZero(1e-12 * std::max(1.0, u.E_F.norm()));
+    if (no_integral)
+      md << "**Our RR-DMJLS gains have no integral action (|K_int| < 0.1 % of LQR's).** "
+         << (zero_columns
+                 ? "The uncertainty's E_F has zero φ_l and x_int columns (the human parameters do not enter those "
+                   "columns of F), so the robust penalty drives E_F + E_B K → 0, i.e. K3 = K_int = 0. The paper's "
+                   "Table 5 (K_int = 80.98, 46.86) implies a Table 4 whose E_F has nonzero φ_l and x_int entries; "
+                   "in the μ → ∞ limit E_F,i = −E_B,i K_i(Table 5) reproduces Table 5 exactly."
+                 : "The robust penalty drives E_F + E_B K → 0.")
+         << " This is why our RR robustness fractions and interaction test differ from the paper's.\n\n";
+  }
   md << "Recursions: LQR " << core::ToString(d.design.lqr.termination) << " after " << d.design.lqr.iterations
      << " steps (relative gain change of the last step " << Format(d.design.lqr.gain_change, 3) << "); RR "
      << core::ToString(d.design.rr.termination) << " after " << d.design.rr.iterations
@@ -217,6 +236,9 @@ std::string ReproduceReportMarkdown(const ReproduceData& d, const YAML::Node& pa
   md << "| B_r [N m s/rad] | " << Format(it["B_r"].as<double>()) << " | " << Format(d.interaction.B_r, 5) << " | "
      << Format(d.interaction.B_r - it["B_r"].as<double>(), 4) << " | " << Format(d.interaction_other.B_r, 5) << " | "
      << sim_note << "; B_r is sensitive to the torque-tracking lag |\n";
+  if (!d.interaction.finite)
+    md << "\n**The primary interaction run diverged** after " << Format(d.interaction.time.size() * sc.sample_time, 4)
+       << " s (the closed loop is unstable with these gains); K_r and B_r are not meaningful (null in results.json).\n";
   md << "\nRMS torque tracking error τ_plat − τ_d: " << Format(d.interaction.torque_tracking_rms, 4) << " N·m ("
      << core::ToString(primary) << "), " << Format(d.interaction_other.torque_tracking_rms, 4) << " N·m ("
      << core::ToString(other) << ")" << (d.interaction.finite ? "" : "; the primary run diverged") << ".\n\n";

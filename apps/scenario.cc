@@ -163,7 +163,7 @@ Scenario ParseScenario(const YAML::Node& root) {
   }
   {  // rr
     const YAML::Node n = Require(root, "", "rr");
-    RejectUnknownKeys(n, "rr", {"mu", "alpha", "uncertainty"});
+    RejectUnknownKeys(n, "rr", {"mu", "alpha", "uncertainty", "bound"});
     sc.rr.mu = ReadPositive(Require(n, "rr", "mu"), "rr.mu");
     sc.rr.alpha = ReadPositive(Require(n, "rr", "alpha"), "rr.alpha");
     if (!std::isfinite(sc.rr.alpha)) throw BadInput("rr.alpha: expected a finite number");
@@ -190,6 +190,29 @@ Scenario ParseScenario(const YAML::Node& root) {
           throw BadInput(w + ".E_B: expected " + std::to_string(m.E_F.rows()) + "x1 (l x m)");
         sc.rr.matrices.push_back(m);
       }
+    }
+    if (n["bound"]) {
+      if (!sc.rr.derived) throw BadInput("rr.bound: only meaningful with `uncertainty: derived`");
+      const YAML::Node b = n["bound"];
+      RejectUnknownKeys(b, "rr.bound", {"samples", "coverage", "inflation", "rank_H", "rank_E", "seed"});
+      sc.rr.has_bound = true;
+      if (b["samples"]) sc.rr.bound_samples = ReadInt(b["samples"], "rr.bound.samples");
+      if (b["coverage"]) sc.rr.bound_coverage = ReadFinite(b["coverage"], "rr.bound.coverage");
+      if (b["inflation"]) sc.rr.bound_inflation = ReadFinite(b["inflation"], "rr.bound.inflation");
+      if (b["rank_H"]) sc.rr.bound_rank_H = ReadInt(b["rank_H"], "rr.bound.rank_H");
+      if (b["rank_E"]) sc.rr.bound_rank_E = ReadInt(b["rank_E"], "rr.bound.rank_E");
+      if (b["seed"]) sc.rr.bound_seed = ReadSeed(b["seed"], "rr.bound.seed");
+#if MJLS_HAVE_UNCERTAINTY_BOUND
+      core::UncertaintyBoundOptions o;
+      o.samples = sc.rr.bound_samples;
+      o.coverage = sc.rr.bound_coverage;
+      o.inflation = sc.rr.bound_inflation;
+      o.rank_H = sc.rr.bound_rank_H;
+      o.rank_E = sc.rr.bound_rank_E;
+      o.seed = sc.rr.bound_seed;
+      std::string why;
+      if (!o.IsValid(&why)) throw BadInput("rr.bound: " + why);
+#endif
     }
   }
   {  // impedance
@@ -324,6 +347,13 @@ std::string EmitScenario(const Scenario& sc) {
   out << YAML::Key << "uncertainty" << YAML::Value;
   if (sc.rr.derived) {
     out << "derived";
+    if (sc.rr.has_bound) {
+      out << YAML::Key << "bound" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "samples"
+          << YAML::Value << sc.rr.bound_samples << YAML::Key << "coverage" << YAML::Value << sc.rr.bound_coverage
+          << YAML::Key << "inflation" << YAML::Value << sc.rr.bound_inflation << YAML::Key << "rank_H"
+          << YAML::Value << sc.rr.bound_rank_H << YAML::Key << "rank_E" << YAML::Value << sc.rr.bound_rank_E
+          << YAML::Key << "seed" << YAML::Value << std::to_string(sc.rr.bound_seed) << YAML::EndMap;
+    }
   } else {
     out << YAML::BeginSeq;
     for (const auto& m : sc.rr.matrices) {
@@ -378,7 +408,16 @@ std::string EmitScenario(const Scenario& sc) {
 std::vector<core::ModeUncertainty> ResolveUncertainty(const Scenario& sc) {
   if (!sc.rr.derived) return sc.rr.matrices;
 #if MJLS_HAVE_UNCERTAINTY_BOUND
-  return core::DeriveSrparUncertainty(sc.robot, sc.human_modes, sc.robustness.relative_std, sc.sample_time);
+  core::UncertaintyBoundOptions o;  // documented defaults unless `rr.bound:` overrides
+  if (sc.rr.has_bound) {
+    o.samples = sc.rr.bound_samples;
+    o.coverage = sc.rr.bound_coverage;
+    o.inflation = sc.rr.bound_inflation;
+    o.rank_H = sc.rr.bound_rank_H;
+    o.rank_E = sc.rr.bound_rank_E;
+    o.seed = sc.rr.bound_seed;
+  }
+  return core::DeriveSrparUncertainty(sc.robot, sc.human_modes, sc.robustness.relative_std, sc.sample_time, o);
 #else
   throw BadInput(
       "rr.uncertainty: `derived` needs core::DeriveSrparUncertainty, which this build does not have; "

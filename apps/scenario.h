@@ -34,6 +34,12 @@ struct RrScenario {
   /// `uncertainty: derived` (DeriveSrparUncertainty) or explicit matrices.
   bool derived = true;
   std::vector<core::ModeUncertainty> matrices;
+  /// Optional `rr.bound:` options of the derivation (UncertaintyBoundOptions
+  /// fields; absent = its documented defaults). Only with `derived`.
+  bool has_bound = false;
+  int bound_samples = 2000, bound_rank_H = 1, bound_rank_E = 1;
+  double bound_coverage = 1.0, bound_inflation = 1.0;
+  std::uint64_t bound_seed = 20230;
 };
 
 struct RobustnessScenario {

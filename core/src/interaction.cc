@@ -175,7 +175,9 @@ InteractionResult SimulateInteraction(const RobotParameters& robot,
     // x_int integrates (r − F_s) (eq. 22 with C_a = [0 −1 0]).
     x_int += Ts * (r - xa(1));
     xa = Fd[theta] * xa + Gd[theta].col(0) * u + Gd[theta].col(1) * tau_h;
-    if (!xa.allFinite() || !std::isfinite(x_int)) {
+    // Divergence: non-finite, or a state beyond any physical meaning (1e12
+    // in SI units); reported in the result, not thrown.
+    if (!xa.allFinite() || !std::isfinite(x_int) || xa.cwiseAbs().maxCoeff() > 1e12 || std::abs(x_int) > 1e12) {
       out.finite = false;
       break;
     }

@@ -112,6 +112,16 @@ TEST(SimulateInteraction, RestStaysAtRest) {
   }
 }
 
+// An unstable loop is reported (finite = false, series cut), not thrown.
+TEST(SimulateInteraction, DivergenceIsReported) {
+  std::vector<Eigen::MatrixXd> K = Gains();
+  for (auto& Ki : K) Ki *= -3.0;
+  const InteractionResult r = SimulateInteraction(Robot(), Humans(), Transition(), 0.002, K, Options());
+  EXPECT_FALSE(r.finite);
+  EXPECT_LT(r.time.size(), 2000u);
+  EXPECT_EQ(r.mode.size(), r.time.size());
+}
+
 TEST(SimulateInteraction, RejectsInvalidOptions) {
   InteractionOptions o = Options();
   o.duration = 0.0;

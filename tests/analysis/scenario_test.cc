@@ -57,6 +57,13 @@ TEST(Scenario, EmitRoundTripsAtFullPrecision) {
   EXPECT_EQ(b.simulation.options.human_amplitude, a.simulation.options.human_amplitude);
   EXPECT_EQ(b.simulation.options.initial_mode, a.simulation.options.initial_mode);
   EXPECT_EQ(EmitScenario(b), EmitScenario(a));
+  YAML::Node with_bound = Default();
+  with_bound["rr"]["bound"] = YAML::Load("{rank_H: 2, rank_E: 3, coverage: 0.99}");
+  const Scenario c = ParseScenario(with_bound);
+  const Scenario d = ParseScenario(YAML::Load(EmitScenario(c)));
+  EXPECT_TRUE(d.rr.has_bound);
+  EXPECT_EQ(d.rr.bound_rank_E, 3);
+  EXPECT_EQ(d.rr.bound_coverage, 0.99);
 }
 
 TEST(Scenario, ErrorsNameTheKey) {
@@ -93,6 +100,12 @@ TEST(Scenario, ErrorsNameTheKey) {
   r = Default();
   r["rr"]["uncertainty"] = "guessed";
   ExpectRejected(r, "rr.uncertainty");
+  r = Default();
+  r["rr"]["bound"] = YAML::Load("{rank_E: 0}");
+  ExpectRejected(r, "rr.bound");
+  r = Default();
+  r["rr"]["bound"] = YAML::Load("{rank_Q: 1}");
+  ExpectRejected(r, "rr.bound.rank_Q: unknown key");
   r = Default();
   r["robustness"]["grd"] = 3;
   ExpectRejected(r, "robustness.grd: unknown key");

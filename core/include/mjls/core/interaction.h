@@ -56,7 +56,9 @@ struct InteractionResult {
   double torque_tracking_rms = 0.0;
   /// Fraction of samples spent in each mode.
   std::vector<double> mode_occupancy;
-  bool finite = true;  ///< false if the state blew up (reported, not thrown)
+  /// false if the state blew up (non-finite or |x| > 1e12; the series stop
+  /// there). Reported, not thrown.
+  bool finite = true;
 };
 
 /// The mode sequence: θ_0 = initial_mode, one chain transition every `hold`
