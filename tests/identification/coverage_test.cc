@@ -39,7 +39,7 @@ void Score(const IdentificationResult& r, const std::vector<HumanParameters>& tr
   }
 }
 
-TEST(Coverage, NinetyFivePercentIntervalsContainTheTruthAboutNinetyFivePercentOfTheTime) {
+TEST(IdentificationCoverage, NinetyFivePercentIntervalsContainTheTruthAboutNinetyFivePercentOfTheTime) {
   const RobotConstants robot{0.05, 0.5, 0.1};
   const std::vector<HumanParameters> human = {{0.08, 5.0, 200.0}, {0.02, 0.5, 20.0}};
   Eigen::MatrixXd P(2, 2);
@@ -71,7 +71,7 @@ TEST(Coverage, NinetyFivePercentIntervalsContainTheTruthAboutNinetyFivePercentOf
   EXPECT_LT(white_rate, rate - 0.2);
 }
 
-TEST(HeldOut, AcceptanceLogsWithOtherParameters) {
+TEST(IdentificationHeldOut, AcceptanceLogsWithOtherParameters) {
   // Parameters used nowhere else: a lighter platform and a three-mode person.
   const RobotConstants robot{0.035, 0.3, 0.08};
   const std::vector<HumanParameters> human = {

@@ -230,7 +230,7 @@ TEST(Identify, RefusesInvalidRobotAndOptions) {
   EXPECT_NE(why.find("substeps"), std::string::npos);
 }
 
-TEST(Enums, RoundTripThroughStrings) {
+TEST(IdentificationEnums, RoundTripThroughStrings) {
   for (RobustLoss l : {RobustLoss::kNone, RobustLoss::kHuber, RobustLoss::kCauchy}) {
     RobustLoss back = RobustLoss::kNone;
     ASSERT_TRUE(FromString(ToString(l), &back));
