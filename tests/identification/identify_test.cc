@@ -1,5 +1,6 @@
 #include "mjls/identification/identify.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -109,6 +110,36 @@ TEST(Identify, SpikeRepairIsWhatMakesOutliersHarmless) {
   const double err_raw = RelativeError(unrepaired.modes[1].estimate.C_h, kHuman[1].C_h);
   EXPECT_LT(err_repaired, kNoisyTol);
   EXPECT_GT(err_raw, 2.0 * err_repaired);
+}
+
+TEST(Identify, RobustLossResistsEncoderGlitches) {
+  // 2% of φ_l samples glitch by +0.05 rad in bursts of 5 (a one-sided encoder
+  // fault, hundreds of σ): the Huber and Cauchy losses cap their pull; plain least
+  // squares is dragged by them.
+  ExperimentLog log = SimulateLog(kRobot, kHuman, Chain(), NoisyOptions(14));
+  for (std::size_t k = 7; k + 5 < log.size(); k += 250) {
+    for (std::size_t b = 0; b < 5; ++b) log.phi_l[k + b] += 0.05;
+  }
+  const IdentificationResult huber = Identify({log}, kRobot);
+  IdentificationOptions none;
+  none.loss = RobustLoss::kNone;
+  const IdentificationResult plain = Identify({log}, kRobot, none);
+  IdentificationOptions cauchy;
+  cauchy.loss = RobustLoss::kCauchy;
+  const IdentificationResult cauchy_fit = Identify({log}, kRobot, cauchy);
+  ExpectRecovered(huber, kHuman, kNoisyTol);
+  ExpectRecovered(cauchy_fit, kHuman, kNoisyTol);
+  double worst_plain = 0.0, worst_huber = 0.0;
+  for (int m = 0; m < 2; ++m) {
+    const HumanParameters& t = kHuman[m];
+    const HumanParameters& p = plain.modes[m].estimate;
+    const HumanParameters& h = huber.modes[m].estimate;
+    worst_plain = std::max({worst_plain, RelativeError(p.J_h, t.J_h), RelativeError(p.C_h, t.C_h),
+                            RelativeError(p.K_h, t.K_h)});
+    worst_huber = std::max({worst_huber, RelativeError(h.J_h, t.J_h), RelativeError(h.C_h, t.C_h),
+                            RelativeError(h.K_h, t.K_h)});
+  }
+  EXPECT_GT(worst_plain, 2.0 * worst_huber) << "huber " << worst_huber << " plain " << worst_plain;
 }
 
 TEST(Identify, UsesLoggedTauHAndOmega) {
