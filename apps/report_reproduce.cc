@@ -1,5 +1,6 @@
 #include "report_reproduce.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -182,14 +183,20 @@ std::string ReproduceReportMarkdown(const ReproduceData& d, const YAML::Node& pa
   row("LQR-DMJLS, variable (" + std::string(core::ToString(other)) + ")", sf["lqr_variable_impedance"].as<double>(),
       d.lqr.variable_other,
       other == core::ReferenceConversion::kTorque
-          ? "torque reference: the impedance loop gain is 𝒥 times smaller than with force; " + grid_note
+          ? "torque reference: the impedance feedback is multiplied by 𝒥 = " + Format(sc.robot.jacobian) +
+                " relative to force (weaker, hence more often stable); " + grid_note
           : grid_note);
+  const bool rr_unstable_nominal = d.nominal_radius[1].empty() ? false
+                                  : *std::max_element(d.nominal_radius[1].begin(), d.nominal_radius[1].end()) > 1.0 + 1e-6;
+  const std::string rr_note = rr_unstable_nominal
+      ? "our RR gains (from our uncertainty bound, not Table 4; Section 2) already fail on the nominal plant"
+      : "our RR uncertainty and μ are not the paper's Table 4";
   row("RR-DMJLS, minimal", sf["rr_minimal_impedance"].as<double>(), d.rr.minimal,
-      "per-mode radius is exactly 1 at K_v = 0 (marginal mode)");
+      rr_unstable_nominal ? rr_note : "per-mode radius is exactly 1 at K_v = 0 (marginal mode)");
   row("RR-DMJLS, variable (" + std::string(core::ToString(primary)) + ")", sf["rr_variable_impedance"].as<double>(),
-      d.rr.variable, "our RR uncertainty and μ are not the paper's Table 4; " + grid_note);
+      d.rr.variable, rr_note + "; " + grid_note);
   row("RR-DMJLS, variable (" + std::string(core::ToString(other)) + ")", sf["rr_variable_impedance"].as<double>(),
-      d.rr.variable_other, "our RR uncertainty and μ are not the paper's Table 4");
+      d.rr.variable_other, rr_note);
   md << "\nTests per-mode stable but not MSS / MSS but not per-mode stable: LQR variable " << d.lqr.variable.per_mode_only
      << " / " << d.lqr.variable.mss_only << "; RR variable " << d.rr.variable.per_mode_only << " / "
      << d.rr.variable.mss_only << "; LQR minimal " << d.lqr.minimal.per_mode_only << " / " << d.lqr.minimal.mss_only
@@ -228,13 +235,16 @@ std::string ReproduceReportMarkdown(const ReproduceData& d, const YAML::Node& pa
   for (std::size_t i = 0; i < d.interaction.mode_occupancy.size(); ++i)
     md << (i ? ", " : "") << "mode " << i + 1 << " " << Pct(d.interaction.mode_occupancy[i]);
   md << ".\n\n| metric (eqs. 24-25) | paper | ours (" << core::ToString(primary) << ") | ours − paper | ours ("
-     << core::ToString(other) << ") | note |\n|---|---:|---:|---:|---:|---|\n";
+     << core::ToString(other) << ") | LQR-DMJLS (" << core::ToString(primary) << ") | LQR-DMJLS ("
+     << core::ToString(other) << ") | note |\n|---|---:|---:|---:|---:|---:|---:|---|\n";
   const std::string sim_note = "reference trajectory, human torque and duration are not published (ours above)";
   md << "| K_r [N m/rad] | " << Format(it["K_r"].as<double>()) << " | " << Format(d.interaction.K_r, 5) << " | "
      << Format(d.interaction.K_r - it["K_r"].as<double>(), 4) << " | " << Format(d.interaction_other.K_r, 5) << " | "
+     << Format(d.interaction_lqr.K_r, 5) << " | " << Format(d.interaction_lqr_other.K_r, 5) << " | "
      << sim_note << " |\n";
   md << "| B_r [N m s/rad] | " << Format(it["B_r"].as<double>()) << " | " << Format(d.interaction.B_r, 5) << " | "
      << Format(d.interaction.B_r - it["B_r"].as<double>(), 4) << " | " << Format(d.interaction_other.B_r, 5) << " | "
+     << Format(d.interaction_lqr.B_r, 5) << " | " << Format(d.interaction_lqr_other.B_r, 5) << " | "
      << sim_note << "; B_r is sensitive to the torque-tracking lag |\n";
   if (!d.interaction.finite)
     md << "\n**The primary interaction run diverged** after " << Format(d.interaction.time.size() * sc.sample_time, 4)
@@ -265,9 +275,10 @@ std::string ReproduceReportMarkdown(const ReproduceData& d, const YAML::Node& pa
   md << "## 6. Reference conversion: why `" << core::ToString(primary) << "` is the default\n\n"
      << "Eq. (15) feeds the impedance torque τ_d into the force loop as r = F_d. Read literally (`torque`) a torque "
         "[N·m] is used as a force [N]; `force` uses F_d = τ_d/𝒥, so that the platform torque 𝒥F_s tracks τ_d. "
-        "Only `force` makes the interaction metrics mean what eqs. (24)-(25) say (K_r ≈ K_v): here K_r = "
-     << Format(primary == core::ReferenceConversion::kForce ? d.interaction.K_r : d.interaction_other.K_r, 5)
-     << " with force versus " << Format(primary == core::ReferenceConversion::kForce ? d.interaction_other.K_r : d.interaction.K_r, 5)
+        "Only `force` makes the interaction metrics mean what eqs. (24)-(25) say (K_r ≈ K_v): in the interaction "
+        "test with LQR-DMJLS (independent of our RR uncertainty) K_r = "
+     << Format(primary == core::ReferenceConversion::kForce ? d.interaction_lqr.K_r : d.interaction_lqr_other.K_r, 5)
+     << " with force versus " << Format(primary == core::ReferenceConversion::kForce ? d.interaction_lqr_other.K_r : d.interaction_lqr.K_r, 5)
      << " with torque (paper 49.47 for K_v = 50). LQR-DMJLS variable-impedance per-mode stable fraction: force "
      << Pct(primary == core::ReferenceConversion::kForce ? d.lqr.variable.per_mode_stable_fraction : d.lqr.variable_other.per_mode_stable_fraction)
      << ", torque "
@@ -336,7 +347,9 @@ nlohmann::json ReproduceResultsJson(const ReproduceData& d) {
                       {"torque_tracking_rms", d.interaction.torque_tracking_rms},
                       {"mode_occupancy", d.interaction.mode_occupancy},
                       {"finite", d.interaction.finite},
-                      {other, {{"K_r", d.interaction_other.K_r}, {"B_r", d.interaction_other.B_r}}}};
+                      {other, {{"K_r", d.interaction_other.K_r}, {"B_r", d.interaction_other.B_r}}},
+                      {"lqr", {{core::ToString(primary), {{"K_r", d.interaction_lqr.K_r}, {"B_r", d.interaction_lqr.B_r}}},
+                               {other, {{"K_r", d.interaction_lqr_other.K_r}, {"B_r", d.interaction_lqr_other.B_r}}}}}};
   nlohmann::json unc_modes = nlohmann::json::array();
   for (const auto& u : d.uncontrollable)
     unc_modes.push_back({{"mode", u.mode + 1}, {"eigenvalue", u.eigenvalue.real()}, {"rank_margin", u.rank_margin}});

@@ -33,6 +33,9 @@ struct ReproduceData {
   ControllerStudies lqr, rr;
   core::InteractionResult interaction;        ///< scenario's reference conversion
   core::InteractionResult interaction_other;  ///< the other conversion
+  /// LQR-DMJLS in the same test, both conversions (the comparison of the
+  /// conversions does not depend on the RR uncertainty, which is ours).
+  core::InteractionResult interaction_lqr, interaction_lqr_other;
   bool figures_written = false;
   double seconds = 0.0;
 };

@@ -232,6 +232,10 @@ void RunReproduce(const ReproduceArgs& args) {
     alt.impedance.reference = other;
     data.interaction_other =
         core::SimulateInteraction(sc.robot, sc.human_modes, sc.transition, sc.sample_time, K, alt);
+    data.interaction_lqr = core::SimulateInteraction(sc.robot, sc.human_modes, sc.transition, sc.sample_time,
+                                                     data.design.lqr.K, sc.simulation.options);
+    data.interaction_lqr_other =
+        core::SimulateInteraction(sc.robot, sc.human_modes, sc.transition, sc.sample_time, data.design.lqr.K, alt);
   }
 
   // Data files (also the figures' inputs).

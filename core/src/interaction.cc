@@ -185,6 +185,11 @@ InteractionResult SimulateInteraction(const RobotParameters& robot,
   out.K_r = Rms(tau_Kv) / Rms(e_phi);
   out.B_r = Rms(tau_Bv) / Rms(e_omega);
   out.torque_tracking_rms = Rms(tracking);
+  if (!out.finite) {
+    // Metrics of a diverging run mean nothing: NaN (null in JSON), not a number
+    // computed over the samples before the blow-up.
+    out.K_r = out.B_r = out.torque_tracking_rms = std::numeric_limits<double>::quiet_NaN();
+  }
   out.mode_occupancy.assign(static_cast<std::size_t>(s), 0.0);
   for (std::size_t k = 0; k < out.time.size(); ++k) out.mode_occupancy[out.mode[k]] += 1.0;
   for (auto& o : out.mode_occupancy) o /= std::max<std::size_t>(1, out.time.size());

@@ -120,6 +120,8 @@ TEST(SimulateInteraction, DivergenceIsReported) {
   EXPECT_FALSE(r.finite);
   EXPECT_LT(r.time.size(), 2000u);
   EXPECT_EQ(r.mode.size(), r.time.size());
+  EXPECT_TRUE(std::isnan(r.K_r));
+  EXPECT_TRUE(std::isnan(r.B_r));
 }
 
 TEST(SimulateInteraction, RejectsInvalidOptions) {

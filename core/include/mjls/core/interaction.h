@@ -50,6 +50,7 @@ struct InteractionResult {
   std::vector<double> u;          ///< motor velocity ω_m [rad/s]
   /// Eqs. (24)-(25): K_r = RMS{τ_Kv}/RMS{e_φ}, B_r = RMS{τ_Bv}/RMS{e_ω},
   /// τ_Kv = τ_plat − B_v e_ω, τ_Bv = τ_plat − K_v e_φ, e_φ = φ_d − φ_l + ε φ_l, e_ω = ω_d − ω_l.
+  /// NaN when the run diverged (finite = false).
   double K_r = 0.0;
   double B_r = 0.0;
   /// RMS of τ_plat − τ_d (torque tracking error).
