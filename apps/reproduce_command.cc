@@ -252,6 +252,7 @@ void RunReproduce(const ReproduceArgs& args) {
   files.emplace_back("data/lqr_minimal_histogram.csv", RadiusHistogramCsv(data.lqr.minimal, 60));
   files.emplace_back("data/rr_minimal_histogram.csv", RadiusHistogramCsv(data.rr.minimal, 60));
   files.emplace_back("data/interaction.csv", InteractionCsv(data.interaction));
+  files.emplace_back("data/interaction_lqr.csv", InteractionCsv(data.interaction_lqr));
 
   std::vector<std::pair<std::string, std::string>> pngs;  // relative path, bytes
   if (figures) {
@@ -287,6 +288,11 @@ void RunReproduce(const ReproduceArgs& args) {
          InteractionScript("interaction.csv", "fig5_interaction.png",
                            "Fig. 5: interaction test, " + std::string(core::ToString(sc.simulation.controller)) +
                                "-DMJLS, K_v = " + Format(sc.simulation.options.impedance.K_v) +
+                               ", B_v = " + Format(sc.simulation.options.impedance.B_v))},
+        {"fig5_interaction_lqr.png",
+         InteractionScript("interaction_lqr.csv", "fig5_interaction_lqr.png",
+                           "Interaction test with LQR-DMJLS (for comparison), K_v = " +
+                               Format(sc.simulation.options.impedance.K_v) +
                                ", B_v = " + Format(sc.simulation.options.impedance.B_v))},
     };
     for (const auto& p : plots) {
