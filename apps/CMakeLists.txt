@@ -13,6 +13,7 @@ add_library(mjls_apps STATIC
   report_reproduce.cc
   analyze_command.cc
   reproduce_command.cc
+  calibrate_command.cc
 )
 include(${CMAKE_CURRENT_SOURCE_DIR}/scenario_embed.cmake)
 target_include_directories(mjls_apps PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -13,5 +13,6 @@ void RegisterIdentifyCommand(CLI::App& app);
 void RegisterSimulateCommand(CLI::App& app);
 void RegisterAnalyzeCommand(CLI::App& app);
 void RegisterReproduceCommand(CLI::App& app);
+void RegisterCalibrateCommand(CLI::App& app);
 
 }  // namespace mjls::apps

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   mjls::apps::RegisterSimulateCommand(app);
   mjls::apps::RegisterAnalyzeCommand(app);
   mjls::apps::RegisterReproduceCommand(app);
+  mjls::apps::RegisterCalibrateCommand(app);
 
   try {
     app.parse(argc, argv);

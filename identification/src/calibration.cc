@@ -29,7 +29,8 @@
 // N is a real unknown. With fit_horizon, log N is one more parameter and the
 // gains are interpolated linearly between ⌊N⌋ and ⌊N⌋+1 steps (continuous,
 // piecewise smooth); the result is then rounded to the better neighbouring
-// integer and polished at that fixed N.
+// integer and polished at that fixed N. Each start first fits the robot at its
+// own N, then N and the robot jointly.
 
 #include <algorithm>
 #include <cmath>
@@ -489,9 +490,26 @@ CalibrationResult CalibrateRobot(const CalibrationProblem& problem, const Calibr
       starts[m][k] = std::clamp(theta0[k] + log_spread * unit(rng), lower[k], upper[k]);
 
   std::vector<SolveOutcome> outcomes(options.multistarts);
+  // With the horizon free, each start is solved in two stages: the robot
+  // parameters at the start's N (K1, K2, K_int barely depend on N), then
+  // everything jointly. Fitting N first from a wrong robot lets the 1/N decay
+  // of K3 absorb robot errors and drift to a horizon bound.
+  auto solve_start = [&](const std::vector<double>& start) {
+    if (!options.fit_horizon) return Solve(problem, options, layout, start, lower, upper);
+    Layout stage1{options.free, false,
+                  std::max(1, static_cast<int>(std::lround(std::exp(start[n_robot]))))};
+    std::vector<double> robot_start(start.begin(), start.begin() + n_robot);
+    std::vector<double> lo(lower.begin(), lower.begin() + n_robot);
+    std::vector<double> hi(upper.begin(), upper.begin() + n_robot);
+    const SolveOutcome first = Solve(problem, options, stage1, robot_start, lo, hi);
+    std::vector<double> joint = start;
+    if (first.usable) std::copy(first.theta.begin(), first.theta.end(), joint.begin());
+    SolveOutcome second = Solve(problem, options, layout, joint, lower, upper);
+    second.iterations += first.iterations;
+    return second;
+  };
   auto run = [&](int first, int stride) {
-    for (int m = first; m < options.multistarts; m += stride)
-      outcomes[m] = Solve(problem, options, layout, starts[m], lower, upper);
+    for (int m = first; m < options.multistarts; m += stride) outcomes[m] = solve_start(starts[m]);
   };
   const int threads = std::min(options.num_threads, options.multistarts);
   std::vector<std::thread> pool;
