@@ -1,7 +1,10 @@
 #include "scenario.h"
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
+#include <regex>
 #include <sstream>
 #include <stdexcept>
 
@@ -313,6 +316,38 @@ Scenario LoadScenario(const std::string& path) {
   return WithFile(path, [&] { return ParseScenario(root); });
 }
 
+namespace {
+
+// The shortest decimal that reads back to the same double (e.g. 0.1, not
+// 0.10000000000000001): full precision without the noise of %.17g.
+std::string Shortest(double v) {
+  char buffer[40];
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::snprintf(buffer, sizeof buffer, "%.*g", digits, v);
+    if (std::strtod(buffer, nullptr) == v) break;
+  }
+  return buffer;
+}
+
+// Rewrites every floating-point literal of emitted YAML in its shortest exact form.
+std::string ShortenNumbers(const std::string& text) {
+  static const std::regex number(R"((^|[\s\[,{:])(-?[0-9]+\.[0-9]+(e[-+]?[0-9]+)?|-?[0-9]+e[-+]?[0-9]+)(?=$|[\s\],}]))");
+  std::string out;
+  auto begin = std::sregex_iterator(text.begin(), text.end(), number);
+  std::size_t last = 0;
+  for (auto it = begin; it != std::sregex_iterator(); ++it) {
+    const std::smatch& m = *it;
+    const std::size_t start = static_cast<std::size_t>(m.position(2));
+    out += text.substr(last, start - last);
+    out += Shortest(std::strtod(m.str(2).c_str(), nullptr));
+    last = start + m.length(2);
+  }
+  out += text.substr(last);
+  return out;
+}
+
+}  // namespace
+
 std::string EmitScenario(const Scenario& sc) {
   YAML::Emitter out;
   out << YAML::DoublePrecision(17);
@@ -402,7 +437,7 @@ std::string EmitScenario(const Scenario& sc) {
   out << YAML::Key << "phi_m_feedback" << YAML::Value << (o.phi_m_feedback ? "true" : "false");
   out << YAML::EndMap;
   out << YAML::EndMap;
-  return std::string(out.c_str()) + "\n";
+  return ShortenNumbers(std::string(out.c_str())) + "\n";
 }
 
 std::vector<core::ModeUncertainty> ResolveUncertainty(const Scenario& sc) {

@@ -57,6 +57,10 @@ TEST(Scenario, EmitRoundTripsAtFullPrecision) {
   EXPECT_EQ(b.simulation.options.human_amplitude, a.simulation.options.human_amplitude);
   EXPECT_EQ(b.simulation.options.initial_mode, a.simulation.options.initial_mode);
   EXPECT_EQ(EmitScenario(b), EmitScenario(a));
+  // Shortest exact decimals, not %.17g noise.
+  const std::string text = EmitScenario(ParseScenario(Default()));
+  EXPECT_NE(text.find("epsilon: 0.03\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("transition: [[0.6, 0.4], [0.4, 0.6]]"), std::string::npos) << text;
   YAML::Node with_bound = Default();
   with_bound["rr"]["bound"] = YAML::Load("{rank_H: 2, rank_E: 3, coverage: 0.99}");
   const Scenario c = ParseScenario(with_bound);
