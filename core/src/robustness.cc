@@ -126,8 +126,6 @@ struct Kernel {
   Eigen::EigenSolver<MatD> eig_d;
   MatD T;
 
-  static double Radius(const Eigen::VectorXcd& lambdas) { return lambdas.cwiseAbs().maxCoeff(); }
-
   double ModeRadius(const MatN& A) {
     if (!A.allFinite()) return std::numeric_limits<double>::infinity();
     eig_n.compute(A, false);
