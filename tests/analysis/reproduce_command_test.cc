@@ -120,8 +120,17 @@ TEST(ReproduceCommand, SmallScenarioEndToEnd) {
       EXPECT_GE(f, 0.0);
       EXPECT_LE(f, 1.0);
     }
-  EXPECT_TRUE(j["interaction"]["K_r"].is_number());
-  EXPECT_TRUE(j["interaction"].contains("B_r"));
+  // K_r, B_r are numbers, or null when the simulated loop diverged (reported by "finite").
+  ASSERT_TRUE(j["interaction"].contains("K_r"));
+  ASSERT_TRUE(j["interaction"].contains("B_r"));
+  if (j["interaction"]["finite"].get<bool>()) {
+    EXPECT_TRUE(j["interaction"]["K_r"].is_number());
+    EXPECT_TRUE(j["interaction"]["B_r"].is_number());
+  } else {
+    EXPECT_TRUE(j["interaction"]["K_r"].is_null());
+  }
+  EXPECT_TRUE(j["interaction"]["lqr"].contains("force"));
+  EXPECT_TRUE(j["interaction"]["lqr"].contains("torque"));
   const std::string report = Read(out + "/report.md");
   for (const char* s : {"49.16", "239.8", "80.98", "49.47", "2.97", "Table 3", "Table 5", "mean-square"})
     EXPECT_NE(report.find(s), std::string::npos) << s;
