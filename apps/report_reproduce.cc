@@ -197,6 +197,19 @@ std::string ReproduceReportMarkdown(const ReproduceData& d, const YAML::Node& pa
       d.rr.variable, rr_note + "; " + grid_note);
   row("RR-DMJLS, variable (" + std::string(core::ToString(other)) + ")", sf["rr_variable_impedance"].as<double>(),
       d.rr.variable_other, rr_note);
+  {
+    // Mean-square radii within 1e-6 of 1 from below: marginal loops that the
+    // strict "< 1 − tol" verdict calls unstable (the structural mode, DESIGN.md).
+    auto marginal = [&](const core::RobustnessResult& r) {
+      long long n = 0;
+      for (double x : r.mss_radius) n += x >= 1.0 - r.tolerance && x <= 1.0 + 1e-6;
+      return n;
+    };
+    md << "\nMean-square radii in [1 − tol, 1 + 1e-6] (marginal: the structural z = 1 mode, judged unstable by the "
+          "strict MSS criterion): LQR minimal "
+       << marginal(d.lqr.minimal) << ", LQR variable " << marginal(d.lqr.variable) << ", RR minimal "
+       << marginal(d.rr.minimal) << ", RR variable " << marginal(d.rr.variable) << " tests.\n";
+  }
   md << "\nTests per-mode stable but not MSS / MSS but not per-mode stable: LQR variable " << d.lqr.variable.per_mode_only
      << " / " << d.lqr.variable.mss_only << "; RR variable " << d.rr.variable.per_mode_only << " / "
      << d.rr.variable.mss_only << "; LQR minimal " << d.lqr.minimal.per_mode_only << " / " << d.lqr.minimal.mss_only
