@@ -15,7 +15,7 @@
 
 #include "cli_support.h"
 #include "commands.h"
-#include "mjls/identification/default_scenario.h"
+#include "scenario.h"
 #include "mjls/identification/identify.h"
 #include "mjls/identification/log.h"
 #include "mjls/identification/synthetic.h"
@@ -25,23 +25,24 @@ namespace {
 
 namespace id = mjls::identification;
 
-struct Scenario {
+struct ScenarioNode {
   YAML::Node root;
   std::string name;  ///< file name, or the embedded default's name
 };
 
-Scenario LoadScenario(const std::string& path) {
+constexpr char kDefaultScenarioName[] = "scenarios/srpar_paper.yaml";
+
+ScenarioNode LoadScenarioNode(const std::string& path) {
   if (!path.empty()) return {LoadYamlFile(path), path};
   try {
-    return {YAML::Load(id::kDefaultScenarioYaml),
-            std::string(id::kDefaultScenarioName) + " (built in)"};
+    return {YAML::Load(DefaultScenarioText()), std::string(kDefaultScenarioName) + " (built in)"};
   } catch (const YAML::Exception& e) {
-    throw BadInput(std::string(id::kDefaultScenarioName) + " (built in): not valid YAML (" + e.msg + ")");
+    throw BadInput(std::string(kDefaultScenarioName) + " (built in): not valid YAML (" + e.msg + ")");
   }
 }
 
 // Only robot.{J_plat, C_plat, jacobian} are needed; other keys are tolerated.
-id::RobotConstants ReadRobot(const Scenario& scenario) {
+id::RobotConstants ReadRobot(const ScenarioNode& scenario) {
   const YAML::Node robot = Require(scenario.root, "", "robot");
   id::RobotConstants r;
   r.J_plat = ReadDouble(Require(robot, "robot", "J_plat"), "robot.J_plat");
@@ -52,7 +53,7 @@ id::RobotConstants ReadRobot(const Scenario& scenario) {
   return r;
 }
 
-std::vector<id::HumanParameters> ReadHumanModes(const Scenario& scenario) {
+std::vector<id::HumanParameters> ReadHumanModes(const ScenarioNode& scenario) {
   const YAML::Node modes = Require(scenario.root, "", "human_modes");
   if (!modes.IsSequence() || modes.size() == 0) {
     throw BadInput(scenario.name + ": human_modes: expected a non-empty list of {J_h, C_h, K_h}");
@@ -137,7 +138,7 @@ std::string Table(const id::IdentificationResult& result, const std::string& rob
   return os.str();
 }
 
-std::string ScenarioWithModes(const Scenario& scenario, const id::IdentificationResult& result) {
+std::string ScenarioWithModes(const ScenarioNode& scenario, const id::IdentificationResult& result) {
   YAML::Node root = YAML::Clone(scenario.root);
   YAML::Node modes(YAML::NodeType::Sequence);
   for (const auto& m : result.modes) {
@@ -180,7 +181,7 @@ void RunIdentify(const IdentifyArgs& args) {
   options.gap_factor = args.gap_factor;
   options.substeps = args.substeps;
   options.num_threads = args.threads;
-  const Scenario scenario = LoadScenario(args.scenario);
+  const ScenarioNode scenario = LoadScenarioNode(args.scenario);
   const id::RobotConstants robot = ReadRobot(scenario);
   options.num_modes = args.modes;
   if (options.num_modes == 0 && scenario.root["human_modes"] &&
@@ -216,7 +217,7 @@ struct SimulateArgs {
 };
 
 void RunSimulate(SimulateArgs args) {
-  const Scenario scenario = LoadScenario(args.scenario);
+  const ScenarioNode scenario = LoadScenarioNode(args.scenario);
   const id::RobotConstants robot = ReadRobot(scenario);
   const std::vector<id::HumanParameters> human = ReadHumanModes(scenario);
   const Eigen::MatrixXd transition =
@@ -261,7 +262,7 @@ void RegisterIdentifyCommand(CLI::App& app) {
       ->required();
   cmd->add_option("--scenario", args->scenario,
                   "scenario with robot: {J_plat, C_plat, jacobian} (default: the built-in " +
-                      std::string(id::kDefaultScenarioName) + ")");
+                      std::string(kDefaultScenarioName) + ")");
   cmd->add_option("--json", args->json, "write the estimates as JSON");
   cmd->add_option("--scenario-out", args->scenario_out,
                   "write the scenario with human_modes replaced by the estimates");
@@ -288,7 +289,7 @@ void RegisterSimulateCommand(CLI::App& app) {
   cmd->add_option("--log", args->log, "output CSV log")->required();
   cmd->add_option("--scenario", args->scenario,
                   "scenario with robot, human_modes, transition (default: the built-in " +
-                      std::string(id::kDefaultScenarioName) + ")");
+                      std::string(kDefaultScenarioName) + ")");
   cmd->add_option("--duration", o.duration, "logged time [s] (gaps excluded)")->capture_default_str();
   cmd->add_option("--sample-rate", args->sample_rate,
                   "[Hz] (default: 1/sample_time of the scenario, else 500)");

@@ -20,18 +20,3 @@ install(TARGETS mjls_identification EXPORT mjlsTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
-# The default robot constants of `mjls identify` come from the shipped scenario
-# scenarios/srpar_paper.yaml, embedded at build time (falling back to
-# scenarios/identification_example.yaml if that file is absent). The generated
-# header is for the command line; it is not installed.
-set(MJLS_IDENT_DEFAULT_SCENARIO ${PROJECT_SOURCE_DIR}/scenarios/srpar_paper.yaml)
-if(NOT EXISTS ${MJLS_IDENT_DEFAULT_SCENARIO})
-  set(MJLS_IDENT_DEFAULT_SCENARIO ${PROJECT_SOURCE_DIR}/scenarios/identification_example.yaml)
-endif()
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${MJLS_IDENT_DEFAULT_SCENARIO})
-file(READ ${MJLS_IDENT_DEFAULT_SCENARIO} MJLS_IDENT_DEFAULT_SCENARIO_TEXT)
-file(RELATIVE_PATH MJLS_IDENT_DEFAULT_SCENARIO_NAME ${PROJECT_SOURCE_DIR} ${MJLS_IDENT_DEFAULT_SCENARIO})
-configure_file(default_scenario.h.in
-  ${CMAKE_CURRENT_BINARY_DIR}/generated/mjls/identification/default_scenario.h @ONLY)
-target_include_directories(mjls_identification PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>)
