@@ -9,32 +9,19 @@
 #include "mjls/core/robustness.h"
 #include "mjls/core/srpar.h"
 #include "mjls/core/stability.h"
+#include "srpar_fixtures.h"
 
 namespace {
 
 using namespace mjls::core;
 
-RobotParameters Robot() {
-  RobotParameters r;
-  r.K_s = 2.0e5;
-  r.jacobian = 0.1;
-  r.J_plat = 0.05;
-  r.C_plat = 0.5;
-  r.J_m = 1.8e-5;
-  r.C_m = 1.0e-5;
-  r.J_p = 1.0e-6;
-  r.C_p = 0.0;
-  r.N_p = 1.0;
-  r.rho = 1256.6;
-  return r;
-}
+RobotParameters Robot() { return mjls::test::EstimatedRobot(); }
 
 struct Setup {
-  Eigen::MatrixXd P;
-  std::vector<HumanParameters> humans{{0.08, 5.0, 200.0}, {0.02, 0.5, 20.0}};
+  Eigen::MatrixXd P = mjls::test::PaperTransition();
+  std::vector<HumanParameters> humans = mjls::test::PaperHumans();
   std::vector<Eigen::MatrixXd> K, A;
-  Setup() : P(2, 2) {
-    P << 0.6, 0.4, 0.4, 0.6;
+  Setup() {
     const JumpLinearSystem sys = BuildSrparJumpSystem(Robot(), humans, MarkovChain(P), 0.002);
     const Eigen::MatrixXd Q = Eigen::Vector4d(1.0, 250.0, 1.0, 1e7).asDiagonal();
     const Eigen::MatrixXd R = Eigen::MatrixXd::Constant(1, 1, 0.5);

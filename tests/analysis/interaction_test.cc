@@ -7,31 +7,15 @@
 #include <gtest/gtest.h>
 
 #include "mjls/core/riccati.h"
+#include "srpar_fixtures.h"
 #include "test_utils.h"
 
 namespace mjls::core {
 namespace {
 
-RobotParameters Robot() {
-  RobotParameters r;
-  r.K_s = 2.0e5;
-  r.jacobian = 0.1;
-  r.J_plat = 0.05;
-  r.C_plat = 0.5;
-  r.J_m = 1.8e-5;
-  r.C_m = 1.0e-5;
-  r.J_p = 1.0e-6;
-  r.C_p = 0.0;
-  r.N_p = 1.0;
-  r.rho = 1256.6;
-  return r;
-}
-std::vector<HumanParameters> Humans() { return {{0.08, 5.0, 200.0}, {0.02, 0.5, 20.0}}; }
-Eigen::MatrixXd Transition() {
-  Eigen::MatrixXd P(2, 2);
-  P << 0.6, 0.4, 0.4, 0.6;
-  return P;
-}
+RobotParameters Robot() { return test::EstimatedRobot(); }
+std::vector<HumanParameters> Humans() { return test::PaperHumans(); }
+Eigen::MatrixXd Transition() { return test::PaperTransition(); }
 std::vector<Eigen::MatrixXd> Gains() {
   const JumpLinearSystem sys = BuildSrparJumpSystem(Robot(), Humans(), MarkovChain(Transition()), 0.002);
   const Eigen::MatrixXd Q = Eigen::Vector4d(1.0, 250.0, 1.0, 1e7).asDiagonal();

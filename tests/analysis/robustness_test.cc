@@ -10,6 +10,7 @@
 #include "mjls/core/riccati.h"
 #include "mjls/core/srpar.h"
 #include "mjls/core/stability.h"
+#include "srpar_fixtures.h"
 #include "test_utils.h"
 
 namespace mjls::core {
@@ -35,30 +36,9 @@ RobotParameters HandRobot() {
   return r;
 }
 
-// A ball-screw SEA of the paper's size (the estimates of srpar_paper.yaml at
-// the time of writing; fixed here so the tests do not move with calibration).
-RobotParameters PaperSizeRobot() {
-  RobotParameters r;
-  r.K_s = 2.0e5;
-  r.jacobian = 0.1;
-  r.J_plat = 0.05;
-  r.C_plat = 0.5;
-  r.J_m = 1.8e-5;
-  r.C_m = 1.0e-5;
-  r.J_p = 1.0e-6;
-  r.C_p = 0.0;
-  r.N_p = 1.0;
-  r.rho = 1256.6;
-  return r;
-}
-
-std::vector<HumanParameters> PaperHumans() { return {{0.08, 5.0, 200.0}, {0.02, 0.5, 20.0}}; }
-
-Eigen::MatrixXd PaperTransition() {
-  Eigen::MatrixXd P(2, 2);
-  P << 0.6, 0.4, 0.4, 0.6;
-  return P;
-}
+using test::PaperHumans;
+using test::PaperTransition;
+RobotParameters PaperSizeRobot() { return test::EstimatedRobot(); }
 
 std::vector<Eigen::MatrixXd> LqrGains(const RobotParameters& robot, int horizon = 2500) {
   const MarkovChain chain(PaperTransition());
