@@ -11,6 +11,7 @@
 #include "mjls/core/markov_chain.h"
 #include "mjls/core/riccati.h"
 #include "mjls/core/robust_regulator.h"
+#include "srpar_fixtures.h"
 #include "test_utils.h"
 
 namespace mjls::core {
@@ -19,23 +20,8 @@ namespace {
 constexpr double kTight = 1e-12;
 constexpr double kSampleTime = 0.002;
 
-// A plausible robot (the order of magnitude of scenarios/srpar_paper.yaml).
-RobotParameters Robot() {
-  RobotParameters r;
-  r.K_s = 2.0e5;
-  r.jacobian = 0.1;
-  r.J_plat = 0.05;
-  r.C_plat = 0.5;
-  r.J_m = 1.8e-5;
-  r.C_m = 1e-5;
-  r.J_p = 1e-6;
-  r.C_p = 1e-4;
-  r.N_p = 1.0;
-  r.rho = 1256.6;
-  return r;
-}
-
-std::vector<HumanParameters> Humans() { return {{0.08, 5.0, 200.0}, {0.02, 0.5, 20.0}}; }
+RobotParameters Robot() { return test::EstimatedRobot(); }
+std::vector<HumanParameters> Humans() { return test::PaperHumans(); }
 
 // The deviation [F_pert − F_nom, B_pert − B_nom] (4×5) of mode i of plant j,
 // drawn here independently of the implementation (same stream convention).
