@@ -51,7 +51,7 @@ void RunAnalyze(const AnalyzeArgs& args) {
   if (args.study_case != "variable" && args.study_case != "minimal")
     throw BadInput("--case: expected variable or minimal, got '" + args.study_case + "'");
   if (args.plants < 0) throw BadInput("--plants: expected an integer >= 1");
-  if (args.threads < 0) throw BadInput("--threads: expected an integer >= 1");
+  if (args.threads < 0) throw BadInput("--threads: expected an integer >= 1 (or 0: hardware concurrency)");
   Scenario sc = LoadScenario(args.scenario);
   core::ReferenceConversion reference = sc.impedance.reference;
   if (!args.reference.empty() && !core::FromString(args.reference, &reference))

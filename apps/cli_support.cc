@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <set>
 #include <sstream>
 #include <unistd.h>
 
@@ -133,8 +134,12 @@ Eigen::VectorXd ReadVector(const YAML::Node& node, const std::string& where) {
 void RejectUnknownKeys(const YAML::Node& node, const std::string& where,
                        const std::vector<std::string>& allowed) {
   if (!node.IsMap()) throw BadInput((where.empty() ? "file" : where) + ": expected a mapping");
+  std::set<std::string> seen;
   for (const auto& entry : node) {
     const std::string key = entry.first.as<std::string>();
+    // yaml-cpp keeps both entries of a repeated key and lookups see the first:
+    // refuse it rather than silently ignore the second value.
+    if (!seen.insert(key).second) throw BadInput(JoinKey(where, key) + ": duplicate key");
     bool known = false;
     for (const auto& a : allowed) known = known || a == key;
     if (!known) {

@@ -199,14 +199,17 @@ void RunIdentify(const IdentifyArgs& args) {
   const std::string scenario_text =
       args.scenario_out.empty() ? "" : ScenarioWithModes(scenario, result);
   std::cout << Table(result, scenario.name, options);
+  // The JSON records a failed fit too (exit 3); a scenario for analyze and
+  // reproduce is written only from finite estimates.
   if (!args.json.empty()) WriteFileAtomically(args.json, json);
-  if (!args.scenario_out.empty()) WriteFileAtomically(args.scenario_out, scenario_text);
   for (const auto& m : result.modes) {
     if (!std::isfinite(m.estimate.J_h) || !std::isfinite(m.estimate.C_h) ||
         !std::isfinite(m.estimate.K_h)) {
-      throw NumericalFailure("mode " + std::to_string(m.mode) + ": the fit gave non-finite estimates");
+      throw NumericalFailure("mode " + std::to_string(m.mode) + ": the fit gave non-finite estimates" +
+                             (args.scenario_out.empty() ? "" : "; --scenario-out not written"));
     }
   }
+  if (!args.scenario_out.empty()) WriteFileAtomically(args.scenario_out, scenario_text);
 }
 
 struct SimulateArgs {

@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -77,7 +78,8 @@ class TempDir {
     path_ = buffer.data();
   }
   ~TempDir() {
-    if (!path_.empty()) std::system(("rm -rf '" + path_ + "'").c_str());
+    std::error_code ignored;
+    if (!path_.empty()) std::filesystem::remove_all(path_, ignored);
   }
   const std::string& path() const { return path_; }
 
@@ -102,8 +104,11 @@ std::string PlantRadiiCsv(const core::RobustnessResult& r) {
   return os.str();
 }
 
-std::string HeatmapScript(const std::string& csv, const std::string& png, const std::string& title) {
+// Dots mark grid points where every plant is stable, with the study's tolerance.
+std::string HeatmapScript(const std::string& csv, const std::string& png, const std::string& title,
+                          double tolerance) {
   std::ostringstream g;
+  g.precision(17);
   g << "set terminal pngcairo size 1200,480 font ',10'\n"
     << "set output '" << png << "'\n"
     << "set datafile separator ','\n"
@@ -113,9 +118,9 @@ std::string HeatmapScript(const std::string& csv, const std::string& png, const 
     << "set palette defined (0 'dark-green', 0.5 'yellow', 1 'red')\n"
     << "set key off\nset autoscale fix\n"
     << "set title 'per-mode max_i r_{/Symbol s}(A_i) (paper eq. 19); dots: stable for every plant'\n"
-    << "plot '" << csv << "' skip 1 using 1:2:3 with image, '' skip 1 using 1:(($3 <= 1 + 1e-9) ? $2 : 1/0) with points pt 7 ps 0.4 lc 'black'\n"
+    << "plot '" << csv << "' skip 1 using 1:2:3 with image, '' skip 1 using 1:(($3 <= 1 + " << tolerance << ") ? $2 : 1/0) with points pt 7 ps 0.4 lc 'black'\n"
     << "set title 'mean-square r_{/Symbol s}(T); dots: stable for every plant'\n"
-    << "plot '" << csv << "' skip 1 using 1:2:4 with image, '' skip 1 using 1:(($4 < 1 - 1e-9) ? $2 : 1/0) with points pt 7 ps 0.4 lc 'black'\n"
+    << "plot '" << csv << "' skip 1 using 1:2:4 with image, '' skip 1 using 1:(($4 < 1 - " << tolerance << ") ? $2 : 1/0) with points pt 7 ps 0.4 lc 'black'\n"
     << "unset multiplot\n";
   return g.str();
 }
@@ -171,8 +176,10 @@ std::string InteractionScript(const std::string& csv, const std::string& png, co
 }
 
 void RunReproduce(const ReproduceArgs& args) {
-  if (args.threads < 0) throw BadInput("--threads: expected an integer >= 1");
+  if (args.threads < 0) throw BadInput("--threads: expected an integer >= 1 (or 0: hardware concurrency)");
   if (args.out.empty()) throw BadInput("--out: expected a directory");
+  if (std::filesystem::exists(args.out) && !std::filesystem::is_directory(args.out))
+    throw BadInput("--out: " + args.out + " exists and is not a directory");
   const Scenario sc = LoadScenario(args.scenario);
   const YAML::Node paper = YAML::Load(PaperResultsText());
   const bool figures = !args.no_figures;
@@ -270,14 +277,17 @@ void RunReproduce(const ReproduceArgs& args) {
         {"fig3a_lqr_minimal.png", PlantScatterScript("lqr_minimal_plants.csv", "fig3a_lqr_minimal.png",
                                                      "Fig. 3(a): LQR-DMJLS, minimal impedance (K_v = B_v = 0)")},
         {"fig3b_lqr_variable.png", HeatmapScript("lqr_variable_grid.csv", "fig3b_lqr_variable.png",
-                                                 "Fig. 3(b): LQR-DMJLS, variable impedance, worst over plants (" + ref + " reference)")},
+                                                 "Fig. 3(b): LQR-DMJLS, variable impedance, worst over plants (" + ref + " reference)",
+                                                 sc.robustness.tolerance)},
         {"fig3b_lqr_variable_" + other_name + ".png",
          HeatmapScript("lqr_variable_" + other_name + "_grid.csv", "fig3b_lqr_variable_" + other_name + ".png",
-                       "LQR-DMJLS, variable impedance, worst over plants (" + other_name + " reference)")},
+                       "LQR-DMJLS, variable impedance, worst over plants (" + other_name + " reference)",
+                       sc.robustness.tolerance)},
         {"fig4a_rr_minimal.png", PlantScatterScript("rr_minimal_plants.csv", "fig4a_rr_minimal.png",
                                                     "Fig. 4(a): RR-DMJLS, minimal impedance (K_v = B_v = 0)")},
         {"fig4b_rr_variable.png", HeatmapScript("rr_variable_grid.csv", "fig4b_rr_variable.png",
-                                                "Fig. 4(b): RR-DMJLS, variable impedance, worst over plants (" + ref + " reference)")},
+                                                "Fig. 4(b): RR-DMJLS, variable impedance, worst over plants (" + ref + " reference)",
+                                                 sc.robustness.tolerance)},
         {"radius_histograms.png",
          HistogramScript({{"lqr_minimal_histogram.csv", "LQR-DMJLS, minimal impedance"},
                           {"lqr_variable_histogram.csv", "LQR-DMJLS, variable impedance"},

@@ -23,7 +23,8 @@ namespace {
 
 double ReadPositive(const YAML::Node& node, const std::string& where) {
   const double v = ReadDouble(node, where);
-  if (!(v > 0.0) || std::isnan(v)) throw BadInput(where + ": expected a positive number, got " + node.Scalar());
+  if (!(v > 0.0) || !std::isfinite(v))
+    throw BadInput(where + ": expected a positive finite number, got " + node.Scalar());
   return v;
 }
 double ReadFinite(const YAML::Node& node, const std::string& where) {
@@ -78,6 +79,8 @@ core::HumanRelativeStd ReadRelativeStd(const YAML::Node& node, const std::string
   r.J_h = ReadNonNegative(Require(node, where, "J_h"), where + ".J_h");
   r.C_h = ReadNonNegative(Require(node, where, "C_h"), where + ".C_h");
   r.K_h = ReadNonNegative(Require(node, where, "K_h"), where + ".K_h");
+  for (double v : {r.J_h, r.C_h, r.K_h})
+    if (v > 10.0) throw BadInput(where + ": expected relative standard deviations in [0, 10]");
   return r;
 }
 
@@ -138,7 +141,6 @@ Scenario ParseScenario(const YAML::Node& root) {
                                "impedance", "robustness", "simulation"});
   Scenario sc;
   sc.sample_time = ReadPositive(Require(root, "", "sample_time"), "sample_time");
-  if (!std::isfinite(sc.sample_time)) throw BadInput("sample_time: expected a finite number");
   sc.robot = ParseRobot(Require(root, "", "robot"));
 
   // transition first: it fixes the number of modes.
@@ -167,9 +169,9 @@ Scenario ParseScenario(const YAML::Node& root) {
   {  // rr
     const YAML::Node n = Require(root, "", "rr");
     RejectUnknownKeys(n, "rr", {"mu", "alpha", "uncertainty", "bound"});
-    sc.rr.mu = ReadPositive(Require(n, "rr", "mu"), "rr.mu");
+    sc.rr.mu = ReadDouble(Require(n, "rr", "mu"), "rr.mu");  // .inf: the exact limit
+    if (!(sc.rr.mu > 0.0)) throw BadInput("rr.mu: expected a positive number or .inf, got " + n["mu"].Scalar());
     sc.rr.alpha = ReadPositive(Require(n, "rr", "alpha"), "rr.alpha");
-    if (!std::isfinite(sc.rr.alpha)) throw BadInput("rr.alpha: expected a finite number");
     const YAML::Node u = Require(n, "rr", "uncertainty");
     if (u.IsScalar()) {
       if (u.Scalar() != "derived")
@@ -250,6 +252,11 @@ Scenario ParseScenario(const YAML::Node& root) {
       if (v < 1) throw BadInput(grid_error + ", got " + g[k].Scalar());
       sc.robustness.grid[k] = v;
     }
+    const double tests = static_cast<double>(sc.robustness.plants_per_mode) * sc.robustness.grid[0] *
+                         sc.robustness.grid[1];
+    if (tests > 1e8)
+      throw BadInput("robustness: plants_per_mode x grid = " + std::to_string(tests) +
+                     " tests, expected at most 1e8 (memory: two radii per test)");
     sc.robustness.seed = ReadSeed(Require(n, "robustness", "seed"), "robustness.seed");
     if (n["tolerance"]) {
       sc.robustness.tolerance = ReadNonNegative(n["tolerance"], "robustness.tolerance");

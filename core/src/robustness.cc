@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <stdexcept>
 #include <thread>
@@ -29,8 +30,14 @@ bool RobustnessOptions::IsValid(std::string* why) const {
     if (!std::isfinite(v)) return fail("K_v, B_v, epsilon: expected finite numbers");
   if (K_v_min > K_v_max) return fail("K_v: expected [lo, hi] with lo <= hi");
   if (B_v_min > B_v_max) return fail("B_v: expected [lo, hi] with lo <= hi");
+  // A spread beyond 10× the mean is not a perturbation study (and overflows
+  // the draws for extreme values).
   for (double v : {relative_std.J_h, relative_std.C_h, relative_std.K_h})
-    if (!(v >= 0.0) || !std::isfinite(v)) return fail("relative_std: expected numbers >= 0");
+    if (!(v >= 0.0) || !(v <= 10.0)) return fail("relative_std: expected numbers in [0, 10]");
+  // Every test keeps two radii: bound the memory (1e8 tests = 1.6 GB).
+  if (static_cast<double>(plants) * grid_K * grid_B > 1e8)
+    return fail("plants x grid: expected at most 1e8 tests, got " +
+                std::to_string(static_cast<double>(plants) * grid_K * grid_B));
   if (!(tolerance >= 0.0) || !(tolerance < 1.0)) return fail("tolerance: expected a number in [0, 1)");
   if (threads < 1) return fail("threads: expected an integer >= 1, got " + std::to_string(threads));
   return true;
@@ -255,13 +262,25 @@ RobustnessResult RunRobustnessStudy(const RobustnessProblem& problem,
     // Static contiguous split of the plants; every test is written to its own
     // slot, and all reductions happen below in index order, so the result is
     // bit-identical for any thread count.
+    // An exception in a worker (e.g. a perturbed plant that fails
+    // validation) is carried to this thread and rethrown after the join, so a
+    // study never terminates the process and reports as with one thread.
     std::vector<std::thread> pool;
+    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
     for (int k = 0; k < threads; ++k) {
       const int begin = static_cast<int>(static_cast<long long>(options.plants) * k / threads);
       const int end = static_cast<int>(static_cast<long long>(options.plants) * (k + 1) / threads);
-      pool.emplace_back([&worker, begin, end] { worker.Dispatch(begin, end); });
+      pool.emplace_back([&worker, &errors, k, begin, end] {
+        try {
+          worker.Dispatch(begin, end);
+        } catch (...) {
+          errors[static_cast<std::size_t>(k)] = std::current_exception();
+        }
+      });
     }
     for (auto& t : pool) t.join();
+    for (const auto& error : errors)
+      if (error) std::rethrow_exception(error);
   }
 
   // Reductions in test order.

@@ -127,7 +127,9 @@ HumanParameters PerturbHuman(const HumanParameters& nominal, const HumanRelative
   // A fresh distribution per parameter, so no cached normal carries over
   // from one plant's draws to the next.
   auto draw = [&stream](double mean, double rel, bool strictly_positive) {
-    std::normal_distribution<double> normal(mean, std::abs(rel * mean));
+    const double sigma = std::abs(rel * mean);
+    if (!(sigma > 0.0)) return mean;  // no spread (std::normal_distribution needs σ > 0)
+    std::normal_distribution<double> normal(mean, sigma);
     for (;;) {
       const double value = normal(stream);
       if (strictly_positive ? value > 0.0 : value >= 0.0) return value;

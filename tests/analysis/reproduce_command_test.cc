@@ -59,6 +59,11 @@ TEST(ReproduceCommand, BadScenariosExit2NamingTheKeyAndWriteNothing) {
       {"negative_inertia", "robot.J_plat: expected a positive number", [](YAML::Node& r) { r["robot"]["J_plat"] = -0.05; }},
       {"non_stochastic", "transition", [](YAML::Node& r) { r["transition"] = YAML::Load("[[0.6, 0.6], [0.4, 0.6]]"); }},
       {"empty_grid", "robustness.grid: expected two integers >= 1", [](YAML::Node& r) { r["robustness"]["grid"] = YAML::Load("[]"); }},
+      {"huge_spread", "robustness.relative_std: expected relative standard deviations in [0, 10]",
+       [](YAML::Node& r) { r["robustness"]["relative_std"]["K_h"] = 1e308; }},
+      {"too_many_tests", "expected at most 1e8",
+       [](YAML::Node& r) { r["robustness"]["grid"] = YAML::Load("[100000, 100000]"); }},
+      {"infinite_weight", "lqr.R: expected a positive finite number", [](YAML::Node& r) { r["lqr"]["R"] = ".inf"; }},
   };
   for (const auto& c : cases) {
     YAML::Node root = Small();
@@ -78,6 +83,16 @@ TEST(ReproduceCommand, BadScenariosExit2NamingTheKeyAndWriteNothing) {
   const test::CommandResult g = test::RunMjls("analyze --grid 3 --plants 2");
   EXPECT_EQ(g.exit_code, 2) << g.output;
   EXPECT_NE(g.output.find("--grid"), std::string::npos) << g.output;
+  // Overrides on the command line are bounded like the file's values.
+  const test::CommandResult big = test::RunMjls("analyze --grid 10000,10000 --plants 1000");
+  EXPECT_EQ(big.exit_code, 2) << big.output;
+  EXPECT_NE(big.output.find("at most 1e8"), std::string::npos) << big.output;
+  // --out naming a file is refused before anything is computed.
+  const std::string file = dir + "/a_file";
+  std::ofstream(file) << "x\n";
+  const test::CommandResult o = test::RunMjls("reproduce --quiet --out '" + file + "'");
+  EXPECT_EQ(o.exit_code, 2) << o.output;
+  EXPECT_NE(o.output.find("is not a directory"), std::string::npos) << o.output;
 }
 
 TEST(AnalyzeCommand, WritesJsonAndCsvWithBothCriteria) {

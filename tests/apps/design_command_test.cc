@@ -155,6 +155,7 @@ TEST_F(DesignCommandTest, MalformedFilesExitTwoWithoutOutput) {
       {"bad_mu", "mu: .inf", "mu: -3", "robust.mu: expected a positive number"},
       {"bad_terminal", "terminal: 1e10", "terminal: -1", "terminal: expected a finite number >= 0"},
       {"bad_yaml", "transition: [[0.9, 0.1], [0.2, 0.8]]", "transition: [[0.9, 0.1], [0.2, 0.8]", "not valid YAML"},
+      {"duplicate_key", "horizon: 1e5", "horizon: 1e5\nhorizon: 10", "horizon: duplicate key"},
   };
   for (const BadCase& c : cases) {
     std::string text = kScalar;
