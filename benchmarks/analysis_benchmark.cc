@@ -46,11 +46,6 @@ void BM_MeanSquareRadius(benchmark::State& state) {
 }
 BENCHMARK(BM_MeanSquareRadius);
 
-void BM_MeanSquareWorkspace(benchmark::State& state) {
-  MeanSquareWorkspace w;
-  for (auto _ : state) benchmark::DoNotOptimize(w.Radius(S().P, S().A));
-}
-BENCHMARK(BM_MeanSquareWorkspace);
 
 void BM_PerModeRadius(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(std::max(SpectralRadius(S().A[0]), SpectralRadius(S().A[1])));

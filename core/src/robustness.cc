@@ -9,6 +9,8 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "second_moment.h"
+
 namespace mjls::core {
 
 RobustnessOptions RobustnessOptions::MinimalImpedance(const RobustnessOptions& base) {
@@ -67,41 +69,6 @@ std::vector<HumanParameters> PerturbedPlant(const std::vector<HumanParameters>& 
   return humans;
 }
 
-double MeanSquareWorkspace::Radius(const Eigen::MatrixXd& transition,
-                                   const std::vector<Eigen::MatrixXd>& A) {
-  const Eigen::Index s = static_cast<Eigen::Index>(A.size());
-  const Eigen::Index n = A[0].rows();
-  const Eigen::Index d = n * (n + 1) / 2;
-  for (const auto& Ai : A)
-    if (!Ai.allFinite()) return std::numeric_limits<double>::infinity();
-  if (T_.rows() != s * d) {
-    T_.resize(s * d, s * d);
-    Y_.resize(d, 1);
-    eig_ = Eigen::EigenSolver<Eigen::MatrixXd>(s * d);
-  }
-  // Column (i, ab) of 𝒯 restricted to symmetric tuples: the coordinates
-  // Y(r, c), r ≤ c, of A_i E_ab A_iᵀ with E_ab = e_a e_bᵀ + e_b e_aᵀ (a < b)
-  // or e_a e_aᵀ, i.e. Y(r, c) = A(r,a)A(c,b) + A(r,b)A(c,a) (a < b),
-  // A(r,a)A(c,a) (a = b); block (j, i) is p_ij times that (as MeanSquareRadius).
-  for (Eigen::Index i = 0; i < s; ++i) {
-    const Eigen::MatrixXd& M = A[i];
-    Eigen::Index column = 0;
-    for (Eigen::Index a = 0; a < n; ++a) {
-      for (Eigen::Index b = a; b < n; ++b, ++column) {
-        Eigen::Index k = 0;
-        for (Eigen::Index r = 0; r < n; ++r)
-          for (Eigen::Index c = r; c < n; ++c, ++k)
-            Y_(k, 0) = a == b ? M(r, a) * M(c, a) : M(r, a) * M(c, b) + M(r, b) * M(c, a);
-        for (Eigen::Index j = 0; j < s; ++j)
-          T_.block(j * d, i * d + column, d, 1) = transition(i, j) * Y_;
-      }
-    }
-  }
-  eig_.compute(T_, /*computeEigenvectors=*/false);
-  if (eig_.info() != Eigen::Success) return std::numeric_limits<double>::quiet_NaN();
-  return eig_.eigenvalues().cwiseAbs().maxCoeff();
-}
-
 namespace {
 
 void CheckProblem(const RobustnessProblem& p) {
@@ -140,29 +107,11 @@ struct Kernel {
     return eig_n.eigenvalues().cwiseAbs().maxCoeff();
   }
 
-  // r_σ(𝒯) on the symmetric subspace, as MeanSquareWorkspace::Radius.
+  // r_σ(𝒯) on the symmetric subspace, as core::MeanSquareRadius.
   double MssRadius(const Eigen::MatrixXd& P, const std::vector<MatN>& A) {
-    const Eigen::Index s = static_cast<Eigen::Index>(A.size());
-    const Eigen::Index n = A[0].rows();
-    const Eigen::Index d = n * (n + 1) / 2;
     for (const auto& Ai : A)
       if (!Ai.allFinite()) return std::numeric_limits<double>::infinity();
-    T.resize(s * d, s * d);
-    for (Eigen::Index i = 0; i < s; ++i) {
-      const MatN& M = A[i];
-      Eigen::Index column = 0;
-      for (Eigen::Index a = 0; a < n; ++a) {
-        for (Eigen::Index b = a; b < n; ++b, ++column) {
-          Eigen::Index k = 0;
-          for (Eigen::Index r = 0; r < n; ++r) {
-            for (Eigen::Index c = r; c < n; ++c, ++k) {
-              const double y = a == b ? M(r, a) * M(c, a) : M(r, a) * M(c, b) + M(r, b) * M(c, a);
-              for (Eigen::Index j = 0; j < s; ++j) T(j * d + k, i * d + column) = P(i, j) * y;
-            }
-          }
-        }
-      }
-    }
+    internal::SymmetricSecondMomentOperator(P, A, &T);
     eig_d.compute(T, false);
     if (eig_d.info() != Eigen::Success) return std::numeric_limits<double>::quiet_NaN();
     return eig_d.eigenvalues().cwiseAbs().maxCoeff();

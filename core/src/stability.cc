@@ -6,6 +6,8 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 
+#include "second_moment.h"
+
 namespace mjls::core {
 namespace {
 
@@ -59,32 +61,13 @@ Eigen::MatrixXd SecondMomentOperator(const MarkovChain& chain,
 
 double MeanSquareRadius(const MarkovChain& chain, const std::vector<Eigen::MatrixXd>& A) {
   CheckModes(chain, A);
-  const int s = chain.num_modes();
-  const Eigen::Index n = A[0].rows();
   for (const auto& Ai : A)
     if (!Ai.allFinite()) return std::numeric_limits<double>::infinity();
   // 𝒯 maps symmetric tuples to symmetric tuples and is positive on the PSD
   // cone, so its spectral radius is an eigenvalue with a PSD eigenvector
   // (Krein–Rutman): restricting to the symmetric subspace loses nothing.
-  // Basis: E_ab = e_a e_bᵀ + e_b e_aᵀ (a < b), e_a e_aᵀ; the coordinate of a
-  // symmetric Y on E_ab is Y(a, b) with a ≤ b.
-  const Eigen::Index d = n * (n + 1) / 2;
-  Eigen::MatrixXd T = Eigen::MatrixXd::Zero(s * d, s * d);
-  for (int i = 0; i < s; ++i) {
-    Eigen::Index column = 0;
-    for (Eigen::Index a = 0; a < n; ++a) {
-      for (Eigen::Index b = a; b < n; ++b, ++column) {
-        // A E_ab Aᵀ = A_a A_bᵀ + A_b A_aᵀ (columns of A), halved when a = b.
-        Eigen::MatrixXd Y = A[i].col(a) * A[i].col(b).transpose();
-        if (a != b) Y += Y.transpose().eval();
-        Eigen::VectorXd coords(d);
-        Eigen::Index k = 0;
-        for (Eigen::Index r = 0; r < n; ++r)
-          for (Eigen::Index c = r; c < n; ++c) coords(k++) = Y(r, c);
-        for (int j = 0; j < s; ++j) T.block(j * d, i * d + column, d, 1) = chain.p(i, j) * coords;
-      }
-    }
-  }
+  Eigen::MatrixXd T;
+  internal::SymmetricSecondMomentOperator(chain.transition(), A, &T);
   return SpectralRadius(T);
 }
 

@@ -263,15 +263,5 @@ TEST(RobustnessStudy, RejectsInvalidInput) {
   EXPECT_THROW((void)RunRobustnessStudy(p, SmallOptions()), std::invalid_argument);
 }
 
-TEST(MeanSquareWorkspace, MatchesCoreMeanSquareRadius) {
-  const MarkovChain chain(PaperTransition());
-  std::vector<Eigen::MatrixXd> A = {Eigen::MatrixXd::Random(4, 4) * 0.6, Eigen::MatrixXd::Random(4, 4) * 0.6};
-  MeanSquareWorkspace w;
-  for (int k = 0; k < 3; ++k) {
-    EXPECT_NEAR(w.Radius(chain.transition(), A), MeanSquareRadius(chain, A), 1e-12);
-    A[0] *= 1.3;
-  }
-}
-
 }  // namespace
 }  // namespace mjls::core

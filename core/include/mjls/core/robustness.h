@@ -108,18 +108,4 @@ std::vector<HumanParameters> PerturbedPlant(const std::vector<HumanParameters>& 
 [[nodiscard]] RobustnessResult RunRobustnessStudy(const RobustnessProblem& problem,
                                                   const RobustnessOptions& options);
 
-/// Workspace of the per-test kernel, one per thread: r_σ(𝒯) for s modes of
-/// size n on the symmetric subspace (s·n(n+1)/2 square), without allocation
-/// after the first call.
-class MeanSquareWorkspace {
- public:
-  /// Same value as core::MeanSquareRadius(chain, A).
-  double Radius(const Eigen::MatrixXd& transition, const std::vector<Eigen::MatrixXd>& A);
-
- private:
-  Eigen::MatrixXd T_;
-  Eigen::MatrixXd Y_;
-  Eigen::EigenSolver<Eigen::MatrixXd> eig_;
-};
-
 }  // namespace mjls::core
