@@ -146,8 +146,9 @@ nlohmann::json RobotJson(const core::RobotParameters& r) {
 
 // The μ study: RR-DMJLS gains on the derived uncertainty for each μ.
 nlohmann::json MuSweep(const Scenario& sc, const std::vector<double>& mus, std::ostream& os) {
+  // The scenario's `rr.bound:` options (or their defaults), as `reproduce` uses them.
   const std::vector<core::ModeUncertaintyReport> reports = core::DeriveSrparUncertaintyReport(
-      sc.robot, sc.human_modes, sc.robustness.relative_std, sc.sample_time);
+      sc.robot, sc.human_modes, sc.robustness.relative_std, sc.sample_time, sc.rr.bound);
   std::vector<core::ModeUncertainty> uncertainty;
   for (const auto& r : reports) uncertainty.push_back(r.uncertainty);
   const core::MarkovChain chain(sc.transition);
@@ -170,7 +171,8 @@ nlohmann::json MuSweep(const Scenario& sc, const std::vector<double>& mus, std::
 
   nlohmann::json out;
   nlohmann::json unc = nlohmann::json::array();
-  os << "\nDerived uncertainty (core::DeriveSrparUncertainty, default options: ours, not the paper's Table 4)\n";
+  os << "\nDerived uncertainty (core::DeriveSrparUncertainty with the scenario's rr.bound options: ours, not the "
+        "paper's Table 4)\n";
   for (std::size_t i = 0; i < reports.size(); ++i) {
     const auto& r = reports[i];
     os << "  mode " << i + 1 << ": gamma = " << Sci(r.gamma) << ", covered = " << r.covered

@@ -184,10 +184,13 @@ std::string ReproduceReportMarkdown(const ReproduceData& d, const YAML::Node& pa
       d.lqr.variable_other,
       other == core::ReferenceConversion::kTorque
           ? "torque reference: the impedance feedback is multiplied by 𝒥 = " + Format(sc.robot.jacobian) +
-                " relative to force (weaker, hence more often stable); " + grid_note
+                " relative to force (" + (sc.robot.jacobian < 1.0 ? "weaker" : "stronger") + " feedback); " + grid_note
           : grid_note);
-  const bool rr_unstable_nominal = d.nominal_radius[1].empty() ? false
-                                  : *std::max_element(d.nominal_radius[1].begin(), d.nominal_radius[1].end()) > 1.0 + 1e-6;
+  const bool rr_unstable_nominal =
+      !d.nominal_radius[1].empty() &&
+      !core::Assess(*std::max_element(d.nominal_radius[1].begin(), d.nominal_radius[1].end()),
+                    core::StabilityCriterion::kPerMode, sc.robustness.tolerance)
+           .stable;
   const std::string rr_note = rr_unstable_nominal
       ? "our RR gains (from our uncertainty bound, not Table 4; Section 2) already fail on the nominal plant"
       : "our RR uncertainty and μ are not the paper's Table 4";
@@ -292,11 +295,12 @@ std::string ReproduceReportMarkdown(const ReproduceData& d, const YAML::Node& pa
         "test with LQR-DMJLS (independent of our RR uncertainty) K_r = "
      << Format(primary == core::ReferenceConversion::kForce ? d.interaction_lqr.K_r : d.interaction_lqr_other.K_r, 5)
      << " with force versus " << Format(primary == core::ReferenceConversion::kForce ? d.interaction_lqr_other.K_r : d.interaction_lqr.K_r, 5)
-     << " with torque (paper 49.47 for K_v = 50). LQR-DMJLS variable-impedance per-mode stable fraction: force "
+     << " with torque (paper " << Format(paper["interaction_test"]["K_r"].as<double>()) << " for K_v = "
+     << Format(paper["interaction_test"]["K_v"].as<double>()) << "). LQR-DMJLS variable-impedance per-mode stable fraction: force "
      << Pct(primary == core::ReferenceConversion::kForce ? d.lqr.variable.per_mode_stable_fraction : d.lqr.variable_other.per_mode_stable_fraction)
      << ", torque "
      << Pct(primary == core::ReferenceConversion::kForce ? d.lqr.variable_other.per_mode_stable_fraction : d.lqr.variable.per_mode_stable_fraction)
-     << " (paper 49.16 %).\n\n";
+     << " (paper " << Pct(paper["robustness"]["stable_fraction"]["lqr_variable_impedance"].as<double>()) << ").\n\n";
 
   md << "## 7. Not available in the paper's text\n\n";
   for (const auto& u : paper["unknown_here"]) md << "- " << u.as<std::string>() << "\n";

@@ -10,13 +10,7 @@
 
 #include "cli_support.h"
 #include "mjls/core/markov_chain.h"
-
-#if __has_include("mjls/core/uncertainty_bound.h")
 #include "mjls/core/uncertainty_bound.h"
-#define MJLS_HAVE_UNCERTAINTY_BOUND 1
-#else
-#define MJLS_HAVE_UNCERTAINTY_BOUND 0
-#endif
 
 namespace mjls::apps {
 namespace {
@@ -201,23 +195,15 @@ Scenario ParseScenario(const YAML::Node& root) {
       const YAML::Node b = n["bound"];
       RejectUnknownKeys(b, "rr.bound", {"samples", "coverage", "inflation", "rank_H", "rank_E", "seed"});
       sc.rr.has_bound = true;
-      if (b["samples"]) sc.rr.bound_samples = ReadInt(b["samples"], "rr.bound.samples");
-      if (b["coverage"]) sc.rr.bound_coverage = ReadFinite(b["coverage"], "rr.bound.coverage");
-      if (b["inflation"]) sc.rr.bound_inflation = ReadFinite(b["inflation"], "rr.bound.inflation");
-      if (b["rank_H"]) sc.rr.bound_rank_H = ReadInt(b["rank_H"], "rr.bound.rank_H");
-      if (b["rank_E"]) sc.rr.bound_rank_E = ReadInt(b["rank_E"], "rr.bound.rank_E");
-      if (b["seed"]) sc.rr.bound_seed = ReadSeed(b["seed"], "rr.bound.seed");
-#if MJLS_HAVE_UNCERTAINTY_BOUND
-      core::UncertaintyBoundOptions o;
-      o.samples = sc.rr.bound_samples;
-      o.coverage = sc.rr.bound_coverage;
-      o.inflation = sc.rr.bound_inflation;
-      o.rank_H = sc.rr.bound_rank_H;
-      o.rank_E = sc.rr.bound_rank_E;
-      o.seed = sc.rr.bound_seed;
+      core::UncertaintyBoundOptions& o = sc.rr.bound;
+      if (b["samples"]) o.samples = ReadInt(b["samples"], "rr.bound.samples");
+      if (b["coverage"]) o.coverage = ReadFinite(b["coverage"], "rr.bound.coverage");
+      if (b["inflation"]) o.inflation = ReadFinite(b["inflation"], "rr.bound.inflation");
+      if (b["rank_H"]) o.rank_H = ReadInt(b["rank_H"], "rr.bound.rank_H");
+      if (b["rank_E"]) o.rank_E = ReadInt(b["rank_E"], "rr.bound.rank_E");
+      if (b["seed"]) o.seed = ReadSeed(b["seed"], "rr.bound.seed");
       std::string why;
-      if (!o.IsValid(&why)) throw BadInput("rr.bound: " + why);
-#endif
+      if (!o.IsValid(&why)) throw BadInput("rr.bound." + why);
     }
   }
   {  // impedance
@@ -391,10 +377,10 @@ std::string EmitScenario(const Scenario& sc) {
     out << "derived";
     if (sc.rr.has_bound) {
       out << YAML::Key << "bound" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "samples"
-          << YAML::Value << sc.rr.bound_samples << YAML::Key << "coverage" << YAML::Value << sc.rr.bound_coverage
-          << YAML::Key << "inflation" << YAML::Value << sc.rr.bound_inflation << YAML::Key << "rank_H"
-          << YAML::Value << sc.rr.bound_rank_H << YAML::Key << "rank_E" << YAML::Value << sc.rr.bound_rank_E
-          << YAML::Key << "seed" << YAML::Value << std::to_string(sc.rr.bound_seed) << YAML::EndMap;
+          << YAML::Value << sc.rr.bound.samples << YAML::Key << "coverage" << YAML::Value << sc.rr.bound.coverage
+          << YAML::Key << "inflation" << YAML::Value << sc.rr.bound.inflation << YAML::Key << "rank_H"
+          << YAML::Value << sc.rr.bound.rank_H << YAML::Key << "rank_E" << YAML::Value << sc.rr.bound.rank_E
+          << YAML::Key << "seed" << YAML::Value << std::to_string(sc.rr.bound.seed) << YAML::EndMap;
     }
   } else {
     out << YAML::BeginSeq;
@@ -449,22 +435,9 @@ std::string EmitScenario(const Scenario& sc) {
 
 std::vector<core::ModeUncertainty> ResolveUncertainty(const Scenario& sc) {
   if (!sc.rr.derived) return sc.rr.matrices;
-#if MJLS_HAVE_UNCERTAINTY_BOUND
-  core::UncertaintyBoundOptions o;  // documented defaults unless `rr.bound:` overrides
-  if (sc.rr.has_bound) {
-    o.samples = sc.rr.bound_samples;
-    o.coverage = sc.rr.bound_coverage;
-    o.inflation = sc.rr.bound_inflation;
-    o.rank_H = sc.rr.bound_rank_H;
-    o.rank_E = sc.rr.bound_rank_E;
-    o.seed = sc.rr.bound_seed;
-  }
-  return core::DeriveSrparUncertainty(sc.robot, sc.human_modes, sc.robustness.relative_std, sc.sample_time, o);
-#else
-  throw BadInput(
-      "rr.uncertainty: `derived` needs core::DeriveSrparUncertainty, which this build does not have; "
-      "give explicit per-mode {H, E_F, E_B} matrices");
-#endif
+  // sc.rr.bound: the documented defaults unless `rr.bound:` overrides them.
+  return core::DeriveSrparUncertainty(sc.robot, sc.human_modes, sc.robustness.relative_std, sc.sample_time,
+                                      sc.rr.bound);
 }
 
 core::JumpLinearSystem NominalSystem(const Scenario& sc, bool with_uncertainty) {

@@ -17,6 +17,7 @@
 #include "mjls/core/robust_regulator.h"
 #include "mjls/core/robustness.h"
 #include "mjls/core/srpar.h"
+#include "mjls/core/uncertainty_bound.h"
 #include "mjls/core/types.h"
 
 namespace mjls::apps {
@@ -37,9 +38,7 @@ struct RrScenario {
   /// Optional `rr.bound:` options of the derivation (UncertaintyBoundOptions
   /// fields; absent = its documented defaults). Only with `derived`.
   bool has_bound = false;
-  int bound_samples = 2000, bound_rank_H = 1, bound_rank_E = 1;
-  double bound_coverage = 1.0, bound_inflation = 1.0;
-  std::uint64_t bound_seed = 20230;
+  core::UncertaintyBoundOptions bound;
 };
 
 struct RobustnessScenario {

@@ -61,26 +61,18 @@ double SpectralNorm(const Eigen::MatrixXd& M) {
 }  // namespace
 
 bool UncertaintyBoundOptions::IsValid(std::string* why) const {
-  if (samples < 1) {
-    *why = "uncertainty.samples: expected at least 1, got " + std::to_string(samples);
+  auto fail = [why](const std::string& message) {
+    if (why != nullptr) *why = message;
     return false;
-  }
-  if (!(coverage > 0.0) || !(coverage <= 1.0)) {
-    *why = "uncertainty.coverage: expected a number in (0, 1], got " + std::to_string(coverage);
-    return false;
-  }
-  if (!(inflation >= 1.0) || !std::isfinite(inflation)) {
-    *why = "uncertainty.inflation: expected a finite number >= 1, got " + std::to_string(inflation);
-    return false;
-  }
-  if (rank_H < 1 || rank_H > kUncertainRows) {
-    *why = "uncertainty.rank_H: expected 1..3, got " + std::to_string(rank_H);
-    return false;
-  }
-  if (rank_E < 1 || rank_E > 5) {
-    *why = "uncertainty.rank_E: expected 1..5, got " + std::to_string(rank_E);
-    return false;
-  }
+  };
+  if (samples < 1) return fail("samples: expected at least 1, got " + std::to_string(samples));
+  if (!(coverage > 0.0) || !(coverage <= 1.0))
+    return fail("coverage: expected a number in (0, 1], got " + std::to_string(coverage));
+  if (!(inflation >= 1.0) || !std::isfinite(inflation))
+    return fail("inflation: expected a finite number >= 1, got " + std::to_string(inflation));
+  if (rank_H < 1 || rank_H > kUncertainRows)
+    return fail("rank_H: expected 1..3, got " + std::to_string(rank_H));
+  if (rank_E < 1 || rank_E > 5) return fail("rank_E: expected 1..5, got " + std::to_string(rank_E));
   return true;
 }
 

@@ -66,8 +66,8 @@ TEST(Scenario, EmitRoundTripsAtFullPrecision) {
   const Scenario c = ParseScenario(with_bound);
   const Scenario d = ParseScenario(YAML::Load(EmitScenario(c)));
   EXPECT_TRUE(d.rr.has_bound);
-  EXPECT_EQ(d.rr.bound_rank_E, 3);
-  EXPECT_EQ(d.rr.bound_coverage, 0.99);
+  EXPECT_EQ(d.rr.bound.rank_E, 3);
+  EXPECT_EQ(d.rr.bound.coverage, 0.99);
 }
 
 TEST(Scenario, ErrorsNameTheKey) {
