@@ -12,22 +12,12 @@
 #include "mjls/core/riccati.h"
 #include "mjls/core/robust_regulator.h"
 #include "mjls/core/stability.h"
+#include "cross_check_problem.h"
 
 namespace mjls::core {
 namespace {
 
-// The DESIGN.md cross-check problem (n = 3, m = 1, two modes).
-JumpLinearSystem CrossCheckSystem() {
-  Eigen::MatrixXd P(2, 2);
-  P << 0.6, 0.4, 0.4, 0.6;
-  Eigen::MatrixXd F1(3, 3), F2(3, 3), B1(3, 1), B2(3, 1);
-  F1 << 0.9, 0.1, 0, 0, 0.8, 0.2, 0.1, 0, 1.01;
-  F2 << 1.02, 0, 0.1, 0.1, 0.7, 0, 0, 0.2, 0.95;
-  B1 << 0, 0.5, 1;
-  B2 << 0.3, 0, 1;
-  ModeUncertainty u{Eigen::Vector3d(0, 0, 1), Eigen::RowVector3d(0, 0, 0.05), Eigen::MatrixXd::Constant(1, 1, 0.1)};
-  return JumpLinearSystem(MarkovChain(P), {F1, F2}, {B1, B2}, {u, u});
-}
+using test::CrossCheckSystem;
 
 QuadraticWeights UnitWeights(int s, int n, int m) {
   return QuadraticWeights(std::vector<Eigen::MatrixXd>(s, Eigen::MatrixXd::Identity(n, n)),

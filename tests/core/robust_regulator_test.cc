@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "cross_check_problem.h"
 #include "test_utils.h"
 
 namespace mjls::core {
@@ -20,19 +21,7 @@ struct CrossCheck {
   JumpLinearSystem system;
   QuadraticWeights weights;
 };
-CrossCheck MakeCrossCheck() {
-  Eigen::MatrixXd P(2, 2);
-  P << 0.6, 0.4, 0.4, 0.6;
-  Eigen::MatrixXd F1(3, 3), F2(3, 3), B1(3, 1), B2(3, 1);
-  F1 << 0.9, 0.1, 0, 0, 0.8, 0.2, 0.1, 0, 1.01;
-  F2 << 1.02, 0, 0.1, 0.1, 0.7, 0, 0, 0.2, 0.95;
-  B1 << 0, 0.5, 1;
-  B2 << 0.3, 0, 1;
-  ModeUncertainty u{Eigen::Vector3d(0, 0, 1), Eigen::RowVector3d(0, 0, 0.05), Eigen::MatrixXd::Constant(1, 1, 0.1)};
-  const Eigen::MatrixXd R = Eigen::MatrixXd::Constant(1, 1, 0.5);
-  return {JumpLinearSystem(MarkovChain(P), {F1, F2}, {B1, B2}, {u, u}),
-          QuadraticWeights({Eigen::MatrixXd::Identity(3, 3), Eigen::MatrixXd::Identity(3, 3)}, {R, R})};
-}
+CrossCheck MakeCrossCheck() { return {test::CrossCheckSystem(), test::CrossCheckWeights()}; }
 
 RobustOptions FiniteHorizon(double mu) {
   RobustOptions options;
