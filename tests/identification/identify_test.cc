@@ -7,21 +7,13 @@
 
 #include <gtest/gtest.h>
 
+#include "identification_fixtures.h"
+
 #include "mjls/identification/synthetic.h"
 
 namespace mjls::identification {
 namespace {
 
-// Robot constants of scenarios/identification_example.yaml; human modes of the
-// paper's Table 1.
-const RobotConstants kRobot{0.05, 0.5, 0.1};
-const std::vector<HumanParameters> kHuman = {{0.08, 5.0, 200.0}, {0.02, 0.5, 20.0}};
-
-Eigen::MatrixXd Chain() {
-  Eigen::MatrixXd P(2, 2);
-  P << 0.6, 0.4, 0.4, 0.6;
-  return P;
-}
 
 constexpr double kExactTol = 1e-6;   // relative, noise-free log with the fit's own input model
 constexpr double kCleanTol = 1e-4;   // relative, noise-free log, continuous input, cubic interpolation

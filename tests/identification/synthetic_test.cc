@@ -5,17 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include "identification_fixtures.h"
+
 namespace mjls::identification {
 namespace {
 
-const RobotConstants kRobot{0.05, 0.5, 0.1};
-const std::vector<HumanParameters> kHuman = {{0.08, 5.0, 200.0}, {0.02, 0.5, 20.0}};
-
-Eigen::MatrixXd Chain() {
-  Eigen::MatrixXd P(2, 2);
-  P << 0.6, 0.4, 0.4, 0.6;
-  return P;
-}
 
 TEST(SimulateLog, IsDeterministicForASeedAndDiffersAcrossSeeds) {
   SyntheticLogOptions o;
