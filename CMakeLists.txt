@@ -3,7 +3,6 @@ project(mjls VERSION 0.1.0 LANGUAGES CXX)
 
 option(MJLS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MJLS_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
-option(MJLS_WITH_MPI "Reserved: distribute robustness studies with MPI (not implemented)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -22,9 +21,8 @@ find_package(Eigen3 3.3 REQUIRED CONFIG)
 include(GNUInstallDirs)
 
 add_subdirectory(core)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/identification/CMakeLists.txt)
-  add_subdirectory(identification)
-endif()
+add_subdirectory(hri)
+add_subdirectory(identification)
 add_subdirectory(apps)
 
 if(MJLS_BUILD_TESTS)
@@ -35,14 +33,9 @@ if(MJLS_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
 
-# find_package(mjls CONFIG) for downstream projects: mjls::core (and
-# mjls::identification when built).
+# find_package(mjls CONFIG) for downstream projects: mjls::core, mjls::hri,
+# mjls::identification (and mjls::tuning), each with its dependencies.
 include(CMakePackageConfigHelpers)
-if(TARGET mjls_identification)
-  set(MJLS_EXPORT_IDENTIFICATION TRUE)
-else()
-  set(MJLS_EXPORT_IDENTIFICATION FALSE)
-endif()
 configure_package_config_file(cmake/mjlsConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/mjlsConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mjls)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/mjlsConfigVersion.cmake

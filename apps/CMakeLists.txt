@@ -8,7 +8,7 @@ add_library(mjls_apps STATIC
   problem_file.cc
   design_command.cc
   identification_commands.cc
-  scenario.cc
+  scenario_file.cc
   report.cc
   report_reproduce.cc
   analyze_command.cc
@@ -17,11 +17,9 @@ add_library(mjls_apps STATIC
 )
 include(${CMAKE_CURRENT_SOURCE_DIR}/scenario_embed.cmake)
 target_include_directories(mjls_apps PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(mjls_apps PUBLIC mjls::core yaml-cpp nlohmann_json::nlohmann_json CLI11::CLI11)
+target_link_libraries(mjls_apps PUBLIC mjls::hri mjls::identification yaml-cpp
+                      nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_options(mjls_apps PRIVATE -Wall -Wextra)
-if(TARGET mjls::identification)
-  target_link_libraries(mjls_apps PUBLIC mjls::identification)
-endif()
 
 add_executable(mjls main.cc)
 target_link_libraries(mjls PRIVATE mjls_apps)

@@ -13,7 +13,7 @@
 #include "cli_support.h"
 #include "commands.h"
 #include "report.h"
-#include "scenario.h"
+#include "scenario_file.h"
 
 namespace mjls::apps {
 namespace {
@@ -46,35 +46,35 @@ void ParseGrid(const std::string& text, int grid[2]) {
 
 void RunAnalyze(const AnalyzeArgs& args) {
   core::DesignMethod method;
-  if (!core::FromString(args.controller, &method))
+  if (!FromString(args.controller, &method))
     throw BadInput("--controller: expected lqr or rr, got '" + args.controller + "'");
   if (args.study_case != "variable" && args.study_case != "minimal")
     throw BadInput("--case: expected variable or minimal, got '" + args.study_case + "'");
   if (args.plants < 0) throw BadInput("--plants: expected an integer >= 1");
   if (args.threads < 0) throw BadInput("--threads: expected an integer >= 1 (or 0: hardware concurrency)");
-  Scenario sc = LoadScenario(args.scenario);
-  core::ReferenceConversion reference = sc.impedance.reference;
-  if (!args.reference.empty() && !core::FromString(args.reference, &reference))
+  hri::Scenario sc = LoadScenario(args.scenario);
+  hri::ReferenceConversion reference = sc.impedance.reference;
+  if (!args.reference.empty() && !FromString(args.reference, &reference))
     throw BadInput("--reference: expected torque or force, got '" + args.reference + "'");
   if (!args.grid.empty()) ParseGrid(args.grid, sc.robustness.grid);
   if (args.plants > 0) sc.robustness.plants_per_mode = args.plants;
   const int threads = args.threads > 0 ? args.threads : DefaultThreads();
 
   const auto t0 = std::chrono::steady_clock::now();
-  const ScenarioDesign design = DesignControllers(sc, method == core::DesignMethod::kRobust);
+  const hri::ScenarioDesign design = DesignOrFail(sc, method == core::DesignMethod::kRobust);
   const std::vector<Eigen::MatrixXd>& K = method == core::DesignMethod::kLqr ? design.lqr.K : design.rr.K;
-  core::RobustnessProblem problem{sc.robot, sc.human_modes, sc.transition, sc.sample_time, K};
-  core::RobustnessOptions options = StudyOptions(sc, reference, threads);
-  if (args.study_case == "minimal") options = core::RobustnessOptions::MinimalImpedance(options);
+  hri::RobustnessProblem problem{sc.robot, sc.human_modes, sc.transition, sc.sample_time, K};
+  hri::RobustnessOptions options = hri::StudyOptions(sc, reference, threads);
+  if (args.study_case == "minimal") options = hri::RobustnessOptions::MinimalImpedance(options);
   options.keep_radii = false;
-  const core::RobustnessResult result = core::RunRobustnessStudy(problem, options);
+  const hri::RobustnessResult result = hri::RunRobustnessStudy(problem, options);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   nlohmann::json out;
   out["scenario"] = args.scenario.empty() ? "scenarios/srpar_paper.yaml (embedded)" : args.scenario;
-  out["controller"] = core::ToString(method);
+  out["controller"] = ToString(method);
   out["case"] = args.study_case;
-  out["reference"] = core::ToString(reference);
+  out["reference"] = ToString(reference);
   out["gains"] = GainsJson(K);
   out["horizon"] = sc.lqr.horizon;
   if (method == core::DesignMethod::kRobust) out["mu"] = sc.rr.mu;
@@ -83,8 +83,8 @@ void RunAnalyze(const AnalyzeArgs& args) {
   out["seconds"] = seconds;
   out["study"] = StudyJson(result, true);
 
-  std::cout << "mjls analyze: " << core::ToString(method) << ", " << args.study_case << " impedance, reference "
-            << core::ToString(reference) << "; " << result.plants << " plants x " << result.num_points()
+  std::cout << "mjls analyze: " << ToString(method) << ", " << args.study_case << " impedance, reference "
+            << ToString(reference) << "; " << result.plants << " plants x " << result.num_points()
             << " grid points = " << result.tests << " tests (" << Format(seconds, 3) << " s, " << result.threads
             << " threads)\n";
   std::cout << "  stable (per-mode, max r(A_i) <= 1 + " << result.tolerance

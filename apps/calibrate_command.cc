@@ -21,11 +21,11 @@
 #include "cli_support.h"
 #include "commands.h"
 #include "mjls/core/robust_regulator.h"
-#include "mjls/core/srpar.h"
+#include "mjls/hri/srpar.h"
 #include "mjls/core/stability.h"
-#include "mjls/core/uncertainty_bound.h"
+#include "mjls/hri/uncertainty_bound.h"
 #include "mjls/identification/calibration.h"
-#include "scenario.h"
+#include "scenario_file.h"
 
 namespace mjls::apps {
 namespace {
@@ -111,7 +111,7 @@ std::string Sci(double v, int digits = 6) {
   return os.str();
 }
 
-id::CalibrationProblem ProblemFromScenario(const Scenario& sc) {
+id::CalibrationProblem ProblemFromScenario(const hri::Scenario& sc) {
   id::CalibrationProblem p = id::PaperCalibrationProblem(sc.robot);
   // The design comes from the scenario (paper Tables 1-2 by default); the
   // published gains are Table 3.
@@ -138,27 +138,27 @@ void PrintTable(const std::vector<id::GainComparison>& table, std::ostream& os) 
   }
 }
 
-nlohmann::json RobotJson(const core::RobotParameters& r) {
+nlohmann::json RobotJson(const hri::RobotParameters& r) {
   nlohmann::json j;
-  for (id::RobotParameter p : id::AllRobotParameters()) j[id::ToString(p)] = id::Get(r, p);
+  for (id::RobotParameter p : hri::AllRobotParameters()) j[hri::ToString(p)] = hri::Get(r, p);
   return j;
 }
 
 // The μ study: RR-DMJLS gains on the derived uncertainty for each μ.
-nlohmann::json MuSweep(const Scenario& sc, const std::vector<double>& mus, std::ostream& os) {
+nlohmann::json MuSweep(const hri::Scenario& sc, const std::vector<double>& mus, std::ostream& os) {
   // The scenario's `rr.bound:` options (or their defaults), as `reproduce` uses them.
-  const std::vector<core::ModeUncertaintyReport> reports = core::DeriveSrparUncertaintyReport(
+  const std::vector<hri::ModeUncertaintyReport> reports = hri::DeriveSrparUncertaintyReport(
       sc.robot, sc.human_modes, sc.robustness.relative_std, sc.sample_time, sc.rr.bound);
   std::vector<core::ModeUncertainty> uncertainty;
   for (const auto& r : reports) uncertainty.push_back(r.uncertainty);
   const core::MarkovChain chain(sc.transition);
   const core::JumpLinearSystem system =
-      core::BuildSrparJumpSystem(sc.robot, sc.human_modes, chain, sc.sample_time, uncertainty);
-  const core::QuadraticWeights weights = Weights(sc);
+      hri::BuildSrparJumpSystem(sc.robot, sc.human_modes, chain, sc.sample_time, uncertainty);
+  const core::QuadraticWeights weights = hri::Weights(sc);
   const auto terminal = core::ScaledIdentityTerminal(system, sc.lqr.terminal);
   // Reference: LQR-DMJLS and RR-DMJLS without uncertainty (H = 0), to see from
   // which μ on RR enforces the nominal model at all (it must dominate P ~ terminal).
-  const core::JumpLinearSystem certain = core::BuildSrparJumpSystem(
+  const core::JumpLinearSystem certain = hri::BuildSrparJumpSystem(
       sc.robot, sc.human_modes, chain, sc.sample_time,
       std::vector<core::ModeUncertainty>(
           sc.human_modes.size(),
@@ -171,7 +171,7 @@ nlohmann::json MuSweep(const Scenario& sc, const std::vector<double>& mus, std::
 
   nlohmann::json out;
   nlohmann::json unc = nlohmann::json::array();
-  os << "\nDerived uncertainty (core::DeriveSrparUncertainty with the scenario's rr.bound options: ours, not the "
+  os << "\nDerived uncertainty (hri::DeriveSrparUncertainty with the scenario's rr.bound options: ours, not the "
         "paper's Table 4)\n";
   for (std::size_t i = 0; i < reports.size(); ++i) {
     const auto& r = reports[i];
@@ -214,9 +214,9 @@ nlohmann::json MuSweep(const Scenario& sc, const std::vector<double>& mus, std::
     }
     nlohmann::json row;
     row["mu"] = mu;
-    row["termination"] = core::ToString(r.termination);
+    row["termination"] = ToString(r.termination);
     if (r.K.size() != uncertainty.size()) {
-      os << "| " << Sci(mu, 3) << " | - | recursion " << core::ToString(r.termination) << ": "
+      os << "| " << Sci(mu, 3) << " | - | recursion " << ToString(r.termination) << ": "
          << r.message << " |\n";
       rows.push_back(row);
       continue;
@@ -252,7 +252,7 @@ nlohmann::json MuSweep(const Scenario& sc, const std::vector<double>& mus, std::
 }
 
 void RunCalibrate(const CalibrateArgs& args) {
-  Scenario sc = LoadScenario(args.scenario);
+  hri::Scenario sc = LoadScenario(args.scenario);
   const std::string source = args.scenario.empty() ? "embedded scenarios/srpar_paper.yaml" : args.scenario;
   std::vector<double> mus;
   if (!args.mu_sweep.empty()) mus = ParseMuList(args.mu_sweep);
@@ -262,7 +262,7 @@ void RunCalibrate(const CalibrateArgs& args) {
     options.free.clear();
     for (const auto& name : SplitList(args.free)) {
       id::RobotParameter p;
-      if (!id::FromString(name, &p))
+      if (!hri::FromString(name, &p))
         throw BadInput("--free: unknown robot parameter '" + name +
                        "' (expected K_s, jacobian, J_plat, C_plat, J_m, C_m, J_p, C_p, N_p, rho)");
       options.free.push_back(p);
@@ -286,9 +286,9 @@ void RunCalibrate(const CalibrateArgs& args) {
   id::CalibrationProblem problem = ProblemFromScenario(sc);
   std::vector<std::string> notes;
   for (id::RobotParameter p : options.free) {
-    if (!args.no_fit && id::Get(problem.initial, p) == 0.0) {
-      id::Set(p, ZeroStart(p), &problem.initial);
-      notes.push_back(std::string("robot.") + id::ToString(p) + " is 0 in the scenario; fitted from " +
+    if (!args.no_fit && hri::Get(problem.initial, p) == 0.0) {
+      hri::Set(p, ZeroStart(p), &problem.initial);
+      notes.push_back(std::string("robot.") + hri::ToString(p) + " is 0 in the scenario; fitted from " +
                       Sci(ZeroStart(p)) + " (a log-parameter needs a positive start)");
     }
   }
@@ -314,7 +314,7 @@ void RunCalibrate(const CalibrateArgs& args) {
     result.message = "no fit (--no-fit): the scenario's robot evaluated as is";
   } else {
     std::string free_list;
-    for (auto p : options.free) free_list += (free_list.empty() ? "" : ", ") + std::string(id::ToString(p));
+    for (auto p : options.free) free_list += (free_list.empty() ? "" : ", ") + std::string(hri::ToString(p));
     std::cout << "  fitting {" << free_list << "}" << (options.fit_horizon ? " and N" : "")
               << " in log space, bounds x0/" << options.bound_factor << " .. x0*" << options.bound_factor
               << ", " << options.multistarts << " starts (seed " << options.seed << ")\n";
@@ -327,12 +327,12 @@ void RunCalibrate(const CalibrateArgs& args) {
             << "; within rounding: " << result.within_rounding << " of " << result.table.size() << "\n\n";
   PrintTable(result.table, std::cout);
   std::cout << "\n  robot (fitted: marked *)\n";
-  for (id::RobotParameter p : id::AllRobotParameters()) {
+  for (id::RobotParameter p : hri::AllRobotParameters()) {
     const bool fitted = !args.no_fit &&
                         std::find(options.free.begin(), options.free.end(), p) != options.free.end();
-    std::cout << "    " << std::left << std::setw(9) << id::ToString(p) << std::right << " = "
-              << std::setprecision(8) << id::Get(result.robot, p) << (fitted ? "  *" : "") << "   (start "
-              << id::Get(problem.initial, p) << ")\n";
+    std::cout << "    " << std::left << std::setw(9) << hri::ToString(p) << std::right << " = "
+              << std::setprecision(8) << hri::Get(result.robot, p) << (fitted ? "  *" : "") << "   (start "
+              << hri::Get(problem.initial, p) << ")\n";
   }
   if (!args.no_fit) {
     std::cout << "  starts (cost, iterations):";
@@ -346,7 +346,7 @@ void RunCalibrate(const CalibrateArgs& args) {
   out["robot"] = RobotJson(result.robot);
   nlohmann::json free = nlohmann::json::array();
   if (!args.no_fit)
-    for (auto p : options.free) free.push_back(id::ToString(p));
+    for (auto p : options.free) free.push_back(hri::ToString(p));
   out["free"] = free;
   out["horizon"] = result.horizon;
   out["horizon_fitted"] = options.fit_horizon && !args.no_fit;

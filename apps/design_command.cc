@@ -57,7 +57,7 @@ std::string Describe(std::complex<double> z) {
 
 void RunDesign(const DesignArgs& args) {
   core::DesignMethod method;
-  if (!core::FromString(args.method, &method))
+  if (!FromString(args.method, &method))
     throw BadInput("--method: expected lqr or rr, got '" + args.method + "'");
   if (args.steady_state && method != core::DesignMethod::kLqr)
     throw BadInput("--steady-state: available with --method lqr only");
@@ -128,10 +128,10 @@ void RunDesign(const DesignArgs& args) {
   const bool success = finished && mss.stable;
 
   nlohmann::json out;
-  out["method"] = core::ToString(method);
+  out["method"] = ToString(method);
   out["converged"] = success;
   out["iterations"] = outcome.iterations;
-  out["termination"] = core::ToString(outcome.termination);
+  out["termination"] = ToString(outcome.termination);
   out["message"] = outcome.message;
   out["residual"] = outcome.residual;
   out["gain_change"] = outcome.gain_change;
@@ -149,9 +149,9 @@ void RunDesign(const DesignArgs& args) {
   out.update(outcome.extra);
 
   // Human-readable summary.
-  std::cout << "mjls design: " << args.problem << " (method " << core::ToString(method) << ", "
+  std::cout << "mjls design: " << args.problem << " (method " << ToString(method) << ", "
             << outcome.extra["solver"].get<std::string>() << ")\n";
-  std::cout << "  termination: " << core::ToString(outcome.termination) << " after "
+  std::cout << "  termination: " << ToString(outcome.termination) << " after "
             << outcome.iterations << " iterations; " << outcome.message << "\n";
   std::cout << std::setprecision(6) << "  fixed-point residual: " << outcome.residual << "\n";
   for (std::size_t i = 0; i < outcome.K.size(); ++i) {

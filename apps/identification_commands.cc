@@ -15,7 +15,7 @@
 
 #include "cli_support.h"
 #include "commands.h"
-#include "scenario.h"
+#include "scenario_file.h"
 #include "mjls/identification/identify.h"
 #include "mjls/identification/log.h"
 #include "mjls/identification/synthetic.h"

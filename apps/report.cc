@@ -11,7 +11,7 @@
 
 #include <sys/wait.h>
 
-#include "mjls/core/srpar.h"
+#include "mjls/hri/srpar.h"
 
 namespace mjls::apps {
 
@@ -27,7 +27,7 @@ namespace {
 std::string Full(double v) { return Format(v, 17); }
 }  // namespace
 
-nlohmann::json StudyJson(const core::RobustnessResult& r, bool with_grid) {
+nlohmann::json StudyJson(const hri::RobustnessResult& r, bool with_grid) {
   nlohmann::json j;
   j["plants"] = r.plants;
   j["grid"] = {r.grid_K, r.grid_B};
@@ -58,7 +58,7 @@ nlohmann::json StudyJson(const core::RobustnessResult& r, bool with_grid) {
   return j;
 }
 
-std::string StudyGridCsv(const core::RobustnessResult& r) {
+std::string StudyGridCsv(const hri::RobustnessResult& r) {
   std::ostringstream os;
   os << "K_v,B_v,worst_per_mode_radius,worst_mss_radius,per_mode_stable_fraction,mss_stable_fraction\n";
   for (const auto& p : r.grid)
@@ -68,7 +68,7 @@ std::string StudyGridCsv(const core::RobustnessResult& r) {
   return os.str();
 }
 
-std::string RadiusHistogramCsv(const core::RobustnessResult& r, int bins) {
+std::string RadiusHistogramCsv(const hri::RobustnessResult& r, int bins) {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (const auto* v : {&r.per_mode_radius, &r.mss_radius})
     for (double x : *v)
@@ -104,7 +104,7 @@ nlohmann::json GainsJson(const std::vector<Eigen::MatrixXd>& K) {
   return g;
 }
 
-std::string InteractionCsv(const core::InteractionResult& r) {
+std::string InteractionCsv(const hri::InteractionResult& r) {
   std::ostringstream os;
   os << "t,mode,tau_plat,tau_d,tau_h,phi_l,phi_d,omega_l,omega_d,u\n";
   for (std::size_t k = 0; k < r.time.size(); ++k)

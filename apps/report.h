@@ -9,24 +9,24 @@
 #include <Eigen/Dense>
 #include <nlohmann/json.hpp>
 
-#include "mjls/core/interaction.h"
-#include "mjls/core/robustness.h"
+#include "mjls/hri/interaction.h"
+#include "mjls/hri/robustness.h"
 
 namespace mjls::apps {
 
 /// Summary of a study (fractions under both criteria, worst radii, counts);
 /// with_grid adds the per-grid-point worst radii and fractions.
-nlohmann::json StudyJson(const core::RobustnessResult& result, bool with_grid);
+nlohmann::json StudyJson(const hri::RobustnessResult& result, bool with_grid);
 /// One row per grid point: K_v,B_v,worst_per_mode_radius,worst_mss_radius,
 /// per_mode_stable_fraction,mss_stable_fraction (full precision).
-std::string StudyGridCsv(const core::RobustnessResult& result);
+std::string StudyGridCsv(const hri::RobustnessResult& result);
 /// Histogram of the per-test radii: rows lo,hi,count_per_mode,count_mss over
 /// `bins` equal bins spanning [min, max] of both radii (finite tests only).
-std::string RadiusHistogramCsv(const core::RobustnessResult& result, int bins);
+std::string RadiusHistogramCsv(const hri::RobustnessResult& result, int bins);
 /// Gains as a list of rows [[K1, K2, K3, Kint], ...].
 nlohmann::json GainsJson(const std::vector<Eigen::MatrixXd>& K);
 /// Time series of the interaction test as CSV.
-std::string InteractionCsv(const core::InteractionResult& result);
+std::string InteractionCsv(const hri::InteractionResult& result);
 
 /// Number formatting with `digits` significant digits.
 std::string Format(double value, int digits = 6);

@@ -22,8 +22,8 @@ std::string Same(double ours, double paper, double rel = 1e-12) {
   return std::abs(ours - paper) <= rel * std::max(1.0, std::abs(paper)) ? "equal" : "DIFFERS";
 }
 
-const char* ConversionWhy(core::ReferenceConversion r) {
-  return r == core::ReferenceConversion::kForce ? "F_d = tau_d / J (physically consistent)"
+const char* ConversionWhy(hri::ReferenceConversion r) {
+  return r == hri::ReferenceConversion::kForce ? "F_d = tau_d / J (physically consistent)"
                                                 : "F_d = tau_d (eq. 15 read literally: a torque used as a force)";
 }
 
@@ -49,10 +49,10 @@ void GainTable(std::ostringstream& md, const char* title, const YAML::Node& publ
 
 std::string ReproduceReportMarkdown(const ReproduceData& d, const YAML::Node& paper,
                                     const std::vector<std::string>& figures) {
-  const Scenario& sc = *d.scenario;
-  const core::ReferenceConversion primary = sc.impedance.reference;
-  const core::ReferenceConversion other =
-      primary == core::ReferenceConversion::kForce ? core::ReferenceConversion::kTorque : core::ReferenceConversion::kForce;
+  const hri::Scenario& sc = *d.scenario;
+  const hri::ReferenceConversion primary = sc.impedance.reference;
+  const hri::ReferenceConversion other =
+      primary == hri::ReferenceConversion::kForce ? hri::ReferenceConversion::kTorque : hri::ReferenceConversion::kForce;
   std::ostringstream md;
   md << "# mjls reproduce — report\n\n"
      << "Paper: *Complementary Stability of Markovian Systems: Series Elastic Actuators and Human-Robot "
@@ -151,9 +151,9 @@ std::string ReproduceReportMarkdown(const ReproduceData& d, const YAML::Node& pa
                  : "The robust penalty drives E_F + E_B K → 0.")
          << " This is why our RR robustness fractions and interaction test differ from the paper's.\n\n";
   }
-  md << "Recursions: LQR " << core::ToString(d.design.lqr.termination) << " after " << d.design.lqr.iterations
+  md << "Recursions: LQR " << ToString(d.design.lqr.termination) << " after " << d.design.lqr.iterations
      << " steps (relative gain change of the last step " << Format(d.design.lqr.gain_change, 3) << "); RR "
-     << core::ToString(d.design.rr.termination) << " after " << d.design.rr.iterations
+     << ToString(d.design.rr.termination) << " after " << d.design.rr.iterations
      << " steps (min rcond " << Format(d.design.rr.min_rcond, 3) << ").\n\n";
 
   // --- Robustness.
@@ -162,11 +162,11 @@ std::string ReproduceReportMarkdown(const ReproduceData& d, const YAML::Node& pa
      << d.lqr.variable.plants << " perturbed plants (every mode perturbed independently, eq. 23, seed "
      << sc.robustness.seed << "); minimal impedance = 1 test per plant; variable impedance = "
      << d.lqr.variable.num_points() << " grid points per plant (" << d.lqr.variable.tests
-     << " tests). Reference conversion of the main rows: **" << core::ToString(primary) << "** ("
+     << " tests). Reference conversion of the main rows: **" << ToString(primary) << "** ("
      << ConversionWhy(primary) << ").\n\n"
      << "| controller, case | paper (per-mode) | ours per-mode | ours − paper | ours MSS | worst per-mode radius | worst MSS radius | note |\n"
      << "|---|---:|---:|---:|---:|---:|---:|---|\n";
-  auto row = [&](const std::string& name, double published, const core::RobustnessResult& r, const std::string& note) {
+  auto row = [&](const std::string& name, double published, const hri::RobustnessResult& r, const std::string& note) {
     const double diff = r.per_mode_stable_fraction - published;
     md << "| " << name << " | " << Pct(published) << " | " << Pct(r.per_mode_stable_fraction) << " | "
        << Format(100.0 * diff, 4) << " pp | " << Pct(r.mss_stable_fraction) << " | "
@@ -178,11 +178,11 @@ std::string ReproduceReportMarkdown(const ReproduceData& d, const YAML::Node& pa
       std::to_string(sc.robustness.grid[0]) + " × " + std::to_string(sc.robustness.grid[1]) + ")";
   row("LQR-DMJLS, minimal", sf["lqr_minimal_impedance"].as<double>(), d.lqr.minimal,
       "per-mode radius is exactly 1 at K_v = 0 (marginal mode); the verdict hinges on the tolerance");
-  row("LQR-DMJLS, variable (" + std::string(core::ToString(primary)) + ")", sf["lqr_variable_impedance"].as<double>(),
+  row("LQR-DMJLS, variable (" + std::string(ToString(primary)) + ")", sf["lqr_variable_impedance"].as<double>(),
       d.lqr.variable, grid_note);
-  row("LQR-DMJLS, variable (" + std::string(core::ToString(other)) + ")", sf["lqr_variable_impedance"].as<double>(),
+  row("LQR-DMJLS, variable (" + std::string(ToString(other)) + ")", sf["lqr_variable_impedance"].as<double>(),
       d.lqr.variable_other,
-      other == core::ReferenceConversion::kTorque
+      other == hri::ReferenceConversion::kTorque
           ? "torque reference: the impedance feedback is multiplied by 𝒥 = " + Format(sc.robot.jacobian) +
                 " relative to force (" + (sc.robot.jacobian < 1.0 ? "weaker" : "stronger") + " feedback); " + grid_note
           : grid_note);
@@ -196,14 +196,14 @@ std::string ReproduceReportMarkdown(const ReproduceData& d, const YAML::Node& pa
       : "our RR uncertainty and μ are not the paper's Table 4";
   row("RR-DMJLS, minimal", sf["rr_minimal_impedance"].as<double>(), d.rr.minimal,
       rr_unstable_nominal ? rr_note : "per-mode radius is exactly 1 at K_v = 0 (marginal mode)");
-  row("RR-DMJLS, variable (" + std::string(core::ToString(primary)) + ")", sf["rr_variable_impedance"].as<double>(),
+  row("RR-DMJLS, variable (" + std::string(ToString(primary)) + ")", sf["rr_variable_impedance"].as<double>(),
       d.rr.variable, rr_note + "; " + grid_note);
-  row("RR-DMJLS, variable (" + std::string(core::ToString(other)) + ")", sf["rr_variable_impedance"].as<double>(),
+  row("RR-DMJLS, variable (" + std::string(ToString(other)) + ")", sf["rr_variable_impedance"].as<double>(),
       d.rr.variable_other, rr_note);
   {
     // Mean-square radii within 1e-6 of 1 from below: marginal loops that the
     // strict "< 1 − tol" verdict calls unstable (the structural mode, DESIGN.md).
-    auto marginal = [&](const core::RobustnessResult& r) {
+    auto marginal = [&](const hri::RobustnessResult& r) {
       long long n = 0;
       for (double x : r.mss_radius) n += x >= 1.0 - r.tolerance && x <= 1.0 + 1e-6;
       return n;
@@ -221,7 +221,7 @@ std::string ReproduceReportMarkdown(const ReproduceData& d, const YAML::Node& pa
   {
     const auto& g = d.lqr.variable.grid;
     const int nB = d.lqr.variable.grid_B;
-    md << "LQR-DMJLS, variable impedance (" << core::ToString(primary)
+    md << "LQR-DMJLS, variable impedance (" << ToString(primary)
        << "): fraction of plants per-mode stable at each B_v (all K_v):\n\n| B_v |";
     for (int iB = 0; iB < nB; ++iB) md << " " << Format(d.lqr.variable.B_v_values[iB], 3) << " |";
     md << "\n|---|";
@@ -239,7 +239,7 @@ std::string ReproduceReportMarkdown(const ReproduceData& d, const YAML::Node& pa
   const YAML::Node it = paper["interaction_test"];
   const auto& so = sc.simulation.options;
   md << "## 4. Interaction test (Section 6.1, Fig. 5)\n\n"
-     << core::ToString(sc.simulation.controller) << "-DMJLS with K_v = " << Format(so.impedance.K_v)
+     << ToString(sc.simulation.controller) << "-DMJLS with K_v = " << Format(so.impedance.K_v)
      << ", B_v = " << Format(so.impedance.B_v) << " (paper: " << it["controller"].as<std::string>()
      << ", K_v = " << it["K_v"].as<double>() << ", B_v = " << it["B_v"].as<double>()
      << "). Not in the paper, our choices (scenario `simulation:`): duration " << Format(so.duration)
@@ -250,9 +250,9 @@ std::string ReproduceReportMarkdown(const ReproduceData& d, const YAML::Node& pa
      << (so.phi_m_feedback ? "on" : "off") << ". Mode occupancy: ";
   for (std::size_t i = 0; i < d.interaction.mode_occupancy.size(); ++i)
     md << (i ? ", " : "") << "mode " << i + 1 << " " << Pct(d.interaction.mode_occupancy[i]);
-  md << ".\n\n| metric (eqs. 24-25) | paper | ours (" << core::ToString(primary) << ") | ours − paper | ours ("
-     << core::ToString(other) << ") | LQR-DMJLS (" << core::ToString(primary) << ") | LQR-DMJLS ("
-     << core::ToString(other) << ") | note |\n|---|---:|---:|---:|---:|---:|---:|---|\n";
+  md << ".\n\n| metric (eqs. 24-25) | paper | ours (" << ToString(primary) << ") | ours − paper | ours ("
+     << ToString(other) << ") | LQR-DMJLS (" << ToString(primary) << ") | LQR-DMJLS ("
+     << ToString(other) << ") | note |\n|---|---:|---:|---:|---:|---:|---:|---|\n";
   const std::string sim_note = "reference trajectory, human torque and duration are not published (ours above)";
   md << "| K_r [N m/rad] | " << Format(it["K_r"].as<double>()) << " | " << Format(d.interaction.K_r, 5) << " | "
      << Format(d.interaction.K_r - it["K_r"].as<double>(), 4) << " | " << Format(d.interaction_other.K_r, 5) << " | "
@@ -266,8 +266,8 @@ std::string ReproduceReportMarkdown(const ReproduceData& d, const YAML::Node& pa
     md << "\n**The primary interaction run diverged** after " << Format(d.interaction.time.size() * sc.sample_time, 4)
        << " s (the closed loop is unstable with these gains); K_r and B_r are not meaningful (null in results.json).\n";
   md << "\nRMS torque tracking error τ_plat − τ_d: " << Format(d.interaction.torque_tracking_rms, 4) << " N·m ("
-     << core::ToString(primary) << "), " << Format(d.interaction_other.torque_tracking_rms, 4) << " N·m ("
-     << core::ToString(other) << ")" << (d.interaction.finite ? "" : "; the primary run diverged") << ".\n\n";
+     << ToString(primary) << "), " << Format(d.interaction_other.torque_tracking_rms, 4) << " N·m ("
+     << ToString(other) << ")" << (d.interaction.finite ? "" : "; the primary run diverged") << ".\n\n";
 
   // --- Structure.
   md << "## 5. Structural facts\n\n";
@@ -288,18 +288,18 @@ std::string ReproduceReportMarkdown(const ReproduceData& d, const YAML::Node& pa
   for (std::size_t i = 0; i < d.nominal_radius[1].size(); ++i) md << (i ? ", " : "") << Format(d.nominal_radius[1][i], 12);
   md << ", MSS radius " << Format(d.nominal_mss_radius[1], 12) << ".\n\n";
 
-  md << "## 6. Reference conversion: why `" << core::ToString(primary) << "` is the default\n\n"
+  md << "## 6. Reference conversion: why `" << ToString(primary) << "` is the default\n\n"
      << "Eq. (15) feeds the impedance torque τ_d into the force loop as r = F_d. Read literally (`torque`) a torque "
         "[N·m] is used as a force [N]; `force` uses F_d = τ_d/𝒥, so that the platform torque 𝒥F_s tracks τ_d. "
         "Only `force` makes the interaction metrics mean what eqs. (24)-(25) say (K_r ≈ K_v): in the interaction "
         "test with LQR-DMJLS (independent of our RR uncertainty) K_r = "
-     << Format(primary == core::ReferenceConversion::kForce ? d.interaction_lqr.K_r : d.interaction_lqr_other.K_r, 5)
-     << " with force versus " << Format(primary == core::ReferenceConversion::kForce ? d.interaction_lqr_other.K_r : d.interaction_lqr.K_r, 5)
+     << Format(primary == hri::ReferenceConversion::kForce ? d.interaction_lqr.K_r : d.interaction_lqr_other.K_r, 5)
+     << " with force versus " << Format(primary == hri::ReferenceConversion::kForce ? d.interaction_lqr_other.K_r : d.interaction_lqr.K_r, 5)
      << " with torque (paper " << Format(paper["interaction_test"]["K_r"].as<double>()) << " for K_v = "
      << Format(paper["interaction_test"]["K_v"].as<double>()) << "). LQR-DMJLS variable-impedance per-mode stable fraction: force "
-     << Pct(primary == core::ReferenceConversion::kForce ? d.lqr.variable.per_mode_stable_fraction : d.lqr.variable_other.per_mode_stable_fraction)
+     << Pct(primary == hri::ReferenceConversion::kForce ? d.lqr.variable.per_mode_stable_fraction : d.lqr.variable_other.per_mode_stable_fraction)
      << ", torque "
-     << Pct(primary == core::ReferenceConversion::kForce ? d.lqr.variable_other.per_mode_stable_fraction : d.lqr.variable.per_mode_stable_fraction)
+     << Pct(primary == hri::ReferenceConversion::kForce ? d.lqr.variable_other.per_mode_stable_fraction : d.lqr.variable.per_mode_stable_fraction)
      << " (paper " << Pct(paper["robustness"]["stable_fraction"]["lqr_variable_impedance"].as<double>()) << ").\n\n";
 
   md << "## 7. Not available in the paper's text\n\n";
@@ -314,15 +314,15 @@ std::string ReproduceReportMarkdown(const ReproduceData& d, const YAML::Node& pa
 }
 
 nlohmann::json ReproduceResultsJson(const ReproduceData& d) {
-  const Scenario& sc = *d.scenario;
-  const core::ReferenceConversion primary = sc.impedance.reference;
+  const hri::Scenario& sc = *d.scenario;
+  const hri::ReferenceConversion primary = sc.impedance.reference;
   const std::string other =
-      core::ToString(primary == core::ReferenceConversion::kForce ? core::ReferenceConversion::kTorque
-                                                                  : core::ReferenceConversion::kForce);
+      ToString(primary == hri::ReferenceConversion::kForce ? hri::ReferenceConversion::kTorque
+                                                                  : hri::ReferenceConversion::kForce);
   nlohmann::json j;
   j["lqr"] = {{"gains", GainsJson(d.design.lqr.K)},
               {"horizon", sc.lqr.horizon},
-              {"termination", core::ToString(d.design.lqr.termination)},
+              {"termination", ToString(d.design.lqr.termination)},
               {"iterations", d.design.lqr.iterations}};
   nlohmann::json unc = nlohmann::json::array();
   for (const auto& u : d.design.uncertainty)
@@ -333,7 +333,7 @@ nlohmann::json ReproduceResultsJson(const ReproduceData& d) {
              {"horizon", sc.lqr.horizon},
              {"uncertainty_source", sc.rr.derived ? "derived" : "explicit"},
              {"uncertainty", unc},
-             {"termination", core::ToString(d.design.rr.termination)}};
+             {"termination", ToString(d.design.rr.termination)}};
   auto studies = [&](const ControllerStudies& s) {
     nlohmann::json r;
     r["minimal"] = s.minimal.per_mode_stable_fraction;
@@ -353,19 +353,19 @@ nlohmann::json ReproduceResultsJson(const ReproduceData& d) {
   };
   j["robustness"] = {{"lqr", studies(d.lqr)},
                      {"rr", studies(d.rr)},
-                     {"reference", core::ToString(primary)},
+                     {"reference", ToString(primary)},
                      {"criterion_of_fractions", "per_mode (paper eq. 19); mss_* = mean-square"},
                      {"tolerance", sc.robustness.tolerance},
                      {"seed", std::to_string(sc.robustness.seed)}};
   j["interaction"] = {{"K_r", d.interaction.K_r},
                       {"B_r", d.interaction.B_r},
-                      {"reference", core::ToString(primary)},
-                      {"controller", core::ToString(sc.simulation.controller)},
+                      {"reference", ToString(primary)},
+                      {"controller", ToString(sc.simulation.controller)},
                       {"torque_tracking_rms", d.interaction.torque_tracking_rms},
                       {"mode_occupancy", d.interaction.mode_occupancy},
                       {"finite", d.interaction.finite},
                       {other, {{"K_r", d.interaction_other.K_r}, {"B_r", d.interaction_other.B_r}}},
-                      {"lqr", {{core::ToString(primary), {{"K_r", d.interaction_lqr.K_r}, {"B_r", d.interaction_lqr.B_r}}},
+                      {"lqr", {{ToString(primary), {{"K_r", d.interaction_lqr.K_r}, {"B_r", d.interaction_lqr.B_r}}},
                                {other, {{"K_r", d.interaction_lqr_other.K_r}, {"B_r", d.interaction_lqr_other.B_r}}}}}};
   nlohmann::json unc_modes = nlohmann::json::array();
   for (const auto& u : d.uncontrollable)

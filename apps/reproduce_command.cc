@@ -28,7 +28,7 @@
 #include "mjls/core/stability.h"
 #include "report.h"
 #include "report_reproduce.h"
-#include "scenario.h"
+#include "scenario_file.h"
 
 namespace mjls::apps {
 namespace {
@@ -94,7 +94,7 @@ void WriteLocal(const std::string& path, const std::string& text) {
 }
 
 // Per-plant radii of the minimal case (one grid point): plant,per_mode,mss.
-std::string PlantRadiiCsv(const core::RobustnessResult& r) {
+std::string PlantRadiiCsv(const hri::RobustnessResult& r) {
   std::ostringstream os;
   os << "plant,per_mode_radius,mss_radius\n";
   const long long points = r.num_points();
@@ -180,7 +180,7 @@ void RunReproduce(const ReproduceArgs& args) {
   if (args.out.empty()) throw BadInput("--out: expected a directory");
   if (std::filesystem::exists(args.out) && !std::filesystem::is_directory(args.out))
     throw BadInput("--out: " + args.out + " exists and is not a directory");
-  const Scenario sc = LoadScenario(args.scenario);
+  const hri::Scenario sc = LoadScenario(args.scenario);
   const YAML::Node paper = YAML::Load(PaperResultsText());
   const bool figures = !args.no_figures;
   if (figures && !GnuplotAvailable())
@@ -196,9 +196,9 @@ void RunReproduce(const ReproduceArgs& args) {
   data.threads = threads;
 
   progress("designing LQR-DMJLS and RR-DMJLS on the nominal plant (N = " + std::to_string(sc.lqr.horizon) + ")");
-  data.design = DesignControllers(sc, true);
+  data.design = DesignOrFail(sc, true);
   {
-    const core::JumpLinearSystem nominal = NominalSystem(sc, false);
+    const core::JumpLinearSystem nominal = hri::NominalSystem(sc, false);
     data.uncontrollable = core::FindUncontrollableModes(nominal);
     for (const auto* K : {&data.design.lqr.K, &data.design.rr.K}) {
       const auto A = core::ClosedLoop(nominal, *K);
@@ -207,42 +207,42 @@ void RunReproduce(const ReproduceArgs& args) {
     }
   }
 
-  const core::ReferenceConversion primary = sc.impedance.reference;
-  const core::ReferenceConversion other =
-      primary == core::ReferenceConversion::kForce ? core::ReferenceConversion::kTorque : core::ReferenceConversion::kForce;
+  const hri::ReferenceConversion primary = sc.impedance.reference;
+  const hri::ReferenceConversion other =
+      primary == hri::ReferenceConversion::kForce ? hri::ReferenceConversion::kTorque : hri::ReferenceConversion::kForce;
   for (int c = 0; c < 2; ++c) {
     const bool rr = c == 1;
     const char* name = rr ? "RR-DMJLS" : "LQR-DMJLS";
-    core::RobustnessProblem problem{sc.robot, sc.human_modes, sc.transition, sc.sample_time,
+    hri::RobustnessProblem problem{sc.robot, sc.human_modes, sc.transition, sc.sample_time,
                                     rr ? data.design.rr.K : data.design.lqr.K};
-    const core::RobustnessOptions variable = StudyOptions(sc, primary, threads);
+    const hri::RobustnessOptions variable = hri::StudyOptions(sc, primary, threads);
     ControllerStudies& st = rr ? data.rr : data.lqr;
     progress(std::string(name) + ": minimal impedance, " + std::to_string(variable.plants) + " plants");
-    st.minimal = core::RunRobustnessStudy(problem, core::RobustnessOptions::MinimalImpedance(variable));
-    progress(std::string(name) + ": variable impedance (" + core::ToString(primary) + " reference), " +
+    st.minimal = hri::RunRobustnessStudy(problem, hri::RobustnessOptions::MinimalImpedance(variable));
+    progress(std::string(name) + ": variable impedance (" + ToString(primary) + " reference), " +
              std::to_string(variable.plants) + " plants x " + std::to_string(variable.grid_K * variable.grid_B) +
              " grid points");
-    st.variable = core::RunRobustnessStudy(problem, variable);
-    core::RobustnessOptions alt = variable;
+    st.variable = hri::RunRobustnessStudy(problem, variable);
+    hri::RobustnessOptions alt = variable;
     alt.reference = other;
     alt.keep_radii = false;
-    progress(std::string(name) + ": variable impedance (" + core::ToString(other) + " reference)");
-    st.variable_other = core::RunRobustnessStudy(problem, alt);
+    progress(std::string(name) + ": variable impedance (" + ToString(other) + " reference)");
+    st.variable_other = hri::RunRobustnessStudy(problem, alt);
   }
 
   progress("interaction test (Section 6.1)");
   {
     const auto& K = sc.simulation.controller == core::DesignMethod::kRobust ? data.design.rr.K : data.design.lqr.K;
-    data.interaction = core::SimulateInteraction(sc.robot, sc.human_modes, sc.transition, sc.sample_time, K,
+    data.interaction = hri::SimulateInteraction(sc.robot, sc.human_modes, sc.transition, sc.sample_time, K,
                                                  sc.simulation.options);
-    core::InteractionOptions alt = sc.simulation.options;
+    hri::InteractionOptions alt = sc.simulation.options;
     alt.impedance.reference = other;
     data.interaction_other =
-        core::SimulateInteraction(sc.robot, sc.human_modes, sc.transition, sc.sample_time, K, alt);
-    data.interaction_lqr = core::SimulateInteraction(sc.robot, sc.human_modes, sc.transition, sc.sample_time,
+        hri::SimulateInteraction(sc.robot, sc.human_modes, sc.transition, sc.sample_time, K, alt);
+    data.interaction_lqr = hri::SimulateInteraction(sc.robot, sc.human_modes, sc.transition, sc.sample_time,
                                                      data.design.lqr.K, sc.simulation.options);
     data.interaction_lqr_other =
-        core::SimulateInteraction(sc.robot, sc.human_modes, sc.transition, sc.sample_time, data.design.lqr.K, alt);
+        hri::SimulateInteraction(sc.robot, sc.human_modes, sc.transition, sc.sample_time, data.design.lqr.K, alt);
   }
 
   // Data files (also the figures' inputs).
@@ -251,7 +251,7 @@ void RunReproduce(const ReproduceArgs& args) {
   files.emplace_back("data/rr_minimal_plants.csv", PlantRadiiCsv(data.rr.minimal));
   files.emplace_back("data/lqr_variable_grid.csv", StudyGridCsv(data.lqr.variable));
   files.emplace_back("data/rr_variable_grid.csv", StudyGridCsv(data.rr.variable));
-  const std::string other_name = core::ToString(other);
+  const std::string other_name = ToString(other);
   files.emplace_back("data/lqr_variable_" + other_name + "_grid.csv", StudyGridCsv(data.lqr.variable_other));
   files.emplace_back("data/rr_variable_" + other_name + "_grid.csv", StudyGridCsv(data.rr.variable_other));
   files.emplace_back("data/lqr_variable_histogram.csv", RadiusHistogramCsv(data.lqr.variable, 60));
@@ -269,7 +269,7 @@ void RunReproduce(const ReproduceArgs& args) {
       const std::string flat = path.substr(path.find('/') + 1);
       WriteLocal(tmp.path() + "/" + flat, content);
     }
-    const std::string ref = core::ToString(primary);
+    const std::string ref = ToString(primary);
     struct Plot {
       std::string png, script;
     };
@@ -296,7 +296,7 @@ void RunReproduce(const ReproduceArgs& args) {
                          "radius_histograms.png")},
         {"fig5_interaction.png",
          InteractionScript("interaction.csv", "fig5_interaction.png",
-                           "Fig. 5: interaction test, " + std::string(core::ToString(sc.simulation.controller)) +
+                           "Fig. 5: interaction test, " + std::string(ToString(sc.simulation.controller)) +
                                "-DMJLS, K_v = " + Format(sc.simulation.options.impedance.K_v) +
                                ", B_v = " + Format(sc.simulation.options.impedance.B_v))},
         {"fig5_interaction_lqr.png",

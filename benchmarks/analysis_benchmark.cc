@@ -6,14 +6,15 @@
 #include <benchmark/benchmark.h>
 
 #include "mjls/core/riccati.h"
-#include "mjls/core/robustness.h"
-#include "mjls/core/srpar.h"
+#include "mjls/hri/robustness.h"
+#include "mjls/hri/srpar.h"
 #include "mjls/core/stability.h"
 #include "srpar_fixtures.h"
 
 namespace {
 
 using namespace mjls::core;
+using namespace mjls::hri;
 
 RobotParameters Robot() { return mjls::test::EstimatedRobot(); }
 

@@ -3,13 +3,11 @@ add_library(mjls_core
   src/jump_linear_system.cc
   src/discretization.cc
   src/types.cc
+  src/format.cc
+  src/parallel_for.cc
   src/riccati.cc
   src/robust_regulator.cc
   src/stability.cc
-  src/srpar.cc
-  src/uncertainty_bound.cc
-  src/robustness.cc
-  src/interaction.cc
 )
 add_library(mjls::core ALIAS mjls_core)
 set_target_properties(mjls_core PROPERTIES EXPORT_NAME core)

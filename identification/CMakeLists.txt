@@ -13,7 +13,7 @@ target_include_directories(mjls_identification PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # Ceres stays private: no Ceres type appears in the public headers.
-target_link_libraries(mjls_identification PUBLIC mjls::core Eigen3::Eigen PRIVATE Ceres::ceres)
+target_link_libraries(mjls_identification PUBLIC mjls::hri Eigen3::Eigen PRIVATE Ceres::ceres)
 target_compile_options(mjls_identification PRIVATE -Wall -Wextra)
 
 install(TARGETS mjls_identification EXPORT mjlsTargets

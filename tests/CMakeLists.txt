@@ -1,21 +1,25 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Shared test helpers (CompareMatrices and friends).
+# Shared test helpers (CompareMatrices and friends). Links only mjls::core, so
+# that tests/core depends on nothing above it.
 add_library(mjls_test_utils INTERFACE)
 target_include_directories(mjls_test_utils INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mjls_test_utils INTERFACE mjls::core GTest::gtest GTest::gtest_main)
 
-# mjls_add_test(NAME name SOURCES a.cc... LIBS libs... [LABELS labels...])
+# mjls_add_test(NAME name SOURCES a.cc... [LIBS libs...] [LABELS labels...] [CLI])
 # One executable per test file; CTest runs each GoogleTest case separately.
+# CLI: the test runs the `mjls` binary (RunMjls) and so depends on it; only
+# tests/apps uses it.
 function(mjls_add_test)
-  cmake_parse_arguments(T "" "NAME" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "CLI" "NAME" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE mjls_test_utils ${T_LIBS})
-  target_compile_definitions(${T_NAME} PRIVATE
-    MJLS_BINARY="$<TARGET_FILE:mjls>"
-    MJLS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_dependencies(${T_NAME} mjls)
+  target_compile_definitions(${T_NAME} PRIVATE MJLS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(T_CLI)
+    target_compile_definitions(${T_NAME} PRIVATE MJLS_BINARY="$<TARGET_FILE:mjls>")
+    add_dependencies(${T_NAME} mjls)
+  endif()
   if(T_LABELS)
     gtest_discover_tests(${T_NAME} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
   else()
@@ -23,7 +27,8 @@ function(mjls_add_test)
   endif()
 endfunction()
 
-foreach(dir core identification apps analysis calibration)
+# One folder per library, mirroring the source tree.
+foreach(dir core hri identification tuning apps)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

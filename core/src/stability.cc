@@ -6,7 +6,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 
-#include "second_moment.h"
+#include "mjls/core/second_moment.h"
 
 namespace mjls::core {
 namespace {
@@ -67,7 +67,7 @@ double MeanSquareRadius(const MarkovChain& chain, const std::vector<Eigen::Matri
   // cone, so its spectral radius is an eigenvalue with a PSD eigenvector
   // (Krein–Rutman): restricting to the symmetric subspace loses nothing.
   Eigen::MatrixXd T;
-  internal::SymmetricSecondMomentOperator(chain.transition(), A, &T);
+  SymmetricSecondMomentOperator(chain.transition(), A, &T);
   return SpectralRadius(T);
 }
 

@@ -62,10 +62,10 @@ struct FastPlant {
   std::vector<Vector4> B;
 };
 
-FastPlant BuildFastPlant(const CalibrationProblem& problem, const core::RobotParameters& robot) {
+FastPlant BuildFastPlant(const CalibrationProblem& problem, const hri::RobotParameters& robot) {
   FastPlant plant;
   for (const auto& human : problem.humans) {
-    const core::SrparDiscrete d = core::BuildSrparDiscrete(robot, human, problem.sample_time);
+    const hri::SrparDiscrete d = hri::BuildSrparDiscrete(robot, human, problem.sample_time);
     plant.F.push_back(d.F);
     plant.B.push_back(d.B);
   }
@@ -114,9 +114,9 @@ struct Layout {
   int size() const { return static_cast<int>(free.size()) + (fit_horizon ? 1 : 0); }
 };
 
-core::RobotParameters Unpack(const CalibrationProblem& problem, const Layout& layout,
+hri::RobotParameters Unpack(const CalibrationProblem& problem, const Layout& layout,
                              const double* theta) {
-  core::RobotParameters robot = problem.initial;
+  hri::RobotParameters robot = problem.initial;
   for (std::size_t k = 0; k < layout.free.size(); ++k) Set(layout.free[k], std::exp(theta[k]), &robot);
   return robot;
 }
@@ -124,7 +124,7 @@ core::RobotParameters Unpack(const CalibrationProblem& problem, const Layout& la
 // Residuals for a parameter vector; false when the model cannot be evaluated.
 bool EvaluateResiduals(const CalibrationProblem& problem, const Layout& layout, const double* theta,
                        double* residuals) {
-  const core::RobotParameters robot = Unpack(problem, layout, theta);
+  const hri::RobotParameters robot = Unpack(problem, layout, theta);
   FastPlant plant;
   try {
     plant = BuildFastPlant(problem, robot);
@@ -235,72 +235,9 @@ void RequireFinitePositive(double v, const std::string& field) {
 
 }  // namespace
 
-const char* ToString(RobotParameter p) {
-  switch (p) {
-    case RobotParameter::kK_s: return "K_s";
-    case RobotParameter::kJacobian: return "jacobian";
-    case RobotParameter::kJ_plat: return "J_plat";
-    case RobotParameter::kC_plat: return "C_plat";
-    case RobotParameter::kJ_m: return "J_m";
-    case RobotParameter::kC_m: return "C_m";
-    case RobotParameter::kJ_p: return "J_p";
-    case RobotParameter::kC_p: return "C_p";
-    case RobotParameter::kN_p: return "N_p";
-    case RobotParameter::kRho: return "rho";
-  }
-  return "unknown";
-}
-
-bool FromString(const std::string& name, RobotParameter* parameter) {
-  for (RobotParameter p : AllRobotParameters()) {
-    if (name == ToString(p)) {
-      *parameter = p;
-      return true;
-    }
-  }
-  return false;
-}
-
-std::vector<RobotParameter> AllRobotParameters() {
-  return {RobotParameter::kK_s, RobotParameter::kJacobian, RobotParameter::kJ_plat,
-          RobotParameter::kC_plat, RobotParameter::kJ_m, RobotParameter::kC_m,
-          RobotParameter::kJ_p, RobotParameter::kC_p, RobotParameter::kN_p, RobotParameter::kRho};
-}
-
 std::vector<RobotParameter> DefaultFreeParameters() {
   return {RobotParameter::kK_s, RobotParameter::kJacobian, RobotParameter::kJ_plat,
           RobotParameter::kC_plat, RobotParameter::kJ_m, RobotParameter::kC_p, RobotParameter::kRho};
-}
-
-double Get(const core::RobotParameters& r, RobotParameter p) {
-  switch (p) {
-    case RobotParameter::kK_s: return r.K_s;
-    case RobotParameter::kJacobian: return r.jacobian;
-    case RobotParameter::kJ_plat: return r.J_plat;
-    case RobotParameter::kC_plat: return r.C_plat;
-    case RobotParameter::kJ_m: return r.J_m;
-    case RobotParameter::kC_m: return r.C_m;
-    case RobotParameter::kJ_p: return r.J_p;
-    case RobotParameter::kC_p: return r.C_p;
-    case RobotParameter::kN_p: return r.N_p;
-    case RobotParameter::kRho: return r.rho;
-  }
-  return 0.0;
-}
-
-void Set(RobotParameter p, double v, core::RobotParameters* r) {
-  switch (p) {
-    case RobotParameter::kK_s: r->K_s = v; break;
-    case RobotParameter::kJacobian: r->jacobian = v; break;
-    case RobotParameter::kJ_plat: r->J_plat = v; break;
-    case RobotParameter::kC_plat: r->C_plat = v; break;
-    case RobotParameter::kJ_m: r->J_m = v; break;
-    case RobotParameter::kC_m: r->C_m = v; break;
-    case RobotParameter::kJ_p: r->J_p = v; break;
-    case RobotParameter::kC_p: r->C_p = v; break;
-    case RobotParameter::kN_p: r->N_p = v; break;
-    case RobotParameter::kRho: r->rho = v; break;
-  }
 }
 
 double HalfUnitOfLastDigit(const std::string& text) {
@@ -346,7 +283,7 @@ void CalibrationProblem::Validate() const {
   }
 }
 
-CalibrationProblem PaperCalibrationProblem(const core::RobotParameters& initial) {
+CalibrationProblem PaperCalibrationProblem(const hri::RobotParameters& initial) {
   CalibrationProblem p;
   p.initial = initial;
   p.humans = {{0.08, 5.0, 200.0}, {0.02, 0.5, 20.0}};  // Table 1
@@ -420,10 +357,10 @@ bool CalibrationOptions::IsValid(std::string* why) const {
 }
 
 std::vector<Eigen::MatrixXd> LqrGainsForRobot(const CalibrationProblem& problem,
-                                              const core::RobotParameters& robot, int horizon) {
+                                              const hri::RobotParameters& robot, int horizon) {
   const core::MarkovChain chain(problem.transition);
   const core::JumpLinearSystem system =
-      core::BuildSrparJumpSystem(robot, problem.humans, chain, problem.sample_time);
+      hri::BuildSrparJumpSystem(robot, problem.humans, chain, problem.sample_time);
   const int s = system.num_modes();
   const core::QuadraticWeights weights(
       std::vector<Eigen::MatrixXd>(s, Eigen::MatrixXd(problem.Q_diag.asDiagonal())),

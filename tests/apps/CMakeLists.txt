@@ -1,2 +1,11 @@
-mjls_add_test(NAME design_command_test SOURCES design_command_test.cc LIBS mjls_apps)
-mjls_add_test(NAME design_cross_check_test SOURCES design_cross_check_test.cc LIBS mjls_apps)
+# The `mjls` command line: file formats, exit codes and end-to-end runs.
+find_package(nlohmann_json 3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+mjls_add_test(NAME design_command_test SOURCES design_command_test.cc LIBS mjls_apps CLI)
+mjls_add_test(NAME design_cross_check_test SOURCES design_cross_check_test.cc LIBS mjls_apps CLI)
+mjls_add_test(NAME scenario_test SOURCES scenario_test.cc LIBS mjls_apps CLI)
+mjls_add_test(NAME reproduce_command_test SOURCES reproduce_command_test.cc LIBS mjls_apps CLI)
+mjls_add_test(NAME calibrate_command_test SOURCES calibrate_command_test.cc
+              LIBS nlohmann_json::nlohmann_json CLI)
+mjls_add_test(NAME identification_command_test SOURCES identify_command_test.cc
+              LIBS nlohmann_json::nlohmann_json yaml-cpp CLI)

@@ -13,18 +13,12 @@
 
 #include <Eigen/Dense>
 
-#include "mjls/core/srpar.h"
+#include "mjls/hri/srpar.h"
 
 namespace mjls::identification {
 
-/// The robot constants a calibration can free (the fields of core::RobotParameters).
-enum class RobotParameter { kK_s, kJacobian, kJ_plat, kC_plat, kJ_m, kC_m, kJ_p, kC_p, kN_p, kRho };
-const char* ToString(RobotParameter parameter);  // "K_s", "jacobian", ..., "rho"
-bool FromString(const std::string& name, RobotParameter* parameter);
-/// All ten, in the order of core::RobotParameters.
-std::vector<RobotParameter> AllRobotParameters();
-double Get(const core::RobotParameters& robot, RobotParameter parameter);
-void Set(RobotParameter parameter, double value, core::RobotParameters* robot);
+/// The robot constants a calibration can free: hri::RobotParameter.
+using hri::RobotParameter;
 
 /// Which robot parameters the gains can determine. The model depends on the
 /// ten constants only through K_s, 𝒥, J_plat, C_plat, M_meq, ρN_p and
@@ -36,8 +30,8 @@ std::vector<RobotParameter> DefaultFreeParameters();
 /// The design whose gains are matched (paper Table 2) and the published gains.
 struct CalibrationProblem {
   /// Starting values of the free parameters, and the values of the fixed ones.
-  core::RobotParameters initial;
-  std::vector<core::HumanParameters> humans;  ///< one per mode (Table 1)
+  hri::RobotParameters initial;
+  std::vector<hri::HumanParameters> humans;  ///< one per mode (Table 1)
   Eigen::MatrixXd transition;                 ///< s×s, row-stochastic
   double sample_time = 0.002;                 ///< T_s [s]
   Eigen::VectorXd Q_diag;                     ///< 4 entries, ≥ 0
@@ -55,7 +49,7 @@ struct CalibrationProblem {
 };
 
 /// The paper's problem: Tables 1–3, T_s = 2 ms, with `initial` as the robot start.
-CalibrationProblem PaperCalibrationProblem(const core::RobotParameters& initial);
+CalibrationProblem PaperCalibrationProblem(const hri::RobotParameters& initial);
 
 /// Half a unit of the last digit of `text` as printed ("−5.60" → 0.005, "239.8" → 0.05).
 /// Throws std::invalid_argument when `text` is not a decimal number.
@@ -102,7 +96,7 @@ struct GainComparison {
 };
 
 struct StartSummary {
-  core::RobotParameters start;
+  hri::RobotParameters start;
   int start_horizon = 0;
   double cost = 0.0;  ///< ½ Σ residual² at the end of this start
   int iterations = 0;
@@ -111,9 +105,9 @@ struct StartSummary {
 };
 
 struct CalibrationResult {
-  core::RobotParameters robot;  ///< the best fit (free and fixed values)
+  hri::RobotParameters robot;  ///< the best fit (free and fixed values)
   int horizon = 0;              ///< N used for the final gains
-  /// Gains of core::SolveLqrRecursion on core::BuildSrparJumpSystem(robot) with
+  /// Gains of core::SolveLqrRecursion on hri::BuildSrparJumpSystem(robot) with
   /// tolerance 0 and N steps: the independent check of the fit.
   std::vector<Eigen::MatrixXd> K;
   std::vector<GainComparison> table;
@@ -139,7 +133,7 @@ struct CalibrationResult {
 /// LQR-DMJLS gains for `robot` with the problem's design and exactly `horizon`
 /// backward steps (core::SolveLqrRecursion, tolerance 0), one 1×4 K per mode.
 std::vector<Eigen::MatrixXd> LqrGainsForRobot(const CalibrationProblem& problem,
-                                              const core::RobotParameters& robot, int horizon);
+                                              const hri::RobotParameters& robot, int horizon);
 
 /// The comparison table of `K` against the problem's published gains.
 std::vector<GainComparison> CompareGains(const CalibrationProblem& problem,

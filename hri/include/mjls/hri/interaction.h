@@ -10,9 +10,9 @@
 
 #include <Eigen/Dense>
 
-#include "mjls/core/srpar.h"
+#include "mjls/hri/srpar.h"
 
-namespace mjls::core {
+namespace mjls::hri {
 
 /// What the paper leaves open (reference, human torque, duration), with our
 /// defaults; the scenario's `simulation:` section sets them.
@@ -81,4 +81,4 @@ std::vector<int> MarkovModeSequence(const Eigen::MatrixXd& transition, int initi
 /// RMS{·} of eq. (24).
 double Rms(const std::vector<double>& values);
 
-}  // namespace mjls::core
+}  // namespace mjls::hri

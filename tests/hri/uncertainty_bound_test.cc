@@ -1,4 +1,4 @@
-#include "mjls/core/uncertainty_bound.h"
+#include "mjls/hri/uncertainty_bound.h"
 
 #include <cmath>
 #include <limits>
@@ -14,7 +14,7 @@
 #include "srpar_fixtures.h"
 #include "test_utils.h"
 
-namespace mjls::core {
+namespace mjls::hri {
 namespace {
 
 constexpr double kTight = 1e-12;
@@ -42,7 +42,7 @@ std::vector<Eigen::MatrixXd> Deviations(std::uint64_t seed, int samples, int mod
 }
 
 // Structured part of D in u's structure: H H⁺ D E⁺ E.
-Eigen::MatrixXd Structured(const ModeUncertainty& u, const Eigen::MatrixXd& D) {
+Eigen::MatrixXd Structured(const core::ModeUncertainty& u, const Eigen::MatrixXd& D) {
   Eigen::MatrixXd E(u.E_F.rows(), 5);
   E << u.E_F, u.E_B;
   const Eigen::MatrixXd Hp = u.H.completeOrthogonalDecomposition().pseudoInverse();
@@ -174,21 +174,21 @@ TEST(UncertaintyBound, ExactLimitForcesEfPlusEbKToZero) {
                                         UncertaintyBoundOptions{200, 1.0, 1.0, 1, 1, 1});
   Eigen::MatrixXd T(2, 2);
   T << 0.6, 0.4, 0.4, 0.6;
-  const MarkovChain chain(T);
-  const JumpLinearSystem system = BuildSrparJumpSystem(Robot(), Humans(), chain, kSampleTime, u);
+  const core::MarkovChain chain(T);
+  const core::JumpLinearSystem system = BuildSrparJumpSystem(Robot(), Humans(), chain, kSampleTime, u);
   Eigen::VectorXd q(4);
   q << 1.0, 250.0, 1.0, 1e7;
-  const QuadraticWeights weights(std::vector<Eigen::MatrixXd>(2, Eigen::MatrixXd(q.asDiagonal())),
+  const core::QuadraticWeights weights(std::vector<Eigen::MatrixXd>(2, Eigen::MatrixXd(q.asDiagonal())),
                                  std::vector<Eigen::MatrixXd>(2, Eigen::MatrixXd::Constant(1, 1, 0.5)));
   // ||E_F + E_B K|| / ||E_F|| shrinks as μ grows and vanishes in the limit.
   constexpr double kLimitTolerance = 1e-4;  // round-off of the W = 0 block solve
   double previous = std::numeric_limits<double>::infinity();
   for (double mu : {1e8, 1e11, 1e14, std::numeric_limits<double>::infinity()}) {
-    RobustOptions options;
+    core::RobustOptions options;
     options.mu = mu;
     options.recursion.max_iterations = 300;
     options.recursion.tolerance = 0.0;
-    const RobustResult r = SolveRobustRecursion(system, weights, ScaledIdentityTerminal(system, 1e10), options);
+    const core::RobustResult r = core::SolveRobustRecursion(system, weights, core::ScaledIdentityTerminal(system, 1e10), options);
     ASSERT_EQ(r.K.size(), 2u);
     double worst = 0.0;
     for (int i = 0; i < 2; ++i)
@@ -242,4 +242,4 @@ TEST(UncertaintyBound, RefusesBadInput) {
 }
 
 }  // namespace
-}  // namespace mjls::core
+}  // namespace mjls::hri

@@ -1,17 +1,17 @@
-#include "mjls/core/robustness.h"
+#include "mjls/hri/robustness.h"
 
 #include <algorithm>
 #include <cmath>
 #include <exception>
 #include <limits>
 #include <stdexcept>
-#include <thread>
 
 #include <Eigen/Eigenvalues>
 
-#include "second_moment.h"
+#include "mjls/core/parallel_for.h"
+#include "mjls/core/second_moment.h"
 
-namespace mjls::core {
+namespace mjls::hri {
 
 RobustnessOptions RobustnessOptions::MinimalImpedance(const RobustnessOptions& base) {
   RobustnessOptions o = base;
@@ -32,10 +32,8 @@ bool RobustnessOptions::IsValid(std::string* why) const {
     if (!std::isfinite(v)) return fail("K_v, B_v, epsilon: expected finite numbers");
   if (K_v_min > K_v_max) return fail("K_v: expected [lo, hi] with lo <= hi");
   if (B_v_min > B_v_max) return fail("B_v: expected [lo, hi] with lo <= hi");
-  // A spread beyond 10× the mean is not a perturbation study (and overflows
-  // the draws for extreme values).
-  for (double v : {relative_std.J_h, relative_std.C_h, relative_std.K_h})
-    if (!(v >= 0.0) || !(v <= 10.0)) return fail("relative_std: expected numbers in [0, 10]");
+  std::string spread;
+  if (!relative_std.IsValid(&spread)) return fail("relative_std." + spread);
   // Every test keeps two radii: bound the memory (1e8 tests = 1.6 GB).
   if (static_cast<double>(plants) * grid_K * grid_B > 1e8)
     return fail("plants x grid: expected at most 1e8 tests, got " +
@@ -73,7 +71,7 @@ namespace {
 
 void CheckProblem(const RobustnessProblem& p) {
   p.robot.Validate();
-  MarkovChain chain(p.transition);  // throws "transition: ..."
+  core::MarkovChain chain(p.transition);  // throws "transition: ..."
   if (static_cast<int>(p.nominal.size()) != chain.num_modes())
     throw std::invalid_argument("human_modes: expected one entry per mode of the transition matrix");
   for (std::size_t i = 0; i < p.nominal.size(); ++i)
@@ -111,10 +109,53 @@ struct Kernel {
   double MssRadius(const Eigen::MatrixXd& P, const std::vector<MatN>& A) {
     for (const auto& Ai : A)
       if (!Ai.allFinite()) return std::numeric_limits<double>::infinity();
-    internal::SymmetricSecondMomentOperator(P, A, &T);
+    core::SymmetricSecondMomentOperator(P, A, &T);
     eig_d.compute(T, false);
     if (eig_d.info() != Eigen::Success) return std::numeric_limits<double>::quiet_NaN();
     return eig_d.eigenvalues().cwiseAbs().maxCoeff();
+  }
+};
+
+// The tallies of a share of the tests: counts are integers and worst radii
+// maxima, so merging shares in any order gives the same result as one pass.
+struct Tally {
+  std::vector<long long> grid_pm, grid_ms;   // stable counts per grid point
+  std::vector<double> worst_pm, worst_ms;    // worst radius per grid point
+  long long per_mode_only = 0, mss_only = 0, non_finite = 0;
+
+  explicit Tally(long long points)
+      : grid_pm(points, 0), grid_ms(points, 0), worst_pm(points, 0.0), worst_ms(points, 0.0) {}
+
+  // NaN or inf (a failed eigen-solve or a non-finite loop) counts as worst.
+  static double Worse(double current, double r) {
+    if (!std::isfinite(r)) return std::numeric_limits<double>::infinity();
+    return std::max(current, r);
+  }
+
+  void Add(long long point, double rp, double rm, double tolerance) {
+    if (!std::isfinite(rp) || !std::isfinite(rm)) ++non_finite;
+    const bool sp =
+        std::isfinite(rp) && core::Assess(rp, core::StabilityCriterion::kPerMode, tolerance).stable;
+    const bool sm =
+        std::isfinite(rm) && core::Assess(rm, core::StabilityCriterion::kMeanSquare, tolerance).stable;
+    grid_pm[point] += sp;
+    grid_ms[point] += sm;
+    per_mode_only += sp && !sm;
+    mss_only += sm && !sp;
+    worst_pm[point] = Worse(worst_pm[point], rp);
+    worst_ms[point] = Worse(worst_ms[point], rm);
+  }
+
+  void Merge(const Tally& other) {
+    for (std::size_t k = 0; k < grid_pm.size(); ++k) {
+      grid_pm[k] += other.grid_pm[k];
+      grid_ms[k] += other.grid_ms[k];
+      worst_pm[k] = Worse(worst_pm[k], other.worst_pm[k]);
+      worst_ms[k] = Worse(worst_ms[k], other.worst_ms[k]);
+    }
+    per_mode_only += other.per_mode_only;
+    mss_only += other.mss_only;
+    non_finite += other.non_finite;
   }
 };
 
@@ -125,15 +166,16 @@ struct Worker {
   const std::vector<double>* K_v;
   const std::vector<double>* B_v;
   std::vector<HumanParameters>* humans;  // written at disjoint indices
-  std::vector<double>* per_mode;         // per test, disjoint indices
+  std::vector<double>* per_mode;         // per test, disjoint indices (empty unless keep_radii)
   std::vector<double>* mss;
 
   template <int N, int S>
-  void Run(int begin, int end) const {
+  void Run(int begin, int end, Tally* tally) const {
     using MatN = typename Kernel<N, S>::MatN;
     const int s = static_cast<int>(problem->nominal.size());
     const int nK = options->grid_K, nB = options->grid_B;
     const long long points = static_cast<long long>(nK) * nB;
+    const bool keep = options->keep_radii;
     Kernel<N, S> kernel;
     std::vector<MatN> A(s), A1(s), Gw(s), Gp(s);
     // Per mode: A = F + B K + c B_r [−B_v −K_v](C2 + D2 K) = A₁ − c B_r (B_v z_ω + K_v z_φ),
@@ -163,19 +205,24 @@ struct Worker {
             worst = (std::isnan(r) || std::isnan(worst)) ? std::numeric_limits<double>::quiet_NaN()
                                                          : std::max(worst, r);
           }
-          const long long t = static_cast<long long>(p) * points + iK * nB + iB;
-          (*per_mode)[t] = worst;
-          (*mss)[t] = kernel.MssRadius(problem->transition, A);
+          const long long point = iK * nB + iB;
+          const double rm = kernel.MssRadius(problem->transition, A);
+          tally->Add(point, worst, rm, options->tolerance);
+          if (keep) {
+            const long long t = static_cast<long long>(p) * points + point;
+            (*per_mode)[t] = worst;
+            (*mss)[t] = rm;
+          }
         }
       }
     }
   }
 
-  void Dispatch(int begin, int end) const {
+  void Dispatch(int begin, int end, Tally* tally) const {
     if (problem->nominal.size() == 2)
-      Run<4, 2>(begin, end);
+      Run<4, 2>(begin, end, tally);
     else
-      Run<Eigen::Dynamic, Eigen::Dynamic>(begin, end);
+      Run<Eigen::Dynamic, Eigen::Dynamic>(begin, end, tally);
   }
 };
 
@@ -198,85 +245,50 @@ RobustnessResult RunRobustnessStudy(const RobustnessProblem& problem,
   const long long points = result.num_points();
   result.tests = points * options.plants;
   result.humans.resize(static_cast<std::size_t>(options.plants) * s);
-  std::vector<double> per_mode(static_cast<std::size_t>(result.tests));
-  std::vector<double> mss(static_cast<std::size_t>(result.tests));
-
-  const int threads = std::max(1, std::min(options.threads, options.plants));
-  result.threads = threads;
-  Worker worker{&problem, &options, &result.K_v_values, &result.B_v_values,
-                &result.humans, &per_mode, &mss};
-  if (threads == 1) {
-    worker.Dispatch(0, options.plants);
-  } else {
-    // Static contiguous split of the plants; every test is written to its own
-    // slot, and all reductions happen below in index order, so the result is
-    // bit-identical for any thread count.
-    // An exception in a worker (e.g. a perturbed plant that fails
-    // validation) is carried to this thread and rethrown after the join, so a
-    // study never terminates the process and reports as with one thread.
-    std::vector<std::thread> pool;
-    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
-    for (int k = 0; k < threads; ++k) {
-      const int begin = static_cast<int>(static_cast<long long>(options.plants) * k / threads);
-      const int end = static_cast<int>(static_cast<long long>(options.plants) * (k + 1) / threads);
-      pool.emplace_back([&worker, &errors, k, begin, end] {
-        try {
-          worker.Dispatch(begin, end);
-        } catch (...) {
-          errors[static_cast<std::size_t>(k)] = std::current_exception();
-        }
-      });
-    }
-    for (auto& t : pool) t.join();
-    for (const auto& error : errors)
-      if (error) std::rethrow_exception(error);
+  if (options.keep_radii) {
+    result.per_mode_radius.resize(static_cast<std::size_t>(result.tests));
+    result.mss_radius.resize(static_cast<std::size_t>(result.tests));
   }
 
-  // Reductions in test order.
+  // Static contiguous split of the plants; every test writes its own slot and
+  // the tallies are integer counts and maxima, so the result is bit-identical
+  // for any thread count. An exception in a worker (e.g. a perturbed plant
+  // that fails validation) is rethrown here after the join.
+  const int max_chunks = std::max(1, std::min(options.threads, options.plants));
+  std::vector<Tally> tallies(static_cast<std::size_t>(max_chunks), Tally(points));
+  Worker worker{&problem, &options, &result.K_v_values, &result.B_v_values,
+                &result.humans, &result.per_mode_radius, &result.mss_radius};
+  result.threads = core::ParallelFor(options.plants, options.threads, [&](int begin, int end, int chunk) {
+    worker.Dispatch(begin, end, &tallies[static_cast<std::size_t>(chunk)]);
+  });
+  Tally total(points);
+  for (const Tally& t : tallies) total.Merge(t);
+
   result.grid.resize(static_cast<std::size_t>(points));
-  std::vector<long long> grid_pm(points, 0), grid_ms(points, 0);
-  for (int iK = 0; iK < options.grid_K; ++iK)
+  long long stable_pm = 0, stable_ms = 0;
+  for (int iK = 0; iK < options.grid_K; ++iK) {
     for (int iB = 0; iB < options.grid_B; ++iB) {
-      auto& g = result.grid[iK * options.grid_B + iB];
+      const long long point = iK * options.grid_B + iB;
+      GridPointSummary& g = result.grid[point];
       g.K_v = result.K_v_values[iK];
       g.B_v = result.B_v_values[iB];
+      g.worst_per_mode_radius = total.worst_pm[point];
+      g.worst_mss_radius = total.worst_ms[point];
+      g.per_mode_stable_fraction = static_cast<double>(total.grid_pm[point]) / options.plants;
+      g.mss_stable_fraction = static_cast<double>(total.grid_ms[point]) / options.plants;
+      stable_pm += total.grid_pm[point];
+      stable_ms += total.grid_ms[point];
+      result.worst_per_mode_radius = Tally::Worse(result.worst_per_mode_radius, g.worst_per_mode_radius);
+      result.worst_mss_radius = Tally::Worse(result.worst_mss_radius, g.worst_mss_radius);
     }
-  long long stable_pm = 0, stable_ms = 0;
-  auto worse = [](double current, double r) {
-    // NaN or inf (a failed eigen-solve or a non-finite loop) counts as worst.
-    if (!std::isfinite(r)) return std::numeric_limits<double>::infinity();
-    return std::max(current, r);
-  };
-  for (long long t = 0; t < result.tests; ++t) {
-    const long long point = t % points;
-    const double rp = per_mode[t], rm = mss[t];
-    if (!std::isfinite(rp) || !std::isfinite(rm)) ++result.non_finite;
-    const bool sp = std::isfinite(rp) && Assess(rp, StabilityCriterion::kPerMode, options.tolerance).stable;
-    const bool sm = std::isfinite(rm) && Assess(rm, StabilityCriterion::kMeanSquare, options.tolerance).stable;
-    stable_pm += sp;
-    stable_ms += sm;
-    grid_pm[point] += sp;
-    grid_ms[point] += sm;
-    result.per_mode_only += sp && !sm;
-    result.mss_only += sm && !sp;
-    auto& g = result.grid[point];
-    g.worst_per_mode_radius = worse(g.worst_per_mode_radius, rp);
-    g.worst_mss_radius = worse(g.worst_mss_radius, rm);
-    result.worst_per_mode_radius = worse(result.worst_per_mode_radius, rp);
-    result.worst_mss_radius = worse(result.worst_mss_radius, rm);
   }
+  result.per_mode_only = total.per_mode_only;
+  result.mss_only = total.mss_only;
+  result.non_finite = total.non_finite;
   const double tests = static_cast<double>(result.tests);
   result.per_mode_stable_fraction = static_cast<double>(stable_pm) / tests;
   result.mss_stable_fraction = static_cast<double>(stable_ms) / tests;
-  for (long long point = 0; point < points; ++point) {
-    result.grid[point].per_mode_stable_fraction = static_cast<double>(grid_pm[point]) / options.plants;
-    result.grid[point].mss_stable_fraction = static_cast<double>(grid_ms[point]) / options.plants;
-  }
-  if (options.keep_radii) {
-    result.per_mode_radius = std::move(per_mode);
-    result.mss_radius = std::move(mss);
-  }
   return result;
 }
 
-}  // namespace mjls::core
+}  // namespace mjls::hri

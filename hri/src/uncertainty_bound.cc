@@ -1,4 +1,4 @@
-#include "mjls/core/uncertainty_bound.h"
+#include "mjls/hri/uncertainty_bound.h"
 
 // Derived RR-DMJLS uncertainty (ours; the paper's Table 4 is unavailable).
 //
@@ -32,7 +32,7 @@
 #include <Eigen/QR>
 #include <Eigen/SVD>
 
-namespace mjls::core {
+namespace mjls::hri {
 namespace {
 
 constexpr int kUncertainRows = 3;  // Ḟ_s, F_s, φ_l
@@ -86,12 +86,7 @@ std::vector<ModeUncertaintyReport> DeriveSrparUncertaintyReport(
   if (nominal.empty()) throw std::invalid_argument("human_modes: expected at least one mode");
   for (std::size_t i = 0; i < nominal.size(); ++i)
     nominal[i].Validate("human_modes[" + std::to_string(i) + "]");
-  const double stds[3] = {relative_std.J_h, relative_std.C_h, relative_std.K_h};
-  const char* names[3] = {"J_h", "C_h", "K_h"};
-  for (int k = 0; k < 3; ++k)
-    if (!std::isfinite(stds[k]) || stds[k] < 0.0)
-      throw std::invalid_argument(std::string("robustness.relative_std.") + names[k] +
-                                  ": expected a finite number >= 0");
+  if (!relative_std.IsValid(&why)) throw std::invalid_argument("robustness.relative_std." + why);
   if (!(sample_time > 0.0) || !std::isfinite(sample_time))
     throw std::invalid_argument("sample_time: expected a positive finite number");
 
@@ -166,18 +161,18 @@ std::vector<ModeUncertaintyReport> DeriveSrparUncertaintyReport(
   return reports;
 }
 
-std::vector<ModeUncertainty> DeriveSrparUncertainty(const RobotParameters& robot,
+std::vector<core::ModeUncertainty> DeriveSrparUncertainty(const RobotParameters& robot,
                                                     const std::vector<HumanParameters>& nominal,
                                                     const HumanRelativeStd& relative_std,
                                                     double sample_time,
                                                     const UncertaintyBoundOptions& options) {
-  std::vector<ModeUncertainty> out;
+  std::vector<core::ModeUncertainty> out;
   for (auto& r : DeriveSrparUncertaintyReport(robot, nominal, relative_std, sample_time, options))
     out.push_back(std::move(r.uncertainty));
   return out;
 }
 
-double RequiredDeltaNorm(const ModeUncertainty& u, const Eigen::MatrixXd& D) {
+double RequiredDeltaNorm(const core::ModeUncertainty& u, const Eigen::MatrixXd& D) {
   Eigen::MatrixXd E(u.E_F.rows(), u.E_F.cols() + u.E_B.cols());
   E << u.E_F, u.E_B;
   if (D.rows() != u.H.rows() || D.cols() != E.cols())
@@ -188,4 +183,4 @@ double RequiredDeltaNorm(const ModeUncertainty& u, const Eigen::MatrixXd& D) {
   return SpectralNorm(H_pinv * D * E_pinv);
 }
 
-}  // namespace mjls::core
+}  // namespace mjls::hri

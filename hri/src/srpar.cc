@@ -1,11 +1,12 @@
-#include "mjls/core/srpar.h"
+#include "mjls/hri/srpar.h"
 
 #include <cmath>
 #include <stdexcept>
 
 #include "mjls/core/discretization.h"
+#include "mjls/core/format.h"
 
-namespace mjls::core {
+namespace mjls::hri {
 namespace {
 
 void RequireFinite(double value, const std::string& field) {
@@ -14,15 +15,65 @@ void RequireFinite(double value, const std::string& field) {
 void RequirePositive(double value, const std::string& field) {
   RequireFinite(value, field);
   if (!(value > 0.0))
-    throw std::invalid_argument(field + ": expected a positive number, got " + std::to_string(value));
+    throw std::invalid_argument(field + ": expected a positive number, got " + core::FormatNumber(value));
 }
 void RequireNonNegative(double value, const std::string& field) {
   RequireFinite(value, field);
   if (value < 0.0)
-    throw std::invalid_argument(field + ": expected a number >= 0, got " + std::to_string(value));
+    throw std::invalid_argument(field + ": expected a number >= 0, got " + core::FormatNumber(value));
 }
 
 }  // namespace
+
+namespace {
+
+struct RobotField {
+  RobotParameter id;
+  const char* name;
+  double RobotParameters::*member;
+};
+constexpr RobotField kRobotFields[] = {
+    {RobotParameter::kK_s, "K_s", &RobotParameters::K_s},
+    {RobotParameter::kJacobian, "jacobian", &RobotParameters::jacobian},
+    {RobotParameter::kJ_plat, "J_plat", &RobotParameters::J_plat},
+    {RobotParameter::kC_plat, "C_plat", &RobotParameters::C_plat},
+    {RobotParameter::kJ_m, "J_m", &RobotParameters::J_m},
+    {RobotParameter::kC_m, "C_m", &RobotParameters::C_m},
+    {RobotParameter::kJ_p, "J_p", &RobotParameters::J_p},
+    {RobotParameter::kC_p, "C_p", &RobotParameters::C_p},
+    {RobotParameter::kN_p, "N_p", &RobotParameters::N_p},
+    {RobotParameter::kRho, "rho", &RobotParameters::rho},
+};
+const RobotField& Field(RobotParameter p) { return kRobotFields[static_cast<int>(p)]; }
+
+}  // namespace
+
+const char* ToString(RobotParameter p) { return Field(p).name; }
+
+bool FromString(const std::string& name, RobotParameter* parameter) {
+  for (const RobotField& f : kRobotFields) {
+    if (name == f.name) {
+      *parameter = f.id;
+      return true;
+    }
+  }
+  return false;
+}
+
+std::vector<RobotParameter> AllRobotParameters() {
+  std::vector<RobotParameter> out;
+  for (const RobotField& f : kRobotFields) out.push_back(f.id);
+  return out;
+}
+
+std::vector<std::string> RobotParameterNames() {
+  std::vector<std::string> out;
+  for (const RobotField& f : kRobotFields) out.push_back(f.name);
+  return out;
+}
+
+double Get(const RobotParameters& r, RobotParameter p) { return r.*(Field(p).member); }
+void Set(RobotParameter p, double v, RobotParameters* r) { r->*(Field(p).member) = v; }
 
 void RobotParameters::Validate() const {
   RequirePositive(K_s, "robot.K_s");
@@ -43,6 +94,20 @@ void HumanParameters::Validate(const std::string& where) const {
   RequirePositive(J_h, where + ".J_h");
   RequireNonNegative(C_h, where + ".C_h");
   RequireNonNegative(K_h, where + ".K_h");
+}
+
+bool HumanRelativeStd::IsValid(std::string* why) const {
+  const double values[3] = {J_h, C_h, K_h};
+  const char* names[3] = {"J_h", "C_h", "K_h"};
+  for (int k = 0; k < 3; ++k) {
+    if (!(values[k] >= 0.0) || !(values[k] <= 10.0)) {
+      if (why != nullptr)
+        *why = std::string(names[k]) + ": expected a relative standard deviation in [0, 10], got " +
+               core::FormatNumber(values[k]);
+      return false;
+    }
+  }
+  return true;
 }
 
 SrparContinuous BuildSrparContinuous(const RobotParameters& r, const HumanParameters& h) {
@@ -80,7 +145,7 @@ SrparDiscrete BuildSrparDiscrete(const RobotParameters& robot, const HumanParame
   // One ZOH for both inputs (ω_m and τ_h): exp of the 5×5 augmented matrix.
   Eigen::MatrixXd inputs(3, 2);
   inputs << c.B, c.B_tau_h;
-  const DiscretePair d = ZeroOrderHold(c.A, inputs, sample_time);
+  const core::DiscretePair d = core::ZeroOrderHold(c.A, inputs, sample_time);
   SrparDiscrete p;
   p.F = Eigen::MatrixXd::Zero(4, 4);
   p.F.topLeftCorner(3, 3) = d.F;
@@ -98,10 +163,10 @@ SrparDiscrete BuildSrparDiscrete(const RobotParameters& robot, const HumanParame
   return p;
 }
 
-JumpLinearSystem BuildSrparJumpSystem(const RobotParameters& robot,
+core::JumpLinearSystem BuildSrparJumpSystem(const RobotParameters& robot,
                                       const std::vector<HumanParameters>& humans,
-                                      const MarkovChain& chain, double sample_time,
-                                      std::vector<ModeUncertainty> uncertainty) {
+                                      const core::MarkovChain& chain, double sample_time,
+                                      std::vector<core::ModeUncertainty> uncertainty) {
   if (static_cast<int>(humans.size()) != chain.num_modes())
     throw std::invalid_argument("human_modes: expected one entry per mode of the transition matrix (" +
                                 std::to_string(chain.num_modes()) + "), got " +
@@ -113,7 +178,7 @@ JumpLinearSystem BuildSrparJumpSystem(const RobotParameters& robot,
     F.push_back(p.F);
     B.push_back(p.B);
   }
-  return JumpLinearSystem(chain, std::move(F), std::move(B), std::move(uncertainty));
+  return core::JumpLinearSystem(chain, std::move(F), std::move(B), std::move(uncertainty));
 }
 
 std::mt19937_64 PlantStream(std::uint64_t seed, std::uint64_t index) {
@@ -168,4 +233,4 @@ Eigen::MatrixXd ImpedanceClosedLoop(const SrparDiscrete& plant, const Eigen::Mat
   return plant.F + plant.B * K + c * plant.B_r * gains * (plant.C2 + plant.D2 * K);
 }
 
-}  // namespace mjls::core
+}  // namespace mjls::hri

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
-#include "scenario.h"
+#include "scenario_file.h"
 #include "test_utils.h"
 
 namespace mjls::apps {
@@ -59,7 +59,7 @@ TEST(ReproduceCommand, BadScenariosExit2NamingTheKeyAndWriteNothing) {
       {"negative_inertia", "robot.J_plat: expected a positive number", [](YAML::Node& r) { r["robot"]["J_plat"] = -0.05; }},
       {"non_stochastic", "transition", [](YAML::Node& r) { r["transition"] = YAML::Load("[[0.6, 0.6], [0.4, 0.6]]"); }},
       {"empty_grid", "robustness.grid: expected two integers >= 1", [](YAML::Node& r) { r["robustness"]["grid"] = YAML::Load("[]"); }},
-      {"huge_spread", "robustness.relative_std: expected relative standard deviations in [0, 10]",
+      {"huge_spread", "robustness.relative_std.K_h: expected a relative standard deviation in [0, 10]",
        [](YAML::Node& r) { r["robustness"]["relative_std"]["K_h"] = 1e308; }},
       {"too_many_tests", "expected at most 1e8",
        [](YAML::Node& r) { r["robustness"]["grid"] = YAML::Load("[100000, 100000]"); }},
@@ -150,7 +150,7 @@ TEST(ReproduceCommand, SmallScenarioEndToEnd) {
   for (const char* s : {"49.16", "239.8", "80.98", "49.47", "2.97", "Table 3", "Table 5", "mean-square"})
     EXPECT_NE(report.find(s), std::string::npos) << s;
   // The effective scenario reproduces the run: same gains from it.
-  const Scenario again = LoadScenario(out + "/scenario.yaml");
+  const hri::Scenario again = LoadScenario(out + "/scenario.yaml");
   EXPECT_EQ(again.robustness.plants_per_mode, 20);
   EXPECT_EQ(again.lqr.horizon, 1500);
   if (std::system("gnuplot --version > /dev/null 2>&1") == 0) {

@@ -5,8 +5,8 @@
 //
 // This construction is ours, not the paper's: the paper's Table 4 (its H, E_F,
 // E_B and μ) is not available. Method (details in uncertainty_bound.cc):
-//   1. draw `samples` perturbed humans per mode (core::PlantStream(seed, j),
-//      then core::PerturbHuman once per mode in mode order — the same draws a
+//   1. draw `samples` perturbed humans per mode (PlantStream(seed, j),
+//      then PerturbHuman once per mode in mode order — the same draws a
 //      robustness study with the same seed makes) and form the deviations
 //      D_j = [F_pert − F_nom, B_pert − B_nom] of the discrete, augmented model;
 //   2. take the dominant directions by SVD: U (the top `rank_H` left singular
@@ -27,9 +27,9 @@
 #include <Eigen/Dense>
 
 #include "mjls/core/jump_linear_system.h"
-#include "mjls/core/srpar.h"
+#include "mjls/hri/srpar.h"
 
-namespace mjls::core {
+namespace mjls::hri {
 
 struct UncertaintyBoundOptions {
   /// Perturbed plants drawn per mode.
@@ -43,7 +43,7 @@ struct UncertaintyBoundOptions {
   int rank_H = 1;
   /// Rows of [E_F E_B] (l), 1 ≤ l ≤ 5 (n + m).
   int rank_E = 1;
-  /// Seed of the plant streams (core::PlantStream).
+  /// Seed of the plant streams (PlantStream).
   std::uint64_t seed = 20230;
 
   bool IsValid(std::string* why) const;
@@ -51,7 +51,7 @@ struct UncertaintyBoundOptions {
 
 /// Diagnostics of one mode's bound.
 struct ModeUncertaintyReport {
-  ModeUncertainty uncertainty;
+  core::ModeUncertainty uncertainty;
   double gamma = 0.0;  ///< the scale: H = √γ U, E = √γ Vᵀ
   /// ||Uᵀ D_j V||₂ / γ per sample: the ||Δ_j|| each sampled plant needs.
   std::vector<double> delta_norms;
@@ -73,7 +73,7 @@ std::vector<ModeUncertaintyReport> DeriveSrparUncertaintyReport(
 
 /// H_i (4×q), E_F,i (l×4), E_B,i (l×1) per mode from the spread of eq. (23), by
 /// the method above. Throws std::invalid_argument for invalid input.
-std::vector<ModeUncertainty> DeriveSrparUncertainty(const RobotParameters& robot,
+std::vector<core::ModeUncertainty> DeriveSrparUncertainty(const RobotParameters& robot,
                                                     const std::vector<HumanParameters>& nominal,
                                                     const HumanRelativeStd& relative_std,
                                                     double sample_time,
@@ -82,6 +82,6 @@ std::vector<ModeUncertainty> DeriveSrparUncertainty(const RobotParameters& robot
 /// ||Δ||₂ needed to represent the deviation D (n×(n+m)) in `u`'s structure:
 /// ||H⁺ D E⁺||₂ with E = [E_F E_B] (pseudo-inverses); D is not required to lie in
 /// the structure (what it misses is ignored).
-double RequiredDeltaNorm(const ModeUncertainty& u, const Eigen::MatrixXd& D);
+double RequiredDeltaNorm(const core::ModeUncertainty& u, const Eigen::MatrixXd& D);
 
-}  // namespace mjls::core
+}  // namespace mjls::hri

@@ -1,6 +1,6 @@
 // Tests of mjls/core/interaction.h.
 
-#include "mjls/core/interaction.h"
+#include "mjls/hri/interaction.h"
 
 #include <cmath>
 
@@ -10,20 +10,20 @@
 #include "srpar_fixtures.h"
 #include "test_utils.h"
 
-namespace mjls::core {
+namespace mjls::hri {
 namespace {
 
 RobotParameters Robot() { return test::EstimatedRobot(); }
 std::vector<HumanParameters> Humans() { return test::PaperHumans(); }
 Eigen::MatrixXd Transition() { return test::PaperTransition(); }
 std::vector<Eigen::MatrixXd> Gains() {
-  const JumpLinearSystem sys = BuildSrparJumpSystem(Robot(), Humans(), MarkovChain(Transition()), 0.002);
+  const core::JumpLinearSystem sys = BuildSrparJumpSystem(Robot(), Humans(), core::MarkovChain(Transition()), 0.002);
   const Eigen::MatrixXd Q = Eigen::Vector4d(1.0, 250.0, 1.0, 1e7).asDiagonal();
   const Eigen::MatrixXd R = Eigen::MatrixXd::Constant(1, 1, 0.5);
-  RecursionOptions o;
+  core::RecursionOptions o;
   o.tolerance = 0.0;
   o.max_iterations = 2500;
-  return SolveLqrRecursion(sys, QuadraticWeights({Q, Q}, {R, R}), ScaledIdentityTerminal(sys, 1e10), o).K;
+  return core::SolveLqrRecursion(sys, core::QuadraticWeights({Q, Q}, {R, R}), core::ScaledIdentityTerminal(sys, 1e10), o).K;
 }
 
 TEST(Rms, Eq24) {
@@ -121,4 +121,4 @@ TEST(SimulateInteraction, RejectsInvalidOptions) {
 }
 
 }  // namespace
-}  // namespace mjls::core
+}  // namespace mjls::hri

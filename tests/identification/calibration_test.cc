@@ -13,8 +13,8 @@ namespace mjls::identification {
 namespace {
 
 // A plausible robot (order of magnitude of a ball-screw linear SEA platform).
-core::RobotParameters TrueRobot() {
-  core::RobotParameters r;
+hri::RobotParameters TrueRobot() {
+  hri::RobotParameters r;
   r.K_s = 5.0e4;
   r.jacobian = 0.05;
   r.J_plat = 0.03;
@@ -40,7 +40,7 @@ CalibrationProblem SyntheticProblem(int horizon) {
   return p;
 }
 
-core::RobotParameters Scaled(core::RobotParameters r, const std::vector<RobotParameter>& which,
+hri::RobotParameters Scaled(hri::RobotParameters r, const std::vector<RobotParameter>& which,
                              const std::vector<double>& factors) {
   for (std::size_t k = 0; k < which.size(); ++k) Set(which[k], Get(r, which[k]) * factors[k], &r);
   return r;
@@ -69,7 +69,7 @@ TEST(Calibration, PaperProblemHoldsTable3) {
 // C_m cancels from B_a (calibration.cc): the gains cannot see it.
 TEST(Calibration, MotorDampingIsNotIdentifiable) {
   const CalibrationProblem p = PaperCalibrationProblem(TrueRobot());
-  core::RobotParameters other = TrueRobot();
+  hri::RobotParameters other = TrueRobot();
   other.C_m *= 30.0;
   const auto a = LqrGainsForRobot(p, TrueRobot(), 300);
   const auto b = LqrGainsForRobot(p, other, 300);
@@ -179,7 +179,7 @@ TEST(Calibration, RefusesBadInput) {
 }
 
 TEST(Calibration, ParameterNamesRoundTrip) {
-  for (RobotParameter q : AllRobotParameters()) {
+  for (RobotParameter q : hri::AllRobotParameters()) {
     RobotParameter back;
     ASSERT_TRUE(FromString(ToString(q), &back));
     EXPECT_EQ(back, q);

@@ -12,10 +12,10 @@
 #include <Eigen/Dense>
 
 #include "mjls/core/markov_chain.h"
-#include "mjls/core/srpar.h"
+#include "mjls/hri/srpar.h"
 #include "mjls/core/stability.h"
 
-namespace mjls::core {
+namespace mjls::hri {
 
 /// The fixed part of a study: the nominal plant and the gains designed on it.
 struct RobustnessProblem {
@@ -43,7 +43,7 @@ struct RobustnessOptions {
   /// Plant p draws from PlantStream(seed, p): results do not depend on threads.
   std::uint64_t seed = 1;
   /// Per-mode stable iff max_i r_σ(A_i) ≤ 1 + tolerance; MSS iff r_σ(𝒯) < 1 − tolerance.
-  double tolerance = kStabilityTolerance;
+  double tolerance = core::kStabilityTolerance;
   /// Worker threads (≥ 1).
   int threads = 1;
   /// Keep every test's radii (plants × grid points doubles, twice).
@@ -88,7 +88,7 @@ struct RobustnessResult {
   std::vector<double> mss_radius;
   /// The perturbed humans, plants × modes (plant-major).
   std::vector<HumanParameters> humans;
-  double tolerance = kStabilityTolerance;
+  double tolerance = core::kStabilityTolerance;
   int threads = 1;
 
   int num_points() const { return grid_K * grid_B; }
@@ -108,4 +108,4 @@ std::vector<HumanParameters> PerturbedPlant(const std::vector<HumanParameters>& 
 [[nodiscard]] RobustnessResult RunRobustnessStudy(const RobustnessProblem& problem,
                                                   const RobustnessOptions& options);
 
-}  // namespace mjls::core
+}  // namespace mjls::hri

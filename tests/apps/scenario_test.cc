@@ -1,7 +1,7 @@
 // Tests of apps/scenario.h: the embedded default, validation errors naming
 // the key, and the effective-scenario round trip.
 
-#include "scenario.h"
+#include "scenario_file.h"
 
 #include <gtest/gtest.h>
 
@@ -22,8 +22,8 @@ void ExpectRejected(const YAML::Node& root, const std::string& text) {
   }
 }
 
-TEST(Scenario, EmbeddedDefaultHasThePaperInputs) {
-  const Scenario sc = LoadScenario("");
+TEST(ScenarioFile, EmbeddedDefaultHasThePaperInputs) {
+  const hri::Scenario sc = LoadScenario("");
   EXPECT_EQ(sc.sample_time, 0.002);
   ASSERT_EQ(sc.human_modes.size(), 2u);
   EXPECT_EQ(sc.human_modes[0].K_h, 200.0);
@@ -33,7 +33,7 @@ TEST(Scenario, EmbeddedDefaultHasThePaperInputs) {
   EXPECT_EQ(sc.robustness.plants_per_mode, 1000);
   EXPECT_EQ(sc.robustness.relative_std.J_h, 0.08);
   EXPECT_EQ(sc.impedance.epsilon, 0.03);
-  EXPECT_EQ(sc.impedance.reference, core::ReferenceConversion::kForce);
+  EXPECT_EQ(sc.impedance.reference, hri::ReferenceConversion::kForce);
   EXPECT_EQ(sc.simulation.options.impedance.K_v, 50.0);
   EXPECT_EQ(sc.simulation.controller, core::DesignMethod::kRobust);
   EXPECT_FALSE(PaperResultsText().empty());
@@ -41,13 +41,13 @@ TEST(Scenario, EmbeddedDefaultHasThePaperInputs) {
             0.4916);
 }
 
-TEST(Scenario, EmitRoundTripsAtFullPrecision) {
+TEST(ScenarioFile, EmitRoundTripsAtFullPrecision) {
   YAML::Node root = Default();
   root["robot"]["K_s"] = 123456.78901234567;
   root["rr"]["uncertainty"] = YAML::Load("[{H: [[1], [0], [0], [0]], E_F: [[0.1, 0.2, 0, 0]], E_B: [[0.3]]},"
                                          " {H: [[0.5], [0], [0], [0]], E_F: [[0, 0.1, 0, 0]], E_B: [[1e-7]]}]");
-  const Scenario a = ParseScenario(root);
-  const Scenario b = ParseScenario(YAML::Load(EmitScenario(a)));
+  const hri::Scenario a = ParseScenario(root);
+  const hri::Scenario b = ParseScenario(YAML::Load(EmitScenario(a)));
   EXPECT_EQ(b.robot.K_s, 123456.78901234567);
   EXPECT_EQ(b.lqr.horizon, a.lqr.horizon);
   EXPECT_EQ(b.robustness.seed, a.robustness.seed);
@@ -63,14 +63,14 @@ TEST(Scenario, EmitRoundTripsAtFullPrecision) {
   EXPECT_NE(text.find("transition: [[0.6, 0.4], [0.4, 0.6]]"), std::string::npos) << text;
   YAML::Node with_bound = Default();
   with_bound["rr"]["bound"] = YAML::Load("{rank_H: 2, rank_E: 3, coverage: 0.99}");
-  const Scenario c = ParseScenario(with_bound);
-  const Scenario d = ParseScenario(YAML::Load(EmitScenario(c)));
+  const hri::Scenario c = ParseScenario(with_bound);
+  const hri::Scenario d = ParseScenario(YAML::Load(EmitScenario(c)));
   EXPECT_TRUE(d.rr.has_bound);
   EXPECT_EQ(d.rr.bound.rank_E, 3);
   EXPECT_EQ(d.rr.bound.coverage, 0.99);
 }
 
-TEST(Scenario, ErrorsNameTheKey) {
+TEST(ScenarioFile, ErrorsNameTheKey) {
   YAML::Node r = Default();
   r["robot"].remove("J_plat");
   ExpectRejected(r, "robot.J_plat: missing required key");
@@ -115,11 +115,11 @@ TEST(Scenario, ErrorsNameTheKey) {
   ExpectRejected(r, "robustness.grd: unknown key");
 }
 
-TEST(Scenario, RobotOnlyFileIsEnoughForTheRobotLoader) {
+TEST(ScenarioFile, RobotOnlyFileIsEnoughForTheRobotLoader) {
   const YAML::Node root = YAML::Load(
       "robot: {K_s: 1.0e5, jacobian: 0.1, J_plat: 0.05, C_plat: 0.5, J_m: 1.0e-5, C_m: 0.0, J_p: 1.0e-6, C_p: 0.0,"
       " N_p: 1.0, rho: 1000.0}\n");
-  const core::RobotParameters r = ParseRobot(root["robot"]);
+  const hri::RobotParameters r = ParseRobot(root["robot"]);
   EXPECT_EQ(r.rho, 1000.0);
   EXPECT_THROW((void)ParseScenario(root), std::invalid_argument);  // the full loader needs the rest
   EXPECT_GT(LoadScenarioRobot("").K_s, 0.0);

@@ -1,14 +1,14 @@
 #pragma once
 
-// The second-moment operator 𝒯 restricted to symmetric tuples, shared by
-// core::MeanSquareRadius and the allocation-free kernel of the robustness
-// study. Private to mjls::core.
+// The second-moment operator 𝒯 restricted to symmetric tuples: the kernel of
+// core::MeanSquareRadius, public so that batched studies (hri's robustness
+// study) can build it in fixed-size storage without allocating.
 
 #include <vector>
 
 #include <Eigen/Dense>
 
-namespace mjls::core::internal {
+namespace mjls::core {
 
 /// Fills *T (s·d square, d = n(n+1)/2) with 𝒯 on the basis E_ab = e_a e_bᵀ +
 /// e_b e_aᵀ (a < b), e_a e_aᵀ: column (i, ab) holds the coordinates Y(r, c),
@@ -39,4 +39,4 @@ void SymmetricSecondMomentOperator(const Eigen::MatrixXd& transition, const std:
   }
 }
 
-}  // namespace mjls::core::internal
+}  // namespace mjls::core

@@ -8,13 +8,13 @@
 
 #include <Eigen/Dense>
 
-#include "mjls/core/srpar.h"
+#include "mjls/hri/srpar.h"
 
 namespace mjls::test {
 
 /// Our plausible estimates for a ball-screw linear SEA ankle platform.
-inline core::RobotParameters EstimatedRobot() {
-  core::RobotParameters r;
+inline hri::RobotParameters EstimatedRobot() {
+  hri::RobotParameters r;
   r.K_s = 2.0e5;
   r.jacobian = 0.1;
   r.J_plat = 0.05;
@@ -29,7 +29,7 @@ inline core::RobotParameters EstimatedRobot() {
 }
 
 /// Paper Table 1: active (θ = 1) and passive (θ = 2) ankle.
-inline std::vector<core::HumanParameters> PaperHumans() {
+inline std::vector<hri::HumanParameters> PaperHumans() {
   return {{0.08, 5.0, 200.0}, {0.02, 0.5, 20.0}};
 }
 

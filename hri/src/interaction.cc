@@ -1,4 +1,4 @@
-#include "mjls/core/interaction.h"
+#include "mjls/hri/interaction.h"
 
 #include <cmath>
 #include <limits>
@@ -8,7 +8,7 @@
 #include "mjls/core/discretization.h"
 #include "mjls/core/markov_chain.h"
 
-namespace mjls::core {
+namespace mjls::hri {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -47,7 +47,7 @@ double Rms(const std::vector<double>& values) {
 
 std::vector<int> MarkovModeSequence(const Eigen::MatrixXd& transition, int initial_mode, int steps,
                                     int hold, std::uint64_t seed) {
-  const MarkovChain chain(transition);
+  const core::MarkovChain chain(transition);
   if (initial_mode < 0 || initial_mode >= chain.num_modes())
     throw std::invalid_argument("initial_mode: expected a mode between 1 and " +
                                 std::to_string(chain.num_modes()));
@@ -82,7 +82,7 @@ InteractionResult SimulateInteraction(const RobotParameters& robot,
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument("simulation." + why);
   robot.Validate();
-  const MarkovChain chain(transition);
+  const core::MarkovChain chain(transition);
   const int s = chain.num_modes();
   if (static_cast<int>(humans.size()) != s || static_cast<int>(K.size()) != s)
     throw std::invalid_argument("human_modes, K: expected one entry per mode");
@@ -118,7 +118,7 @@ InteractionResult SimulateInteraction(const RobotParameters& robot,
     }
     Eigen::MatrixXd inputs(3, 2);
     inputs << m.B, m.B_tau_h;
-    const DiscretePair d = ZeroOrderHold(A, inputs, Ts);
+    const core::DiscretePair d = core::ZeroOrderHold(A, inputs, Ts);
     Fd[i] = d.F;
     Gd[i] = d.G;
     C2[i] = m.C2;
@@ -197,4 +197,4 @@ InteractionResult SimulateInteraction(const RobotParameters& robot,
   return out;
 }
 
-}  // namespace mjls::core
+}  // namespace mjls::hri

@@ -1,6 +1,6 @@
 // Tests of mjls/core/robustness.h (and the SRPAR model it evaluates).
 
-#include "mjls/core/robustness.h"
+#include "mjls/hri/robustness.h"
 
 #include <cmath>
 #include <set>
@@ -8,12 +8,12 @@
 #include <gtest/gtest.h>
 
 #include "mjls/core/riccati.h"
-#include "mjls/core/srpar.h"
+#include "mjls/hri/srpar.h"
 #include "mjls/core/stability.h"
 #include "srpar_fixtures.h"
 #include "test_utils.h"
 
-namespace mjls::core {
+namespace mjls::hri {
 namespace {
 
 using test::CompareMatrices;
@@ -41,15 +41,15 @@ using test::PaperTransition;
 RobotParameters PaperSizeRobot() { return test::EstimatedRobot(); }
 
 std::vector<Eigen::MatrixXd> LqrGains(const RobotParameters& robot, int horizon = 2500) {
-  const MarkovChain chain(PaperTransition());
-  const JumpLinearSystem sys = BuildSrparJumpSystem(robot, PaperHumans(), chain, 0.002);
+  const core::MarkovChain chain(PaperTransition());
+  const core::JumpLinearSystem sys = BuildSrparJumpSystem(robot, PaperHumans(), chain, 0.002);
   const Eigen::MatrixXd Q = Eigen::Vector4d(1.0, 250.0, 1.0, 1e7).asDiagonal();
   const Eigen::MatrixXd R = Eigen::MatrixXd::Constant(1, 1, 0.5);
-  const QuadraticWeights w({Q, Q}, {R, R});
-  RecursionOptions o;
+  const core::QuadraticWeights w({Q, Q}, {R, R});
+  core::RecursionOptions o;
   o.tolerance = 0.0;
   o.max_iterations = horizon;
-  return SolveLqrRecursion(sys, w, ScaledIdentityTerminal(sys, 1e10), o).K;
+  return core::SolveLqrRecursion(sys, w, core::ScaledIdentityTerminal(sys, 1e10), o).K;
 }
 
 // Hand derivation (DESIGN.md, eq. 20) with the HandRobot and J_h = 0.3,
@@ -98,9 +98,9 @@ TEST(SrparModel, DiscreteAugmentationMatchesEq22) {
 // mode at z = 1 is uncontrollable; without impedance (K_v = B_v = 0) every
 // gain leaves r_σ = 1, and K_v > 0 moves it.
 TEST(SrparModel, StructurallyMarginalModeDetectedAtZeroImpedance) {
-  const MarkovChain chain(PaperTransition());
-  const JumpLinearSystem sys = BuildSrparJumpSystem(PaperSizeRobot(), PaperHumans(), chain, 0.002);
-  const std::vector<UncontrollableMode> found = FindUncontrollableModes(sys);
+  const core::MarkovChain chain(PaperTransition());
+  const core::JumpLinearSystem sys = BuildSrparJumpSystem(PaperSizeRobot(), PaperHumans(), chain, 0.002);
+  const std::vector<core::UncontrollableMode> found = core::FindUncontrollableModes(sys);
   std::set<int> modes;
   for (const auto& u : found) {
     EXPECT_NEAR(u.eigenvalue.real(), 1.0, 1e-9);
@@ -114,13 +114,13 @@ TEST(SrparModel, StructurallyMarginalModeDetectedAtZeroImpedance) {
   for (int i = 0; i < 2; ++i) {
     const SrparDiscrete plant = BuildSrparDiscrete(PaperSizeRobot(), humans[i], 0.002);
     const Eigen::MatrixXd A0 = ImpedanceClosedLoop(plant, K[i], {0.0, 0.0, 0.03, ReferenceConversion::kForce}, 0.1);
-    EXPECT_NEAR(SpectralRadius(A0), 1.0, 1e-9) << "mode " << i + 1;
+    EXPECT_NEAR(core::SpectralRadius(A0), 1.0, 1e-9) << "mode " << i + 1;
     // Any other gain too: the mode is structural.
     const Eigen::MatrixXd A1 = ImpedanceClosedLoop(plant, 0.5 * K[i], {0.0, 0.0, 0.0, ReferenceConversion::kForce}, 0.1);
-    EXPECT_GE(SpectralRadius(A1), 1.0 - 1e-9);
+    EXPECT_GE(core::SpectralRadius(A1), 1.0 - 1e-9);
     // The impedance loop feeds φ_l back and moves it inside the circle.
     const Eigen::MatrixXd A2 = ImpedanceClosedLoop(plant, K[i], {50.0, 1.0, 0.03, ReferenceConversion::kForce}, 0.1);
-    EXPECT_LT(SpectralRadius(A2), 1.0 - 1e-6) << "mode " << i + 1;
+    EXPECT_LT(core::SpectralRadius(A2), 1.0 - 1e-6) << "mode " << i + 1;
   }
 }
 
@@ -148,12 +148,12 @@ RobustnessOptions SmallOptions() {
 }
 
 // A direct loop with the public building blocks, no shared code with the
-// study's fast path: perturb, discretize, close the loop, Assess.
+// study's fast path: perturb, discretize, close the loop, core::Assess.
 TEST(RobustnessStudy, FractionsMatchDirectLoop) {
   const RobustnessProblem problem = Problem();
   const RobustnessOptions options = SmallOptions();
   const RobustnessResult result = RunRobustnessStudy(problem, options);
-  const MarkovChain chain(problem.transition);
+  const core::MarkovChain chain(problem.transition);
   const std::vector<double> Kv = Linspace(options.K_v_min, options.K_v_max, options.grid_K);
   const std::vector<double> Bv = Linspace(options.B_v_min, options.B_v_max, options.grid_B);
   int stable_pm = 0, stable_ms = 0, tests = 0;
@@ -167,8 +167,8 @@ TEST(RobustnessStudy, FractionsMatchDirectLoop) {
           A.push_back(ImpedanceClosedLoop(BuildSrparDiscrete(problem.robot, humans[i], problem.sample_time),
                                           problem.K[i], {Kv[iK], Bv[iB], options.epsilon, options.reference},
                                           problem.robot.jacobian));
-        const StabilityVerdict pm = Assess(chain, A, StabilityCriterion::kPerMode, options.tolerance);
-        const StabilityVerdict ms = Assess(chain, A, StabilityCriterion::kMeanSquare, options.tolerance);
+        const core::StabilityVerdict pm = core::Assess(chain, A, core::StabilityCriterion::kPerMode, options.tolerance);
+        const core::StabilityVerdict ms = core::Assess(chain, A, core::StabilityCriterion::kMeanSquare, options.tolerance);
         stable_pm += pm.stable;
         stable_ms += ms.stable;
         worst_pm = std::max(worst_pm, pm.radius);
@@ -264,4 +264,4 @@ TEST(RobustnessStudy, RejectsInvalidInput) {
 }
 
 }  // namespace
-}  // namespace mjls::core
+}  // namespace mjls::hri

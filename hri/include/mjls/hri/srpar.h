@@ -13,7 +13,7 @@
 
 #include "mjls/core/jump_linear_system.h"
 
-namespace mjls::core {
+namespace mjls::hri {
 
 /// The robot's constants (Jutinico et al. 2017, Table I — not available; the
 /// shipped values are documented in scenarios/srpar_paper.yaml). SI units.
@@ -38,6 +38,17 @@ struct RobotParameters {
   void Validate() const;
 };
 
+/// The fields of RobotParameters by name, for calibration and file decoders.
+enum class RobotParameter { kK_s, kJacobian, kJ_plat, kC_plat, kJ_m, kC_m, kJ_p, kC_p, kN_p, kRho };
+const char* ToString(RobotParameter parameter);  // "K_s", "jacobian", ..., "rho"
+bool FromString(const std::string& name, RobotParameter* parameter);
+/// All ten, in the order of RobotParameters.
+std::vector<RobotParameter> AllRobotParameters();
+/// Their names, in the same order (the keys of a scenario's `robot:`).
+std::vector<std::string> RobotParameterNames();
+double Get(const RobotParameters& robot, RobotParameter parameter);
+void Set(RobotParameter parameter, double value, RobotParameters* robot);
+
 /// The human ankle in one mode (paper Table 1).
 struct HumanParameters {
   double J_h = 0.0;  ///< inertia [kg·m²], > 0
@@ -52,6 +63,9 @@ struct HumanRelativeStd {
   double J_h = 0.08;
   double C_h = 0.2;
   double K_h = 0.2;
+  /// Every spread in [0, 10] (beyond 10× the mean a draw is not a
+  /// perturbation). On failure *why (if not null) names the field ("C_h: ...").
+  bool IsValid(std::string* why) const;
 };
 
 /// The random stream of plant `index` in a study seeded with `seed`: a
@@ -90,10 +104,10 @@ SrparDiscrete BuildSrparDiscrete(const RobotParameters& robot, const HumanParame
                                  double sample_time);
 
 /// The nominal DMJLS of the paper: one SrparDiscrete per human mode.
-JumpLinearSystem BuildSrparJumpSystem(const RobotParameters& robot,
+core::JumpLinearSystem BuildSrparJumpSystem(const RobotParameters& robot,
                                       const std::vector<HumanParameters>& humans,
-                                      const MarkovChain& chain, double sample_time,
-                                      std::vector<ModeUncertainty> uncertainty = {});
+                                      const core::MarkovChain& chain, double sample_time,
+                                      std::vector<core::ModeUncertainty> uncertainty = {});
 
 /// How the impedance law's torque τ_d becomes the force loop's reference r.
 enum class ReferenceConversion {
@@ -116,4 +130,4 @@ struct ImpedanceParameters {
 Eigen::MatrixXd ImpedanceClosedLoop(const SrparDiscrete& plant, const Eigen::MatrixXd& K,
                                     const ImpedanceParameters& impedance, double jacobian);
 
-}  // namespace mjls::core
+}  // namespace mjls::hri

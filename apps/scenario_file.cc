@@ -1,0 +1,388 @@
+#include "scenario_file.h"
+
+#include <cmath>
+#include <regex>
+#include <stdexcept>
+
+#include "cli_support.h"
+#include "mjls/core/format.h"
+
+namespace mjls::apps {
+namespace {
+
+// Decoders: one per struct of hri/scenario.h. They read types (a number, an
+// integer, a list); every value check is hri::Scenario::Validate's, so a
+// scenario built in code is held to the same rules as a file.
+
+std::uint64_t ReadSeed(const YAML::Node& node, const std::string& where) {
+  if (!node.IsScalar()) throw BadInput(where + ": expected an integer >= 0");
+  const std::string text = node.Scalar();
+  if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos)
+    throw BadInput(where + ": expected an integer >= 0, got " + text);
+  try {
+    return std::stoull(text);
+  } catch (const std::exception&) {
+    throw BadInput(where + ": expected an integer < 2^64, got " + text);
+  }
+}
+void ReadPair(const YAML::Node& node, const std::string& where, double out[2]) {
+  if (!node.IsSequence() || node.size() != 2) throw BadInput(where + ": expected [lo, hi]");
+  out[0] = ReadDouble(node[0], where + "[0]");
+  out[1] = ReadDouble(node[1], where + "[1]");
+}
+bool ReadBool(const YAML::Node& node, const std::string& where) {
+  if (!node.IsScalar()) throw BadInput(where + ": expected true or false");
+  const std::string t = node.Scalar();
+  if (t == "true" || t == "True" || t == "yes" || t == "on") return true;
+  if (t == "false" || t == "False" || t == "no" || t == "off") return false;
+  throw BadInput(where + ": expected true or false, got " + t);
+}
+
+hri::HumanParameters DecodeHuman(const YAML::Node& node, const std::string& where) {
+  RejectUnknownKeys(node, where, {"J_h", "C_h", "K_h"});
+  hri::HumanParameters h;
+  h.J_h = ReadDouble(Require(node, where, "J_h"), where + ".J_h");
+  h.C_h = ReadDouble(Require(node, where, "C_h"), where + ".C_h");
+  h.K_h = ReadDouble(Require(node, where, "K_h"), where + ".K_h");
+  return h;
+}
+
+hri::HumanRelativeStd DecodeRelativeStd(const YAML::Node& node, const std::string& where) {
+  RejectUnknownKeys(node, where, {"J_h", "C_h", "K_h"});
+  hri::HumanRelativeStd r;
+  r.J_h = ReadDouble(Require(node, where, "J_h"), where + ".J_h");
+  r.C_h = ReadDouble(Require(node, where, "C_h"), where + ".C_h");
+  r.K_h = ReadDouble(Require(node, where, "K_h"), where + ".K_h");
+  return r;
+}
+
+std::vector<hri::HumanParameters> DecodeHumans(const YAML::Node& modes) {
+  if (!modes.IsSequence() || modes.size() == 0)
+    throw BadInput("human_modes: expected a list of {J_h, C_h, K_h} (one per row of transition)");
+  std::vector<hri::HumanParameters> out;
+  for (std::size_t i = 0; i < modes.size(); ++i)
+    out.push_back(DecodeHuman(modes[i], "human_modes[" + std::to_string(i) + "]"));
+  return out;
+}
+
+hri::LqrScenario DecodeLqr(const YAML::Node& n) {
+  RejectUnknownKeys(n, "lqr", {"Q_diag", "R", "terminal", "horizon"});
+  hri::LqrScenario lqr;
+  lqr.Q_diag = ReadVector(Require(n, "lqr", "Q_diag"), "lqr.Q_diag");
+  lqr.R = ReadDouble(Require(n, "lqr", "R"), "lqr.R");
+  lqr.terminal = ReadDouble(Require(n, "lqr", "terminal"), "lqr.terminal");
+  lqr.horizon = ReadInt(Require(n, "lqr", "horizon"), "lqr.horizon");
+  return lqr;
+}
+
+hri::UncertaintyBoundOptions DecodeBound(const YAML::Node& b) {
+  RejectUnknownKeys(b, "rr.bound", {"samples", "coverage", "inflation", "rank_H", "rank_E", "seed"});
+  hri::UncertaintyBoundOptions o;
+  if (b["samples"]) o.samples = ReadInt(b["samples"], "rr.bound.samples");
+  if (b["coverage"]) o.coverage = ReadDouble(b["coverage"], "rr.bound.coverage");
+  if (b["inflation"]) o.inflation = ReadDouble(b["inflation"], "rr.bound.inflation");
+  if (b["rank_H"]) o.rank_H = ReadInt(b["rank_H"], "rr.bound.rank_H");
+  if (b["rank_E"]) o.rank_E = ReadInt(b["rank_E"], "rr.bound.rank_E");
+  if (b["seed"]) o.seed = ReadSeed(b["seed"], "rr.bound.seed");
+  return o;
+}
+
+core::ModeUncertainty DecodeModeUncertainty(const YAML::Node& node, const std::string& where) {
+  RejectUnknownKeys(node, where, {"H", "E_F", "E_B"});
+  core::ModeUncertainty m;
+  m.H = ReadMatrix(Require(node, where, "H"), where + ".H");
+  m.E_F = ReadMatrix(Require(node, where, "E_F"), where + ".E_F");
+  m.E_B = ReadMatrix(Require(node, where, "E_B"), where + ".E_B");
+  return m;
+}
+
+hri::RrScenario DecodeRr(const YAML::Node& n) {
+  RejectUnknownKeys(n, "rr", {"mu", "alpha", "uncertainty", "bound"});
+  hri::RrScenario rr;
+  rr.mu = ReadDouble(Require(n, "rr", "mu"), "rr.mu");  // .inf: the exact limit
+  rr.alpha = ReadDouble(Require(n, "rr", "alpha"), "rr.alpha");
+  const YAML::Node u = Require(n, "rr", "uncertainty");
+  if (u.IsScalar()) {
+    if (u.Scalar() != "derived")
+      throw BadInput("rr.uncertainty: expected `derived` or a list of per-mode {H, E_F, E_B}, got " + u.Scalar());
+    rr.derived = true;
+  } else {
+    if (!u.IsSequence()) throw BadInput("rr.uncertainty: expected `derived` or a list of per-mode {H, E_F, E_B}");
+    rr.derived = false;
+    for (std::size_t i = 0; i < u.size(); ++i)
+      rr.matrices.push_back(DecodeModeUncertainty(u[i], "rr.uncertainty[" + std::to_string(i) + "]"));
+  }
+  if (n["bound"]) {
+    rr.has_bound = true;
+    rr.bound = DecodeBound(n["bound"]);
+  }
+  return rr;
+}
+
+hri::ImpedanceParameters DecodeImpedance(const YAML::Node& n) {
+  RejectUnknownKeys(n, "impedance", {"K_v", "B_v", "epsilon", "reference"});
+  hri::ImpedanceParameters imp;
+  imp.K_v = ReadDouble(Require(n, "impedance", "K_v"), "impedance.K_v");
+  imp.B_v = ReadDouble(Require(n, "impedance", "B_v"), "impedance.B_v");
+  imp.epsilon = ReadDouble(Require(n, "impedance", "epsilon"), "impedance.epsilon");
+  const std::string ref = ReadString(Require(n, "impedance", "reference"), "impedance.reference");
+  if (!hri::FromString(ref, &imp.reference))
+    throw BadInput("impedance.reference: expected torque or force, got " + ref);
+  return imp;
+}
+
+hri::RobustnessScenario DecodeRobustness(const YAML::Node& n) {
+  RejectUnknownKeys(n, "robustness",
+                    {"plants_per_mode", "relative_std", "K_v", "B_v", "grid", "seed", "tolerance"});
+  hri::RobustnessScenario r;
+  r.plants_per_mode = ReadInt(Require(n, "robustness", "plants_per_mode"), "robustness.plants_per_mode");
+  r.relative_std = DecodeRelativeStd(Require(n, "robustness", "relative_std"), "robustness.relative_std");
+  ReadPair(Require(n, "robustness", "K_v"), "robustness.K_v", r.K_v);
+  ReadPair(Require(n, "robustness", "B_v"), "robustness.B_v", r.B_v);
+  const YAML::Node g = Require(n, "robustness", "grid");
+  const std::string grid_error = "robustness.grid: expected two integers >= 1";
+  if (!g.IsSequence() || g.size() != 2) throw BadInput(grid_error);
+  for (int k = 0; k < 2; ++k) {
+    try {
+      r.grid[k] = ReadInt(g[k], "robustness.grid[" + std::to_string(k) + "]");
+    } catch (const std::invalid_argument&) {
+      throw BadInput(grid_error);
+    }
+    if (r.grid[k] < 1) throw BadInput(grid_error + ", got " + g[k].Scalar());
+  }
+  r.seed = ReadSeed(Require(n, "robustness", "seed"), "robustness.seed");
+  if (n["tolerance"]) r.tolerance = ReadDouble(n["tolerance"], "robustness.tolerance");
+  return r;
+}
+
+void DecodeSinusoid(const YAML::Node& n, const std::string& where, double* amplitude, double* frequency) {
+  RejectUnknownKeys(n, where, {"amplitude", "frequency"});
+  if (n["amplitude"] && amplitude != nullptr) *amplitude = ReadDouble(n["amplitude"], where + ".amplitude");
+  if (n["frequency"]) *frequency = ReadDouble(n["frequency"], where + ".frequency");
+}
+
+// Every key optional: the defaults of hri::InteractionOptions, the impedance
+// of `impedance:`, and a human torque in the first mode only.
+hri::SimulationScenario DecodeSimulation(const YAML::Node& n, const hri::ImpedanceParameters& impedance,
+                                         int num_modes) {
+  RejectUnknownKeys(n, "simulation",
+                    {"controller", "K_v", "B_v", "duration", "seed", "initial_mode", "mode_period",
+                     "reference", "human_torque", "phi_m_feedback"});
+  hri::SimulationScenario sim;
+  hri::InteractionOptions& o = sim.options;
+  o.impedance = impedance;
+  o.human_amplitude.assign(static_cast<std::size_t>(num_modes), 0.0);
+  o.human_amplitude[0] = 2.0;
+  if (n["controller"]) {
+    const std::string c = ReadString(n["controller"], "simulation.controller");
+    if (!FromString(c, &sim.controller)) throw BadInput("simulation.controller: expected lqr or rr, got " + c);
+  }
+  if (n["K_v"]) o.impedance.K_v = ReadDouble(n["K_v"], "simulation.K_v");
+  if (n["B_v"]) o.impedance.B_v = ReadDouble(n["B_v"], "simulation.B_v");
+  if (n["duration"]) o.duration = ReadDouble(n["duration"], "simulation.duration");
+  if (n["seed"]) o.seed = ReadSeed(n["seed"], "simulation.seed");
+  if (n["initial_mode"]) o.initial_mode = ReadInt(n["initial_mode"], "simulation.initial_mode") - 1;
+  if (n["mode_period"]) o.mode_period = ReadDouble(n["mode_period"], "simulation.mode_period");
+  if (n["reference"])
+    DecodeSinusoid(n["reference"], "simulation.reference", &o.reference_amplitude, &o.reference_frequency);
+  if (n["human_torque"]) {
+    const YAML::Node h = n["human_torque"];
+    DecodeSinusoid(h, "simulation.human_torque", nullptr, &o.human_frequency);
+    if (h["amplitude"]) {
+      const Eigen::VectorXd a = ReadVector(h["amplitude"], "simulation.human_torque.amplitude");
+      o.human_amplitude.assign(a.data(), a.data() + a.size());
+    }
+  }
+  if (n["phi_m_feedback"]) o.phi_m_feedback = ReadBool(n["phi_m_feedback"], "simulation.phi_m_feedback");
+  return sim;
+}
+
+}  // namespace
+
+hri::RobotParameters ParseRobot(const YAML::Node& node, const std::string& where) {
+  RejectUnknownKeys(node, where, hri::RobotParameterNames());
+  hri::RobotParameters r;
+  for (hri::RobotParameter p : hri::AllRobotParameters()) {
+    const std::string key = hri::ToString(p);
+    hri::Set(p, ReadDouble(Require(node, where, key), JoinKey(where, key)), &r);
+  }
+  r.Validate();  // "robot.J_plat: expected a positive number, got ..."
+  return r;
+}
+
+namespace {
+
+YAML::Node LoadRoot(const std::string& path) {
+  if (path.empty()) {
+    try {
+      return YAML::Load(DefaultScenarioText());
+    } catch (const YAML::Exception& e) {
+      throw BadInput("embedded scenarios/srpar_paper.yaml: " + e.msg);
+    }
+  }
+  return LoadYamlFile(path);
+}
+
+// Prefixes errors with the file name.
+template <typename F>
+auto WithFile(const std::string& path, F f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const std::invalid_argument& e) {
+    throw BadInput((path.empty() ? std::string("scenarios/srpar_paper.yaml (embedded)") : path) + ": " +
+                   e.what());
+  }
+}
+
+}  // namespace
+
+hri::RobotParameters LoadScenarioRobot(const std::string& path) {
+  const YAML::Node root = LoadRoot(path);
+  return WithFile(path, [&] { return ParseRobot(Require(root, "", "robot")); });
+}
+
+hri::Scenario ParseScenario(const YAML::Node& root) {
+  RejectUnknownKeys(root, "", {"sample_time", "robot", "human_modes", "transition", "lqr", "rr",
+                               "impedance", "robustness", "simulation"});
+  hri::Scenario sc;
+  sc.sample_time = ReadDouble(Require(root, "", "sample_time"), "sample_time");
+  sc.robot = ParseRobot(Require(root, "", "robot"));
+  sc.transition = ReadMatrix(Require(root, "", "transition"), "transition");
+  sc.human_modes = DecodeHumans(Require(root, "", "human_modes"));
+  sc.lqr = DecodeLqr(Require(root, "", "lqr"));
+  sc.rr = DecodeRr(Require(root, "", "rr"));
+  sc.impedance = DecodeImpedance(Require(root, "", "impedance"));
+  sc.robustness = DecodeRobustness(Require(root, "", "robustness"));
+  sc.simulation = DecodeSimulation(Require(root, "", "simulation"), sc.impedance, sc.num_modes());
+  sc.Validate();
+  return sc;
+}
+
+hri::Scenario LoadScenario(const std::string& path) {
+  const YAML::Node root = LoadRoot(path);
+  return WithFile(path, [&] { return ParseScenario(root); });
+}
+
+namespace {
+
+// Rewrites every floating-point literal of emitted YAML in its shortest exact form.
+std::string ShortenNumbers(const std::string& text) {
+  static const std::regex number(R"((^|[\s\[,{:])(-?[0-9]+\.[0-9]+(e[-+]?[0-9]+)?|-?[0-9]+e[-+]?[0-9]+)(?=$|[\s\],}]))");
+  std::string out;
+  auto begin = std::sregex_iterator(text.begin(), text.end(), number);
+  std::size_t last = 0;
+  for (auto it = begin; it != std::sregex_iterator(); ++it) {
+    const std::smatch& m = *it;
+    const std::size_t start = static_cast<std::size_t>(m.position(2));
+    out += text.substr(last, start - last);
+    out += core::FormatNumber(std::strtod(m.str(2).c_str(), nullptr));
+    last = start + m.length(2);
+  }
+  out += text.substr(last);
+  return out;
+}
+
+}  // namespace
+
+std::string EmitScenario(const hri::Scenario& sc) {
+  YAML::Emitter out;
+  out << YAML::DoublePrecision(17);
+  out << YAML::Comment("Effective scenario written by mjls (full precision); `mjls reproduce --scenario` reads it back.");
+  out << YAML::BeginMap;
+  out << YAML::Key << "sample_time" << YAML::Value << sc.sample_time;
+  const hri::RobotParameters& r = sc.robot;
+  out << YAML::Key << "robot" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "K_s" << YAML::Value << r.K_s << YAML::Key << "jacobian" << YAML::Value << r.jacobian
+      << YAML::Key << "J_plat" << YAML::Value << r.J_plat << YAML::Key << "C_plat" << YAML::Value << r.C_plat
+      << YAML::Key << "J_m" << YAML::Value << r.J_m << YAML::Key << "C_m" << YAML::Value << r.C_m
+      << YAML::Key << "J_p" << YAML::Value << r.J_p << YAML::Key << "C_p" << YAML::Value << r.C_p
+      << YAML::Key << "N_p" << YAML::Value << r.N_p << YAML::Key << "rho" << YAML::Value << r.rho;
+  out << YAML::EndMap;
+  out << YAML::Key << "human_modes" << YAML::Value << YAML::BeginSeq;
+  for (const auto& h : sc.human_modes)
+    out << YAML::Flow << YAML::BeginMap << YAML::Key << "J_h" << YAML::Value << h.J_h << YAML::Key << "C_h"
+        << YAML::Value << h.C_h << YAML::Key << "K_h" << YAML::Value << h.K_h << YAML::EndMap;
+  out << YAML::EndSeq;
+  out << YAML::Key << "transition" << YAML::Value;
+  EmitMatrix(out, sc.transition);
+  out << YAML::Key << "lqr" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "Q_diag" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (int k = 0; k < sc.lqr.Q_diag.size(); ++k) out << sc.lqr.Q_diag(k);
+  out << YAML::EndSeq;
+  out << YAML::Key << "R" << YAML::Value << sc.lqr.R << YAML::Key << "terminal" << YAML::Value << sc.lqr.terminal
+      << YAML::Key << "horizon" << YAML::Value << sc.lqr.horizon << YAML::EndMap;
+  out << YAML::Key << "rr" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "mu" << YAML::Value;
+  if (std::isinf(sc.rr.mu)) out << ".inf"; else out << sc.rr.mu;
+  out << YAML::Key << "alpha" << YAML::Value << sc.rr.alpha;
+  out << YAML::Key << "uncertainty" << YAML::Value;
+  if (sc.rr.derived) {
+    out << "derived";
+    if (sc.rr.has_bound) {
+      out << YAML::Key << "bound" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "samples"
+          << YAML::Value << sc.rr.bound.samples << YAML::Key << "coverage" << YAML::Value << sc.rr.bound.coverage
+          << YAML::Key << "inflation" << YAML::Value << sc.rr.bound.inflation << YAML::Key << "rank_H"
+          << YAML::Value << sc.rr.bound.rank_H << YAML::Key << "rank_E" << YAML::Value << sc.rr.bound.rank_E
+          << YAML::Key << "seed" << YAML::Value << std::to_string(sc.rr.bound.seed) << YAML::EndMap;
+    }
+  } else {
+    out << YAML::BeginSeq;
+    for (const auto& m : sc.rr.matrices) {
+      out << YAML::BeginMap << YAML::Key << "H" << YAML::Value;
+      EmitMatrix(out, m.H);
+      out << YAML::Key << "E_F" << YAML::Value;
+      EmitMatrix(out, m.E_F);
+      out << YAML::Key << "E_B" << YAML::Value;
+      EmitMatrix(out, m.E_B);
+      out << YAML::EndMap;
+    }
+    out << YAML::EndSeq;
+  }
+  out << YAML::EndMap;
+  out << YAML::Key << "impedance" << YAML::Value << YAML::BeginMap << YAML::Key << "K_v" << YAML::Value
+      << sc.impedance.K_v << YAML::Key << "B_v" << YAML::Value << sc.impedance.B_v << YAML::Key << "epsilon"
+      << YAML::Value << sc.impedance.epsilon << YAML::Key << "reference" << YAML::Value
+      << hri::ToString(sc.impedance.reference) << YAML::EndMap;
+  const hri::RobustnessScenario& rb = sc.robustness;
+  out << YAML::Key << "robustness" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "plants_per_mode" << YAML::Value << rb.plants_per_mode;
+  out << YAML::Key << "relative_std" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "J_h"
+      << YAML::Value << rb.relative_std.J_h << YAML::Key << "C_h" << YAML::Value << rb.relative_std.C_h
+      << YAML::Key << "K_h" << YAML::Value << rb.relative_std.K_h << YAML::EndMap;
+  out << YAML::Key << "K_v" << YAML::Value << YAML::Flow << YAML::BeginSeq << rb.K_v[0] << rb.K_v[1] << YAML::EndSeq;
+  out << YAML::Key << "B_v" << YAML::Value << YAML::Flow << YAML::BeginSeq << rb.B_v[0] << rb.B_v[1] << YAML::EndSeq;
+  out << YAML::Key << "grid" << YAML::Value << YAML::Flow << YAML::BeginSeq << rb.grid[0] << rb.grid[1] << YAML::EndSeq;
+  out << YAML::Key << "seed" << YAML::Value << std::to_string(rb.seed);
+  out << YAML::Key << "tolerance" << YAML::Value << rb.tolerance;
+  out << YAML::EndMap;
+  const hri::InteractionOptions& o = sc.simulation.options;
+  out << YAML::Key << "simulation" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "controller" << YAML::Value << ToString(sc.simulation.controller);
+  out << YAML::Key << "K_v" << YAML::Value << o.impedance.K_v << YAML::Key << "B_v" << YAML::Value << o.impedance.B_v;
+  out << YAML::Key << "duration" << YAML::Value << o.duration;
+  out << YAML::Key << "seed" << YAML::Value << std::to_string(o.seed);
+  out << YAML::Key << "initial_mode" << YAML::Value << o.initial_mode + 1;
+  out << YAML::Key << "mode_period" << YAML::Value << o.mode_period;
+  out << YAML::Key << "reference" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "amplitude"
+      << YAML::Value << o.reference_amplitude << YAML::Key << "frequency" << YAML::Value << o.reference_frequency
+      << YAML::EndMap;
+  out << YAML::Key << "human_torque" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "amplitude"
+      << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (double a : o.human_amplitude) out << a;
+  out << YAML::EndSeq << YAML::Key << "frequency" << YAML::Value << o.human_frequency << YAML::EndMap;
+  out << YAML::Key << "phi_m_feedback" << YAML::Value << (o.phi_m_feedback ? "true" : "false");
+  out << YAML::EndMap;
+  out << YAML::EndMap;
+  return ShortenNumbers(std::string(out.c_str())) + "\n";
+}
+
+hri::ScenarioDesign DesignOrFail(const hri::Scenario& scenario, bool with_rr) {
+  hri::ScenarioDesign d = hri::DesignControllers(scenario, with_rr);
+  if (d.lqr.termination == core::Termination::kDiverged)
+    throw NumericalFailure("LQR-DMJLS recursion diverged: " + d.lqr.message);
+  if (with_rr && d.rr.termination == core::Termination::kDiverged)
+    throw NumericalFailure("RR-DMJLS recursion diverged: " + d.rr.message);
+  return d;
+}
+
+}  // namespace mjls::apps

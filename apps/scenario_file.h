@@ -1,0 +1,40 @@
+#pragma once
+
+// The scenario file of `mjls reproduce`, `analyze` and `tune` (default: the
+// embedded scenarios/srpar_paper.yaml), read into and written from
+// hri::Scenario. Keys and meanings: README.md and the comments of
+// scenarios/srpar_paper.yaml. Every error names the key.
+
+#include <string>
+
+#include <yaml-cpp/yaml.h>
+
+#include "mjls/hri/design.h"
+#include "mjls/hri/scenario.h"
+
+namespace mjls::apps {
+
+/// The embedded default scenario (scenarios/srpar_paper.yaml at build time).
+const std::string& DefaultScenarioText();
+/// The embedded published numbers (reference/paper_results.yaml at build time).
+const std::string& PaperResultsText();
+
+/// Decodes and validates (hri::Scenario::Validate); throws std::invalid_argument
+/// naming the key, e.g. "robustness.grid: expected two integers >= 1".
+hri::Scenario ParseScenario(const YAML::Node& root);
+/// `path` empty: the embedded default. Throws std::invalid_argument.
+hri::Scenario LoadScenario(const std::string& path);
+/// The scenario as YAML (shortest exact decimals), parseable by ParseScenario.
+std::string EmitScenario(const hri::Scenario& scenario);
+
+/// The `robot:` mapping alone (the ten keys of hri::RobotParameters), for
+/// commands that need only the robot (e.g. `mjls identify`). Other top-level
+/// keys of the file are ignored. Throws std::invalid_argument("robot.<key>: ...").
+hri::RobotParameters ParseRobot(const YAML::Node& robot, const std::string& where = "robot");
+/// Reads only `robot:` from a scenario file ("" = the embedded default).
+hri::RobotParameters LoadScenarioRobot(const std::string& path);
+
+/// hri::DesignControllers, with a diverged recursion turned into NumericalFailure (exit 3).
+hri::ScenarioDesign DesignOrFail(const hri::Scenario& scenario, bool with_rr = true);
+
+}  // namespace mjls::apps

@@ -1,0 +1,26 @@
+#include "mjls/core/format.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+namespace mjls::core {
+
+std::string FormatNumber(double value, int significant_digits) {
+  char buffer[40];
+  if (significant_digits > 0) {
+    std::snprintf(buffer, sizeof buffer, "%.*g", significant_digits, value);
+    return buffer;
+  }
+  if (!std::isfinite(value)) {
+    std::snprintf(buffer, sizeof buffer, "%g", value);
+    return buffer;
+  }
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::snprintf(buffer, sizeof buffer, "%.*g", digits, value);
+    if (std::strtod(buffer, nullptr) == value) break;
+  }
+  return buffer;
+}
+
+}  // namespace mjls::core

@@ -1,0 +1,48 @@
+#pragma once
+
+// The design pipeline of a scenario: the nominal DMJLS of eqs. (20)–(22), the
+// LQR-DMJLS and RR-DMJLS gains designed on it, and the robustness study of
+// those gains.
+
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "mjls/core/jump_linear_system.h"
+#include "mjls/core/riccati.h"
+#include "mjls/core/robust_regulator.h"
+#include "mjls/hri/robustness.h"
+#include "mjls/hri/scenario.h"
+
+namespace mjls::hri {
+
+/// rr.uncertainty resolved: the explicit matrices, or DeriveSrparUncertainty.
+std::vector<core::ModeUncertainty> ResolveUncertainty(const Scenario& scenario);
+
+/// The nominal DMJLS of the scenario, with the resolved RR uncertainty if asked.
+core::JumpLinearSystem NominalSystem(const Scenario& scenario, bool with_uncertainty);
+
+/// Q = diag(lqr.Q_diag), R = lqr.R in every mode.
+core::QuadraticWeights Weights(const Scenario& scenario);
+
+/// LQR-DMJLS and RR-DMJLS gains designed on the nominal plant, both with
+/// exactly lqr.horizon backward steps from P_i(N) = lqr.terminal · I.
+struct ScenarioDesign {
+  core::RecursionResult lqr;
+  core::RobustResult rr;  ///< empty unless asked for
+  std::vector<core::ModeUncertainty> uncertainty;
+};
+
+/// Numerical outcomes (a diverged recursion) are in the results' termination,
+/// never thrown; RR is skipped when the LQR recursion diverged. Throws
+/// std::invalid_argument for an invalid scenario.
+[[nodiscard]] ScenarioDesign DesignControllers(const Scenario& scenario, bool with_rr = true);
+
+/// The study problem of `K` (one 1×4 gain per mode) on the scenario's nominal plant.
+RobustnessProblem StudyProblem(const Scenario& scenario, const std::vector<Eigen::MatrixXd>& K);
+
+/// Study options of the variable-impedance case (the grid of `robustness:`);
+/// RobustnessOptions::MinimalImpedance gives the minimal case.
+RobustnessOptions StudyOptions(const Scenario& scenario, ReferenceConversion reference, int threads);
+
+}  // namespace mjls::hri

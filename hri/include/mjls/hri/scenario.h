@@ -1,0 +1,80 @@
+#pragma once
+
+// The scenario model: everything `mjls reproduce`, `analyze` and `tune` need to
+// design the paper's controllers and study them. Plain structs with the
+// defaults of scenarios/srpar_paper.yaml's comments, and one validation whose
+// errors name the scenario file's keys ("robustness.grid: ..."). Reading and
+// writing the YAML file is the command line's job (apps/scenario_file.h).
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "mjls/core/jump_linear_system.h"
+#include "mjls/core/stability.h"
+#include "mjls/core/types.h"
+#include "mjls/hri/interaction.h"
+#include "mjls/hri/srpar.h"
+#include "mjls/hri/uncertainty_bound.h"
+
+namespace mjls::hri {
+
+/// `lqr:` — LQR-DMJLS weights (paper Table 2) and the finite horizon.
+struct LqrScenario {
+  Eigen::VectorXd Q_diag;  ///< 4 entries ≥ 0
+  double R = 0.5;          ///< > 0
+  double terminal = 1e10;  ///< P_i(N) = terminal · I, > 0
+  int horizon = 2500;      ///< N ≥ 1 backward steps (finite horizon, tolerance 0)
+};
+
+/// `rr:` — RR-DMJLS penalty and uncertainty.
+struct RrScenario {
+  double mu = 1e6;     ///< > 0, +∞ = the exact limit
+  double alpha = 0.5;  ///< > 0
+  /// `uncertainty: derived` (DeriveSrparUncertainty) or explicit matrices.
+  bool derived = true;
+  std::vector<core::ModeUncertainty> matrices;
+  /// Optional `rr.bound:` options of the derivation (absent = its defaults). Only with `derived`.
+  bool has_bound = false;
+  UncertaintyBoundOptions bound;
+};
+
+/// `robustness:` — the Section 6 study.
+struct RobustnessScenario {
+  int plants_per_mode = 1000;
+  HumanRelativeStd relative_std;
+  double K_v[2] = {0.0, 100.0};
+  double B_v[2] = {0.0, 20.0};
+  int grid[2] = {11, 11};
+  std::uint64_t seed = 1;
+  double tolerance = core::kStabilityTolerance;
+};
+
+/// `simulation:` — the interaction run of Section 6.1.
+struct SimulationScenario {
+  core::DesignMethod controller = core::DesignMethod::kRobust;
+  /// impedance.{K_v, B_v} from `simulation:`; epsilon and reference from `impedance:`.
+  InteractionOptions options;
+};
+
+/// A complete scenario.
+struct Scenario {
+  double sample_time = 0.002;
+  RobotParameters robot;
+  std::vector<HumanParameters> human_modes;
+  Eigen::MatrixXd transition;
+  LqrScenario lqr;
+  RrScenario rr;
+  ImpedanceParameters impedance;
+  RobustnessScenario robustness;
+  SimulationScenario simulation;
+
+  int num_modes() const { return static_cast<int>(human_modes.size()); }
+
+  /// Throws std::invalid_argument naming the scenario key and what was
+  /// expected, e.g. "robustness.grid: expected two integers >= 1".
+  void Validate() const;
+};
+
+}  // namespace mjls::hri

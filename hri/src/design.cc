@@ -1,0 +1,68 @@
+#include "mjls/hri/design.h"
+
+#include "mjls/core/markov_chain.h"
+
+namespace mjls::hri {
+
+std::vector<core::ModeUncertainty> ResolveUncertainty(const Scenario& sc) {
+  if (!sc.rr.derived) return sc.rr.matrices;
+  // sc.rr.bound: the documented defaults unless `rr.bound:` overrides them.
+  return DeriveSrparUncertainty(sc.robot, sc.human_modes, sc.robustness.relative_std, sc.sample_time,
+                                sc.rr.bound);
+}
+
+core::JumpLinearSystem NominalSystem(const Scenario& sc, bool with_uncertainty) {
+  return BuildSrparJumpSystem(sc.robot, sc.human_modes, core::MarkovChain(sc.transition), sc.sample_time,
+                              with_uncertainty ? ResolveUncertainty(sc) : std::vector<core::ModeUncertainty>{});
+}
+
+core::QuadraticWeights Weights(const Scenario& sc) {
+  const Eigen::MatrixXd Q = sc.lqr.Q_diag.asDiagonal();
+  const Eigen::MatrixXd R = Eigen::MatrixXd::Constant(1, 1, sc.lqr.R);
+  const std::size_t s = sc.human_modes.size();
+  return core::QuadraticWeights(std::vector<Eigen::MatrixXd>(s, Q), std::vector<Eigen::MatrixXd>(s, R));
+}
+
+ScenarioDesign DesignControllers(const Scenario& sc, bool with_rr) {
+  ScenarioDesign d;
+  const core::QuadraticWeights w = Weights(sc);
+  core::RecursionOptions rec;
+  rec.max_iterations = sc.lqr.horizon;
+  rec.tolerance = 0.0;  // exactly N steps: a finite-horizon design, as the paper's P_i(N)
+  const core::JumpLinearSystem nominal = NominalSystem(sc, false);
+  d.lqr = core::SolveLqrRecursion(nominal, w, core::ScaledIdentityTerminal(nominal, sc.lqr.terminal), rec);
+  if (!with_rr || d.lqr.termination == core::Termination::kDiverged) return d;
+  d.uncertainty = ResolveUncertainty(sc);
+  const core::JumpLinearSystem sys = BuildSrparJumpSystem(
+      sc.robot, sc.human_modes, core::MarkovChain(sc.transition), sc.sample_time, d.uncertainty);
+  core::RobustOptions ro;
+  ro.mu = sc.rr.mu;
+  ro.alpha = sc.rr.alpha;
+  ro.recursion = rec;
+  d.rr = core::SolveRobustRecursion(sys, w, core::ScaledIdentityTerminal(sys, sc.lqr.terminal), ro);
+  return d;
+}
+
+RobustnessProblem StudyProblem(const Scenario& sc, const std::vector<Eigen::MatrixXd>& K) {
+  return RobustnessProblem{sc.robot, sc.human_modes, sc.transition, sc.sample_time, K};
+}
+
+RobustnessOptions StudyOptions(const Scenario& sc, ReferenceConversion reference, int threads) {
+  RobustnessOptions o;
+  o.plants = sc.robustness.plants_per_mode;
+  o.relative_std = sc.robustness.relative_std;
+  o.K_v_min = sc.robustness.K_v[0];
+  o.K_v_max = sc.robustness.K_v[1];
+  o.B_v_min = sc.robustness.B_v[0];
+  o.B_v_max = sc.robustness.B_v[1];
+  o.grid_K = sc.robustness.grid[0];
+  o.grid_B = sc.robustness.grid[1];
+  o.epsilon = sc.impedance.epsilon;
+  o.reference = reference;
+  o.seed = sc.robustness.seed;
+  o.tolerance = sc.robustness.tolerance;
+  o.threads = threads;
+  return o;
+}
+
+}  // namespace mjls::hri

@@ -1,0 +1,122 @@
+#include "mjls/hri/scenario.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "mjls/core/format.h"
+#include "mjls/core/markov_chain.h"
+
+namespace mjls::hri {
+namespace {
+
+[[noreturn]] void Fail(const std::string& key, const std::string& expected) {
+  throw std::invalid_argument(key + ": " + expected);
+}
+void RequirePositive(double v, const std::string& key) {
+  if (!(v > 0.0) || !std::isfinite(v))
+    Fail(key, "expected a positive finite number, got " + core::FormatNumber(v));
+}
+void RequireFinite(double v, const std::string& key) {
+  if (!std::isfinite(v)) Fail(key, "expected a finite number, got " + core::FormatNumber(v));
+}
+void RequireNonNegative(double v, const std::string& key) {
+  RequireFinite(v, key);
+  if (v < 0.0) Fail(key, "expected a number >= 0, got " + core::FormatNumber(v));
+}
+void RequireRange(const double range[2], const std::string& key) {
+  RequireNonNegative(range[0], key + "[0]");
+  RequireNonNegative(range[1], key + "[1]");
+  if (range[0] > range[1]) Fail(key, "expected [lo, hi] with lo <= hi");
+}
+std::string Index(const std::string& key, int i) { return key + "[" + std::to_string(i) + "]"; }
+
+void ValidateLqr(const LqrScenario& lqr) {
+  if (lqr.Q_diag.size() != 4) Fail("lqr.Q_diag", "expected 4 numbers (one per state of x)");
+  for (int k = 0; k < 4; ++k)
+    if (!(lqr.Q_diag(k) >= 0.0) || !std::isfinite(lqr.Q_diag(k)))
+      Fail(Index("lqr.Q_diag", k), "expected a number >= 0");
+  RequirePositive(lqr.R, "lqr.R");
+  RequirePositive(lqr.terminal, "lqr.terminal");
+  if (lqr.horizon < 1) Fail("lqr.horizon", "expected an integer >= 1");
+}
+
+void ValidateRr(const RrScenario& rr, int s) {
+  if (!(rr.mu > 0.0)) Fail("rr.mu", "expected a positive number or .inf, got " + core::FormatNumber(rr.mu));
+  RequirePositive(rr.alpha, "rr.alpha");
+  if (rr.derived) {
+    std::string why;
+    if (rr.has_bound && !rr.bound.IsValid(&why)) throw std::invalid_argument("rr.bound." + why);
+    return;
+  }
+  if (rr.has_bound) Fail("rr.bound", "only meaningful with `uncertainty: derived`");
+  if (static_cast<int>(rr.matrices.size()) != s)
+    Fail("rr.uncertainty", "expected `derived` or a list of " + std::to_string(s) + " per-mode {H, E_F, E_B}");
+  for (int i = 0; i < s; ++i) {
+    const std::string w = Index("rr.uncertainty", i);
+    const core::ModeUncertainty& m = rr.matrices[i];
+    if (m.H.rows() != 4) Fail(w + ".H", "expected 4 rows (n x q)");
+    if (m.E_F.cols() != 4) Fail(w + ".E_F", "expected 4 columns (l x n)");
+    if (m.E_B.cols() != 1 || m.E_B.rows() != m.E_F.rows())
+      Fail(w + ".E_B", "expected " + std::to_string(m.E_F.rows()) + "x1 (l x m)");
+    if (!m.H.allFinite() || !m.E_F.allFinite() || !m.E_B.allFinite())
+      Fail(w, "expected finite matrices");
+  }
+}
+
+void ValidateRobustness(const RobustnessScenario& r) {
+  if (r.plants_per_mode < 1) Fail("robustness.plants_per_mode", "expected an integer >= 1");
+  std::string why;
+  if (!r.relative_std.IsValid(&why)) throw std::invalid_argument("robustness.relative_std." + why);
+  RequireRange(r.K_v, "robustness.K_v");
+  RequireRange(r.B_v, "robustness.B_v");
+  if (r.grid[0] < 1 || r.grid[1] < 1) Fail("robustness.grid", "expected two integers >= 1");
+  const double tests = static_cast<double>(r.plants_per_mode) * r.grid[0] * r.grid[1];
+  if (tests > 1e8)
+    Fail("robustness", "plants_per_mode x grid = " + core::FormatNumber(tests) +
+                           " tests, expected at most 1e8 (memory: two radii per test)");
+  if (!(r.tolerance >= 0.0) || !(r.tolerance < 1.0))
+    Fail("robustness.tolerance", "expected a number in [0, 1)");
+}
+
+void ValidateSimulation(const SimulationScenario& sim, double sample_time, int s) {
+  const InteractionOptions& o = sim.options;
+  RequireNonNegative(o.impedance.K_v, "simulation.K_v");
+  RequireNonNegative(o.impedance.B_v, "simulation.B_v");
+  RequirePositive(o.duration, "simulation.duration");
+  if (o.duration / sample_time > 5e7) Fail("simulation.duration", "expected at most 5e7 samples");
+  if (o.initial_mode < 0 || o.initial_mode >= s)
+    Fail("simulation.initial_mode", "expected a mode between 1 and " + std::to_string(s));
+  RequirePositive(o.mode_period, "simulation.mode_period");
+  RequireFinite(o.reference_amplitude, "simulation.reference.amplitude");
+  RequireNonNegative(o.reference_frequency, "simulation.reference.frequency");
+  if (static_cast<int>(o.human_amplitude.size()) != s)
+    Fail("simulation.human_torque.amplitude", "expected " + std::to_string(s) + " numbers (one per mode)");
+  for (double a : o.human_amplitude)
+    if (!std::isfinite(a)) Fail("simulation.human_torque.amplitude", "expected finite numbers");
+  RequireNonNegative(o.human_frequency, "simulation.human_torque.frequency");
+  std::string why;
+  if (!o.IsValid(&why)) throw std::invalid_argument("simulation." + why);
+}
+
+}  // namespace
+
+void Scenario::Validate() const {
+  RequirePositive(sample_time, "sample_time");
+  robot.Validate();  // "robot.J_plat: expected a positive number, got ..."
+  const core::MarkovChain chain(transition);  // "transition: row 1 sums to ..."
+  const int s = chain.num_modes();
+  if (num_modes() != s)
+    Fail("human_modes", "expected a list of " + std::to_string(s) +
+                            " {J_h, C_h, K_h} (one per row of transition)");
+  for (int i = 0; i < s; ++i) human_modes[i].Validate(Index("human_modes", i));
+  ValidateLqr(lqr);
+  ValidateRr(rr, s);
+  RequireNonNegative(impedance.K_v, "impedance.K_v");
+  RequireNonNegative(impedance.B_v, "impedance.B_v");
+  RequireFinite(impedance.epsilon, "impedance.epsilon");
+  ValidateRobustness(robustness);
+  ValidateSimulation(simulation, sample_time, s);
+}
+
+}  // namespace mjls::hri

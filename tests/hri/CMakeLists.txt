@@ -1,0 +1,5 @@
+# mjls::hri: the SRPAR model, the derived uncertainty, the robustness study and
+# the interaction simulation.
+mjls_add_test(NAME hri_robustness_test SOURCES robustness_test.cc LIBS mjls::hri)
+mjls_add_test(NAME hri_interaction_test SOURCES interaction_test.cc LIBS mjls::hri)
+mjls_add_test(NAME hri_uncertainty_bound_test SOURCES uncertainty_bound_test.cc LIBS mjls::hri)
