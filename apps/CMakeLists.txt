@@ -9,6 +9,7 @@ add_library(mjls_apps STATIC
   design_command.cc
   identification_commands.cc
   scenario_file.cc
+  paper_results_file.cc
   report.cc
   report_reproduce.cc
   analyze_command.cc

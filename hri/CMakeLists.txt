@@ -9,6 +9,7 @@ add_library(mjls_hri
   src/interaction.cc
   src/scenario.cc
   src/design.cc
+  src/published.cc
 )
 add_library(mjls::hri ALIAS mjls_hri)
 set_target_properties(mjls_hri PROPERTIES EXPORT_NAME hri)

@@ -1,7 +1,8 @@
-// Tests of apps/scenario.h: the embedded default, validation errors naming
+// Tests of apps/scenario_file.h and apps/paper_results_file.h: the embedded default, validation errors naming
 // the key, and the effective-scenario round trip.
 
 #include "scenario_file.h"
+#include "paper_results_file.h"
 
 #include <gtest/gtest.h>
 
@@ -123,6 +124,35 @@ TEST(ScenarioFile, RobotOnlyFileIsEnoughForTheRobotLoader) {
   EXPECT_EQ(r.rho, 1000.0);
   EXPECT_THROW((void)ParseScenario(root), std::invalid_argument);  // the full loader needs the rest
   EXPECT_GT(LoadScenarioRobot("").K_s, 0.0);
+}
+
+// The embedded reference/paper_results.yaml keeps each number's printed
+// precision (Table 3's "-5.60" is 2 decimals, "239.8" one).
+TEST(PaperResultsFile, EmbeddedTablesKeepTheirPrintedPrecision) {
+  const hri::PublishedResults& p = PaperResults();
+  ASSERT_EQ(p.lqr_gains.size(), 2u);
+  ASSERT_EQ(p.lqr_gains[0].size(), 4u);
+  EXPECT_DOUBLE_EQ(p.lqr_gains[0][1].value, -5.60);
+  EXPECT_DOUBLE_EQ(p.lqr_gains[0][1].half_unit, 0.005);
+  EXPECT_DOUBLE_EQ(p.lqr_gains[0][3].half_unit, 0.05);
+  EXPECT_DOUBLE_EQ(p.rr_gains[1][3].value, 46.86);
+  EXPECT_DOUBLE_EQ(p.lqr_variable_fraction.value, 0.4916);
+  EXPECT_DOUBLE_EQ(p.lqr_variable_fraction.half_unit, 0.00005);
+  EXPECT_DOUBLE_EQ(p.K_r.value, 49.47);
+  EXPECT_EQ(p.human_modes.size(), 2u);
+  EXPECT_DOUBLE_EQ(p.human_modes[1].K_h, 20.0);
+  EXPECT_EQ(p.interaction_controller, core::DesignMethod::kRobust);
+}
+
+TEST(PaperResultsFile, ErrorsNameTheKey) {
+  YAML::Node root = YAML::Load(PaperResultsText());
+  root["lqr_gains"][0][2] = "x0.3";
+  try {
+    (void)ParsePaperResults(root);
+    ADD_FAILURE() << "accepted a non-number";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("lqr_gains[0][2]"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
