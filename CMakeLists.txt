@@ -23,6 +23,7 @@ include(GNUInstallDirs)
 add_subdirectory(core)
 add_subdirectory(hri)
 add_subdirectory(identification)
+add_subdirectory(tuning)
 add_subdirectory(apps)
 
 if(MJLS_BUILD_TESTS)

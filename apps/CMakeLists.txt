@@ -10,6 +10,8 @@ add_library(mjls_apps STATIC
   identification_commands.cc
   scenario_file.cc
   paper_results_file.cc
+  tune_history.cc
+  tune_command.cc
   report.cc
   report_reproduce.cc
   analyze_command.cc
@@ -18,7 +20,7 @@ add_library(mjls_apps STATIC
 )
 include(${CMAKE_CURRENT_SOURCE_DIR}/scenario_embed.cmake)
 target_include_directories(mjls_apps PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(mjls_apps PUBLIC mjls::hri mjls::identification yaml-cpp
+target_link_libraries(mjls_apps PUBLIC mjls::hri mjls::identification mjls::tuning yaml-cpp
                       nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_options(mjls_apps PRIVATE -Wall -Wextra)
 

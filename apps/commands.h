@@ -14,5 +14,6 @@ void RegisterSimulateCommand(CLI::App& app);
 void RegisterAnalyzeCommand(CLI::App& app);
 void RegisterReproduceCommand(CLI::App& app);
 void RegisterCalibrateCommand(CLI::App& app);
+void RegisterTuneCommand(CLI::App& app);
 
 }  // namespace mjls::apps

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   mjls::apps::RegisterAnalyzeCommand(app);
   mjls::apps::RegisterReproduceCommand(app);
   mjls::apps::RegisterCalibrateCommand(app);
+  mjls::apps::RegisterTuneCommand(app);
 
   try {
     app.parse(argc, argv);

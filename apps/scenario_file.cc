@@ -97,7 +97,7 @@ core::ModeUncertainty DecodeModeUncertainty(const YAML::Node& node, const std::s
 }
 
 hri::RrScenario DecodeRr(const YAML::Node& n) {
-  RejectUnknownKeys(n, "rr", {"mu", "alpha", "uncertainty", "bound"});
+  RejectUnknownKeys(n, "rr", {"mu", "alpha", "uncertainty", "bound", "uncertainty_scale"});
   hri::RrScenario rr;
   rr.mu = ReadDouble(Require(n, "rr", "mu"), "rr.mu");  // .inf: the exact limit
   rr.alpha = ReadDouble(Require(n, "rr", "alpha"), "rr.alpha");
@@ -112,6 +112,7 @@ hri::RrScenario DecodeRr(const YAML::Node& n) {
     for (std::size_t i = 0; i < u.size(); ++i)
       rr.matrices.push_back(DecodeModeUncertainty(u[i], "rr.uncertainty[" + std::to_string(i) + "]"));
   }
+  if (n["uncertainty_scale"]) rr.uncertainty_scale = ReadDouble(n["uncertainty_scale"], "rr.uncertainty_scale");
   if (n["bound"]) {
     rr.has_bound = true;
     rr.bound = DecodeBound(n["bound"]);
@@ -284,10 +285,12 @@ std::string ShortenNumbers(const std::string& text) {
 
 }  // namespace
 
-std::string EmitScenario(const hri::Scenario& sc) {
+std::string EmitScenario(const hri::Scenario& sc, const std::string& comment) {
   YAML::Emitter out;
   out << YAML::DoublePrecision(17);
-  out << YAML::Comment("Effective scenario written by mjls (full precision); `mjls reproduce --scenario` reads it back.");
+  out << YAML::Comment(comment.empty() ? "Effective scenario written by mjls (full precision); `mjls reproduce "
+                                         "--scenario` reads it back."
+                                       : comment);
   out << YAML::BeginMap;
   out << YAML::Key << "sample_time" << YAML::Value << sc.sample_time;
   const hri::RobotParameters& r = sc.robot;
@@ -315,6 +318,8 @@ std::string EmitScenario(const hri::Scenario& sc) {
   out << YAML::Key << "mu" << YAML::Value;
   if (std::isinf(sc.rr.mu)) out << ".inf"; else out << sc.rr.mu;
   out << YAML::Key << "alpha" << YAML::Value << sc.rr.alpha;
+  if (sc.rr.uncertainty_scale != 1.0)  // the default is not written (older files stay as they were)
+    out << YAML::Key << "uncertainty_scale" << YAML::Value << sc.rr.uncertainty_scale;
   out << YAML::Key << "uncertainty" << YAML::Value;
   if (sc.rr.derived) {
     out << "derived";

@@ -25,7 +25,8 @@ hri::Scenario ParseScenario(const YAML::Node& root);
 /// `path` empty: the embedded default. Throws std::invalid_argument.
 hri::Scenario LoadScenario(const std::string& path);
 /// The scenario as YAML (shortest exact decimals), parseable by ParseScenario.
-std::string EmitScenario(const hri::Scenario& scenario);
+/// `comment` (if not empty) replaces the default first-line comment.
+std::string EmitScenario(const hri::Scenario& scenario, const std::string& comment = "");
 
 /// The `robot:` mapping alone (the ten keys of hri::RobotParameters), for
 /// commands that need only the robot (e.g. `mjls identify`). Other top-level

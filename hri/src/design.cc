@@ -5,10 +5,14 @@
 namespace mjls::hri {
 
 std::vector<core::ModeUncertainty> ResolveUncertainty(const Scenario& sc) {
-  if (!sc.rr.derived) return sc.rr.matrices;
   // sc.rr.bound: the documented defaults unless `rr.bound:` overrides them.
-  return DeriveSrparUncertainty(sc.robot, sc.human_modes, sc.robustness.relative_std, sc.sample_time,
-                                sc.rr.bound);
+  std::vector<core::ModeUncertainty> u =
+      sc.rr.derived ? DeriveSrparUncertainty(sc.robot, sc.human_modes, sc.robustness.relative_std,
+                                             sc.sample_time, sc.rr.bound)
+                    : sc.rr.matrices;
+  if (sc.rr.uncertainty_scale != 1.0)  // 1: bit-identical to the unscaled matrices
+    for (core::ModeUncertainty& m : u) m.H *= sc.rr.uncertainty_scale;
+  return u;
 }
 
 core::JumpLinearSystem NominalSystem(const Scenario& sc, bool with_uncertainty) {

@@ -44,6 +44,7 @@ void ValidateLqr(const LqrScenario& lqr) {
 void ValidateRr(const RrScenario& rr, int s) {
   if (!(rr.mu > 0.0)) Fail("rr.mu", "expected a positive number or .inf, got " + core::FormatNumber(rr.mu));
   RequirePositive(rr.alpha, "rr.alpha");
+  RequireNonNegative(rr.uncertainty_scale, "rr.uncertainty_scale");
   if (rr.derived) {
     std::string why;
     if (rr.has_bound && !rr.bound.IsValid(&why)) throw std::invalid_argument("rr.bound." + why);

@@ -16,7 +16,8 @@
 
 namespace mjls::hri {
 
-/// rr.uncertainty resolved: the explicit matrices, or DeriveSrparUncertainty.
+/// rr.uncertainty resolved: the explicit matrices, or DeriveSrparUncertainty,
+/// with every H_i multiplied by rr.uncertainty_scale.
 std::vector<core::ModeUncertainty> ResolveUncertainty(const Scenario& scenario);
 
 /// The nominal DMJLS of the scenario, with the resolved RR uncertainty if asked.

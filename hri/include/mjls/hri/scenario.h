@@ -38,6 +38,10 @@ struct RrScenario {
   /// Optional `rr.bound:` options of the derivation (absent = its defaults). Only with `derived`.
   bool has_bound = false;
   UncertaintyBoundOptions bound;
+  /// `rr.uncertainty_scale` ≥ 0 multiplies every H_i (derived or explicit): the
+  /// size of the uncertainty the regulator is asked to reject. 0 leaves no
+  /// robust penalty (with μ → ∞ exactly LQR-DMJLS); 1 is the uncertainty as given.
+  double uncertainty_scale = 1.0;
 };
 
 /// `robustness:` — the Section 6 study.

@@ -1,0 +1,345 @@
+// `mjls tune`: search design parameters for stability margin (tuning/tune.h),
+// keep the force-loop performance floor, write the tuned scenario.
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <thread>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "cli_support.h"
+#include "commands.h"
+#include "mjls/core/format.h"
+#include "mjls/tuning.h"
+#include "scenario_file.h"
+#include "tune_history.h"
+
+namespace mjls::apps {
+namespace {
+
+struct TuneArgs {
+  std::string scenario;
+  std::string controller = "lqr";
+  std::string objective = "stable-fraction";
+  std::string parameters;            // comma-separated; empty: the defaults
+  std::vector<std::string> bounds;   // NAME=LO:HI
+  std::string optimizer = "nlopt:LN_BOBYQA";
+  int max_evals = 200;
+  double max_seconds = 0.0;
+  std::uint64_t seed = 1;
+  int starts = 1;
+  int plants = 100;
+  double kv_min = 10.0;
+  double bandwidth_floor = 0.8;
+  int threads = 0;
+  int validate_plants = -1;  // -1: the scenario's plants_per_mode; 0: skip
+  std::string out, json, history, resume;
+};
+
+std::atomic<bool> g_stop{false};
+extern "C" void OnInterrupt(int) { g_stop.store(true); }
+
+std::vector<std::string> SplitList(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+double ParseNumber(const std::string& text, const std::string& where) {
+  std::size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size()) throw BadInput(where + ": expected a number, got '" + text + "'");
+  return v;
+}
+
+std::vector<tuning::Parameter> ParseParameters(const std::string& text, core::DesignMethod controller,
+                                               tuning::Objective objective) {
+  if (text.empty()) return tuning::DefaultParameters(controller, objective);
+  std::vector<tuning::Parameter> out;
+  for (const std::string& name : SplitList(text)) {
+    if (name == "Q_diag") {
+      for (auto p : {tuning::Parameter::kQ1, tuning::Parameter::kQ2, tuning::Parameter::kQ3, tuning::Parameter::kQ4})
+        out.push_back(p);
+      continue;
+    }
+    tuning::Parameter p;
+    if (!tuning::FromString(name, &p))
+      throw BadInput("--parameters: unknown parameter '" + name +
+                     "' (expected Q_diag, Q1..Q4, R, mu, alpha, uncertainty_scale, K_v, B_v)");
+    out.push_back(p);
+  }
+  if (out.empty()) throw BadInput("--parameters: expected at least one parameter");
+  return out;
+}
+
+// NAME=LO:HI overrides the default range of a listed parameter.
+void ApplyBounds(const std::vector<std::string>& specs, std::vector<tuning::ParameterRange>* ranges) {
+  for (const std::string& spec : specs) {
+    const std::string where = "--bounds " + spec;
+    const auto eq = spec.find('='), colon = spec.find(':');
+    if (eq == std::string::npos || colon == std::string::npos || colon < eq)
+      throw BadInput(where + ": expected NAME=LO:HI");
+    tuning::Parameter p;
+    const std::string name = spec.substr(0, eq);
+    if (!tuning::FromString(name, &p)) throw BadInput(where + ": unknown parameter '" + name + "'");
+    tuning::ParameterRange* r = nullptr;
+    for (auto& candidate : *ranges)
+      if (candidate.parameter == p) r = &candidate;
+    if (r == nullptr) throw BadInput(where + ": " + name + " is not among the tuned parameters");
+    r->lower = ParseNumber(spec.substr(eq + 1, colon - eq - 1), where + " (LO)");
+    r->upper = ParseNumber(spec.substr(colon + 1), where + " (HI)");
+    if (!(r->lower < r->upper)) throw BadInput(where + ": expected LO < HI");
+    r->log_scale = r->lower > 0.0;
+  }
+}
+
+tuning::TuningProblem BuildProblem(const TuneArgs& args) {
+  tuning::TuningProblem problem;
+  if (!FromString(args.controller, &problem.controller))
+    throw BadInput("--controller: expected lqr or rr, got '" + args.controller + "'");
+  if (!tuning::FromString(args.objective, &problem.objective))
+    throw BadInput("--objective: expected stable-fraction, worst-radius, robust-region or impedance-margin, got '" +
+                   args.objective + "'");
+  problem.scenario = LoadScenario(args.scenario);
+  for (tuning::Parameter p : ParseParameters(args.parameters, problem.controller, problem.objective))
+    problem.parameters.push_back(tuning::DefaultRange(problem.scenario, p));
+  ApplyBounds(args.bounds, &problem.parameters);
+  if (args.plants < 1) throw BadInput("--plants: expected an integer >= 1");
+  problem.plants = args.plants;
+  problem.kv_min = args.kv_min;
+  problem.bandwidth_floor = args.bandwidth_floor;
+  problem.threads = args.threads > 0 ? args.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return problem;
+}
+
+// One line on stderr at most every second (and at the end): evaluation, best, ETA.
+class Progress {
+ public:
+  Progress(const tuning::Evaluator& ev, int max_evals) : ev_(ev), max_evals_(max_evals) {}
+
+  void Report(const tuning::HistoryEntry& h, bool replayed) {
+    const tuning::Evaluation& e = h.evaluation;
+    if (e.feasible && (!have_best_ || Better(e.value, best_))) {
+      best_ = e.value;
+      have_best_ = true;
+    }
+    const double elapsed = Seconds();
+    if (elapsed - last_ < 1.0 && h.index < max_evals_) return;
+    last_ = elapsed;
+    const double eta = h.index > 0 ? elapsed / h.index * (max_evals_ - h.index) : 0.0;
+    std::fprintf(stderr, "tune: eval %d/%d%s  %s %s  best feasible %s  elapsed %.1f s  ETA %.0f s\n", h.index,
+                 max_evals_, replayed ? " (replayed)" : "", tuning::ToString(ev_.problem().objective),
+                 core::FormatNumber(e.value, 6).c_str(), have_best_ ? core::FormatNumber(best_, 6).c_str() : "none",
+                 elapsed, eta);
+  }
+
+ private:
+  bool Better(double a, double b) const { return tuning::Maximized(ev_.problem().objective) ? a > b : a < b; }
+  double Seconds() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+
+  const tuning::Evaluator& ev_;
+  int max_evals_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  double last_ = -1.0;
+  double best_ = 0.0;
+  bool have_best_ = false;
+};
+
+// The tuned scenario: parameters set, RR uncertainty explicit with the scale applied.
+hri::Scenario Export(const tuning::Evaluator& ev, const std::vector<double>& x) {
+  hri::Scenario sc = ev.ScenarioAt(x);
+  if (ev.problem().controller == core::DesignMethod::kRobust) {
+    sc.rr.matrices = hri::ResolveUncertainty(sc);
+    sc.rr.derived = false;
+    sc.rr.has_bound = false;
+    sc.rr.uncertainty_scale = 1.0;
+  }
+  return sc;
+}
+
+nlohmann::json Parameters(const tuning::Evaluator& ev, const std::vector<double>& x) {
+  nlohmann::json j = nlohmann::json::object();
+  for (std::size_t k = 0; k < x.size(); ++k) j[tuning::ToString(ev.problem().parameters[k].parameter)] = x[k];
+  return j;
+}
+
+nlohmann::json Validation(const tuning::Evaluator& ev, const tuning::Evaluation& e, int plants) {
+  hri::Scenario sc = ev.ScenarioAt(e.x);
+  hri::RobustnessOptions o = hri::StudyOptions(sc, sc.impedance.reference, ev.problem().threads);
+  o.plants = plants;
+  o.keep_radii = false;
+  const hri::RobustnessResult r = hri::RunRobustnessStudy(hri::StudyProblem(sc, e.K), o);
+  double worst = 0.0;
+  for (const auto& g : r.grid)
+    if (g.K_v >= ev.problem().kv_min) worst = std::max(worst, g.worst_mss_radius);
+  return {{"plants", plants}, {"seed", std::to_string(sc.robustness.seed)},
+          {"mss_stable_fraction", r.mss_stable_fraction}, {"per_mode_stable_fraction", r.per_mode_stable_fraction},
+          {"worst_radius", worst}};
+}
+
+nlohmann::json ResultJson(const TuneArgs& args, const tuning::Evaluator& ev, const tuning::TuneResult& r,
+                          int validate_plants) {
+  const tuning::Evaluation& b = r.best;
+  nlohmann::json j;
+  j["controller"] = args.controller;
+  j["objective"] = args.objective;
+  j["optimizer"] = args.optimizer;
+  j["plants"] = ev.problem().plants;
+  j["kv_min"] = ev.problem().kv_min;
+  j["bandwidth_floor"] = ev.problem().bandwidth_floor;
+  j["initial"] = {{"value", r.initial.value}, {"feasible", r.initial.feasible}, {"parameters", Parameters(ev, r.initial.x)},
+                  {"mss_stable_fraction", r.initial.mss_stable_fraction}, {"worst_radius", r.initial.worst_radius}};
+  j["best"] = {{"value", b.value}, {"parameters", Parameters(ev, b.x)}};
+  j["evaluations"] = r.evaluations;
+  j["replayed"] = r.replayed;
+  j["termination"] = r.termination;
+  j["bandwidth"] = nlohmann::json::array();
+  for (std::size_t i = 0; i < b.loops.size(); ++i)
+    j["bandwidth"].push_back({{"mode", i + 1}, {"dc_gain", b.loops[i].dc_gain}, {"dc_tracking", b.loops[i].dc_tracking},
+                              {"f3db_hz", b.loops[i].f3db_hz}, {"reference_f3db_hz", ev.reference_f3db()[i]},
+                              {"ratio", b.bandwidth_ratio[i]}});
+  j["gains"] = nlohmann::json::array();
+  for (const auto& K : b.K) j["gains"].push_back(ToJson(Eigen::MatrixXd(K)).at(0));
+  j["mss_stable_fraction"] = b.mss_stable_fraction;
+  j["worst_radius"] = b.worst_radius;
+  j["robust_region"] = b.robust_region;
+  if (validate_plants > 0)
+    j["validation"] = {{"initial", Validation(ev, r.initial, validate_plants)}, {"best", Validation(ev, b, validate_plants)}};
+  return j;
+}
+
+std::string TunedHeader(const TuneArgs& args, const tuning::TuneResult& r) {
+  return "Tuned by `mjls tune --controller " + args.controller + " --objective " + args.objective + " --optimizer " +
+         args.optimizer + "`: " + args.objective + " " + core::FormatNumber(r.initial.value, 6) + " -> " +
+         core::FormatNumber(r.best.value, 6) + " on " + std::to_string(args.plants) + " plants per mode, " +
+         std::to_string(r.evaluations) + " evaluations (" + r.termination + ").";
+}
+
+void RunTune(const TuneArgs& args) {
+  if (args.out.empty()) throw BadInput("--out: required (the tuned scenario YAML)");
+  const tuning::Evaluator evaluator(BuildProblem(args));
+  tuning::TuneOptions options;
+  options.optimizer = args.optimizer;
+  options.max_evals = args.max_evals;
+  options.max_seconds = args.max_seconds;
+  options.seed = args.seed;
+  options.starts = args.starts;
+  options.stop = &g_stop;
+  std::string why;
+  if (!options.IsValid(&why)) throw BadInput("--" + why);
+  if (!args.resume.empty()) options.replay = ReadHistory(args.resume, evaluator);
+  std::unique_ptr<HistoryWriter> history;
+  if (!args.history.empty()) history = std::make_unique<HistoryWriter>(args.history, evaluator);
+  Progress progress(evaluator, args.max_evals);
+  options.on_evaluation = [&](const tuning::HistoryEntry& h, bool replayed) {
+    if (history) history->Append(h.index, h.evaluation);
+    progress.Report(h, replayed);
+  };
+
+  g_stop.store(false);
+  auto previous_int = std::signal(SIGINT, OnInterrupt);
+  auto previous_term = std::signal(SIGTERM, OnInterrupt);
+  const auto start = std::chrono::steady_clock::now();
+  tuning::TuneResult result;
+  try {
+    result = tuning::Tune(evaluator, options);
+  } catch (...) {
+    std::signal(SIGINT, previous_int);
+    std::signal(SIGTERM, previous_term);
+    throw;
+  }
+  std::signal(SIGINT, previous_int);
+  std::signal(SIGTERM, previous_term);
+  if (!result.found_feasible)
+    throw NumericalFailure("no design holding the performance floor in " + std::to_string(result.evaluations) +
+                           " evaluations (" + result.termination + "); the start violates it by " +
+                           core::FormatNumber(result.initial.violation, 4) +
+                           (args.history.empty() ? "" : "; history in " + args.history));
+
+  const int validate = args.validate_plants < 0 ? evaluator.problem().scenario.robustness.plants_per_mode
+                                                : args.validate_plants;
+  nlohmann::json j = ResultJson(args, evaluator, result, validate);
+  j["timing"] = {{"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}};
+  const std::string yaml = EmitScenario(Export(evaluator, result.best.x), TunedHeader(args, result));
+  // Both outputs or neither: render first, then write.
+  WriteFileAtomically(args.out, yaml);
+  if (!args.json.empty()) WriteFileAtomically(args.json, DumpJson(j) + "\n");
+
+  std::cout << "mjls tune: " << args.controller << ", " << args.objective << " " << core::FormatNumber(result.initial.value, 6)
+            << " -> " << core::FormatNumber(result.best.value, 6) << " (" << result.evaluations << " evaluations, "
+            << result.termination << ")\n";
+  for (std::size_t i = 0; i < result.best.loops.size(); ++i)
+    std::cout << "  mode " << i + 1 << ": DC gain " << core::FormatNumber(result.best.loops[i].dc_gain, 4)
+              << ", bandwidth " << core::FormatNumber(result.best.loops[i].f3db_hz, 4) << " Hz (ratio "
+              << core::FormatNumber(result.best.bandwidth_ratio[i], 3) << ")\n";
+  if (validate > 0)
+    std::cout << "  " << validate << " plants per mode (scenario study): MSS fraction "
+              << core::FormatNumber(j["validation"]["initial"]["mss_stable_fraction"].get<double>(), 4) << " -> "
+              << core::FormatNumber(j["validation"]["best"]["mss_stable_fraction"].get<double>(), 4) << "\n";
+  std::cout << "  wrote " << args.out << (args.json.empty() ? "" : ", " + args.json) << "\n";
+  if (result.termination == "interrupted") throw NumericalFailure("interrupted; the best design so far was written");
+}
+
+}  // namespace
+
+void RegisterTuneCommand(CLI::App& app) {
+  auto args = std::make_shared<TuneArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "tune",
+      "Search Q, R (and RR's mu, alpha, uncertainty_scale, or K_v/B_v) for stability margin, "
+      "keeping the force-loop performance floor; writes the tuned scenario");
+  cmd->add_option("--scenario", args->scenario, "Scenario file (default: embedded scenarios/srpar_paper.yaml)");
+  cmd->add_option("--controller", args->controller, "lqr or rr")->capture_default_str();
+  cmd->add_option("--objective", args->objective,
+                  "stable-fraction (max), worst-radius (min, K_v >= --kv-min), robust-region (max: share of the "
+                  "K_v x B_v grid where every plant is MSS), impedance-margin (max 1 - worst radius at impedance.K_v/B_v)")
+      ->capture_default_str();
+  cmd->add_option("--parameters", args->parameters,
+                  "comma-separated: Q_diag (= Q1..Q4), Q1..Q4, R, mu, alpha, uncertainty_scale, K_v, B_v. Default: "
+                  "lqr: Q_diag,R; rr: uncertainty_scale,mu,alpha,Q_diag,R; impedance-margin: K_v,B_v");
+  cmd->add_option("--bounds", args->bounds,
+                  "NAME=LO:HI (repeatable). Defaults: Q_i, R, alpha in [start/100, start*100]; mu in "
+                  "[start/1e4, start*1e4]; uncertainty_scale in [1e-8, 1]; K_v, B_v: robustness.K_v, B_v. "
+                  "Log scale when LO > 0");
+  cmd->add_option("--optimizer", args->optimizer,
+                  "nlopt:LN_BOBYQA, nlopt:LN_COBYLA, nlopt:LN_NELDERMEAD, nlopt:LN_SBPLX, nlopt:GN_DIRECT_L, "
+                  "nlopt:GN_CRS2_LM, nlopt:GN_ISRES, nlopt:GN_MLSL_LDS or ipopt (worst-radius, impedance-margin)")
+      ->capture_default_str();
+  cmd->add_option("--max-evals", args->max_evals, "evaluation budget (one study each)")->capture_default_str();
+  cmd->add_option("--max-seconds", args->max_seconds, "wall-clock budget (0: none)")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "random starts and NLopt's stochastic algorithms")->capture_default_str();
+  cmd->add_option("--starts", args->starts, "local optimizers: the start, then random points (budget shared)")
+      ->capture_default_str();
+  cmd->add_option("--plants", args->plants, "perturbed plants per mode of the tuning study (drawn once)")
+      ->capture_default_str();
+  cmd->add_option("--kv-min", args->kv_min, "worst-radius looks at K_v >= this (K_v = 0 is structurally marginal)")
+      ->capture_default_str();
+  cmd->add_option("--bandwidth-floor", args->bandwidth_floor,
+                  "per mode, force bandwidth >= this x that of the scenario's own LQR design")
+      ->capture_default_str();
+  cmd->add_option("--threads", args->threads, "study threads (default: hardware concurrency)");
+  cmd->add_option("--validate-plants", args->validate_plants,
+                  "re-run the start and the best on this many plants per mode (default: robustness.plants_per_mode; 0: skip)");
+  cmd->add_option("--out", args->out, "the tuned scenario (YAML, accepted by analyze, reproduce, tune)")->required();
+  cmd->add_option("--json", args->json, "the run as JSON (initial, best, bandwidth, gains, validation)");
+  cmd->add_option("--history", args->history, "one CSV row per evaluation (written as the run goes)");
+  cmd->add_option("--resume", args->resume, "replay a history file, then continue where it ended");
+  cmd->callback([args] { RunTune(*args); });
+}
+
+}  // namespace mjls::apps

@@ -1,0 +1,34 @@
+#pragma once
+
+// The history CSV of `mjls tune`: one row per evaluation, every number with
+// 17 significant digits so that `--resume` replays a run exactly.
+
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "mjls/tuning/evaluator.h"
+
+namespace mjls::apps {
+
+/// The header for this problem's parameters and modes.
+std::string HistoryHeader(const tuning::Evaluator& evaluator);
+
+/// Appends rows as evaluations arrive (flushed each time, so a killed run
+/// keeps its history). Throws std::invalid_argument naming the path when the
+/// file cannot be opened.
+class HistoryWriter {
+ public:
+  HistoryWriter(const std::string& path, const tuning::Evaluator& evaluator);
+  void Append(int index, const tuning::Evaluation& e);
+
+ private:
+  std::string path_;
+  std::ofstream out_;
+};
+
+/// Reads a history written for the same problem; throws std::invalid_argument
+/// naming the path and line when the header or a row does not match.
+std::vector<tuning::Evaluation> ReadHistory(const std::string& path, const tuning::Evaluator& evaluator);
+
+}  // namespace mjls::apps

@@ -1,0 +1,141 @@
+// `mjls tune` through the binary: the tuned scenario is accepted by analyze and
+// reproduces the reported numbers, bad input exits 2 writing nothing, an
+// infeasible start exits 3 writing only the history, resume replays.
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include "test_utils.h"
+
+namespace mjls {
+namespace {
+
+namespace fs = std::filesystem;
+using test::RunMjls;
+
+// A small study so that a tuning run takes a second: 6 plants, 5 × 5 grid.
+const char* kSmall = "--plants 6 --threads 2";
+
+class TuneCommandTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("mjls_tune_test_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+    // The default scenario with a 5 × 5 grid.
+    const auto r = RunMjls("reproduce --help");  // the binary runs
+    ASSERT_EQ(r.exit_code, 0);
+    YAML::Node sc = YAML::LoadFile(std::string(MJLS_SOURCE_DIR) + "/scenarios/srpar_paper.yaml");
+    sc["robustness"]["grid"][0] = 5;
+    sc["robustness"]["grid"][1] = 5;
+    std::ofstream(Path("scenario.yaml")) << sc;
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
+  nlohmann::json Json(const std::string& name) const {
+    std::ifstream in(Path(name));
+    return nlohmann::json::parse(in);
+  }
+  std::string Base() const { return "tune --scenario '" + Path("scenario.yaml") + "' " + kSmall + " "; }
+
+  fs::path dir_;
+};
+
+TEST_F(TuneCommandTest, TunedScenarioIsSelfContainedAndAnalyzeAgrees) {
+  // RR near its LQR limit (a small uncertainty scale), tuning the scale and R.
+  const auto r = RunMjls(Base() + "--controller rr --parameters uncertainty_scale,R "
+                         "--bounds uncertainty_scale=1e-9:1e-5 --validate-plants 6 --max-evals 12 --out '" + Path("tuned.yaml") + "' --json '" +
+                         Path("tuned.json") + "' --history '" + Path("h.csv") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json j = Json("tuned.json");
+  EXPECT_EQ(j["controller"], "rr");
+  EXPECT_LE(j["evaluations"].get<int>(), 12);
+  ASSERT_EQ(j["bandwidth"].size(), 2u);
+  for (const auto& b : j["bandwidth"]) EXPECT_GE(b["ratio"].get<double>(), 0.8);
+  // The RR uncertainty is written as explicit matrices with the scale applied.
+  const YAML::Node tuned = YAML::LoadFile(Path("tuned.yaml"));
+  ASSERT_TRUE(tuned["rr"]["uncertainty"].IsSequence());
+  EXPECT_FALSE(tuned["rr"]["uncertainty_scale"]);
+  // analyze on the tuned file, same plants: the same fraction as the tuner's validation.
+  const auto a = RunMjls("analyze --scenario '" + Path("tuned.yaml") + "' --controller rr --plants 6 --json '" +
+                         Path("analyze.json") + "'");
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  const nlohmann::json an = Json("analyze.json");
+  EXPECT_DOUBLE_EQ(an["study"]["mss_stable_fraction"].get<double>(),
+                   j["validation"]["best"]["mss_stable_fraction"].get<double>())
+      << an.dump(1).substr(0, 2000);
+  // One history row per evaluation, plus the header.
+  std::ifstream h(Path("h.csv"));
+  int lines = 0;
+  for (std::string line; std::getline(h, line);) ++lines;
+  EXPECT_EQ(lines, j["evaluations"].get<int>() + 1);
+}
+
+TEST_F(TuneCommandTest, ResumeReplaysTheHistoryAndEndsLikeAnUninterruptedRun) {
+  const std::string common = Base() + "--max-evals 14 --validate-plants 0 ";
+  ASSERT_EQ(RunMjls(common + "--out '" + Path("a.yaml") + "' --json '" + Path("a.json") + "'").exit_code, 0);
+  const auto part = RunMjls(Base() + "--max-evals 6 --validate-plants 0 --out '" + Path("p.yaml") + "' --history '" +
+                            Path("p.csv") + "'");
+  ASSERT_EQ(part.exit_code, 0) << part.output;
+  const auto r = RunMjls(common + "--resume '" + Path("p.csv") + "' --out '" + Path("b.yaml") + "' --json '" +
+                         Path("b.json") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json a = Json("a.json"), b = Json("b.json");
+  EXPECT_EQ(b["replayed"].get<int>(), 6);
+  EXPECT_EQ(a["best"], b["best"]);
+  EXPECT_EQ(a["evaluations"], b["evaluations"]);
+  EXPECT_EQ(a["gains"], b["gains"]);
+  std::ifstream ya(Path("a.yaml")), yb(Path("b.yaml"));
+  std::stringstream sa, sb;
+  sa << ya.rdbuf();
+  sb << yb.rdbuf();
+  EXPECT_EQ(sa.str(), sb.str());
+}
+
+TEST_F(TuneCommandTest, BadInputExitsTwoWithOneLineAndWritesNothing) {
+  struct Case {
+    std::string args, message;
+  };
+  const std::vector<Case> cases = {
+      {"--parameters Q1,P9", "--parameters: unknown parameter 'P9'"},
+      {"--bounds R=2:1", "--bounds R=2:1: expected LO < HI"},
+      {"--bounds R=1", "expected NAME=LO:HI"},
+      {"--bounds mu=1:2", "mu is not among the tuned parameters"},
+      {"--max-evals 0", "max_evals: expected an integer >= 1"},
+      {"--optimizer nlopt:LN_FOO", "optimizer: expected one of"},
+      {"--optimizer ipopt", "ipopt needs a smooth objective"},
+      {"--objective fastest", "--objective: expected"},
+      {"--parameters mu", "a parameter of RR-DMJLS"},
+      {"--objective worst-radius --kv-min 1000", "kv_min"},
+      {"--resume '" + std::string(MJLS_SOURCE_DIR) + "/README.md'", "expected the header"},
+  };
+  for (const Case& c : cases) {
+    const auto r = RunMjls(Base() + c.args + " --out '" + Path("t.yaml") + "' --json '" + Path("t.json") + "'");
+    EXPECT_EQ(r.exit_code, 2) << c.args << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.message), std::string::npos) << c.args << "\n" << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+    EXPECT_FALSE(fs::exists(Path("t.yaml"))) << c.args;
+    EXPECT_FALSE(fs::exists(Path("t.json"))) << c.args;
+  }
+}
+
+TEST_F(TuneCommandTest, InfeasibleStartWithNoFeasiblePointExitsThreeAndKeepsOnlyTheHistory) {
+  // A floor of 5 × the reference bandwidth: nothing within the bounds holds it.
+  const auto r = RunMjls(Base() + "--bandwidth-floor 5 --max-evals 8 --out '" + Path("t.yaml") + "' --json '" +
+                         Path("t.json") + "' --history '" + Path("h.csv") + "'");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("no design holding the performance floor"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(Path("t.yaml")));
+  EXPECT_FALSE(fs::exists(Path("t.json")));
+  EXPECT_TRUE(fs::exists(Path("h.csv")));
+}
+
+}  // namespace
+}  // namespace mjls

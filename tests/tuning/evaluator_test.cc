@@ -1,0 +1,207 @@
+// The SRPAR tuning problem (tuning/evaluator.h): objectives against direct
+// computations, the performance floor, the uncertainty scale, bad input.
+
+#include "mjls/tuning/evaluator.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+
+#include "mjls/core/stability.h"
+#include "mjls/hri/design.h"
+#include "mjls/hri/robustness.h"
+#include "mjls/tuning/tune.h"
+#include "srpar_fixtures.h"
+#include "test_utils.h"
+
+namespace mjls::tuning {
+namespace {
+
+// The default scenario's design with a small study: 3 plants, 3 × 3 grid.
+hri::Scenario SmallScenario() {
+  hri::Scenario sc;
+  sc.sample_time = 0.002;
+  sc.robot = test::EstimatedRobot();
+  sc.human_modes = test::PaperHumans();
+  sc.transition = test::PaperTransition();
+  sc.lqr.Q_diag = Eigen::Vector4d(1.0, 250.0, 1.0, 1e7);
+  sc.lqr.R = 0.5;
+  sc.lqr.terminal = 1e10;
+  sc.lqr.horizon = 2500;
+  sc.rr.mu = 1e12;
+  sc.impedance = {50.0, 1.0, 0.03, hri::ReferenceConversion::kForce};
+  sc.robustness.plants_per_mode = 3;
+  sc.robustness.grid[0] = sc.robustness.grid[1] = 3;
+  sc.robustness.seed = 11;
+  sc.simulation.options.human_amplitude = {2.0, 0.0};
+  return sc;
+}
+
+TuningProblem Problem(Objective objective, core::DesignMethod controller = core::DesignMethod::kLqr) {
+  TuningProblem p;
+  p.scenario = SmallScenario();
+  p.controller = controller;
+  p.objective = objective;
+  p.plants = 3;
+  p.threads = 1;
+  for (Parameter q : DefaultParameters(controller, objective)) p.parameters.push_back(DefaultRange(p.scenario, q));
+  return p;
+}
+
+// r_σ(𝒯) of every test, computed without the study's kernel: the perturbed
+// humans, the plant, the impedance closed loop and core::MeanSquareRadius.
+std::vector<std::vector<double>> DirectRadii(const hri::Scenario& sc, const std::vector<Eigen::MatrixXd>& K, int plants) {
+  const std::vector<double> Kv = hri::Linspace(sc.robustness.K_v[0], sc.robustness.K_v[1], sc.robustness.grid[0]);
+  const std::vector<double> Bv = hri::Linspace(sc.robustness.B_v[0], sc.robustness.B_v[1], sc.robustness.grid[1]);
+  const core::MarkovChain chain(sc.transition);
+  std::vector<std::vector<double>> radii(Kv.size() * Bv.size());
+  for (int p = 0; p < plants; ++p) {
+    const auto humans = hri::PerturbedPlant(sc.human_modes, sc.robustness.relative_std, sc.robustness.seed, p);
+    for (std::size_t a = 0; a < Kv.size(); ++a)
+      for (std::size_t b = 0; b < Bv.size(); ++b) {
+        std::vector<Eigen::MatrixXd> A;
+        for (std::size_t i = 0; i < humans.size(); ++i)
+          A.push_back(hri::ImpedanceClosedLoop(hri::BuildSrparDiscrete(sc.robot, humans[i], sc.sample_time), K[i],
+                                               {Kv[a], Bv[b], sc.impedance.epsilon, sc.impedance.reference},
+                                               sc.robot.jacobian));
+        radii[a * Bv.size() + b].push_back(core::MeanSquareRadius(chain, A));
+      }
+  }
+  return radii;
+}
+
+TEST(Evaluator, ObjectivesMatchADirectComputation) {
+  for (Objective objective : {Objective::kStableFraction, Objective::kWorstRadius, Objective::kRobustRegion}) {
+    const Evaluator ev(Problem(objective));
+    const Evaluation e = ev.Evaluate(ev.StartPoint());
+    ASSERT_TRUE(e.design_ok);
+    const hri::Scenario sc = ev.ScenarioAt(ev.StartPoint());
+    const auto radii = DirectRadii(sc, e.K, 3);
+    const std::vector<double> Kv = hri::Linspace(0.0, 100.0, 3);
+    int stable = 0, tests = 0, robust_points = 0;
+    double worst = 0.0;
+    for (std::size_t point = 0; point < radii.size(); ++point) {
+      bool all = true;
+      for (double r : radii[point]) {
+        const bool s = r < 1.0 - core::kStabilityTolerance;
+        stable += s;
+        all = all && s;
+        ++tests;
+        if (Kv[point / 3] >= 10.0) worst = std::max(worst, r);
+      }
+      robust_points += all;
+    }
+    EXPECT_DOUBLE_EQ(e.mss_stable_fraction, static_cast<double>(stable) / tests);
+    EXPECT_DOUBLE_EQ(e.robust_region, static_cast<double>(robust_points) / radii.size());
+    EXPECT_NEAR(e.worst_radius, worst, 1e-9 * worst);
+    const double expected = objective == Objective::kStableFraction ? e.mss_stable_fraction
+                            : objective == Objective::kRobustRegion ? e.robust_region
+                                                                    : e.worst_radius;
+    EXPECT_EQ(e.value, expected) << ToString(objective);
+  }
+}
+
+TEST(Evaluator, SmoothWorstRadiusIsBelowTheMaxAndClose) {
+  const Evaluator ev(Problem(Objective::kWorstRadius));
+  const Evaluation e = ev.Evaluate(ev.StartPoint());
+  EXPECT_LE(e.smooth_value, e.worst_radius);
+  // m + τ log(mean exp((r − m)/τ)) ≥ m + τ log(1/N), N = 3 plants × 2 K_v columns × 3 B_v.
+  EXPECT_GE(e.smooth_value, e.worst_radius + 2e-3 * std::log(1.0 / 18.0) - 1e-12);
+}
+
+TEST(Evaluator, ImpedanceMarginIsOneMinusTheWorstRadiusAtThePoint) {
+  const Evaluator ev(Problem(Objective::kImpedanceMargin));
+  const std::vector<double> x = {30.0, 4.0};  // K_v, B_v
+  const Evaluation e = ev.Evaluate(x);
+  hri::Scenario sc = ev.ScenarioAt(x);
+  sc.robustness.K_v[0] = sc.robustness.K_v[1] = 30.0;
+  sc.robustness.B_v[0] = sc.robustness.B_v[1] = 4.0;
+  sc.robustness.grid[0] = sc.robustness.grid[1] = 1;
+  const auto radii = DirectRadii(sc, e.K, 3);
+  double worst = 0.0;
+  for (double r : radii[0]) worst = std::max(worst, r);
+  EXPECT_NEAR(e.value, 1.0 - worst, 1e-9);
+}
+
+TEST(Evaluator, TheStartIsTheReferenceDesignOnTheFloor) {
+  const Evaluator ev(Problem(Objective::kStableFraction));
+  const Evaluation e = ev.Evaluate(ev.StartPoint());
+  ASSERT_EQ(e.bandwidth_ratio.size(), 2u);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_DOUBLE_EQ(e.bandwidth_ratio[i], 1.0);
+    EXPECT_TRUE(e.loops[i].dc_tracking);
+    EXPECT_NEAR(e.constraints[i], 1.0 - 0.8, 1e-12);
+  }
+  EXPECT_TRUE(e.feasible);
+  // More weight on Ḟ_s (Q1 × 100) damps the force loop: below the floor, infeasible.
+  std::vector<double> x = ev.StartPoint();
+  x[0] *= 100.0;
+  const Evaluation soft = ev.Evaluate(x);
+  EXPECT_LT(soft.bandwidth_ratio[0], 0.8);
+  EXPECT_FALSE(soft.feasible);
+  EXPECT_GT(soft.violation, 0.0);
+}
+
+TEST(Evaluator, UncertaintyScaleZeroIsLqr) {
+  TuningProblem p = Problem(Objective::kStableFraction, core::DesignMethod::kRobust);
+  p.scenario.rr.mu = std::numeric_limits<double>::infinity();  // exact limit: W = 0
+  p.parameters = {DefaultRange(p.scenario, Parameter::kR)};
+  p.scenario.rr.uncertainty_scale = 0.0;
+  const Evaluator rr(p);
+  const Evaluation e_rr = rr.Evaluate(rr.StartPoint());
+  const Evaluator lqr(Problem(Objective::kStableFraction));
+  const Evaluation e_lqr = lqr.Evaluate(lqr.StartPoint());
+  ASSERT_TRUE(e_rr.design_ok);
+  for (int i = 0; i < 2; ++i)
+    EXPECT_TRUE(test::CompareMatrices(e_rr.K[i], e_lqr.K[i], 1e-6, test::Tolerance::kRelative)) << "mode " << i + 1;
+  EXPECT_EQ(e_rr.mss_stable_fraction, e_lqr.mss_stable_fraction);
+}
+
+TEST(Evaluator, RefusesBadProblems) {
+  TuningProblem p = Problem(Objective::kStableFraction);
+  p.parameters[0].lower = p.parameters[0].upper;
+  EXPECT_THROW(Evaluator{p}, std::invalid_argument);
+  p = Problem(Objective::kStableFraction);
+  p.parameters[1].lower = 10.0 * p.parameters[1].upper;
+  EXPECT_THROW(Evaluator{p}, std::invalid_argument);
+  p = Problem(Objective::kStableFraction);
+  p.parameters.push_back(p.parameters[0]);  // twice
+  EXPECT_THROW(Evaluator{p}, std::invalid_argument);
+  p = Problem(Objective::kStableFraction);
+  p.parameters.push_back(DefaultRange(p.scenario, Parameter::kMu));  // an RR parameter for LQR
+  EXPECT_THROW(Evaluator{p}, std::invalid_argument);
+  p = Problem(Objective::kStableFraction);
+  p.parameters.clear();
+  EXPECT_THROW(Evaluator{p}, std::invalid_argument);
+  p = Problem(Objective::kWorstRadius);
+  p.kv_min = 500.0;  // beyond the grid
+  EXPECT_THROW(Evaluator{p}, std::invalid_argument);
+  hri::Scenario sc = SmallScenario();
+  sc.lqr.Q_diag(2) = 0.0;
+  EXPECT_THROW(DefaultRange(sc, Parameter::kQ3), std::invalid_argument);  // no default bounds around 0
+  Parameter q;
+  EXPECT_FALSE(FromString("Q5", &q));
+  EXPECT_TRUE(FromString("uncertainty_scale", &q));
+  EXPECT_EQ(q, Parameter::kUncertaintyScale);
+}
+
+// The optimizer on the real problem: a few BOBYQA steps never return a design
+// below the floor and do not make the start worse.
+TEST(Evaluator, TuningKeepsTheFloorAndImproves) {
+  const Evaluator ev(Problem(Objective::kStableFraction));
+  TuneOptions o;
+  o.max_evals = 15;
+  const TuneResult r = Tune(ev, o);
+  ASSERT_TRUE(r.found_feasible);
+  EXPECT_TRUE(r.best.feasible);
+  for (double ratio : r.best.bandwidth_ratio) EXPECT_GE(ratio, 0.8);
+  EXPECT_GE(r.best.value, r.initial.value);
+  for (std::size_t k = 0; k < r.best.x.size(); ++k) {
+    EXPECT_GE(r.best.x[k], ev.problem().parameters[k].lower);
+    EXPECT_LE(r.best.x[k], ev.problem().parameters[k].upper);
+  }
+}
+
+}  // namespace
+}  // namespace mjls::tuning

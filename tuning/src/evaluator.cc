@@ -1,0 +1,177 @@
+#include "mjls/tuning/evaluator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "mjls/hri/design.h"
+#include "mjls/hri/robustness.h"
+
+namespace mjls::tuning {
+namespace {
+
+// Radii above this (or non-finite) count as this in scores: a diverging
+// candidate is bad, not infinitely bad, so optimizers keep a usable landscape.
+constexpr double kRadiusCap = 10.0;
+
+double Capped(double r) { return std::isfinite(r) ? std::min(r, kRadiusCap) : kRadiusCap; }
+
+std::vector<Eigen::MatrixXd> DesignGains(const hri::Scenario& sc, core::DesignMethod controller,
+                                         std::string* message) {
+  const hri::ScenarioDesign d = hri::DesignControllers(sc, controller == core::DesignMethod::kRobust);
+  const core::RecursionResult& r =
+      controller == core::DesignMethod::kRobust ? static_cast<const core::RecursionResult&>(d.rr) : d.lqr;
+  if (r.termination == core::Termination::kDiverged) {
+    *message = "recursion diverged: " + r.message;
+    return {};
+  }
+  for (const auto& K : r.K) {
+    if (!K.allFinite()) {
+      *message = "non-finite gains";
+      return {};
+    }
+  }
+  return r.K;
+}
+
+}  // namespace
+
+Evaluator::Evaluator(TuningProblem problem) : problem_(std::move(problem)) {
+  problem_.Validate();
+  hri::Scenario& sc = problem_.scenario;
+  if (problem_.controller == core::DesignMethod::kRobust) {
+    // The derived uncertainty depends on the robot and the humans only: resolve
+    // it once (unscaled) and keep it explicit, so every evaluation and the
+    // written scenario use the same matrices.
+    hri::Scenario unscaled = sc;
+    unscaled.rr.uncertainty_scale = 1.0;
+    sc.rr.matrices = hri::ResolveUncertainty(unscaled);
+    sc.rr.derived = false;
+    sc.rr.has_bound = false;
+  }
+  // The reference: the scenario's own LQR weights on the same robot.
+  std::string message;
+  const std::vector<Eigen::MatrixXd> K = DesignGains(sc, core::DesignMethod::kLqr, &message);
+  if (K.empty()) throw std::invalid_argument("reference design (the scenario's lqr weights): " + message);
+  for (const hri::ForceLoopPerformance& p : hri::AnalyzeForceLoops(sc, K, problem_.force_loop)) {
+    if (!(p.f3db_hz > 0.0))
+      throw std::invalid_argument("reference design (the scenario's lqr weights): mode " +
+                                  std::to_string(p.mode + 1) +
+                                  "'s force loop is not stable, so there is no bandwidth to keep");
+    reference_f3db_.push_back(p.f3db_hz);
+  }
+}
+
+std::vector<double> Evaluator::StartPoint() const {
+  std::vector<double> x;
+  for (const ParameterRange& r : problem_.parameters)
+    x.push_back(std::clamp(Get(problem_.scenario, r.parameter), r.lower, r.upper));
+  return x;
+}
+
+std::vector<double> Evaluator::ToUnit(const std::vector<double>& x) const {
+  std::vector<double> u(x.size());
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    const ParameterRange& r = problem_.parameters[k];
+    u[k] = r.log_scale ? std::log(x[k] / r.lower) / std::log(r.upper / r.lower)
+                       : (x[k] - r.lower) / (r.upper - r.lower);
+  }
+  return u;
+}
+
+std::vector<double> Evaluator::FromUnit(const std::vector<double>& u) const {
+  std::vector<double> x(u.size());
+  for (std::size_t k = 0; k < u.size(); ++k) {
+    const ParameterRange& r = problem_.parameters[k];
+    const double t = std::clamp(u[k], 0.0, 1.0);
+    x[k] = r.log_scale ? r.lower * std::pow(r.upper / r.lower, t) : r.lower + t * (r.upper - r.lower);
+    x[k] = std::clamp(x[k], r.lower, r.upper);  // round-off at the ends
+  }
+  return x;
+}
+
+hri::Scenario Evaluator::ScenarioAt(const std::vector<double>& x) const {
+  if (x.size() != problem_.parameters.size())
+    throw std::invalid_argument("x: expected " + std::to_string(problem_.parameters.size()) + " values");
+  hri::Scenario sc = problem_.scenario;
+  for (std::size_t k = 0; k < x.size(); ++k) Set(problem_.parameters[k].parameter, x[k], &sc);
+  return sc;
+}
+
+Evaluation Evaluator::Evaluate(const std::vector<double>& x) const {
+  Evaluation e;
+  e.x = x;
+  const hri::Scenario sc = ScenarioAt(x);
+  const int s = sc.num_modes();
+  const bool maximize = Maximized(problem_.objective);
+  e.value = e.smooth_value = maximize ? 0.0 : kRadiusCap;
+  e.K = DesignGains(sc, problem_.controller, &e.message);
+  e.design_ok = !e.K.empty();
+  if (!e.design_ok) {
+    e.constraints.assign(2 * s, -1.0);
+    e.violation = 2.0 * s;
+    e.worst_radius = kRadiusCap;
+    return e;
+  }
+  e.loops = hri::AnalyzeForceLoops(sc, e.K, problem_.force_loop);
+  e.constraints.resize(2 * s);
+  for (int i = 0; i < s; ++i) {
+    e.bandwidth_ratio.push_back(e.loops[i].f3db_hz / reference_f3db_[i]);
+    e.constraints[i] = e.bandwidth_ratio[i] - problem_.bandwidth_floor;
+    e.constraints[s + i] = problem_.force_loop.dc_tolerance - std::abs(e.loops[i].dc_gain - 1.0);
+    if (!(e.loops[i].f3db_hz > 0.0)) e.constraints[s + i] = std::min(e.constraints[s + i], -1.0);  // no response
+  }
+  for (double c : e.constraints) e.violation += std::max(0.0, -c);
+  e.feasible = e.violation == 0.0;
+
+  hri::RobustnessOptions options = hri::StudyOptions(sc, sc.impedance.reference, problem_.threads);
+  options.plants = problem_.plants;
+  if (problem_.objective == Objective::kImpedanceMargin) {
+    options.K_v_min = options.K_v_max = sc.impedance.K_v;
+    options.B_v_min = options.B_v_max = sc.impedance.B_v;
+    options.grid_K = options.grid_B = 1;
+  }
+  const bool smooth = problem_.objective == Objective::kWorstRadius;
+  options.keep_radii = smooth;
+  const hri::RobustnessResult study = hri::RunRobustnessStudy(hri::StudyProblem(sc, e.K), options);
+
+  e.mss_stable_fraction = study.mss_stable_fraction;
+  const int points = study.num_points();
+  int robust_points = 0;
+  double worst = 0.0;
+  bool any = false;
+  for (int p = 0; p < points; ++p) {
+    const hri::GridPointSummary& g = study.grid[p];
+    robust_points += g.mss_stable_fraction == 1.0;
+    if (problem_.objective == Objective::kImpedanceMargin || g.K_v >= problem_.kv_min) {
+      worst = std::max(worst, Capped(g.worst_mss_radius));
+      any = true;
+    }
+  }
+  e.robust_region = static_cast<double>(robust_points) / points;
+  e.worst_radius = any ? worst : std::numeric_limits<double>::quiet_NaN();
+
+  switch (problem_.objective) {
+    case Objective::kStableFraction: e.value = e.mss_stable_fraction; break;
+    case Objective::kRobustRegion: e.value = e.robust_region; break;
+    case Objective::kImpedanceMargin: e.value = 1.0 - e.worst_radius; break;
+    case Objective::kWorstRadius: e.value = e.worst_radius; break;
+  }
+  e.smooth_value = e.value;
+  if (smooth) {
+    // Smooth max: m + τ log(mean exp((r − m)/τ)) over the tests with K_v ≥ kv_min.
+    const double tau = problem_.smooth_temperature;
+    double sum = 0.0;
+    long long n = 0;
+    for (long long t = 0; t < study.tests; ++t) {
+      if (study.grid[t % points].K_v < problem_.kv_min) continue;
+      sum += std::exp((Capped(study.mss_radius[t]) - e.worst_radius) / tau);
+      ++n;
+    }
+    e.smooth_value = e.worst_radius + tau * std::log(sum / static_cast<double>(n));
+  }
+  return e;
+}
+
+}  // namespace mjls::tuning

@@ -1,0 +1,115 @@
+#include "mjls/tuning/tune.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "run.h"
+
+namespace mjls::tuning {
+namespace internal {
+
+Run::Run(const SearchProblem& problem, const TuneOptions& options)
+    : problem_(problem), options_(options), start_(std::chrono::steady_clock::now()) {
+  for (const Evaluation& e : options.replay) replay_.emplace(e.x, &e);
+}
+
+bool Run::ShouldStop() {
+  if (!stop_reason_.empty()) return true;
+  if (options_.stop != nullptr && options_.stop->load()) {
+    stop_reason_ = "interrupted";
+  } else if (evaluations() >= options_.max_evals) {
+    stop_reason_ = "max_evals";
+  } else if (options_.max_seconds > 0.0 &&
+             std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count() >=
+                 options_.max_seconds) {
+    stop_reason_ = "max_seconds";
+  }
+  return !stop_reason_.empty();
+}
+
+const Evaluation& Run::At(const std::vector<double>& u) {
+  const std::vector<double> x = problem_.FromUnit(u);
+  auto found = memo_.find(x);
+  if (found != memo_.end()) return found->second;
+  bool replayed = false;
+  Evaluation e;
+  auto recorded = replay_.find(x);
+  if (recorded != replay_.end()) {
+    e = *recorded->second;
+    replayed = true;
+    ++replayed_;
+  } else {
+    e = problem_.Evaluate(x);
+  }
+  const Evaluation& stored = memo_.emplace(x, std::move(e)).first->second;
+  order_.push_back(&stored);
+  if (stored.feasible) {
+    const bool better = best_ == nullptr || (problem_.maximize() ? stored.value > best_->value
+                                                                   : stored.value < best_->value);
+    if (better) best_ = &stored;
+  }
+  if (options_.on_evaluation) options_.on_evaluation({evaluations(), stored}, replayed);
+  return stored;
+}
+
+double Run::Score(const Evaluation& e, bool penalized, bool smooth) const {
+  const double v = smooth ? e.smooth_value : e.value;
+  return (problem_.maximize() ? -v : v) + (penalized ? kPenaltyWeight * e.violation : 0.0);
+}
+
+}  // namespace internal
+
+std::vector<std::string> KnownOptimizers() {
+  return {"nlopt:LN_BOBYQA", "nlopt:LN_COBYLA", "nlopt:LN_NELDERMEAD", "nlopt:LN_SBPLX",
+          "nlopt:GN_DIRECT_L", "nlopt:GN_CRS2_LM", "nlopt:GN_ISRES", "nlopt:GN_MLSL_LDS", "ipopt"};
+}
+
+bool IsKnownOptimizer(const std::string& name) {
+  const auto known = KnownOptimizers();
+  return std::find(known.begin(), known.end(), name) != known.end();
+}
+
+bool TuneOptions::IsValid(std::string* why) const {
+  auto fail = [why](const std::string& m) {
+    if (why != nullptr) *why = m;
+    return false;
+  };
+  if (!IsKnownOptimizer(optimizer)) {
+    std::string list;
+    for (const auto& k : KnownOptimizers()) list += (list.empty() ? "" : ", ") + k;
+    return fail("optimizer: expected one of " + list + ", got " + optimizer);
+  }
+  if (max_evals < 1) return fail("max_evals: expected an integer >= 1, got " + std::to_string(max_evals));
+  if (!(max_seconds >= 0.0)) return fail("max_seconds: expected a number >= 0 (0: no limit)");
+  if (starts < 1) return fail("starts: expected an integer >= 1, got " + std::to_string(starts));
+  return true;
+}
+
+TuneResult Tune(const SearchProblem& problem, const TuneOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw std::invalid_argument(why);
+  const bool ipopt = options.optimizer == "ipopt";
+  if (ipopt && !problem.smooth())
+    throw std::invalid_argument("optimizer: ipopt needs a smooth objective (worst-radius or impedance-margin)");
+  internal::Run run(problem, options);
+  const std::vector<double> start = problem.StartUnit();
+  TuneResult result;
+  result.initial = run.At(start);
+  std::string termination;
+  if (!run.ShouldStop())
+    termination = ipopt ? internal::RunIpopt(start, &run)
+                        : internal::RunNlopt(options.optimizer.substr(6), start, &run, options);
+  result.termination = run.stop_reason().empty() ? termination : run.stop_reason();
+  result.evaluations = run.evaluations();
+  result.replayed = run.replayed();
+  if (run.best() != nullptr) {
+    result.found_feasible = true;
+    result.best = *run.best();
+    // A replayed entry carries no gains: recompute them (deterministic).
+    if (result.best.K.empty()) result.best = problem.Evaluate(result.best.x);
+  }
+  if (result.initial.K.empty()) result.initial = problem.Evaluate(result.initial.x);
+  return result;
+}
+
+}  // namespace mjls::tuning
