@@ -42,6 +42,8 @@ class Run {
   double Score(const Evaluation& e, bool penalized, bool smooth = false) const;
 
   const Evaluation* best() const { return best_; }
+  /// The unit coordinates an evaluation was made at.
+  const std::vector<double>& UnitOf(const Evaluation& e) const { return unit_.at(e.x); }
 
  private:
   const SearchProblem& problem_;
@@ -49,6 +51,7 @@ class Run {
   std::chrono::steady_clock::time_point start_;
   std::map<std::vector<double>, Evaluation> memo_;      // keyed by x (natural units)
   std::map<std::vector<double>, const Evaluation*> replay_;
+  std::map<std::vector<double>, std::vector<double>> unit_;  // x → the u it was asked at
   std::vector<const Evaluation*> order_;
   const Evaluation* best_ = nullptr;
   int replayed_ = 0;

@@ -42,6 +42,7 @@ const Evaluation& Run::At(const std::vector<double>& u) {
     e = problem_.Evaluate(x);
   }
   const Evaluation& stored = memo_.emplace(x, std::move(e)).first->second;
+  unit_.emplace(x, u);
   order_.push_back(&stored);
   if (stored.feasible) {
     const bool better = best_ == nullptr || (problem_.maximize() ? stored.value > best_->value

@@ -1,8 +1,9 @@
 // The NLopt drivers: derivative-free local algorithms (BOBYQA, COBYLA,
 // Nelder–Mead, Sbplx) with multistart, and global ones (DIRECT-L, CRS2, ISRES,
 // MLSL around BOBYQA), all on the unit box of the parameters. COBYLA and ISRES
-// take the performance floor as inequality constraints; the others see an
-// exact penalty (Run::Score).
+// take the performance floor as inequality constraints; the other local ones
+// run inside NLopt's augmented Lagrangian; the global ones see an exact penalty
+// (Run::Score).
 
 #include <nlopt.h>
 
@@ -97,32 +98,35 @@ std::string Describe(nlopt_result r) {
   }
 }
 
-// One optimizer run from u0 with at most `budget` evaluations.
+// One optimizer run from u0 with at most `budget` evaluations. Local
+// algorithms without constraints run inside NLopt's augmented Lagrangian
+// (AUGLAG): a smooth treatment of the floor that keeps BOBYQA's quadratic
+// models valid near it. The global ones see the exact penalty of Run::Score.
 std::string RunOnce(const Algorithm& a, std::vector<double> u0, int budget, Run* run, int num_constraints) {
   const unsigned n = static_cast<unsigned>(u0.size());
-  Handle opt = Make(a.id, n);
+  const bool auglag = !a.global && !a.constraints && num_constraints > 0;
+  Handle opt = Make(auglag ? NLOPT_AUGLAG : a.id, n);
+  Handle local = Make(a.id == NLOPT_G_MLSL_LDS ? NLOPT_LN_BOBYQA : a.id, n);
   Context c;
   c.run = run;
   c.opt = opt.get();
-  c.penalized = !a.constraints;
+  c.penalized = !a.constraints && !auglag;
   c.limit = run->evaluations() + budget;
   nlopt_set_lower_bounds1(opt.get(), 0.0);
   nlopt_set_upper_bounds1(opt.get(), 1.0);
   nlopt_set_min_objective(opt.get(), Objective, &c);
-  if (a.constraints) {
+  if (a.constraints || auglag) {
     const std::vector<double> tol(static_cast<std::size_t>(num_constraints), 0.0);
     nlopt_add_inequality_mconstraint(opt.get(), static_cast<unsigned>(num_constraints), Constraints, &c, tol.data());
   }
   // No NLopt maxeval: it would count memo hits; Context::limit counts evaluations.
   nlopt_set_initial_step1(opt.get(), kInitialStep);
-  Handle local = Make(NLOPT_LN_BOBYQA, n);
-  if (a.id == NLOPT_G_MLSL_LDS) {
+  if (auglag || a.id == NLOPT_G_MLSL_LDS) {
     nlopt_set_xtol_abs1(local.get(), kLocalXtol);
     nlopt_set_initial_step1(local.get(), kInitialStep);
     nlopt_set_local_optimizer(opt.get(), local.get());
-  } else if (!a.global) {
-    nlopt_set_xtol_abs1(opt.get(), kLocalXtol);
   }
+  if (!a.global) nlopt_set_xtol_abs1(opt.get(), kLocalXtol);
   double f = 0.0;
   const nlopt_result r = nlopt_optimize(opt.get(), u0.data(), &f);
   if (c.error) std::rethrow_exception(c.error);
@@ -153,6 +157,13 @@ std::string RunNlopt(const std::string& name, const std::vector<double>& start_u
       for (double& v : u0) v = uniform(random);
     const int share = std::max(1, run->remaining() / (options.starts - k));
     termination = RunOnce(*a, u0, share, run, num_constraints);
+  }
+  // Budget left after convergence: restart from the best point with a fresh
+  // initial step (a new trust region / simplex) while that improves it.
+  while (termination == "converged" && !run->ShouldStop() && run->best() != nullptr) {
+    const double before = run->best()->value;
+    termination = RunOnce(*a, run->UnitOf(*run->best()), run->remaining(), run, num_constraints);
+    if (run->best()->value == before) break;
   }
   return termination;
 }
