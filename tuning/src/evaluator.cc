@@ -11,11 +11,16 @@
 namespace mjls::tuning {
 namespace {
 
-// Radii above this (or non-finite) count as this in scores: a diverging
-// candidate is bad, not infinitely bad, so optimizers keep a usable landscape.
-constexpr double kRadiusCap = 10.0;
+// Radii above kRadiusKnee grow logarithmically in scores (10 + ln(r/10)), and a
+// non-finite one counts as kRadiusCap: a wildly unstable candidate is bad, not
+// infinitely bad, and the landscape keeps a slope (a flat cap stalls Ipopt).
+constexpr double kRadiusKnee = 10.0;
+constexpr double kRadiusCap = 1e3;
 
-double Capped(double r) { return std::isfinite(r) ? std::min(r, kRadiusCap) : kRadiusCap; }
+double Capped(double r) {
+  if (!std::isfinite(r)) return kRadiusCap;
+  return r <= kRadiusKnee ? r : std::min(kRadiusCap, kRadiusKnee + std::log(r / kRadiusKnee));
+}
 
 std::vector<Eigen::MatrixXd> DesignGains(const hri::Scenario& sc, core::DesignMethod controller,
                                          std::string* message) {

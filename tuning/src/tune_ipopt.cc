@@ -8,6 +8,7 @@
 #include <coin/IpTNLP.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <exception>
 #include <string>
 #include <vector>
@@ -145,6 +146,27 @@ class SmoothProblem : public Ipopt::TNLP {
 
 std::string RunIpopt(const std::vector<double>& start_unit, Run* run) {
   Ipopt::SmartPtr<SmoothProblem> problem = new SmoothProblem(run, start_unit);
+  // Scale the objective so that its gradient at the start has norm 0.1: the
+  // first quasi-Newton step (identity Hessian) then moves a tenth of the unit
+  // box, not into a far region where the radii explode.
+  const int n = static_cast<int>(start_unit.size());
+  std::vector<double> g(n);
+  // A stored error is rethrown; a stop inside a finite difference is "interrupted"
+  // (run->stop_reason() says which budget).
+  auto stopped = [&problem]() -> std::string {
+    if (problem->error) {
+      try {
+        std::rethrow_exception(problem->error);
+      } catch (const SmoothProblem::StopRequested&) {
+      }
+    }
+    return "interrupted";
+  };
+  if (!problem->eval_grad_f(n, start_unit.data(), true, g.data())) return stopped();
+  double norm = 0.0;
+  for (double v : g) norm += v * v;
+  norm = std::sqrt(norm);
+  const double scaling = norm > 1e-12 ? 0.1 / norm : 1.0;
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetIntegerValue("print_level", 0);
   app->Options()->SetStringValue("sb", "yes");
@@ -152,15 +174,11 @@ std::string RunIpopt(const std::vector<double>& start_unit, Run* run) {
   app->Options()->SetIntegerValue("max_iter", 100000);  // the evaluation budget stops it
   app->Options()->SetNumericValue("tol", 1e-6);
   app->Options()->SetNumericValue("acceptable_tol", 1e-4);
+  app->Options()->SetNumericValue("obj_scaling_factor", scaling);
+  app->Options()->SetStringValue("nlp_scaling_method", "none");
   if (app->Initialize() != Ipopt::Solve_Succeeded) return "failure: Ipopt did not initialize";
   const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(problem);
-  if (problem->error) {
-    try {
-      std::rethrow_exception(problem->error);
-    } catch (const SmoothProblem::StopRequested&) {
-      return "interrupted";  // the budget or the stop flag: run->stop_reason() says which
-    }
-  }
+  if (problem->error) return stopped();
   switch (status) {
     case Ipopt::Solve_Succeeded:
     case Ipopt::Solved_To_Acceptable_Level: return "converged";
