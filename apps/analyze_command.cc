@@ -5,8 +5,9 @@
 #include <chrono>
 #include <iostream>
 #include <memory>
-#include <sstream>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -44,6 +45,22 @@ void ParseGrid(const std::string& text, int grid[2]) {
   }
 }
 
+void PrintSummary(core::DesignMethod method, const std::string& study_case, hri::ReferenceConversion reference,
+                  const hri::RobustnessResult& result, double seconds) {
+  std::cout << "mjls analyze: " << ToString(method) << ", " << study_case << " impedance, reference "
+            << ToString(reference) << "; " << result.plants << " plants x " << result.num_points()
+            << " grid points = " << result.tests << " tests (" << Format(seconds, 3) << " s, " << result.threads
+            << " threads)\n";
+  std::cout << "  stable (per-mode, max r(A_i) <= 1 + " << Format(result.tolerance)
+            << "): " << Format(100.0 * result.per_mode_stable_fraction, 6) << " %, worst radius "
+            << Format(result.worst_per_mode_radius, 10) << "\n";
+  std::cout << "  stable (mean-square, r(T) < 1 - " << Format(result.tolerance)
+            << "): " << Format(100.0 * result.mss_stable_fraction, 6) << " %, worst radius "
+            << Format(result.worst_mss_radius, 10) << "\n";
+  std::cout << "  per-mode stable but not MSS: " << result.per_mode_only
+            << " tests; MSS but not per-mode stable: " << result.mss_only << " tests\n";
+}
+
 void RunAnalyze(const AnalyzeArgs& args) {
   core::DesignMethod method;
   if (!FromString(args.controller, &method))
@@ -63,7 +80,7 @@ void RunAnalyze(const AnalyzeArgs& args) {
   const auto t0 = std::chrono::steady_clock::now();
   const hri::ScenarioDesign design = DesignOrFail(sc, method == core::DesignMethod::kRobust);
   const std::vector<Eigen::MatrixXd>& K = method == core::DesignMethod::kLqr ? design.lqr.K : design.rr.K;
-  hri::RobustnessProblem problem{sc.robot, sc.human_modes, sc.transition, sc.sample_time, K};
+  const hri::RobustnessProblem problem = hri::StudyProblem(sc, K);
   hri::RobustnessOptions options = hri::StudyOptions(sc, reference, threads);
   if (args.study_case == "minimal") options = hri::RobustnessOptions::MinimalImpedance(options);
   options.keep_radii = false;
@@ -83,21 +100,12 @@ void RunAnalyze(const AnalyzeArgs& args) {
   out["seconds"] = seconds;
   out["study"] = StudyJson(result, true);
 
-  std::cout << "mjls analyze: " << ToString(method) << ", " << args.study_case << " impedance, reference "
-            << ToString(reference) << "; " << result.plants << " plants x " << result.num_points()
-            << " grid points = " << result.tests << " tests (" << Format(seconds, 3) << " s, " << result.threads
-            << " threads)\n";
-  std::cout << "  stable (per-mode, max r(A_i) <= 1 + " << result.tolerance
-            << "): " << Format(100.0 * result.per_mode_stable_fraction, 6) << " %, worst radius "
-            << Format(result.worst_per_mode_radius, 10) << "\n";
-  std::cout << "  stable (mean-square, r(T) < 1 - " << result.tolerance
-            << "): " << Format(100.0 * result.mss_stable_fraction, 6) << " %, worst radius "
-            << Format(result.worst_mss_radius, 10) << "\n";
-  std::cout << "  per-mode stable but not MSS: " << result.per_mode_only
-            << " tests; MSS but not per-mode stable: " << result.mss_only << " tests\n";
-
-  if (!args.json.empty()) WriteFileAtomically(args.json, DumpJson(out));
-  if (!args.csv.empty()) WriteFileAtomically(args.csv, StudyGridCsv(result));
+  // Files first: an unwritable path ends the command with its one error line.
+  std::vector<std::pair<std::string, std::string>> files;
+  if (!args.json.empty()) files.emplace_back(args.json, DumpJson(out));
+  if (!args.csv.empty()) files.emplace_back(args.csv, StudyGridCsv(result));
+  WriteFilesAtomically(files);
+  PrintSummary(method, args.study_case, reference, result, seconds);
 }
 
 }  // namespace

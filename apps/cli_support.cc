@@ -1,5 +1,6 @@
 #include "cli_support.h"
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -7,33 +8,84 @@
 #include <limits>
 #include <set>
 #include <sstream>
+#include <system_error>
+#include <utility>
+
 #include <unistd.h>
 
 namespace mjls::apps {
 
-void WriteFileAtomically(const std::string& path, const std::string& content) {
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  if (target.has_parent_path()) fs::create_directories(target.parent_path());
-  const fs::path tmp = target.string() + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-    out << content;
-    out.flush();
-    if (!out) {
-      out.close();
-      fs::remove(tmp);
-      throw std::runtime_error("failed writing " + tmp.string());
-    }
-  }
+namespace {
+
+namespace fs = std::filesystem;
+
+[[noreturn]] void CannotWrite(const std::string& path, const std::string& reason) {
+  throw BadInput("cannot write " + path + ": " + reason);
+}
+
+// Creates the missing parent directories of `target` one by one, appending
+// each one created to `created` (outermost first) so that a failure can
+// remove them again.
+void CreateParents(const fs::path& target, std::vector<fs::path>* created) {
+  std::vector<fs::path> missing;
   std::error_code ec;
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    fs::remove(tmp);
-    throw std::runtime_error("cannot rename " + tmp.string() + " to " + path + ": " +
-                             ec.message());
+  for (fs::path p = target.parent_path(); !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
+    missing.push_back(p);
+    if (p == p.parent_path()) break;
   }
+  for (auto it = missing.rbegin(); it != missing.rend(); ++it) {
+    const bool made = fs::create_directory(*it, ec);
+    if (ec) CannotWrite(target.string(), "cannot create directory " + it->string() + " (" + ec.message() + ")");
+    if (made) created->push_back(*it);
+  }
+}
+
+// Writes `content` to a new temporary file beside `target` and returns its
+// path. A target that is a directory is refused here, so that the renames of
+// WriteFilesAtomically do not fail on it half way.
+fs::path Stage(const fs::path& target, const std::string& content) {
+  std::error_code ec;
+  if (fs::is_directory(target, ec)) CannotWrite(target.string(), "is a directory");
+  const fs::path tmp = target.string() + ".tmp." + std::to_string(::getpid());
+  std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+  if (!out) CannotWrite(target.string(), std::generic_category().message(errno));
+  out << content;
+  out.flush();
+  if (!out) {
+    const int error = errno;
+    out.close();
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    CannotWrite(target.string(), std::generic_category().message(error));
+  }
+  return tmp;
+}
+
+}  // namespace
+
+void WriteFilesAtomically(const std::vector<std::pair<std::string, std::string>>& files) {
+  std::vector<fs::path> created, staged;
+  try {
+    for (const auto& [path, content] : files) {
+      CreateParents(fs::path(path), &created);
+      staged.push_back(Stage(fs::path(path), content));
+    }
+    for (std::size_t k = 0; k < files.size(); ++k) {
+      std::error_code ec;
+      fs::rename(staged[k], files[k].first, ec);
+      if (ec) CannotWrite(files[k].first, ec.message());
+    }
+  } catch (...) {
+    std::error_code ignored;
+    for (const auto& tmp : staged) fs::remove(tmp, ignored);
+    // Innermost first; a directory that holds anything else stays.
+    for (auto it = created.rbegin(); it != created.rend(); ++it) fs::remove(*it, ignored);
+    throw;
+  }
+}
+
+void WriteFileAtomically(const std::string& path, const std::string& content) {
+  WriteFilesAtomically({{path, content}});
 }
 
 YAML::Node LoadYamlFile(const std::string& path) {

@@ -6,6 +6,7 @@
 #include <functional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -32,8 +33,14 @@ using BadInput = std::invalid_argument;
 
 /// Writes `content` to `path` through a temporary file in the same directory
 /// and a rename, so a reader never sees a partial file. Creates missing parent
-/// directories. Throws std::runtime_error on I/O failure.
+/// directories. A path that cannot be written is the user's error: throws
+/// BadInput("cannot write <path>: <OS reason>") and leaves no temporary file
+/// and no directory it created.
 void WriteFileAtomically(const std::string& path, const std::string& content);
+/// Every (path, content) as WriteFileAtomically, all staged (and checked)
+/// before any is renamed into place: a path that cannot be written leaves
+/// none of the files.
+void WriteFilesAtomically(const std::vector<std::pair<std::string, std::string>>& files);
 
 /// Loads a YAML file; throws BadInput("<path>: <parser message>") on failure.
 YAML::Node LoadYamlFile(const std::string& path);

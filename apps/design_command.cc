@@ -1,10 +1,9 @@
 // `mjls design PROBLEM.yaml --method lqr|rr [--json OUT.json] [--steady-state]`
 
 #include <cmath>
-#include <cstdio>
-#include <iomanip>
+#include <complex>
 #include <iostream>
-#include <sstream>
+#include <limits>
 
 #include <CLI/CLI.hpp>
 
@@ -15,6 +14,7 @@
 #include "mjls/core/stability.h"
 #include "mjls/core/types.h"
 #include "problem_file.h"
+#include "report.h"
 
 namespace mjls::apps {
 namespace {
@@ -39,23 +39,35 @@ struct DesignOutcome {
   nlohmann::json extra = nlohmann::json::object();
 };
 
+bool Finished(const DesignOutcome& outcome) {
+  return outcome.termination == core::Termination::kConverged ||
+         outcome.termination == core::Termination::kHorizonReached;
+}
+
+// The closed loop of the gains on the nominal system.
+struct ClosedLoopCheck {
+  std::vector<double> radii;  ///< r_σ(F_i + B_i K_i)
+  double mss_radius = std::numeric_limits<double>::infinity();
+  bool mss_stable = false;
+};
+
+bool Succeeded(const DesignOutcome& outcome, const ClosedLoopCheck& check) {
+  return Finished(outcome) && check.mss_stable;
+}
+
 std::string FormatRow(const Eigen::MatrixXd& M, Eigen::Index r) {
-  std::ostringstream os;
-  os << std::setprecision(6);
-  os << "[";
-  for (Eigen::Index c = 0; c < M.cols(); ++c) os << (c ? ", " : "") << M(r, c);
-  os << "]";
-  return os.str();
+  std::string row = "[";
+  for (Eigen::Index c = 0; c < M.cols(); ++c) row += (c ? ", " : "") + Format(M(r, c));
+  return row + "]";
 }
 
 std::string Describe(std::complex<double> z) {
-  std::ostringstream os;
-  os << std::setprecision(12) << z.real();
-  if (z.imag() != 0.0) os << (z.imag() > 0 ? "+" : "-") << std::abs(z.imag()) << "i";
-  return os.str();
+  std::string text = Format(z.real(), 12);
+  if (z.imag() != 0.0) text += (z.imag() > 0 ? "+" : "-") + Format(std::abs(z.imag()), 12) + "i";
+  return text;
 }
 
-void RunDesign(const DesignArgs& args) {
+core::DesignMethod CheckArgs(const DesignArgs& args) {
   core::DesignMethod method;
   if (!FromString(args.method, &method))
     throw BadInput("--method: expected lqr or rr, got '" + args.method + "'");
@@ -63,109 +75,121 @@ void RunDesign(const DesignArgs& args) {
     throw BadInput("--steady-state: available with --method lqr only");
   if (!(args.stability_tolerance >= 0.0) || !(args.stability_tolerance < 1.0))
     throw BadInput("--stability-tolerance: expected a number in [0, 1)");
-  const DesignProblem problem = LoadDesignProblem(args.problem);
-  const core::JumpLinearSystem& system = problem.system;
+  return method;
+}
 
-  DesignOutcome outcome;
-  if (method == core::DesignMethod::kLqr && args.steady_state) {
-    core::CoupledRiccatiOptions options;
-    options.stability_tolerance = args.stability_tolerance;
-    const core::CoupledRiccatiResult r = core::SolveCoupledRiccati(system, problem.weights, options);
-    outcome = {r.termination, r.iterations, r.K, r.P, r.residual, 0.0, r.message, {}, {}};
-    outcome.extra["solver"] = "newton_kleinman";
-    outcome.extra["warmup_iterations"] = r.warmup_iterations;
-  } else if (method == core::DesignMethod::kLqr) {
-    const core::RecursionResult r =
-        core::SolveLqrRecursion(system, problem.weights, problem.terminal, problem.recursion);
-    outcome = {r.termination, r.iterations, r.K, r.P, r.residual, r.gain_change, r.message, {}, {}};
-    outcome.extra["solver"] = "backward_recursion";
-  } else {
-    if (!problem.robust)
-      throw BadInput(args.problem + ": robust: missing section (mu, alpha) required by --method rr");
-    if (!system.has_uncertainty())
-      throw BadInput(args.problem + ": modes: H, E_F and E_B are required by --method rr");
-    const core::RobustResult r =
-        core::SolveRobustRecursion(system, problem.weights, problem.terminal, *problem.robust);
-    outcome = {r.termination, r.iterations, r.K, r.P, r.residual, r.gain_change, r.message,
-               r.warnings, {}};
-    outcome.extra["solver"] = "backward_recursion";
-    outcome.extra["mu"] = problem.robust->mu;  // .inf is written as null
-    outcome.extra["mu_is_infinite"] = std::isinf(problem.robust->mu);
-    outcome.extra["alpha"] = problem.robust->alpha;
-    outcome.extra["lambda"] = r.lambda;
-    outcome.extra["min_rcond"] = r.min_rcond;
-    nlohmann::json L = nlohmann::json::array();
-    for (const auto& Li : r.L) L.push_back(ToJson(Li));
-    outcome.extra["L"] = L;
-  }
+DesignOutcome SolveSteadyState(const DesignProblem& problem, double stability_tolerance) {
+  core::CoupledRiccatiOptions options;
+  options.stability_tolerance = stability_tolerance;
+  const core::CoupledRiccatiResult r = core::SolveCoupledRiccati(problem.system, problem.weights, options);
+  DesignOutcome outcome{r.termination, r.iterations, r.K, r.P, r.residual, 0.0, r.message, {}, {}};
+  outcome.extra["solver"] = "newton_kleinman";
+  outcome.extra["warmup_iterations"] = r.warmup_iterations;
+  return outcome;
+}
 
-  // Stability of the closed loop under the gains, and structural warnings.
-  std::vector<double> radii;
-  double mss_radius = std::numeric_limits<double>::infinity();
-  if (!outcome.K.empty()) {
-    const auto A = core::ClosedLoop(system, outcome.K);
-    radii = core::ModeSpectralRadii(A);
-    mss_radius = core::MeanSquareRadius(system.chain(), A);
-  }
-  const core::StabilityVerdict mss =
-      core::Assess(mss_radius, core::StabilityCriterion::kMeanSquare, args.stability_tolerance);
-  for (const auto& u : core::FindUncontrollableModes(system)) {
-    outcome.warnings.push_back("mode " + std::to_string(u.mode + 1) + ": eigenvalue " +
-                               Describe(u.eigenvalue) + " (|z| = " +
-                               std::to_string(std::abs(u.eigenvalue)) +
-                               ") is uncontrollable (PBH); no gain can move it");
-  }
-  const bool finished = outcome.termination == core::Termination::kConverged ||
-                        outcome.termination == core::Termination::kHorizonReached;
-  if (finished && !mss.stable) {
-    outcome.termination = core::Termination::kNotStabilizing;
-    std::ostringstream os;
-    os << "the gains do not stabilize the closed loop in the mean square sense (r_sigma(T) = "
-       << std::setprecision(12) << mss_radius << ", required < 1 - " << args.stability_tolerance
-       << ")";
-    outcome.message = os.str();
-  }
-  const bool success = finished && mss.stable;
+DesignOutcome SolveLqr(const DesignProblem& problem) {
+  const core::RecursionResult r =
+      core::SolveLqrRecursion(problem.system, problem.weights, problem.terminal, problem.recursion);
+  DesignOutcome outcome{r.termination, r.iterations, r.K, r.P, r.residual, r.gain_change, r.message, {}, {}};
+  outcome.extra["solver"] = "backward_recursion";
+  return outcome;
+}
 
+DesignOutcome SolveRobust(const DesignProblem& problem, const std::string& path) {
+  if (!problem.robust) throw BadInput(path + ": robust: missing section (mu, alpha) required by --method rr");
+  if (!problem.system.has_uncertainty())
+    throw BadInput(path + ": modes: H, E_F and E_B are required by --method rr");
+  const core::RobustResult r =
+      core::SolveRobustRecursion(problem.system, problem.weights, problem.terminal, *problem.robust);
+  DesignOutcome outcome{r.termination, r.iterations, r.K, r.P, r.residual, r.gain_change, r.message,
+                        r.warnings, {}};
+  outcome.extra["solver"] = "backward_recursion";
+  outcome.extra["mu"] = problem.robust->mu;  // .inf is written as null
+  outcome.extra["mu_is_infinite"] = std::isinf(problem.robust->mu);
+  outcome.extra["alpha"] = problem.robust->alpha;
+  outcome.extra["lambda"] = r.lambda;
+  outcome.extra["min_rcond"] = r.min_rcond;
+  nlohmann::json L = nlohmann::json::array();
+  for (const auto& Li : r.L) L.push_back(ToJson(Li));
+  outcome.extra["L"] = L;
+  return outcome;
+}
+
+// Stability of the closed loop under the gains and the structural (PBH)
+// warnings; a finished design that does not stabilize becomes kNotStabilizing.
+ClosedLoopCheck CheckClosedLoop(const core::JumpLinearSystem& system, double tolerance, DesignOutcome* outcome) {
+  ClosedLoopCheck check;
+  if (!outcome->K.empty()) {
+    const auto A = core::ClosedLoop(system, outcome->K);
+    check.radii = core::ModeSpectralRadii(A);
+    check.mss_radius = core::MeanSquareRadius(system.chain(), A);
+  }
+  check.mss_stable = core::Assess(check.mss_radius, core::StabilityCriterion::kMeanSquare, tolerance).stable;
+  for (const auto& u : core::FindUncontrollableModes(system))
+    outcome->warnings.push_back("mode " + std::to_string(u.mode + 1) + ": eigenvalue " + Describe(u.eigenvalue) +
+                                " (|z| = " + Format(std::abs(u.eigenvalue)) +
+                                ") is uncontrollable (PBH); no gain can move it");
+  if (Finished(*outcome) && !check.mss_stable) {
+    outcome->termination = core::Termination::kNotStabilizing;
+    outcome->message = "the gains do not stabilize the closed loop in the mean square sense (r_sigma(T) = " +
+                       Format(check.mss_radius, 12) + ", required < 1 - " + Format(tolerance) + ")";
+  }
+  return check;
+}
+
+nlohmann::json DesignJson(core::DesignMethod method, const DesignOutcome& outcome, const ClosedLoopCheck& check,
+                          double tolerance) {
   nlohmann::json out;
   out["method"] = ToString(method);
-  out["converged"] = success;
+  out["converged"] = Succeeded(outcome, check);
   out["iterations"] = outcome.iterations;
   out["termination"] = ToString(outcome.termination);
   out["message"] = outcome.message;
   out["residual"] = outcome.residual;
   out["gain_change"] = outcome.gain_change;
   nlohmann::json modes = nlohmann::json::array();
-  for (std::size_t i = 0; i < outcome.K.size(); ++i) {
-    modes.push_back({{"K", ToJson(outcome.K[i])},
-                     {"P", ToJson(outcome.P[i])},
-                     {"spectral_radius", radii[i]}});
-  }
+  for (std::size_t i = 0; i < outcome.K.size(); ++i)
+    modes.push_back({{"K", ToJson(outcome.K[i])}, {"P", ToJson(outcome.P[i])}, {"spectral_radius", check.radii[i]}});
   out["modes"] = modes;
-  out["mss_spectral_radius"] = mss_radius;
-  out["mss_stable"] = mss.stable;
-  out["stability_tolerance"] = args.stability_tolerance;
+  out["mss_spectral_radius"] = check.mss_radius;
+  out["mss_stable"] = check.mss_stable;
+  out["stability_tolerance"] = tolerance;
   out["warnings"] = outcome.warnings;
   out.update(outcome.extra);
+  return out;
+}
 
-  // Human-readable summary.
+void PrintSummary(const DesignArgs& args, core::DesignMethod method, const DesignOutcome& outcome,
+                  const ClosedLoopCheck& check) {
   std::cout << "mjls design: " << args.problem << " (method " << ToString(method) << ", "
             << outcome.extra["solver"].get<std::string>() << ")\n";
-  std::cout << "  termination: " << ToString(outcome.termination) << " after "
-            << outcome.iterations << " iterations; " << outcome.message << "\n";
-  std::cout << std::setprecision(6) << "  fixed-point residual: " << outcome.residual << "\n";
+  std::cout << "  termination: " << ToString(outcome.termination) << " after " << outcome.iterations
+            << " iterations; " << outcome.message << "\n";
+  std::cout << "  fixed-point residual: " << Format(outcome.residual) << "\n";
   for (std::size_t i = 0; i < outcome.K.size(); ++i) {
     std::cout << "  mode " << i + 1 << ": K = ";
-    for (Eigen::Index r = 0; r < outcome.K[i].rows(); ++r)
-      std::cout << (r ? "; " : "") << FormatRow(outcome.K[i], r);
-    std::cout << "   r_sigma(F+BK) = " << radii[i] << "\n";
+    for (Eigen::Index r = 0; r < outcome.K[i].rows(); ++r) std::cout << (r ? "; " : "") << FormatRow(outcome.K[i], r);
+    std::cout << "   r_sigma(F+BK) = " << Format(check.radii[i]) << "\n";
   }
-  std::cout << std::setprecision(10) << "  mean-square radius r_sigma(T) = " << mss_radius
-            << (mss.stable ? "  (mean-square stable)" : "  (NOT mean-square stable)") << "\n";
+  std::cout << "  mean-square radius r_sigma(T) = " << Format(check.mss_radius, 10)
+            << (check.mss_stable ? "  (mean-square stable)" : "  (NOT mean-square stable)") << "\n";
   for (const auto& w : outcome.warnings) std::cout << "  warning: " << w << "\n";
+}
 
-  if (!args.json.empty()) WriteFileAtomically(args.json, DumpJson(out));
-  if (!success) throw NumericalFailure(outcome.message);
+// The JSON is written before the summary is printed, so that an unwritable
+// --json path ends the command with its one error line.
+void RunDesign(const DesignArgs& args) {
+  const core::DesignMethod method = CheckArgs(args);
+  const DesignProblem problem = LoadDesignProblem(args.problem);
+  DesignOutcome outcome = method == core::DesignMethod::kRobust ? SolveRobust(problem, args.problem)
+                          : args.steady_state                   ? SolveSteadyState(problem, args.stability_tolerance)
+                                                                : SolveLqr(problem);
+  const ClosedLoopCheck check = CheckClosedLoop(problem.system, args.stability_tolerance, &outcome);
+  if (!args.json.empty())
+    WriteFileAtomically(args.json, DumpJson(DesignJson(method, outcome, check, args.stability_tolerance)));
+  PrintSummary(args, method, outcome, check);
+  if (!Succeeded(outcome, check)) throw NumericalFailure(outcome.message);
 }
 
 }  // namespace

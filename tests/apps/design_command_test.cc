@@ -126,6 +126,26 @@ TEST_F(DesignCommandTest, NotConvergedWithinHorizonExitsThree) {
   EXPECT_EQ(ReadOut()["termination"], "max_iterations");
 }
 
+// An output file that cannot be written is the user's error: exit 2, one
+// line naming the path, no summary before it and no temporary file after it.
+TEST_F(DesignCommandTest, UnwritableJsonPathExitsTwoNamingThePath) {
+  const std::string blocker = Write("a_file", "x\n");
+  const fs::path existing_dir = dir_ / "a_directory";
+  fs::create_directories(existing_dir);
+  for (const std::string& path :
+       {std::string("/proc/nope/x.json"), blocker + "/x.json", existing_dir.string()}) {
+    const auto r = RunMjls(std::string("design ") + kExample + " --method lqr --json '" + path + "'");
+    EXPECT_EQ(r.exit_code, 2) << path << ": " << r.output;
+    EXPECT_NE(r.output.find(path), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("internal error"), std::string::npos) << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << path << ": " << r.output;
+  }
+  // No temporary left beside the targets (the directory target fails at the rename).
+  for (const auto& entry : fs::directory_iterator(dir_))
+    EXPECT_EQ(entry.path().filename().string().find(".tmp."), std::string::npos) << entry.path();
+  EXPECT_TRUE(fs::is_directory(existing_dir));
+}
+
 struct BadCase {
   const char* name;
   const char* find;     // text of kScalar to replace

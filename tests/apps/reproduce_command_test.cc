@@ -1,22 +1,27 @@
 // End-to-end tests of `mjls analyze` and `mjls reproduce` through the binary.
 
-#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include "report.h"
 #include "scenario_file.h"
 #include "test_utils.h"
 
 namespace mjls::apps {
 namespace {
 
+// A fresh, empty directory for one test.
 std::string TempDir(const std::string& name) {
   const std::string dir = ::testing::TempDir() + "mjls_analysis_" + name + "_" + std::to_string(::getpid());
-  std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str());
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
   return dir;
 }
 
@@ -112,6 +117,27 @@ TEST(AnalyzeCommand, WritesJsonAndCsvWithBothCriteria) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 7);  // header + 6 points
 }
 
+// An output file that cannot be written is the user's error (exit 2, one line
+// naming the path), and neither file of a --json/--csv pair is left behind.
+TEST(AnalyzeCommand, UnwritableOutputExitsTwoNamingThePathAndWritesNothing) {
+  const std::string dir = TempDir("unwritable");
+  const std::string json = dir + "/a.json";
+  for (const std::string& csv : {std::string("/proc/nope/x.csv"), dir + "/a_directory"}) {
+    std::filesystem::create_directories(dir + "/a_directory");
+    const test::CommandResult r =
+        test::RunMjls("analyze --plants 2 --grid 2,2 --json '" + json + "' --csv '" + csv + "'");
+    EXPECT_EQ(r.exit_code, 2) << csv << ": " << r.output;
+    EXPECT_NE(r.output.find(csv), std::string::npos) << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+    EXPECT_FALSE(Exists(json)) << "partial output next to the failed " << csv;
+  }
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+    EXPECT_EQ(entry.path().filename().string().find(".tmp."), std::string::npos) << entry.path();
+  const test::CommandResult r = test::RunMjls("analyze --plants 2 --grid 2,2 --json /proc/nope/x.json");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("/proc/nope/x.json"), std::string::npos) << r.output;
+}
+
 TEST(ReproduceCommand, SmallScenarioEndToEnd) {
   const std::string dir = TempDir("reproduce");
   const std::string path = Write(dir, "small.yaml", Small());
@@ -153,7 +179,7 @@ TEST(ReproduceCommand, SmallScenarioEndToEnd) {
   const hri::Scenario again = LoadScenario(out + "/scenario.yaml");
   EXPECT_EQ(again.robustness.plants_per_mode, 20);
   EXPECT_EQ(again.lqr.horizon, 1500);
-  if (std::system("gnuplot --version > /dev/null 2>&1") == 0) {
+  if (GnuplotAvailable()) {
     for (const char* f : {"figures/fig3b_lqr_variable.png", "figures/fig4b_rr_variable.png",
                           "figures/fig5_interaction.png", "figures/radius_histograms.png"}) {
       const std::string png = Read(out + "/" + f);
