@@ -4,23 +4,21 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <iomanip>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 
 #include <sys/wait.h>
 
+#include "mjls/core/format.h"
 #include "mjls/hri/srpar.h"
 
 namespace mjls::apps {
 
 std::string Format(double value, int digits) {
+  // printf spells a NaN with its sign bit set "-nan"; a NaN has no sign to report.
   if (std::isnan(value)) return "nan";
-  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  std::ostringstream os;
-  os << std::setprecision(digits) << value;
-  return os.str();
+  return core::FormatNumber(value, digits);
 }
 
 namespace {

@@ -28,7 +28,8 @@ nlohmann::json GainsJson(const std::vector<Eigen::MatrixXd>& K);
 /// Time series of the interaction test as CSV.
 std::string InteractionCsv(const hri::InteractionResult& result);
 
-/// Number formatting with `digits` significant digits.
+/// The apps' number formatter: core::FormatNumber(value, digits) (%.{digits}g;
+/// digits = 0: the shortest exact decimal), with every NaN printed "nan".
 std::string Format(double value, int digits = 6);
 
 /// True if `gnuplot` can be run (looked up on PATH).
