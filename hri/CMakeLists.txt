@@ -1,7 +1,8 @@
 # mjls::hri: the paper's human–robot application on top of the generic core:
 # the SRPAR + human plant (eqs. 20–22), the impedance loop (15–18), the derived
 # uncertainty, the scenario model, the design pipeline, the robustness study and
-# the interaction test. Eigen only; no file formats.
+# the interaction test, and the diagnoses of designs and studies. Eigen only;
+# no file formats.
 add_library(mjls_hri
   src/srpar.cc
   src/uncertainty_bound.cc
@@ -10,6 +11,7 @@ add_library(mjls_hri
   src/scenario.cc
   src/design.cc
   src/published.cc
+  src/diagnosis.cc
 )
 add_library(mjls::hri ALIAS mjls_hri)
 set_target_properties(mjls_hri PROPERTIES EXPORT_NAME hri)

@@ -1,0 +1,125 @@
+#include "mjls/hri/diagnosis.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "mjls/core/format.h"
+
+namespace mjls::hri {
+namespace {
+
+// Columns of the augmented state x = [Ḟ_s, F_s, φ_l, x_int] (eq. 22).
+constexpr int kLoadAngle = 2;
+constexpr int kIntegral = 3;
+constexpr int kStates = 4;
+
+bool InRange(double value, double lo, double hi) { return std::isfinite(value) && value >= lo && value <= hi; }
+
+NominalClosedLoop ClosedLoopOf(const core::JumpLinearSystem& nominal, const std::vector<Eigen::MatrixXd>& K) {
+  NominalClosedLoop loop;
+  if (K.empty()) return loop;
+  const std::vector<Eigen::MatrixXd> A = core::ClosedLoop(nominal, K);
+  loop.mode_radius = core::ModeSpectralRadii(A);
+  loop.mss_radius = core::MeanSquareRadius(nominal.chain(), A);
+  return loop;
+}
+
+void CheckGains(const std::vector<Eigen::MatrixXd>& lqr, const std::vector<Eigen::MatrixXd>& rr) {
+  if (rr.size() != lqr.size())
+    throw std::invalid_argument("DiagnoseDesign: expected RR-DMJLS gains for the " + std::to_string(lqr.size()) +
+                                " modes of LQR-DMJLS, got " + std::to_string(rr.size()));
+  for (std::size_t i = 0; i < rr.size(); ++i)
+    if (rr[i].rows() != 1 || rr[i].cols() != kStates || lqr[i].rows() != 1 || lqr[i].cols() != kStates)
+      throw std::invalid_argument("DiagnoseDesign: expected 1x4 gains [K1 K2 K3 K_int] in mode " +
+                                  std::to_string(i + 1));
+}
+
+// ‖E_F‖ sets the scale of "zero": a column is zero when it is negligible next to 1 or to E_F.
+bool SparesLoadAngleAndIntegral(const std::vector<core::ModeUncertainty>& uncertainty, double zero_column) {
+  if (uncertainty.empty()) return false;
+  for (const auto& u : uncertainty) {
+    if (u.E_F.cols() != kStates) return false;
+    const double zero = zero_column * std::max(1.0, u.E_F.norm());
+    if (!u.E_F.col(kLoadAngle).isZero(zero) || !u.E_F.col(kIntegral).isZero(zero)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+bool DiagnosisOptions::IsValid(std::string* why) const {
+  auto fail = [why](const std::string& field, const std::string& expected, double value) {
+    if (why != nullptr) *why = field + ": expected " + expected + ", got " + core::FormatNumber(value);
+    return false;
+  };
+  if (!InRange(integral_ratio, 0.0, 1.0)) return fail("integral_ratio", "a number in [0, 1]", integral_ratio);
+  const double inf = std::numeric_limits<double>::max();
+  if (!InRange(zero_column, 0.0, inf)) return fail("zero_column", "a finite number >= 0", zero_column);
+  if (!InRange(marginal_band, 0.0, inf)) return fail("marginal_band", "a finite number >= 0", marginal_band);
+  if (!InRange(fraction_agreement, 0.0, inf))
+    return fail("fraction_agreement", "a finite number >= 0", fraction_agreement);
+  return true;
+}
+
+NominalAnalysis AnalyzeNominal(const Scenario& scenario, const ScenarioDesign& design) {
+  const core::JumpLinearSystem nominal = NominalSystem(scenario, false);
+  NominalAnalysis analysis;
+  analysis.uncontrollable = core::FindUncontrollableModes(nominal);
+  analysis.lqr = ClosedLoopOf(nominal, design.lqr.K);
+  analysis.rr = ClosedLoopOf(nominal, design.rr.K);
+  return analysis;
+}
+
+DesignDiagnosis DiagnoseDesign(const ScenarioDesign& design, const NominalAnalysis& nominal, double tolerance,
+                               const DiagnosisOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw std::invalid_argument("DiagnosisOptions." + why);
+  if (!(tolerance >= 0.0)) throw std::invalid_argument("DiagnoseDesign: expected a tolerance >= 0");
+  DesignDiagnosis d;
+  const auto& rr = design.rr.K;
+  const auto& lqr = design.lqr.K;
+  if (rr.empty()) {
+    d.integral_ratio = std::numeric_limits<double>::quiet_NaN();
+    return d;
+  }
+  CheckGains(lqr, rr);
+  d.rr_without_integral_action = true;
+  for (std::size_t i = 0; i < rr.size(); ++i) {
+    const double ours = std::abs(rr[i](0, kIntegral));
+    const double reference = std::abs(lqr[i](0, kIntegral));
+    d.integral_ratio = std::max(d.integral_ratio, ours / reference);
+    d.rr_without_integral_action = d.rr_without_integral_action && ours < options.integral_ratio * reference;
+  }
+  d.uncertainty_spares_phi_l_and_x_int = SparesLoadAngleAndIntegral(design.uncertainty, options.zero_column);
+  const auto& radius = nominal.rr.mode_radius;
+  d.rr_unstable_on_nominal =
+      !radius.empty() &&
+      !core::Assess(*std::max_element(radius.begin(), radius.end()), core::StabilityCriterion::kPerMode, tolerance)
+           .stable;
+  return d;
+}
+
+long long CountMarginalMeanSquare(const RobustnessResult& result, const DiagnosisOptions& options) {
+  long long marginal = 0;
+  for (double radius : result.mss_radius)
+    marginal += radius >= 1.0 - result.tolerance && radius <= 1.0 + options.marginal_band;
+  return marginal;
+}
+
+bool FractionAgrees(double ours, double published, const DiagnosisOptions& options) {
+  return std::abs(ours - published) <= options.fraction_agreement;
+}
+
+InteractionDiagnosis DiagnoseInteraction(const InteractionResult& result, double sample_time) {
+  if (!(sample_time > 0.0) || !std::isfinite(sample_time))
+    throw std::invalid_argument("DiagnoseInteraction: expected a sample time > 0, got " +
+                                core::FormatNumber(sample_time));
+  InteractionDiagnosis d;
+  d.diverged = !result.finite;
+  if (d.diverged) d.diverged_after = static_cast<double>(result.time.size()) * sample_time;
+  return d;
+}
+
+}  // namespace mjls::hri
