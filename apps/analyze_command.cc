@@ -52,10 +52,10 @@ void PrintSummary(core::DesignMethod method, const std::string& study_case, hri:
             << " grid points = " << result.tests << " tests (" << Format(seconds, 3) << " s, " << result.threads
             << " threads)\n";
   std::cout << "  stable (per-mode, max r(A_i) <= 1 + " << Format(result.tolerance)
-            << "): " << Format(100.0 * result.per_mode_stable_fraction, 6) << " %, worst radius "
+            << "): " << Percent(result.per_mode_stable_fraction, 6) << ", worst radius "
             << Format(result.worst_per_mode_radius, 10) << "\n";
   std::cout << "  stable (mean-square, r(T) < 1 - " << Format(result.tolerance)
-            << "): " << Format(100.0 * result.mss_stable_fraction, 6) << " %, worst radius "
+            << "): " << Percent(result.mss_stable_fraction, 6) << ", worst radius "
             << Format(result.worst_mss_radius, 10) << "\n";
   std::cout << "  per-mode stable but not MSS: " << result.per_mode_only
             << " tests; MSS but not per-mode stable: " << result.mss_only << " tests\n";

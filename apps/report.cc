@@ -21,6 +21,8 @@ std::string Format(double value, int digits) {
   return core::FormatNumber(value, digits);
 }
 
+std::string Percent(double fraction, int digits) { return Format(100.0 * fraction, digits) + " %"; }
+
 namespace {
 std::string Full(double v) { return Format(v, 17); }
 }  // namespace

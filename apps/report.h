@@ -31,6 +31,8 @@ std::string InteractionCsv(const hri::InteractionResult& result);
 /// The apps' number formatter: core::FormatNumber(value, digits) (%.{digits}g;
 /// digits = 0: the shortest exact decimal), with every NaN printed "nan".
 std::string Format(double value, int digits = 6);
+/// A fraction in [0, 1] as a percentage: Format(100 · fraction, digits) + " %".
+std::string Percent(double fraction, int digits = 5);
 
 /// True if `gnuplot` can be run (looked up on PATH).
 bool GnuplotAvailable();

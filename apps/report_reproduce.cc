@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <tuple>
 
 #include "cli_support.h"
 #include "report.h"
@@ -10,16 +11,15 @@
 namespace mjls::apps {
 namespace {
 
-std::string Pct(double f) { return Format(100.0 * f, 5) + " %"; }
+using Markdown = std::ostringstream;
 
-// Relative difference (ours − paper)/|paper|, as text.
-std::string RelDiff(double ours, double paper) {
-  if (paper == 0.0) return ours == 0.0 ? "0" : "n/a";
-  return Format(100.0 * (ours - paper) / std::abs(paper), 3) + " %";
-}
-
+// Exact agreement of an input we copied from the paper.
 std::string Same(double ours, double paper, double rel = 1e-12) {
   return std::abs(ours - paper) <= rel * std::max(1.0, std::abs(paper)) ? "equal" : "DIFFERS";
+}
+
+std::string SameRange(const double ours[2], const double paper[2]) {
+  return ours[0] == paper[0] && ours[1] == paper[1] ? "equal" : "DIFFERS";
 }
 
 const char* ConversionWhy(hri::ReferenceConversion r) {
@@ -27,33 +27,13 @@ const char* ConversionWhy(hri::ReferenceConversion r) {
                                                 : "F_d = tau_d (eq. 15 read literally: a torque used as a force)";
 }
 
-void GainTable(std::ostringstream& md, const char* title, const YAML::Node& published,
-               const std::vector<Eigen::MatrixXd>& K, const std::string& note) {
-  md << "### " << title << "\n\n"
-     << "| mode | gain | paper | ours | ours − paper | relative |\n|---|---|---:|---:|---:|---:|\n";
-  const char* names[] = {"K1", "K2", "K3", "K_int"};
-  double worst = 0.0;
-  for (std::size_t i = 0; i < K.size() && i < published.size(); ++i) {
-    for (int c = 0; c < 4; ++c) {
-      const double p = published[i][c].as<double>();
-      const double o = K[i](0, c);
-      worst = std::max(worst, std::abs(o - p) / std::max(std::abs(p), 1e-300));
-      md << "| " << i + 1 << " | " << names[c] << " | " << Format(p, 6) << " | " << Format(o, 6) << " | "
-         << Format(o - p, 4) << " | " << RelDiff(o, p) << " |\n";
-    }
-  }
-  md << "\nLargest relative difference: " << Format(100.0 * worst, 3) << " %. " << note << "\n\n";
+std::string List(const std::vector<double>& values, int digits) {
+  std::string text;
+  for (std::size_t i = 0; i < values.size(); ++i) text += (i ? ", " : "") + Format(values[i], digits);
+  return text;
 }
 
-}  // namespace
-
-std::string ReproduceReportMarkdown(const ReproduceData& d, const YAML::Node& paper,
-                                    const std::vector<std::string>& figures) {
-  const hri::Scenario& sc = *d.scenario;
-  const hri::ReferenceConversion primary = sc.impedance.reference;
-  const hri::ReferenceConversion other =
-      primary == hri::ReferenceConversion::kForce ? hri::ReferenceConversion::kTorque : hri::ReferenceConversion::kForce;
-  std::ostringstream md;
+void Header(Markdown& md, const ReproduceData& d) {
   md << "# mjls reproduce — report\n\n"
      << "Paper: *Complementary Stability of Markovian Systems: Series Elastic Actuators and Human-Robot "
         "Interaction* (Sections 5-6). Scenario: `"
@@ -61,264 +41,327 @@ std::string ReproduceReportMarkdown(const ReproduceData& d, const YAML::Node& pa
      << " threads; computed in " << Format(d.seconds, 3) << " s.\n\n"
      << "Stability criteria, reported side by side everywhere: **per-mode** = max_i r_σ(A_i) ≤ 1 + tol (what the "
         "paper's eq. (19) computes); **mean-square (MSS)** = r_σ(𝒯) < 1 − tol (Costa, Fragoso & Marques 2005); tol = "
-     << Format(sc.robustness.tolerance, 3)
+     << Format(d.scenario->robustness.tolerance, 3)
      << ". Neither implies the other for a Markov jump system; the paper's published fractions are per-mode.\n\n";
+}
 
-  // --- Inputs.
+void InputRow(Markdown& md, const std::string& quantity, const char* source, double paper, double ours) {
+  md << "| " << quantity << " | " << source << " | " << Format(paper) << " | " << Format(ours) << " | "
+     << Same(ours, paper) << " |\n";
+}
+
+// Section 1: the paper's model, weights and study inputs next to the scenario's.
+void InputsSection(Markdown& md, const hri::Scenario& sc, const hri::PublishedResults& paper) {
   md << "## 1. Inputs taken from the paper\n\n| quantity | source | paper | ours | |\n|---|---|---|---|---|\n";
-  md << "| T_s [s] | Section 5.2 | " << Format(paper["sample_time_s"].as<double>()) << " | " << Format(sc.sample_time)
-     << " | " << Same(sc.sample_time, paper["sample_time_s"].as<double>()) << " |\n";
-  const char* hn[] = {"J_h", "C_h", "K_h"};
-  for (std::size_t i = 0; i < paper["human_modes"].size() && i < sc.human_modes.size(); ++i) {
-    const double ours[] = {sc.human_modes[i].J_h, sc.human_modes[i].C_h, sc.human_modes[i].K_h};
-    for (int k = 0; k < 3; ++k) {
-      const double p = paper["human_modes"][i][hn[k]].as<double>();
-      md << "| " << hn[k] << ", mode " << i + 1 << " | Table 1 | " << Format(p) << " | " << Format(ours[k]) << " | "
-         << Same(ours[k], p) << " |\n";
-    }
+  InputRow(md, "T_s [s]", "Section 5.2", paper.sample_time, sc.sample_time);
+  for (std::size_t i = 0; i < paper.human_modes.size() && i < sc.human_modes.size(); ++i) {
+    const std::string mode = ", mode " + std::to_string(i + 1);
+    InputRow(md, "J_h" + mode, "Table 1", paper.human_modes[i].J_h, sc.human_modes[i].J_h);
+    InputRow(md, "C_h" + mode, "Table 1", paper.human_modes[i].C_h, sc.human_modes[i].C_h);
+    InputRow(md, "K_h" + mode, "Table 1", paper.human_modes[i].K_h, sc.human_modes[i].K_h);
   }
-  for (int i = 0; i < 2 && i < sc.transition.rows(); ++i)
-    for (int j = 0; j < 2 && j < sc.transition.cols(); ++j) {
-      const double p = paper["transition"][i][j].as<double>();
-      md << "| p_" << i + 1 << j + 1 << " | Table 2 | " << Format(p) << " | " << Format(sc.transition(i, j)) << " | "
-         << Same(sc.transition(i, j), p) << " |\n";
-    }
-  for (int k = 0; k < 4; ++k) {
-    const double p = paper["lqr_design"]["Q_diag"][k].as<double>();
-    md << "| Q_" << k + 1 << k + 1 << " | Table 2 | " << Format(p) << " | " << Format(sc.lqr.Q_diag(k)) << " | "
-       << Same(sc.lqr.Q_diag(k), p) << " |\n";
-  }
-  md << "| R | Table 2 | " << Format(paper["lqr_design"]["R"].as<double>()) << " | " << Format(sc.lqr.R) << " | "
-     << Same(sc.lqr.R, paper["lqr_design"]["R"].as<double>()) << " |\n";
-  md << "| P_i(N) / I | Table 2 | " << Format(paper["lqr_design"]["terminal_P"].as<double>()) << " | "
-     << Format(sc.lqr.terminal) << " | " << Same(sc.lqr.terminal, paper["lqr_design"]["terminal_P"].as<double>())
-     << " |\n";
-  const YAML::Node rob = paper["robustness"];
-  md << "| plants per mode | Section 6 | " << rob["plants_per_mode"].as<int>() << " | " << sc.robustness.plants_per_mode
-     << " | " << Same(sc.robustness.plants_per_mode, rob["plants_per_mode"].as<double>()) << " |\n";
-  const double rs[] = {sc.robustness.relative_std.J_h, sc.robustness.relative_std.C_h, sc.robustness.relative_std.K_h};
-  for (int k = 0; k < 3; ++k) {
-    const double p = rob["relative_std"][hn[k]].as<double>();
-    md << "| relative std of " << hn[k] << " | eq. (23) | " << Format(p) << " | " << Format(rs[k]) << " | "
-       << Same(rs[k], p) << " |\n";
-  }
-  const YAML::Node vi = rob["variable_impedance"];
-  md << "| K_v range | Section 6 | [" << vi["K_v"][0].as<double>() << ", " << vi["K_v"][1].as<double>() << "] | ["
-     << sc.robustness.K_v[0] << ", " << sc.robustness.K_v[1] << "] | "
-     << (sc.robustness.K_v[0] == vi["K_v"][0].as<double>() && sc.robustness.K_v[1] == vi["K_v"][1].as<double>() ? "equal" : "DIFFERS")
-     << " |\n";
-  md << "| B_v range | Section 6 | [" << vi["B_v"][0].as<double>() << ", " << vi["B_v"][1].as<double>() << "] | ["
-     << sc.robustness.B_v[0] << ", " << sc.robustness.B_v[1] << "] | "
-     << (sc.robustness.B_v[0] == vi["B_v"][0].as<double>() && sc.robustness.B_v[1] == vi["B_v"][1].as<double>() ? "equal" : "DIFFERS")
-     << " |\n";
-  md << "| ε | Section 6 | " << Format(vi["epsilon"].as<double>()) << " | " << Format(sc.impedance.epsilon) << " | "
-     << Same(sc.impedance.epsilon, vi["epsilon"].as<double>()) << " |\n";
+  for (Eigen::Index i = 0; i < std::min(paper.transition.rows(), sc.transition.rows()); ++i)
+    for (Eigen::Index j = 0; j < std::min(paper.transition.cols(), sc.transition.cols()); ++j)
+      InputRow(md, "p_" + std::to_string(i + 1) + std::to_string(j + 1), "Table 2", paper.transition(i, j),
+               sc.transition(i, j));
+  for (Eigen::Index k = 0; k < std::min(paper.Q_diag.size(), sc.lqr.Q_diag.size()); ++k)
+    InputRow(md, "Q_" + std::to_string(k + 1) + std::to_string(k + 1), "Table 2", paper.Q_diag(k), sc.lqr.Q_diag(k));
+  InputRow(md, "R", "Table 2", paper.R, sc.lqr.R);
+  InputRow(md, "P_i(N) / I", "Table 2", paper.terminal, sc.lqr.terminal);
+  md << "| plants per mode | Section 6 | " << paper.plants_per_mode << " | " << sc.robustness.plants_per_mode
+     << " | " << Same(sc.robustness.plants_per_mode, paper.plants_per_mode) << " |\n";
+  const hri::HumanRelativeStd& rs = sc.robustness.relative_std;
+  InputRow(md, "relative std of J_h", "eq. (23)", paper.relative_std.J_h, rs.J_h);
+  InputRow(md, "relative std of C_h", "eq. (23)", paper.relative_std.C_h, rs.C_h);
+  InputRow(md, "relative std of K_h", "eq. (23)", paper.relative_std.K_h, rs.K_h);
+  for (const auto& [name, p, o] : {std::tuple{"K_v", paper.K_v, sc.robustness.K_v},
+                                    std::tuple{"B_v", paper.B_v, sc.robustness.B_v}})
+    md << "| " << name << " range | Section 6 | [" << Format(p[0]) << ", " << Format(p[1]) << "] | ["
+       << Format(o[0]) << ", " << Format(o[1]) << "] | " << SameRange(o, p) << " |\n";
+  InputRow(md, "ε", "Section 6", paper.epsilon, sc.impedance.epsilon);
   md << "| K_v × B_v grid | not published | — | " << sc.robustness.grid[0] << " × " << sc.robustness.grid[1]
      << " (inclusive linspace) | our choice |\n";
   md << "| horizon N | not published | — | " << sc.lqr.horizon << " | our choice / calibrated |\n\n";
+}
 
-  // --- Gains.
+// One published gain table next to ours; a gain agrees when it is within the
+// rounding of its printed digits.
+void GainTable(Markdown& md, const char* title, const std::vector<std::vector<hri::PublishedNumber>>& published,
+               const std::vector<Eigen::MatrixXd>& K, const std::string& note) {
+  md << "### " << title << "\n\n"
+     << "| mode | gain | paper | ours | ours − paper | within rounding |\n|---|---|---:|---:|---:|---|\n";
+  const char* names[] = {"K1", "K2", "K3", "K_int"};
+  int compared = 0, within = 0;
+  for (std::size_t i = 0; i < K.size() && i < published.size(); ++i) {
+    for (std::size_t c = 0; c < 4 && c < published[i].size(); ++c) {
+      const hri::PublishedNumber& p = published[i][c];
+      const double o = K[i](0, static_cast<Eigen::Index>(c));
+      const bool agrees = p.WithinRounding(o);
+      ++compared;
+      within += agrees;
+      md << "| " << i + 1 << " | " << names[c] << " | " << Format(p.value, 6) << " | " << Format(o, 6) << " | "
+         << Format(o - p.value, 4) << " | " << (agrees ? "yes" : "no") << " |\n";
+    }
+  }
+  md << "\nWithin the rounding of the published digits: " << within << " of " << compared << " gains. " << note
+     << "\n\n";
+}
+
+// The structural effect of the uncertainty on the RR gains (hri::DiagnoseDesign).
+void IntegralActionFinding(Markdown& md, const ReproduceData& d) {
+  if (!d.diagnosis.rr_without_integral_action) return;
+  md << "**Our RR-DMJLS gains have no integral action (|K_int| < "
+     << Format(100.0 * d.diagnosis_options.integral_ratio) << " % of LQR's).** "
+     << (d.diagnosis.uncertainty_spares_phi_l_and_x_int
+             ? "The uncertainty's E_F has zero φ_l and x_int columns (the human parameters do not enter those "
+               "columns of F), so the robust penalty drives E_F + E_B K → 0, i.e. K3 = K_int = 0. The paper's "
+               "Table 5 (K_int = 80.98, 46.86) implies a Table 4 whose E_F has nonzero φ_l and x_int entries; "
+               "in the μ → ∞ limit E_F,i = −E_B,i K_i(Table 5) reproduces Table 5 exactly."
+             : "The robust penalty drives E_F + E_B K → 0.")
+     << " This is why our RR robustness fractions and interaction test differ from the paper's.\n\n";
+}
+
+// Section 2: Tables 3 and 5 next to our gains, and how the recursions ended.
+void GainsSection(Markdown& md, const ReproduceData& d, const hri::PublishedResults& paper) {
+  const hri::Scenario& sc = *d.scenario;
   md << "## 2. Controller gains (u = K_i x, x = [Ḟ_s, F_s, φ_l, x_int])\n\n"
      << "The robot constants (Jutinico et al. 2017, Table I) are not in the paper; ours are documented in "
         "`scenario.yaml` (estimates, or fitted by `mjls calibrate` to Table 3). The published gains are rounded to "
-        "two decimals.\n\n";
-  GainTable(md, "LQR-DMJLS (Table 3)", paper["lqr_gains"], d.design.lqr.K,
+        "two decimals (K_int of Table 3 to one); a gain is within rounding when it differs from the printed value "
+        "by at most half a unit of its last digit.\n\n";
+  GainTable(md, "LQR-DMJLS (Table 3)", paper.lqr_gains, d.design.lqr.K,
             "Differences come from the robot constants (Table I unavailable) and the unpublished horizon N (the φ_l "
             "gain K3 depends on N: structural marginal mode, Section 5 below).");
-  GainTable(md, "RR-DMJLS (Table 5)", paper["rr_gains"], d.design.rr.K,
+  GainTable(md, "RR-DMJLS (Table 5)", paper.rr_gains, d.design.rr.K,
             "Table 4 (H, E_F, E_B, μ) is unavailable: our uncertainty is " +
                 std::string(sc.rr.derived ? "derived from the eq. (23) spread (DeriveSrparUncertainty — our method, not the paper's)"
                                           : "given explicitly in the scenario") +
                 " with μ = " + Format(sc.rr.mu) + ", α = " + Format(sc.rr.alpha) +
                 "; with one uncertainty row a large μ forces E_F + E_B K = 0, so these gains follow our bound, not "
                 "Q and R.");
-  {
-    // Diagnose the structural effect of the uncertainty on the RR gains.
-    bool no_integral = true;
-    for (std::size_t i = 0; i < d.design.rr.K.size(); ++i)
-      no_integral = no_integral && std::abs(d.design.rr.K[i](0, 3)) < 1e-3 * std::abs(d.design.lqr.K[i](0, 3));
-    bool zero_columns = !d.design.uncertainty.empty();
-    for (const auto& u : d.design.uncertainty)
-      zero_columns = zero_columns && u.E_F.col(2).isZero(1e-12 * std::max(1.0, u.E_F.norm())) &&
-                     u.E_F.col(3).isZero(1e-12 * std::max(1.0, u.E_F.norm()));
-    if (no_integral)
-      md << "**Our RR-DMJLS gains have no integral action (|K_int| < 0.1 % of LQR's).** "
-         << (zero_columns
-                 ? "The uncertainty's E_F has zero φ_l and x_int columns (the human parameters do not enter those "
-                   "columns of F), so the robust penalty drives E_F + E_B K → 0, i.e. K3 = K_int = 0. The paper's "
-                   "Table 5 (K_int = 80.98, 46.86) implies a Table 4 whose E_F has nonzero φ_l and x_int entries; "
-                   "in the μ → ∞ limit E_F,i = −E_B,i K_i(Table 5) reproduces Table 5 exactly."
-                 : "The robust penalty drives E_F + E_B K → 0.")
-         << " This is why our RR robustness fractions and interaction test differ from the paper's.\n\n";
-  }
+  IntegralActionFinding(md, d);
   md << "Recursions: LQR " << ToString(d.design.lqr.termination) << " after " << d.design.lqr.iterations
      << " steps (relative gain change of the last step " << Format(d.design.lqr.gain_change, 3) << "); RR "
      << ToString(d.design.rr.termination) << " after " << d.design.rr.iterations
      << " steps (min rcond " << Format(d.design.rr.min_rcond, 3) << ").\n\n";
+}
 
-  // --- Robustness.
-  const YAML::Node sf = rob["stable_fraction"];
-  md << "## 3. Robustness (Section 6, Figs. 3-4)\n\n"
-     << d.lqr.variable.plants << " perturbed plants (every mode perturbed independently, eq. 23, seed "
-     << sc.robustness.seed << "); minimal impedance = 1 test per plant; variable impedance = "
-     << d.lqr.variable.num_points() << " grid points per plant (" << d.lqr.variable.tests
-     << " tests). Reference conversion of the main rows: **" << ToString(primary) << "** ("
-     << ConversionWhy(primary) << ").\n\n"
-     << "| controller, case | paper (per-mode) | ours per-mode | ours − paper | ours MSS | worst per-mode radius | worst MSS radius | note |\n"
+void RobustnessRow(Markdown& md, const ReproduceData& d, const std::string& name, const hri::PublishedNumber& published,
+                   const hri::RobustnessResult& r, const std::string& note) {
+  const double diff = r.per_mode_stable_fraction - published.value;
+  const bool agrees = hri::FractionAgrees(r.per_mode_stable_fraction, published.value, d.diagnosis_options);
+  md << "| " << name << " | " << Percent(published.value) << " | " << Percent(r.per_mode_stable_fraction) << " | "
+     << Format(100.0 * diff, 4) << " pp | " << Percent(r.mss_stable_fraction) << " | "
+     << Format(r.worst_per_mode_radius, 8) << " | " << Format(r.worst_mss_radius, 8) << " | "
+     << (agrees ? "reproduces (within " + Format(100.0 * d.diagnosis_options.fraction_agreement) + " pp)" : note)
+     << " |\n";
+}
+
+// The six rows of Figs. 3-4: both controllers, minimal and variable impedance, both conversions.
+void RobustnessTable(Markdown& md, const ReproduceData& d, const hri::PublishedResults& paper) {
+  const hri::Scenario& sc = *d.scenario;
+  const std::string primary = ToString(sc.impedance.reference);
+  const hri::ReferenceConversion other = OtherReference(sc.impedance.reference);
+  md << "| controller, case | paper (per-mode) | ours per-mode | ours − paper | ours MSS | worst per-mode radius | worst MSS radius | note |\n"
      << "|---|---:|---:|---:|---:|---:|---:|---|\n";
-  auto row = [&](const std::string& name, double published, const hri::RobustnessResult& r, const std::string& note) {
-    const double diff = r.per_mode_stable_fraction - published;
-    md << "| " << name << " | " << Pct(published) << " | " << Pct(r.per_mode_stable_fraction) << " | "
-       << Format(100.0 * diff, 4) << " pp | " << Pct(r.mss_stable_fraction) << " | "
-       << Format(r.worst_per_mode_radius, 8) << " | " << Format(r.worst_mss_radius, 8) << " | "
-       << (std::abs(diff) <= 0.005 ? "reproduces (within 0.5 pp)" : note) << " |\n";
-  };
   const std::string grid_note =
       "depends on the robot constants (Table I) and on the unpublished K_v × B_v grid (ours " +
       std::to_string(sc.robustness.grid[0]) + " × " + std::to_string(sc.robustness.grid[1]) + ")";
-  row("LQR-DMJLS, minimal", sf["lqr_minimal_impedance"].as<double>(), d.lqr.minimal,
-      "per-mode radius is exactly 1 at K_v = 0 (marginal mode); the verdict hinges on the tolerance");
-  row("LQR-DMJLS, variable (" + std::string(ToString(primary)) + ")", sf["lqr_variable_impedance"].as<double>(),
-      d.lqr.variable, grid_note);
-  row("LQR-DMJLS, variable (" + std::string(ToString(other)) + ")", sf["lqr_variable_impedance"].as<double>(),
-      d.lqr.variable_other,
-      other == hri::ReferenceConversion::kTorque
-          ? "torque reference: the impedance feedback is multiplied by 𝒥 = " + Format(sc.robot.jacobian) +
-                " relative to force (" + (sc.robot.jacobian < 1.0 ? "weaker" : "stronger") + " feedback); " + grid_note
-          : grid_note);
-  const bool rr_unstable_nominal =
-      !d.nominal_radius[1].empty() &&
-      !core::Assess(*std::max_element(d.nominal_radius[1].begin(), d.nominal_radius[1].end()),
-                    core::StabilityCriterion::kPerMode, sc.robustness.tolerance)
-           .stable;
-  const std::string rr_note = rr_unstable_nominal
+  RobustnessRow(md, d, "LQR-DMJLS, minimal", paper.lqr_minimal_fraction, d.lqr.minimal,
+                "per-mode radius is exactly 1 at K_v = 0 (marginal mode); the verdict hinges on the tolerance");
+  RobustnessRow(md, d, "LQR-DMJLS, variable (" + primary + ")", paper.lqr_variable_fraction, d.lqr.variable, grid_note);
+  RobustnessRow(md, d, "LQR-DMJLS, variable (" + std::string(ToString(other)) + ")", paper.lqr_variable_fraction,
+                d.lqr.variable_other,
+                other == hri::ReferenceConversion::kTorque
+                    ? "torque reference: the impedance feedback is multiplied by 𝒥 = " + Format(sc.robot.jacobian) +
+                          " relative to force (" + (sc.robot.jacobian < 1.0 ? "weaker" : "stronger") + " feedback); " +
+                          grid_note
+                    : grid_note);
+  const bool rr_fails = d.diagnosis.rr_unstable_on_nominal;
+  const std::string rr_note = rr_fails
       ? "our RR gains (from our uncertainty bound, not Table 4; Section 2) already fail on the nominal plant"
       : "our RR uncertainty and μ are not the paper's Table 4";
-  row("RR-DMJLS, minimal", sf["rr_minimal_impedance"].as<double>(), d.rr.minimal,
-      rr_unstable_nominal ? rr_note : "per-mode radius is exactly 1 at K_v = 0 (marginal mode)");
-  row("RR-DMJLS, variable (" + std::string(ToString(primary)) + ")", sf["rr_variable_impedance"].as<double>(),
-      d.rr.variable, rr_note + "; " + grid_note);
-  row("RR-DMJLS, variable (" + std::string(ToString(other)) + ")", sf["rr_variable_impedance"].as<double>(),
-      d.rr.variable_other, rr_note);
-  {
-    // Mean-square radii within 1e-6 of 1 from below: marginal loops that the
-    // strict "< 1 − tol" verdict calls unstable (the structural mode, DESIGN.md).
-    auto marginal = [&](const hri::RobustnessResult& r) {
-      long long n = 0;
-      for (double x : r.mss_radius) n += x >= 1.0 - r.tolerance && x <= 1.0 + 1e-6;
-      return n;
-    };
-    md << "\nMean-square radii in [1 − tol, 1 + 1e-6] (marginal: the structural z = 1 mode, judged unstable by the "
-          "strict MSS criterion): LQR minimal "
-       << marginal(d.lqr.minimal) << ", LQR variable " << marginal(d.lqr.variable) << ", RR minimal "
-       << marginal(d.rr.minimal) << ", RR variable " << marginal(d.rr.variable) << " tests.\n";
-  }
+  RobustnessRow(md, d, "RR-DMJLS, minimal", paper.rr_minimal_fraction, d.rr.minimal,
+                rr_fails ? rr_note : "per-mode radius is exactly 1 at K_v = 0 (marginal mode)");
+  RobustnessRow(md, d, "RR-DMJLS, variable (" + primary + ")", paper.rr_variable_fraction, d.rr.variable,
+                rr_note + "; " + grid_note);
+  RobustnessRow(md, d, "RR-DMJLS, variable (" + std::string(ToString(other)) + ")", paper.rr_variable_fraction,
+                d.rr.variable_other, rr_note);
+}
+
+// Marginal mean-square radii and the tests on which the two criteria disagree.
+void CriteriaCounts(Markdown& md, const ReproduceData& d) {
+  auto marginal = [&](const hri::RobustnessResult& r) { return hri::CountMarginalMeanSquare(r, d.diagnosis_options); };
+  md << "\nMean-square radii in [1 − tol, 1 + " << Format(d.diagnosis_options.marginal_band)
+     << "] (marginal: the structural z = 1 mode, judged unstable by the strict MSS criterion): LQR minimal "
+     << marginal(d.lqr.minimal) << ", LQR variable " << marginal(d.lqr.variable) << ", RR minimal "
+     << marginal(d.rr.minimal) << ", RR variable " << marginal(d.rr.variable) << " tests.\n";
   md << "\nTests per-mode stable but not MSS / MSS but not per-mode stable: LQR variable " << d.lqr.variable.per_mode_only
      << " / " << d.lqr.variable.mss_only << "; RR variable " << d.rr.variable.per_mode_only << " / "
      << d.rr.variable.mss_only << "; LQR minimal " << d.lqr.minimal.per_mode_only << " / " << d.lqr.minimal.mss_only
      << "; RR minimal " << d.rr.minimal.per_mode_only << " / " << d.rr.minimal.mss_only << ".\n\n";
-  // Where instability sits on the grid (the paper: "instability occurs for big values of B_v").
-  {
-    const auto& g = d.lqr.variable.grid;
-    const int nB = d.lqr.variable.grid_B;
-    md << "LQR-DMJLS, variable impedance (" << ToString(primary)
-       << "): fraction of plants per-mode stable at each B_v (all K_v):\n\n| B_v |";
-    for (int iB = 0; iB < nB; ++iB) md << " " << Format(d.lqr.variable.B_v_values[iB], 3) << " |";
-    md << "\n|---|";
-    for (int iB = 0; iB < nB; ++iB) md << "---:|";
-    md << "\n| stable |";
-    for (int iB = 0; iB < nB; ++iB) {
-      double f = 0.0;
-      for (int iK = 0; iK < d.lqr.variable.grid_K; ++iK) f += g[iK * nB + iB].per_mode_stable_fraction;
-      md << " " << Format(100.0 * f / d.lqr.variable.grid_K, 4) << " % |";
-    }
-    md << "\n\n";
-  }
+}
 
-  // --- Interaction.
-  const YAML::Node it = paper["interaction_test"];
+// Where instability sits on the grid (the paper: "instability occurs for big values of B_v").
+void StabilityByDamping(Markdown& md, const ReproduceData& d) {
+  const hri::RobustnessResult& v = d.lqr.variable;
+  md << "LQR-DMJLS, variable impedance (" << ToString(d.scenario->impedance.reference)
+     << "): fraction of plants per-mode stable at each B_v (all K_v):\n\n| B_v |";
+  for (int iB = 0; iB < v.grid_B; ++iB) md << " " << Format(v.B_v_values[iB], 3) << " |";
+  md << "\n|---|";
+  for (int iB = 0; iB < v.grid_B; ++iB) md << "---:|";
+  md << "\n| stable |";
+  for (double f : hri::PerModeStableFractionByB_v(v)) md << " " << Percent(f, 4) << " |";
+  md << "\n\n";
+}
+
+// Section 3: the robustness studies of Section 6.
+void RobustnessSection(Markdown& md, const ReproduceData& d, const hri::PublishedResults& paper) {
+  const hri::Scenario& sc = *d.scenario;
+  md << "## 3. Robustness (Section 6, Figs. 3-4)\n\n"
+     << d.lqr.variable.plants << " perturbed plants (every mode perturbed independently, eq. 23, seed "
+     << sc.robustness.seed << "); minimal impedance = 1 test per plant; variable impedance = "
+     << d.lqr.variable.num_points() << " grid points per plant (" << d.lqr.variable.tests
+     << " tests). Reference conversion of the main rows: **" << ToString(sc.impedance.reference) << "** ("
+     << ConversionWhy(sc.impedance.reference) << ").\n\n";
+  RobustnessTable(md, d, paper);
+  CriteriaCounts(md, d);
+  StabilityByDamping(md, d);
+}
+
+void MetricRow(Markdown& md, const std::string& metric, const hri::PublishedNumber& paper, double ours, double other,
+               double lqr, double lqr_other, const std::string& note) {
+  md << "| " << metric << " | " << Format(paper.value) << " | " << Format(ours, 5) << " | "
+     << Format(ours - paper.value, 4) << " | " << Format(other, 5) << " | " << Format(lqr, 5) << " | "
+     << Format(lqr_other, 5) << " | " << (paper.WithinRounding(ours) ? "within rounding; " : "") << note << " |\n";
+}
+
+// Section 4: the interaction test of Section 6.1 and its metrics (eqs. 24-25).
+void InteractionSection(Markdown& md, const ReproduceData& d, const hri::PublishedResults& paper) {
+  const hri::Scenario& sc = *d.scenario;
   const auto& so = sc.simulation.options;
+  const std::string primary = ToString(sc.impedance.reference);
+  const std::string other = ToString(OtherReference(sc.impedance.reference));
   md << "## 4. Interaction test (Section 6.1, Fig. 5)\n\n"
      << ToString(sc.simulation.controller) << "-DMJLS with K_v = " << Format(so.impedance.K_v)
-     << ", B_v = " << Format(so.impedance.B_v) << " (paper: " << it["controller"].as<std::string>()
-     << ", K_v = " << it["K_v"].as<double>() << ", B_v = " << it["B_v"].as<double>()
+     << ", B_v = " << Format(so.impedance.B_v) << " (paper: " << ToString(paper.interaction_controller)
+     << ", K_v = " << Format(paper.interaction_K_v) << ", B_v = " << Format(paper.interaction_B_v)
      << "). Not in the paper, our choices (scenario `simulation:`): duration " << Format(so.duration)
      << " s, φ_d = " << Format(so.reference_amplitude) << " sin(2π·" << Format(so.reference_frequency)
-     << " t) rad, τ_h = a_θ sin(2π·" << Format(so.human_frequency) << " t) N·m with a = [";
-  for (std::size_t i = 0; i < so.human_amplitude.size(); ++i) md << (i ? ", " : "") << Format(so.human_amplitude[i]);
-  md << "], one chain transition every " << Format(so.mode_period) << " s (seed " << so.seed << "), φ_m feedback "
+     << " t) rad, τ_h = a_θ sin(2π·" << Format(so.human_frequency) << " t) N·m with a = [" << List(so.human_amplitude, 6)
+     << "], one chain transition every " << Format(so.mode_period) << " s (seed " << so.seed << "), φ_m feedback "
      << (so.phi_m_feedback ? "on" : "off") << ". Mode occupancy: ";
   for (std::size_t i = 0; i < d.interaction.mode_occupancy.size(); ++i)
-    md << (i ? ", " : "") << "mode " << i + 1 << " " << Pct(d.interaction.mode_occupancy[i]);
-  md << ".\n\n| metric (eqs. 24-25) | paper | ours (" << ToString(primary) << ") | ours − paper | ours ("
-     << ToString(other) << ") | LQR-DMJLS (" << ToString(primary) << ") | LQR-DMJLS ("
-     << ToString(other) << ") | note |\n|---|---:|---:|---:|---:|---:|---:|---|\n";
+    md << (i ? ", " : "") << "mode " << i + 1 << " " << Percent(d.interaction.mode_occupancy[i]);
+  md << ".\n\n| metric (eqs. 24-25) | paper | ours (" << primary << ") | ours − paper | ours (" << other
+     << ") | LQR-DMJLS (" << primary << ") | LQR-DMJLS (" << other << ") | note |\n|---|---:|---:|---:|---:|---:|---:|---|\n";
   const std::string sim_note = "reference trajectory, human torque and duration are not published (ours above)";
-  md << "| K_r [N m/rad] | " << Format(it["K_r"].as<double>()) << " | " << Format(d.interaction.K_r, 5) << " | "
-     << Format(d.interaction.K_r - it["K_r"].as<double>(), 4) << " | " << Format(d.interaction_other.K_r, 5) << " | "
-     << Format(d.interaction_lqr.K_r, 5) << " | " << Format(d.interaction_lqr_other.K_r, 5) << " | "
-     << sim_note << " |\n";
-  md << "| B_r [N m s/rad] | " << Format(it["B_r"].as<double>()) << " | " << Format(d.interaction.B_r, 5) << " | "
-     << Format(d.interaction.B_r - it["B_r"].as<double>(), 4) << " | " << Format(d.interaction_other.B_r, 5) << " | "
-     << Format(d.interaction_lqr.B_r, 5) << " | " << Format(d.interaction_lqr_other.B_r, 5) << " | "
-     << sim_note << "; B_r is sensitive to the torque-tracking lag |\n";
-  if (!d.interaction.finite)
-    md << "\n**The primary interaction run diverged** after " << Format(d.interaction.time.size() * sc.sample_time, 4)
+  MetricRow(md, "K_r [N m/rad]", paper.K_r, d.interaction.K_r, d.interaction_other.K_r, d.interaction_lqr.K_r,
+            d.interaction_lqr_other.K_r, sim_note);
+  MetricRow(md, "B_r [N m s/rad]", paper.B_r, d.interaction.B_r, d.interaction_other.B_r, d.interaction_lqr.B_r,
+            d.interaction_lqr_other.B_r, sim_note + "; B_r is sensitive to the torque-tracking lag");
+  const hri::InteractionDiagnosis& run = d.interaction_diagnosis;
+  if (run.diverged)
+    md << "\n**The primary interaction run diverged** after " << Format(run.diverged_after, 4)
        << " s (the closed loop is unstable with these gains); K_r and B_r are not meaningful (null in results.json).\n";
   md << "\nRMS torque tracking error τ_plat − τ_d: " << Format(d.interaction.torque_tracking_rms, 4) << " N·m ("
-     << ToString(primary) << "), " << Format(d.interaction_other.torque_tracking_rms, 4) << " N·m ("
-     << ToString(other) << ")" << (d.interaction.finite ? "" : "; the primary run diverged") << ".\n\n";
+     << primary << "), " << Format(d.interaction_other.torque_tracking_rms, 4) << " N·m (" << other << ")"
+     << (run.diverged ? "; the primary run diverged" : "") << ".\n\n";
+}
 
-  // --- Structure.
+// Section 5: uncontrollable modes and the nominal closed loops.
+void StructureSection(Markdown& md, const ReproduceData& d) {
   md << "## 5. Structural facts\n\n";
-  if (d.uncontrollable.empty()) {
+  if (d.nominal.uncontrollable.empty()) {
     md << "No uncontrollable marginal eigenvalue found in the nominal (F_i, B_i) (PBH test).\n\n";
   } else {
     md << "Uncontrollable eigenvalues of the nominal model (PBH test; no gain can move them, so with K_v = B_v = 0 "
           "every closed loop has r_σ(A_i) = 1 exactly and the paper's \"≤ 1\" verdict is decided by the tolerance):\n\n";
-    for (const auto& u : d.uncontrollable)
+    for (const auto& u : d.nominal.uncontrollable)
       md << "- mode " << u.mode + 1 << ": z = " << Format(u.eigenvalue.real(), 12)
          << (u.eigenvalue.imag() != 0.0 ? " + " + Format(u.eigenvalue.imag(), 6) + "i" : "") << " (rank margin "
          << Format(u.rank_margin, 3) << ")\n";
     md << "\n";
   }
-  md << "Nominal closed loop without impedance: LQR r_σ(F_i + B_iK_i) = ";
-  for (std::size_t i = 0; i < d.nominal_radius[0].size(); ++i) md << (i ? ", " : "") << Format(d.nominal_radius[0][i], 12);
-  md << ", MSS radius " << Format(d.nominal_mss_radius[0], 12) << "; RR r_σ = ";
-  for (std::size_t i = 0; i < d.nominal_radius[1].size(); ++i) md << (i ? ", " : "") << Format(d.nominal_radius[1][i], 12);
-  md << ", MSS radius " << Format(d.nominal_mss_radius[1], 12) << ".\n\n";
+  md << "Nominal closed loop without impedance: LQR r_σ(F_i + B_iK_i) = " << List(d.nominal.lqr.mode_radius, 12)
+     << ", MSS radius " << Format(d.nominal.lqr.mss_radius, 12) << "; RR r_σ = " << List(d.nominal.rr.mode_radius, 12)
+     << ", MSS radius " << Format(d.nominal.rr.mss_radius, 12) << ".\n\n";
+}
 
-  md << "## 6. Reference conversion: why `" << ToString(primary) << "` is the default\n\n"
+// Section 6: why the default reference conversion is `force`.
+void ConversionSection(Markdown& md, const ReproduceData& d, const hri::PublishedResults& paper) {
+  const bool force = d.scenario->impedance.reference == hri::ReferenceConversion::kForce;
+  const double K_r_force = force ? d.interaction_lqr.K_r : d.interaction_lqr_other.K_r;
+  const double K_r_torque = force ? d.interaction_lqr_other.K_r : d.interaction_lqr.K_r;
+  const double fraction_force =
+      force ? d.lqr.variable.per_mode_stable_fraction : d.lqr.variable_other.per_mode_stable_fraction;
+  const double fraction_torque =
+      force ? d.lqr.variable_other.per_mode_stable_fraction : d.lqr.variable.per_mode_stable_fraction;
+  md << "## 6. Reference conversion: why `" << ToString(d.scenario->impedance.reference) << "` is the default\n\n"
      << "Eq. (15) feeds the impedance torque τ_d into the force loop as r = F_d. Read literally (`torque`) a torque "
         "[N·m] is used as a force [N]; `force` uses F_d = τ_d/𝒥, so that the platform torque 𝒥F_s tracks τ_d. "
         "Only `force` makes the interaction metrics mean what eqs. (24)-(25) say (K_r ≈ K_v): in the interaction "
         "test with LQR-DMJLS (independent of our RR uncertainty) K_r = "
-     << Format(primary == hri::ReferenceConversion::kForce ? d.interaction_lqr.K_r : d.interaction_lqr_other.K_r, 5)
-     << " with force versus " << Format(primary == hri::ReferenceConversion::kForce ? d.interaction_lqr_other.K_r : d.interaction_lqr.K_r, 5)
-     << " with torque (paper " << Format(paper["interaction_test"]["K_r"].as<double>()) << " for K_v = "
-     << Format(paper["interaction_test"]["K_v"].as<double>()) << "). LQR-DMJLS variable-impedance per-mode stable fraction: force "
-     << Pct(primary == hri::ReferenceConversion::kForce ? d.lqr.variable.per_mode_stable_fraction : d.lqr.variable_other.per_mode_stable_fraction)
-     << ", torque "
-     << Pct(primary == hri::ReferenceConversion::kForce ? d.lqr.variable_other.per_mode_stable_fraction : d.lqr.variable.per_mode_stable_fraction)
-     << " (paper " << Pct(paper["robustness"]["stable_fraction"]["lqr_variable_impedance"].as<double>()) << ").\n\n";
+     << Format(K_r_force, 5) << " with force versus " << Format(K_r_torque, 5) << " with torque (paper "
+     << Format(paper.K_r.value) << " for K_v = " << Format(paper.interaction_K_v)
+     << "). LQR-DMJLS variable-impedance per-mode stable fraction: force " << Percent(fraction_force) << ", torque "
+     << Percent(fraction_torque) << " (paper " << Percent(paper.lqr_variable_fraction.value) << ").\n\n";
+}
 
+void UnknownAndFiles(Markdown& md, const hri::PublishedResults& paper, const std::vector<std::string>& figures) {
   md << "## 7. Not available in the paper's text\n\n";
-  for (const auto& u : paper["unknown_here"]) md << "- " << u.as<std::string>() << "\n";
+  for (const auto& u : paper.unknown_here) md << "- " << u << "\n";
   md << "\n## Files\n\n- `results.json`, `scenario.yaml`, `data/*.csv` (figure data, full precision)\n";
   if (figures.empty()) {
     md << "- figures skipped (--no-figures)\n";
   } else {
     for (const auto& f : figures) md << "- `" << f << "`\n";
   }
+}
+
+nlohmann::json StudiesJson(const ControllerStudies& s, const std::string& other) {
+  nlohmann::json r;
+  r["minimal"] = s.minimal.per_mode_stable_fraction;
+  r["variable"] = s.variable.per_mode_stable_fraction;
+  r["mss_minimal"] = s.minimal.mss_stable_fraction;
+  r["mss_variable"] = s.variable.mss_stable_fraction;
+  r["variable_" + other] = s.variable_other.per_mode_stable_fraction;
+  r["mss_variable_" + other] = s.variable_other.mss_stable_fraction;
+  r["worst_radius"] = {{"minimal", s.minimal.worst_per_mode_radius},
+                       {"variable", s.variable.worst_per_mode_radius},
+                       {"mss_minimal", s.minimal.worst_mss_radius},
+                       {"mss_variable", s.variable.worst_mss_radius}};
+  r["details"] = {{"minimal", StudyJson(s.minimal, false)},
+                  {"variable", StudyJson(s.variable, true)},
+                  {"variable_" + other, StudyJson(s.variable_other, true)}};
+  return r;
+}
+
+}  // namespace
+
+hri::ReferenceConversion OtherReference(hri::ReferenceConversion reference) {
+  return reference == hri::ReferenceConversion::kForce ? hri::ReferenceConversion::kTorque
+                                                       : hri::ReferenceConversion::kForce;
+}
+
+std::string ReproduceReportMarkdown(const ReproduceData& d, const hri::PublishedResults& paper,
+                                    const std::vector<std::string>& figures) {
+  Markdown md;
+  Header(md, d);
+  InputsSection(md, *d.scenario, paper);
+  GainsSection(md, d, paper);
+  RobustnessSection(md, d, paper);
+  InteractionSection(md, d, paper);
+  StructureSection(md, d);
+  ConversionSection(md, d, paper);
+  UnknownAndFiles(md, paper, figures);
   return md.str();
 }
 
 nlohmann::json ReproduceResultsJson(const ReproduceData& d) {
   const hri::Scenario& sc = *d.scenario;
   const hri::ReferenceConversion primary = sc.impedance.reference;
-  const std::string other =
-      ToString(primary == hri::ReferenceConversion::kForce ? hri::ReferenceConversion::kTorque
-                                                                  : hri::ReferenceConversion::kForce);
+  const std::string other = ToString(OtherReference(primary));
   nlohmann::json j;
   j["lqr"] = {{"gains", GainsJson(d.design.lqr.K)},
               {"horizon", sc.lqr.horizon},
@@ -334,25 +377,8 @@ nlohmann::json ReproduceResultsJson(const ReproduceData& d) {
              {"uncertainty_source", sc.rr.derived ? "derived" : "explicit"},
              {"uncertainty", unc},
              {"termination", ToString(d.design.rr.termination)}};
-  auto studies = [&](const ControllerStudies& s) {
-    nlohmann::json r;
-    r["minimal"] = s.minimal.per_mode_stable_fraction;
-    r["variable"] = s.variable.per_mode_stable_fraction;
-    r["mss_minimal"] = s.minimal.mss_stable_fraction;
-    r["mss_variable"] = s.variable.mss_stable_fraction;
-    r["variable_" + other] = s.variable_other.per_mode_stable_fraction;
-    r["mss_variable_" + other] = s.variable_other.mss_stable_fraction;
-    r["worst_radius"] = {{"minimal", s.minimal.worst_per_mode_radius},
-                         {"variable", s.variable.worst_per_mode_radius},
-                         {"mss_minimal", s.minimal.worst_mss_radius},
-                         {"mss_variable", s.variable.worst_mss_radius}};
-    r["details"] = {{"minimal", StudyJson(s.minimal, false)},
-                    {"variable", StudyJson(s.variable, true)},
-                    {"variable_" + other, StudyJson(s.variable_other, true)}};
-    return r;
-  };
-  j["robustness"] = {{"lqr", studies(d.lqr)},
-                     {"rr", studies(d.rr)},
+  j["robustness"] = {{"lqr", StudiesJson(d.lqr, other)},
+                     {"rr", StudiesJson(d.rr, other)},
                      {"reference", ToString(primary)},
                      {"criterion_of_fractions", "per_mode (paper eq. 19); mss_* = mean-square"},
                      {"tolerance", sc.robustness.tolerance},
@@ -368,7 +394,7 @@ nlohmann::json ReproduceResultsJson(const ReproduceData& d) {
                       {"lqr", {{ToString(primary), {{"K_r", d.interaction_lqr.K_r}, {"B_r", d.interaction_lqr.B_r}}},
                                {other, {{"K_r", d.interaction_lqr_other.K_r}, {"B_r", d.interaction_lqr_other.B_r}}}}}};
   nlohmann::json unc_modes = nlohmann::json::array();
-  for (const auto& u : d.uncontrollable)
+  for (const auto& u : d.nominal.uncontrollable)
     unc_modes.push_back({{"mode", u.mode + 1}, {"eigenvalue", u.eigenvalue.real()}, {"rank_margin", u.rank_margin}});
   j["uncontrollable_modes"] = unc_modes;
   j["seconds"] = d.seconds;

@@ -6,12 +6,13 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
-#include <yaml-cpp/yaml.h>
 
+#include "mjls/hri/design.h"
+#include "mjls/hri/diagnosis.h"
 #include "mjls/hri/interaction.h"
+#include "mjls/hri/published.h"
 #include "mjls/hri/robustness.h"
-#include "mjls/core/stability.h"
-#include "scenario_file.h"
+#include "mjls/hri/scenario.h"
 
 namespace mjls::apps {
 
@@ -27,21 +28,25 @@ struct ReproduceData {
   std::string scenario_name;
   int threads = 1;
   hri::ScenarioDesign design;
-  std::vector<core::UncontrollableMode> uncontrollable;  ///< of the nominal F_i, B_i
-  std::vector<std::vector<double>> nominal_radius;       ///< [lqr, rr][mode] r_σ(F_i + B_i K_i)
-  std::vector<double> nominal_mss_radius;                ///< [lqr, rr]
+  hri::NominalAnalysis nominal;  ///< PBH test and nominal closed-loop radii of both designs
+  hri::DiagnosisOptions diagnosis_options;
+  hri::DesignDiagnosis diagnosis;  ///< of `design` on `nominal`
   ControllerStudies lqr, rr;
   hri::InteractionResult interaction;        ///< scenario's reference conversion
   hri::InteractionResult interaction_other;  ///< the other conversion
   /// LQR-DMJLS in the same test, both conversions (the comparison of the
   /// conversions does not depend on the RR uncertainty, which is ours).
   hri::InteractionResult interaction_lqr, interaction_lqr_other;
+  hri::InteractionDiagnosis interaction_diagnosis;  ///< of `interaction`
   bool figures_written = false;
   double seconds = 0.0;
 };
 
-/// report.md: every number of reference/paper_results.yaml next to ours.
-std::string ReproduceReportMarkdown(const ReproduceData& data, const YAML::Node& paper,
+/// The conversion that is not `reference` (the report's second column).
+hri::ReferenceConversion OtherReference(hri::ReferenceConversion reference);
+
+/// report.md: every published number of `paper` next to ours.
+std::string ReproduceReportMarkdown(const ReproduceData& data, const hri::PublishedResults& paper,
                                     const std::vector<std::string>& figures);
 /// results.json (schema in README.md).
 nlohmann::json ReproduceResultsJson(const ReproduceData& data);

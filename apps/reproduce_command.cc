@@ -10,7 +10,6 @@
 // temporary directory; only then are the files written, each atomically.
 
 #include <chrono>
-#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -18,6 +17,8 @@
 #include <memory>
 #include <sstream>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include <unistd.h>
 
@@ -25,7 +26,8 @@
 
 #include "cli_support.h"
 #include "commands.h"
-#include "mjls/core/stability.h"
+#include "mjls/hri/diagnosis.h"
+#include "paper_results_file.h"
 #include "report.h"
 #include "report_reproduce.h"
 #include "scenario_file.h"
@@ -107,8 +109,8 @@ std::string PlantRadiiCsv(const hri::RobustnessResult& r) {
 // Dots mark grid points where every plant is stable, with the study's tolerance.
 std::string HeatmapScript(const std::string& csv, const std::string& png, const std::string& title,
                           double tolerance) {
+  const std::string tol = Format(tolerance, 17);
   std::ostringstream g;
-  g.precision(17);
   g << "set terminal pngcairo size 1200,480 font ',10'\n"
     << "set output '" << png << "'\n"
     << "set datafile separator ','\n"
@@ -118,9 +120,9 @@ std::string HeatmapScript(const std::string& csv, const std::string& png, const 
     << "set palette defined (0 'dark-green', 0.5 'yellow', 1 'red')\n"
     << "set key off\nset autoscale fix\n"
     << "set title 'per-mode max_i r_{/Symbol s}(A_i) (paper eq. 19); dots: stable for every plant'\n"
-    << "plot '" << csv << "' skip 1 using 1:2:3 with image, '' skip 1 using 1:(($3 <= 1 + " << tolerance << ") ? $2 : 1/0) with points pt 7 ps 0.4 lc 'black'\n"
+    << "plot '" << csv << "' skip 1 using 1:2:3 with image, '' skip 1 using 1:(($3 <= 1 + " << tol << ") ? $2 : 1/0) with points pt 7 ps 0.4 lc 'black'\n"
     << "set title 'mean-square r_{/Symbol s}(T); dots: stable for every plant'\n"
-    << "plot '" << csv << "' skip 1 using 1:2:4 with image, '' skip 1 using 1:(($4 < 1 - " << tolerance << ") ? $2 : 1/0) with points pt 7 ps 0.4 lc 'black'\n"
+    << "plot '" << csv << "' skip 1 using 1:2:4 with image, '' skip 1 using 1:(($4 < 1 - " << tol << ") ? $2 : 1/0) with points pt 7 ps 0.4 lc 'black'\n"
     << "unset multiplot\n";
   return g.str();
 }
@@ -175,18 +177,161 @@ std::string InteractionScript(const std::string& csv, const std::string& png, co
   return g.str();
 }
 
-void RunReproduce(const ReproduceArgs& args) {
+using Files = std::vector<std::pair<std::string, std::string>>;  // relative path, content
+
+// Every input is checked, and gnuplot located, before anything is computed.
+void CheckArgs(const ReproduceArgs& args) {
   if (args.threads < 0) throw BadInput("--threads: expected an integer >= 1 (or 0: hardware concurrency)");
   if (args.out.empty()) throw BadInput("--out: expected a directory");
   if (std::filesystem::exists(args.out) && !std::filesystem::is_directory(args.out))
     throw BadInput("--out: " + args.out + " exists and is not a directory");
-  const hri::Scenario sc = LoadScenario(args.scenario);
-  const YAML::Node paper = YAML::Load(PaperResultsText());
-  const bool figures = !args.no_figures;
+}
+
+void CheckGnuplot(bool figures) {
   if (figures && !GnuplotAvailable())
     throw BadInput(
         "gnuplot was not found on PATH (install gnuplot-nox), or pass --no-figures to write the report and data "
         "without figures; nothing was written");
+}
+
+// Both designs on the nominal plant, its structure, and what the RR gains show.
+void DesignStage(const hri::Scenario& sc, ReproduceData* data) {
+  data->design = DesignOrFail(sc, true);
+  data->nominal = hri::AnalyzeNominal(sc, data->design);
+  data->diagnosis = hri::DiagnoseDesign(data->design, data->nominal, sc.robustness.tolerance, data->diagnosis_options);
+}
+
+// The three studies of one controller: minimal impedance, the grid with the
+// scenario's reference conversion, and the grid with the other one.
+ControllerStudies StudyStage(const hri::Scenario& sc, const std::vector<Eigen::MatrixXd>& K, const std::string& name,
+                             int threads, const Progress& progress) {
+  const hri::ReferenceConversion primary = sc.impedance.reference;
+  const hri::ReferenceConversion other = OtherReference(primary);
+  const hri::RobustnessProblem problem = hri::StudyProblem(sc, K);
+  const hri::RobustnessOptions variable = hri::StudyOptions(sc, primary, threads);
+  ControllerStudies st;
+  progress(name + ": minimal impedance, " + std::to_string(variable.plants) + " plants");
+  st.minimal = hri::RunRobustnessStudy(problem, hri::RobustnessOptions::MinimalImpedance(variable));
+  progress(name + ": variable impedance (" + ToString(primary) + " reference), " + std::to_string(variable.plants) +
+           " plants x " + std::to_string(variable.grid_K * variable.grid_B) + " grid points");
+  st.variable = hri::RunRobustnessStudy(problem, variable);
+  hri::RobustnessOptions alt = variable;
+  alt.reference = other;
+  alt.keep_radii = false;
+  progress(name + ": variable impedance (" + ToString(other) + " reference)");
+  st.variable_other = hri::RunRobustnessStudy(problem, alt);
+  return st;
+}
+
+// The interaction test with the scenario's controller and with LQR-DMJLS, both conversions.
+void InteractionStage(const hri::Scenario& sc, ReproduceData* data) {
+  const auto& K = sc.simulation.controller == core::DesignMethod::kRobust ? data->design.rr.K : data->design.lqr.K;
+  const auto& lqr = data->design.lqr.K;
+  hri::InteractionOptions alt = sc.simulation.options;
+  alt.impedance.reference = OtherReference(sc.impedance.reference);
+  auto run = [&](const std::vector<Eigen::MatrixXd>& gains, const hri::InteractionOptions& options) {
+    return hri::SimulateInteraction(sc.robot, sc.human_modes, sc.transition, sc.sample_time, gains, options);
+  };
+  data->interaction = run(K, sc.simulation.options);
+  data->interaction_other = run(K, alt);
+  data->interaction_lqr = run(lqr, sc.simulation.options);
+  data->interaction_lqr_other = run(lqr, alt);
+  data->interaction_diagnosis = hri::DiagnoseInteraction(data->interaction, sc.sample_time);
+}
+
+// Data files (also the figures' inputs).
+Files DataFiles(const ReproduceData& data) {
+  const std::string other = ToString(OtherReference(data.scenario->impedance.reference));
+  return {
+      {"data/lqr_minimal_plants.csv", PlantRadiiCsv(data.lqr.minimal)},
+      {"data/rr_minimal_plants.csv", PlantRadiiCsv(data.rr.minimal)},
+      {"data/lqr_variable_grid.csv", StudyGridCsv(data.lqr.variable)},
+      {"data/rr_variable_grid.csv", StudyGridCsv(data.rr.variable)},
+      {"data/lqr_variable_" + other + "_grid.csv", StudyGridCsv(data.lqr.variable_other)},
+      {"data/rr_variable_" + other + "_grid.csv", StudyGridCsv(data.rr.variable_other)},
+      {"data/lqr_variable_histogram.csv", RadiusHistogramCsv(data.lqr.variable, 60)},
+      {"data/rr_variable_histogram.csv", RadiusHistogramCsv(data.rr.variable, 60)},
+      {"data/lqr_minimal_histogram.csv", RadiusHistogramCsv(data.lqr.minimal, 60)},
+      {"data/rr_minimal_histogram.csv", RadiusHistogramCsv(data.rr.minimal, 60)},
+      {"data/interaction.csv", InteractionCsv(data.interaction)},
+      {"data/interaction_lqr.csv", InteractionCsv(data.interaction_lqr)},
+  };
+}
+
+struct Plot {
+  std::string png, script;
+};
+
+// The figures: Figs. 3-5 of the paper, the other conversion and the radius histograms.
+std::vector<Plot> Plots(const hri::Scenario& sc) {
+  const std::string ref = ToString(sc.impedance.reference);
+  const std::string other = ToString(OtherReference(sc.impedance.reference));
+  const double tol = sc.robustness.tolerance;
+  const std::string impedance = "K_v = " + Format(sc.simulation.options.impedance.K_v) +
+                                ", B_v = " + Format(sc.simulation.options.impedance.B_v);
+  return {
+      {"fig3a_lqr_minimal.png", PlantScatterScript("lqr_minimal_plants.csv", "fig3a_lqr_minimal.png",
+                                                   "Fig. 3(a): LQR-DMJLS, minimal impedance (K_v = B_v = 0)")},
+      {"fig3b_lqr_variable.png",
+       HeatmapScript("lqr_variable_grid.csv", "fig3b_lqr_variable.png",
+                     "Fig. 3(b): LQR-DMJLS, variable impedance, worst over plants (" + ref + " reference)", tol)},
+      {"fig3b_lqr_variable_" + other + ".png",
+       HeatmapScript("lqr_variable_" + other + "_grid.csv", "fig3b_lqr_variable_" + other + ".png",
+                     "LQR-DMJLS, variable impedance, worst over plants (" + other + " reference)", tol)},
+      {"fig4a_rr_minimal.png", PlantScatterScript("rr_minimal_plants.csv", "fig4a_rr_minimal.png",
+                                                  "Fig. 4(a): RR-DMJLS, minimal impedance (K_v = B_v = 0)")},
+      {"fig4b_rr_variable.png",
+       HeatmapScript("rr_variable_grid.csv", "fig4b_rr_variable.png",
+                     "Fig. 4(b): RR-DMJLS, variable impedance, worst over plants (" + ref + " reference)", tol)},
+      {"radius_histograms.png", HistogramScript({{"lqr_minimal_histogram.csv", "LQR-DMJLS, minimal impedance"},
+                                                 {"lqr_variable_histogram.csv", "LQR-DMJLS, variable impedance"},
+                                                 {"rr_minimal_histogram.csv", "RR-DMJLS, minimal impedance"},
+                                                 {"rr_variable_histogram.csv", "RR-DMJLS, variable impedance"}},
+                                                "radius_histograms.png")},
+      {"fig5_interaction.png",
+       InteractionScript("interaction.csv", "fig5_interaction.png",
+                         "Fig. 5: interaction test, " + std::string(ToString(sc.simulation.controller)) + "-DMJLS, " +
+                             impedance)},
+      {"fig5_interaction_lqr.png", InteractionScript("interaction_lqr.csv", "fig5_interaction_lqr.png",
+                                                     "Interaction test with LQR-DMJLS (for comparison), " + impedance)},
+  };
+}
+
+// Runs gnuplot on the data files in a temporary directory; returns the PNGs
+// and appends the scripts to `files`.
+Files FigureStage(const hri::Scenario& sc, Files* files) {
+  TempDir tmp;
+  for (const auto& [path, content] : *files) WriteLocal(tmp.path() + "/" + path.substr(path.find('/') + 1), content);
+  Files pngs;
+  for (const auto& p : Plots(sc)) {
+    const std::string script = p.png.substr(0, p.png.size() - 4) + ".gp";
+    WriteLocal(tmp.path() + "/" + script, p.script);
+    RunGnuplot(tmp.path(), script);
+    pngs.emplace_back("figures/" + p.png, ReadFile(tmp.path() + "/" + p.png));
+    files->emplace_back("figures/" + script, p.script);
+  }
+  return pngs;
+}
+
+void PrintSummary(const ReproduceArgs& args, const ReproduceData& data, double seconds) {
+  auto fractions = [](const ControllerStudies& s) {
+    return "minimal " + Percent(s.minimal.per_mode_stable_fraction) + " / " + Percent(s.minimal.mss_stable_fraction) +
+           ", variable " + Percent(s.variable.per_mode_stable_fraction) + " / " +
+           Percent(s.variable.mss_stable_fraction);
+  };
+  std::cout << "mjls reproduce: wrote " << args.out << "/report.md, results.json, scenario.yaml"
+            << (args.no_figures ? " (figures skipped: --no-figures)" : ", figures/*.png") << " in "
+            << Format(seconds, 3) << " s\n";
+  std::cout << "  LQR-DMJLS stable (per-mode / MSS): " << fractions(data.lqr) << "\n";
+  std::cout << "  RR-DMJLS  stable (per-mode / MSS): " << fractions(data.rr) << "\n";
+  std::cout << "  interaction: K_r = " << Format(data.interaction.K_r, 5) << ", B_r = " << Format(data.interaction.B_r, 5)
+            << "\n";
+}
+
+void RunReproduce(const ReproduceArgs& args) {
+  CheckArgs(args);
+  const hri::Scenario sc = LoadScenario(args.scenario);
+  CheckGnuplot(!args.no_figures);
   const int threads = args.threads > 0 ? args.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   Progress progress(args.quiet);
 
@@ -194,158 +339,34 @@ void RunReproduce(const ReproduceArgs& args) {
   data.scenario = &sc;
   data.scenario_name = args.scenario.empty() ? "scenarios/srpar_paper.yaml (embedded default)" : args.scenario;
   data.threads = threads;
-
   progress("designing LQR-DMJLS and RR-DMJLS on the nominal plant (N = " + std::to_string(sc.lqr.horizon) + ")");
-  data.design = DesignOrFail(sc, true);
-  {
-    const core::JumpLinearSystem nominal = hri::NominalSystem(sc, false);
-    data.uncontrollable = core::FindUncontrollableModes(nominal);
-    for (const auto* K : {&data.design.lqr.K, &data.design.rr.K}) {
-      const auto A = core::ClosedLoop(nominal, *K);
-      data.nominal_radius.push_back(core::ModeSpectralRadii(A));
-      data.nominal_mss_radius.push_back(core::MeanSquareRadius(nominal.chain(), A));
-    }
-  }
-
-  const hri::ReferenceConversion primary = sc.impedance.reference;
-  const hri::ReferenceConversion other =
-      primary == hri::ReferenceConversion::kForce ? hri::ReferenceConversion::kTorque : hri::ReferenceConversion::kForce;
-  for (int c = 0; c < 2; ++c) {
-    const bool rr = c == 1;
-    const char* name = rr ? "RR-DMJLS" : "LQR-DMJLS";
-    hri::RobustnessProblem problem{sc.robot, sc.human_modes, sc.transition, sc.sample_time,
-                                    rr ? data.design.rr.K : data.design.lqr.K};
-    const hri::RobustnessOptions variable = hri::StudyOptions(sc, primary, threads);
-    ControllerStudies& st = rr ? data.rr : data.lqr;
-    progress(std::string(name) + ": minimal impedance, " + std::to_string(variable.plants) + " plants");
-    st.minimal = hri::RunRobustnessStudy(problem, hri::RobustnessOptions::MinimalImpedance(variable));
-    progress(std::string(name) + ": variable impedance (" + ToString(primary) + " reference), " +
-             std::to_string(variable.plants) + " plants x " + std::to_string(variable.grid_K * variable.grid_B) +
-             " grid points");
-    st.variable = hri::RunRobustnessStudy(problem, variable);
-    hri::RobustnessOptions alt = variable;
-    alt.reference = other;
-    alt.keep_radii = false;
-    progress(std::string(name) + ": variable impedance (" + ToString(other) + " reference)");
-    st.variable_other = hri::RunRobustnessStudy(problem, alt);
-  }
-
+  DesignStage(sc, &data);
+  data.lqr = StudyStage(sc, data.design.lqr.K, "LQR-DMJLS", threads, progress);
+  data.rr = StudyStage(sc, data.design.rr.K, "RR-DMJLS", threads, progress);
   progress("interaction test (Section 6.1)");
-  {
-    const auto& K = sc.simulation.controller == core::DesignMethod::kRobust ? data.design.rr.K : data.design.lqr.K;
-    data.interaction = hri::SimulateInteraction(sc.robot, sc.human_modes, sc.transition, sc.sample_time, K,
-                                                 sc.simulation.options);
-    hri::InteractionOptions alt = sc.simulation.options;
-    alt.impedance.reference = other;
-    data.interaction_other =
-        hri::SimulateInteraction(sc.robot, sc.human_modes, sc.transition, sc.sample_time, K, alt);
-    data.interaction_lqr = hri::SimulateInteraction(sc.robot, sc.human_modes, sc.transition, sc.sample_time,
-                                                     data.design.lqr.K, sc.simulation.options);
-    data.interaction_lqr_other =
-        hri::SimulateInteraction(sc.robot, sc.human_modes, sc.transition, sc.sample_time, data.design.lqr.K, alt);
-  }
+  InteractionStage(sc, &data);
 
-  // Data files (also the figures' inputs).
-  std::vector<std::pair<std::string, std::string>> files;  // relative path, content
-  files.emplace_back("data/lqr_minimal_plants.csv", PlantRadiiCsv(data.lqr.minimal));
-  files.emplace_back("data/rr_minimal_plants.csv", PlantRadiiCsv(data.rr.minimal));
-  files.emplace_back("data/lqr_variable_grid.csv", StudyGridCsv(data.lqr.variable));
-  files.emplace_back("data/rr_variable_grid.csv", StudyGridCsv(data.rr.variable));
-  const std::string other_name = ToString(other);
-  files.emplace_back("data/lqr_variable_" + other_name + "_grid.csv", StudyGridCsv(data.lqr.variable_other));
-  files.emplace_back("data/rr_variable_" + other_name + "_grid.csv", StudyGridCsv(data.rr.variable_other));
-  files.emplace_back("data/lqr_variable_histogram.csv", RadiusHistogramCsv(data.lqr.variable, 60));
-  files.emplace_back("data/rr_variable_histogram.csv", RadiusHistogramCsv(data.rr.variable, 60));
-  files.emplace_back("data/lqr_minimal_histogram.csv", RadiusHistogramCsv(data.lqr.minimal, 60));
-  files.emplace_back("data/rr_minimal_histogram.csv", RadiusHistogramCsv(data.rr.minimal, 60));
-  files.emplace_back("data/interaction.csv", InteractionCsv(data.interaction));
-  files.emplace_back("data/interaction_lqr.csv", InteractionCsv(data.interaction_lqr));
-
-  std::vector<std::pair<std::string, std::string>> pngs;  // relative path, bytes
-  if (figures) {
+  Files files = DataFiles(data);
+  Files pngs;
+  if (!args.no_figures) {
     progress("figures (gnuplot)");
-    TempDir tmp;
-    for (const auto& [path, content] : files) {
-      const std::string flat = path.substr(path.find('/') + 1);
-      WriteLocal(tmp.path() + "/" + flat, content);
-    }
-    const std::string ref = ToString(primary);
-    struct Plot {
-      std::string png, script;
-    };
-    const std::vector<Plot> plots = {
-        {"fig3a_lqr_minimal.png", PlantScatterScript("lqr_minimal_plants.csv", "fig3a_lqr_minimal.png",
-                                                     "Fig. 3(a): LQR-DMJLS, minimal impedance (K_v = B_v = 0)")},
-        {"fig3b_lqr_variable.png", HeatmapScript("lqr_variable_grid.csv", "fig3b_lqr_variable.png",
-                                                 "Fig. 3(b): LQR-DMJLS, variable impedance, worst over plants (" + ref + " reference)",
-                                                 sc.robustness.tolerance)},
-        {"fig3b_lqr_variable_" + other_name + ".png",
-         HeatmapScript("lqr_variable_" + other_name + "_grid.csv", "fig3b_lqr_variable_" + other_name + ".png",
-                       "LQR-DMJLS, variable impedance, worst over plants (" + other_name + " reference)",
-                       sc.robustness.tolerance)},
-        {"fig4a_rr_minimal.png", PlantScatterScript("rr_minimal_plants.csv", "fig4a_rr_minimal.png",
-                                                    "Fig. 4(a): RR-DMJLS, minimal impedance (K_v = B_v = 0)")},
-        {"fig4b_rr_variable.png", HeatmapScript("rr_variable_grid.csv", "fig4b_rr_variable.png",
-                                                "Fig. 4(b): RR-DMJLS, variable impedance, worst over plants (" + ref + " reference)",
-                                                 sc.robustness.tolerance)},
-        {"radius_histograms.png",
-         HistogramScript({{"lqr_minimal_histogram.csv", "LQR-DMJLS, minimal impedance"},
-                          {"lqr_variable_histogram.csv", "LQR-DMJLS, variable impedance"},
-                          {"rr_minimal_histogram.csv", "RR-DMJLS, minimal impedance"},
-                          {"rr_variable_histogram.csv", "RR-DMJLS, variable impedance"}},
-                         "radius_histograms.png")},
-        {"fig5_interaction.png",
-         InteractionScript("interaction.csv", "fig5_interaction.png",
-                           "Fig. 5: interaction test, " + std::string(ToString(sc.simulation.controller)) +
-                               "-DMJLS, K_v = " + Format(sc.simulation.options.impedance.K_v) +
-                               ", B_v = " + Format(sc.simulation.options.impedance.B_v))},
-        {"fig5_interaction_lqr.png",
-         InteractionScript("interaction_lqr.csv", "fig5_interaction_lqr.png",
-                           "Interaction test with LQR-DMJLS (for comparison), K_v = " +
-                               Format(sc.simulation.options.impedance.K_v) +
-                               ", B_v = " + Format(sc.simulation.options.impedance.B_v))},
-    };
-    for (const auto& p : plots) {
-      const std::string script = p.png.substr(0, p.png.size() - 4) + ".gp";
-      WriteLocal(tmp.path() + "/" + script, p.script);
-      RunGnuplot(tmp.path(), script);
-      pngs.emplace_back("figures/" + p.png, ReadFile(tmp.path() + "/" + p.png));
-      files.emplace_back("figures/" + script, p.script);
-    }
+    pngs = FigureStage(sc, &files);
     data.figures_written = true;
   }
-
   data.seconds = progress.Elapsed();
-  const std::string report = ReproduceReportMarkdown(data, paper, [&] {
-    std::vector<std::string> names;
-    for (const auto& p : pngs) names.push_back(p.first);
-    return names;
-  }());
-  const nlohmann::json results = ReproduceResultsJson(data);
+  std::vector<std::string> figure_names;
+  for (const auto& p : pngs) figure_names.push_back(p.first);
+  const std::string report = ReproduceReportMarkdown(data, PaperResults(), figure_names);
 
   progress("writing " + args.out + "/");
-  const std::string dir = args.out + "/";
-  for (const auto& [path, content] : files) WriteFileAtomically(dir + path, content);
-  for (const auto& [path, bytes] : pngs) WriteFileAtomically(dir + path, bytes);
-  WriteFileAtomically(dir + "scenario.yaml", EmitScenario(sc));
-  WriteFileAtomically(dir + "results.json", DumpJson(results));
-  WriteFileAtomically(dir + "report.md", report);
+  files.insert(files.end(), pngs.begin(), pngs.end());
+  files.emplace_back("scenario.yaml", EmitScenario(sc));
+  files.emplace_back("results.json", DumpJson(ReproduceResultsJson(data)));
+  files.emplace_back("report.md", report);
+  for (auto& file : files) file.first = args.out + "/" + file.first;
+  WriteFilesAtomically(files);
   progress("done");
-  if (!args.quiet) {
-    std::cout << "mjls reproduce: wrote " << args.out << "/report.md, results.json, scenario.yaml"
-              << (figures ? ", figures/*.png" : " (figures skipped: --no-figures)") << " in "
-              << Format(progress.Elapsed(), 3) << " s\n";
-    std::cout << "  LQR-DMJLS stable (per-mode / MSS): minimal " << Format(100 * data.lqr.minimal.per_mode_stable_fraction, 5)
-              << " % / " << Format(100 * data.lqr.minimal.mss_stable_fraction, 5) << " %, variable "
-              << Format(100 * data.lqr.variable.per_mode_stable_fraction, 5) << " % / "
-              << Format(100 * data.lqr.variable.mss_stable_fraction, 5) << " %\n";
-    std::cout << "  RR-DMJLS  stable (per-mode / MSS): minimal " << Format(100 * data.rr.minimal.per_mode_stable_fraction, 5)
-              << " % / " << Format(100 * data.rr.minimal.mss_stable_fraction, 5) << " %, variable "
-              << Format(100 * data.rr.variable.per_mode_stable_fraction, 5) << " % / "
-              << Format(100 * data.rr.variable.mss_stable_fraction, 5) << " %\n";
-    std::cout << "  interaction: K_r = " << Format(data.interaction.K_r, 5) << ", B_r = " << Format(data.interaction.B_r, 5)
-              << "\n";
-  }
+  if (!args.quiet) PrintSummary(args, data, progress.Elapsed());
 }
 
 }  // namespace

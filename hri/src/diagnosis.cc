@@ -108,6 +108,18 @@ long long CountMarginalMeanSquare(const RobustnessResult& result, const Diagnosi
   return marginal;
 }
 
+std::vector<double> PerModeStableFractionByB_v(const RobustnessResult& result) {
+  if (result.grid.size() != static_cast<std::size_t>(result.num_points()) || result.grid_K < 1)
+    throw std::invalid_argument("PerModeStableFractionByB_v: expected grid_K x grid_B grid points");
+  std::vector<double> fraction(result.grid_B, 0.0);
+  for (int iB = 0; iB < result.grid_B; ++iB) {
+    double sum = 0.0;
+    for (int iK = 0; iK < result.grid_K; ++iK) sum += result.grid[iK * result.grid_B + iB].per_mode_stable_fraction;
+    fraction[iB] = sum / result.grid_K;
+  }
+  return fraction;
+}
+
 bool FractionAgrees(double ours, double published, const DiagnosisOptions& options) {
   return std::abs(ours - published) <= options.fraction_agreement;
 }

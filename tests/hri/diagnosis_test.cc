@@ -167,6 +167,21 @@ TEST(CountMarginalMeanSquare, CountsTheClosedBandAroundOne) {
   EXPECT_EQ(CountMarginalMeanSquare(r), 0);
 }
 
+// point = iK · grid_B + iB: the average runs down the K_v index.
+TEST(PerModeStableFractionByB_v, AveragesOverK_vAtEachB_v) {
+  RobustnessResult r;
+  r.grid_K = 2;
+  r.grid_B = 3;
+  for (double f : {1.0, 0.5, 0.0, 0.5, 0.25, 0.0}) r.grid.push_back({0.0, 0.0, 0.0, 0.0, f, 0.0});
+  const std::vector<double> by_B = PerModeStableFractionByB_v(r);
+  ASSERT_EQ(by_B.size(), 3u);
+  EXPECT_DOUBLE_EQ(by_B[0], 0.75);
+  EXPECT_DOUBLE_EQ(by_B[1], 0.375);
+  EXPECT_DOUBLE_EQ(by_B[2], 0.0);
+  r.grid.pop_back();
+  EXPECT_THROW((void)PerModeStableFractionByB_v(r), std::invalid_argument);
+}
+
 TEST(FractionAgrees, HalfAPercentagePointBothWays) {
   EXPECT_TRUE(FractionAgrees(0.4916, 0.4916));
   EXPECT_TRUE(FractionAgrees(0.4965, 0.4916));

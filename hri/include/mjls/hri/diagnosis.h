@@ -3,7 +3,8 @@
 // Diagnoses of a scenario's designs and studies: the findings a reproduction
 // report explains (RR-DMJLS without integral action, gains that fail on the
 // nominal plant, mean-square radii at the structural z = 1 mode, a diverged
-// interaction run, a stable fraction that agrees with the published one).
+// interaction run, a stable fraction that agrees with the published one,
+// where on the K_v × B_v grid the loop is unstable).
 // Numbers and verdicts only, with their thresholds as documented options; the
 // wording is the command line's.
 
@@ -84,6 +85,11 @@ struct DesignDiagnosis {
 /// per-test radii (RobustnessOptions::keep_radii); 0 without them.
 [[nodiscard]] long long CountMarginalMeanSquare(const RobustnessResult& result,
                                                 const DiagnosisOptions& options = {});
+
+/// Per B_v of the grid (result.B_v_values), the per-mode stable fraction of the
+/// grid points averaged over K_v: where on the grid instability sits (the paper,
+/// Section 6: "instability occurs for big values of B_v"). grid_B entries.
+[[nodiscard]] std::vector<double> PerModeStableFractionByB_v(const RobustnessResult& result);
 
 /// |ours − published| ≤ options.fraction_agreement, for stable fractions in [0, 1].
 [[nodiscard]] bool FractionAgrees(double ours, double published, const DiagnosisOptions& options = {});
