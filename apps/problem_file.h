@@ -15,6 +15,8 @@
 
 namespace mjls::apps {
 
+/// A validated design problem: the system, its weights and terminal P_i(N),
+/// the recursion's options and (with `robust:`) the RR-DMJLS options.
 struct DesignProblem {
   core::JumpLinearSystem system;
   core::QuadraticWeights weights;

@@ -16,6 +16,7 @@
 
 namespace mjls::apps {
 
+/// The robustness studies of one controller (Section 6).
 struct ControllerStudies {
   hri::RobustnessResult minimal;         ///< K_v = B_v = 0
   hri::RobustnessResult variable;        ///< the grid, scenario's reference conversion
@@ -38,7 +39,6 @@ struct ReproduceData {
   /// conversions does not depend on the RR uncertainty, which is ours).
   hri::InteractionResult interaction_lqr, interaction_lqr_other;
   hri::InteractionDiagnosis interaction_diagnosis;  ///< of `interaction`
-  bool figures_written = false;
   double seconds = 0.0;
 };
 

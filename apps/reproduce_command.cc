@@ -351,7 +351,6 @@ void RunReproduce(const ReproduceArgs& args) {
   if (!args.no_figures) {
     progress("figures (gnuplot)");
     pngs = FigureStage(sc, &files);
-    data.figures_written = true;
   }
   data.seconds = progress.Elapsed();
   std::vector<std::string> figure_names;

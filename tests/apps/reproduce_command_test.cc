@@ -3,6 +3,9 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <tuple>
+#include <vector>
 
 #include <unistd.h>
 
@@ -10,6 +13,8 @@
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include "mjls/hri/diagnosis.h"
+#include "paper_results_file.h"
 #include "report.h"
 #include "scenario_file.h"
 #include "test_utils.h"
@@ -136,6 +141,60 @@ TEST(AnalyzeCommand, UnwritableOutputExitsTwoNamingThePathAndWritesNothing) {
   const test::CommandResult r = test::RunMjls("analyze --plants 2 --grid 2,2 --json /proc/nope/x.json");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("/proc/nope/x.json"), std::string::npos) << r.output;
+}
+
+// The last cell of the gain rows of one table of report.md ("### <title>").
+std::vector<std::string> GainVerdicts(const std::string& report, const std::string& title) {
+  std::istringstream in(report.substr(report.find("### " + title)));
+  std::vector<std::string> verdicts;
+  std::string line;
+  std::getline(in, line);  // the title
+  while (std::getline(in, line) && verdicts.size() < 8) {
+    if (line.rfind("| 1 |", 0) != 0 && line.rfind("| 2 |", 0) != 0) continue;
+    const std::string cells = line.substr(0, line.size() - 2);  // drop the closing " |"
+    verdicts.push_back(cells.substr(cells.rfind("| ") + 2));
+  }
+  return verdicts;
+}
+
+// report.md says what hri says: the within-rounding verdict of every gain of
+// Tables 3 and 5 (against the gains in results.json), and the RR finding.
+TEST(ReproduceCommand, ReportStatesTheLibraryVerdicts) {
+  const std::string dir = TempDir("verdicts");
+  const std::string path = Write(dir, "small.yaml", Small());
+  const std::string out = dir + "/out";
+  const test::CommandResult r = test::RunMjls("reproduce --quiet --no-figures --scenario '" + path + "' --out '" + out + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string report = Read(out + "/report.md");
+  const nlohmann::json j = nlohmann::json::parse(Read(out + "/results.json"));
+  const hri::PublishedResults& paper = PaperResults();
+  for (const auto& [title, key, published] :
+       {std::tuple{"LQR-DMJLS (Table 3)", "lqr", &paper.lqr_gains}, std::tuple{"RR-DMJLS (Table 5)", "rr", &paper.rr_gains}}) {
+    const std::vector<std::string> verdicts = GainVerdicts(report, title);
+    ASSERT_EQ(verdicts.size(), 8u) << title;
+    for (int i = 0; i < 2; ++i)
+      for (int c = 0; c < 4; ++c) {
+        const bool within = (*published)[i][c].WithinRounding(j[key]["gains"][i][c].get<double>());
+        EXPECT_EQ(verdicts[4 * i + c], within ? "yes" : "no") << title << " mode " << i + 1 << " gain " << c;
+      }
+  }
+  EXPECT_EQ(report.find("Largest relative difference"), std::string::npos);
+  const hri::Scenario sc = LoadScenario(path);
+  const hri::ScenarioDesign design = hri::DesignControllers(sc);
+  const hri::DesignDiagnosis d = hri::DiagnoseDesign(design, hri::AnalyzeNominal(sc, design), sc.robustness.tolerance);
+  EXPECT_EQ(report.find("have no integral action") != std::string::npos, d.rr_without_integral_action);
+  EXPECT_EQ(report.find("already fail on the nominal plant") != std::string::npos, d.rr_unstable_on_nominal);
+}
+
+// An --out that cannot be created: exit 2 naming it, after the computation, and nothing written.
+TEST(ReproduceCommand, UnwritableOutExitsTwoNamingThePath) {
+  const std::string dir = TempDir("unwritable_out");
+  const std::string path = Write(dir, "small.yaml", Small());
+  const test::CommandResult r =
+      test::RunMjls("reproduce --quiet --no-figures --scenario '" + path + "' --out /proc/nope/out");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("/proc/nope/out/"), std::string::npos) << r.output;
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
 }
 
 TEST(ReproduceCommand, SmallScenarioEndToEnd) {

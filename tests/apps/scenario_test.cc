@@ -38,8 +38,7 @@ TEST(ScenarioFile, EmbeddedDefaultHasThePaperInputs) {
   EXPECT_EQ(sc.simulation.options.impedance.K_v, 50.0);
   EXPECT_EQ(sc.simulation.controller, core::DesignMethod::kRobust);
   EXPECT_FALSE(PaperResultsText().empty());
-  EXPECT_EQ(YAML::Load(PaperResultsText())["robustness"]["stable_fraction"]["lqr_variable_impedance"].as<double>(),
-            0.4916);
+  EXPECT_EQ(PaperResults().lqr_variable_fraction.value, 0.4916);
 }
 
 TEST(ScenarioFile, EmitRoundTripsAtFullPrecision) {
