@@ -7,7 +7,9 @@
 //
 // Order of work: every input is validated and gnuplot is located before
 // anything is computed; all results and figures are produced in memory / a
-// temporary directory; only then are the files written, each atomically.
+// temporary directory; only then are the files written, all staged before any
+// is renamed into place (WriteFilesAtomically). Each stage below is one call
+// into mjls::hri; the findings the report explains come from hri/diagnosis.h.
 
 #include <chrono>
 #include <cstdlib>
