@@ -5,3 +5,4 @@ mjls_add_test(NAME hri_interaction_test SOURCES interaction_test.cc LIBS mjls::h
 mjls_add_test(NAME hri_uncertainty_bound_test SOURCES uncertainty_bound_test.cc LIBS mjls::hri)
 mjls_add_test(NAME hri_published_test SOURCES published_test.cc LIBS mjls::hri)
 mjls_add_test(NAME hri_performance_test SOURCES performance_test.cc LIBS mjls::hri)
+mjls_add_test(NAME hri_diagnosis_test SOURCES diagnosis_test.cc LIBS mjls::hri)
