@@ -7,6 +7,7 @@
 namespace mjls::core {
 
 std::string FormatNumber(double value, int significant_digits) {
+  if (std::isnan(value)) return "nan";  // whatever its sign bit
   char buffer[40];
   if (significant_digits > 0) {
     std::snprintf(buffer, sizeof buffer, "%.*g", significant_digits, value);
@@ -14,6 +15,11 @@ std::string FormatNumber(double value, int significant_digits) {
   }
   if (!std::isfinite(value)) {
     std::snprintf(buffer, sizeof buffer, "%g", value);
+    return buffer;
+  }
+  // Integers below a million print without an exponent (250, not 2.5e+02).
+  if (value == std::floor(value) && std::abs(value) < 1e6) {
+    std::snprintf(buffer, sizeof buffer, "%.0f", value);
     return buffer;
   }
   for (int digits = 1; digits <= 17; ++digits) {
