@@ -19,12 +19,13 @@ namespace {
 // is the disc's point nearest (a, b): r (a, b)/|(a, b)|.
 class Paraboloid : public SearchProblem {
  public:
-  Paraboloid(double a, double b, bool constrained, double r = 0.0) : a_(a), b_(b), constrained_(constrained), r_(r) {}
+  Paraboloid(double a, double b, bool constrained, double r = 0.0, std::vector<double> start = {0.1, 0.15})
+      : a_(a), b_(b), constrained_(constrained), r_(r), start_(std::move(start)) {}
   int num_parameters() const override { return 2; }
   int num_constraints() const override { return constrained_ ? 1 : 0; }
   bool maximize() const override { return true; }
   bool smooth() const override { return true; }
-  std::vector<double> StartUnit() const override { return {0.1, 0.15}; }
+  std::vector<double> StartUnit() const override { return start_; }
   std::vector<double> FromUnit(const std::vector<double>& u) const override {
     return {2.0 * std::clamp(u[0], 0.0, 1.0), 2.0 * std::clamp(u[1], 0.0, 1.0)};
   }
@@ -45,6 +46,7 @@ class Paraboloid : public SearchProblem {
   double a_, b_;
   bool constrained_;
   double r_;
+  std::vector<double> start_;
 };
 
 struct Case {
@@ -105,6 +107,21 @@ INSTANTIATE_TEST_SUITE_P(Tuning, EveryOptimizer,
                              if (ch == ':') ch = '_';
                            return name;
                          });
+
+// From outside the disc (x = (1.8, 1.8)): phase 1 finds a feasible point, phase 2 the optimum.
+TEST(Tune, InfeasibleStartFindsTheFeasibleOptimum) {
+  const Paraboloid problem(1.3, 0.6, true, 0.8, {0.9, 0.9});
+  for (const char* optimizer : {"nlopt:LN_BOBYQA", "nlopt:LN_NELDERMEAD", "nlopt:LN_SBPLX", "nlopt:LN_COBYLA"}) {
+    TuneOptions o;
+    o.optimizer = optimizer;
+    o.max_evals = 300;
+    const TuneResult r = Tune(problem, o);
+    EXPECT_FALSE(r.initial.feasible);
+    ASSERT_TRUE(r.found_feasible) << optimizer;
+    const double norm = std::hypot(1.3, 0.6);
+    EXPECT_NEAR(r.best.value, -(norm - 0.8) * (norm - 0.8), 1e-2) << optimizer;
+  }
+}
 
 TEST(Tune, ResumeEndsWhereAnUninterruptedRunEnds) {
   const Paraboloid problem(1.3, 0.6, true, 0.8);

@@ -38,12 +38,14 @@ struct Context {
   Run* run = nullptr;
   nlopt_opt opt = nullptr;
   bool penalized = true;
+  bool feasibility = false;  // phase 1: minimize the violation until a feasible point appears
   int limit = 0;  // this optimizer run stops when the run has made this many evaluations
   std::exception_ptr error;  // callbacks never throw into NLopt
 };
 
 bool Halt(Context* c) {
-  if (c->error || c->run->ShouldStop() || c->run->evaluations() >= c->limit) {
+  if (c->error || c->run->ShouldStop() || c->run->evaluations() >= c->limit ||
+      (c->feasibility && c->run->best() != nullptr)) {
     nlopt_force_stop(c->opt);
     return true;
   }
@@ -54,7 +56,8 @@ double Objective(unsigned n, const double* u, double* /*grad: derivative-free*/,
   auto* c = static_cast<Context*>(data);
   if (Halt(c)) return kStoppedScore;
   try {
-    return c->run->Score(c->run->At(std::vector<double>(u, u + n)), c->penalized);
+    const Evaluation& e = c->run->At(std::vector<double>(u, u + n));
+    return c->feasibility ? e.violation : c->run->Score(e, c->penalized);
   } catch (...) {
     c->error = std::current_exception();
     nlopt_force_stop(c->opt);
@@ -102,20 +105,22 @@ std::string Describe(nlopt_result r) {
 // algorithms without constraints run inside NLopt's augmented Lagrangian
 // (AUGLAG): a smooth treatment of the floor that keeps BOBYQA's quadratic
 // models valid near it. The global ones see the exact penalty of Run::Score.
-std::string RunOnce(const Algorithm& a, std::vector<double> u0, int budget, Run* run, int num_constraints) {
+std::string RunOnce(const Algorithm& a, std::vector<double> u0, int budget, Run* run, int num_constraints,
+                    bool feasibility = false) {
   const unsigned n = static_cast<unsigned>(u0.size());
-  const bool auglag = !a.global && !a.constraints && num_constraints > 0;
+  const bool auglag = !feasibility && !a.global && !a.constraints && num_constraints > 0;
   Handle opt = Make(auglag ? NLOPT_AUGLAG : a.id, n);
   Handle local = Make(a.id == NLOPT_G_MLSL_LDS ? NLOPT_LN_BOBYQA : a.id, n);
   Context c;
   c.run = run;
   c.opt = opt.get();
   c.penalized = !a.constraints && !auglag;
+  c.feasibility = feasibility;
   c.limit = run->evaluations() + budget;
   nlopt_set_lower_bounds1(opt.get(), 0.0);
   nlopt_set_upper_bounds1(opt.get(), 1.0);
   nlopt_set_min_objective(opt.get(), Objective, &c);
-  if (a.constraints || auglag) {
+  if (!feasibility && (a.constraints || auglag)) {
     const std::vector<double> tol(static_cast<std::size_t>(num_constraints), 0.0);
     nlopt_add_inequality_mconstraint(opt.get(), static_cast<unsigned>(num_constraints), Constraints, &c, tol.data());
   }
@@ -130,6 +135,7 @@ std::string RunOnce(const Algorithm& a, std::vector<double> u0, int budget, Run*
   double f = 0.0;
   const nlopt_result r = nlopt_optimize(opt.get(), u0.data(), &f);
   if (c.error) std::rethrow_exception(c.error);
+  if (r == NLOPT_FORCED_STOP && feasibility && run->best() != nullptr) return "feasible";
   if (r == NLOPT_FORCED_STOP && !run->ShouldStop()) return "max_evals";  // this start's share
   return Describe(r);
 }
@@ -156,7 +162,14 @@ std::string RunNlopt(const std::string& name, const std::vector<double>& start_u
     if (k > 0)
       for (double& v : u0) v = uniform(random);
     const int share = std::max(1, run->remaining() / (options.starts - k));
-    termination = RunOnce(*a, u0, share, run, num_constraints);
+    const int limit = run->evaluations() + share;
+    // An infeasible start: first minimize the violation (phase 1), then
+    // optimize from the first feasible point found (phase 2).
+    if (run->best() == nullptr && run->At(u0).violation > 0.0) {
+      if (RunOnce(*a, u0, share, run, num_constraints, true) != "feasible") continue;
+      u0 = run->UnitOf(*run->best());
+    }
+    termination = RunOnce(*a, u0, std::max(1, limit - run->evaluations()), run, num_constraints);
   }
   // Budget left after convergence: restart from the best point with a fresh
   // initial step (a new trust region / simplex) while that improves it.
