@@ -20,6 +20,7 @@ namespace {
 
 constexpr double kInitialStep = 0.1;  // of the unit box: ~1/10 of each range
 constexpr double kLocalXtol = 1e-5;   // unit-box step that counts as converged
+constexpr int kSubproblemEvals = 6;   // × (d + 1): one augmented-Lagrangian subproblem
 
 struct Algorithm {
   const char* name;
@@ -128,6 +129,9 @@ std::string RunOnce(const Algorithm& a, std::vector<double> u0, int budget, Run*
   nlopt_set_initial_step1(opt.get(), kInitialStep);
   if (auglag || a.id == NLOPT_G_MLSL_LDS) {
     nlopt_set_xtol_abs1(local.get(), kLocalXtol);
+    // Short subproblems, so that the augmented Lagrangian updates its
+    // multipliers and penalty within a budget of a few hundred evaluations.
+    if (auglag) nlopt_set_maxeval(local.get(), kSubproblemEvals * static_cast<int>(n + 1));
     nlopt_set_initial_step1(local.get(), kInitialStep);
     nlopt_set_local_optimizer(opt.get(), local.get());
   }
