@@ -16,6 +16,7 @@
 #include "cli_support.h"
 #include "commands.h"
 #include "scenario_file.h"
+#include "mjls/hri/srpar.h"
 #include "mjls/identification/identify.h"
 #include "mjls/identification/log.h"
 #include "mjls/identification/synthetic.h"
@@ -41,27 +42,28 @@ ScenarioNode LoadScenarioNode(const std::string& path) {
   }
 }
 
-// Only robot.{J_plat, C_plat, jacobian} are needed; other keys are tolerated.
-id::RobotConstants ReadRobot(const ScenarioNode& scenario) {
+// Only the load side robot.{J_plat, C_plat, jacobian} is needed (and validated
+// by identification); other keys are tolerated, the other fields stay 0.
+// (scenario_file.h's ParseRobot wants all ten keys, which a log-only scenario
+// such as scenarios/identification_example.yaml need not have.)
+hri::RobotParameters ReadRobot(const ScenarioNode& scenario) {
   const YAML::Node robot = Require(scenario.root, "", "robot");
-  id::RobotConstants r;
+  hri::RobotParameters r;
   r.J_plat = ReadDouble(Require(robot, "robot", "J_plat"), "robot.J_plat");
   r.C_plat = ReadDouble(Require(robot, "robot", "C_plat"), "robot.C_plat");
   r.jacobian = ReadDouble(Require(robot, "robot", "jacobian"), "robot.jacobian");
-  std::string why;
-  if (!r.IsValid(&why)) throw BadInput(scenario.name + ": " + why);
   return r;
 }
 
-std::vector<id::HumanParameters> ReadHumanModes(const ScenarioNode& scenario) {
+std::vector<hri::HumanParameters> ReadHumanModes(const ScenarioNode& scenario) {
   const YAML::Node modes = Require(scenario.root, "", "human_modes");
   if (!modes.IsSequence() || modes.size() == 0) {
     throw BadInput(scenario.name + ": human_modes: expected a non-empty list of {J_h, C_h, K_h}");
   }
-  std::vector<id::HumanParameters> out;
+  std::vector<hri::HumanParameters> out;
   for (std::size_t i = 0; i < modes.size(); ++i) {
     const std::string where = "human_modes[" + std::to_string(i) + "]";
-    id::HumanParameters h;
+    hri::HumanParameters h;
     h.J_h = ReadDouble(Require(modes[i], where, "J_h"), where + ".J_h");
     h.C_h = ReadDouble(Require(modes[i], where, "C_h"), where + ".C_h");
     h.K_h = ReadDouble(Require(modes[i], where, "K_h"), where + ".K_h");
@@ -182,7 +184,7 @@ void RunIdentify(const IdentifyArgs& args) {
   options.substeps = args.substeps;
   options.num_threads = args.threads;
   const ScenarioNode scenario = LoadScenarioNode(args.scenario);
-  const id::RobotConstants robot = ReadRobot(scenario);
+  const hri::RobotParameters robot = ReadRobot(scenario);
   options.num_modes = args.modes;
   if (options.num_modes == 0 && scenario.root["human_modes"] &&
       scenario.root["human_modes"].IsSequence()) {
@@ -221,8 +223,8 @@ struct SimulateArgs {
 
 void RunSimulate(SimulateArgs args) {
   const ScenarioNode scenario = LoadScenarioNode(args.scenario);
-  const id::RobotConstants robot = ReadRobot(scenario);
-  const std::vector<id::HumanParameters> human = ReadHumanModes(scenario);
+  const hri::RobotParameters robot = ReadRobot(scenario);
+  const std::vector<hri::HumanParameters> human = ReadHumanModes(scenario);
   const Eigen::MatrixXd transition =
       ReadMatrix(Require(scenario.root, "", "transition"), "transition");
   if (args.sample_rate > 0) {
@@ -239,7 +241,7 @@ void RunSimulate(SimulateArgs args) {
   id::ExperimentLog log = id::SimulateLog(robot, human, transition, args.o);
   const std::string text = id::FormatLogCsv(log);
   WriteFileAtomically(args.log, text);
-  int switches = 0, modes_seen = 0;
+  int switches = 0;
   std::vector<int> count(human.size() + 1, 0);
   for (std::size_t k = 0; k < log.size(); ++k) {
     ++count[log.mode[k]];
@@ -248,11 +250,9 @@ void RunSimulate(SimulateArgs args) {
   std::cout << "wrote " << args.log << ": " << log.size() << " samples at " << args.o.sample_rate
             << " Hz, " << switches << " mode switch(es), " << args.o.gaps << " gap(s);";
   for (std::size_t m = 1; m < count.size(); ++m) {
-    if (count[m] > 0) ++modes_seen;
     std::cout << " mode " << m << ": " << count[m] << " samples" << (m + 1 < count.size() ? "," : "");
   }
   std::cout << " (scenario " << scenario.name << ")\n";
-  (void)modes_seen;
 }
 
 }  // namespace

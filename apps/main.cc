@@ -5,11 +5,18 @@
 #include <stdexcept>
 
 #include <CLI/CLI.hpp>
+#include <glog/logging.h>
 
 #include "cli_support.h"
 #include "commands.h"
 
 int main(int argc, char** argv) {
+  // Ceres (identify, calibrate) logs through glog; its outcomes are reported in
+  // the results the commands print, so glog stays quiet: FATAL only, which
+  // aborts anyway. Set once, before any fit (the libraries leave glog alone).
+  // No google::InitGoogleLogging: it would write log files.
+  FLAGS_minloglevel = google::GLOG_FATAL;
+
   CLI::App app{"mjls: Markov jump linear systems for human-robot interaction"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "mjls 0.1.0");

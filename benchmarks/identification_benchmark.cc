@@ -4,9 +4,11 @@
 // Also the log reader and the simulator, for scale.
 
 #include <sstream>
+#include <vector>
 
 #include <benchmark/benchmark.h>
 
+#include "mjls/hri/srpar.h"
 #include "mjls/identification/identify.h"
 #include "mjls/identification/log.h"
 #include "mjls/identification/synthetic.h"
@@ -15,8 +17,17 @@ namespace {
 
 using namespace mjls::identification;
 
-const RobotConstants kRobot{0.05, 0.5, 0.1};
-const std::vector<HumanParameters> kHuman = {{0.08, 5.0, 200.0}, {0.02, 0.5, 20.0}};
+// The load side of scenarios/identification_example.yaml (all identification uses).
+mjls::hri::RobotParameters LoadSide() {
+  mjls::hri::RobotParameters robot;
+  robot.J_plat = 0.05;
+  robot.C_plat = 0.5;
+  robot.jacobian = 0.1;
+  return robot;
+}
+
+const mjls::hri::RobotParameters kRobot = LoadSide();
+const std::vector<mjls::hri::HumanParameters> kHuman = {{0.08, 5.0, 200.0}, {0.02, 0.5, 20.0}};
 
 ExperimentLog MakeLog(double seconds) {
   Eigen::MatrixXd P(2, 2);

@@ -3,6 +3,13 @@ find_package(Ceres REQUIRED CONFIG)
 add_library(mjls_identification
   src/log.cc
   src/identify.cc
+  src/segment_data.cc
+  src/spike_repair.cc
+  src/equation_error.cc
+  src/output_error.cc
+  src/noise_estimation.cc
+  src/hac_covariance.cc
+  src/diagnostics.cc
   src/synthetic.cc
   src/calibration.cc
 )

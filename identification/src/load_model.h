@@ -5,10 +5,34 @@
 //   u = 𝒥 F_s − τ_h.
 // State (φ, ω). Templated on the scalar so that Ceres Jets flow through it.
 
+#include <cmath>
 #include <cstddef>
+#include <stdexcept>
 #include <vector>
 
+#include "mjls/core/format.h"
+#include "mjls/hri/srpar.h"
+
 namespace mjls::identification::internal {
+
+/// The load side of the robot, the only part identification uses: throws
+/// std::invalid_argument naming the scenario key unless J_plat > 0, C_plat ≥ 0
+/// and jacobian ≠ 0, all finite.
+inline void ValidateLoadSide(const hri::RobotParameters& robot) {
+  auto fail = [](const char* key, const char* expected, double value) {
+    throw std::invalid_argument(std::string(key) + ": expected " + expected + ", got " +
+                                core::FormatNumber(value, 4));
+  };
+  if (!(std::isfinite(robot.J_plat) && robot.J_plat > 0)) {
+    fail("robot.J_plat", "a positive number", robot.J_plat);
+  }
+  if (!(std::isfinite(robot.C_plat) && robot.C_plat >= 0)) {
+    fail("robot.C_plat", "a non-negative number", robot.C_plat);
+  }
+  if (!(std::isfinite(robot.jacobian) && robot.jacobian != 0)) {
+    fail("robot.jacobian", "a non-zero number", robot.jacobian);
+  }
+}
 
 /// The input over one sample interval [t_k, t_k + h] as a cubic Hermite
 /// polynomial in s = (t − t_k)/h from the end values (ua, ub) and end slopes

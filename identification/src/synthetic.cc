@@ -6,10 +6,10 @@
 
 #include <cmath>
 #include <random>
-#include <sstream>
 #include <stdexcept>
 
 #include "load_model.h"
+#include "mjls/core/format.h"
 
 namespace mjls::identification {
 namespace {
@@ -39,11 +39,7 @@ class Multisine {
   double amplitude_ = 0.0;
 };
 
-std::string Num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
+std::string Num(double v) { return core::FormatNumber(v, 6); }
 
 }  // namespace
 
@@ -74,10 +70,11 @@ bool SyntheticLogOptions::IsValid(std::string* why) const {
   return true;
 }
 
-ExperimentLog SimulateLog(const RobotConstants& robot, const std::vector<HumanParameters>& human,
+ExperimentLog SimulateLog(const hri::RobotParameters& robot,
+                          const std::vector<hri::HumanParameters>& human,
                           const Eigen::MatrixXd& transition, const SyntheticLogOptions& options) {
+  internal::ValidateLoadSide(robot);
   std::string why;
-  if (!robot.IsValid(&why)) throw std::invalid_argument(why);
   if (!options.IsValid(&why)) throw std::invalid_argument("simulate: " + why);
   const int s = static_cast<int>(human.size());
   if (s < 1) throw std::invalid_argument("human_modes: expected at least one mode");
@@ -183,7 +180,7 @@ ExperimentLog SimulateLog(const RobotConstants& robot, const std::vector<HumanPa
     if (options.log_tau_h) log.tau_h.push_back(tau);
     log.line.push_back(static_cast<int>(k + 2));
     // The true dynamics over [t, t + dt] with the exact (continuous) inputs: RK4
-    // sub-steps sample them densely, unlike the fit, which interpolates linearly.
+    // sub-steps sample them densely, unlike the fit, which interpolates the samples.
     const auto& h = human[mode - 1];
     const double J = robot.J_plat + h.J_h, C = robot.C_plat + h.C_h, K = h.K_h;
     const int m = options.simulation_substeps;

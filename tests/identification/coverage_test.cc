@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "identification_fixtures.h"
+
 #include "mjls/identification/identify.h"
 #include "mjls/identification/synthetic.h"
 
@@ -18,10 +20,10 @@ struct Coverage {
   double worst = 0.0;  // largest relative error
 };
 
-void Score(const IdentificationResult& r, const std::vector<HumanParameters>& truth, Coverage* c,
+void Score(const IdentificationResult& r, const std::vector<hri::HumanParameters>& truth, Coverage* c,
            const char* label = nullptr) {
   for (const ModeEstimate& m : r.modes) {
-    const HumanParameters& t = truth[m.mode - 1];
+    const hri::HumanParameters& t = truth[m.mode - 1];
     const double tv[3] = {t.J_h, t.C_h, t.K_h};
     const double ev[3] = {m.estimate.J_h, m.estimate.C_h, m.estimate.K_h};
     const char* names[3] = {"J_h", "C_h", "K_h"};
@@ -40,10 +42,9 @@ void Score(const IdentificationResult& r, const std::vector<HumanParameters>& tr
 }
 
 TEST(IdentificationCoverage, NinetyFivePercentIntervalsContainTheTruthAboutNinetyFivePercentOfTheTime) {
-  const RobotConstants robot{0.05, 0.5, 0.1};
-  const std::vector<HumanParameters> human = {{0.08, 5.0, 200.0}, {0.02, 0.5, 20.0}};
-  Eigen::MatrixXd P(2, 2);
-  P << 0.6, 0.4, 0.4, 0.6;
+  const hri::RobotParameters& robot = kRobot;
+  const std::vector<hri::HumanParameters>& human = kHuman;
+  const Eigen::MatrixXd P = Chain();
   constexpr int kSeeds = 40;
   Coverage hac, white;
   for (int s = 0; s < kSeeds; ++s) {
@@ -73,8 +74,8 @@ TEST(IdentificationCoverage, NinetyFivePercentIntervalsContainTheTruthAboutNinet
 
 TEST(IdentificationHeldOut, AcceptanceLogsWithOtherParameters) {
   // Parameters used nowhere else: a lighter platform and a three-mode person.
-  const RobotConstants robot{0.035, 0.3, 0.08};
-  const std::vector<HumanParameters> human = {
+  const hri::RobotParameters robot = LoadSideRobot(0.035, 0.3, 0.08);
+  const std::vector<hri::HumanParameters> human = {
       {0.06, 3.5, 150.0}, {0.03, 1.2, 45.0}, {0.012, 0.3, 12.0}};
   Eigen::MatrixXd P(3, 3);
   P << 0.5, 0.3, 0.2, 0.3, 0.4, 0.3, 0.25, 0.25, 0.5;

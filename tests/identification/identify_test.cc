@@ -21,11 +21,11 @@ constexpr double kNoisyTol = 0.03;   // relative, noisy log with outliers ("a fe
 
 double RelativeError(double estimate, double truth) { return std::abs(estimate / truth - 1.0); }
 
-void ExpectRecovered(const IdentificationResult& result, const std::vector<HumanParameters>& truth,
+void ExpectRecovered(const IdentificationResult& result, const std::vector<hri::HumanParameters>& truth,
                      double tol) {
   ASSERT_EQ(result.modes.size(), truth.size());
   for (const ModeEstimate& m : result.modes) {
-    const HumanParameters& t = truth[m.mode - 1];
+    const hri::HumanParameters& t = truth[m.mode - 1];
     EXPECT_LT(RelativeError(m.estimate.J_h, t.J_h), tol) << "mode " << m.mode << " J_h " << m.estimate.J_h;
     EXPECT_LT(RelativeError(m.estimate.C_h, t.C_h), tol) << "mode " << m.mode << " C_h " << m.estimate.C_h;
     EXPECT_LT(RelativeError(m.estimate.K_h, t.K_h), tol) << "mode " << m.mode << " K_h " << m.estimate.K_h;
@@ -123,9 +123,9 @@ TEST(Identify, RobustLossResistsEncoderGlitches) {
   ExpectRecovered(cauchy_fit, kHuman, kNoisyTol);
   double worst_plain = 0.0, worst_huber = 0.0;
   for (int m = 0; m < 2; ++m) {
-    const HumanParameters& t = kHuman[m];
-    const HumanParameters& p = plain.modes[m].estimate;
-    const HumanParameters& h = huber.modes[m].estimate;
+    const hri::HumanParameters& t = kHuman[m];
+    const hri::HumanParameters& p = plain.modes[m].estimate;
+    const hri::HumanParameters& h = huber.modes[m].estimate;
     worst_plain = std::max({worst_plain, RelativeError(p.J_h, t.J_h), RelativeError(p.C_h, t.C_h),
                             RelativeError(p.K_h, t.K_h)});
     worst_huber = std::max({worst_huber, RelativeError(h.J_h, t.J_h), RelativeError(h.C_h, t.C_h),
@@ -240,9 +240,9 @@ TEST(ValidateLogs, RefusesLabelsOutsideTheModesAndModesWithTooLittleData) {
 
 TEST(Identify, RefusesInvalidRobotAndOptions) {
   const ExperimentLog log = SimulateLog(kRobot, kHuman, Chain(), SyntheticLogOptions{});
-  EXPECT_THROW((void)Identify({log}, RobotConstants{0.0, 0.5, 0.1}), std::invalid_argument);
-  EXPECT_THROW((void)Identify({log}, RobotConstants{0.05, -1.0, 0.1}), std::invalid_argument);
-  EXPECT_THROW((void)Identify({log}, RobotConstants{0.05, 0.5, 0.0}), std::invalid_argument);
+  EXPECT_THROW((void)Identify({log}, LoadSideRobot(0.0, 0.5, 0.1)), std::invalid_argument);
+  EXPECT_THROW((void)Identify({log}, LoadSideRobot(0.05, -1.0, 0.1)), std::invalid_argument);
+  EXPECT_THROW((void)Identify({log}, LoadSideRobot(0.05, 0.5, 0.0)), std::invalid_argument);
   IdentificationOptions bad;
   bad.gap_factor = 1.0;
   EXPECT_THROW((void)Identify({log}, kRobot, bad), std::invalid_argument);

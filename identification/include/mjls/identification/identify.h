@@ -3,31 +3,18 @@
 // Identification of the human ankle impedance (J_h, C_h, K_h) per mode from
 // logs of the load side of the platform, in mode θ:
 //   (J_plat + J_h,θ) φ̈_l + (C_plat + C_h,θ) φ̇_l + K_h,θ φ_l = 𝒥 F_s − τ_h.
-// An equation-error least-squares fit starts a Ceres output-error fit; the
+// Only the load side of hri::RobotParameters (J_plat, C_plat, jacobian) is used.
+// An equation-error least-squares fit starts an output-error fit; the
 // covariance of the latter gives standard errors and 95% intervals.
 
 #include <array>
 #include <string>
 #include <vector>
 
+#include "mjls/hri/srpar.h"
 #include "mjls/identification/log.h"
 
 namespace mjls::identification {
-
-/// Known robot constants of the load side (scenario `robot:` section).
-struct RobotConstants {
-  double J_plat = 0.0;    ///< platform inertia, kg·m², > 0
-  double C_plat = 0.0;    ///< platform damping, N·m·s/rad, ≥ 0
-  double jacobian = 0.0;  ///< 𝒥, m (torque per unit spring force), ≠ 0
-  bool IsValid(std::string* why) const;
-};
-
-/// One mode's human parameters, all > 0.
-struct HumanParameters {
-  double J_h = 0.0;  ///< kg·m²
-  double C_h = 0.0;  ///< N·m·s/rad
-  double K_h = 0.0;  ///< N·m/rad
-};
 
 /// Robust loss on the whitened output residuals.
 enum class RobustLoss { kNone, kHuber, kCauchy };
@@ -82,14 +69,19 @@ struct IdentificationOptions {
   /// Longest autocorrelation lag (s) considered for the HAC bandwidth.
   double max_hac_lag_seconds = 1.0;
   int num_threads = 1;
+  /// Let Ceres compare the output-error Jacobian with finite differences at
+  /// every evaluation (slow; a debugging aid). A mismatch ends the solve: the
+  /// mode is then reported not converged, with Ceres' message.
+  bool check_gradients = false;
+  /// On failure *why (if not null) names the field and what was expected.
   bool IsValid(std::string* why) const;
 };
 
 /// The fit of one mode.
 struct ModeEstimate {
   int mode = 0;                        ///< 1-based label
-  HumanParameters estimate;            ///< output-error estimate
-  HumanParameters initial;             ///< equation-error start
+  hri::HumanParameters estimate;       ///< output-error estimate, all > 0
+  hri::HumanParameters initial;        ///< equation-error start (may be ≤ 0)
   std::array<double, 3> std_error{};   ///< (J_h, C_h, K_h); NaN when not available
   std::array<std::array<double, 2>, 3> ci95{};  ///< [lo, hi], from the log-parameter interval
   std::array<std::array<double, 3>, 3> covariance{};  ///< of (J_h, C_h, K_h), delta method
@@ -116,20 +108,23 @@ struct IdentificationResult {
 /// and returns s. Throws std::invalid_argument naming the file, line and column.
 int ValidateLogs(const std::vector<ExperimentLog>& logs, const IdentificationOptions& options);
 
-/// Fits every mode. Throws std::invalid_argument for invalid robot constants,
-/// options or logs (see ValidateLogs); numerical trouble is reported in the
-/// result's warnings and per-mode fields, never thrown.
+/// Fits every mode. Throws std::invalid_argument("robot.J_plat: ...") unless
+/// robot.J_plat > 0, robot.C_plat ≥ 0 and robot.jacobian ≠ 0 (all finite; the
+/// other fields of `robot` are not used), and for invalid options or logs (see
+/// ValidateLogs). Numerical trouble is reported in the result's warnings and
+/// per-mode fields, never thrown.
 [[nodiscard]] IdentificationResult Identify(const std::vector<ExperimentLog>& logs,
-                                            const RobotConstants& robot,
+                                            const hri::RobotParameters& robot,
                                             const IdentificationOptions& options = {});
 
 /// Simulates φ_l, ω_l over a segment from (φ0, ω0) exactly as the output-error
 /// fit does (spike repair, options.interpolation of 𝒥 F_s − τ_h, RK4 with
 /// options.substeps sub-steps per sample interval). Returns φ and ω at the
-/// segment's samples.
-void SimulateSegment(const ExperimentLog& log, const Segment& segment, const RobotConstants& robot,
-                     const HumanParameters& human, double phi0, double omega0,
-                     const IdentificationOptions& options, std::vector<double>* phi,
-                     std::vector<double>* omega);
+/// segment's samples. Throws std::invalid_argument for an invalid load side
+/// of `robot` (as Identify).
+void SimulateSegment(const ExperimentLog& log, const Segment& segment,
+                     const hri::RobotParameters& robot, const hri::HumanParameters& human,
+                     double phi0, double omega0, const IdentificationOptions& options,
+                     std::vector<double>* phi, std::vector<double>* omega);
 
 }  // namespace mjls::identification

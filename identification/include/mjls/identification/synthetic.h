@@ -10,7 +10,7 @@
 
 #include <Eigen/Dense>
 
-#include "mjls/identification/identify.h"
+#include "mjls/hri/srpar.h"
 #include "mjls/identification/log.h"
 
 namespace mjls::identification {
@@ -39,17 +39,20 @@ struct SyntheticLogOptions {
   bool log_tau_h = false;
   int simulation_substeps = 16;  ///< RK4 sub-steps per sample interval (truth)
   /// Drive the true dynamics with the linear interpolation of the sampled true
-  /// inputs instead of the continuous multisine. The fit interpolates linearly,
-  /// so then a noise-free log is matched exactly (up to RK4 error); with the
-  /// continuous input the fit has a small O((ω h)²) bias, as on a real rig.
+  /// inputs instead of the continuous multisine. A fit with
+  /// InputInterpolation::kLinear then sees exactly this input and matches a
+  /// noise-free log (up to RK4 error); with the continuous input an
+  /// interpolating fit has a small bias, as on a real rig.
   bool piecewise_linear_input = false;
   bool IsValid(std::string* why) const;
 };
 
-/// Simulates a log. `human` holds one entry per mode; `transition` is s×s
-/// row-stochastic. Throws std::invalid_argument for invalid inputs.
-[[nodiscard]] ExperimentLog SimulateLog(const RobotConstants& robot,
-                                        const std::vector<HumanParameters>& human,
+/// Simulates a log. Only the load side of `robot` (J_plat > 0, C_plat ≥ 0,
+/// jacobian ≠ 0) is used; `human` holds one entry per mode (J_h > 0, C_h ≥ 0,
+/// K_h > 0); `transition` is s×s row-stochastic. Throws std::invalid_argument
+/// naming the field for invalid inputs.
+[[nodiscard]] ExperimentLog SimulateLog(const hri::RobotParameters& robot,
+                                        const std::vector<hri::HumanParameters>& human,
                                         const Eigen::MatrixXd& transition,
                                         const SyntheticLogOptions& options);
 
