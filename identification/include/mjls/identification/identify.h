@@ -69,10 +69,6 @@ struct IdentificationOptions {
   /// Longest autocorrelation lag (s) considered for the HAC bandwidth.
   double max_hac_lag_seconds = 1.0;
   int num_threads = 1;
-  /// Let Ceres compare the output-error Jacobian with finite differences at
-  /// every evaluation (slow; a debugging aid). A mismatch ends the solve: the
-  /// mode is then reported not converged, with Ceres' message.
-  bool check_gradients = false;
   /// On failure *why (if not null) names the field and what was expected.
   bool IsValid(std::string* why) const;
 };
