@@ -258,8 +258,8 @@ bool IdentificationOptions::IsValid(std::string* why) const {
   if (substeps < 1 || substeps > 1000) return fail("substeps: expected 1..1000" + Got(substeps));
   if (!(loss_scale > 0)) return fail("loss_scale: expected > 0" + Got(loss_scale));
   if (!(hampel_threshold >= 0)) return fail("hampel_threshold: expected >= 0" + Got(hampel_threshold));
-  if (hampel_half_window < 1) {
-    return fail("hampel_half_window: expected >= 1" + Got(hampel_half_window));
+  if (hampel_half_window < 3) {
+    return fail("hampel_half_window: expected >= 3" + Got(hampel_half_window));
   }
   if (noise_rounds < 1) return fail("noise_rounds: expected >= 1" + Got(noise_rounds));
   if (max_iterations < 1) return fail("max_iterations: expected >= 1" + Got(max_iterations));

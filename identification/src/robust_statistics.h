@@ -3,6 +3,7 @@
 // Robust location and scale, private to the library.
 
 #include <algorithm>
+#include <cstddef>
 #include <vector>
 
 namespace mjls::identification::internal {

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -243,6 +245,17 @@ TEST(Identify, RefusesInvalidRobotAndOptions) {
   EXPECT_THROW((void)Identify({log}, LoadSideRobot(0.0, 0.5, 0.1)), std::invalid_argument);
   EXPECT_THROW((void)Identify({log}, LoadSideRobot(0.05, -1.0, 0.1)), std::invalid_argument);
   EXPECT_THROW((void)Identify({log}, LoadSideRobot(0.05, 0.5, 0.0)), std::invalid_argument);
+  // The messages name the scenario key; the other robot fields are not used.
+  for (const auto& [robot, key] : {std::pair{LoadSideRobot(0.0, 0.5, 0.1), "robot.J_plat"},
+                                   std::pair{LoadSideRobot(0.05, -1.0, 0.1), "robot.C_plat"},
+                                   std::pair{LoadSideRobot(0.05, 0.5, NAN), "robot.jacobian"}}) {
+    try {
+      (void)Identify({log}, robot);
+      FAIL() << key << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(key, 0), 0u) << e.what();
+    }
+  }
   IdentificationOptions bad;
   bad.gap_factor = 1.0;
   EXPECT_THROW((void)Identify({log}, kRobot, bad), std::invalid_argument);
@@ -251,6 +264,10 @@ TEST(Identify, RefusesInvalidRobotAndOptions) {
   bad.substeps = 0;
   EXPECT_FALSE(bad.IsValid(&why));
   EXPECT_NE(why.find("substeps"), std::string::npos);
+  bad = IdentificationOptions{};
+  bad.hampel_half_window = 2;  // the two neighbours a spike disturbs would outvote it
+  EXPECT_FALSE(bad.IsValid(&why));
+  EXPECT_NE(why.find("hampel_half_window: expected >= 3, got 2"), std::string::npos) << why;
 }
 
 TEST(IdentificationEnums, RoundTripThroughStrings) {
@@ -290,6 +307,78 @@ TEST(SimulateSegment, MatchesTheFitAtTheTruth) {
   double worst = 0.0;
   for (std::size_t k = 0; k < phi.size(); ++k) worst = std::max(worst, std::abs(phi[k] - log.phi_l[k]));
   EXPECT_LT(worst, 1e-8) << "worst |φ_sim − φ_log| " << worst;
+}
+
+// A noise-free one-mode log whose F_s is a gentle multisine (up to 2 Hz at
+// 500 Hz, 200 N RMS): its residual against the neighbour line, d ≈ −h² F̈/2
+// (≈ 0.04 N, changing by ≈ 1e-3 N per sample), is far below the spikes and
+// noise used below.
+ExperimentLog GentleOneModeLog() {
+  SyntheticLogOptions o;
+  o.duration = 10.0;
+  o.f_max = 2.0;
+  o.initial_mode = 1;
+  return SimulateLog(kRobot, {kHuman[0]}, Eigen::MatrixXd::Ones(1, 1), o);
+}
+
+// max_k<until |φ_a − φ_b| of SimulateSegment over the whole (one-segment) logs.
+double MaxPhiDifference(const ExperimentLog& a, const ExperimentLog& b,
+                        const IdentificationOptions& options, std::size_t until) {
+  const Segment all{0, 1, 0, a.size()};
+  std::vector<double> phi_a, phi_b, omega;
+  SimulateSegment(a, all, kRobot, kHuman[0], 0.0, 0.0, options, &phi_a, &omega);
+  SimulateSegment(b, all, kRobot, kHuman[0], 0.0, 0.0, options, &phi_b, &omega);
+  double worst = 0.0;
+  for (std::size_t k = 0; k < std::min(until, phi_a.size()); ++k) {
+    worst = std::max(worst, std::abs(phi_a[k] - phi_b[k]));
+  }
+  return worst;
+}
+
+TEST(SpikeRepair, AnIsolatedSpikeIsRepairedAnywhereInASegment) {
+  // Residual check: a repaired log simulates like the log without the spike
+  // (to within the local trend of d over the window: ≤ 0.4 % of the spike's
+  // effect at the ends, where the window is one-sided). At the ends (samples
+  // 0, 1, n−2, n−1) the filter must tell a spike at the end sample from one at
+  // its neighbour.
+  constexpr double kLeftOver = 1e-2;  // of the unrepaired spike's effect on φ
+  const ExperimentLog clean = GentleOneModeLog();
+  const std::size_t n = clean.size();
+  IdentificationOptions repair, none;
+  none.hampel_threshold = 0.0;
+  for (std::size_t at : {std::size_t{0}, std::size_t{1}, std::size_t{2}, std::size_t{700}, n - 3,
+                         n - 2, n - 1}) {
+    ExperimentLog spiked = clean;
+    spiked.F_s[at] += 5.0;
+    const double unrepaired = MaxPhiDifference(spiked, clean, none, n);
+    ASSERT_GT(unrepaired, 0.0);
+    EXPECT_LT(MaxPhiDifference(spiked, clean, repair, n), kLeftOver * unrepaired)
+        << "spike at " << at;
+  }
+}
+
+TEST(SpikeRepair, TheHalfWindowSetsWhereTheNoiseLevelIsMeasured) {
+  // F_s noise of 0.01 N on the first 1500 samples, 1 N on the remaining 3500,
+  // and a 0.5 N spike at sample 700: 40 local σ of d, but only ~0.8 σ of d
+  // measured over the whole segment (which the loud part dominates).
+  const ExperimentLog clean = GentleOneModeLog();
+  ExperimentLog noisy = clean;
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (std::size_t k = 0; k < noisy.size(); ++k) noisy.F_s[k] += (k < 1500 ? 0.01 : 1.0) * normal(rng);
+  ExperimentLog spiked = noisy;
+  spiked.F_s[700] += 0.5;
+  IdentificationOptions local, global, none;
+  global.hampel_half_window = static_cast<int>(noisy.size());
+  none.hampel_threshold = 0.0;
+  // Up to sample 1400 φ depends only on the quiet part.
+  const double unrepaired = MaxPhiDifference(spiked, noisy, none, 1400);
+  ASSERT_GT(unrepaired, 0.0);
+  // ±25 samples (the default): the spike stands out against the local noise
+  // and is repaired (to within the noise of the sample it replaces).
+  EXPECT_LT(MaxPhiDifference(spiked, noisy, local, 1400), 0.1 * unrepaired);
+  // The whole segment as the window: the loud part hides it.
+  EXPECT_GT(MaxPhiDifference(spiked, noisy, global, 1400), 0.5 * unrepaired);
 }
 
 }  // namespace

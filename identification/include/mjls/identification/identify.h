@@ -51,11 +51,19 @@ struct IdentificationOptions {
   RobustLoss loss = RobustLoss::kHuber;
   /// Loss scale in units of the estimated noise standard deviation.
   double loss_scale = 3.0;
-  /// Replace isolated F_s spikes (Hampel filter: |F − median| > hampel_threshold
-  /// robust σ in a window of ±hampel_half_window samples) by interpolation
-  /// before fitting. 0 disables.
+  /// Replace isolated F_s spikes before fitting, by a Hampel filter on the
+  /// residual d_k of each sample against the line through its neighbours:
+  /// sample k is a spike when |d_k − m_k| > hampel_threshold · 1.4826 · MAD_k
+  /// (m_k, MAD_k the median and median absolute deviation of d over the window
+  /// of ±hampel_half_window samples) and it deviates most among its
+  /// neighbours; it is then moved so that d_k = m_k. ≥ 0; 0 disables.
   double hampel_threshold = 5.0;
-  int hampel_half_window = 5;
+  /// ≥ 3 (a spike disturbs d at three samples, which the window must
+  /// outnumber). A short window follows a changing noise level but measures it
+  /// poorly: at ±5 samples, noisy logs get ~0.2 % false repairs and spikes
+  /// closer than the window are missed; ±25 (0.1 s at 500 Hz) is as reliable
+  /// as the whole segment on steady noise.
+  int hampel_half_window = 25;
   /// Rounds of (fit, re-estimate noise levels) after the first unweighted fit.
   int noise_rounds = 2;
   int max_iterations = 100;
