@@ -1,7 +1,6 @@
 #include "mjls/identification/log.h"
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -38,7 +37,6 @@ double ParseNumber(const std::string& text, const std::string& source, int line,
   if (text.empty()) Fail(source, line, "column '" + column + "': empty value, expected a number");
   const char* begin = text.c_str();
   char* end = nullptr;
-  errno = 0;
   const double value = std::strtod(begin, &end);
   if (end == begin || *end != '\0') {
     Fail(source, line, "column '" + column + "': expected a number, got '" + text + "'");

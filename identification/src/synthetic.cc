@@ -70,9 +70,11 @@ bool SyntheticLogOptions::IsValid(std::string* why) const {
   return true;
 }
 
-ExperimentLog SimulateLog(const hri::RobotParameters& robot,
-                          const std::vector<hri::HumanParameters>& human,
-                          const Eigen::MatrixXd& transition, const SyntheticLogOptions& options) {
+namespace {
+
+// Throws std::invalid_argument naming the first invalid input.
+void ValidateInputs(const hri::RobotParameters& robot, const std::vector<hri::HumanParameters>& human,
+                    const Eigen::MatrixXd& transition, const SyntheticLogOptions& options) {
   internal::ValidateLoadSide(robot);
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument("simulate: " + why);
@@ -101,103 +103,159 @@ ExperimentLog SimulateLog(const hri::RobotParameters& robot,
     throw std::invalid_argument("initial_mode: " + std::to_string(options.initial_mode) +
                                 " outside 1.." + std::to_string(s));
   }
+}
 
-  // Separate streams, so that e.g. adding sensor noise leaves the excitation,
-  // the mode sequence and the gaps of a seed unchanged.
-  std::seed_seq excitation_seed{options.seed, std::uint64_t{1}};
-  std::seed_seq modes_seed{options.seed, std::uint64_t{2}};
-  std::seed_seq noise_seed{options.seed, std::uint64_t{3}};
-  std::mt19937_64 excitation_rng(excitation_seed), rng(modes_seed), noise_rng(noise_seed);
-  const Multisine force_shape(options.f_min, options.f_max, options.num_sines, &excitation_rng);
-  const Multisine torque_shape(0.1, 2.0, 6, &excitation_rng);
-  std::normal_distribution<double> normal(0.0, 1.0);
-  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+// Random stream `index` of a seed. Separate streams, so that e.g. adding
+// sensor noise leaves the excitation, the mode sequence and the gaps of a seed
+// unchanged.
+std::mt19937_64 Stream(std::uint64_t seed, std::uint64_t index) {
+  std::seed_seq seq{seed, index};
+  return std::mt19937_64(seq);
+}
 
-  const double dt = 1.0 / options.sample_rate;
-  const auto logged = static_cast<long>(std::llround(options.duration * options.sample_rate));
-  // Gaps start at random logged-sample indices, away from the ends.
-  std::vector<long> gap_at;
-  for (int g = 0; g < options.gaps; ++g) {
-    gap_at.push_back(static_cast<long>(logged * (0.2 + 0.6 * uniform(rng))));
+// One simulated run: the random streams, the mode chain and the load's state
+// (φ, ω) on a uniform time grid t = step·dt that runs on through the gaps.
+class LogSimulator {
+ public:
+  LogSimulator(const hri::RobotParameters& robot, const std::vector<hri::HumanParameters>& human,
+               const Eigen::MatrixXd& transition, const SyntheticLogOptions& options)
+      : robot_(robot),
+        human_(human),
+        transition_(transition),
+        o_(options),
+        excitation_rng_(Stream(options.seed, 1)),
+        modes_rng_(Stream(options.seed, 2)),
+        noise_rng_(Stream(options.seed, 3)),
+        force_shape_(options.f_min, options.f_max, options.num_sines, &excitation_rng_),
+        torque_shape_(0.1, 2.0, 6, &excitation_rng_),
+        dt_(1.0 / options.sample_rate),
+        logged_(static_cast<long>(std::llround(options.duration * options.sample_rate))),
+        gap_steps_(static_cast<long>(std::llround(options.gap_duration * options.sample_rate))) {
+    // Gaps start at random logged-sample indices, away from the ends.
+    for (int g = 0; g < o_.gaps; ++g) {
+      gap_at_.push_back(static_cast<long>(logged_ * (0.2 + 0.6 * uniform_(modes_rng_))));
+    }
+    const int s = static_cast<int>(human_.size());
+    mode_ = o_.initial_mode > 0 ? o_.initial_mode
+                                : 1 + static_cast<int>(uniform_(modes_rng_) * s) % s;
+    switch_at_ = DrawDwell();
   }
-  const auto gap_steps = static_cast<long>(std::llround(options.gap_duration * options.sample_rate));
 
-  int mode = options.initial_mode > 0 ? options.initial_mode
-                                      : 1 + static_cast<int>(uniform(rng) * s) % s;
-  auto draw_dwell = [&] {
-    return options.segment_min + (options.segment_max - options.segment_min) * uniform(rng);
-  };
-  double switch_at = draw_dwell();
-
-  ExperimentLog log;
-  log.source = "simulated";
-  log.has_omega_l = options.log_omega;
-  log.has_tau_h = options.log_tau_h;
-  double phi = 0.0, omega = 0.0, t = 0.0;
-  long step = 0;  // index on the uniform time grid, gaps included
-  auto force_true = [&](double time, int m) {
-    return options.excitation_phi * human[m - 1].K_h / robot.jacobian * force_shape(time);
-  };
-  auto torque_true = [&](double time) { return options.tau_h_amplitude * torque_shape(time); };
-  for (long k = 0; k < logged; ++k) {
-    // A gap: the dynamics run on, nothing is logged.
-    for (long g : gap_at) {
-      if (g != k) continue;
-      for (long j = 0; j < gap_steps; ++j, ++step) {
-        t = step * dt;
-        const double u0 = robot.jacobian * force_true(t, mode) - torque_true(t);
-        const double u1 = robot.jacobian * force_true(t + dt, mode) - torque_true(t + dt);
-        const auto& h = human[mode - 1];
-        internal::InputInterval in{u0, u1, (u1 - u0) / dt, (u1 - u0) / dt, dt};
-        internal::Advance(robot.J_plat + h.J_h, robot.C_plat + h.C_h, h.K_h, in,
-                          options.simulation_substeps, &phi, &omega);
+  ExperimentLog Run() {
+    ExperimentLog log;
+    log.source = "simulated";
+    log.has_omega_l = o_.log_omega;
+    log.has_tau_h = o_.log_tau_h;
+    for (long k = 0; k < logged_; ++k) {
+      for (long g : gap_at_) {
+        if (g == k) RunThroughGap();
       }
+      const double t = step_ * dt_;
+      SwitchModes(t);
+      Record(k, t, &log);
+      Integrate(t);
+      ++step_;
     }
-    t = step * dt;
-    // The mode switches on the sample grid; it holds over [t_k, t_{k+1}).
-    while (t >= switch_at) {
-      std::discrete_distribution<int> next(transition.row(mode - 1).data(),
-                                           transition.row(mode - 1).data() + s);
-      mode = 1 + next(rng);
-      switch_at += draw_dwell();
+    return log;
+  }
+
+ private:
+  double DrawDwell() {
+    return o_.segment_min + (o_.segment_max - o_.segment_min) * uniform_(modes_rng_);
+  }
+  double ForceTrue(double time) const {
+    return o_.excitation_phi * human_[mode_ - 1].K_h / robot_.jacobian * force_shape_(time);
+  }
+  double TorqueTrue(double time) const { return o_.tau_h_amplitude * torque_shape_(time); }
+
+  // A gap: the dynamics run on (driven by the chords of the sampled inputs),
+  // nothing is logged.
+  void RunThroughGap() {
+    for (long j = 0; j < gap_steps_; ++j, ++step_) {
+      const double t = step_ * dt_;
+      const double u0 = robot_.jacobian * ForceTrue(t) - TorqueTrue(t);
+      const double u1 = robot_.jacobian * ForceTrue(t + dt_) - TorqueTrue(t + dt_);
+      const auto& h = human_[mode_ - 1];
+      internal::InputInterval in{u0, u1, (u1 - u0) / dt_, (u1 - u0) / dt_, dt_};
+      internal::Advance(robot_.J_plat + h.J_h, robot_.C_plat + h.C_h, h.K_h, in,
+                        o_.simulation_substeps, &phi_, &omega_);
     }
-    const double F = force_true(t, mode);
-    const double tau = torque_true(t);
-    double phi_meas = phi + options.phi_noise * normal(noise_rng);
-    if (options.encoder_resolution > 0) {
-      phi_meas = options.encoder_resolution * std::round(phi_meas / options.encoder_resolution);
+  }
+
+  // The mode switches on the sample grid; it holds over [t_k, t_{k+1}).
+  void SwitchModes(double t) {
+    const int s = static_cast<int>(human_.size());
+    while (t >= switch_at_) {
+      std::discrete_distribution<int> next(transition_.row(mode_ - 1).data(),
+                                           transition_.row(mode_ - 1).data() + s);
+      mode_ = 1 + next(modes_rng_);
+      switch_at_ += DrawDwell();
     }
-    double F_meas = F + options.force_noise * normal(noise_rng);
-    if (uniform(noise_rng) < options.outlier_rate) {
-      const double sign = uniform(noise_rng) < 0.5 ? -1.0 : 1.0;
-      F_meas += sign * options.outlier_magnitude * (0.5 + 0.5 * uniform(noise_rng));
+  }
+
+  // Sample k at time t, with the sensors' noise, quantization and spikes.
+  void Record(long k, double t, ExperimentLog* log) {
+    double phi_meas = phi_ + o_.phi_noise * normal_(noise_rng_);
+    if (o_.encoder_resolution > 0) {
+      phi_meas = o_.encoder_resolution * std::round(phi_meas / o_.encoder_resolution);
     }
-    log.t.push_back(t);
-    log.mode.push_back(mode);
-    log.phi_l.push_back(phi_meas);
-    log.F_s.push_back(F_meas);
-    if (options.log_omega) log.omega_l.push_back(omega + options.omega_noise * normal(noise_rng));
-    if (options.log_tau_h) log.tau_h.push_back(tau);
-    log.line.push_back(static_cast<int>(k + 2));
-    // The true dynamics over [t, t + dt] with the exact (continuous) inputs: RK4
-    // sub-steps sample them densely, unlike the fit, which interpolates the samples.
-    const auto& h = human[mode - 1];
-    const double J = robot.J_plat + h.J_h, C = robot.C_plat + h.C_h, K = h.K_h;
-    const int m = options.simulation_substeps;
-    const double hs = dt / m;
-    const double u_start = robot.jacobian * F - tau;
-    const double u_end = robot.jacobian * force_true(t + dt, mode) - torque_true(t + dt);
+    double F_meas = ForceTrue(t) + o_.force_noise * normal_(noise_rng_);
+    if (uniform_(noise_rng_) < o_.outlier_rate) {
+      const double sign = uniform_(noise_rng_) < 0.5 ? -1.0 : 1.0;
+      F_meas += sign * o_.outlier_magnitude * (0.5 + 0.5 * uniform_(noise_rng_));
+    }
+    log->t.push_back(t);
+    log->mode.push_back(mode_);
+    log->phi_l.push_back(phi_meas);
+    log->F_s.push_back(F_meas);
+    if (o_.log_omega) log->omega_l.push_back(omega_ + o_.omega_noise * normal_(noise_rng_));
+    if (o_.log_tau_h) log->tau_h.push_back(TorqueTrue(t));
+    log->line.push_back(static_cast<int>(k + 2));
+  }
+
+  // The true dynamics over [t, t + dt] with the exact (continuous) inputs: RK4
+  // sub-steps sample them densely, unlike the fit, which interpolates the samples.
+  void Integrate(double t) {
+    const auto& h = human_[mode_ - 1];
+    const double J = robot_.J_plat + h.J_h, C = robot_.C_plat + h.C_h, K = h.K_h;
+    const int m = o_.simulation_substeps;
+    const double hs = dt_ / m;
+    const double u_start = robot_.jacobian * ForceTrue(t) - TorqueTrue(t);
+    const double u_end = robot_.jacobian * ForceTrue(t + dt_) - TorqueTrue(t + dt_);
     auto u_at = [&](double time) {
-      if (options.piecewise_linear_input) return u_start + (u_end - u_start) * (time - t) / dt;
-      return robot.jacobian * force_true(time, mode) - torque_true(time);
+      if (o_.piecewise_linear_input) return u_start + (u_end - u_start) * (time - t) / dt_;
+      return robot_.jacobian * ForceTrue(time) - TorqueTrue(time);
     };
     for (int j = 0; j < m; ++j) {
       const double ta = t + j * hs;
-      internal::Rk4Step(J, C, K, u_at(ta), u_at(ta + 0.5 * hs), u_at(ta + hs), hs, &phi, &omega);
+      internal::Rk4Step(J, C, K, u_at(ta), u_at(ta + 0.5 * hs), u_at(ta + hs), hs, &phi_, &omega_);
     }
-    ++step;
   }
-  return log;
+
+  const hri::RobotParameters& robot_;
+  const std::vector<hri::HumanParameters>& human_;
+  const Eigen::MatrixXd& transition_;
+  const SyntheticLogOptions& o_;
+  std::mt19937_64 excitation_rng_, modes_rng_, noise_rng_;
+  const Multisine force_shape_, torque_shape_;
+  std::normal_distribution<double> normal_{0.0, 1.0};
+  std::uniform_real_distribution<double> uniform_{0.0, 1.0};
+  const double dt_;
+  const long logged_, gap_steps_;
+  std::vector<long> gap_at_;
+  int mode_ = 1;
+  double switch_at_ = 0.0;
+  double phi_ = 0.0, omega_ = 0.0;
+  long step_ = 0;
+};
+
+}  // namespace
+
+ExperimentLog SimulateLog(const hri::RobotParameters& robot,
+                          const std::vector<hri::HumanParameters>& human,
+                          const Eigen::MatrixXd& transition, const SyntheticLogOptions& options) {
+  ValidateInputs(robot, human, transition, options);
+  return LogSimulator(robot, human, transition, options).Run();
 }
 
 }  // namespace mjls::identification

@@ -1,6 +1,7 @@
 // `mjls identify` and `mjls simulate --log` through the binary: exit codes,
 // messages naming line and column, no output on failure, the JSON schema.
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -149,6 +150,25 @@ TEST_F(IdentifyCommand, BadScenarioAndOptionsExitTwo) {
                 "' --force-noise -1");
   EXPECT_EQ(run.exit_code, 2) << run.output;
   EXPECT_FALSE(fs::exists(Path("b.csv")));
+}
+
+TEST_F(IdentifyCommand, NumericalTroubleIsReportedWithoutSolverLogLines) {
+  // A static load (constant F_s) leaves J_h and C_h unidentifiable: Ceres'
+  // covariance logs an error through glog, which the command keeps off
+  // stderr; the trouble is in the table's warnings instead.
+  std::string text = "t,mode,phi_l,F_s\n";
+  for (int k = 0; k < 2000; ++k) {
+    char row[96];
+    std::snprintf(row, sizeof row, "%.10g,1,%.12g,200\n", 0.002 * k,
+                  0.1 * (1.0 + 1e-6 * std::sin(0.37 * k)));
+    text += row;
+  }
+  const auto run = RunMjls("identify '" + Write("static.csv", text) + "' --scenario '" + kScenario +
+                           "' --modes 1");
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("rank deficient"), std::string::npos) << run.output;
+  EXPECT_EQ(run.output.find("InitGoogleLogging"), std::string::npos) << run.output;
+  EXPECT_EQ(run.output.find(".cc:"), std::string::npos) << run.output;  // glog's "file.cc:line]"
 }
 
 TEST_F(IdentifyCommand, DefaultScenarioIsTheShippedOne) {
