@@ -184,10 +184,10 @@ class LogSimulator {
 
   // The mode switches on the sample grid; it holds over [t_k, t_{k+1}).
   void SwitchModes(double t) {
-    const int s = static_cast<int>(human_.size());
     while (t >= switch_at_) {
-      std::discrete_distribution<int> next(transition_.row(mode_ - 1).data(),
-                                           transition_.row(mode_ - 1).data() + s);
+      // A copy: a row of the column-major matrix is not contiguous.
+      const Eigen::RowVectorXd p = transition_.row(mode_ - 1);
+      std::discrete_distribution<int> next(p.data(), p.data() + p.size());
       mode_ = 1 + next(modes_rng_);
       switch_at_ += DrawDwell();
     }

@@ -54,6 +54,34 @@ TEST(SimulateLog, SamplesGapsAndSegmentsAsRequested) {
   EXPECT_GT(last_switch, 0.0);
 }
 
+TEST(SimulateLog, ModeSequenceFollowsTheRowsOfTheTransitionMatrix) {
+  // A chain that is not symmetric, one switch per second (fixed 1 s dwell):
+  // the transition frequencies between consecutive dwells, read at their
+  // midpoints, estimate P row by row (4 binomial σ; the stationary
+  // distribution is (1/6, 5/6), so about 670 and 3330 draws per row).
+  Eigen::MatrixXd P(2, 2);
+  P << 0.5, 0.5, 0.1, 0.9;
+  SyntheticLogOptions o;
+  o.duration = 4000.0;
+  o.sample_rate = 20.0;
+  o.f_max = 5.0;
+  o.num_sines = 2;
+  o.simulation_substeps = 1;
+  o.segment_min = o.segment_max = 1.0;
+  o.initial_mode = 1;
+  const ExperimentLog log = SimulateLog(kRobot, kHuman, P, o);
+  int count[2][2] = {{0, 0}, {0, 0}};
+  for (std::size_t k = 10; k + 20 < log.size(); k += 20) ++count[log.mode[k] - 1][log.mode[k + 20] - 1];
+  for (int i = 0; i < 2; ++i) {
+    const int n = count[i][0] + count[i][1];
+    ASSERT_GT(n, 300) << "row " << i + 1;
+    for (int j = 0; j < 2; ++j) {
+      const double p = P(i, j), sigma = std::sqrt(p * (1.0 - p) / n);
+      EXPECT_NEAR(static_cast<double>(count[i][j]) / n, p, 4.0 * sigma) << "P(" << i + 1 << ", " << j + 1 << ")";
+    }
+  }
+}
+
 TEST(SimulateLog, QuantizesNoisesAndSpikesTheSensors) {
   SyntheticLogOptions clean;
   clean.duration = 10.0;
