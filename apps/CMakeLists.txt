@@ -1,6 +1,8 @@
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+# main.cc silences glog (Ceres' logger) once at start-up; the libraries never touch it.
+find_package(glog REQUIRED CONFIG)
 
 # Command implementations live in one static library so that tests can link them.
 add_library(mjls_apps STATIC
@@ -25,5 +27,5 @@ target_link_libraries(mjls_apps PUBLIC mjls::hri mjls::identification mjls::tuni
 target_compile_options(mjls_apps PRIVATE -Wall -Wextra)
 
 add_executable(mjls main.cc)
-target_link_libraries(mjls PRIVATE mjls_apps)
+target_link_libraries(mjls PRIVATE mjls_apps glog::glog)
 install(TARGETS mjls RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
