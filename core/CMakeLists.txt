@@ -1,5 +1,6 @@
 add_library(mjls_core
   src/markov_chain.cc
+  src/matrix_checks.cc
   src/jump_linear_system.cc
   src/discretization.cc
   src/types.cc

@@ -1,53 +1,21 @@
 #include "mjls/core/jump_linear_system.h"
 
-#include <sstream>
 #include <stdexcept>
 
-#include <Eigen/Eigenvalues>
+#include "matrix_checks.h"
 
 namespace mjls::core {
 namespace {
 
-std::string Shape(Eigen::Index rows, Eigen::Index cols) {
-  return std::to_string(rows) + "x" + std::to_string(cols);
-}
+using internal::CheckCount;
+using internal::Definiteness;
+using internal::OfMode;
+using internal::Shape;
 
 // Throws unless M is rows×cols with finite entries. `mode` is 0-based.
 void CheckMatrix(const Eigen::MatrixXd& M, const char* field, int mode, Eigen::Index rows,
                  Eigen::Index cols) {
-  if (M.rows() != rows || M.cols() != cols) {
-    throw std::invalid_argument(std::string(field) + " of mode " + std::to_string(mode + 1) +
-                                ": expected " + Shape(rows, cols) + ", got " +
-                                Shape(M.rows(), M.cols()));
-  }
-  if (!M.allFinite()) {
-    throw std::invalid_argument(std::string(field) + " of mode " + std::to_string(mode + 1) +
-                                ": expected finite entries");
-  }
-}
-
-void CheckCount(std::size_t count, int modes, const char* field) {
-  if (static_cast<int>(count) != modes) {
-    throw std::invalid_argument(std::string(field) + ": expected one matrix per mode (" +
-                                std::to_string(modes) + "), got " + std::to_string(count));
-  }
-}
-
-// Relative symmetry tolerance: entries of M − Mᵀ small against ||M||.
-constexpr double kSymmetryTolerance = 1e-10;
-
-void CheckSymmetric(const Eigen::MatrixXd& M, const char* field, int mode) {
-  const double scale = std::max(1.0, M.cwiseAbs().maxCoeff());
-  if ((M - M.transpose()).cwiseAbs().maxCoeff() > kSymmetryTolerance * scale) {
-    throw std::invalid_argument(std::string(field) + " of mode " + std::to_string(mode + 1) +
-                                ": expected a symmetric matrix");
-  }
-}
-
-double MinEigenvalue(const Eigen::MatrixXd& M) {
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (M + M.transpose()),
-                                                     Eigen::EigenvaluesOnly);
-  return eig.eigenvalues().minCoeff();
+  internal::CheckShapeAndFinite(M, OfMode(field, mode), rows, cols);
 }
 
 }  // namespace
@@ -101,19 +69,8 @@ QuadraticWeights::QuadraticWeights(std::vector<Eigen::MatrixXd> Q, std::vector<E
   const Eigen::Index n = Q_[0].rows();
   const Eigen::Index m = R_[0].rows();
   for (int i = 0; i < num_modes(); ++i) {
-    CheckMatrix(Q_[i], "Q", i, n, n);
-    CheckMatrix(R_[i], "R", i, m, m);
-    CheckSymmetric(Q_[i], "Q", i);
-    CheckSymmetric(R_[i], "R", i);
-    const double scale_q = std::max(1.0, Q_[i].cwiseAbs().maxCoeff());
-    if (MinEigenvalue(Q_[i]) < -1e-12 * scale_q) {
-      throw std::invalid_argument("Q of mode " + std::to_string(i + 1) +
-                                  ": expected positive semidefinite");
-    }
-    if (!(MinEigenvalue(R_[i]) > 0.0) || R_[i].llt().info() != Eigen::Success) {
-      throw std::invalid_argument("R of mode " + std::to_string(i + 1) +
-                                  ": expected positive definite");
-    }
+    internal::CheckSymmetricMatrix(Q_[i], OfMode("Q", i), n, Definiteness::kSemidefinite);
+    internal::CheckSymmetricMatrix(R_[i], OfMode("R", i), m, Definiteness::kDefinite);
   }
 }
 
@@ -126,12 +83,9 @@ void QuadraticWeights::CheckCompatible(const JumpLinearSystem& system) const {
 }
 
 void QuadraticWeights::CheckQPositiveDefinite() const {
-  for (int i = 0; i < num_modes(); ++i) {
-    if (!(MinEigenvalue(Q_[i]) > 0.0) || Q_[i].llt().info() != Eigen::Success) {
-      throw std::invalid_argument("Q of mode " + std::to_string(i + 1) +
-                                  ": expected positive definite (the robust regulator uses Q⁻¹)");
-    }
-  }
+  for (int i = 0; i < num_modes(); ++i)
+    internal::CheckDefinite(Q_[i], OfMode("Q", i), Definiteness::kDefinite,
+                            "the robust regulator uses Q⁻¹");
 }
 
 std::vector<Eigen::MatrixXd> ClosedLoop(const JumpLinearSystem& system,

@@ -1,66 +1,72 @@
 #include "mjls/core/riccati.h"
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
+#include <limits>
 #include <stdexcept>
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 
+#include "lqr_step.h"
+#include "matrix_checks.h"
 #include "mjls/core/stability.h"
 #include "recursion_driver.h"
 
 namespace mjls::core {
 namespace {
 
+using internal::Definiteness;
+using internal::OfMode;
+
 void CheckTerminal(const JumpLinearSystem& system, const std::vector<Eigen::MatrixXd>& terminal) {
-  if (static_cast<int>(terminal.size()) != system.num_modes())
-    throw std::invalid_argument("terminal: expected one matrix per mode (" +
-                                std::to_string(system.num_modes()) + "), got " +
-                                std::to_string(terminal.size()));
-  const Eigen::Index n = system.num_states();
-  for (int i = 0; i < system.num_modes(); ++i) {
-    const Eigen::MatrixXd& P = terminal[i];
-    const std::string where = "terminal of mode " + std::to_string(i + 1);
-    if (P.rows() != n || P.cols() != n)
-      throw std::invalid_argument(where + ": expected " + std::to_string(n) + "x" +
-                                  std::to_string(n));
-    if (!P.allFinite()) throw std::invalid_argument(where + ": expected finite entries");
-    const double scale = std::max(1.0, P.cwiseAbs().maxCoeff());
-    if ((P - P.transpose()).cwiseAbs().maxCoeff() > 1e-10 * scale)
-      throw std::invalid_argument(where + ": expected a symmetric matrix");
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(P, Eigen::EigenvaluesOnly);
-    if (eig.eigenvalues().minCoeff() < -1e-12 * scale)
-      throw std::invalid_argument(where + ": expected positive semidefinite");
+  internal::CheckCount(terminal.size(), system.num_modes(), "terminal");
+  for (int i = 0; i < system.num_modes(); ++i)
+    internal::CheckSymmetricMatrix(terminal[i], OfMode("terminal", i), system.num_states(),
+                                   Definiteness::kSemidefinite);
+}
+
+// The recursion in (N, M) storage (lqr_step.h).
+template <int N, int M>
+RecursionResult RunLqrRecursion(const JumpLinearSystem& system, const QuadraticWeights& weights,
+                                const std::vector<Eigen::MatrixXd>& terminal,
+                                const RecursionOptions& options) {
+  using Step = internal::LqrStep<N, M>;
+  const Step step(system, weights);
+  RecursionResult result;
+  internal::RunBackwardRecursion<typename Step::GainMatrix>(
+      step, internal::ToSizedMatrices<typename Step::StateMatrix>(terminal), options, &result);
+  return result;
+}
+
+template <int N, int M>
+HorizonGains RunLqrAtHorizons(const JumpLinearSystem& system, const QuadraticWeights& weights,
+                              const std::vector<Eigen::MatrixXd>& terminal,
+                              const std::vector<int>& horizons) {
+  using Step = internal::LqrStep<N, M>;
+  const Step step(system, weights);
+  std::vector<typename Step::StateMatrix> P = internal::ToSizedMatrices<typename Step::StateMatrix>(terminal);
+  std::vector<typename Step::StateMatrix> P_new;
+  std::vector<typename Step::GainMatrix> K;
+  HorizonGains gains;
+  bool finite = true;
+  std::size_t next = 0;
+  for (int k = 1; k <= horizons.back(); ++k) {
+    step(P, &K, &P_new);
+    std::swap(P, P_new);
+    if (k != horizons[next]) continue;
+    for (const auto& Ki : K) finite = finite && Ki.allFinite();
+    gains.K.push_back(internal::ToDynamicMatrices(K));
+    ++next;
   }
-}
-
-// One LQR-DMJLS step for mode i from Ψ_i, in the Joseph form
-// P_i = (F+BK)ᵀΨ(F+BK) + KᵀRK + Q, algebraically equal to eq. (5) at the
-// optimal K and free of the cancellation in FᵀΨF − FᵀΨB S⁻¹ BᵀΨF when Ψ is
-// large (P(N) = 10¹⁰ I in the paper).
-void LqrModeStep(const Eigen::MatrixXd& F, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
-                 const Eigen::MatrixXd& R, const Eigen::MatrixXd& Psi, Eigen::MatrixXd* K,
-                 Eigen::MatrixXd* P) {
-  const Eigen::MatrixXd PsiB = Psi * B;
-  const Eigen::MatrixXd S = R + B.transpose() * PsiB;
-  *K = -S.llt().solve(PsiB.transpose() * F);
-  const Eigen::MatrixXd A = F + B * (*K);
-  Eigen::MatrixXd next = A.transpose() * Psi * A + K->transpose() * R * (*K) + Q;
-  *P = 0.5 * (next + next.transpose());
-}
-
-internal::BackwardStep MakeLqrStep(const JumpLinearSystem& system,
-                                   const QuadraticWeights& weights) {
-  return [&system, &weights](const std::vector<Eigen::MatrixXd>& P_next,
-                             std::vector<Eigen::MatrixXd>* K, std::vector<Eigen::MatrixXd>* P) {
-    const int s = system.num_modes();
-    K->resize(s);
-    P->resize(s);
-    for (int i = 0; i < s; ++i) {
-      const Eigen::MatrixXd Psi = internal::CoupledCost(system.chain(), P_next, i);
-      LqrModeStep(system.F(i), system.B(i), weights.Q(i), weights.R(i), Psi, &(*K)[i], &(*P)[i]);
-    }
-  };
+  for (const auto& Pi : P) finite = finite && Pi.allFinite();
+  if (!finite) {
+    gains.termination = Termination::kDiverged;
+    gains.message = "non-finite cost matrix or gain within " + std::to_string(horizons.back()) +
+                    " backward steps";
+  }
+  return gains;
 }
 
 }  // namespace
@@ -110,24 +116,63 @@ RecursionResult SolveLqrRecursion(const JumpLinearSystem& system, const Quadrati
   if (!options.IsValid(&why)) throw std::invalid_argument(why);
   weights.CheckCompatible(system);
   CheckTerminal(system, terminal);
-  RecursionResult result;
-  internal::RunBackwardRecursion(MakeLqrStep(system, weights), terminal, options, &result);
-  return result;
+  return internal::DispatchOnSize(system.num_states(), system.num_inputs(), [&](auto N, auto M) {
+    return RunLqrRecursion<decltype(N)::value, decltype(M)::value>(system, weights, terminal, options);
+  });
+}
+
+HorizonGains SolveLqrAtHorizons(const JumpLinearSystem& system, const QuadraticWeights& weights,
+                                const std::vector<Eigen::MatrixXd>& terminal,
+                                const std::vector<int>& horizons) {
+  weights.CheckCompatible(system);
+  CheckTerminal(system, terminal);
+  if (horizons.empty() || horizons[0] < 1 ||
+      !std::is_sorted(horizons.begin(), horizons.end(), std::less_equal<int>()))
+    throw std::invalid_argument("horizons: expected a strictly increasing list of step counts >= 1");
+  return internal::DispatchOnSize(system.num_states(), system.num_inputs(), [&](auto N, auto M) {
+    return RunLqrAtHorizons<decltype(N)::value, decltype(M)::value>(system, weights, terminal, horizons);
+  });
 }
 
 double LqrRiccatiResidual(const JumpLinearSystem& system, const QuadraticWeights& weights,
                           const std::vector<Eigen::MatrixXd>& P) {
-  return internal::FixedPointResidual(MakeLqrStep(system, weights), P);
+  weights.CheckCompatible(system);
+  internal::CheckCount(P.size(), system.num_modes(), "P");
+  for (int i = 0; i < system.num_modes(); ++i)
+    internal::CheckShapeAndFinite(P[i], OfMode("P", i), system.num_states(), system.num_states());
+  const internal::LqrStep<Eigen::Dynamic, Eigen::Dynamic> step(system, weights);
+  return internal::FixedPointResidual<Eigen::MatrixXd>(step, P);
 }
 
-std::vector<Eigen::MatrixXd> SolveCoupledLyapunov(const MarkovChain& chain,
-                                                  const std::vector<Eigen::MatrixXd>& A,
-                                                  const std::vector<Eigen::MatrixXd>& W) {
+namespace {
+
+void CheckLyapunovInput(const MarkovChain& chain, const std::vector<Eigen::MatrixXd>& A,
+                        const std::vector<Eigen::MatrixXd>& W) {
+  const int s = chain.num_modes();
+  internal::CheckCount(A.size(), s, "A");
+  internal::CheckCount(W.size(), s, "W");
+  const Eigen::Index n = A[0].rows();
+  if (n == 0 || A[0].cols() != n)
+    throw std::invalid_argument("A of mode 1: expected a non-empty square matrix, got " +
+                                internal::Shape(A[0].rows(), A[0].cols()));
+  for (int i = 0; i < s; ++i) {
+    internal::CheckShapeAndFinite(A[i], OfMode("A", i), n, n);
+    internal::CheckShapeAndFinite(W[i], OfMode("W", i), n, n);
+    internal::CheckSymmetric(W[i], OfMode("W", i));
+  }
+}
+
+}  // namespace
+
+CoupledLyapunovResult SolveCoupledLyapunov(const MarkovChain& chain,
+                                           const std::vector<Eigen::MatrixXd>& A,
+                                           const std::vector<Eigen::MatrixXd>& W) {
+  CheckLyapunovInput(chain, A, W);
   const int s = chain.num_modes();
   const Eigen::Index n = A[0].rows();
   const Eigen::Index n2 = n * n;
-  // vec(A_iᵀ P_j A_i) = (A_iᵀ ⊗ A_iᵀ) vec(P_j): block (i, j) of the operator
-  // is p_ij (A_iᵀ ⊗ A_iᵀ); solve (I − 𝓛) vec(P) = vec(W).
+  // vec(A_iᵀ X_j A_i) = (A_iᵀ ⊗ A_iᵀ) vec(X_j): block (i, j) of the operator
+  // is p_ij (A_iᵀ ⊗ A_iᵀ); solve (I − 𝓛) vec(X) = vec(W).
   Eigen::MatrixXd M = Eigen::MatrixXd::Identity(s * n2, s * n2);
   Eigen::VectorXd rhs(s * n2);
   for (int i = 0; i < s; ++i) {
@@ -138,13 +183,24 @@ std::vector<Eigen::MatrixXd> SolveCoupledLyapunov(const MarkovChain& chain,
     for (int j = 0; j < s; ++j) M.block(i * n2, j * n2, n2, n2) -= chain.p(i, j) * kron;
     rhs.segment(i * n2, n2) = Eigen::Map<const Eigen::VectorXd>(W[i].data(), n2);
   }
-  const Eigen::VectorXd x = M.partialPivLu().solve(rhs);
-  std::vector<Eigen::MatrixXd> P(s);
+  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(M);
+  const Eigen::VectorXd x = lu.solve(rhs);
+  CoupledLyapunovResult result;
+  result.rcond = lu.rcond();
+  result.X.resize(s);
   for (int i = 0; i < s; ++i) {
-    P[i] = Eigen::Map<const Eigen::MatrixXd>(x.data() + i * n2, n, n);
-    P[i] = 0.5 * (P[i] + P[i].transpose()).eval();
+    result.X[i] = Eigen::Map<const Eigen::MatrixXd>(x.data() + i * n2, n, n);
+    result.X[i] = 0.5 * (result.X[i] + result.X[i].transpose()).eval();
   }
-  return P;
+  // Plugged back into the equations (X symmetrized, as returned).
+  for (int i = 0; i < s; ++i) {
+    const Eigen::MatrixXd Psi = internal::CoupledCost(chain, result.X, i);
+    const Eigen::MatrixXd r = result.X[i] - A[i].transpose() * Psi * A[i] - W[i];
+    const double relative = r.norm() / std::max(result.X[i].norm(), 1e-300);
+    result.residual = std::isfinite(relative) ? std::max(result.residual, relative)
+                                              : std::numeric_limits<double>::infinity();
+  }
+  return result;
 }
 
 CoupledRiccatiResult SolveCoupledRiccati(const JumpLinearSystem& system,
@@ -154,7 +210,7 @@ CoupledRiccatiResult SolveCoupledRiccati(const JumpLinearSystem& system,
   if (!options.IsValid(&why)) throw std::invalid_argument(why);
   weights.CheckCompatible(system);
   const int s = system.num_modes();
-  const internal::BackwardStep step = MakeLqrStep(system, weights);
+  const internal::LqrStep<Eigen::Dynamic, Eigen::Dynamic> step(system, weights);
   CoupledRiccatiResult result;
 
   // Warm-up: value iteration from P = Q until the gains stabilize in the mean
@@ -189,7 +245,7 @@ CoupledRiccatiResult SolveCoupledRiccati(const JumpLinearSystem& system,
     result.P = P;
     result.mss_radius = K.empty() ? std::numeric_limits<double>::infinity()
                                   : MeanSquareRadius(system.chain(), ClosedLoop(system, K));
-    result.residual = internal::FixedPointResidual(step, P);
+    result.residual = internal::FixedPointResidual<Eigen::MatrixXd>(step, P);
     return result;
   }
 
@@ -198,7 +254,7 @@ CoupledRiccatiResult SolveCoupledRiccati(const JumpLinearSystem& system,
     const std::vector<Eigen::MatrixXd> A = ClosedLoop(system, K);
     std::vector<Eigen::MatrixXd> W(s);
     for (int i = 0; i < s; ++i) W[i] = weights.Q(i) + K[i].transpose() * weights.R(i) * K[i];
-    std::vector<Eigen::MatrixXd> P_new = SolveCoupledLyapunov(system.chain(), A, W);
+    std::vector<Eigen::MatrixXd> P_new = SolveCoupledLyapunov(system.chain(), A, W).X;
     result.iterations = k + 1;
     const double change = internal::MaxRelativeChange(P_new, P);
     P = std::move(P_new);
@@ -211,7 +267,7 @@ CoupledRiccatiResult SolveCoupledRiccati(const JumpLinearSystem& system,
   }
   result.K = K;
   result.P = P;
-  result.residual = internal::FixedPointResidual(step, P);
+  result.residual = internal::FixedPointResidual<Eigen::MatrixXd>(step, P);
   result.mss_radius = MeanSquareRadius(system.chain(), ClosedLoop(system, K));
   result.stabilizing = result.mss_radius < 1.0 - options.stability_tolerance;
   if (result.termination == Termination::kConverged && !result.stabilizing)

@@ -8,6 +8,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 
+#include "matrix_checks.h"
 #include "recursion_driver.h"
 
 namespace mjls::core {
@@ -123,15 +124,10 @@ RobustResult SolveRobustRecursion(const JumpLinearSystem& system, const Quadrati
   weights.CheckCompatible(system);
   weights.CheckQPositiveDefinite();
   const int s = system.num_modes();
-  if (static_cast<int>(terminal.size()) != s)
-    throw std::invalid_argument("terminal: expected one matrix per mode");
-  for (int i = 0; i < s; ++i) {
-    if (terminal[i].rows() != system.num_states() || terminal[i].cols() != system.num_states() ||
-        !terminal[i].allFinite() || terminal[i].llt().info() != Eigen::Success)
-      throw std::invalid_argument("terminal of mode " + std::to_string(i + 1) +
-                                  ": expected a symmetric positive definite n x n matrix "
-                                  "(the robust regulator uses Ψ⁻¹)");
-  }
+  internal::CheckCount(terminal.size(), s, "terminal");
+  for (int i = 0; i < s; ++i)
+    internal::CheckSymmetricMatrix(terminal[i], internal::OfMode("terminal", i), system.num_states(),
+                                   internal::Definiteness::kDefinite, "the robust regulator uses Ψ⁻¹");
 
   std::vector<ModeBlocks> blocks;
   for (int i = 0; i < s; ++i) blocks.push_back(MakeModeBlocks(system, weights, options, i));

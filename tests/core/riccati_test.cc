@@ -1,7 +1,11 @@
 #include "mjls/core/riccati.h"
 
 #include <cmath>
+#include <limits>
 #include <random>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -132,21 +136,151 @@ TEST(CoupledRiccatiTest, NewtonAgreesWithRecursionOnRandomProblems) {
   EXPECT_GE(compared, 15);
 }
 
-TEST(CoupledRiccatiTest, CoupledLyapunovResidual) {
+// Expects fn() to throw std::invalid_argument whose message contains `text`.
+template <typename Fn>
+void ExpectInvalid(Fn&& fn, const std::string& text) {
+  try {
+    fn();
+    ADD_FAILURE() << "expected std::invalid_argument containing '" << text << "'";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
+  }
+}
+
+// Residual of X_i = A_iᵀ(Σ_j p_ij X_j)A_i + W_i computed here, independently
+// of the solver's own residual.
+double LyapunovResidual(const MarkovChain& chain, const std::vector<Eigen::MatrixXd>& A,
+                        const std::vector<Eigen::MatrixXd>& W, const std::vector<Eigen::MatrixXd>& X) {
+  double worst = 0.0;
+  for (int i = 0; i < chain.num_modes(); ++i) {
+    Eigen::MatrixXd Psi = Eigen::MatrixXd::Zero(X[i].rows(), X[i].cols());
+    for (int j = 0; j < chain.num_modes(); ++j) Psi += chain.p(i, j) * X[j];
+    worst = std::max(worst, (A[i].transpose() * Psi * A[i] + W[i] - X[i]).norm() / X[i].norm());
+  }
+  return worst;
+}
+
+// Random mean-square stable closed loops of several sizes: the solution
+// satisfies its equations, is symmetric, and is positive definite for W ≻ 0.
+TEST(CoupledLyapunovTest, ResidualOnRandomStableSystems) {
   std::mt19937_64 rng(3);
-  const RandomProblem p = MakeRandomProblem(3, 3, 1, rng);
-  std::vector<Eigen::MatrixXd> A, W;
-  for (int i = 0; i < 3; ++i) {
-    A.push_back(0.3 * p.system.F(i));
-    W.push_back(p.weights.Q(i));
+  for (int trial = 0; trial < 12; ++trial) {
+    const int s = 1 + trial % 4, n = 1 + trial % 5;
+    const RandomProblem p = MakeRandomProblem(s, n, 1, rng);
+    std::vector<Eigen::MatrixXd> A, W;
+    for (int i = 0; i < s; ++i) {
+      A.push_back(p.system.F(i));
+      W.push_back(p.weights.Q(i));
+    }
+    // Scale into the mean-square stable region: r_σ(𝒯) = 0.9.
+    const double radius = MeanSquareRadius(p.system.chain(), A);
+    for (auto& Ai : A) Ai *= std::sqrt(0.9 / radius);
+    ASSERT_NEAR(MeanSquareRadius(p.system.chain(), A), 0.9, 1e-9);
+    const CoupledLyapunovResult r = SolveCoupledLyapunov(p.system.chain(), A, W);
+    ASSERT_EQ(static_cast<int>(r.X.size()), s);
+    EXPECT_LT(LyapunovResidual(p.system.chain(), A, W, r.X), 1e-12) << "trial " << trial;
+    EXPECT_LT(r.residual, 1e-12) << "trial " << trial;
+    EXPECT_GT(r.rcond, 1e-6) << "trial " << trial;
+    for (int i = 0; i < s; ++i) {
+      EXPECT_TRUE(CompareMatrices(r.X[i], r.X[i].transpose(), 0.0));
+      EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(r.X[i]).eigenvalues().minCoeff(), 0.0);
+    }
   }
-  ASSERT_LT(MeanSquareRadius(p.system.chain(), A), 1.0);
-  const auto P = SolveCoupledLyapunov(p.system.chain(), A, W);
-  for (int i = 0; i < 3; ++i) {
-    Eigen::MatrixXd Psi = Eigen::MatrixXd::Zero(3, 3);
-    for (int j = 0; j < 3; ++j) Psi += p.system.chain().p(i, j) * P[j];
-    EXPECT_TRUE(CompareMatrices(A[i].transpose() * Psi * A[i] + W[i], P[i], 1e-12, Tolerance::kRelative));
+}
+
+// One mode: the ordinary discrete Lyapunov equation X = AᵀXA + W, whose
+// solution is the series Σ_k (Aᵀ)ᵏ W Aᵏ (summed here until the terms vanish),
+// and for a scalar x = w / (1 − a²).
+TEST(CoupledLyapunovTest, OneModeIsTheDiscreteLyapunovEquation) {
+  const MarkovChain one = Chain({{1.0}});
+  const CoupledLyapunovResult scalar = SolveCoupledLyapunov(one, {Scalar(0.8)}, {Scalar(2.0)});
+  EXPECT_NEAR(scalar.X[0](0, 0), 2.0 / (1.0 - 0.64), 1e-14 * 2.0 / 0.36);
+
+  Eigen::MatrixXd A(3, 3), W(3, 3);
+  A << 0.5, 0.2, -0.1, 0.0, -0.4, 0.3, 0.1, 0.0, 0.6;
+  W << 2.0, 0.3, 0.0, 0.3, 1.0, -0.2, 0.0, -0.2, 0.5;
+  Eigen::MatrixXd series = Eigen::MatrixXd::Zero(3, 3), term = W;
+  for (int k = 0; k < 400 && term.norm() > 1e-300; ++k) {
+    series += term;
+    term = A.transpose() * term * A;
   }
+  const CoupledLyapunovResult r = SolveCoupledLyapunov(one, {A}, {W});
+  EXPECT_TRUE(CompareMatrices(r.X[0], series, 1e-13, Tolerance::kRelative));
+  EXPECT_LT(r.residual, 1e-14);
+}
+
+// r_σ(𝒯) = 1 makes the linear system singular: reported, not thrown.
+TEST(CoupledLyapunovTest, SingularEquationsAreReportedNotThrown) {
+  const CoupledLyapunovResult r = SolveCoupledLyapunov(Chain({{1.0}}), {Scalar(1.0)}, {Scalar(1.0)});
+  EXPECT_LT(r.rcond, 1e-12);
+  EXPECT_FALSE(r.residual < 1e-6) << r.residual;
+}
+
+TEST(CoupledLyapunovTest, RefusesBadInput) {
+  const MarkovChain two = Chain({{0.6, 0.4}, {0.4, 0.6}});
+  const Eigen::MatrixXd I2 = 0.5 * Eigen::MatrixXd::Identity(2, 2);
+  const Eigen::MatrixXd W2 = Eigen::MatrixXd::Identity(2, 2);
+  EXPECT_NO_THROW((void)SolveCoupledLyapunov(two, {I2, I2}, {W2, W2}));
+  ExpectInvalid([&] { (void)SolveCoupledLyapunov(two, {I2}, {W2, W2}); }, "A: expected one matrix per mode (2), got 1");
+  ExpectInvalid([&] { (void)SolveCoupledLyapunov(two, {I2, I2}, {W2}); }, "W: expected one matrix per mode (2), got 1");
+  ExpectInvalid([&] { (void)SolveCoupledLyapunov(two, {Eigen::MatrixXd::Ones(2, 3), I2}, {W2, W2}); },
+                "A of mode 1: expected a non-empty square matrix, got 2x3");
+  ExpectInvalid([&] { (void)SolveCoupledLyapunov(two, {I2, Eigen::MatrixXd::Identity(3, 3)}, {W2, W2}); },
+                "A of mode 2: expected 2x2, got 3x3");
+  Eigen::MatrixXd nan = I2;
+  nan(1, 0) = std::numeric_limits<double>::quiet_NaN();
+  ExpectInvalid([&] { (void)SolveCoupledLyapunov(two, {I2, nan}, {W2, W2}); }, "A of mode 2: expected finite entries");
+  ExpectInvalid([&] { (void)SolveCoupledLyapunov(two, {I2, I2}, {W2, Eigen::MatrixXd::Identity(3, 3)}); },
+                "W of mode 2: expected 2x2, got 3x3");
+  ExpectInvalid([&] { (void)SolveCoupledLyapunov(two, {I2, I2}, {nan, W2}); }, "W of mode 1: expected finite entries");
+  Eigen::MatrixXd asym = W2;
+  asym(0, 1) = 0.3;
+  ExpectInvalid([&] { (void)SolveCoupledLyapunov(two, {I2, I2}, {W2, asym}); }, "W of mode 2: expected a symmetric matrix");
+}
+
+// SolveLqrAtHorizons runs the step of SolveLqrRecursion: the same gains, bit
+// for bit, at every horizon, both for a fixed-size system (n = 4, m = 1) and
+// a dynamic one (n = 5, m = 2).
+TEST(LqrAtHorizonsTest, EqualsTheRecursionAtEveryHorizon) {
+  std::mt19937_64 rng(11);
+  for (const auto& [n, m] : std::vector<std::pair<int, int>>{{4, 1}, {5, 2}, {3, 1}}) {
+    const RandomProblem p = MakeRandomProblem(2, n, m, rng);
+    const auto terminal = ScaledIdentityTerminal(p.system, 1e10);
+    const std::vector<int> horizons = {1, 2, 37, 200};
+    const HorizonGains gains = SolveLqrAtHorizons(p.system, p.weights, terminal, horizons);
+    ASSERT_EQ(gains.termination, Termination::kHorizonReached) << gains.message;
+    ASSERT_EQ(gains.K.size(), horizons.size());
+    for (std::size_t h = 0; h < horizons.size(); ++h) {
+      RecursionOptions options;
+      options.max_iterations = horizons[h];
+      options.tolerance = 0.0;
+      const RecursionResult r = SolveLqrRecursion(p.system, p.weights, terminal, options);
+      for (int i = 0; i < 2; ++i)
+        EXPECT_TRUE(CompareMatrices(gains.K[h][i], r.K[i], 0.0)) << "n " << n << ", N " << horizons[h];
+    }
+  }
+}
+
+TEST(LqrAtHorizonsTest, DivergenceIsReportedNotThrown) {
+  const JumpLinearSystem system(Chain({{1.0}}), {Scalar(3.0)}, {Scalar(0.0)});
+  const QuadraticWeights weights({Scalar(1.0)}, {Scalar(1.0)});
+  // P grows by 9× per step: beyond the largest double after ~320 steps.
+  const HorizonGains ok = SolveLqrAtHorizons(system, weights, ScaledIdentityTerminal(system, 1.0), {100});
+  EXPECT_EQ(ok.termination, Termination::kHorizonReached);
+  const HorizonGains bad = SolveLqrAtHorizons(system, weights, ScaledIdentityTerminal(system, 1.0), {100, 400});
+  EXPECT_EQ(bad.termination, Termination::kDiverged);
+  EXPECT_FALSE(bad.message.empty());
+}
+
+TEST(LqrAtHorizonsTest, RefusesBadInput) {
+  const JumpLinearSystem system(Chain({{1.0}}), {Scalar(1.0)}, {Scalar(1.0)});
+  const QuadraticWeights weights({Scalar(1.0)}, {Scalar(1.0)});
+  const auto terminal = ScaledIdentityTerminal(system, 1.0);
+  for (const std::vector<int>& horizons : std::vector<std::vector<int>>{{}, {0}, {5, 3}, {4, 4}})
+    ExpectInvalid([&] { (void)SolveLqrAtHorizons(system, weights, terminal, horizons); },
+                  "horizons: expected a strictly increasing list");
+  ExpectInvalid([&] { (void)SolveLqrAtHorizons(system, weights, {Scalar(-1.0)}, {3}); },
+                "terminal of mode 1: expected positive semidefinite");
 }
 
 // An unstable mode that no input reaches: the recursion's gains converge but
@@ -188,7 +322,16 @@ TEST(LqrRecursionTest, RefusesBadInput) {
   RecursionOptions options;
   options.max_iterations = 0;
   EXPECT_THROW((void)SolveLqrRecursion(system, weights, {Scalar(1.0)}, options), std::invalid_argument);
-  EXPECT_THROW((void)SolveLqrRecursion(system, weights, {Scalar(-1.0)}), std::invalid_argument);
+  ExpectInvalid([&] { (void)SolveLqrRecursion(system, weights, {Scalar(-1.0)}); },
+                "terminal of mode 1: expected positive semidefinite");
+  const JumpLinearSystem two(Chain({{0.5, 0.5}, {0.5, 0.5}}), {Eigen::MatrixXd::Identity(2, 2), Eigen::MatrixXd::Identity(2, 2)},
+                             {Eigen::MatrixXd::Ones(2, 1), Eigen::MatrixXd::Ones(2, 1)});
+  const QuadraticWeights two_weights({Eigen::MatrixXd::Identity(2, 2), Eigen::MatrixXd::Identity(2, 2)},
+                                     {Scalar(1.0), Scalar(1.0)});
+  Eigen::MatrixXd asym = Eigen::MatrixXd::Identity(2, 2);
+  asym(1, 0) = 0.5;
+  ExpectInvalid([&] { (void)SolveLqrRecursion(two, two_weights, {Eigen::MatrixXd::Identity(2, 2), asym}); },
+                "terminal of mode 2: expected a symmetric matrix");
   EXPECT_THROW((void)SolveLqrRecursion(system, weights, {Scalar(1.0), Scalar(1.0)}), std::invalid_argument);
   const QuadraticWeights wrong({Eigen::MatrixXd::Identity(2, 2)}, {Scalar(1.0)});
   EXPECT_THROW((void)SolveLqrRecursion(system, wrong, {Scalar(1.0)}), std::invalid_argument);

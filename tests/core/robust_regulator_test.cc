@@ -119,8 +119,15 @@ TEST(RobustRegulatorTest, RefusesBadInput) {
   options.alpha = -1.0;
   EXPECT_THROW((void)SolveRobustRecursion(c.system, c.weights, ScaledIdentityTerminal(c.system, 1.0), options), std::invalid_argument);
   // P(N) must be positive definite (Ψ⁻¹ appears in the block matrix).
-  EXPECT_THROW((void)SolveRobustRecursion(c.system, c.weights, ScaledIdentityTerminal(c.system, 0.0), FiniteHorizon(1e2)),
-               std::invalid_argument);
+  try {
+    (void)SolveRobustRecursion(c.system, c.weights, ScaledIdentityTerminal(c.system, 0.0), FiniteHorizon(1e2));
+    ADD_FAILURE() << "P(N) = 0 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "terminal of mode 1: expected positive definite (the robust regulator uses Ψ⁻¹)");
+  }
+  std::vector<Eigen::MatrixXd> asymmetric = ScaledIdentityTerminal(c.system, 1.0);
+  asymmetric[1](0, 2) = 0.5;
+  EXPECT_THROW((void)SolveRobustRecursion(c.system, c.weights, asymmetric, FiniteHorizon(1e2)), std::invalid_argument);
   // Q must be positive definite (Q⁻¹).
   const QuadraticWeights psd({Eigen::MatrixXd::Zero(3, 3), Eigen::MatrixXd::Identity(3, 3)}, {c.weights.R(0), c.weights.R(1)});
   EXPECT_THROW((void)SolveRobustRecursion(c.system, psd, ScaledIdentityTerminal(c.system, 1.0), FiniteHorizon(1e2)),

@@ -53,13 +53,39 @@ std::vector<Eigen::MatrixXd> ScaledIdentityTerminal(const JumpLinearSystem& syst
 /// LQR-DMJLS backward recursion (paper eqs. 4–6; Costa, Fragoso & Marques 2005,
 /// ch. 4), from P_i(N) = terminal[i] (symmetric PSD, n×n):
 ///   Ψ_i = Σ_j p_ij P_j,  S_i = R_i + B_iᵀΨ_iB_i,  K_i = −S_i⁻¹B_iᵀΨ_iF_i,
-///   P_i ← F_iᵀ(Ψ_i − Ψ_iB_iS_i⁻¹B_iᵀΨ_i)F_i + Q_i.
-/// Throws std::invalid_argument for inconsistent sizes or invalid options;
+///   P_i ← F_iᵀ(Ψ_i − Ψ_iB_iS_i⁻¹B_iᵀΨ_i)F_i + Q_i,
+/// the last evaluated in the Joseph form (F_i + B_iK_i)ᵀΨ_i(F_i + B_iK_i) + K_iᵀR_iK_i + Q_i.
+/// Systems with one input and two or four states (the SRPAR plant) run in
+/// fixed-size storage, with the same arithmetic and the same bits. Throws std::invalid_argument for inconsistent
+/// sizes, a terminal cost that is not symmetric PSD, or invalid options;
 /// non-convergence and divergence are reported in the result.
 [[nodiscard]] RecursionResult SolveLqrRecursion(const JumpLinearSystem& system,
                                                 const QuadraticWeights& weights,
                                                 const std::vector<Eigen::MatrixXd>& terminal,
                                                 const RecursionOptions& options = {});
+
+/// Gains of several finite horizons of LQR-DMJLS, from one backward run.
+struct HorizonGains {
+  /// kHorizonReached, or kDiverged when a gain or cost matrix was not finite.
+  Termination termination = Termination::kHorizonReached;
+  /// K[h][i]: the m×n gain of mode i after exactly horizons[h] backward steps
+  /// (u = K x), the K that SolveLqrRecursion returns with max_iterations =
+  /// horizons[h] and tolerance 0 (bit for bit while finite).
+  std::vector<std::vector<Eigen::MatrixXd>> K;
+  std::string message;
+};
+
+/// The LQR-DMJLS step of SolveLqrRecursion run max(horizons) times from
+/// P_i(N) = terminal[i], keeping the gains after each of `horizons` steps: for
+/// hot loops over designs, e.g. a least-squares cost of the gains at a
+/// (possibly interpolated) horizon. No convergence test, no residual, no
+/// divergence bound and no allocation per step. `horizons` strictly
+/// increasing, each ≥ 1. Throws std::invalid_argument for inconsistent sizes,
+/// a terminal cost that is not symmetric PSD, or bad `horizons`.
+[[nodiscard]] HorizonGains SolveLqrAtHorizons(const JumpLinearSystem& system,
+                                              const QuadraticWeights& weights,
+                                              const std::vector<Eigen::MatrixXd>& terminal,
+                                              const std::vector<int>& horizons);
 
 /// Options of the steady-state (coupled algebraic Riccati) solver.
 struct CoupledRiccatiOptions {
@@ -101,12 +127,29 @@ struct CoupledRiccatiResult {
                                                        const QuadraticWeights& weights,
                                                        const CoupledRiccatiOptions& options = {});
 
-/// The coupled Lyapunov solve used by Newton–Kleinman, exposed for tests:
-/// P_i = A_iᵀ(Σ_j p_ij P_j)A_i + W_i, solved as one linear system of size s·n².
-/// Requires r_σ(𝒯) < 1 for a unique solution (not checked).
-std::vector<Eigen::MatrixXd> SolveCoupledLyapunov(const MarkovChain& chain,
-                                                  const std::vector<Eigen::MatrixXd>& A,
-                                                  const std::vector<Eigen::MatrixXd>& W);
+/// Result of SolveCoupledLyapunov.
+struct CoupledLyapunovResult {
+  /// X_i, n×n symmetric, one per mode.
+  std::vector<Eigen::MatrixXd> X;
+  /// max_i ||X_i − A_iᵀ(Σ_j p_ij X_j)A_i − W_i||_F / max(||X_i||_F, 1e-300): round-off
+  /// when the solution is unique; large or not finite when the equations are
+  /// (nearly) singular.
+  double residual = 0.0;
+  /// Reciprocal condition estimate of the s·n² linear system (1 = perfect, 0 = singular).
+  double rcond = 1.0;
+};
+
+/// Solves the coupled Lyapunov equations of the cost of x_{k+1} = A_θ x_k,
+///   X_i = A_iᵀ (Σ_j p_ij X_j) A_i + W_i,   i = 1..s,
+/// as one linear system in vec(X) of size s·n² (block (i, j): p_ij A_iᵀ ⊗ A_iᵀ).
+/// Newton–Kleinman calls it with W_i = Q_i + K_iᵀR_iK_i. The operator is the
+/// adjoint of 𝒯 (stability.h), so the solution is unique when r_σ(𝒯) < 1, and
+/// then X_i ⪰ 0 whenever every W_i ⪰ 0; this is not checked (see residual, rcond).
+/// Sizes: `chain` s modes, A: s matrices n×n, W: s symmetric matrices n×n, all
+/// finite. Throws std::invalid_argument naming "A" or "W" and the mode (1-based).
+[[nodiscard]] CoupledLyapunovResult SolveCoupledLyapunov(const MarkovChain& chain,
+                                                         const std::vector<Eigen::MatrixXd>& A,
+                                                         const std::vector<Eigen::MatrixXd>& W);
 
 /// Relative residual of P as a fixed point of one LQR-DMJLS step.
 double LqrRiccatiResidual(const JumpLinearSystem& system, const QuadraticWeights& weights,

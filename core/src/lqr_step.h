@@ -1,0 +1,110 @@
+#pragma once
+
+// The one LQR-DMJLS backward step of mjls (paper eqs. 4–6 in Joseph form),
+// written once as a template on the state and input sizes: Eigen::Dynamic for
+// any system, fixed sizes for the small systems of the applications (the
+// SRPAR plant is n = 4, m = 1), where the matrices live on the stack and the
+// products unroll. SolveLqrRecursion, SolveLqrAtHorizons, the Newton solver's
+// gain update and the fixed-point residual all take this step. The fixed-size
+// and dynamic instantiations evaluate the same expressions in the same order,
+// and give the same bits (tests/core/lqr_step_test.cc). Private to mjls::core.
+
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Dense>
+
+#include "mjls/core/jump_linear_system.h"
+#include "recursion_driver.h"
+
+namespace mjls::core::internal {
+
+template <int N, int M>
+struct LqrMatrices {
+  using State = Eigen::Matrix<double, N, N>;   // F, Q, Ψ, P (n×n)
+  using Input = Eigen::Matrix<double, N, M>;   // B (n×m)
+  using Weight = Eigen::Matrix<double, M, M>;  // R (m×m)
+  using Gain = Eigen::Matrix<double, M, N>;    // K (m×n)
+};
+
+// One step for one mode from Ψ_i = Σ_j p_ij P_j(k+1):
+//   S = R + BᵀΨB,  K = −S⁻¹BᵀΨF,
+//   P = (F + BK)ᵀΨ(F + BK) + KᵀRK + Q,
+// the Joseph form, algebraically equal to eq. (5) at the optimal K and free of
+// the cancellation in FᵀΨF − FᵀΨB S⁻¹ BᵀΨF when Ψ is large (P(N) = 10¹⁰ I in
+// the paper). P is symmetrized against round-off.
+template <int N, int M>
+void LqrModeStep(const typename LqrMatrices<N, M>::State& F, const typename LqrMatrices<N, M>::Input& B,
+                 const typename LqrMatrices<N, M>::State& Q, const typename LqrMatrices<N, M>::Weight& R,
+                 const typename LqrMatrices<N, M>::State& Psi, typename LqrMatrices<N, M>::Gain* K,
+                 typename LqrMatrices<N, M>::State* P) {
+  using T = LqrMatrices<N, M>;
+  const typename T::Input PsiB = Psi * B;
+  const typename T::Weight S = R + B.transpose() * PsiB;
+  *K = -S.llt().solve(PsiB.transpose() * F);
+  const typename T::State A = F + B * (*K);
+  typename T::State next = A.transpose() * Psi * A + K->transpose() * R * (*K) + Q;
+  *P = 0.5 * (next + next.transpose());
+}
+
+// The step over every mode, with the system and weights copied into (N, M)
+// storage once. `system` must outlive the step (the chain is referenced).
+template <int N, int M>
+class LqrStep {
+ public:
+  using StateMatrix = typename LqrMatrices<N, M>::State;
+  using GainMatrix = typename LqrMatrices<N, M>::Gain;
+
+  LqrStep(const JumpLinearSystem& system, const QuadraticWeights& weights) : chain_(system.chain()) {
+    for (int i = 0; i < system.num_modes(); ++i) {
+      F_.emplace_back(system.F(i));
+      B_.emplace_back(system.B(i));
+      Q_.emplace_back(weights.Q(i));
+      R_.emplace_back(weights.R(i));
+    }
+  }
+
+  // From P(k+1) per mode, K(k) and P(k) per mode.
+  void operator()(const std::vector<StateMatrix>& P_next, std::vector<GainMatrix>* K,
+                  std::vector<StateMatrix>* P) const {
+    const int s = chain_.num_modes();
+    K->resize(s);
+    P->resize(s);
+    for (int i = 0; i < s; ++i) {
+      const StateMatrix Psi = CoupledCost(chain_, P_next, i);
+      LqrModeStep<N, M>(F_[i], B_[i], Q_[i], R_[i], Psi, &(*K)[i], &(*P)[i]);
+    }
+  }
+
+ private:
+  const MarkovChain& chain_;
+  std::vector<StateMatrix> F_, Q_;
+  std::vector<typename LqrMatrices<N, M>::Input> B_;
+  std::vector<typename LqrMatrices<N, M>::Weight> R_;
+};
+
+template <int N>
+using SizeConstant = std::integral_constant<int, N>;
+
+// Calls fn(SizeConstant<N>{}, SizeConstant<M>{}) with the fixed sizes of an
+// (n, m) system that has a fixed-size instantiation, else with Eigen::Dynamic.
+// Only sizes whose fixed-size products round exactly as the dynamic ones are
+// instantiated (lqr_step_test checks them on random problems): one input and
+// two or four states. Odd sizes are not: with SSE packets of two doubles,
+// Eigen sums a fixed-size inner product of length 3 in another order than a
+// dynamic one, and the results differ in the last bit.
+template <typename Fn>
+decltype(auto) DispatchOnSize(Eigen::Index n, Eigen::Index m, Fn&& fn) {
+  if (m == 1) {
+    switch (n) {
+      case 2: return fn(SizeConstant<2>{}, SizeConstant<1>{});
+      case 4: return fn(SizeConstant<4>{}, SizeConstant<1>{});
+      default: break;
+    }
+  }
+  return fn(SizeConstant<Eigen::Dynamic>{}, SizeConstant<Eigen::Dynamic>{});
+}
+
+}  // namespace mjls::core::internal
