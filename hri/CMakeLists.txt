@@ -10,6 +10,7 @@ add_library(mjls_hri
   src/scenario.cc
   src/design.cc
   src/published.cc
+  src/mu_study.cc
 )
 add_library(mjls::hri ALIAS mjls_hri)
 set_target_properties(mjls_hri PROPERTIES EXPORT_NAME hri)

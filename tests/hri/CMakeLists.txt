@@ -4,3 +4,4 @@ mjls_add_test(NAME hri_robustness_test SOURCES robustness_test.cc LIBS mjls::hri
 mjls_add_test(NAME hri_interaction_test SOURCES interaction_test.cc LIBS mjls::hri)
 mjls_add_test(NAME hri_uncertainty_bound_test SOURCES uncertainty_bound_test.cc LIBS mjls::hri)
 mjls_add_test(NAME hri_published_test SOURCES published_test.cc LIBS mjls::hri)
+mjls_add_test(NAME hri_mu_study_test SOURCES mu_study_test.cc LIBS mjls::hri)
