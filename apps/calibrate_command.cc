@@ -3,16 +3,16 @@
 // Fits the SRPAR robot constants (and the horizon N) so that LQR-DMJLS
 // reproduces the published Table 3 gains (identification/calibration.h), prints
 // the comparison table, and optionally studies the RR-DMJLS penalty μ on the
-// derived uncertainty (core/uncertainty_bound.h) with --mu-sweep.
+// derived uncertainty against Table 5 with --mu-sweep (hri/mu_study.h). The
+// published numbers come from reference/paper_results.yaml (PaperResults()).
 
 #include <algorithm>
-#include <cmath>
 #include <iomanip>
 #include <iostream>
-#include <limits>
 #include <memory>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -20,11 +20,10 @@
 
 #include "cli_support.h"
 #include "commands.h"
-#include "mjls/core/robust_regulator.h"
+#include "mjls/hri/mu_study.h"
 #include "mjls/hri/srpar.h"
-#include "mjls/core/stability.h"
-#include "mjls/hri/uncertainty_bound.h"
 #include "mjls/identification/calibration.h"
+#include "paper_results_file.h"
 #include "scenario_file.h"
 
 namespace mjls::apps {
@@ -51,8 +50,6 @@ struct CalibrateArgs {
   std::string mu_sweep;  // comma-separated μ values
 };
 
-// Published RR-DMJLS gains (paper Table 5), for the μ study.
-const double kTable5[2][4] = {{-0.01, -8.36, 2.18, 80.98}, {-0.03, -3.35, 12.81, 46.86}};
 const char* kGainNames[4] = {"K1", "K2", "K3", "K_int"};
 
 // Starting value of a free parameter whose scenario value is 0 (a log-parameter
@@ -99,6 +96,18 @@ std::vector<double> ParseMuList(const std::string& text) {
   return out;
 }
 
+std::vector<id::RobotParameter> ParseFreeList(const std::string& text) {
+  std::vector<id::RobotParameter> free;
+  for (const auto& name : SplitList(text)) {
+    id::RobotParameter p;
+    if (!hri::FromString(name, &p))
+      throw BadInput("--free: unknown robot parameter '" + name +
+                     "' (expected K_s, jacobian, J_plat, C_plat, J_m, C_m, J_p, C_p, N_p, rho)");
+    free.push_back(p);
+  }
+  return free;
+}
+
 std::string Fixed(double v, int digits) {
   std::ostringstream os;
   os << std::fixed << std::setprecision(digits) << v;
@@ -111,163 +120,30 @@ std::string Sci(double v, int digits = 6) {
   return os.str();
 }
 
-id::CalibrationProblem ProblemFromScenario(const hri::Scenario& sc) {
-  id::CalibrationProblem p = id::PaperCalibrationProblem(sc.robot);
-  // The design comes from the scenario (paper Tables 1-2 by default); the
-  // published gains are Table 3.
-  p.humans = sc.human_modes;
-  p.transition = sc.transition;
-  p.sample_time = sc.sample_time;
-  p.Q_diag = sc.lqr.Q_diag;
-  p.R = sc.lqr.R;
-  p.terminal = sc.lqr.terminal;
-  if (p.humans.size() != p.published.size())
-    throw BadInput("human_modes: calibration against Table 3 needs exactly " +
-                   std::to_string(p.published.size()) + " modes, got " +
-                   std::to_string(p.humans.size()));
-  return p;
+// CalibrationOptions::IsValid names the option's field; say the flag instead.
+std::string NameTheFlag(const std::string& why) {
+  static const std::pair<const char*, const char*> kFlags[] = {
+      {"free", "--free"},
+      {"bound_factor", "--bound-factor"},
+      {"min_horizon/max_horizon", "--min-horizon/--max-horizon"},
+      {"horizon", "--horizon"},
+      {"multistarts", "--multistarts"},
+      {"start_spread", "--start-spread"},
+      {"max_iterations", "--max-iterations"},
+      {"num_threads", "--threads"}};
+  const std::string field = why.substr(0, why.find(':'));
+  for (const auto& [name, flag] : kFlags)
+    if (field == name) return flag + why.substr(field.size());
+  return why;
 }
 
-void PrintTable(const std::vector<id::GainComparison>& table, std::ostream& os) {
-  os << "| mode | gain | published | ours | difference | residual | within rounding (±half unit) |\n";
-  os << "|---:|---|---:|---:|---:|---:|---|\n";
-  for (const auto& g : table) {
-    os << "| " << g.mode + 1 << " | " << kGainNames[g.entry] << " | " << Sci(g.published, 6) << " | "
-       << Sci(g.ours, 6) << " | " << Sci(g.ours - g.published, 3) << " | " << Sci(g.residual, 3)
-       << " | " << (g.within_rounding ? "yes" : "no") << " (±" << Sci(g.half_unit, 2) << ") |\n";
-  }
-}
-
-nlohmann::json RobotJson(const hri::RobotParameters& r) {
-  nlohmann::json j;
-  for (id::RobotParameter p : hri::AllRobotParameters()) j[hri::ToString(p)] = hri::Get(r, p);
-  return j;
-}
-
-// The μ study: RR-DMJLS gains on the derived uncertainty for each μ.
-nlohmann::json MuSweep(const hri::Scenario& sc, const std::vector<double>& mus, std::ostream& os) {
-  // The scenario's `rr.bound:` options (or their defaults), as `reproduce` uses them.
-  const std::vector<hri::ModeUncertaintyReport> reports = hri::DeriveSrparUncertaintyReport(
-      sc.robot, sc.human_modes, sc.robustness.relative_std, sc.sample_time, sc.rr.bound);
-  std::vector<core::ModeUncertainty> uncertainty;
-  for (const auto& r : reports) uncertainty.push_back(r.uncertainty);
-  const core::MarkovChain chain(sc.transition);
-  const core::JumpLinearSystem system =
-      hri::BuildSrparJumpSystem(sc.robot, sc.human_modes, chain, sc.sample_time, uncertainty);
-  const core::QuadraticWeights weights = hri::Weights(sc);
-  const auto terminal = core::ScaledIdentityTerminal(system, sc.lqr.terminal);
-  // Reference: LQR-DMJLS and RR-DMJLS without uncertainty (H = 0), to see from
-  // which μ on RR enforces the nominal model at all (it must dominate P ~ terminal).
-  const core::JumpLinearSystem certain = hri::BuildSrparJumpSystem(
-      sc.robot, sc.human_modes, chain, sc.sample_time,
-      std::vector<core::ModeUncertainty>(
-          sc.human_modes.size(),
-          core::ModeUncertainty{Eigen::MatrixXd::Zero(4, 1), Eigen::MatrixXd::Zero(1, 4),
-                                Eigen::MatrixXd::Zero(1, 1)}));
-  core::RecursionOptions lqr_options;
-  lqr_options.max_iterations = sc.lqr.horizon;
-  lqr_options.tolerance = 0.0;
-  const core::RecursionResult lqr = core::SolveLqrRecursion(certain, weights, terminal, lqr_options);
-
-  nlohmann::json out;
-  nlohmann::json unc = nlohmann::json::array();
-  os << "\nDerived uncertainty (hri::DeriveSrparUncertainty with the scenario's rr.bound options: ours, not the "
-        "paper's Table 4)\n";
-  for (std::size_t i = 0; i < reports.size(); ++i) {
-    const auto& r = reports[i];
-    os << "  mode " << i + 1 << ": gamma = " << Sci(r.gamma) << ", covered = " << r.covered
-       << ", captured energy = " << Sci(r.captured_energy, 4)
-       << ", max unmodelled = " << Sci(r.max_unmodelled, 3) << "\n"
-       << "    H^T = [" << r.uncertainty.H.transpose() << "]\n"
-       << "    E_F = [" << r.uncertainty.E_F << "], E_B = " << r.uncertainty.E_B(0, 0) << "\n";
-    unc.push_back({{"H", ToJson(r.uncertainty.H)},
-                   {"E_F", ToJson(r.uncertainty.E_F)},
-                   {"E_B", ToJson(r.uncertainty.E_B)},
-                   {"gamma", r.gamma},
-                   {"covered", r.covered},
-                   {"captured_energy", r.captured_energy},
-                   {"max_unmodelled", r.max_unmodelled}});
-  }
-  out["uncertainty"] = unc;
-
-  os << "\nRR-DMJLS mu study (alpha = " << sc.rr.alpha << ", N = " << sc.lqr.horizon
-     << " steps, K_v = B_v = 0 for the radii; Table 5 distance = max |K - K_pub| / max(|K_pub|, half unit);\n"
-     << " RR(H=0) vs LQR = max relative gain difference of RR without uncertainty from LQR-DMJLS)\n";
-  os << "| mu | mode | K1 | K2 | K3 | K_int | |E_F+E_B K| | r(F+BK) | MSS radius | Table 5 distance | RR(H=0) vs LQR |\n";
-  os << "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
-  nlohmann::json rows = nlohmann::json::array();
-  const double half_unit[2][4] = {{0.005, 0.005, 0.005, 0.005}, {0.005, 0.005, 0.005, 0.005}};
-  for (double mu : mus) {
-    core::RobustOptions options;
-    options.mu = mu;
-    options.alpha = sc.rr.alpha;
-    options.recursion.max_iterations = sc.lqr.horizon;
-    options.recursion.tolerance = 0.0;
-    const core::RobustResult r = core::SolveRobustRecursion(system, weights, terminal, options);
-    const core::RobustResult r0 = core::SolveRobustRecursion(certain, weights, terminal, options);
-    double nominal_gap = std::numeric_limits<double>::infinity();
-    if (r0.K.size() == lqr.K.size()) {
-      nominal_gap = 0.0;
-      for (std::size_t i = 0; i < lqr.K.size(); ++i)
-        nominal_gap = std::max(nominal_gap, (r0.K[i] - lqr.K[i]).cwiseAbs().maxCoeff() /
-                                                lqr.K[i].cwiseAbs().maxCoeff());
-    }
-    nlohmann::json row;
-    row["mu"] = mu;
-    row["termination"] = ToString(r.termination);
-    if (r.K.size() != uncertainty.size()) {
-      os << "| " << Sci(mu, 3) << " | - | recursion " << ToString(r.termination) << ": "
-         << r.message << " |\n";
-      rows.push_back(row);
-      continue;
-    }
-    const auto A = core::ClosedLoop(system, r.K);
-    const auto radii = core::ModeSpectralRadii(A);
-    const double mss = core::MeanSquareRadius(chain, A);
-    double distance = 0.0;
-    for (std::size_t i = 0; i < r.K.size() && i < 2; ++i)
-      for (int c = 0; c < 4; ++c)
-        distance = std::max(distance, std::abs(r.K[i](0, c) - kTable5[i][c]) /
-                                          std::max(std::abs(kTable5[i][c]), half_unit[i][c]));
-    nlohmann::json K = nlohmann::json::array();
-    for (std::size_t i = 0; i < r.K.size(); ++i) {
-      const double limit =
-          (uncertainty[i].E_F + uncertainty[i].E_B * r.K[i]).norm();
-      os << "| " << Sci(mu, 3) << " | " << i + 1;
-      for (int c = 0; c < 4; ++c) os << " | " << Fixed(r.K[i](0, c), 4);
-      os << " | " << Sci(limit, 3) << " | " << Fixed(radii[i], 9) << " | " << Fixed(mss, 9) << " | "
-         << Sci(distance, 3) << " | " << Sci(nominal_gap, 3) << " |\n";
-      K.push_back(ToJson(r.K[i]));
-    }
-    row["K"] = K;
-    row["mode_radii"] = radii;
-    row["mss_radius"] = mss;
-    row["table5_distance"] = distance;
-    row["rr_without_uncertainty_vs_lqr"] = nominal_gap;
-    row["min_rcond"] = r.min_rcond;
-    rows.push_back(row);
-  }
-  out["rows"] = rows;
-  return out;
-}
-
-void RunCalibrate(const CalibrateArgs& args) {
-  hri::Scenario sc = LoadScenario(args.scenario);
-  const std::string source = args.scenario.empty() ? "embedded scenarios/srpar_paper.yaml" : args.scenario;
-  std::vector<double> mus;
-  if (!args.mu_sweep.empty()) mus = ParseMuList(args.mu_sweep);
-
+// The flags as calibration options; throws BadInput naming the flag.
+id::CalibrationOptions MakeOptions(const CalibrateArgs& args, const hri::Scenario& sc) {
+  if (args.horizon < 0)
+    throw BadInput("--horizon: expected a number of steps >= 1 (or 0 for lqr.horizon), got " +
+                   std::to_string(args.horizon));
   id::CalibrationOptions options;
-  if (!args.free.empty()) {
-    options.free.clear();
-    for (const auto& name : SplitList(args.free)) {
-      id::RobotParameter p;
-      if (!hri::FromString(name, &p))
-        throw BadInput("--free: unknown robot parameter '" + name +
-                       "' (expected K_s, jacobian, J_plat, C_plat, J_m, C_m, J_p, C_p, N_p, rho)");
-      options.free.push_back(p);
-    }
-  }
+  if (!args.free.empty()) options.free = ParseFreeList(args.free);
   options.horizon = args.horizon > 0 ? args.horizon : sc.lqr.horizon;
   options.fit_horizon = args.fit_horizon;
   options.min_horizon = args.min_horizon;
@@ -281,112 +157,236 @@ void RunCalibrate(const CalibrateArgs& args) {
   if (args.fit_horizon)
     options.horizon = std::clamp(options.horizon, options.min_horizon, options.max_horizon);
   std::string why;
-  if (!options.IsValid(&why)) throw BadInput("--" + why);
+  if (!options.IsValid(&why)) throw BadInput(NameTheFlag(why));
+  return options;
+}
 
-  id::CalibrationProblem problem = ProblemFromScenario(sc);
+// The published gains are Table 3; the design comes from the scenario (paper
+// Tables 1-2 by default).
+id::CalibrationProblem ProblemFromScenario(const hri::Scenario& sc) {
+  id::CalibrationProblem p = id::PaperCalibrationProblem(PaperResults(), sc.robot);
+  p.humans = sc.human_modes;
+  p.transition = sc.transition;
+  p.sample_time = sc.sample_time;
+  p.Q_diag = sc.lqr.Q_diag;
+  p.R = sc.lqr.R;
+  p.terminal = sc.lqr.terminal;
+  if (p.humans.size() != p.published.size())
+    throw BadInput("human_modes: calibration against Table 3 needs exactly " +
+                   std::to_string(p.published.size()) + " modes, got " +
+                   std::to_string(p.humans.size()));
+  return p;
+}
+
+// A free parameter that is 0 in the scenario starts from ZeroStart; returns the notes.
+std::vector<std::string> PositiveStarts(const id::CalibrationOptions& options, id::CalibrationProblem* problem) {
   std::vector<std::string> notes;
   for (id::RobotParameter p : options.free) {
-    if (!args.no_fit && hri::Get(problem.initial, p) == 0.0) {
-      hri::Set(p, ZeroStart(p), &problem.initial);
-      notes.push_back(std::string("robot.") + hri::ToString(p) + " is 0 in the scenario; fitted from " +
-                      Sci(ZeroStart(p)) + " (a log-parameter needs a positive start)");
-    }
+    if (hri::Get(problem->initial, p) != 0.0) continue;
+    hri::Set(p, ZeroStart(p), &problem->initial);
+    notes.push_back(std::string("robot.") + hri::ToString(p) + " is 0 in the scenario; fitted from " +
+                    Sci(ZeroStart(p)) + " (a log-parameter needs a positive start)");
   }
+  return notes;
+}
 
-  nlohmann::json out;
-  out["scenario"] = source;
-  out["initial_robot"] = RobotJson(problem.initial);
-  std::cout << "mjls calibrate: " << source << "\n";
-  for (const auto& n : notes) std::cout << "  note: " << n << "\n";
-
-  id::CalibrationResult result;
+id::CalibrationResult FitOrEvaluate(const CalibrateArgs& args, const id::CalibrationOptions& options,
+                                    const id::CalibrationProblem& problem, std::ostream& os) {
   if (args.no_fit) {
-    result.robot = problem.initial;
-    result.horizon = options.horizon;
-    result.K = id::LqrGainsForRobot(problem, result.robot, result.horizon);
-    result.table = id::CompareGains(problem, result.K);
-    for (const auto& g : result.table) {
-      result.cost += 0.5 * g.residual * g.residual;
-      result.max_abs_residual = std::max(result.max_abs_residual, std::abs(g.residual));
-      result.within_rounding += g.within_rounding ? 1 : 0;
-    }
-    result.success = true;
+    id::CalibrationResult result = id::EvaluateRobot(problem, problem.initial, options.horizon);
     result.message = "no fit (--no-fit): the scenario's robot evaluated as is";
-  } else {
-    std::string free_list;
-    for (auto p : options.free) free_list += (free_list.empty() ? "" : ", ") + std::string(hri::ToString(p));
-    std::cout << "  fitting {" << free_list << "}" << (options.fit_horizon ? " and N" : "")
-              << " in log space, bounds x0/" << options.bound_factor << " .. x0*" << options.bound_factor
-              << ", " << options.multistarts << " starts (seed " << options.seed << ")\n";
-    result = id::CalibrateRobot(problem, options);
+    return result;
   }
+  std::string free_list;
+  for (auto p : options.free) free_list += (free_list.empty() ? "" : ", ") + std::string(hri::ToString(p));
+  os << "  fitting {" << free_list << "}" << (options.fit_horizon ? " and N" : "")
+     << " in log space, bounds x0/" << options.bound_factor << " .. x0*" << options.bound_factor << ", "
+     << options.multistarts << " starts (seed " << options.seed << ")\n";
+  return id::CalibrateRobot(problem, options);
+}
 
-  std::cout << "  " << result.message << "\n";
-  std::cout << "  horizon N = " << result.horizon << (options.fit_horizon && !args.no_fit ? " (fitted)" : " (fixed)")
-            << "; cost 1/2 sum r^2 = " << Sci(result.cost) << "; max |r| = " << Sci(result.max_abs_residual)
-            << "; within rounding: " << result.within_rounding << " of " << result.table.size() << "\n\n";
-  PrintTable(result.table, std::cout);
-  std::cout << "\n  robot (fitted: marked *)\n";
+void PrintTable(const std::vector<id::GainComparison>& table, std::ostream& os) {
+  os << "| mode | gain | published | ours | difference | residual | within rounding (±half unit) |\n";
+  os << "|---:|---|---:|---:|---:|---:|---|\n";
+  for (const auto& g : table) {
+    os << "| " << g.mode + 1 << " | " << kGainNames[g.entry] << " | " << Sci(g.published, 6) << " | "
+       << Sci(g.ours, 6) << " | " << Sci(g.ours - g.published, 3) << " | " << Sci(g.residual, 3)
+       << " | " << (g.within_rounding ? "yes" : "no") << " (±" << Sci(g.half_unit, 2) << ") |\n";
+  }
+}
+
+void PrintCalibration(const CalibrateArgs& args, const id::CalibrationOptions& options,
+                      const id::CalibrationProblem& problem, const id::CalibrationResult& result,
+                      std::ostream& os) {
+  os << "  " << result.message << "\n";
+  os << "  horizon N = " << result.horizon << (options.fit_horizon && !args.no_fit ? " (fitted)" : " (fixed)")
+     << "; cost 1/2 sum r^2 = " << Sci(result.cost) << "; max |r| = " << Sci(result.max_abs_residual)
+     << "; within rounding: " << result.within_rounding << " of " << result.table.size() << "\n\n";
+  PrintTable(result.table, os);
+  os << "\n  robot (fitted: marked *)\n";
   for (id::RobotParameter p : hri::AllRobotParameters()) {
-    const bool fitted = !args.no_fit &&
-                        std::find(options.free.begin(), options.free.end(), p) != options.free.end();
-    std::cout << "    " << std::left << std::setw(9) << hri::ToString(p) << std::right << " = "
-              << std::setprecision(8) << hri::Get(result.robot, p) << (fitted ? "  *" : "") << "   (start "
-              << hri::Get(problem.initial, p) << ")\n";
+    const bool fitted =
+        !args.no_fit && std::find(options.free.begin(), options.free.end(), p) != options.free.end();
+    os << "    " << std::left << std::setw(9) << hri::ToString(p) << std::right << " = "
+       << std::setprecision(8) << hri::Get(result.robot, p) << (fitted ? "  *" : "") << "   (start "
+       << hri::Get(problem.initial, p) << ")\n";
   }
   if (!args.no_fit) {
-    std::cout << "  starts (cost, iterations):";
-    for (const auto& s : result.starts) std::cout << " " << Sci(s.cost, 4) << "/" << s.iterations;
-    std::cout << "\n";
+    os << "  starts (cost, iterations):";
+    for (const auto& s : result.starts) os << " " << Sci(s.cost, 4) << "/" << s.iterations;
+    os << "\n";
   }
+}
 
-  out["fitted"] = !args.no_fit;
-  out["success"] = result.success;
-  out["message"] = result.message;
-  out["robot"] = RobotJson(result.robot);
+nlohmann::json RobotJson(const hri::RobotParameters& r) {
+  nlohmann::json j;
+  for (id::RobotParameter p : hri::AllRobotParameters()) j[hri::ToString(p)] = hri::Get(r, p);
+  return j;
+}
+
+nlohmann::json TableJson(const std::vector<id::GainComparison>& table) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& g : table)
+    out.push_back({{"mode", g.mode + 1},
+                   {"gain", kGainNames[g.entry]},
+                   {"published", g.published},
+                   {"ours", g.ours},
+                   {"difference", g.ours - g.published},
+                   {"half_unit", g.half_unit},
+                   {"residual", g.residual},
+                   {"within_rounding", g.within_rounding}});
+  return out;
+}
+
+// Everything but "scenario", "initial_robot", "notes" and "mu_study".
+void AddCalibrationJson(const CalibrateArgs& args, const id::CalibrationOptions& options,
+                        const id::CalibrationResult& result, nlohmann::json* out) {
+  nlohmann::json& j = *out;
+  j["fitted"] = !args.no_fit;
+  j["success"] = result.success;
+  j["message"] = result.message;
+  j["robot"] = RobotJson(result.robot);
   nlohmann::json free = nlohmann::json::array();
   if (!args.no_fit)
     for (auto p : options.free) free.push_back(hri::ToString(p));
-  out["free"] = free;
-  out["horizon"] = result.horizon;
-  out["horizon_fitted"] = options.fit_horizon && !args.no_fit;
-  out["cost"] = result.cost;
-  out["max_abs_residual"] = result.max_abs_residual;
-  out["within_rounding"] = result.within_rounding;
-  out["all_within_rounding"] = result.all_within_rounding;
-  nlohmann::json table = nlohmann::json::array();
-  for (const auto& g : result.table)
-    table.push_back({{"mode", g.mode + 1},
-                     {"gain", kGainNames[g.entry]},
-                     {"published", g.published},
-                     {"ours", g.ours},
-                     {"difference", g.ours - g.published},
-                     {"half_unit", g.half_unit},
-                     {"residual", g.residual},
-                     {"within_rounding", g.within_rounding}});
-  out["table"] = table;
+  j["free"] = free;
+  j["horizon"] = result.horizon;
+  j["horizon_fitted"] = options.fit_horizon && !args.no_fit;
+  j["cost"] = result.cost;
+  j["max_abs_residual"] = result.max_abs_residual;
+  j["within_rounding"] = result.within_rounding;
+  j["all_within_rounding"] = result.all_within_rounding;
+  j["table"] = TableJson(result.table);
   nlohmann::json starts = nlohmann::json::array();
   for (const auto& s : result.starts)
     starts.push_back({{"cost", s.cost}, {"iterations", s.iterations}, {"usable", s.usable},
                       {"horizon", s.start_horizon}, {"message", s.message}, {"start", RobotJson(s.start)}});
-  out["starts"] = starts;
-  out["notes"] = notes;
+  j["starts"] = starts;
+}
 
+void PrintDerivedUncertainty(const std::vector<hri::ModeUncertaintyReport>& reports, std::ostream& os) {
+  os << "\nDerived uncertainty (hri::DeriveSrparUncertainty with the scenario's rr.bound options: ours, not the "
+        "paper's Table 4)\n";
+  for (std::size_t i = 0; i < reports.size(); ++i) {
+    const auto& r = reports[i];
+    os << "  mode " << i + 1 << ": gamma = " << Sci(r.gamma) << ", covered = " << r.covered
+       << ", captured energy = " << Sci(r.captured_energy, 4) << ", max unmodelled = " << Sci(r.max_unmodelled, 3)
+       << "\n"
+       << "    H^T = [" << r.uncertainty.H.transpose() << "]\n"
+       << "    E_F = [" << r.uncertainty.E_F << "], E_B = " << r.uncertainty.E_B(0, 0) << "\n";
+  }
+}
+
+void PrintMuStudy(const hri::Scenario& sc, const hri::MuStudyResult& study, std::ostream& os) {
+  PrintDerivedUncertainty(study.uncertainty, os);
+  os << "\nRR-DMJLS mu study (alpha = " << sc.rr.alpha << ", N = " << sc.lqr.horizon
+     << " steps, K_v = B_v = 0 for the radii; Table 5 distance = max |K - K_pub| / max(|K_pub|, half unit);\n"
+     << " RR(H=0) vs LQR = max relative gain difference of RR without uncertainty from LQR-DMJLS)\n";
+  os << "| mu | mode | K1 | K2 | K3 | K_int | |E_F+E_B K| | r(F+BK) | MSS radius | Table 5 distance | RR(H=0) vs LQR |\n";
+  os << "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const hri::MuStudyRow& row : study.rows) {
+    if (row.K.empty()) {
+      os << "| " << Sci(row.mu, 3) << " | - | recursion " << ToString(row.termination) << ": " << row.message
+         << " |\n";
+      continue;
+    }
+    for (std::size_t i = 0; i < row.K.size(); ++i) {
+      os << "| " << Sci(row.mu, 3) << " | " << i + 1;
+      for (int c = 0; c < 4; ++c) os << " | " << Fixed(row.K[i](0, c), 4);
+      os << " | " << Sci(row.uncertainty_gain[i], 3) << " | " << Fixed(row.mode_radii[i], 9) << " | "
+         << Fixed(row.mss_radius, 9) << " | " << Sci(row.table5_distance, 3) << " | "
+         << Sci(row.rr_without_uncertainty_vs_lqr, 3) << " |\n";
+    }
+  }
+}
+
+nlohmann::json MuStudyJson(const hri::MuStudyResult& study) {
+  nlohmann::json unc = nlohmann::json::array();
+  for (const auto& r : study.uncertainty)
+    unc.push_back({{"H", ToJson(r.uncertainty.H)},
+                   {"E_F", ToJson(r.uncertainty.E_F)},
+                   {"E_B", ToJson(r.uncertainty.E_B)},
+                   {"gamma", r.gamma},
+                   {"covered", r.covered},
+                   {"captured_energy", r.captured_energy},
+                   {"max_unmodelled", r.max_unmodelled}});
+  nlohmann::json rows = nlohmann::json::array();
+  for (const hri::MuStudyRow& row : study.rows) {
+    nlohmann::json j;
+    j["mu"] = row.mu;
+    j["termination"] = ToString(row.termination);
+    if (!row.K.empty()) {
+      nlohmann::json K = nlohmann::json::array();
+      for (const auto& Ki : row.K) K.push_back(ToJson(Ki));
+      j["K"] = K;
+      j["mode_radii"] = row.mode_radii;
+      j["mss_radius"] = row.mss_radius;
+      j["table5_distance"] = row.table5_distance;
+      j["rr_without_uncertainty_vs_lqr"] = row.rr_without_uncertainty_vs_lqr;
+      j["min_rcond"] = row.min_rcond;
+    }
+    rows.push_back(j);
+  }
+  return {{"uncertainty", unc}, {"rows", rows}};
+}
+
+void WriteScenario(const std::string& path, const std::string& source, const hri::Scenario& sc) {
+  const std::string text = "# Written by `mjls calibrate` from " + source +
+                           ": robot values fitted so that LQR-DMJLS reproduces the paper's Table 3 gains\n"
+                           "# (not Jutinico et al. 2017, Table I).\n" +
+                           EmitScenario(sc);
+  WriteFileAtomically(path, text);
+}
+
+void RunCalibrate(const CalibrateArgs& args) {
+  hri::Scenario sc = LoadScenario(args.scenario);
+  const std::string source = args.scenario.empty() ? "embedded scenarios/srpar_paper.yaml" : args.scenario;
+  const std::vector<double> mus = args.mu_sweep.empty() ? std::vector<double>{} : ParseMuList(args.mu_sweep);
+  const id::CalibrationOptions options = MakeOptions(args, sc);
+  id::CalibrationProblem problem = ProblemFromScenario(sc);
+  const std::vector<std::string> notes = args.no_fit ? std::vector<std::string>{} : PositiveStarts(options, &problem);
+
+  std::cout << "mjls calibrate: " << source << "\n";
+  for (const auto& n : notes) std::cout << "  note: " << n << "\n";
+  const id::CalibrationResult result = FitOrEvaluate(args, options, problem, std::cout);
+  PrintCalibration(args, options, problem, result, std::cout);
+
+  nlohmann::json out;
+  out["scenario"] = source;
+  out["initial_robot"] = RobotJson(problem.initial);
+  AddCalibrationJson(args, options, result, &out);
+  out["notes"] = notes;
   if (result.success) {
     sc.robot = result.robot;
     sc.lqr.horizon = result.horizon;
   }
-  if (!mus.empty()) out["mu_study"] = MuSweep(sc, mus, std::cout);
-
-  if (!args.json.empty()) WriteFileAtomically(args.json, DumpJson(out));
-  if (!args.scenario_out.empty() && result.success) {
-    std::string text = EmitScenario(sc);
-    text = "# Written by `mjls calibrate` from " + source +
-           ": robot values fitted so that LQR-DMJLS reproduces the paper's Table 3 gains\n"
-           "# (not Jutinico et al. 2017, Table I).\n" +
-           text;
-    WriteFileAtomically(args.scenario_out, text);
+  if (!mus.empty()) {
+    const hri::MuStudyResult study = hri::RunMuStudy(sc, mus, PaperResults().rr_gains);
+    PrintMuStudy(sc, study, std::cout);
+    out["mu_study"] = MuStudyJson(study);
   }
+  if (!args.json.empty()) WriteFileAtomically(args.json, DumpJson(out));
+  if (!args.scenario_out.empty() && result.success) WriteScenario(args.scenario_out, source, sc);
   if (!result.success) throw NumericalFailure(result.message);
 }
 

@@ -21,9 +21,9 @@
 //
 // Derivatives. The gains come out of N steps of the backward recursion, so
 // Ceres differentiates numerically (central differences on the
-// log-parameters, DynamicNumericDiffCostFunction). Inside the cost we run a
-// fixed-size (4×4) copy of core's LQR-DMJLS step in the same Joseph form; the
-// final gains are recomputed with core::SolveLqrRecursion itself.
+// log-parameters, DynamicNumericDiffCostFunction). Inside the cost we run
+// core::SolveLqrAtHorizons, the LQR-DMJLS step of core::SolveLqrRecursion in
+// fixed-size (4×4) storage; the final gains come from core::SolveLqrRecursion.
 //
 // Horizon. The φ_l gain decays like 1/N (the marginal mode, DESIGN.md), so
 // N is a real unknown. With fit_horizon, log N is one more parameter and the
@@ -39,70 +39,39 @@
 #include <random>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
 #include <ceres/ceres.h>
 
 #include "mjls/core/jump_linear_system.h"
 #include "mjls/core/markov_chain.h"
+#include "mjls/core/parallel_for.h"
 #include "mjls/core/riccati.h"
 
 namespace mjls::identification {
 namespace {
 
-using Matrix4 = Eigen::Matrix4d;
-using Vector4 = Eigen::Vector4d;
-using RowVector4 = Eigen::RowVector4d;
-
 constexpr int kStates = 4;
 
-// The problem in fixed-size form for the hot loop.
-struct FastPlant {
-  std::vector<Matrix4> F;
-  std::vector<Vector4> B;
+double Scale(const CalibrationProblem& problem, int i, int c) {
+  const hri::PublishedNumber& k = problem.published[i][c];
+  return std::max(std::abs(k.value), k.half_unit);
+}
+
+// The problem's design in core's types, built once per fit and shared
+// read-only by the threads.
+struct Design {
+  core::MarkovChain chain;
+  core::QuadraticWeights weights;
+  std::vector<Eigen::MatrixXd> terminal;
 };
 
-FastPlant BuildFastPlant(const CalibrationProblem& problem, const hri::RobotParameters& robot) {
-  FastPlant plant;
-  for (const auto& human : problem.humans) {
-    const hri::SrparDiscrete d = hri::BuildSrparDiscrete(robot, human, problem.sample_time);
-    plant.F.push_back(d.F);
-    plant.B.push_back(d.B);
-  }
-  return plant;
-}
-
-// `steps` backward steps of LQR-DMJLS from terminal·I; gains after steps − 1
-// and after `steps` steps. Same Joseph form as core's LqrModeStep.
-bool FastRecursion(const CalibrationProblem& problem, const FastPlant& plant, int steps,
-                   std::vector<RowVector4>* K_before_last, std::vector<RowVector4>* K_last) {
-  const int s = static_cast<int>(plant.F.size());
-  const Matrix4 Q = problem.Q_diag.asDiagonal();
-  std::vector<Matrix4> P(s, problem.terminal * Matrix4::Identity()), P_new(s);
-  K_before_last->assign(s, RowVector4::Zero());
-  K_last->assign(s, RowVector4::Zero());
-  for (int k = 0; k < steps; ++k) {
-    for (int i = 0; i < s; ++i) {
-      Matrix4 Psi = problem.transition(i, 0) * P[0];
-      for (int j = 1; j < s; ++j) Psi += problem.transition(i, j) * P[j];
-      const Vector4 PsiB = Psi * plant.B[i];
-      const double S = problem.R + plant.B[i].dot(PsiB);
-      const RowVector4 K = -(PsiB.transpose() * plant.F[i]) / S;
-      const Matrix4 A = plant.F[i] + plant.B[i] * K;
-      const Matrix4 next = A.transpose() * Psi * A + problem.R * K.transpose() * K + Q;
-      P_new[i] = 0.5 * (next + next.transpose());
-      (*K_before_last)[i] = (*K_last)[i];
-      (*K_last)[i] = K;
-    }
-    std::swap(P, P_new);
-  }
-  for (int i = 0; i < s; ++i)
-    if (!(*K_last)[i].allFinite() || !P[i].allFinite()) return false;
-  return true;
-}
-
-double Scale(const CalibrationProblem& problem, int i, int c) {
-  return std::max(std::abs(problem.published[i](c)), problem.half_unit[i](c));
+Design MakeDesign(const CalibrationProblem& problem) {
+  const std::size_t s = problem.humans.size();
+  core::QuadraticWeights weights(
+      std::vector<Eigen::MatrixXd>(s, Eigen::MatrixXd(problem.Q_diag.asDiagonal())),
+      std::vector<Eigen::MatrixXd>(s, Eigen::MatrixXd::Constant(1, 1, problem.R)));
+  return {core::MarkovChain(problem.transition), std::move(weights),
+          std::vector<Eigen::MatrixXd>(s, problem.terminal * Eigen::MatrixXd::Identity(kStates, kStates))};
 }
 
 // The parameter vector: log of each free robot parameter, then log N when the
@@ -121,44 +90,54 @@ hri::RobotParameters Unpack(const CalibrationProblem& problem, const Layout& lay
   return robot;
 }
 
-// Residuals for a parameter vector; false when the model cannot be evaluated.
-bool EvaluateResiduals(const CalibrationProblem& problem, const Layout& layout, const double* theta,
-                       double* residuals) {
+// Gains at the horizon of `layout` (interpolated between ⌊N⌋ and ⌊N⌋ + 1
+// steps when N is fitted); false when the model cannot be evaluated.
+bool GainsAt(const CalibrationProblem& problem, const Design& design, const Layout& layout,
+             const double* theta, std::vector<Eigen::MatrixXd>* K) {
   const hri::RobotParameters robot = Unpack(problem, layout, theta);
-  FastPlant plant;
-  try {
-    plant = BuildFastPlant(problem, robot);
-  } catch (const std::exception&) {
-    return false;
-  }
-  std::vector<RowVector4> K_lo, K_hi;
-  std::vector<RowVector4> K(plant.F.size());
+  int n0 = layout.fixed_horizon;
+  double frac = 0.0;
   if (layout.fit_horizon) {
     const double N = std::exp(theta[layout.free.size()]);
-    const int n0 = std::max(1, static_cast<int>(std::floor(N)));
-    const double frac = std::clamp(N - n0, 0.0, 1.0);
-    // K after n0 steps is K_lo of an (n0 + 1)-step run.
-    if (!FastRecursion(problem, plant, n0 + 1, &K_lo, &K_hi)) return false;
-    for (std::size_t i = 0; i < K.size(); ++i) K[i] = (1.0 - frac) * K_lo[i] + frac * K_hi[i];
-  } else {
-    if (!FastRecursion(problem, plant, layout.fixed_horizon, &K_lo, &K_hi)) return false;
-    K = K_hi;
+    n0 = std::max(1, static_cast<int>(std::floor(N)));
+    frac = std::clamp(N - n0, 0.0, 1.0);
   }
+  core::HorizonGains gains;
+  try {
+    const core::JumpLinearSystem system =
+        hri::BuildSrparJumpSystem(robot, problem.humans, design.chain, problem.sample_time);
+    gains = core::SolveLqrAtHorizons(system, design.weights, design.terminal,
+                                     layout.fit_horizon ? std::vector<int>{n0, n0 + 1} : std::vector<int>{n0});
+  } catch (const std::exception&) {
+    return false;  // e.g. a robot the model refuses
+  }
+  if (gains.termination != core::Termination::kHorizonReached) return false;
+  *K = gains.K[0];
+  if (layout.fit_horizon)
+    for (std::size_t i = 0; i < K->size(); ++i) (*K)[i] = (1.0 - frac) * gains.K[0][i] + frac * gains.K[1][i];
+  return true;
+}
+
+// Residuals for a parameter vector; false when the model cannot be evaluated.
+bool EvaluateResiduals(const CalibrationProblem& problem, const Design& design, const Layout& layout,
+                       const double* theta, double* residuals) {
+  std::vector<Eigen::MatrixXd> K;
+  if (!GainsAt(problem, design, layout, theta, &K)) return false;
   int r = 0;
   for (std::size_t i = 0; i < K.size(); ++i)
     for (int c = 0; c < kStates; ++c, ++r)
-      residuals[r] = (K[i](c) - problem.published[i](c)) / Scale(problem, static_cast<int>(i), c);
+      residuals[r] = (K[i](0, c) - problem.published[i][c].value) / Scale(problem, static_cast<int>(i), c);
   return true;
 }
 
 // Ceres functor: never throws across the library boundary.
 class GainResidual {
  public:
-  GainResidual(const CalibrationProblem& problem, Layout layout)
-      : problem_(problem), layout_(std::move(layout)) {}
+  GainResidual(const CalibrationProblem& problem, const Design& design, Layout layout)
+      : problem_(problem), design_(design), layout_(std::move(layout)) {}
   bool operator()(double const* const* parameters, double* residuals) const {
     try {
-      return EvaluateResiduals(problem_, layout_, parameters[0], residuals);
+      return EvaluateResiduals(problem_, design_, layout_, parameters[0], residuals);
     } catch (...) {
       return false;
     }
@@ -166,6 +145,7 @@ class GainResidual {
 
  private:
   const CalibrationProblem& problem_;
+  const Design& design_;
   Layout layout_;
 };
 
@@ -177,13 +157,13 @@ struct SolveOutcome {
   std::string message;
 };
 
-SolveOutcome Solve(const CalibrationProblem& problem, const CalibrationOptions& options,
-                   const Layout& layout, std::vector<double> theta,
+SolveOutcome Solve(const CalibrationProblem& problem, const Design& design,
+                   const CalibrationOptions& options, const Layout& layout, std::vector<double> theta,
                    const std::vector<double>& lower, const std::vector<double>& upper) {
   SolveOutcome outcome;
   const int num_residuals = kStates * static_cast<int>(problem.humans.size());
   std::vector<double> check(num_residuals);
-  if (!EvaluateResiduals(problem, layout, theta.data(), check.data())) {
+  if (!EvaluateResiduals(problem, design, layout, theta.data(), check.data())) {
     outcome.theta = theta;
     outcome.message = "model not evaluable at the starting point";
     return outcome;
@@ -191,7 +171,7 @@ SolveOutcome Solve(const CalibrationProblem& problem, const CalibrationOptions& 
   ceres::NumericDiffOptions diff;
   diff.relative_step_size = options.relative_step;
   auto* cost = new ceres::DynamicNumericDiffCostFunction<GainResidual, ceres::CENTRAL>(
-      new GainResidual(problem, layout), ceres::TAKE_OWNERSHIP, diff);
+      new GainResidual(problem, design, layout), ceres::TAKE_OWNERSHIP, diff);
   cost->AddParameterBlock(layout.size());
   cost->SetNumResiduals(num_residuals);
   ceres::Problem ceres_problem;
@@ -219,9 +199,10 @@ SolveOutcome Solve(const CalibrationProblem& problem, const CalibrationOptions& 
   return outcome;
 }
 
-double CostAt(const CalibrationProblem& problem, const Layout& layout, const std::vector<double>& theta) {
+double CostAt(const CalibrationProblem& problem, const Design& design, const Layout& layout,
+              const std::vector<double>& theta) {
   std::vector<double> r(kStates * problem.humans.size());
-  if (!EvaluateResiduals(problem, layout, theta.data(), r.data()))
+  if (!EvaluateResiduals(problem, design, layout, theta.data(), r.data()))
     return std::numeric_limits<double>::infinity();
   double c = 0.0;
   for (double v : r) c += v * v;
@@ -240,23 +221,6 @@ std::vector<RobotParameter> DefaultFreeParameters() {
           RobotParameter::kC_plat, RobotParameter::kJ_m, RobotParameter::kC_p, RobotParameter::kRho};
 }
 
-double HalfUnitOfLastDigit(const std::string& text) {
-  std::size_t used = 0;
-  try {
-    (void)std::stod(text, &used);
-  } catch (const std::exception&) {
-    throw std::invalid_argument("published gain: expected a decimal number, got '" + text + "'");
-  }
-  if (used != text.size())
-    throw std::invalid_argument("published gain: expected a decimal number, got '" + text + "'");
-  const std::size_t exponent = text.find_first_of("eE");
-  const std::string mantissa = text.substr(0, exponent);
-  const int power = exponent == std::string::npos ? 0 : std::stoi(text.substr(exponent + 1));
-  const std::size_t dot = mantissa.find('.');
-  const int decimals = dot == std::string::npos ? 0 : static_cast<int>(mantissa.size() - dot - 1);
-  return 0.5 * std::pow(10.0, power - decimals);
-}
-
 void CalibrationProblem::Validate() const {
   initial.Validate();
   const int s = static_cast<int>(humans.size());
@@ -271,41 +235,31 @@ void CalibrationProblem::Validate() const {
     throw std::invalid_argument("lqr.Q_diag: expected 4 finite entries >= 0");
   RequireFinitePositive(R, "lqr.R");
   RequireFinitePositive(terminal, "lqr.terminal");
-  if (static_cast<int>(published.size()) != s || static_cast<int>(half_unit.size()) != s)
-    throw std::invalid_argument("published gains: expected one row of 4 gains per mode (" +
-                                std::to_string(s) + ")");
+  if (static_cast<int>(published.size()) != s)
+    throw std::invalid_argument("published: expected one row of 4 gains per mode (" + std::to_string(s) +
+                                "), got " + std::to_string(published.size()));
   for (int i = 0; i < s; ++i) {
-    if (published[i].size() != kStates || !published[i].allFinite())
-      throw std::invalid_argument("published gains[" + std::to_string(i) + "]: expected 4 finite numbers");
-    if (half_unit[i].size() != kStates || !(half_unit[i].array() > 0.0).all())
-      throw std::invalid_argument("published rounding[" + std::to_string(i) +
-                                  "]: expected 4 positive numbers");
+    const std::string where = "published[" + std::to_string(i) + "]";
+    if (published[i].size() != kStates)
+      throw std::invalid_argument(where + ": expected 4 gains [K1 K2 K3 K_int], got " +
+                                  std::to_string(published[i].size()));
+    for (const hri::PublishedNumber& k : published[i])
+      if (!std::isfinite(k.value) || !(k.half_unit > 0.0) || !std::isfinite(k.half_unit))
+        throw std::invalid_argument(where + ": expected finite gains with a positive finite half unit");
   }
 }
 
-CalibrationProblem PaperCalibrationProblem(const hri::RobotParameters& initial) {
+CalibrationProblem PaperCalibrationProblem(const hri::PublishedResults& paper,
+                                           const hri::RobotParameters& initial) {
   CalibrationProblem p;
   p.initial = initial;
-  p.humans = {{0.08, 5.0, 200.0}, {0.02, 0.5, 20.0}};  // Table 1
-  p.transition.resize(2, 2);
-  p.transition << 0.6, 0.4, 0.4, 0.6;  // Table 2
-  p.sample_time = 0.002;               // Section 5.2
-  p.Q_diag.resize(4);
-  p.Q_diag << 1.0, 250.0, 1.0, 10.0e6;  // Table 2
-  p.R = 0.5;
-  p.terminal = 1e10;
-  // Table 3, as printed.
-  const std::vector<std::vector<std::string>> printed = {{"-0.07", "-5.60", "-0.33", "239.8"},
-                                                         {"-0.04", "-2.78", "0.18", "147.0"}};
-  for (const auto& row : printed) {
-    Eigen::RowVectorXd K(4), h(4);
-    for (int c = 0; c < 4; ++c) {
-      K(c) = std::stod(row[c]);
-      h(c) = HalfUnitOfLastDigit(row[c]);
-    }
-    p.published.push_back(K);
-    p.half_unit.push_back(h);
-  }
+  p.humans = paper.human_modes;       // Table 1
+  p.transition = paper.transition;    // Table 2
+  p.sample_time = paper.sample_time;  // Section 5.2
+  p.Q_diag = paper.Q_diag;            // Table 2
+  p.R = paper.R;
+  p.terminal = paper.terminal;
+  p.published = paper.lqr_gains;  // Table 3
   return p;
 }
 
@@ -358,19 +312,13 @@ bool CalibrationOptions::IsValid(std::string* why) const {
 
 std::vector<Eigen::MatrixXd> LqrGainsForRobot(const CalibrationProblem& problem,
                                               const hri::RobotParameters& robot, int horizon) {
-  const core::MarkovChain chain(problem.transition);
+  const Design design = MakeDesign(problem);
   const core::JumpLinearSystem system =
-      hri::BuildSrparJumpSystem(robot, problem.humans, chain, problem.sample_time);
-  const int s = system.num_modes();
-  const core::QuadraticWeights weights(
-      std::vector<Eigen::MatrixXd>(s, Eigen::MatrixXd(problem.Q_diag.asDiagonal())),
-      std::vector<Eigen::MatrixXd>(s, Eigen::MatrixXd::Constant(1, 1, problem.R)));
+      hri::BuildSrparJumpSystem(robot, problem.humans, design.chain, problem.sample_time);
   core::RecursionOptions options;
   options.max_iterations = horizon;
   options.tolerance = 0.0;  // exactly N steps
-  const core::RecursionResult result = core::SolveLqrRecursion(
-      system, weights, core::ScaledIdentityTerminal(system, problem.terminal), options);
-  return result.K;
+  return core::SolveLqrRecursion(system, design.weights, design.terminal, options).K;
 }
 
 std::vector<GainComparison> CompareGains(const CalibrationProblem& problem,
@@ -378,19 +326,163 @@ std::vector<GainComparison> CompareGains(const CalibrationProblem& problem,
   std::vector<GainComparison> table;
   for (std::size_t i = 0; i < problem.published.size() && i < K.size(); ++i) {
     for (int c = 0; c < kStates; ++c) {
+      const hri::PublishedNumber& published = problem.published[i][c];
       GainComparison g;
       g.mode = static_cast<int>(i);
       g.entry = c;
-      g.published = problem.published[i](c);
+      g.published = published.value;
       g.ours = K[i](0, c);
-      g.half_unit = problem.half_unit[i](c);
+      g.half_unit = published.half_unit;
       g.residual = (g.ours - g.published) / Scale(problem, static_cast<int>(i), c);
-      g.within_rounding = std::abs(g.ours - g.published) <= g.half_unit * (1.0 + 1e-12);
+      g.within_rounding = published.WithinRounding(g.ours);
       table.push_back(g);
     }
   }
   return table;
 }
+
+CalibrationResult EvaluateRobot(const CalibrationProblem& problem, const hri::RobotParameters& robot,
+                                int horizon) {
+  problem.Validate();
+  robot.Validate();
+  if (horizon < 1) throw std::invalid_argument("horizon: expected at least 1 step, got " + std::to_string(horizon));
+  CalibrationResult result;
+  result.robot = robot;
+  result.horizon = horizon;
+  result.K = LqrGainsForRobot(problem, robot, horizon);
+  result.table = CompareGains(problem, result.K);
+  for (const auto& g : result.table) {
+    result.cost += 0.5 * g.residual * g.residual;
+    result.max_abs_residual = std::max(result.max_abs_residual, std::abs(g.residual));
+    result.within_rounding += g.within_rounding ? 1 : 0;
+  }
+  result.all_within_rounding = result.within_rounding == static_cast<int>(result.table.size());
+  result.success = result.table.size() == kStates * problem.published.size();
+  std::ostringstream os;
+  os << result.within_rounding << " of " << result.table.size() << " gains within the published rounding";
+  result.message = os.str();
+  return result;
+}
+
+namespace {
+
+// The search space: theta0 (log of the starting values, then log N when
+// fitted) and its bounds.
+struct SearchSpace {
+  Layout layout;
+  int n_robot = 0;
+  std::vector<double> theta0, lower, upper;
+
+  // The robot parameters' part (without log N).
+  std::vector<double> RobotPart(const std::vector<double>& v) const {
+    return std::vector<double>(v.begin(), v.begin() + n_robot);
+  }
+};
+
+SearchSpace MakeSearchSpace(const CalibrationProblem& problem, const CalibrationOptions& options) {
+  SearchSpace space{Layout{options.free, options.fit_horizon, options.horizon},
+                    static_cast<int>(options.free.size()), {}, {}, {}};
+  const int n = space.layout.size();
+  space.theta0.resize(n);
+  space.lower.resize(n);
+  space.upper.resize(n);
+  const double log_bound = std::log(options.bound_factor);
+  for (int k = 0; k < space.n_robot; ++k) {
+    space.theta0[k] = std::log(Get(problem.initial, options.free[k]));
+    space.lower[k] = space.theta0[k] - log_bound;
+    space.upper[k] = space.theta0[k] + log_bound;
+  }
+  if (options.fit_horizon) {
+    space.theta0[space.n_robot] = std::log(static_cast<double>(options.horizon));
+    space.lower[space.n_robot] = std::log(static_cast<double>(options.min_horizon));
+    space.upper[space.n_robot] = std::log(static_cast<double>(options.max_horizon));
+  }
+  return space;
+}
+
+// Starting points: the given one, then log-uniform draws around it.
+std::vector<std::vector<double>> DrawStarts(const SearchSpace& space, const CalibrationOptions& options) {
+  std::vector<std::vector<double>> starts(options.multistarts, space.theta0);
+  std::mt19937_64 rng(options.seed);
+  const double log_spread = std::log(options.start_spread);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int m = 1; m < options.multistarts; ++m)
+    for (int k = 0; k < space.layout.size(); ++k)
+      starts[m][k] = std::clamp(space.theta0[k] + log_spread * unit(rng), space.lower[k], space.upper[k]);
+  return starts;
+}
+
+// One start. With the horizon free it is solved in two stages: the robot
+// parameters at the start's N (K1, K2, K_int barely depend on N), then
+// everything jointly. Fitting N first from a wrong robot lets the 1/N decay
+// of K3 absorb robot errors and drift to a horizon bound.
+SolveOutcome SolveStart(const CalibrationProblem& problem, const Design& design,
+                        const CalibrationOptions& options, const SearchSpace& space,
+                        const std::vector<double>& start) {
+  if (!options.fit_horizon) return Solve(problem, design, options, space.layout, start, space.lower, space.upper);
+  const Layout stage1{options.free, false,
+                      std::max(1, static_cast<int>(std::lround(std::exp(start[space.n_robot]))))};
+  const SolveOutcome first = Solve(problem, design, options, stage1, space.RobotPart(start),
+                                   space.RobotPart(space.lower), space.RobotPart(space.upper));
+  std::vector<double> joint = start;
+  if (first.usable) std::copy(first.theta.begin(), first.theta.end(), joint.begin());
+  SolveOutcome second = Solve(problem, design, options, space.layout, joint, space.lower, space.upper);
+  second.iterations += first.iterations;
+  return second;
+}
+
+// The per-start summaries; returns the best usable start, or −1.
+int SummarizeStarts(const CalibrationProblem& problem, const CalibrationOptions& options,
+                    const SearchSpace& space, const std::vector<std::vector<double>>& starts,
+                    const std::vector<SolveOutcome>& outcomes, std::vector<StartSummary>* summaries) {
+  int best = -1;
+  for (int m = 0; m < options.multistarts; ++m) {
+    StartSummary summary;
+    summary.start = Unpack(problem, space.layout, starts[m].data());
+    summary.start_horizon = options.fit_horizon
+                                ? static_cast<int>(std::lround(std::exp(starts[m][space.n_robot])))
+                                : options.horizon;
+    summary.cost = outcomes[m].cost;
+    summary.iterations = outcomes[m].iterations;
+    summary.usable = outcomes[m].usable;
+    summary.message = outcomes[m].message;
+    summaries->push_back(summary);
+    if (outcomes[m].usable && std::isfinite(outcomes[m].cost) &&
+        (best < 0 || outcomes[m].cost < outcomes[best].cost))
+      best = m;
+  }
+  return best;
+}
+
+// With the horizon fitted: rounds N to the better neighbouring integer and
+// polishes the robot parameters at that fixed N. Returns the robot part of
+// theta; *horizon is the chosen N.
+std::vector<double> PolishAtIntegerHorizon(const CalibrationProblem& problem, const Design& design,
+                                           const CalibrationOptions& options, const SearchSpace& space,
+                                           const std::vector<double>& theta, int* horizon) {
+  const double N = std::exp(theta[space.n_robot]);
+  Layout fixed{options.free, false, 0};
+  const std::vector<double> robot_theta = space.RobotPart(theta);
+  double best_cost = std::numeric_limits<double>::infinity();
+  std::vector<double> best_theta = robot_theta;
+  const int candidates[2] = {std::max(1, static_cast<int>(std::floor(N))),
+                             std::max(1, static_cast<int>(std::ceil(N)))};
+  for (int candidate : candidates) {
+    fixed.fixed_horizon = candidate;
+    const SolveOutcome polished = Solve(problem, design, options, fixed, robot_theta,
+                                        space.RobotPart(space.lower), space.RobotPart(space.upper));
+    const double c = polished.usable ? polished.cost : CostAt(problem, design, fixed, robot_theta);
+    if (c < best_cost) {
+      best_cost = c;
+      best_theta = polished.usable ? polished.theta : robot_theta;
+      *horizon = candidate;
+    }
+    if (candidates[0] == candidates[1]) break;
+  }
+  return best_theta;
+}
+
+}  // namespace
 
 CalibrationResult CalibrateRobot(const CalibrationProblem& problem, const CalibrationOptions& options) {
   problem.Validate();
@@ -400,129 +492,39 @@ CalibrationResult CalibrateRobot(const CalibrationProblem& problem, const Calibr
     if (!(Get(problem.initial, p) > 0.0))
       throw std::invalid_argument(std::string("robot.") + ToString(p) +
                                   ": a fitted parameter needs a positive starting value (log scale)");
+  const Design design = MakeDesign(problem);
+  const SearchSpace space = MakeSearchSpace(problem, options);
+  const std::vector<std::vector<double>> starts = DrawStarts(space, options);
 
-  Layout layout{options.free, options.fit_horizon, options.horizon};
-  const int n = layout.size();
-  const int n_robot = static_cast<int>(options.free.size());
-  std::vector<double> theta0(n), lower(n), upper(n);
-  const double log_bound = std::log(options.bound_factor);
-  for (int k = 0; k < n_robot; ++k) {
-    theta0[k] = std::log(Get(problem.initial, options.free[k]));
-    lower[k] = theta0[k] - log_bound;
-    upper[k] = theta0[k] + log_bound;
-  }
-  if (options.fit_horizon) {
-    theta0[n_robot] = std::log(static_cast<double>(options.horizon));
-    lower[n_robot] = std::log(static_cast<double>(options.min_horizon));
-    upper[n_robot] = std::log(static_cast<double>(options.max_horizon));
-  }
-
-  // Starting points: the given one, then log-uniform draws around it.
-  std::vector<std::vector<double>> starts(options.multistarts, theta0);
-  std::mt19937_64 rng(options.seed);
-  const double log_spread = std::log(options.start_spread);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  for (int m = 1; m < options.multistarts; ++m)
-    for (int k = 0; k < n; ++k)
-      starts[m][k] = std::clamp(theta0[k] + log_spread * unit(rng), lower[k], upper[k]);
-
+  // Each start writes its own slot; exceptions reach the caller after the join.
   std::vector<SolveOutcome> outcomes(options.multistarts);
-  // With the horizon free, each start is solved in two stages: the robot
-  // parameters at the start's N (K1, K2, K_int barely depend on N), then
-  // everything jointly. Fitting N first from a wrong robot lets the 1/N decay
-  // of K3 absorb robot errors and drift to a horizon bound.
-  auto solve_start = [&](const std::vector<double>& start) {
-    if (!options.fit_horizon) return Solve(problem, options, layout, start, lower, upper);
-    Layout stage1{options.free, false,
-                  std::max(1, static_cast<int>(std::lround(std::exp(start[n_robot]))))};
-    std::vector<double> robot_start(start.begin(), start.begin() + n_robot);
-    std::vector<double> lo(lower.begin(), lower.begin() + n_robot);
-    std::vector<double> hi(upper.begin(), upper.begin() + n_robot);
-    const SolveOutcome first = Solve(problem, options, stage1, robot_start, lo, hi);
-    std::vector<double> joint = start;
-    if (first.usable) std::copy(first.theta.begin(), first.theta.end(), joint.begin());
-    SolveOutcome second = Solve(problem, options, layout, joint, lower, upper);
-    second.iterations += first.iterations;
-    return second;
-  };
-  auto run = [&](int first, int stride) {
-    for (int m = first; m < options.multistarts; m += stride) outcomes[m] = solve_start(starts[m]);
-  };
-  const int threads = std::min(options.num_threads, options.multistarts);
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(run, t, threads);
-  run(0, threads);
-  for (auto& t : pool) t.join();
+  core::ParallelFor(options.multistarts, options.num_threads, [&](int begin, int end, int) {
+    for (int m = begin; m < end; ++m) outcomes[m] = SolveStart(problem, design, options, space, starts[m]);
+  });
 
-  CalibrationResult result;
-  result.free = options.free;
-  int best = -1;
-  for (int m = 0; m < options.multistarts; ++m) {
-    StartSummary summary;
-    summary.start = Unpack(problem, layout, starts[m].data());
-    summary.start_horizon = options.fit_horizon
-                                ? static_cast<int>(std::lround(std::exp(starts[m][n_robot])))
-                                : options.horizon;
-    summary.cost = outcomes[m].cost;
-    summary.iterations = outcomes[m].iterations;
-    summary.usable = outcomes[m].usable;
-    summary.message = outcomes[m].message;
-    result.starts.push_back(summary);
-    if (outcomes[m].usable && std::isfinite(outcomes[m].cost) &&
-        (best < 0 || outcomes[m].cost < outcomes[best].cost))
-      best = m;
-  }
+  std::vector<StartSummary> summaries;
+  const int best = SummarizeStarts(problem, options, space, starts, outcomes, &summaries);
   if (best < 0) {
+    CalibrationResult result;
+    result.free = options.free;
+    result.starts = std::move(summaries);
     result.robot = problem.initial;
     result.horizon = options.horizon;
     result.message = "no starting point gave a usable solution (" + outcomes[0].message + ")";
     return result;
   }
-  result.best_start = best;
-  std::vector<double> theta = outcomes[best].theta;
   int horizon = options.horizon;
-  if (options.fit_horizon) {
-    // Round N to the better neighbouring integer, then polish the robot
-    // parameters at that fixed N.
-    const double N = std::exp(theta[n_robot]);
-    Layout fixed{options.free, false, 0};
-    std::vector<double> robot_theta(theta.begin(), theta.begin() + n_robot);
-    std::vector<double> lo(lower.begin(), lower.begin() + n_robot);
-    std::vector<double> hi(upper.begin(), upper.begin() + n_robot);
-    double best_cost = std::numeric_limits<double>::infinity();
-    std::vector<double> best_theta = robot_theta;
-    const int candidates[2] = {std::max(1, static_cast<int>(std::floor(N))),
-                               std::max(1, static_cast<int>(std::ceil(N)))};
-    for (int candidate : candidates) {
-      fixed.fixed_horizon = candidate;
-      SolveOutcome polished = Solve(problem, options, fixed, robot_theta, lo, hi);
-      const double c = polished.usable ? polished.cost : CostAt(problem, fixed, robot_theta);
-      if (c < best_cost) {
-        best_cost = c;
-        best_theta = polished.usable ? polished.theta : robot_theta;
-        horizon = candidate;
-      }
-      if (candidates[0] == candidates[1]) break;
-    }
-    theta = best_theta;
-    theta.resize(n_robot);
-  }
-  Layout final_layout{options.free, false, horizon};
-  result.robot = Unpack(problem, final_layout, theta.data());
-  result.horizon = horizon;
-  result.K = LqrGainsForRobot(problem, result.robot, horizon);
-  result.table = CompareGains(problem, result.K);
-  for (const auto& g : result.table) {
-    result.cost += 0.5 * g.residual * g.residual;
-    result.max_abs_residual = std::max(result.max_abs_residual, std::abs(g.residual));
-    result.within_rounding += g.within_rounding ? 1 : 0;
-  }
-  result.all_within_rounding = result.within_rounding == static_cast<int>(result.table.size());
-  result.success = true;
+  const std::vector<double> theta =
+      options.fit_horizon ? PolishAtIntegerHorizon(problem, design, options, space, outcomes[best].theta, &horizon)
+                          : outcomes[best].theta;
+  const Layout final_layout{options.free, false, horizon};
+  CalibrationResult result = EvaluateRobot(problem, Unpack(problem, final_layout, theta.data()), horizon);
+  result.free = options.free;
+  result.starts = std::move(summaries);
+  result.best_start = best;
   std::ostringstream os;
-  os << "best of " << options.multistarts << " starts (start " << best << "): "
-     << result.within_rounding << " of " << result.table.size()
-     << " gains within the published rounding; " << outcomes[best].message;
+  os << "best of " << options.multistarts << " starts (start " << best << "): " << result.message << "; "
+     << outcomes[best].message;
   result.message = os.str();
   return result;
 }

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "identification_fixtures.h"
 #include "test_utils.h"
 
 namespace mjls::identification {
@@ -28,15 +29,36 @@ hri::RobotParameters TrueRobot() {
   return r;
 }
 
+// Paper Tables 1–3 as reference/paper_results.yaml prints them (the command
+// line reads that file; this library test has no YAML reader).
+hri::PublishedResults PaperTables() {
+  hri::PublishedResults paper;
+  paper.sample_time = 0.002;
+  paper.human_modes = {{0.08, 5.0, 200.0}, {0.02, 0.5, 20.0}};
+  paper.transition = Chain();
+  paper.Q_diag = Eigen::Vector4d(1.0, 250.0, 1.0, 10.0e6);
+  paper.R = 0.5;
+  paper.terminal = 1e10;
+  for (const auto& row : std::vector<std::vector<std::string>>{{"-0.07", "-5.60", "-0.33", "239.8"},
+                                                                {"-0.04", "-2.78", "0.18", "147.0"}}) {
+    std::vector<hri::PublishedNumber> gains;
+    for (const auto& text : row) gains.push_back(hri::ParsePublishedNumber(text));
+    paper.lqr_gains.push_back(gains);
+  }
+  return paper;
+}
+
+CalibrationProblem PaperProblem(const hri::RobotParameters& initial) {
+  return PaperCalibrationProblem(PaperTables(), initial);
+}
+
 // Table 3 "published" by the model itself: gains of TrueRobot at N steps, with
 // a rounding far below any fitting error (so "within rounding" means recovered).
 CalibrationProblem SyntheticProblem(int horizon) {
-  CalibrationProblem p = PaperCalibrationProblem(TrueRobot());
+  CalibrationProblem p = PaperProblem(TrueRobot());
   const auto K = LqrGainsForRobot(p, TrueRobot(), horizon);
-  for (std::size_t i = 0; i < K.size(); ++i) {
-    p.published[i] = K[i].row(0);
-    p.half_unit[i] = 1e-7 * K[i].row(0).cwiseAbs();
-  }
+  for (std::size_t i = 0; i < K.size(); ++i)
+    for (int c = 0; c < 4; ++c) p.published[i][c] = {K[i](0, c), 1e-7 * std::abs(K[i](0, c))};
   return p;
 }
 
@@ -46,29 +68,37 @@ hri::RobotParameters Scaled(hri::RobotParameters r, const std::vector<RobotParam
   return r;
 }
 
-TEST(Calibration, HalfUnitOfTheLastPrintedDigit) {
-  EXPECT_DOUBLE_EQ(HalfUnitOfLastDigit("-5.60"), 0.005);
-  EXPECT_DOUBLE_EQ(HalfUnitOfLastDigit("239.8"), 0.05);
-  EXPECT_DOUBLE_EQ(HalfUnitOfLastDigit("147.0"), 0.05);
-  EXPECT_DOUBLE_EQ(HalfUnitOfLastDigit("12"), 0.5);
-  EXPECT_DOUBLE_EQ(HalfUnitOfLastDigit("1.5e3"), 50.0);
-  EXPECT_THROW(HalfUnitOfLastDigit("abc"), std::invalid_argument);
-  EXPECT_THROW(HalfUnitOfLastDigit("1.2x"), std::invalid_argument);
-}
-
-TEST(Calibration, PaperProblemHoldsTable3) {
-  const CalibrationProblem p = PaperCalibrationProblem(TrueRobot());
+// Every table comes from the PublishedResults handed in (numbers unlike the
+// paper's, so a typed-in Table 3 would show).
+TEST(Calibration, PaperProblemTakesTheTablesFromTheData) {
+  hri::PublishedResults data = PaperTables();
+  data.sample_time = 0.001;
+  data.human_modes[1].K_h = 33.0;
+  data.transition << 0.7, 0.3, 0.2, 0.8;
+  data.Q_diag(1) = 125.0;
+  data.R = 0.25;
+  data.terminal = 1e8;
+  data.lqr_gains[1][2] = hri::ParsePublishedNumber("0.125");
+  const CalibrationProblem p = PaperCalibrationProblem(data, TrueRobot());
+  EXPECT_EQ(p.initial.K_s, TrueRobot().K_s);
+  EXPECT_EQ(p.sample_time, 0.001);
+  ASSERT_EQ(p.humans.size(), 2u);
+  EXPECT_EQ(p.humans[1].K_h, 33.0);
+  EXPECT_TRUE(test::CompareMatrices(p.transition, data.transition, 0.0));
+  EXPECT_EQ(p.Q_diag(1), 125.0);
+  EXPECT_EQ(p.R, 0.25);
+  EXPECT_EQ(p.terminal, 1e8);
   ASSERT_EQ(p.published.size(), 2u);
-  EXPECT_DOUBLE_EQ(p.published[0](3), 239.8);
-  EXPECT_DOUBLE_EQ(p.published[1](2), 0.18);
-  EXPECT_DOUBLE_EQ(p.half_unit[0](1), 0.005);
-  EXPECT_DOUBLE_EQ(p.half_unit[1](3), 0.05);
+  EXPECT_EQ(p.published[1][2].value, 0.125);
+  EXPECT_EQ(p.published[1][2].half_unit, 0.0005);
+  EXPECT_EQ(p.published[0][3].value, 239.8);
+  EXPECT_EQ(p.published[0][3].half_unit, 0.05);
   EXPECT_NO_THROW(p.Validate());
 }
 
 // C_m cancels from B_a (calibration.cc): the gains cannot see it.
 TEST(Calibration, MotorDampingIsNotIdentifiable) {
-  const CalibrationProblem p = PaperCalibrationProblem(TrueRobot());
+  const CalibrationProblem p = PaperProblem(TrueRobot());
   hri::RobotParameters other = TrueRobot();
   other.C_m *= 30.0;
   const auto a = LqrGainsForRobot(p, TrueRobot(), 300);
@@ -103,7 +133,8 @@ TEST(Calibration, RecoversKnownRobotFromSyntheticTable3) {
   EXPECT_EQ(r.robot.N_p, p.initial.N_p);
   // The reported gains come from core::SolveLqrRecursion, and match.
   for (int i = 0; i < 2; ++i)
-    EXPECT_TRUE(test::CompareMatrices(r.K[i], p.published[i], 1e-6, test::Tolerance::kRelative));
+    EXPECT_TRUE(test::CompareMatrices(r.K[i], hri::PublishedResults::Values(p.published)[i], 1e-6,
+                                      test::Tolerance::kRelative));
 }
 
 // The horizon: the φ_l gain decays like 1/N, so N is recoverable.
@@ -128,7 +159,7 @@ TEST(Calibration, RecoversTheHorizon) {
 }
 
 TEST(Calibration, TableFlagsRounding) {
-  CalibrationProblem p = PaperCalibrationProblem(TrueRobot());
+  CalibrationProblem p = PaperProblem(TrueRobot());
   std::vector<Eigen::MatrixXd> K(2, Eigen::MatrixXd(1, 4));
   K[0] << -0.074, -5.606, -0.33, 239.86;
   K[1] << -0.04, -2.78, 0.18, 147.0;
@@ -141,8 +172,63 @@ TEST(Calibration, TableFlagsRounding) {
   EXPECT_NEAR(t[0].residual, -0.004 / 0.07, 1e-12);
 }
 
+// EvaluateRobot's summary agrees with its table: all_within_rounding is
+// within_rounding == table size, true when the robot reproduces the table.
+TEST(Calibration, EvaluateRobotSummarizesTheTable) {
+  const CalibrationProblem synthetic = SyntheticProblem(300);
+  const CalibrationResult exact = EvaluateRobot(synthetic, TrueRobot(), 300);
+  ASSERT_TRUE(exact.success);
+  ASSERT_EQ(exact.table.size(), 8u);
+  EXPECT_EQ(exact.within_rounding, 8);
+  EXPECT_TRUE(exact.all_within_rounding);
+  EXPECT_EQ(exact.cost, 0.0);
+  EXPECT_EQ(exact.horizon, 300);
+  // Against the paper's Table 3 some entries are off.
+  const CalibrationResult paper = EvaluateRobot(PaperProblem(TrueRobot()), TrueRobot(), 300);
+  int within = 0;
+  double cost = 0.0;
+  for (const auto& g : paper.table) {
+    within += g.within_rounding ? 1 : 0;
+    cost += 0.5 * g.residual * g.residual;
+    EXPECT_EQ(g.within_rounding, std::abs(g.ours - g.published) <= g.half_unit * (1.0 + 1e-12));
+  }
+  EXPECT_EQ(paper.within_rounding, within);
+  EXPECT_LT(within, 8);
+  EXPECT_FALSE(paper.all_within_rounding);
+  EXPECT_DOUBLE_EQ(paper.cost, cost);
+  EXPECT_THROW((void)EvaluateRobot(synthetic, TrueRobot(), 0), std::invalid_argument);
+  hri::RobotParameters bad = TrueRobot();
+  bad.K_s = -1.0;
+  EXPECT_THROW((void)EvaluateRobot(synthetic, bad, 300), std::invalid_argument);
+}
+
+// The starts run on core::ParallelFor: the result does not depend on the
+// number of threads.
+TEST(Calibration, ThreadsDoNotChangeTheFit) {
+  const int N = 200;
+  CalibrationProblem p = SyntheticProblem(N);
+  p.initial = Scaled(TrueRobot(), DefaultFreeParameters(), {1.25, 0.85, 1.15, 0.9, 1.2, 0.75, 1.1});
+  CalibrationOptions options;
+  options.horizon = N;
+  options.multistarts = 3;
+  options.max_iterations = 15;
+  options.num_threads = 1;
+  const CalibrationResult one = CalibrateRobot(p, options);
+  options.num_threads = 3;
+  const CalibrationResult three = CalibrateRobot(p, options);
+  ASSERT_EQ(one.starts.size(), 3u);
+  ASSERT_EQ(three.starts.size(), 3u);
+  for (std::size_t m = 0; m < 3; ++m) {
+    EXPECT_EQ(one.starts[m].cost, three.starts[m].cost) << "start " << m;
+    EXPECT_EQ(one.starts[m].iterations, three.starts[m].iterations) << "start " << m;
+  }
+  EXPECT_EQ(one.best_start, three.best_start);
+  EXPECT_EQ(one.cost, three.cost);
+  for (RobotParameter q : DefaultFreeParameters()) EXPECT_EQ(Get(one.robot, q), Get(three.robot, q)) << ToString(q);
+}
+
 TEST(Calibration, RefusesBadInput) {
-  CalibrationProblem p = PaperCalibrationProblem(TrueRobot());
+  CalibrationProblem p = PaperProblem(TrueRobot());
   CalibrationOptions o;
   std::string why;
   EXPECT_TRUE(o.IsValid(&why)) << why;
@@ -169,6 +255,12 @@ TEST(Calibration, RefusesBadInput) {
   // Inconsistent problem.
   CalibrationProblem bad = p;
   bad.published.pop_back();
+  EXPECT_THROW(bad.Validate(), std::invalid_argument);
+  bad = p;
+  bad.published[1].pop_back();
+  EXPECT_THROW(bad.Validate(), std::invalid_argument);
+  bad = p;
+  bad.published[0][1].half_unit = 0.0;
   EXPECT_THROW(bad.Validate(), std::invalid_argument);
   bad = p;
   bad.Q_diag.resize(3);

@@ -6,6 +6,7 @@
 // log-parameters with bounds, numeric (central) derivatives through the
 // backward recursion, several starting points. The fitted values are ours —
 // they are whatever makes the model reproduce Table 3, not the paper's robot.
+// The published numbers come in as data (hri::PublishedResults), never typed here.
 
 #include <cstdint>
 #include <string>
@@ -13,6 +14,7 @@
 
 #include <Eigen/Dense>
 
+#include "mjls/hri/published.h"
 #include "mjls/hri/srpar.h"
 
 namespace mjls::identification {
@@ -37,23 +39,20 @@ struct CalibrationProblem {
   Eigen::VectorXd Q_diag;                     ///< 4 entries, ≥ 0
   double R = 0.5;                             ///< > 0
   double terminal = 1e10;                     ///< P_i(N) = terminal · I₄, > 0
-  /// Published K_i (1×4 each, one per mode), u = K x.
-  std::vector<Eigen::RowVectorXd> published;
-  /// Half a unit of the last published digit of each entry (1×4 per mode),
-  /// e.g. 0.005 for −5.60 and 0.05 for 239.8: |K − K_pub| ≤ this is "within rounding".
-  std::vector<Eigen::RowVectorXd> half_unit;
+  /// Published K_i = [K1 K2 K3 K_int] per mode (u = K x), each with half a unit
+  /// of its last printed digit: |K − K_pub| ≤ half_unit is "within rounding".
+  std::vector<std::vector<hri::PublishedNumber>> published;
 
   /// Throws std::invalid_argument naming the field unless sizes agree and all
-  /// values are finite and valid (robot and humans as in core::*::Validate).
+  /// values are finite and valid (robot and humans as in their Validate).
   void Validate() const;
 };
 
-/// The paper's problem: Tables 1–3, T_s = 2 ms, with `initial` as the robot start.
-CalibrationProblem PaperCalibrationProblem(const hri::RobotParameters& initial);
-
-/// Half a unit of the last digit of `text` as printed ("−5.60" → 0.005, "239.8" → 0.05).
-/// Throws std::invalid_argument when `text` is not a decimal number.
-double HalfUnitOfLastDigit(const std::string& text);
+/// The paper's problem: T_s (Section 5.2), the human modes (Table 1), the chain
+/// and LQR weights (Table 2) and the LQR-DMJLS gains (Table 3) from `paper`,
+/// with `initial` as the robot start. Copies only; Validate() checks.
+CalibrationProblem PaperCalibrationProblem(const hri::PublishedResults& paper,
+                                           const hri::RobotParameters& initial);
 
 struct CalibrationOptions {
   /// Parameters fitted (in log space); the others stay at problem.initial.
@@ -108,7 +107,8 @@ struct CalibrationResult {
   hri::RobotParameters robot;  ///< the best fit (free and fixed values)
   int horizon = 0;              ///< N used for the final gains
   /// Gains of core::SolveLqrRecursion on hri::BuildSrparJumpSystem(robot) with
-  /// tolerance 0 and N steps: the independent check of the fit.
+  /// tolerance 0 and N steps: what a design with the fitted robot gives (the
+  /// cost function takes the same step through core::SolveLqrAtHorizons).
   std::vector<Eigen::MatrixXd> K;
   std::vector<GainComparison> table;
   double cost = 0.0;            ///< ½ Σ residual²
@@ -125,10 +125,20 @@ struct CalibrationResult {
 
 /// Fits the free robot parameters (and N when options.fit_horizon) by
 /// minimizing Σ residual² over every gain entry, with residual as in
-/// GainComparison. Throws std::invalid_argument for an invalid problem or
+/// GainComparison. The starts run on options.num_threads threads
+/// (core::ParallelFor). Throws std::invalid_argument for an invalid problem or
 /// options; numerical trouble (no usable start) is reported in the result.
 [[nodiscard]] CalibrationResult CalibrateRobot(const CalibrationProblem& problem,
                                                const CalibrationOptions& options = {});
+
+/// `robot` evaluated as is, without a fit: the gains after exactly `horizon`
+/// steps (LqrGainsForRobot), their table against the published gains and its
+/// summary (cost, max_abs_residual, within_rounding, all_within_rounding);
+/// success when every mode has a gain. The summary CalibrateRobot returns for
+/// its best fit. Throws std::invalid_argument for an invalid problem or robot,
+/// or horizon < 1.
+[[nodiscard]] CalibrationResult EvaluateRobot(const CalibrationProblem& problem,
+                                              const hri::RobotParameters& robot, int horizon);
 
 /// LQR-DMJLS gains for `robot` with the problem's design and exactly `horizon`
 /// backward steps (core::SolveLqrRecursion, tolerance 0), one 1×4 K per mode.
