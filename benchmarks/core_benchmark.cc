@@ -1,6 +1,8 @@
 // Kernels of mjls::core: one backward step and whole designs of LQR-DMJLS and
 // RR-DMJLS, the Newton–Kleinman steady-state solver, and the mean-square
-// radius (symmetric-subspace versus the full s·n² operator).
+// radius (symmetric-subspace versus the full s·n² operator). The LQR recursion
+// runs in fixed-size storage for n = 4, m = 1 (the SRPAR plant) and dynamic
+// storage for the n = 3 cross-check: compare their per-step times.
 //
 //   ./build/release/benchmarks/core_benchmark --benchmark_repetitions=5 \
 //       --benchmark_report_aggregates_only=true
@@ -35,6 +37,47 @@ void BM_LqrRecursion2000Steps(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * 2000);
 }
 BENCHMARK(BM_LqrRecursion2000Steps)->Unit(benchmark::kMillisecond);
+
+// Two modes, four states, one input (the fixed-size path of the recursion):
+// the cross-check modes with a fourth, slightly unstable state coupled in.
+JumpLinearSystem FourStateSystem() {
+  const JumpLinearSystem three = CrossCheckSystem();
+  std::vector<Eigen::MatrixXd> F, B;
+  for (int i = 0; i < 2; ++i) {
+    Eigen::MatrixXd Fi = Eigen::MatrixXd::Zero(4, 4), Bi(4, 1);
+    Fi.topLeftCorner(3, 3) = three.F(i);
+    Fi(3, 2) = 0.1;
+    Fi(3, 3) = 1.02;
+    Bi << three.B(i), 0.4;
+    F.push_back(Fi);
+    B.push_back(Bi);
+  }
+  return JumpLinearSystem(three.chain(), F, B);
+}
+
+void BM_LqrRecursion2000StepsFourStates(benchmark::State& state) {
+  const JumpLinearSystem system = FourStateSystem();
+  const QuadraticWeights weights = UnitWeights(2, 4, 1);
+  RecursionOptions options;
+  options.max_iterations = 2000;
+  options.tolerance = 0.0;
+  const auto terminal = ScaledIdentityTerminal(system, 1e10);
+  if (SolveLqrRecursion(system, weights, terminal, options).termination != Termination::kHorizonReached)
+    state.SkipWithError("the four-state recursion did not run all 2000 steps");
+  for (auto _ : state) benchmark::DoNotOptimize(SolveLqrRecursion(system, weights, terminal, options));
+  state.SetItemsProcessed(state.iterations() * 2000);
+}
+BENCHMARK(BM_LqrRecursion2000StepsFourStates)->Unit(benchmark::kMillisecond);
+
+// The hot loop of the calibration's cost function: gains at N and N + 1.
+void BM_LqrAtHorizons2000StepsFourStates(benchmark::State& state) {
+  const JumpLinearSystem system = FourStateSystem();
+  const QuadraticWeights weights = UnitWeights(2, 4, 1);
+  const auto terminal = ScaledIdentityTerminal(system, 1e10);
+  for (auto _ : state) benchmark::DoNotOptimize(SolveLqrAtHorizons(system, weights, terminal, {1999, 2000}));
+  state.SetItemsProcessed(state.iterations() * 2000);
+}
+BENCHMARK(BM_LqrAtHorizons2000StepsFourStates)->Unit(benchmark::kMillisecond);
 
 void BM_RobustRecursion2000Steps(benchmark::State& state) {
   const JumpLinearSystem system = CrossCheckSystem();

@@ -4,6 +4,7 @@ mjls_add_test(NAME discretization_test SOURCES discretization_test.cc)
 mjls_add_test(NAME riccati_test SOURCES riccati_test.cc)
 mjls_add_test(NAME robust_regulator_test SOURCES robust_regulator_test.cc)
 mjls_add_test(NAME stability_test SOURCES stability_test.cc)
+mjls_add_test(NAME parallel_for_test SOURCES parallel_for_test.cc)
 mjls_add_test(NAME stability_monte_carlo_test SOURCES stability_monte_carlo_test.cc LABELS slow)
 # The private fixed-size LQR step (core/src/lqr_step.h).
 mjls_add_test(NAME lqr_step_test SOURCES lqr_step_test.cc)
