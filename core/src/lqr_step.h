@@ -9,6 +9,7 @@
 // and dynamic instantiations evaluate the same expressions in the same order,
 // and give the same bits (tests/core/lqr_step_test.cc). Private to mjls::core.
 
+#include <cmath>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -43,7 +44,18 @@ void LqrModeStep(const typename LqrMatrices<N, M>::State& F, const typename LqrM
   using T = LqrMatrices<N, M>;
   const typename T::Input PsiB = Psi * B;
   const typename T::Weight S = R + B.transpose() * PsiB;
-  *K = -S.llt().solve(PsiB.transpose() * F);
+  if constexpr (M == 1) {
+    // One input: Eigen's Cholesky solve of the 1×1 S, spelled out (it scales
+    // by a = 1/√S twice: the L and the Lᵀ solve), without the machinery of
+    // a general triangular solve. Same bits as the dynamic path (tested).
+    const double a = 1.0 / std::sqrt(S(0, 0));
+    typename T::Gain x = PsiB.transpose() * F;
+    x *= a;
+    x *= a;
+    *K = -x;
+  } else {
+    *K = -S.llt().solve(PsiB.transpose() * F);
+  }
   const typename T::State A = F + B * (*K);
   typename T::State next = A.transpose() * Psi * A + K->transpose() * R * (*K) + Q;
   *P = 0.5 * (next + next.transpose());
