@@ -127,7 +127,7 @@ HorizonGains SolveLqrAtHorizons(const JumpLinearSystem& system, const QuadraticW
   weights.CheckCompatible(system);
   CheckTerminal(system, terminal);
   if (horizons.empty() || horizons[0] < 1 ||
-      !std::is_sorted(horizons.begin(), horizons.end(), std::less_equal<int>()))
+      std::adjacent_find(horizons.begin(), horizons.end(), std::greater_equal<int>()) != horizons.end())
     throw std::invalid_argument("horizons: expected a strictly increasing list of step counts >= 1");
   return internal::DispatchOnSize(system.num_states(), system.num_inputs(), [&](auto N, auto M) {
     return RunLqrAtHorizons<decltype(N)::value, decltype(M)::value>(system, weights, terminal, horizons);

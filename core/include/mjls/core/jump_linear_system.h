@@ -47,6 +47,8 @@ class JumpLinearSystem {
 
 /// Quadratic weights of the cost (paper eq. 3): Q_i n×n symmetric positive
 /// semidefinite, R_i m×m symmetric positive definite, one pair per mode.
+/// Symmetric means |M − Mᵀ|_ij ≤ 1e-10·max(1, max|M_ij|), semidefinite
+/// λ_min ≥ −1e-12·max(1, max|M_ij|): the same checks as every terminal cost.
 class QuadraticWeights {
  public:
   /// Throws std::invalid_argument naming "Q" or "R", the mode (1-based) and

@@ -69,19 +69,20 @@ struct HorizonGains {
   /// kHorizonReached, or kDiverged when a gain or cost matrix was not finite.
   Termination termination = Termination::kHorizonReached;
   /// K[h][i]: the m×n gain of mode i after exactly horizons[h] backward steps
-  /// (u = K x), the K that SolveLqrRecursion returns with max_iterations =
-  /// horizons[h] and tolerance 0 (bit for bit while finite).
+  /// (u = K x): bit for bit the K of SolveLqrRecursion with max_iterations =
+  /// horizons[h] and tolerance 0, unless that one stopped at its divergence bound.
   std::vector<std::vector<Eigen::MatrixXd>> K;
   std::string message;
 };
 
 /// The LQR-DMJLS step of SolveLqrRecursion run max(horizons) times from
-/// P_i(N) = terminal[i], keeping the gains after each of `horizons` steps: for
-/// hot loops over designs, e.g. a least-squares cost of the gains at a
-/// (possibly interpolated) horizon. No convergence test, no residual, no
-/// divergence bound and no allocation per step. `horizons` strictly
-/// increasing, each ≥ 1. Throws std::invalid_argument for inconsistent sizes,
-/// a terminal cost that is not symmetric PSD, or bad `horizons`.
+/// P_i(N) = terminal[i] (symmetric PSD, n×n), keeping the gains after each of
+/// `horizons` steps (strictly increasing, each ≥ 1): for hot loops over
+/// designs, e.g. a least-squares cost of the gains at a (possibly
+/// interpolated) horizon. No convergence test, residual or divergence bound;
+/// for the fixed sizes of SolveLqrRecursion no allocation per step either.
+/// Throws std::invalid_argument for inconsistent sizes, a terminal cost that
+/// is not symmetric PSD, or bad `horizons`; non-finite results are reported.
 [[nodiscard]] HorizonGains SolveLqrAtHorizons(const JumpLinearSystem& system,
                                               const QuadraticWeights& weights,
                                               const std::vector<Eigen::MatrixXd>& terminal,
