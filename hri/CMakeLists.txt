@@ -13,6 +13,7 @@ add_library(mjls_hri
   src/published.cc
   src/performance.cc
   src/diagnosis.cc
+  src/mu_study.cc
 )
 add_library(mjls::hri ALIAS mjls_hri)
 set_target_properties(mjls_hri PROPERTIES EXPORT_NAME hri)
