@@ -285,14 +285,10 @@ std::string ShortenNumbers(const std::string& text) {
 
 }  // namespace
 
-std::string EmitScenario(const hri::Scenario& sc, const std::string& comment) {
-  YAML::Emitter out;
-  out << YAML::DoublePrecision(17);
-  out << YAML::Comment(comment.empty() ? "Effective scenario written by mjls (full precision); `mjls reproduce "
-                                         "--scenario` reads it back."
-                                       : comment);
-  out << YAML::BeginMap;
-  out << YAML::Key << "sample_time" << YAML::Value << sc.sample_time;
+namespace {
+
+// Emitters: one per section, the decoders read backwards.
+void EmitPlant(const hri::Scenario& sc, YAML::Emitter& out) {
   const hri::RobotParameters& r = sc.robot;
   out << YAML::Key << "robot" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "K_s" << YAML::Value << r.K_s << YAML::Key << "jacobian" << YAML::Value << r.jacobian
@@ -308,12 +304,18 @@ std::string EmitScenario(const hri::Scenario& sc, const std::string& comment) {
   out << YAML::EndSeq;
   out << YAML::Key << "transition" << YAML::Value;
   EmitMatrix(out, sc.transition);
+}
+
+void EmitLqr(const hri::Scenario& sc, YAML::Emitter& out) {
   out << YAML::Key << "lqr" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "Q_diag" << YAML::Value << YAML::Flow << YAML::BeginSeq;
   for (int k = 0; k < sc.lqr.Q_diag.size(); ++k) out << sc.lqr.Q_diag(k);
   out << YAML::EndSeq;
   out << YAML::Key << "R" << YAML::Value << sc.lqr.R << YAML::Key << "terminal" << YAML::Value << sc.lqr.terminal
       << YAML::Key << "horizon" << YAML::Value << sc.lqr.horizon << YAML::EndMap;
+}
+
+void EmitRr(const hri::Scenario& sc, YAML::Emitter& out) {
   out << YAML::Key << "rr" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "mu" << YAML::Value;
   if (std::isinf(sc.rr.mu)) out << ".inf"; else out << sc.rr.mu;
@@ -344,6 +346,9 @@ std::string EmitScenario(const hri::Scenario& sc, const std::string& comment) {
     out << YAML::EndSeq;
   }
   out << YAML::EndMap;
+}
+
+void EmitImpedanceAndStudy(const hri::Scenario& sc, YAML::Emitter& out) {
   out << YAML::Key << "impedance" << YAML::Value << YAML::BeginMap << YAML::Key << "K_v" << YAML::Value
       << sc.impedance.K_v << YAML::Key << "B_v" << YAML::Value << sc.impedance.B_v << YAML::Key << "epsilon"
       << YAML::Value << sc.impedance.epsilon << YAML::Key << "reference" << YAML::Value
@@ -360,6 +365,9 @@ std::string EmitScenario(const hri::Scenario& sc, const std::string& comment) {
   out << YAML::Key << "seed" << YAML::Value << std::to_string(rb.seed);
   out << YAML::Key << "tolerance" << YAML::Value << rb.tolerance;
   out << YAML::EndMap;
+}
+
+void EmitSimulation(const hri::Scenario& sc, YAML::Emitter& out) {
   const hri::InteractionOptions& o = sc.simulation.options;
   out << YAML::Key << "simulation" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "controller" << YAML::Value << ToString(sc.simulation.controller);
@@ -377,6 +385,19 @@ std::string EmitScenario(const hri::Scenario& sc, const std::string& comment) {
   out << YAML::EndSeq << YAML::Key << "frequency" << YAML::Value << o.human_frequency << YAML::EndMap;
   out << YAML::Key << "phi_m_feedback" << YAML::Value << (o.phi_m_feedback ? "true" : "false");
   out << YAML::EndMap;
+}
+
+}  // namespace
+
+std::string EmitScenario(const hri::Scenario& sc, const std::string& comment) {
+  YAML::Emitter out;
+  out << YAML::DoublePrecision(17);
+  out << YAML::Comment(comment.empty() ? "Effective scenario written by mjls (full precision); `mjls reproduce "
+                                         "--scenario` reads it back."
+                                       : comment);
+  out << YAML::BeginMap;
+  out << YAML::Key << "sample_time" << YAML::Value << sc.sample_time;
+  for (auto emit : {EmitPlant, EmitLqr, EmitRr, EmitImpedanceAndStudy, EmitSimulation}) emit(sc, out);
   out << YAML::EndMap;
   return ShortenNumbers(std::string(out.c_str())) + "\n";
 }
