@@ -13,6 +13,7 @@ add_library(mjls_apps STATIC
   scenario_file.cc
   paper_results_file.cc
   tune_history.cc
+  tuned_designs.cc
   tune_command.cc
   report.cc
   report_reproduce.cc

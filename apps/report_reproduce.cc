@@ -309,7 +309,7 @@ void ConversionSection(Markdown& md, const ReproduceData& d, const hri::Publishe
 }
 
 void UnknownAndFiles(Markdown& md, const hri::PublishedResults& paper, const std::vector<std::string>& figures) {
-  md << "## 7. Not available in the paper's text\n\n";
+  md << "## 8. Not available in the paper's text\n\n";
   for (const auto& u : paper.unknown_here) md << "- " << u << "\n";
   md << "\n## Files\n\n- `results.json`, `scenario.yaml`, `data/*.csv` (figure data, full precision)\n";
   if (figures.empty()) {
@@ -354,6 +354,7 @@ std::string ReproduceReportMarkdown(const ReproduceData& d, const hri::Published
   InteractionSection(md, d, paper);
   StructureSection(md, d);
   ConversionSection(md, d, paper);
+  md << TunedDesignsMarkdown(d.tuned, d.lqr.variable.mss_stable_fraction, d.rr.variable.mss_stable_fraction);
   UnknownAndFiles(md, paper, figures);
   return md.str();
 }
@@ -399,6 +400,7 @@ nlohmann::json ReproduceResultsJson(const ReproduceData& d) {
   j["uncontrollable_modes"] = unc_modes;
   j["seconds"] = d.seconds;
   j["threads"] = d.threads;
+  j["tuned"] = TunedDesignsJson(d.tuned);
   return j;
 }
 

@@ -13,6 +13,7 @@
 #include "mjls/hri/published.h"
 #include "mjls/hri/robustness.h"
 #include "mjls/hri/scenario.h"
+#include "tuned_designs.h"
 
 namespace mjls::apps {
 
@@ -39,6 +40,7 @@ struct ReproduceData {
   /// conversions does not depend on the RR uncertainty, which is ours).
   hri::InteractionResult interaction_lqr, interaction_lqr_other;
   hri::InteractionDiagnosis interaction_diagnosis;  ///< of `interaction`
+  std::vector<TunedDesign> tuned;  ///< the shipped tuned designs on this run's study
   double seconds = 0.0;
 };
 

@@ -347,6 +347,8 @@ void RunReproduce(const ReproduceArgs& args) {
   data.rr = StudyStage(sc, data.design.rr.K, "RR-DMJLS", threads, progress);
   progress("interaction test (Section 6.1)");
   InteractionStage(sc, &data);
+  progress("tuned designs (scenarios/srpar_tuned_*.yaml)");
+  data.tuned = AssessTunedDesigns(sc, data.design.lqr.K, threads);
 
   Files files = DataFiles(data);
   Files pngs;

@@ -18,6 +18,8 @@ namespace mjls::apps {
 const std::string& DefaultScenarioText();
 /// The embedded published numbers (reference/paper_results.yaml at build time).
 const std::string& PaperResultsText();
+/// The embedded tuned designs (scenarios/srpar_tuned_rr.yaml or _lqr.yaml).
+const std::string& TunedScenarioText(bool robust);
 
 /// Decodes and validates (hri::Scenario::Validate); throws std::invalid_argument
 /// naming the key, e.g. "robustness.grid: expected two integers >= 1".

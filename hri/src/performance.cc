@@ -1,10 +1,13 @@
 #include "mjls/hri/performance.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "mjls/core/format.h"
 #include "mjls/core/stability.h"
+#include "mjls/hri/design.h"
 
 namespace mjls::hri {
 
@@ -82,6 +85,40 @@ std::vector<ForceLoopPerformance> AnalyzeForceLoops(const Scenario& scenario,
     out.push_back(p);
   }
   return out;
+}
+
+DesignAssessment AssessDesign(const Scenario& sc, core::DesignMethod method,
+                              const std::vector<double>& reference_f3db, const RobustnessOptions& study,
+                              double kv_min, const ForceLoopOptions& force_loop) {
+  if (static_cast<int>(reference_f3db.size()) != sc.num_modes())
+    throw std::invalid_argument("reference_f3db: expected one bandwidth per mode");
+  DesignAssessment a;
+  const ScenarioDesign d = DesignControllers(sc, method == core::DesignMethod::kRobust);
+  const core::RecursionResult& r =
+      method == core::DesignMethod::kRobust ? static_cast<const core::RecursionResult&>(d.rr) : d.lqr;
+  if (r.termination == core::Termination::kDiverged) {
+    a.message = "recursion diverged: " + r.message;
+    return a;
+  }
+  for (const auto& K : r.K) {
+    if (!K.allFinite()) {
+      a.message = "non-finite gains";
+      return a;
+    }
+  }
+  a.design_ok = true;
+  a.K = r.K;
+  a.loops = AnalyzeForceLoops(sc, a.K, force_loop);
+  for (int i = 0; i < sc.num_modes(); ++i) a.bandwidth_ratio.push_back(a.loops[i].f3db_hz / reference_f3db[i]);
+  a.study = RunRobustnessStudy(StudyProblem(sc, a.K), study);
+  int robust_points = 0;
+  a.worst_radius = -std::numeric_limits<double>::infinity();
+  for (const GridPointSummary& g : a.study.grid) {
+    robust_points += g.mss_stable_fraction == 1.0;
+    if (g.K_v >= kv_min) a.worst_radius = std::max(a.worst_radius, g.worst_mss_radius);
+  }
+  a.robust_region = static_cast<double>(robust_points) / a.study.num_points();
+  return a;
 }
 
 }  // namespace mjls::hri

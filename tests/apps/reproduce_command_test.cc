@@ -231,7 +231,16 @@ TEST(ReproduceCommand, SmallScenarioEndToEnd) {
   }
   EXPECT_TRUE(j["interaction"]["lqr"].contains("force"));
   EXPECT_TRUE(j["interaction"]["lqr"].contains("torque"));
+  // The shipped tuned designs, on this run's plants: more MSS-stable tests than
+  // the paper's LQR-DMJLS design, with the force bandwidth kept.
+  ASSERT_EQ(j["tuned"].size(), 2u);
+  for (const auto& t : j["tuned"]) {
+    ASSERT_TRUE(t["applicable"].get<bool>()) << t.dump();
+    EXPECT_GT(t["mss_stable_fraction"].get<double>(), j["robustness"]["lqr"]["mss_variable"].get<double>() + 0.1);
+    for (const auto& b : t["bandwidth"]) EXPECT_GT(b["ratio"].get<double>(), 0.75);
+  }
   const std::string report = Read(out + "/report.md");
+  EXPECT_NE(report.find("## 7. Tuned designs"), std::string::npos);
   for (const char* s : {"49.16", "239.8", "80.98", "49.47", "2.97", "Table 3", "Table 5", "mean-square"})
     EXPECT_NE(report.find(s), std::string::npos) << s;
   // The effective scenario reproduces the run: same gains from it.

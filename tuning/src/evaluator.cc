@@ -22,24 +22,6 @@ double Capped(double r) {
   return r <= kRadiusKnee ? r : std::min(kRadiusCap, kRadiusKnee + std::log(r / kRadiusKnee));
 }
 
-std::vector<Eigen::MatrixXd> DesignGains(const hri::Scenario& sc, core::DesignMethod controller,
-                                         std::string* message) {
-  const hri::ScenarioDesign d = hri::DesignControllers(sc, controller == core::DesignMethod::kRobust);
-  const core::RecursionResult& r =
-      controller == core::DesignMethod::kRobust ? static_cast<const core::RecursionResult&>(d.rr) : d.lqr;
-  if (r.termination == core::Termination::kDiverged) {
-    *message = "recursion diverged: " + r.message;
-    return {};
-  }
-  for (const auto& K : r.K) {
-    if (!K.allFinite()) {
-      *message = "non-finite gains";
-      return {};
-    }
-  }
-  return r.K;
-}
-
 }  // namespace
 
 Evaluator::Evaluator(TuningProblem problem) : problem_(std::move(problem)) {
@@ -56,10 +38,10 @@ Evaluator::Evaluator(TuningProblem problem) : problem_(std::move(problem)) {
     sc.rr.has_bound = false;
   }
   // The reference: the scenario's own LQR weights on the same robot.
-  std::string message;
-  const std::vector<Eigen::MatrixXd> K = DesignGains(sc, core::DesignMethod::kLqr, &message);
-  if (K.empty()) throw std::invalid_argument("reference design (the scenario's lqr weights): " + message);
-  for (const hri::ForceLoopPerformance& p : hri::AnalyzeForceLoops(sc, K, problem_.force_loop)) {
+  const core::RecursionResult reference = hri::DesignControllers(sc, false).lqr;
+  if (reference.termination == core::Termination::kDiverged)
+    throw std::invalid_argument("reference design (the scenario's lqr weights): the recursion diverged");
+  for (const hri::ForceLoopPerformance& p : hri::AnalyzeForceLoops(sc, reference.K, problem_.force_loop)) {
     if (!(p.f3db_hz > 0.0))
       throw std::invalid_argument("reference design (the scenario's lqr weights): mode " +
                                   std::to_string(p.mode + 1) +
@@ -109,27 +91,7 @@ Evaluation Evaluator::Evaluate(const std::vector<double>& x) const {
   e.x = x;
   const hri::Scenario sc = ScenarioAt(x);
   const int s = sc.num_modes();
-  const bool maximize = Maximized(problem_.objective);
-  e.value = e.smooth_value = maximize ? 0.0 : kRadiusCap;
-  e.K = DesignGains(sc, problem_.controller, &e.message);
-  e.design_ok = !e.K.empty();
-  if (!e.design_ok) {
-    e.constraints.assign(2 * s, -1.0);
-    e.violation = 2.0 * s;
-    e.worst_radius = kRadiusCap;
-    return e;
-  }
-  e.loops = hri::AnalyzeForceLoops(sc, e.K, problem_.force_loop);
-  e.constraints.resize(2 * s);
-  for (int i = 0; i < s; ++i) {
-    e.bandwidth_ratio.push_back(e.loops[i].f3db_hz / reference_f3db_[i]);
-    e.constraints[i] = e.bandwidth_ratio[i] - problem_.bandwidth_floor;
-    e.constraints[s + i] = problem_.force_loop.dc_tolerance - std::abs(e.loops[i].dc_gain - 1.0);
-    if (!(e.loops[i].f3db_hz > 0.0)) e.constraints[s + i] = std::min(e.constraints[s + i], -1.0);  // no response
-  }
-  for (double c : e.constraints) e.violation += std::max(0.0, -c);
-  e.feasible = e.violation == 0.0;
-
+  e.value = e.smooth_value = Maximized(problem_.objective) ? 0.0 : kRadiusCap;
   hri::RobustnessOptions options = hri::StudyOptions(sc, sc.impedance.reference, problem_.threads);
   options.plants = problem_.plants;
   if (problem_.objective == Objective::kImpedanceMargin) {
@@ -139,23 +101,34 @@ Evaluation Evaluator::Evaluate(const std::vector<double>& x) const {
   }
   const bool smooth = problem_.objective == Objective::kWorstRadius;
   options.keep_radii = smooth;
-  const hri::RobustnessResult study = hri::RunRobustnessStudy(hri::StudyProblem(sc, e.K), options);
-
-  e.mss_stable_fraction = study.mss_stable_fraction;
-  const int points = study.num_points();
-  int robust_points = 0;
-  double worst = 0.0;
-  bool any = false;
-  for (int p = 0; p < points; ++p) {
-    const hri::GridPointSummary& g = study.grid[p];
-    robust_points += g.mss_stable_fraction == 1.0;
-    if (problem_.objective == Objective::kImpedanceMargin || g.K_v >= problem_.kv_min) {
-      worst = std::max(worst, Capped(g.worst_mss_radius));
-      any = true;
-    }
+  const double kv_min = problem_.objective == Objective::kImpedanceMargin ? 0.0 : problem_.kv_min;
+  const hri::DesignAssessment a =
+      hri::AssessDesign(sc, problem_.controller, reference_f3db_, options, kv_min, problem_.force_loop);
+  e.design_ok = a.design_ok;
+  e.message = a.message;
+  if (!e.design_ok) {
+    e.constraints.assign(2 * s, -1.0);
+    e.violation = 2.0 * s;
+    e.worst_radius = kRadiusCap;
+    return e;
   }
-  e.robust_region = static_cast<double>(robust_points) / points;
-  e.worst_radius = any ? worst : std::numeric_limits<double>::quiet_NaN();
+  e.K = a.K;
+  e.loops = a.loops;
+  e.bandwidth_ratio = a.bandwidth_ratio;
+  e.constraints.resize(2 * s);
+  for (int i = 0; i < s; ++i) {
+    e.constraints[i] = e.bandwidth_ratio[i] - problem_.bandwidth_floor;
+    e.constraints[s + i] = problem_.force_loop.dc_tolerance - std::abs(e.loops[i].dc_gain - 1.0);
+    if (!(e.loops[i].f3db_hz > 0.0)) e.constraints[s + i] = std::min(e.constraints[s + i], -1.0);  // no response
+  }
+  for (double c : e.constraints) e.violation += std::max(0.0, -c);
+  e.feasible = e.violation == 0.0;
+  const hri::RobustnessResult& study = a.study;
+  e.mss_stable_fraction = study.mss_stable_fraction;
+  e.robust_region = a.robust_region;
+  const int points = study.num_points();
+  e.worst_radius = std::isinf(a.worst_radius) && a.worst_radius < 0 ? std::numeric_limits<double>::quiet_NaN()
+                                                                    : Capped(std::max(0.0, a.worst_radius));
 
   switch (problem_.objective) {
     case Objective::kStableFraction: e.value = e.mss_stable_fraction; break;

@@ -12,6 +12,8 @@
 
 #include <Eigen/Dense>
 
+#include "mjls/core/types.h"
+#include "mjls/hri/robustness.h"
 #include "mjls/hri/scenario.h"
 #include "mjls/hri/srpar.h"
 
@@ -57,5 +59,30 @@ ForceLoopPerformance AnalyzeForceLoop(const SrparDiscrete& plant, const Eigen::M
 std::vector<ForceLoopPerformance> AnalyzeForceLoops(const Scenario& scenario,
                                                     const std::vector<Eigen::MatrixXd>& K,
                                                     const ForceLoopOptions& options = {});
+
+/// A design judged as `mjls tune` judges it: the gains of `method` designed on
+/// the scenario's nominal plant, their force loops against a reference
+/// bandwidth, and a robustness study of them.
+struct DesignAssessment {
+  bool design_ok = false;  ///< the recursion did not diverge and the gains are finite
+  std::string message;     ///< why not
+  std::vector<Eigen::MatrixXd> K;
+  std::vector<ForceLoopPerformance> loops;
+  std::vector<double> bandwidth_ratio;  ///< f3db / reference_f3db per mode
+  RobustnessResult study;
+  /// Largest worst MSS radius over the study's grid points with K_v ≥ kv_min
+  /// (−∞ when there is none; +∞ when a radius is not finite).
+  double worst_radius = 0.0;
+  /// Share of grid points where every plant is mean-square stable.
+  double robust_region = 0.0;
+};
+
+/// Designs (hri::DesignControllers, `method`), analyzes the force loops and
+/// runs `study` on the gains. Numerical failure of the design is reported
+/// (design_ok), not thrown; invalid input throws std::invalid_argument.
+[[nodiscard]] DesignAssessment AssessDesign(const Scenario& scenario, core::DesignMethod method,
+                                            const std::vector<double>& reference_f3db,
+                                            const RobustnessOptions& study, double kv_min,
+                                            const ForceLoopOptions& force_loop = {});
 
 }  // namespace mjls::hri

@@ -1,0 +1,56 @@
+# Tuned by `mjls tune --controller rr --objective stable-fraction --optimizer nlopt:LN_BOBYQA`: stable-fraction 0 -> 0.896198 on 100 plants per mode, 200 evaluations (max_evals).
+sample_time: 0.002
+robot:
+  K_s: 200000
+  jacobian: 0.1
+  J_plat: 0.05
+  C_plat: 0.5
+  J_m: 1.8e-05
+  C_m: 1e-05
+  J_p: 1e-06
+  C_p: 0
+  N_p: 1
+  rho: 1256.6
+human_modes:
+  - {J_h: 0.08, C_h: 5, K_h: 200}
+  - {J_h: 0.02, C_h: 0.5, K_h: 20}
+transition: [[0.6, 0.4], [0.4, 0.6]]
+lqr:
+  Q_diag: [0.8804633642251973, 32.7921021588876, 0.9795674495222241, 3919800.4349518856]
+  R: 1.2837914554182583
+  terminal: 10000000000
+  horizon: 2500
+rr:
+  mu: 20579314812090.566
+  alpha: 0.5825989289486005
+  uncertainty:
+    - H: [[2.5621516398731333e-07], [2.6564398657195004e-10], [-1.328219932859895e-14], [0]]
+      E_F: [[-0.01784868648097427, -0.16581063485742772, 6.215548705576174e-24, -0]]
+      E_B: [[2.7897126879022838]]
+    - H: [[1.839913172586769e-07], [1.8989331027937174e-10], [-9.494665513969291e-15], [0]]
+      E_F: [[0.002722031216003773, 2.004231604559186, 0, 0]]
+      E_B: [[-0.10349809594943403]]
+impedance:
+  K_v: 50
+  B_v: 1
+  epsilon: 0.03
+  reference: force
+robustness:
+  plants_per_mode: 1000
+  relative_std: {J_h: 0.08, C_h: 0.2, K_h: 0.2}
+  K_v: [0, 100]
+  B_v: [0, 20]
+  grid: [11, 11]
+  seed: 20240601
+  tolerance: 1e-09
+simulation:
+  controller: rr
+  K_v: 50
+  B_v: 1
+  duration: 10
+  seed: 7
+  initial_mode: 1
+  mode_period: 1
+  reference: {amplitude: 0.2, frequency: 0.5}
+  human_torque: {amplitude: [2, 0], frequency: 0.3}
+  phi_m_feedback: true
