@@ -38,6 +38,7 @@ struct TuneArgs {
   int plants = 100;
   double kv_min = 10.0;
   double bandwidth_floor = 0.8;
+  double floor_margin = 0.005;
   int threads = 0;
   int validate_plants = -1;  // -1: the scenario's plants_per_mode; 0: skip
   std::string out, json, history, resume;
@@ -123,6 +124,7 @@ tuning::TuningProblem BuildProblem(const TuneArgs& args) {
   problem.plants = args.plants;
   problem.kv_min = args.kv_min;
   problem.bandwidth_floor = args.bandwidth_floor;
+  problem.floor_margin = args.floor_margin;
   problem.threads = args.threads > 0 ? args.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   return problem;
 }
@@ -202,6 +204,7 @@ nlohmann::json ResultJson(const TuneArgs& args, const tuning::Evaluator& ev, con
   j["plants"] = ev.problem().plants;
   j["kv_min"] = ev.problem().kv_min;
   j["bandwidth_floor"] = ev.problem().bandwidth_floor;
+  j["floor_margin"] = ev.problem().floor_margin;
   j["initial"] = {{"value", r.initial.value}, {"feasible", r.initial.feasible}, {"parameters", Parameters(ev, r.initial.x)},
                   {"mss_stable_fraction", r.initial.mss_stable_fraction}, {"worst_radius", r.initial.worst_radius}};
   j["best"] = {{"value", b.value}, {"parameters", Parameters(ev, b.x)}};
@@ -331,6 +334,9 @@ void RegisterTuneCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--bandwidth-floor", args->bandwidth_floor,
                   "per mode, force bandwidth >= this x that of the scenario's own LQR design")
+      ->capture_default_str();
+  cmd->add_option("--floor-margin", args->floor_margin,
+                  "head-room kept on both floors: ratio >= floor + this, |DC gain - 1| <= 0.05 - this")
       ->capture_default_str();
   cmd->add_option("--threads", args->threads, "study threads (default: hardware concurrency)");
   cmd->add_option("--validate-plants", args->validate_plants,

@@ -1,4 +1,4 @@
-# Tuned by `mjls tune --controller lqr --objective stable-fraction --optimizer nlopt:LN_BOBYQA`: stable-fraction 0.572149 -> 0.885702 on 100 plants per mode, 200 evaluations (max_evals).
+# Tuned by `mjls tune --controller lqr --objective stable-fraction --optimizer nlopt:GN_DIRECT_L`: stable-fraction 0.572149 -> 0.908926 on 100 plants per mode, 200 evaluations (max_evals).
 sample_time: 0.002
 robot:
   K_s: 200000
@@ -16,8 +16,8 @@ human_modes:
   - {J_h: 0.02, C_h: 0.5, K_h: 20}
 transition: [[0.6, 0.4], [0.4, 0.6]]
 lqr:
-  Q_diag: [1.2715070829166064, 7.309250032522235, 1.175635573700654, 4837059.802324692]
-  R: 0.5417048664535847
+  Q_diag: [1, 11.603972084031948, 1, 10000000]
+  R: 10.772173450159412
   terminal: 10000000000
   horizon: 2500
 rr:

@@ -3,6 +3,7 @@
 // infeasible start exits 3 writing only the history, resume replays.
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -58,7 +59,10 @@ TEST_F(TuneCommandTest, TunedScenarioIsSelfContainedAndAnalyzeAgrees) {
   EXPECT_EQ(j["controller"], "rr");
   EXPECT_LE(j["evaluations"].get<int>(), 12);
   ASSERT_EQ(j["bandwidth"].size(), 2u);
-  for (const auto& b : j["bandwidth"]) EXPECT_GE(b["ratio"].get<double>(), 0.8);
+  for (const auto& b : j["bandwidth"]) {
+    EXPECT_GE(b["ratio"].get<double>(), 0.805);  // floor + margin
+    EXPECT_LE(std::abs(b["dc_gain"].get<double>() - 1.0), 0.045);
+  }
   // The RR uncertainty is written as explicit matrices with the scale applied.
   const YAML::Node tuned = YAML::LoadFile(Path("tuned.yaml"));
   ASSERT_TRUE(tuned["rr"]["uncertainty"].IsSequence());

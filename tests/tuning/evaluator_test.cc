@@ -131,7 +131,7 @@ TEST(Evaluator, TheStartIsTheReferenceDesignOnTheFloor) {
   for (int i = 0; i < 2; ++i) {
     EXPECT_DOUBLE_EQ(e.bandwidth_ratio[i], 1.0);
     EXPECT_TRUE(e.loops[i].dc_tracking);
-    EXPECT_NEAR(e.constraints[i], 1.0 - 0.8, 1e-12);
+    EXPECT_NEAR(e.constraints[i], 1.0 - 0.8 - 0.005, 1e-12);  // ratio − (floor + margin)
   }
   EXPECT_TRUE(e.feasible);
   // More weight on Ḟ_s (Q1 × 100) damps the force loop: below the floor, infeasible.

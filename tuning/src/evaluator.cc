@@ -117,8 +117,9 @@ Evaluation Evaluator::Evaluate(const std::vector<double>& x) const {
   e.bandwidth_ratio = a.bandwidth_ratio;
   e.constraints.resize(2 * s);
   for (int i = 0; i < s; ++i) {
-    e.constraints[i] = e.bandwidth_ratio[i] - problem_.bandwidth_floor;
-    e.constraints[s + i] = problem_.force_loop.dc_tolerance - std::abs(e.loops[i].dc_gain - 1.0);
+    e.constraints[i] = e.bandwidth_ratio[i] - (problem_.bandwidth_floor + problem_.floor_margin);
+    e.constraints[s + i] =
+        problem_.force_loop.dc_tolerance - problem_.floor_margin - std::abs(e.loops[i].dc_gain - 1.0);
     if (!(e.loops[i].f3db_hz > 0.0)) e.constraints[s + i] = std::min(e.constraints[s + i], -1.0);  // no response
   }
   for (double c : e.constraints) e.violation += std::max(0.0, -c);

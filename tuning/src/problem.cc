@@ -184,6 +184,9 @@ void TuningProblem::Validate() const {
                                 core::FormatNumber(bandwidth_floor));
   std::string why;
   if (!force_loop.IsValid(&why)) throw std::invalid_argument("force_loop." + why);
+  if (!(floor_margin >= 0.0) || !(floor_margin < force_loop.dc_tolerance))
+    throw std::invalid_argument("floor_margin: expected a number in [0, dc_tolerance = " +
+                                core::FormatNumber(force_loop.dc_tolerance) + "), got " + core::FormatNumber(floor_margin));
   if (!(smooth_temperature > 0.0) || !std::isfinite(smooth_temperature))
     throw std::invalid_argument("smooth_temperature: expected a positive number");
   if (threads < 1) throw std::invalid_argument("threads: expected an integer >= 1");

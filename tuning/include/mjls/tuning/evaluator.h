@@ -22,8 +22,8 @@ struct Evaluation {
   double smooth_value = 0.0;
   bool design_ok = false;     ///< the recursion did not diverge and gains are finite
   bool feasible = false;      ///< design_ok and the performance floor holds in every mode
-  /// Constraint values, feasible iff all ≥ 0: per mode ratio − floor, then per
-  /// mode dc_tolerance − |dc_gain − 1|.
+  /// Constraint values, feasible iff all ≥ 0: per mode ratio − (floor + margin),
+  /// then per mode dc_tolerance − margin − |dc_gain − 1|.
   std::vector<double> constraints;
   double violation = 0.0;     ///< Σ max(0, −constraint)
   std::vector<hri::ForceLoopPerformance> loops;

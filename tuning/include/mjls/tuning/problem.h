@@ -78,6 +78,11 @@ struct TuningProblem {
   /// Per mode, the −3 dB force bandwidth must be ≥ bandwidth_floor × that of
   /// the reference design (the scenario's own LQR weights on the same robot).
   double bandwidth_floor = 0.8;
+  /// Head-room the tuner keeps on both floors: ratio ≥ bandwidth_floor +
+  /// floor_margin and |dc_gain − 1| ≤ dc_tolerance − floor_margin, so that a
+  /// design on the boundary still holds the floor under another (coarser)
+  /// computation of the −3 dB point.
+  double floor_margin = 0.005;
   hri::ForceLoopOptions force_loop;
   /// Smooth-max temperature of the gradient-based formulation of worst-radius.
   double smooth_temperature = 2e-3;
