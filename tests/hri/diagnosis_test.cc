@@ -18,27 +18,7 @@ namespace {
 // Radii of a closed loop at the structural z = 1 mode are 1 to round-off.
 constexpr double kRoundOff = 1e-9;
 
-// The values of scenarios/srpar_paper.yaml (our robot estimates, Tables 1-2,
-// our RR choices), fixed here so the test does not move when the file is edited.
-Scenario PaperScenario() {
-  Scenario sc;
-  sc.sample_time = 0.002;
-  sc.robot = test::EstimatedRobot();
-  sc.human_modes = test::PaperHumans();
-  sc.transition = test::PaperTransition();
-  sc.lqr.Q_diag = Eigen::Vector4d(1.0, 250.0, 1.0, 10.0e6);
-  sc.lqr.R = 0.5;
-  sc.lqr.terminal = 1e10;
-  sc.lqr.horizon = 2500;
-  sc.rr.mu = 1e12;
-  sc.rr.alpha = 0.5;
-  sc.rr.derived = true;
-  sc.impedance = {50.0, 1.0, 0.03, ReferenceConversion::kForce};
-  sc.robustness.seed = 20240601;
-  sc.simulation.options.impedance = sc.impedance;
-  sc.Validate();
-  return sc;
-}
+using test::PaperScenario;
 
 // RR-DMJLS with an uncertainty of size zero: the limit in which it is LQR-DMJLS.
 Scenario WithoutUncertainty(Scenario sc) {

@@ -18,16 +18,10 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// The paper's design (Tables 1–2) on our robot estimate, with a shorter
-// horizon than the paper's to keep the test fast.
+// The paper's design on our robot estimate, with a shorter horizon than the
+// paper's to keep the test fast.
 Scenario PaperScenario() {
-  Scenario sc;
-  sc.robot = test::EstimatedRobot();
-  sc.human_modes = test::PaperHumans();
-  sc.transition = test::PaperTransition();
-  sc.lqr.Q_diag = Eigen::Vector4d(1.0, 250.0, 1.0, 10.0e6);
-  sc.lqr.R = 0.5;
-  sc.lqr.terminal = 1e10;
+  Scenario sc = test::PaperScenario();
   sc.lqr.horizon = 500;
   return sc;
 }

@@ -8,6 +8,7 @@
 
 #include <Eigen/Dense>
 
+#include "mjls/hri/scenario.h"
 #include "mjls/hri/srpar.h"
 
 namespace mjls::test {
@@ -38,6 +39,30 @@ inline Eigen::MatrixXd PaperTransition() {
   Eigen::MatrixXd P(2, 2);
   P << 0.6, 0.4, 0.4, 0.6;
   return P;
+}
+
+/// The values of scenarios/srpar_paper.yaml (our robot estimates, Tables 1-2,
+/// our RR choices, the Section 6 study), fixed here so tests do not move when
+/// the file is edited. Validated.
+inline hri::Scenario PaperScenario() {
+  hri::Scenario sc;
+  sc.sample_time = 0.002;
+  sc.robot = EstimatedRobot();
+  sc.human_modes = PaperHumans();
+  sc.transition = PaperTransition();
+  sc.lqr.Q_diag = Eigen::Vector4d(1.0, 250.0, 1.0, 10.0e6);
+  sc.lqr.R = 0.5;
+  sc.lqr.terminal = 1e10;
+  sc.lqr.horizon = 2500;
+  sc.rr.mu = 1e12;
+  sc.rr.alpha = 0.5;
+  sc.rr.derived = true;
+  sc.impedance = {50.0, 1.0, 0.03, hri::ReferenceConversion::kForce};
+  sc.robustness.seed = 20240601;
+  sc.simulation.options.impedance = sc.impedance;
+  sc.simulation.options.human_amplitude = {2.0, 0.0};
+  sc.Validate();
+  return sc;
 }
 
 }  // namespace mjls::test

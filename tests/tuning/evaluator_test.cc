@@ -20,21 +20,10 @@ namespace {
 
 // The default scenario's design with a small study: 3 plants, 3 × 3 grid.
 hri::Scenario SmallScenario() {
-  hri::Scenario sc;
-  sc.sample_time = 0.002;
-  sc.robot = test::EstimatedRobot();
-  sc.human_modes = test::PaperHumans();
-  sc.transition = test::PaperTransition();
-  sc.lqr.Q_diag = Eigen::Vector4d(1.0, 250.0, 1.0, 1e7);
-  sc.lqr.R = 0.5;
-  sc.lqr.terminal = 1e10;
-  sc.lqr.horizon = 2500;
-  sc.rr.mu = 1e12;
-  sc.impedance = {50.0, 1.0, 0.03, hri::ReferenceConversion::kForce};
+  hri::Scenario sc = test::PaperScenario();
   sc.robustness.plants_per_mode = 3;
   sc.robustness.grid[0] = sc.robustness.grid[1] = 3;
   sc.robustness.seed = 11;
-  sc.simulation.options.human_amplitude = {2.0, 0.0};
   return sc;
 }
 
