@@ -1,10 +1,12 @@
 #include "tune_history.h"
 
+#include <cstdint>
 #include <cstdio>
 #include <sstream>
 #include <stdexcept>
 
 #include "cli_support.h"
+#include "scenario_file.h"
 
 namespace mjls::apps {
 namespace {
@@ -24,7 +26,28 @@ std::vector<std::string> SplitCsv(const std::string& line) {
   return out;
 }
 
+// FNV-1a, 64 bits: a fingerprint, not a security measure.
+std::uint64_t Hash(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
 }  // namespace
+
+std::string HistoryFingerprint(const tuning::Evaluator& evaluator) {
+  const tuning::TuningProblem& p = evaluator.problem();
+  std::string f = "# mjls tune history: controller=" + std::string(ToString(p.controller)) +
+                  " objective=" + tuning::ToString(p.objective) + " plants=" + std::to_string(p.plants) +
+                  " kv_min=" + Number(p.kv_min) + " bandwidth_floor=" + Number(p.bandwidth_floor) +
+                  " floor_margin=" + Number(p.floor_margin) + " bounds=";
+  for (const auto& r : p.parameters)
+    f += std::string(tuning::ToString(r.parameter)) + ":" + Number(r.lower) + ":" + Number(r.upper) +
+         (r.log_scale ? ":log;" : ":lin;");
+  char hash[32];
+  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(Hash(EmitScenario(p.scenario))));
+  return f + " scenario=" + hash;
+}
 
 std::string HistoryHeader(const tuning::Evaluator& evaluator) {
   std::string h = "eval";
@@ -42,7 +65,7 @@ std::string HistoryHeader(const tuning::Evaluator& evaluator) {
 HistoryWriter::HistoryWriter(const std::string& path, const tuning::Evaluator& evaluator)
     : path_(path), out_(path, std::ios::trunc) {
   if (!out_) throw BadInput("--history " + path + ": cannot open for writing");
-  out_ << HistoryHeader(evaluator) << "\n" << std::flush;
+  out_ << HistoryFingerprint(evaluator) << "\n" << HistoryHeader(evaluator) << "\n" << std::flush;
 }
 
 void HistoryWriter::Append(int index, const tuning::Evaluation& e) {
@@ -65,16 +88,21 @@ std::vector<tuning::Evaluation> ReadHistory(const std::string& path, const tunin
   std::ifstream in(path);
   if (!in) throw BadInput("--resume " + path + ": cannot open file");
   std::string line;
+  if (!std::getline(in, line) || line.rfind("# mjls tune history:", 0) != 0)
+    throw BadInput("--resume " + path + ": line 1: expected the header of a `mjls tune --history` file");
+  if (line != HistoryFingerprint(evaluator))
+    throw BadInput("--resume " + path + ": written for another problem (scenario, controller, objective, plants, "
+                   "floors or bounds differ): " + line.substr(2));
   const std::string expected = HistoryHeader(evaluator);
   if (!std::getline(in, line) || line != expected)
-    throw BadInput("--resume " + path + ": line 1: expected the header of this run's parameters and modes (" +
+    throw BadInput("--resume " + path + ": line 2: expected the header of this run's parameters and modes (" +
                    expected + ")");
   const int d = evaluator.num_parameters();
   const int s = evaluator.problem().scenario.num_modes();
   const int m = evaluator.num_constraints();
   const std::size_t columns = SplitCsv(expected).size();
   std::vector<tuning::Evaluation> out;
-  for (int number = 2; std::getline(in, line); ++number) {
+  for (int number = 3; std::getline(in, line); ++number) {
     if (line.empty()) continue;
     const std::vector<std::string> cells = SplitCsv(line);
     const std::string where = "--resume " + path + ": line " + std::to_string(number);

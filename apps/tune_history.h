@@ -11,7 +11,11 @@
 
 namespace mjls::apps {
 
-/// The header for this problem's parameters and modes.
+/// The first line: "# mjls tune history: " and what makes two runs the same
+/// problem (controller, objective, plants, floors, bounds, and a hash of the
+/// scenario). A history is only replayed into the problem that wrote it.
+std::string HistoryFingerprint(const tuning::Evaluator& evaluator);
+/// The column header for this problem's parameters and modes.
 std::string HistoryHeader(const tuning::Evaluator& evaluator);
 
 /// Appends rows as evaluations arrive (flushed each time, so a killed run

@@ -79,7 +79,7 @@ TEST_F(TuneCommandTest, TunedScenarioIsSelfContainedAndAnalyzeAgrees) {
   std::ifstream h(Path("h.csv"));
   int lines = 0;
   for (std::string line; std::getline(h, line);) ++lines;
-  EXPECT_EQ(lines, j["evaluations"].get<int>() + 1);
+  EXPECT_EQ(lines, j["evaluations"].get<int>() + 2);  // the fingerprint, the header, one row each
 }
 
 TEST_F(TuneCommandTest, ResumeReplaysTheHistoryAndEndsLikeAnUninterruptedRun) {
@@ -104,6 +104,9 @@ TEST_F(TuneCommandTest, ResumeReplaysTheHistoryAndEndsLikeAnUninterruptedRun) {
 }
 
 TEST_F(TuneCommandTest, BadInputExitsTwoWithOneLineAndWritesNothing) {
+  // A history of the same problem with --kv-min 10: not resumable with 20.
+  ASSERT_EQ(RunMjls(Base() + "--max-evals 2 --validate-plants 0 --out '" + Path("p.yaml") + "' --history '" +
+                    Path("p.csv") + "'").exit_code, 0);
   struct Case {
     std::string args, message;
   };
@@ -119,6 +122,7 @@ TEST_F(TuneCommandTest, BadInputExitsTwoWithOneLineAndWritesNothing) {
       {"--parameters mu", "a parameter of RR-DMJLS"},
       {"--objective worst-radius --kv-min 1000", "kv_min"},
       {"--resume '" + std::string(MJLS_SOURCE_DIR) + "/README.md'", "expected the header"},
+      {"--kv-min 20 --resume '" + Path("p.csv") + "'", "written for another problem"},
   };
   for (const Case& c : cases) {
     const auto r = RunMjls(Base() + c.args + " --out '" + Path("t.yaml") + "' --json '" + Path("t.json") + "'");
