@@ -76,7 +76,11 @@ core::RecursionOptions ReadRecursion(const YAML::Node& root) {
   }
   if (root["tolerance"]) recursion.tolerance = ReadDouble(root["tolerance"], "tolerance");
   std::string why;
-  if (!recursion.IsValid(&why)) throw BadInput(why);
+  if (!recursion.IsValid(&why)) {
+    // core names its own fields; the file calls max_iterations `horizon`.
+    if (why.rfind("max_iterations:", 0) == 0) why = "horizon:" + why.substr(std::string("max_iterations:").size());
+    throw BadInput(why);
+  }
   return recursion;
 }
 
@@ -90,7 +94,7 @@ std::optional<core::RobustOptions> ReadRobust(const YAML::Node& root, const core
   if (r["alpha"]) options.alpha = ReadDouble(r["alpha"], "robust.alpha");
   if (r["rcond_warning"]) options.rcond_warning = ReadDouble(r["rcond_warning"], "robust.rcond_warning");
   std::string why;
-  if (!options.IsValid(&why)) throw BadInput(why);
+  if (!options.IsValid(&why)) throw BadInput("robust." + why);
   return options;
 }
 

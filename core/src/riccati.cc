@@ -73,15 +73,15 @@ HorizonGains RunLqrAtHorizons(const JumpLinearSystem& system, const QuadraticWei
 
 bool RecursionOptions::IsValid(std::string* why) const {
   if (max_iterations < 1) {
-    *why = "horizon: expected at least 1 step, got " + std::to_string(max_iterations);
+    if (why != nullptr) *why = "max_iterations: expected at least 1 step, got " + std::to_string(max_iterations);
     return false;
   }
   if (!(tolerance >= 0.0) || !std::isfinite(tolerance)) {
-    *why = "tolerance: expected a finite number >= 0";
+    if (why != nullptr) *why = "tolerance: expected a finite number >= 0";
     return false;
   }
   if (!(divergence_bound > 0.0)) {
-    *why = "divergence_bound: expected a positive number";
+    if (why != nullptr) *why = "divergence_bound: expected a positive number";
     return false;
   }
   return true;
@@ -89,15 +89,15 @@ bool RecursionOptions::IsValid(std::string* why) const {
 
 bool CoupledRiccatiOptions::IsValid(std::string* why) const {
   if (max_iterations < 1 || max_warmup_iterations < 1) {
-    *why = "max_iterations: expected at least 1";
+    if (why != nullptr) *why = "max_iterations: expected at least 1";
     return false;
   }
   if (!(tolerance > 0.0)) {
-    *why = "tolerance: expected a positive number";
+    if (why != nullptr) *why = "tolerance: expected a positive number";
     return false;
   }
   if (!(stability_tolerance >= 0.0)) {
-    *why = "stability_tolerance: expected a number >= 0";
+    if (why != nullptr) *why = "stability_tolerance: expected a number >= 0";
     return false;
   }
   return true;

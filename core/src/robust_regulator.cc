@@ -103,11 +103,11 @@ double SolveModeBlocks(const ModeBlocks& b, const Eigen::MatrixXd& Psi, Eigen::M
 
 bool RobustOptions::IsValid(std::string* why) const {
   if (!(mu > 0.0)) {
-    *why = "robust.mu: expected a positive number or .inf";
+    if (why != nullptr) *why = "mu: expected a positive number or .inf";
     return false;
   }
   if (!(alpha > 0.0) || !std::isfinite(alpha)) {
-    *why = "robust.alpha: expected a positive finite number";
+    if (why != nullptr) *why = "alpha: expected a positive finite number";
     return false;
   }
   return recursion.IsValid(why);

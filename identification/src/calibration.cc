@@ -265,46 +265,46 @@ CalibrationProblem PaperCalibrationProblem(const hri::PublishedResults& paper,
 
 bool CalibrationOptions::IsValid(std::string* why) const {
   if (free.empty()) {
-    *why = "free: expected at least one parameter to fit";
+    if (why != nullptr) *why = "free: expected at least one parameter to fit";
     return false;
   }
   for (std::size_t a = 0; a < free.size(); ++a)
     for (std::size_t b = a + 1; b < free.size(); ++b)
       if (free[a] == free[b]) {
-        *why = std::string("free: parameter ") + ToString(free[a]) + " listed twice";
+        if (why != nullptr) *why = std::string("free: parameter ") + ToString(free[a]) + " listed twice";
         return false;
       }
   if (!(bound_factor > 1.0) || !std::isfinite(bound_factor)) {
-    *why = "bound_factor: expected a finite number > 1";
+    if (why != nullptr) *why = "bound_factor: expected a finite number > 1";
     return false;
   }
   if (min_horizon < 1 || max_horizon < min_horizon) {
-    *why = "min_horizon/max_horizon: expected 1 <= min_horizon <= max_horizon";
+    if (why != nullptr) *why = "min_horizon/max_horizon: expected 1 <= min_horizon <= max_horizon";
     return false;
   }
   if (horizon < 1 || (fit_horizon && (horizon < min_horizon || horizon > max_horizon))) {
-    *why = "horizon: expected at least 1 step (and within [min_horizon, max_horizon] when fitted), got " +
+    if (why != nullptr) *why = "horizon: expected at least 1 step (and within [min_horizon, max_horizon] when fitted), got " +
            std::to_string(horizon);
     return false;
   }
   if (multistarts < 1) {
-    *why = "multistarts: expected at least 1";
+    if (why != nullptr) *why = "multistarts: expected at least 1";
     return false;
   }
   if (!(start_spread >= 1.0) || !std::isfinite(start_spread)) {
-    *why = "start_spread: expected a finite number >= 1";
+    if (why != nullptr) *why = "start_spread: expected a finite number >= 1";
     return false;
   }
   if (max_iterations < 1) {
-    *why = "max_iterations: expected at least 1";
+    if (why != nullptr) *why = "max_iterations: expected at least 1";
     return false;
   }
   if (!(relative_step > 0.0) || !(relative_step < 0.1)) {
-    *why = "relative_step: expected a number in (0, 0.1)";
+    if (why != nullptr) *why = "relative_step: expected a number in (0, 0.1)";
     return false;
   }
   if (num_threads < 1) {
-    *why = "num_threads: expected at least 1";
+    if (why != nullptr) *why = "num_threads: expected at least 1";
     return false;
   }
   return true;

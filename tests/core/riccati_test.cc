@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "mjls/core/robust_regulator.h"
 #include "mjls/core/stability.h"
 #include "test_utils.h"
 
@@ -335,6 +336,30 @@ TEST(LqrRecursionTest, RefusesBadInput) {
   EXPECT_THROW((void)SolveLqrRecursion(system, weights, {Scalar(1.0), Scalar(1.0)}), std::invalid_argument);
   const QuadraticWeights wrong({Eigen::MatrixXd::Identity(2, 2)}, {Scalar(1.0)});
   EXPECT_THROW((void)SolveLqrRecursion(system, wrong, {Scalar(1.0)}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace mjls::core
+
+namespace mjls::core {
+namespace {
+
+// IsValid(nullptr) answers without writing the reason anywhere, and names core's own fields.
+TEST(Options, IsValidIsNullSafeAndNamesItsOwnFields) {
+  RecursionOptions r;
+  r.max_iterations = 0;
+  EXPECT_FALSE(r.IsValid(nullptr));
+  std::string why;
+  EXPECT_FALSE(r.IsValid(&why));
+  EXPECT_EQ(why.rfind("max_iterations:", 0), 0u) << why;
+  CoupledRiccatiOptions c;
+  c.tolerance = 0.0;
+  EXPECT_FALSE(c.IsValid(nullptr));
+  RobustOptions o;
+  o.mu = -1.0;
+  EXPECT_FALSE(o.IsValid(nullptr));
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_EQ(why.rfind("mu:", 0), 0u) << why;
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <set>
 
+#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
 #include "mjls/core/riccati.h"
@@ -147,8 +148,10 @@ RobustnessOptions SmallOptions() {
   return o;
 }
 
-// A direct loop with the public building blocks, no shared code with the
-// study's fast path: perturb, discretize, close the loop, core::Assess.
+// A direct loop with the public building blocks: perturb, discretize, close the
+// loop; per-mode radii by core::Assess, and r_σ(𝒯) from the full s·n² operator
+// (core::SecondMomentOperator, Kronecker products) — not the symmetric-subspace
+// construction the study's kernel shares with core::MeanSquareRadius.
 TEST(RobustnessStudy, FractionsMatchDirectLoop) {
   const RobustnessProblem problem = Problem();
   const RobustnessOptions options = SmallOptions();
@@ -168,7 +171,11 @@ TEST(RobustnessStudy, FractionsMatchDirectLoop) {
                                           problem.K[i], {Kv[iK], Bv[iB], options.epsilon, options.reference},
                                           problem.robot.jacobian));
         const core::StabilityVerdict pm = core::Assess(chain, A, core::StabilityCriterion::kPerMode, options.tolerance);
-        const core::StabilityVerdict ms = core::Assess(chain, A, core::StabilityCriterion::kMeanSquare, options.tolerance);
+        const double full = Eigen::EigenSolver<Eigen::MatrixXd>(core::SecondMomentOperator(chain, A), false)
+                                .eigenvalues()
+                                .cwiseAbs()
+                                .maxCoeff();
+        const core::StabilityVerdict ms = core::Assess(full, core::StabilityCriterion::kMeanSquare, options.tolerance);
         stable_pm += pm.stable;
         stable_ms += ms.stable;
         worst_pm = std::max(worst_pm, pm.radius);
