@@ -1,4 +1,4 @@
-# Tuned by `mjls tune --controller lqr --objective stable-fraction --optimizer nlopt:GN_DIRECT_L`: stable-fraction 0.572149 -> 0.908926 on 100 plants per mode, 200 evaluations (max_evals).
+# Tuned by `mjls tune --controller lqr --objective stable-fraction --optimizer nlopt:LN_COBYLA`: stable-fraction 0.572149 -> 0.897603 on 100 plants per mode, 200 evaluations (max_evals).
 sample_time: 0.002
 robot:
   K_s: 200000
@@ -16,8 +16,8 @@ human_modes:
   - {J_h: 0.02, C_h: 0.5, K_h: 20}
 transition: [[0.6, 0.4], [0.4, 0.6]]
 lqr:
-  Q_diag: [1, 11.603972084031948, 1, 10000000]
-  R: 10.772173450159412
+  Q_diag: [1.3621047282685885, 70.47111854795537, 0.8793965804351831, 13270173.34792823]
+  R: 13.599474423602828
   terminal: 10000000000
   horizon: 2500
 rr:
