@@ -1,7 +1,7 @@
-// Kernels of the robustness study (core/robustness.h): the mean-square radius
+// Kernels of the robustness study (hri/robustness.h): the mean-square radius
 // (generic core::MeanSquareRadius vs the allocation-free workspace), the
 // per-mode radius, and whole studies per test for 1 and 2 threads.
-// Quote medians and ratios from one run (STYLE.md).
+// Quote medians and ratios from one run (docs/STYLE.md).
 
 #include <benchmark/benchmark.h>
 

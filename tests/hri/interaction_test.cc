@@ -1,4 +1,4 @@
-// Tests of mjls/core/interaction.h.
+// Tests of mjls/hri/interaction.h.
 
 #include "mjls/hri/interaction.h"
 

@@ -1,4 +1,4 @@
-// Tests of mjls/core/robustness.h (and the SRPAR model it evaluates).
+// Tests of mjls/hri/robustness.h (and the SRPAR model it evaluates).
 
 #include "mjls/hri/robustness.h"
 
