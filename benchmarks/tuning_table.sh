@@ -57,7 +57,7 @@ with open("benchmarks/tuning_table.md", "w") as md:
     md.write("Default scenario (`scenarios/srpar_paper.yaml`), 100 tuning plants per mode, 200 evaluations, seed 1. "
              "Objective: on the tuning plants. MSS / per-mode fractions and the worst MSS radius (K_v ≥ 10): the "
              "scenario's own study (1000 plants per mode, 11 × 11 grid), start → tuned. Bandwidth ratio: tuned −3 dB "
-             "force bandwidth over the scenario LQR design's, per mode (floor 0.8).\n\n")
+             "force bandwidth over the scenario LQR design's, per mode (floor 0.8, held with a 0.005 margin).\n\n")
     md.write("| controller | objective | optimizer | objective (tuning plants) | MSS fraction | per-mode fraction "
              "| worst radius (K_v ≥ 10) | bandwidth ratio | evaluations | wall time [s] |\n")
     md.write("|---|---|---|---|---|---|---|---|---:|---:|\n")
