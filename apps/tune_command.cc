@@ -37,6 +37,7 @@ struct TuneArgs {
   int starts = 1;
   int plants = 100;
   double kv_min = 10.0;
+  double target_stiffness = -1.0;  // impedance-margin: K_v >= this (the lower bound of K_v)
   double bandwidth_floor = 0.8;
   double floor_margin = 0.005;
   int threads = 0;
@@ -120,6 +121,16 @@ tuning::TuningProblem BuildProblem(const TuneArgs& args) {
   for (tuning::Parameter p : ParseParameters(args.parameters, problem.controller, problem.objective))
     problem.parameters.push_back(tuning::DefaultRange(problem.scenario, p));
   ApplyBounds(args.bounds, &problem.parameters);
+  if (args.target_stiffness >= 0.0) {
+    tuning::ParameterRange* kv = nullptr;
+    for (auto& r : problem.parameters)
+      if (r.parameter == tuning::Parameter::kKv) kv = &r;
+    if (kv == nullptr) throw BadInput("--target-stiffness: needs K_v among the tuned parameters (impedance-margin)");
+    if (!(args.target_stiffness < kv->upper))
+      throw BadInput("--target-stiffness: expected a value below K_v's upper bound " + core::FormatNumber(kv->upper));
+    kv->lower = std::max(kv->lower, args.target_stiffness);
+    kv->log_scale = kv->lower > 0.0;
+  }
   if (args.plants < 1) throw BadInput("--plants: expected an integer >= 1");
   problem.plants = args.plants;
   problem.kv_min = args.kv_min;
@@ -332,6 +343,8 @@ void RegisterTuneCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--kv-min", args->kv_min, "worst-radius looks at K_v >= this (K_v = 0 is structurally marginal)")
       ->capture_default_str();
+  cmd->add_option("--target-stiffness", args->target_stiffness,
+                  "impedance-margin: the safest (K_v, B_v) with K_v >= this virtual stiffness [N m/rad]");
   cmd->add_option("--bandwidth-floor", args->bandwidth_floor,
                   "per mode, force bandwidth >= this x that of the scenario's own LQR design")
       ->capture_default_str();

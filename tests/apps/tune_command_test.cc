@@ -103,6 +103,20 @@ TEST_F(TuneCommandTest, ResumeReplaysTheHistoryAndEndsLikeAnUninterruptedRun) {
   EXPECT_EQ(sa.str(), sb.str());
 }
 
+// "Which virtual impedance is safe for this person": the margin at the best
+// (K_v, B_v) with K_v at least the target, never worse than at the scenario's point.
+TEST_F(TuneCommandTest, ImpedanceMarginHonoursTheTargetStiffness) {
+  const auto r = RunMjls(Base() + "--objective impedance-margin --target-stiffness 60 --max-evals 25 "
+                         "--validate-plants 0 --out '" + Path("imp.yaml") + "' --json '" + Path("imp.json") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json j = Json("imp.json");
+  EXPECT_GE(j["best"]["parameters"]["K_v"].get<double>(), 60.0);
+  EXPECT_LE(j["best"]["parameters"]["B_v"].get<double>(), 20.0);
+  EXPECT_GE(j["best"]["value"].get<double>(), j["initial"]["value"].get<double>());
+  const YAML::Node tuned = YAML::LoadFile(Path("imp.yaml"));
+  EXPECT_DOUBLE_EQ(tuned["impedance"]["K_v"].as<double>(), j["best"]["parameters"]["K_v"].get<double>());
+}
+
 TEST_F(TuneCommandTest, BadInputExitsTwoWithOneLineAndWritesNothing) {
   // A history of the same problem with --kv-min 10: not resumable with 20.
   ASSERT_EQ(RunMjls(Base() + "--max-evals 2 --validate-plants 0 --out '" + Path("p.yaml") + "' --history '" +
@@ -121,6 +135,8 @@ TEST_F(TuneCommandTest, BadInputExitsTwoWithOneLineAndWritesNothing) {
       {"--objective fastest", "--objective: expected"},
       {"--parameters mu", "a parameter of RR-DMJLS"},
       {"--objective worst-radius --kv-min 1000", "kv_min"},
+      {"--target-stiffness 50", "--target-stiffness: needs K_v"},
+      {"--objective impedance-margin --target-stiffness 500", "below K_v's upper bound"},
       {"--resume '" + std::string(MJLS_SOURCE_DIR) + "/README.md'", "expected the header"},
       {"--kv-min 20 --resume '" + Path("p.csv") + "'", "written for another problem"},
   };
