@@ -9,6 +9,7 @@
 
 #include "mjls/core/discretization.h"
 #include "mjls/core/markov_chain.h"
+#include "checks.h"
 
 namespace mjls::hri {
 namespace {
@@ -22,21 +23,29 @@ double Uniform01(std::mt19937_64& g) { return static_cast<double>(g() >> 11) * 0
 }  // namespace
 
 bool InteractionOptions::IsValid(std::string* why) const {
-  auto fail = [why](const std::string& m) {
-    if (why != nullptr) *why = m;
-    return false;
+  const std::pair<const char*, std::string> checks[] = {
+      {"duration", internal::NotPositive(duration)},
+      {"mode_period", internal::NotPositive(mode_period)},
+      {"initial_mode", initial_mode < 0 ? "expected a mode number >= 1" : ""},
+      {"reference.amplitude", internal::NotFinite(reference_amplitude)},
+      {"reference.frequency", internal::NotNonNegative(reference_frequency)},
+      {"human_torque.frequency", internal::NotNonNegative(human_frequency)},
+      {"K_v", internal::NotFinite(impedance.K_v)},
+      {"B_v", internal::NotFinite(impedance.B_v)},
+      {"epsilon", internal::NotFinite(impedance.epsilon)},
   };
-  if (!(duration > 0.0) || !std::isfinite(duration)) return fail("duration: expected a positive number");
-  if (!(mode_period > 0.0) || !std::isfinite(mode_period))
-    return fail("mode_period: expected a positive number");
-  if (initial_mode < 0) return fail("initial_mode: expected a mode number >= 1");
-  for (double v : {reference_amplitude, reference_frequency, human_frequency, impedance.K_v,
-                   impedance.B_v, impedance.epsilon})
-    if (!std::isfinite(v)) return fail("reference, human_torque, K_v, B_v: expected finite numbers");
-  if (reference_frequency < 0.0 || human_frequency < 0.0)
-    return fail("frequency: expected a number >= 0");
-  for (double a : human_amplitude)
-    if (!std::isfinite(a)) return fail("human_torque: expected finite amplitudes");
+  for (const auto& [key, problem] : checks) {
+    if (!problem.empty()) {
+      if (why != nullptr) *why = std::string(key) + ": " + problem;
+      return false;
+    }
+  }
+  for (double a : human_amplitude) {
+    if (!std::isfinite(a)) {
+      if (why != nullptr) *why = "human_torque.amplitude: expected finite numbers";
+      return false;
+    }
+  }
   return true;
 }
 

@@ -6,6 +6,7 @@
 
 #include "mjls/core/format.h"
 #include "mjls/core/markov_chain.h"
+#include "checks.h"
 
 namespace mjls::hri {
 namespace {
@@ -13,17 +14,10 @@ namespace {
 [[noreturn]] void Fail(const std::string& key, const std::string& expected) {
   throw std::invalid_argument(key + ": " + expected);
 }
-void RequirePositive(double v, const std::string& key) {
-  if (!(v > 0.0) || !std::isfinite(v))
-    Fail(key, "expected a positive finite number, got " + core::FormatNumber(v));
-}
-void RequireFinite(double v, const std::string& key) {
-  if (!std::isfinite(v)) Fail(key, "expected a finite number, got " + core::FormatNumber(v));
-}
-void RequireNonNegative(double v, const std::string& key) {
-  RequireFinite(v, key);
-  if (v < 0.0) Fail(key, "expected a number >= 0, got " + core::FormatNumber(v));
-}
+using internal::RequireFinite;
+using internal::RequireNonNegative;
+using internal::RequirePositive;
+
 void RequireRange(const double range[2], const std::string& key) {
   RequireNonNegative(range[0], key + "[0]");
   RequireNonNegative(range[1], key + "[1]");
@@ -80,24 +74,19 @@ void ValidateRobustness(const RobustnessScenario& r) {
     Fail("robustness.tolerance", "expected a number in [0, 1)");
 }
 
+// What InteractionOptions::IsValid does not check: the scenario's own rules
+// (non-negative impedance, a bounded run) and agreement with the chain.
 void ValidateSimulation(const SimulationScenario& sim, double sample_time, int s) {
   const InteractionOptions& o = sim.options;
   RequireNonNegative(o.impedance.K_v, "simulation.K_v");
   RequireNonNegative(o.impedance.B_v, "simulation.B_v");
-  RequirePositive(o.duration, "simulation.duration");
-  if (o.duration / sample_time > 5e7) Fail("simulation.duration", "expected at most 5e7 samples");
   if (o.initial_mode < 0 || o.initial_mode >= s)
     Fail("simulation.initial_mode", "expected a mode between 1 and " + std::to_string(s));
-  RequirePositive(o.mode_period, "simulation.mode_period");
-  RequireFinite(o.reference_amplitude, "simulation.reference.amplitude");
-  RequireNonNegative(o.reference_frequency, "simulation.reference.frequency");
   if (static_cast<int>(o.human_amplitude.size()) != s)
     Fail("simulation.human_torque.amplitude", "expected " + std::to_string(s) + " numbers (one per mode)");
-  for (double a : o.human_amplitude)
-    if (!std::isfinite(a)) Fail("simulation.human_torque.amplitude", "expected finite numbers");
-  RequireNonNegative(o.human_frequency, "simulation.human_torque.frequency");
   std::string why;
   if (!o.IsValid(&why)) throw std::invalid_argument("simulation." + why);
+  if (o.duration / sample_time > 5e7) Fail("simulation.duration", "expected at most 5e7 samples");
 }
 
 }  // namespace

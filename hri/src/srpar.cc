@@ -5,25 +5,11 @@
 
 #include "mjls/core/discretization.h"
 #include "mjls/core/format.h"
+#include "checks.h"
 
 namespace mjls::hri {
-namespace {
-
-void RequireFinite(double value, const std::string& field) {
-  if (!std::isfinite(value)) throw std::invalid_argument(field + ": expected a finite number");
-}
-void RequirePositive(double value, const std::string& field) {
-  RequireFinite(value, field);
-  if (!(value > 0.0))
-    throw std::invalid_argument(field + ": expected a positive number, got " + core::FormatNumber(value));
-}
-void RequireNonNegative(double value, const std::string& field) {
-  RequireFinite(value, field);
-  if (value < 0.0)
-    throw std::invalid_argument(field + ": expected a number >= 0, got " + core::FormatNumber(value));
-}
-
-}  // namespace
+using internal::RequireNonNegative;
+using internal::RequirePositive;
 
 namespace {
 
