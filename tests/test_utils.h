@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 #include <Eigen/Dense>
@@ -39,6 +40,17 @@ inline ::testing::AssertionResult CompareMatrices(const Eigen::MatrixXd& a,
     }
   }
   return ::testing::AssertionSuccess();
+}
+
+/// Expects fn() to throw std::invalid_argument whose message contains `text`.
+template <typename Fn>
+void ExpectInvalid(Fn&& fn, const std::string& text) {
+  try {
+    fn();
+    ADD_FAILURE() << "expected std::invalid_argument containing '" << text << "'";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
+  }
 }
 
 /// Result of running a command through the shell.

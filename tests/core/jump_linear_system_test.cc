@@ -13,16 +13,7 @@ MarkovChain TwoModes() {
   return MarkovChain(P);
 }
 
-// Expects fn() to throw std::invalid_argument whose message contains `text`.
-template <typename Fn>
-void ExpectInvalid(Fn&& fn, const std::string& text) {
-  try {
-    fn();
-    ADD_FAILURE() << "expected std::invalid_argument containing '" << text << "'";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
-  }
-}
+using test::ExpectInvalid;
 
 TEST(JumpLinearSystemTest, ReportsSizes) {
   const JumpLinearSystem system(TwoModes(), {Eigen::MatrixXd::Identity(3, 3), 2 * Eigen::MatrixXd::Identity(3, 3)},

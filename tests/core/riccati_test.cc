@@ -137,16 +137,7 @@ TEST(CoupledRiccatiTest, NewtonAgreesWithRecursionOnRandomProblems) {
   EXPECT_GE(compared, 15);
 }
 
-// Expects fn() to throw std::invalid_argument whose message contains `text`.
-template <typename Fn>
-void ExpectInvalid(Fn&& fn, const std::string& text) {
-  try {
-    fn();
-    ADD_FAILURE() << "expected std::invalid_argument containing '" << text << "'";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
-  }
-}
+using test::ExpectInvalid;
 
 // Residual of X_i = A_iᵀ(Σ_j p_ij X_j)A_i + W_i computed here, independently
 // of the solver's own residual.

@@ -113,16 +113,7 @@ TEST(MuStudyTest, Table5DistanceMeasuresTheGapToThePublishedGains) {
               delta / std::abs(shifted[1][1].value), 1e-12);
 }
 
-// Expects fn() to throw std::invalid_argument whose message contains `text`.
-template <typename Fn>
-void ExpectInvalid(Fn&& fn, const std::string& text) {
-  try {
-    fn();
-    ADD_FAILURE() << "expected std::invalid_argument containing '" << text << "'";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
-  }
-}
+using test::ExpectInvalid;
 
 TEST(MuStudyTest, RefusesBadInput) {
   const Scenario sc = PaperScenario();
