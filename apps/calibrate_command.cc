@@ -65,18 +65,6 @@ double ZeroStart(id::RobotParameter p) {
   }
 }
 
-std::vector<std::string> SplitList(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    item.erase(0, item.find_first_not_of(" \t"));
-    item.erase(item.find_last_not_of(" \t") + 1);
-    if (!item.empty()) out.push_back(item);
-  }
-  return out;
-}
-
 std::vector<double> ParseMuList(const std::string& text) {
   std::vector<double> out;
   for (const auto& item : SplitList(text)) {

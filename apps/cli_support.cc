@@ -110,9 +110,7 @@ YAML::Node Require(const YAML::Node& node, const std::string& where, const std::
   return child;
 }
 
-double ReadDouble(const YAML::Node& node, const std::string& where) {
-  if (!node.IsScalar()) throw BadInput(where + ": expected a number");
-  const std::string text = node.Scalar();
+double ParseNumber(const std::string& text, const std::string& where) {
   // YAML 1.2 spellings of infinity and NaN; yaml-cpp accepts some, not all.
   if (text == ".inf" || text == ".Inf" || text == ".INF" || text == "+.inf" || text == "inf")
     return std::numeric_limits<double>::infinity();
@@ -128,6 +126,23 @@ double ReadDouble(const YAML::Node& node, const std::string& where) {
   if (used != text.size()) throw BadInput(where + ": expected a number, got '" + text + "'");
   if (std::isnan(value)) throw BadInput(where + ": expected a number, got NaN");
   return value;
+}
+
+double ReadDouble(const YAML::Node& node, const std::string& where) {
+  if (!node.IsScalar()) throw BadInput(where + ": expected a number");
+  return ParseNumber(node.Scalar(), where);
+}
+
+std::vector<std::string> SplitList(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    item.erase(0, item.find_first_not_of(" \t"));
+    item.erase(item.find_last_not_of(" \t") + 1);
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
 }
 
 int ReadInt(const YAML::Node& node, const std::string& where) {

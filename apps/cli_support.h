@@ -50,6 +50,10 @@ YAML::Node LoadYamlFile(const std::string& path);
 std::string JoinKey(const std::string& where, const std::string& key);
 YAML::Node Require(const YAML::Node& node, const std::string& where, const std::string& key);
 double ReadDouble(const YAML::Node& node, const std::string& where);  // accepts 1e10, .inf
+/// A number written as text (a flag's value): the rules of ReadDouble.
+double ParseNumber(const std::string& text, const std::string& where);
+/// A comma-separated list, items trimmed of blanks, empty items dropped.
+std::vector<std::string> SplitList(const std::string& text);
 int ReadInt(const YAML::Node& node, const std::string& where);
 std::string ReadString(const YAML::Node& node, const std::string& where);
 /// A matrix as a list of rows (a scalar is accepted as 1×1, a flat list as one row).

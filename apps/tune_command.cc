@@ -48,27 +48,6 @@ struct TuneArgs {
 std::atomic<bool> g_stop{false};
 extern "C" void OnInterrupt(int) { g_stop.store(true); }
 
-std::vector<std::string> SplitList(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ','))
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-
-double ParseNumber(const std::string& text, const std::string& where) {
-  std::size_t used = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size()) throw BadInput(where + ": expected a number, got '" + text + "'");
-  return v;
-}
-
 std::vector<tuning::Parameter> ParseParameters(const std::string& text, core::DesignMethod controller,
                                                tuning::Objective objective) {
   if (text.empty()) return tuning::DefaultParameters(controller, objective);
@@ -197,12 +176,9 @@ nlohmann::json Validation(const tuning::Evaluator& ev, const tuning::Evaluation&
   o.plants = plants;
   o.keep_radii = false;
   const hri::RobustnessResult r = hri::RunRobustnessStudy(hri::StudyProblem(sc, e.K), o);
-  double worst = 0.0;
-  for (const auto& g : r.grid)
-    if (g.K_v >= ev.problem().kv_min) worst = std::max(worst, g.worst_mss_radius);
   return {{"plants", plants}, {"seed", std::to_string(sc.robustness.seed)},
           {"mss_stable_fraction", r.mss_stable_fraction}, {"per_mode_stable_fraction", r.per_mode_stable_fraction},
-          {"worst_radius", worst}};
+          {"worst_radius", std::max(0.0, hri::WorstMssRadius(r, ev.problem().kv_min))}};
 }
 
 nlohmann::json ResultJson(const TuneArgs& args, const tuning::Evaluator& ev, const tuning::TuneResult& r,

@@ -112,11 +112,8 @@ DesignAssessment AssessDesign(const Scenario& sc, core::DesignMethod method,
   for (int i = 0; i < sc.num_modes(); ++i) a.bandwidth_ratio.push_back(a.loops[i].f3db_hz / reference_f3db[i]);
   a.study = RunRobustnessStudy(StudyProblem(sc, a.K), study);
   int robust_points = 0;
-  a.worst_radius = -std::numeric_limits<double>::infinity();
-  for (const GridPointSummary& g : a.study.grid) {
-    robust_points += g.mss_stable_fraction == 1.0;
-    if (g.K_v >= kv_min) a.worst_radius = std::max(a.worst_radius, g.worst_mss_radius);
-  }
+  for (const GridPointSummary& g : a.study.grid) robust_points += g.mss_stable_fraction == 1.0;
+  a.worst_radius = WorstMssRadius(a.study, kv_min);
   a.robust_region = static_cast<double>(robust_points) / a.study.num_points();
   return a;
 }

@@ -228,6 +228,13 @@ struct Worker {
 
 }  // namespace
 
+double WorstMssRadius(const RobustnessResult& result, double K_v_min) {
+  double worst = -std::numeric_limits<double>::infinity();
+  for (const GridPointSummary& g : result.grid)
+    if (g.K_v >= K_v_min) worst = std::max(worst, g.worst_mss_radius);
+  return worst;
+}
+
 RobustnessResult RunRobustnessStudy(const RobustnessProblem& problem,
                                     const RobustnessOptions& options) {
   std::string why;

@@ -103,6 +103,10 @@ std::vector<HumanParameters> PerturbedPlant(const std::vector<HumanParameters>& 
                                             const HumanRelativeStd& relative_std,
                                             std::uint64_t seed, std::uint64_t index);
 
+/// The largest worst MSS radius over the grid points with K_v ≥ K_v_min
+/// (−∞ when there is none; +∞ when a radius is not finite).
+double WorstMssRadius(const RobustnessResult& result, double K_v_min);
+
 /// Runs the study. Throws std::invalid_argument for invalid options or an
 /// inconsistent problem (sizes, robot, chain). Bit-identical for any thread count.
 [[nodiscard]] RobustnessResult RunRobustnessStudy(const RobustnessProblem& problem,
