@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs, on Debian 12, every package mjls needs to build, test and plot.
 # A no-op (no apt-get call) when all of them are already installed.
+# --peers: also the optional packages of benchmarks/peers (NumPy, Octave; CI does not need them).
 set -euo pipefail
 
 packages=(
@@ -10,6 +11,13 @@ packages=(
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   gnuplot-nox
 )
+peer_packages=(python3-numpy python3-yaml octave)
+
+case "${1:-}" in
+  "") ;;
+  --peers) packages+=("${peer_packages[@]}") ;;
+  *) echo "setup: unknown option $1 (usage: setup.sh [--peers])" >&2; exit 2 ;;
+esac
 
 missing=()
 for p in "${packages[@]}"; do
