@@ -12,8 +12,10 @@ grid points of one plant are correlated (a stable plant tends to be stable at
 neighbouring K_v, B_v), so the variance of the study fraction is NOT
 p(1-p)/(N G) but Var(f_p)/N exactly. Two implementations with independent RNGs
 and N1, N2 plants: Var(delta) = Var(f_p) (1/N1 + 1/N2). Var(f_p) is estimated
-by the peer's sample variance of its per-plant fractions (mjls does not export
-per-plant results; under agreement both estimate the same distribution). The
+by the peers' pooled sample variance of their per-plant fractions (weights
+N_k - 1; mjls does not export per-plant results; under agreement all sample
+the same distribution, and pooling keeps a small peer sample, e.g. Octave's,
+from a degenerate zero variance). The
 check is |delta| <= 4 * SE; four standard errors keep the false-alarm rate of the
 four checks (2 peers x 2 criteria) below ~3e-4. The conservative bound that
 needs no variance, Var(f_p) <= p(1-p) (equality when every plant is stable on
@@ -85,15 +87,22 @@ def main():
     for impl, r in all_runs.items():
         print(f"  {impl:<15} {r[0]['plants']:>7} {100 * r[0]['per_mode']:>9.4f}% {100 * r[0]['mss']:>11.4f}%")
     print()
-    print(f"Agreement with mjls: |delta| <= {Z:g} SE, SE = sqrt(Var(f_p) (1/N_mjls + 1/N_peer)),")
-    print("  Var(f_p) = the peer's sample variance of per-plant stable fractions (README):")
+    peers = [r[0] for impl, r in all_runs.items() if impl != "mjls"]
+    pooled = {}
+    for var in ("var_per_mode", "var_mss"):
+        num = sum((p["plants"] - 1) * p[var] for p in peers if p[var] is not None)
+        den = sum(p["plants"] - 1 for p in peers if p[var] is not None)
+        pooled[var] = num / den if den > 0 else float("nan")
+    print(f"Agreement with mjls: |delta| <= {Z:g} SE, SE = sqrt(Var(f_p) (1/N_mjls + 1/N_peer)), Var(f_p) = the")
+    print(f"  peers' pooled sample variance of per-plant stable fractions: per-mode {pooled['var_per_mode']:.5f},"
+          f" mean-square {pooled['var_mss']:.5f} (README):")
     for impl, r in all_runs.items():
         if impl == "mjls":
             continue
         s = r[0]
         for crit, key, var in (("per-mode", "per_mode", "var_per_mode"), ("mean-square", "mss", "var_mss")):
             delta = s[key] - ref[key]
-            v = s[var] if s[var] is not None else float("nan")
+            v = pooled[var]
             inv = 1.0 / ref["plants"] + 1.0 / s["plants"]
             se = math.sqrt(v * inv)
             p = 0.5 * (s[key] + ref[key])
