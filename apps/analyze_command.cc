@@ -1,6 +1,6 @@
 // `mjls analyze [--scenario FILE] [--controller lqr|rr] [--case variable|minimal]
 //   [--reference torque|force] [--grid nK,nB] [--plants N] [--threads T]
-//   [--json OUT] [--csv OUT]`: one robustness study of the paper's Section 6.
+//   [--json OUT] [--csv OUT] [--fractions-only]`: one robustness study of the paper's Section 6.
 
 #include <chrono>
 #include <iostream>
@@ -28,6 +28,7 @@ struct AnalyzeArgs {
   int plants = 0;
   int threads = 0;
   std::string json, csv;
+  bool fractions_only = false;
 };
 
 int DefaultThreads() { return std::max(1u, std::thread::hardware_concurrency()); }
@@ -51,14 +52,18 @@ void PrintSummary(core::DesignMethod method, const std::string& study_case, hri:
             << ToString(reference) << "; " << result.plants << " plants x " << result.num_points()
             << " grid points = " << result.tests << " tests (" << Format(seconds, 3) << " s, " << result.threads
             << " threads)\n";
+  auto worst = [&](double radius) {
+    return result.radii ? ", worst radius " + Format(radius, 10) : std::string();
+  };
   std::cout << "  stable (per-mode, max r(A_i) <= 1 + " << Format(result.tolerance)
-            << "): " << Percent(result.per_mode_stable_fraction, 6) << ", worst radius "
-            << Format(result.worst_per_mode_radius, 10) << "\n";
+            << "): " << Percent(result.per_mode_stable_fraction, 6) << worst(result.worst_per_mode_radius) << "\n";
   std::cout << "  stable (mean-square, r(T) < 1 - " << Format(result.tolerance)
-            << "): " << Percent(result.mss_stable_fraction, 6) << ", worst radius "
-            << Format(result.worst_mss_radius, 10) << "\n";
+            << "): " << Percent(result.mss_stable_fraction, 6) << worst(result.worst_mss_radius) << "\n";
   std::cout << "  per-mode stable but not MSS: " << result.per_mode_only
             << " tests; MSS but not per-mode stable: " << result.mss_only << " tests\n";
+  if (!result.radii)
+    std::cout << "  verdict path (--fractions-only): coupled Lyapunov solves, no radii; " << result.fallbacks
+              << " verdicts near r = 1 decided by eigenvalues\n";
 }
 
 void RunAnalyze(const AnalyzeArgs& args) {
@@ -84,6 +89,7 @@ void RunAnalyze(const AnalyzeArgs& args) {
   hri::RobustnessOptions options = hri::StudyOptions(sc, reference, threads);
   if (args.study_case == "minimal") options = hri::RobustnessOptions::MinimalImpedance(options);
   options.keep_radii = false;
+  options.verdicts_only = args.fractions_only;
   const hri::RobustnessResult result = hri::RunRobustnessStudy(problem, options);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
@@ -124,6 +130,9 @@ void RegisterAnalyzeCommand(CLI::App& app) {
   cmd->add_option("--threads", args->threads, "worker threads (default: hardware concurrency)");
   cmd->add_option("--json", args->json, "write the study (summary and grid) as JSON");
   cmd->add_option("--csv", args->csv, "write the per-grid-point worst radii and fractions as CSV");
+  cmd->add_flag("--fractions-only", args->fractions_only,
+                "stable fractions only, by the verdict path (coupled Lyapunov solve + Cholesky, eigenvalues only "
+                "near r = 1): the same verdicts, several times faster; no radii in the outputs");
   cmd->callback([args] { RunAnalyze(*args); });
 }
 

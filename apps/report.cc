@@ -38,21 +38,31 @@ nlohmann::json StudyJson(const hri::RobustnessResult& r, bool with_grid) {
   j["mss_stable_fraction"] = r.mss_stable_fraction;
   j["per_mode_only"] = r.per_mode_only;
   j["mss_only"] = r.mss_only;
-  j["worst_per_mode_radius"] = r.worst_per_mode_radius;
-  j["worst_mss_radius"] = r.worst_mss_radius;
+  if (r.radii) {
+    j["worst_per_mode_radius"] = r.worst_per_mode_radius;
+    j["worst_mss_radius"] = r.worst_mss_radius;
+  } else {
+    // The eigenvalue-free verdict path: no radii, and how many verdicts it
+    // left to the eigenvalues (loops within ~1e-5 of the boundary).
+    j["path"] = "verdicts";
+    j["eigenvalue_fallbacks"] = r.fallbacks;
+  }
   j["non_finite"] = r.non_finite;
   j["tolerance"] = r.tolerance;
   j["criteria"] = {{"per_mode", "max_i r_sigma(A_i) <= 1 + tolerance (paper eq. 19)"},
                    {"mean_square", "r_sigma(T) < 1 - tolerance (Costa et al. 2005)"}};
   if (with_grid) {
     nlohmann::json g = nlohmann::json::array();
-    for (const auto& p : r.grid)
-      g.push_back({{"K_v", p.K_v},
-                   {"B_v", p.B_v},
-                   {"worst_per_mode_radius", p.worst_per_mode_radius},
-                   {"worst_mss_radius", p.worst_mss_radius},
-                   {"per_mode_stable_fraction", p.per_mode_stable_fraction},
-                   {"mss_stable_fraction", p.mss_stable_fraction}});
+    for (const auto& p : r.grid) {
+      nlohmann::json point = {{"K_v", p.K_v}, {"B_v", p.B_v}};
+      if (r.radii) {
+        point["worst_per_mode_radius"] = p.worst_per_mode_radius;
+        point["worst_mss_radius"] = p.worst_mss_radius;
+      }
+      point["per_mode_stable_fraction"] = p.per_mode_stable_fraction;
+      point["mss_stable_fraction"] = p.mss_stable_fraction;
+      g.push_back(point);
+    }
     j["grid_points"] = g;
   }
   return j;
@@ -60,11 +70,13 @@ nlohmann::json StudyJson(const hri::RobustnessResult& r, bool with_grid) {
 
 std::string StudyGridCsv(const hri::RobustnessResult& r) {
   std::ostringstream os;
-  os << "K_v,B_v,worst_per_mode_radius,worst_mss_radius,per_mode_stable_fraction,mss_stable_fraction\n";
-  for (const auto& p : r.grid)
-    os << Full(p.K_v) << "," << Full(p.B_v) << "," << Full(p.worst_per_mode_radius) << ","
-       << Full(p.worst_mss_radius) << "," << Full(p.per_mode_stable_fraction) << ","
-       << Full(p.mss_stable_fraction) << "\n";
+  os << "K_v,B_v," << (r.radii ? "worst_per_mode_radius,worst_mss_radius," : "")
+     << "per_mode_stable_fraction,mss_stable_fraction\n";
+  for (const auto& p : r.grid) {
+    os << Full(p.K_v) << "," << Full(p.B_v) << ",";
+    if (r.radii) os << Full(p.worst_per_mode_radius) << "," << Full(p.worst_mss_radius) << ",";
+    os << Full(p.per_mode_stable_fraction) << "," << Full(p.mss_stable_fraction) << "\n";
+  }
   return os.str();
 }
 

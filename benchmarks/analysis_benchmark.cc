@@ -5,6 +5,9 @@
 
 #include <benchmark/benchmark.h>
 
+#include <random>
+
+#include "mjls/core/batch_stability.h"
 #include "mjls/core/riccati.h"
 #include "mjls/hri/robustness.h"
 #include "mjls/hri/srpar.h"
@@ -53,14 +56,37 @@ void BM_PerModeRadius(benchmark::State& state) {
 }
 BENCHMARK(BM_PerModeRadius);
 
+// The fixed-size kernel (n = 4, s = 2) on one loop: both verdicts, and both radii.
+void BM_KernelVerdicts(benchmark::State& state) {
+  StabilityKernel<4, 2> kernel(S().P, 4);
+  const std::vector<Eigen::Matrix4d> A = {S().A[0], S().A[1]};
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(kernel.PerModeVerdict(A).stable);
+    benchmark::DoNotOptimize(kernel.MeanSquareVerdict(A).stable);
+  }
+}
+BENCHMARK(BM_KernelVerdicts);
+
+void BM_KernelRadii(benchmark::State& state) {
+  StabilityKernel<4, 2> kernel(S().P, 4);
+  const std::vector<Eigen::Matrix4d> A = {S().A[0], S().A[1]};
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(kernel.PerModeRadius(A));
+    benchmark::DoNotOptimize(kernel.MeanSquareRadius(A));
+  }
+}
+BENCHMARK(BM_KernelRadii);
+
 // One study; items = tests, so the report shows time per test.
+// Args: threads, verdicts only (0/1), plants.
 void BM_RobustnessStudy(benchmark::State& state) {
   RobustnessProblem problem{Robot(), S().humans, S().P, 0.002, S().K};
   RobustnessOptions o;
-  o.plants = 40;
+  o.plants = static_cast<int>(state.range(2));
   o.grid_K = 11;
   o.grid_B = 11;
   o.threads = static_cast<int>(state.range(0));
+  o.verdicts_only = state.range(1) != 0;
   o.keep_radii = false;
   long long tests = 0;
   for (auto _ : state) {
@@ -70,7 +96,42 @@ void BM_RobustnessStudy(benchmark::State& state) {
   }
   state.SetItemsProcessed(tests);
 }
-BENCHMARK(BM_RobustnessStudy)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RobustnessStudy)
+    ->ArgNames({"threads", "verdicts", "plants"})
+    ->Args({1, 0, 40})
+    ->Args({2, 0, 40})
+    ->Args({1, 1, 40})
+    ->Args({2, 1, 40})
+    ->Args({1, 1, 400})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// The generic batch (core::AssessBatch) on random loops of n states and s
+// modes scaled to r_σ(𝒯) ∈ [0.5, 1.5]: time per test vs n and s, both paths.
+// Args: n, s, radii (0/1).
+void BM_AssessBatch(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0)), s = static_cast<int>(state.range(1));
+  std::mt19937_64 rng(static_cast<std::uint64_t>(100 * n + s));
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::uniform_real_distribution<double> spread(0.5, 1.5);
+  const MarkovChain chain(Eigen::MatrixXd::Constant(s, s, 1.0 / s));
+  std::vector<std::vector<Eigen::MatrixXd>> loops(64, std::vector<Eigen::MatrixXd>(s, Eigen::MatrixXd(n, n)));
+  for (auto& loop : loops) {
+    for (auto& a : loop)
+      for (Eigen::Index k = 0; k < a.size(); ++k) a(k) = g(rng);
+    const double factor = std::sqrt(spread(rng) / MeanSquareRadius(chain, loop));
+    for (auto& a : loop) a *= factor;
+  }
+  BatchStabilityOptions o;
+  o.radii = state.range(2) != 0;
+  for (auto _ : state) benchmark::DoNotOptimize(AssessBatch(chain, loops, o).fallbacks);
+  state.SetItemsProcessed(static_cast<long long>(state.iterations()) * 64);
+}
+BENCHMARK(BM_AssessBatch)
+    ->ArgNames({"n", "s", "radii"})
+    ->ArgsProduct({{4}, {2, 4, 8}, {0, 1}})
+    ->ArgsProduct({{8, 12, 20}, {2}, {0, 1}})
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

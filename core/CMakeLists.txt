@@ -9,6 +9,7 @@ add_library(mjls_core
   src/riccati.cc
   src/robust_regulator.cc
   src/stability.cc
+  src/batch_stability.cc
 )
 add_library(mjls::core ALIAS mjls_core)
 set_target_properties(mjls_core PROPERTIES EXPORT_NAME core)

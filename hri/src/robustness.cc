@@ -6,10 +6,8 @@
 #include <limits>
 #include <stdexcept>
 
-#include <Eigen/Eigenvalues>
-
+#include "mjls/core/batch_stability.h"
 #include "mjls/core/parallel_for.h"
-#include "mjls/core/second_moment.h"
 
 namespace mjls::hri {
 
@@ -85,43 +83,12 @@ void CheckProblem(const RobustnessProblem& p) {
     throw std::invalid_argument("sample_time: expected a positive number");
 }
 
-// The per-test kernel for N states and S modes, fixed-size when both are known
-// at compile time (the SRPAR case: N = 4, S = 2, 𝒯 restricted to symmetric
-// tuples is 20×20) so that the hot loop does not allocate.
-template <int N, int S>
-struct Kernel {
-  static constexpr int kD = (N == Eigen::Dynamic || S == Eigen::Dynamic) ? Eigen::Dynamic : S * N * (N + 1) / 2;
-  using MatN = Eigen::Matrix<double, N, N>;
-  using MatD = Eigen::Matrix<double, kD, kD>;
-
-  Eigen::EigenSolver<MatN> eig_n;
-  Eigen::EigenSolver<MatD> eig_d;
-  MatD T;
-
-  double ModeRadius(const MatN& A) {
-    if (!A.allFinite()) return std::numeric_limits<double>::infinity();
-    eig_n.compute(A, false);
-    if (eig_n.info() != Eigen::Success) return std::numeric_limits<double>::quiet_NaN();
-    return eig_n.eigenvalues().cwiseAbs().maxCoeff();
-  }
-
-  // r_σ(𝒯) on the symmetric subspace, as core::MeanSquareRadius.
-  double MssRadius(const Eigen::MatrixXd& P, const std::vector<MatN>& A) {
-    for (const auto& Ai : A)
-      if (!Ai.allFinite()) return std::numeric_limits<double>::infinity();
-    core::SymmetricSecondMomentOperator(P, A, &T);
-    eig_d.compute(T, false);
-    if (eig_d.info() != Eigen::Success) return std::numeric_limits<double>::quiet_NaN();
-    return eig_d.eigenvalues().cwiseAbs().maxCoeff();
-  }
-};
-
 // The tallies of a share of the tests: counts are integers and worst radii
 // maxima, so merging shares in any order gives the same result as one pass.
 struct Tally {
   std::vector<long long> grid_pm, grid_ms;   // stable counts per grid point
   std::vector<double> worst_pm, worst_ms;    // worst radius per grid point
-  long long per_mode_only = 0, mss_only = 0, non_finite = 0;
+  long long per_mode_only = 0, mss_only = 0, non_finite = 0, fallbacks = 0;
 
   explicit Tally(long long points)
       : grid_pm(points, 0), grid_ms(points, 0), worst_pm(points, 0.0), worst_ms(points, 0.0) {}
@@ -133,17 +100,21 @@ struct Tally {
   }
 
   void Add(long long point, double rp, double rm, double tolerance) {
-    if (!std::isfinite(rp) || !std::isfinite(rm)) ++non_finite;
     const bool sp =
         std::isfinite(rp) && core::Assess(rp, core::StabilityCriterion::kPerMode, tolerance).stable;
     const bool sm =
         std::isfinite(rm) && core::Assess(rm, core::StabilityCriterion::kMeanSquare, tolerance).stable;
+    AddVerdicts(point, sp, sm, std::isfinite(rp) && std::isfinite(rm));
+    worst_pm[point] = Worse(worst_pm[point], rp);
+    worst_ms[point] = Worse(worst_ms[point], rm);
+  }
+
+  void AddVerdicts(long long point, bool sp, bool sm, bool finite) {
+    non_finite += !finite;
     grid_pm[point] += sp;
     grid_ms[point] += sm;
     per_mode_only += sp && !sm;
     mss_only += sm && !sp;
-    worst_pm[point] = Worse(worst_pm[point], rp);
-    worst_ms[point] = Worse(worst_ms[point], rm);
   }
 
   void Merge(const Tally& other) {
@@ -156,6 +127,7 @@ struct Tally {
     per_mode_only += other.per_mode_only;
     mss_only += other.mss_only;
     non_finite += other.non_finite;
+    fallbacks += other.fallbacks;
   }
 };
 
@@ -171,12 +143,14 @@ struct Worker {
 
   template <int N, int S>
   void Run(int begin, int end, Tally* tally) const {
-    using MatN = typename Kernel<N, S>::MatN;
+    using Kernel = core::StabilityKernel<N, S>;
+    using MatN = typename Kernel::MatN;
     const int s = static_cast<int>(problem->nominal.size());
     const int nK = options->grid_K, nB = options->grid_B;
     const long long points = static_cast<long long>(nK) * nB;
-    const bool keep = options->keep_radii;
-    Kernel<N, S> kernel;
+    const bool verdicts = options->verdicts_only;
+    const bool keep = options->keep_radii && !verdicts;
+    Kernel kernel(problem->transition, 4, options->tolerance);
     std::vector<MatN> A(s), A1(s), Gw(s), Gp(s);
     // Per mode: A = F + B K + c B_r [−B_v −K_v](C2 + D2 K) = A₁ − c B_r (B_v z_ω + K_v z_φ),
     // with z_ω, z_φ the rows of C2 + D2 K. A₁ and the two rank-one terms are
@@ -198,15 +172,15 @@ struct Worker {
       for (int iK = 0; iK < nK; ++iK) {
         for (int iB = 0; iB < nB; ++iB) {
           const double kv = (*K_v)[iK], bv = (*B_v)[iB];
-          double worst = 0.0;
-          for (int i = 0; i < s; ++i) {
-            A[i] = A1[i] - bv * Gw[i] - kv * Gp[i];
-            const double r = kernel.ModeRadius(A[i]);
-            worst = (std::isnan(r) || std::isnan(worst)) ? std::numeric_limits<double>::quiet_NaN()
-                                                         : std::max(worst, r);
-          }
+          for (int i = 0; i < s; ++i) A[i] = A1[i] - bv * Gw[i] - kv * Gp[i];
           const long long point = iK * nB + iB;
-          const double rm = kernel.MssRadius(problem->transition, A);
+          if (verdicts) {
+            const core::TestVerdict pm = kernel.PerModeVerdict(A), ms = kernel.MeanSquareVerdict(A);
+            tally->AddVerdicts(point, pm.stable, ms.stable, pm.finite && ms.finite);
+            continue;
+          }
+          const double worst = kernel.PerModeRadius(A);
+          const double rm = kernel.MeanSquareRadius(A);
           tally->Add(point, worst, rm, options->tolerance);
           if (keep) {
             const long long t = static_cast<long long>(p) * points + point;
@@ -216,6 +190,7 @@ struct Worker {
         }
       }
     }
+    tally->fallbacks += kernel.fallbacks();
   }
 
   void Dispatch(int begin, int end, Tally* tally) const {
@@ -252,7 +227,8 @@ RobustnessResult RunRobustnessStudy(const RobustnessProblem& problem,
   const long long points = result.num_points();
   result.tests = points * options.plants;
   result.humans.resize(static_cast<std::size_t>(options.plants) * s);
-  if (options.keep_radii) {
+  result.radii = !options.verdicts_only;
+  if (options.keep_radii && result.radii) {
     result.per_mode_radius.resize(static_cast<std::size_t>(result.tests));
     result.mss_radius.resize(static_cast<std::size_t>(result.tests));
   }
@@ -270,6 +246,7 @@ RobustnessResult RunRobustnessStudy(const RobustnessProblem& problem,
   });
   Tally total(points);
   for (const Tally& t : tallies) total.Merge(t);
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
   result.grid.resize(static_cast<std::size_t>(points));
   long long stable_pm = 0, stable_ms = 0;
@@ -279,8 +256,8 @@ RobustnessResult RunRobustnessStudy(const RobustnessProblem& problem,
       GridPointSummary& g = result.grid[point];
       g.K_v = result.K_v_values[iK];
       g.B_v = result.B_v_values[iB];
-      g.worst_per_mode_radius = total.worst_pm[point];
-      g.worst_mss_radius = total.worst_ms[point];
+      g.worst_per_mode_radius = result.radii ? total.worst_pm[point] : kNaN;
+      g.worst_mss_radius = result.radii ? total.worst_ms[point] : kNaN;
       g.per_mode_stable_fraction = static_cast<double>(total.grid_pm[point]) / options.plants;
       g.mss_stable_fraction = static_cast<double>(total.grid_ms[point]) / options.plants;
       stable_pm += total.grid_pm[point];
@@ -292,6 +269,8 @@ RobustnessResult RunRobustnessStudy(const RobustnessProblem& problem,
   result.per_mode_only = total.per_mode_only;
   result.mss_only = total.mss_only;
   result.non_finite = total.non_finite;
+  result.fallbacks = total.fallbacks;
+  if (!result.radii) result.worst_per_mode_radius = result.worst_mss_radius = kNaN;
   const double tests = static_cast<double>(result.tests);
   result.per_mode_stable_fraction = static_cast<double>(stable_pm) / tests;
   result.mss_stable_fraction = static_cast<double>(stable_ms) / tests;

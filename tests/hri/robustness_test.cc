@@ -195,6 +195,40 @@ TEST(RobustnessStudy, FractionsMatchDirectLoop) {
   EXPECT_LT(stable_pm, tests);
 }
 
+// The eigenvalue-free verdict path gives the radii path's verdicts on every
+// test of the SRPAR study (both criteria, per grid point), for LQR gains (a
+// mix of stable and unstable loops) and for gains of a shorter horizon; the
+// K_v = 0 column holds the structurally marginal loops (r = 1) it must leave
+// to the eigenvalues.
+TEST(RobustnessStudy, VerdictPathEqualsRadiiPath) {
+  for (int horizon : {2500, 300}) {
+    RobustnessProblem problem = Problem();
+    problem.K = LqrGains(PaperSizeRobot(), horizon);
+    RobustnessOptions options = SmallOptions();
+    options.plants = 40;
+    options.grid_K = options.grid_B = 11;
+    const RobustnessResult radii = RunRobustnessStudy(problem, options);
+    options.verdicts_only = true;
+    const RobustnessResult verdicts = RunRobustnessStudy(problem, options);
+    EXPECT_FALSE(verdicts.radii);
+    EXPECT_TRUE(verdicts.per_mode_radius.empty());
+    EXPECT_TRUE(std::isnan(verdicts.worst_mss_radius));
+    EXPECT_EQ(verdicts.per_mode_stable_fraction, radii.per_mode_stable_fraction);
+    EXPECT_EQ(verdicts.mss_stable_fraction, radii.mss_stable_fraction);
+    EXPECT_EQ(verdicts.per_mode_only, radii.per_mode_only);
+    EXPECT_EQ(verdicts.mss_only, radii.mss_only);
+    for (std::size_t g = 0; g < radii.grid.size(); ++g) {
+      EXPECT_EQ(verdicts.grid[g].per_mode_stable_fraction, radii.grid[g].per_mode_stable_fraction) << g;
+      EXPECT_EQ(verdicts.grid[g].mss_stable_fraction, radii.grid[g].mss_stable_fraction) << g;
+    }
+    EXPECT_GT(radii.mss_stable_fraction, 0.05);
+    EXPECT_LT(radii.mss_stable_fraction, 0.95);
+    // The marginal K_v = 0 column falls back; most other tests do not.
+    EXPECT_GE(verdicts.fallbacks, options.plants * options.grid_B);
+    EXPECT_LT(verdicts.fallbacks, verdicts.tests / 2);
+  }
+}
+
 TEST(RobustnessStudy, BitIdenticalForAnyThreadCountAndReproducibleForASeed) {
   const RobustnessProblem problem = Problem();
   RobustnessOptions options = SmallOptions();

@@ -101,6 +101,10 @@ Evaluation Evaluator::Evaluate(const std::vector<double>& x) const {
   }
   const bool smooth = problem_.objective == Objective::kWorstRadius;
   options.keep_radii = smooth;
+  // Fractions need verdicts only: the eigenvalue-free path (same verdicts);
+  // the evaluation's worst_radius is then NaN (not computed).
+  options.verdicts_only =
+      problem_.objective == Objective::kStableFraction || problem_.objective == Objective::kRobustRegion;
   const double kv_min = problem_.objective == Objective::kImpedanceMargin ? 0.0 : problem_.kv_min;
   const hri::DesignAssessment a =
       hri::AssessDesign(sc, problem_.controller, reference_f3db_, options, kv_min, problem_.force_loop);

@@ -48,6 +48,10 @@ struct RobustnessOptions {
   int threads = 1;
   /// Keep every test's radii (plants × grid points doubles, twice).
   bool keep_radii = true;
+  /// Only verdicts (fractions and counts), by the eigenvalue-free verdict path
+  /// of core::StabilityKernel; no radii (keep_radii is then ignored and the
+  /// worst radii are NaN). The verdicts equal those of the radii path.
+  bool verdicts_only = false;
 
   /// The minimal-impedance case: K_v = B_v = 0, a single grid point.
   static RobustnessOptions MinimalImpedance(const RobustnessOptions& base);
@@ -90,6 +94,10 @@ struct RobustnessResult {
   std::vector<HumanParameters> humans;
   double tolerance = core::kStabilityTolerance;
   int threads = 1;
+  /// False for a verdicts_only study: no radii (worst radii NaN, per-test empty).
+  bool radii = true;
+  /// Verdicts the verdict path left to the eigenvalues (near r_σ = 1).
+  long long fallbacks = 0;
 
   int num_points() const { return grid_K * grid_B; }
 };

@@ -29,7 +29,8 @@ struct Evaluation {
   std::vector<hri::ForceLoopPerformance> loops;
   std::vector<double> bandwidth_ratio;  ///< f3db / reference f3db per mode
   double mss_stable_fraction = 0.0;
-  /// Over grid points with K_v ≥ kv_min. Radii above 10 enter as 10 + ln(r/10)
+  /// Over grid points with K_v ≥ kv_min (NaN for the fraction objectives,
+  /// which run the verdict path). Radii above 10 enter as 10 + ln(r/10)
   /// (and non-finite ones as 1000), here and in the objective.
   double worst_radius = 0.0;
   double robust_region = 0.0;

@@ -1,0 +1,342 @@
+#pragma once
+
+// Stability of many closed-loop tuples (A_1, …, A_s) of one Markov chain: the
+// hot path of robustness studies and tuning. Two paths, with the verdict
+// semantics of core::Assess exactly:
+//
+// - Verdicts (stable or not) without eigenvalues. 𝒯 is a positive operator on
+//   symmetric tuples, so r_σ(𝒯) < ρ iff X − 𝒯X/ρ = I has a positive-definite
+//   solution, and then X ⪰ I (X = Σ_k (𝒯/ρ)^k I); if r_σ(𝒯) ≥ ρ the unique
+//   solution (when there is one) is not positive definite. One LU of size
+//   s·n(n+1)/2 and a Cholesky of X_i − I/2 per mode decide, whenever the
+//   computed X is accurate to well under 1/2: the kernel checks that with the
+//   LU's condition estimate and the size of X, and otherwise (near r_σ = ρ,
+//   where the system is ill-conditioned) refuses to decide and falls back to
+//   the eigenvalue path. The per-mode criterion is the one-mode case:
+//   r_σ(A_i) ≤ 1 + tol iff r_σ(A_i ⊗ A_i) < (1 + tol)².
+// - Radii: r_σ(A_i) by a fixed-size eigen-solve, r_σ(𝒯) by the eigenvalues of
+//   𝒯 on symmetric tuples (as core::MeanSquareRadius).
+//
+// StabilityKernel<N, S> is fixed-size (no heap allocation per test) when N and
+// S are compile-time sizes; AssessBatch dispatches any (n, s) to a fixed-size
+// kernel for small sizes and to the dynamic one otherwise.
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <Eigen/Eigenvalues>
+
+#include "mjls/core/markov_chain.h"
+#include "mjls/core/second_moment.h"
+#include "mjls/core/stability.h"
+
+namespace mjls::core {
+
+/// The outcome of one test under one criterion.
+struct TestVerdict {
+  bool stable = false;
+  /// False when the loop (or a radius) is not finite: counted unstable.
+  bool finite = true;
+  /// True when the eigenvalue path decided (the verdict path refused).
+  bool by_eigenvalues = false;
+};
+
+/// Per test of a fixed (n, s): verdicts and radii, reusing its workspace.
+/// Not thread-safe: one kernel per thread.
+template <int N, int S>
+class StabilityKernel {
+ public:
+  static constexpr bool kFixed = N != Eigen::Dynamic && S != Eigen::Dynamic;
+  static constexpr int kDm = N == Eigen::Dynamic ? Eigen::Dynamic : N * (N + 1) / 2;
+  static constexpr int kD = kFixed ? S * kDm : Eigen::Dynamic;
+  using MatN = Eigen::Matrix<double, N, N>;
+  using MatDm = Eigen::Matrix<double, kDm, kDm>;
+  using MatD = Eigen::Matrix<double, kD, kD>;
+
+  /// `transition` is the s×s row-stochastic matrix (validated by the caller);
+  /// `n` the state dimension (ignored for fixed N).
+  StabilityKernel(const Eigen::MatrixXd& transition, int n, double tolerance = kStabilityTolerance)
+      : transition_(transition),
+        s_(static_cast<int>(transition.rows())),
+        n_(N == Eigen::Dynamic ? n : N),
+        tolerance_(tolerance),
+        K_(static_cast<std::size_t>(s_)),
+        balanced_(static_cast<std::size_t>(s_)) {
+    const int dm = n_ * (n_ + 1) / 2;
+    X_.resize(n_, n_);
+    Y_.resize(n_, n_);
+    sum_.resize(n_, n_);
+    scale_.resize(n_);
+    for (MatN& b : balanced_) b.resize(n_, n_);
+    for (MatDm& k : K_) k.resize(dm, dm);
+    T_.resize(s_ * dm, s_ * dm);
+  }
+
+  /// max_i r_σ(A_i) ≤ 1 + tolerance (the paper's eq. 19). `A` holds s matrices.
+  TestVerdict PerModeVerdict(const std::vector<MatN>& A) {
+    TestVerdict v;
+    if (!AllFinite(A)) return NonFinite();
+    const double scale = (1.0 + tolerance_) * (1.0 + tolerance_);
+    v.stable = true;
+    Balance(A);
+    for (int i = 0; i < s_ && v.stable; ++i) {
+      SymmetricKronecker(balanced_[i], &K_[i]);
+      const int decision = LyapunovDecision(K_[i], scale, /*modes=*/1, &lu_m_, &rhs_m_, &x_m_);
+      if (decision == kUndecided) return FromRadius(PerModeRadius(A), StabilityCriterion::kPerMode);
+      v.stable = decision == kStable;
+    }
+    return v;
+  }
+
+  /// r_σ(𝒯) < 1 − tolerance (mean-square stability).
+  TestVerdict MeanSquareVerdict(const std::vector<MatN>& A) {
+    if (!AllFinite(A)) return NonFinite();
+    Balance(A);
+    BuildOperator(balanced_);
+    const int decision = LyapunovDecision(T_, 1.0 - tolerance_, s_, &lu_, &rhs_, &x_);
+    if (decision == kUndecided) {
+      BuildOperator(A);  // the eigenvalue path exactly as core::MeanSquareRadius
+      return FromRadius(EigenMeanSquareRadius(), StabilityCriterion::kMeanSquare);
+    }
+    TestVerdict v;
+    v.stable = decision == kStable;
+    return v;
+  }
+
+  /// max_i r_σ(A_i); +∞ for a non-finite loop, NaN if an eigen-solve fails.
+  double PerModeRadius(const std::vector<MatN>& A) {
+    double worst = 0.0;
+    for (int i = 0; i < s_; ++i) {
+      if (!A[i].allFinite()) return std::numeric_limits<double>::infinity();
+      eig_n_.compute(A[i], false);
+      if (eig_n_.info() != Eigen::Success) return std::numeric_limits<double>::quiet_NaN();
+      worst = std::max(worst, eig_n_.eigenvalues().cwiseAbs().maxCoeff());
+    }
+    return worst;
+  }
+
+  /// r_σ(𝒯) on symmetric tuples; +∞ for a non-finite loop, NaN if the eigen-solve fails.
+  /// The Perron root by shifted inverse iteration, certified to 1e-14
+  /// relative by Collatz–Wielandt bounds; the eigenvalues of 𝒯 when that does
+  /// not converge (e.g. a Perron vector on the boundary of the cone) and when
+  /// the root lies within 1e-12 of the verdict's threshold 1 − tolerance, so
+  /// that verdicts there are the eigenvalue path's.
+  double MeanSquareRadius(const std::vector<MatN>& A) {
+    if (!AllFinite(A)) return std::numeric_limits<double>::infinity();
+    Balance(A);
+    BuildOperator(balanced_);
+    double radius = 0.0;
+    if (PerronRoot(&radius) && std::abs(radius - (1.0 - tolerance_)) > 1e-12) return radius;
+    ++radius_fallbacks_;
+    BuildOperator(A);
+    return EigenMeanSquareRadius();
+  }
+
+  /// Verdicts the verdict path refused (decided by eigenvalues) so far.
+  long long fallbacks() const { return fallbacks_; }
+  /// Mean-square radii the Perron iteration left to the eigen-solver so far.
+  long long radius_fallbacks() const { return radius_fallbacks_; }
+
+ private:
+  enum { kStable = 0, kUnstable = 1, kUndecided = 2 };
+  // Accept the LU's answer only if max|X| / rcond(I − 𝒯/ρ) ≤ this: the
+  // forward error of X is then about d·u·growth·1e11 ≲ 1e-3, far below the
+  // margin 1/2 between X ⪰ I (stable) and X ⋡ 0 (unstable).
+  static constexpr double kMaxErrorGrowth = 1e11;
+
+  // balanced_[i] = D⁻¹ A_i D with one diagonal D of powers of 2 for all
+  // modes (exact in floating point; radii and verdicts are invariant under a
+  // common similarity), after Parlett & Reinsch (LAPACK's dgebal) on Σ|A_i|.
+  // Physical states of very different scales (N, N/s, rad) otherwise make
+  // I − 𝒯/ρ look ill-conditioned far from the boundary.
+  void Balance(const std::vector<MatN>& A) {
+    sum_ = A[0].cwiseAbs();
+    for (int i = 1; i < s_; ++i) sum_ += A[i].cwiseAbs();
+    scale_.setOnes(n_);
+    for (int sweep = 0, changed = 1; changed && sweep < 20; ++sweep) {
+      changed = 0;
+      for (int k = 0; k < n_; ++k) {
+        const double c = sum_.col(k).sum() - sum_(k, k), r = sum_.row(k).sum() - sum_(k, k);
+        if (!(c > 0.0) || !(r > 0.0)) continue;
+        double f = 1.0, cc = c, rr = r;
+        while (cc < rr / 2.0) { cc *= 2.0; rr /= 2.0; f *= 2.0; }
+        while (cc >= rr * 2.0) { cc /= 2.0; rr *= 2.0; f /= 2.0; }
+        if (cc + rr >= 0.95 * (c + r)) continue;
+        changed = 1;
+        scale_(k) *= f;
+        sum_.col(k) *= f;
+        sum_.row(k) /= f;
+      }
+    }
+    for (int i = 0; i < s_; ++i)
+      balanced_[i] = scale_.asDiagonal().inverse() * A[i] * scale_.asDiagonal();
+  }
+
+  void BuildOperator(const std::vector<MatN>& A) {
+    for (int i = 0; i < s_; ++i) SymmetricKronecker(A[i], &K_[i]);
+    AssembleSecondMomentOperator(transition_, K_.data(), &T_);
+  }
+
+  // r_σ(T_) from all eigenvalues of T_ (as core::MeanSquareRadius).
+  double EigenMeanSquareRadius() {
+    eig_d_.compute(T_, false);
+    if (eig_d_.info() != Eigen::Success) return std::numeric_limits<double>::quiet_NaN();
+    return eig_d_.eigenvalues().cwiseAbs().maxCoeff();
+  }
+
+  static bool AllFinite(const std::vector<MatN>& A) {
+    for (const MatN& a : A)
+      if (!a.allFinite()) return false;
+    return true;
+  }
+  static TestVerdict NonFinite() {
+    TestVerdict v;
+    v.finite = false;
+    return v;
+  }
+  TestVerdict FromRadius(double radius, StabilityCriterion criterion) {
+    ++fallbacks_;
+    TestVerdict v;
+    v.by_eigenvalues = true;
+    v.finite = std::isfinite(radius);
+    v.stable = v.finite && Assess(radius, criterion, tolerance_).stable;
+    return v;
+  }
+
+  // Decides r_σ(T) < rho for a positive operator T on `modes` symmetric
+  // n×n blocks (T square of size modes·n(n+1)/2), or refuses.
+  template <typename MatT, typename Lu, typename Vec>
+  int LyapunovDecision(const MatT& T, double rho, int modes, Lu* lu, Vec* rhs, Vec* x) {
+    const Eigen::Index size = T.rows();
+    const int dm = n_ * (n_ + 1) / 2;
+    lu->compute(MatT::Identity(size, size) - T / rho);
+    rhs->setZero(size);
+    for (int i = 0; i < modes; ++i)
+      for (int a = 0, k = 0; a < n_; ++a)
+        for (int b = a; b < n_; ++b, ++k) (*rhs)(i * dm + k) = a == b ? 1.0 : 0.0;
+    x->noalias() = lu->solve(*rhs);
+    const double rcond = lu->rcond();
+    const double x_max = x->cwiseAbs().maxCoeff();
+    if (!(x_max <= kMaxErrorGrowth * rcond)) return kUndecided;  // also NaN
+    for (int i = 0; i < modes; ++i) {
+      Unpack(*x, i * dm, &X_);
+      X_.diagonal().array() -= 0.5;
+      llt_.compute(X_);
+      if (llt_.info() != Eigen::Success) return kUnstable;
+    }
+    return kStable;
+  }
+
+  // Collatz–Wielandt bounds of r_σ(T_) from a positive-definite tuple y:
+  // lo = min_i λ_min(Y_i⁻¹ (TY)_i) ≤ r_σ ≤ hi = max_i λ_max(Y_i⁻¹ (TY)_i).
+  // False if some Y_i is not positive definite.
+  template <typename Vec>
+  bool CollatzWielandt(const Vec& y, const Vec& ty, double* lo, double* hi) {
+    const int dm = n_ * (n_ + 1) / 2;
+    *lo = std::numeric_limits<double>::infinity();
+    *hi = 0.0;
+    for (int i = 0; i < s_; ++i) {
+      Unpack(y, i * dm, &X_);
+      Unpack(ty, i * dm, &Y_);
+      llt_.compute(X_);
+      if (llt_.info() != Eigen::Success) return false;
+      // M = L⁻¹ (TY)_i L⁻ᵀ, symmetric, with the generalized eigenvalues.
+      llt_.matrixL().solveInPlace(Y_);
+      Y_.transposeInPlace();
+      llt_.matrixL().solveInPlace(Y_);
+      sym_.compute(Y_, Eigen::EigenvaluesOnly);
+      *lo = std::min(*lo, sym_.eigenvalues()(0));
+      *hi = std::max(*hi, sym_.eigenvalues()(n_ - 1));
+    }
+    return true;
+  }
+
+  template <typename Vec>
+  void Unpack(const Vec& v, int offset, MatN* M) const {
+    for (int a = 0, k = 0; a < n_; ++a)
+      for (int b = a; b < n_; ++b, ++k) (*M)(a, b) = (*M)(b, a) = v(offset + k);
+  }
+
+  // r_σ(T_) for the positive operator T_: inverse iteration with the shift
+  // σ = hi + (hi − lo) > r_σ, so (σI − T)⁻¹ = Σ T^k/σ^(k+1) is positive and
+  // keeps the iterate in the interior of the cone, and the bracket [lo, hi]
+  // closes on the Perron root. False if it does not close in a few steps.
+  bool PerronRoot(double* radius) {
+    constexpr int kMaxSteps = 8;
+    constexpr double kRelativeGap = 1e-14;
+    const Eigen::Index size = T_.rows();
+    const int dm = n_ * (n_ + 1) / 2;
+    y_.setZero(size);
+    for (int i = 0; i < s_; ++i)
+      for (int a = 0, k = 0; a < n_; ++a)
+        for (int b = a; b < n_; ++b, ++k) y_(i * dm + k) = a == b ? 1.0 : 0.0;
+    for (int step = 0; step <= kMaxSteps; ++step) {
+      ty_.noalias() = T_ * y_;
+      double lo = 0.0, hi = 0.0;
+      if (!CollatzWielandt(y_, ty_, &lo, &hi)) return false;
+      lo = std::max(lo, 0.0);
+      if (hi - lo <= kRelativeGap * hi) {
+        *radius = 0.5 * (lo + hi);
+        return true;
+      }
+      if (step == kMaxSteps) break;
+      lu_.compute(std::max(hi + (hi - lo), 1e-300) * MatD::Identity(size, size) - T_);
+      y_ = lu_.solve(y_);
+      const double scale = y_.cwiseAbs().maxCoeff();
+      if (!(scale > 0.0) || !std::isfinite(scale)) return false;
+      y_ /= scale;
+    }
+    return false;
+  }
+
+  using VecD = Eigen::Matrix<double, kD, 1>;
+  using VecDm = Eigen::Matrix<double, kDm, 1>;
+
+  Eigen::MatrixXd transition_;
+  int s_, n_;
+  double tolerance_;
+  std::vector<MatDm> K_;
+  std::vector<MatN> balanced_;
+  MatN sum_;
+  Eigen::Matrix<double, N, 1> scale_;
+  MatD T_;
+  MatN X_, Y_;
+  Eigen::PartialPivLU<MatD> lu_;
+  Eigen::PartialPivLU<MatDm> lu_m_;
+  VecD rhs_, x_, y_, ty_;
+  VecDm rhs_m_, x_m_;
+  Eigen::LLT<MatN> llt_;
+  Eigen::SelfAdjointEigenSolver<MatN> sym_;
+  Eigen::EigenSolver<MatN> eig_n_;
+  Eigen::EigenSolver<MatD> eig_d_;
+  long long fallbacks_ = 0;
+  long long radius_fallbacks_ = 0;
+};
+
+/// What AssessBatch computes.
+struct BatchStabilityOptions {
+  double tolerance = kStabilityTolerance;
+  /// Radii (eigenvalues) as well as verdicts; verdicts then come from the radii.
+  bool radii = false;
+  int threads = 1;
+};
+
+/// Per tuple b: verdicts, and radii when asked (+∞ for a non-finite loop).
+struct BatchStabilityResult {
+  std::vector<char> per_mode_stable, mss_stable;
+  std::vector<double> per_mode_radius, mss_radius;  ///< empty unless options.radii
+  long long fallbacks = 0;  ///< verdicts decided by eigenvalues (verdict path only)
+  long long non_finite = 0;
+};
+
+/// Stability of closed-loop tuples loops[b] = (A_1, …, A_s), all of one size n,
+/// for the chain. Fixed-size kernels for s = 2 and n ≤ 4, dynamic otherwise;
+/// threads over tuples, bit-identical for any thread count. Throws
+/// std::invalid_argument for inconsistent sizes.
+BatchStabilityResult AssessBatch(const MarkovChain& chain,
+                                 const std::vector<std::vector<Eigen::MatrixXd>>& loops,
+                                 const BatchStabilityOptions& options = {});
+
+}  // namespace mjls::core

@@ -1,0 +1,187 @@
+// The verdict path must agree with the eigenvalue path on every test, including
+// loops within 1e-6 of the boundary, and the fixed-size kernel must not allocate.
+#define EIGEN_RUNTIME_NO_MALLOC
+#include "mjls/core/batch_stability.h"
+
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+namespace mjls::core {
+namespace {
+
+using Loops = std::vector<std::vector<Eigen::MatrixXd>>;
+
+MarkovChain RandomChain(int s, std::mt19937_64* rng) {
+  std::uniform_real_distribution<double> u(0.05, 1.0);
+  Eigen::MatrixXd P(s, s);
+  for (int i = 0; i < s; ++i) {
+    for (int j = 0; j < s; ++j) P(i, j) = u(*rng);
+    P.row(i) /= P.row(i).sum();
+  }
+  return MarkovChain(P);
+}
+
+std::vector<Eigen::MatrixXd> RandomLoop(int n, int s, std::mt19937_64* rng) {
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<Eigen::MatrixXd> A(static_cast<std::size_t>(s), Eigen::MatrixXd(n, n));
+  for (auto& a : A)
+    for (Eigen::Index k = 0; k < a.size(); ++k) a(k) = g(*rng);
+  return A;
+}
+
+void Scale(std::vector<Eigen::MatrixXd>* A, double factor) {
+  for (auto& a : *A) a *= factor;
+}
+
+// The eigenvalue path's verdicts (core::Assess on the radii).
+bool EigenPerMode(const std::vector<Eigen::MatrixXd>& A) {
+  double r = 0.0;
+  for (const auto& a : A) r = std::max(r, SpectralRadius(a));
+  return Assess(r, StabilityCriterion::kPerMode).stable;
+}
+bool EigenMeanSquare(const MarkovChain& chain, const std::vector<Eigen::MatrixXd>& A) {
+  return Assess(MeanSquareRadius(chain, A), StabilityCriterion::kMeanSquare).stable;
+}
+
+// Loops scaled so that r_σ(𝒯) (or max r_σ(A_i)) sits at `target` (𝒯 scales
+// with the square of A).
+struct Case {
+  MarkovChain chain;
+  Loops loops;
+};
+
+Case Sweep(int n, int s, int count, bool per_mode, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  Case c{RandomChain(s, &rng), {}};
+  std::uniform_real_distribution<double> spread(0.5, 1.5);
+  const double tol = kStabilityTolerance;
+  const double boundary = per_mode ? 1.0 + tol : 1.0 - tol;
+  const double offsets[] = {-1e-6, 1e-6, -1e-7, 1e-7, -1e-8, 1e-8, -1e-10, 1e-10, 0.0};
+  for (int k = 0; k < count; ++k) {
+    std::vector<Eigen::MatrixXd> A = RandomLoop(n, s, &rng);
+    double r = 0.0;
+    if (per_mode) {
+      for (const auto& a : A) r = std::max(r, SpectralRadius(a));
+    } else {
+      r = MeanSquareRadius(c.chain, A);
+    }
+    // One in three near the boundary, the rest spread over [0.5, 1.5].
+    const double target = k % 3 == 0 ? boundary + offsets[(k / 3) % 9] : spread(rng);
+    Scale(&A, per_mode ? target / r : std::sqrt(target / r));
+    c.loops.push_back(A);
+  }
+  return c;
+}
+
+TEST(BatchStabilityTest, VerdictPathAgreesWithEigenvalues) {
+  long long tests = 0, fallbacks = 0;
+  for (int n : {1, 2, 3, 4, 5, 6}) {
+    for (int s : {1, 2, 3, 4}) {
+      for (bool per_mode : {false, true}) {
+        const Case c = Sweep(n, s, 150, per_mode, 1000 * n + 10 * s + per_mode);
+        const BatchStabilityResult r = AssessBatch(c.chain, c.loops);
+        for (std::size_t b = 0; b < c.loops.size(); ++b) {
+          ASSERT_EQ(r.per_mode_stable[b] != 0, EigenPerMode(c.loops[b])) << "n=" << n << " s=" << s << " b=" << b;
+          ASSERT_EQ(r.mss_stable[b] != 0, EigenMeanSquare(c.chain, c.loops[b]))
+              << "n=" << n << " s=" << s << " b=" << b;
+        }
+        tests += static_cast<long long>(c.loops.size());
+        fallbacks += r.fallbacks;
+      }
+    }
+  }
+  // The verdict path must decide the bulk itself: only the loops placed
+  // within ~1e-6 of the boundary may fall back.
+  EXPECT_LT(fallbacks, tests / 2);
+  EXPECT_GT(fallbacks, 0);  // and the near-boundary ones do
+}
+
+TEST(BatchStabilityTest, RadiiMatchCore) {
+  std::mt19937_64 rng(7);
+  const MarkovChain chain = RandomChain(2, &rng);
+  Loops loops;
+  for (int k = 0; k < 20; ++k) loops.push_back(RandomLoop(4, 2, &rng));
+  BatchStabilityOptions o;
+  o.radii = true;
+  const BatchStabilityResult r = AssessBatch(chain, loops, o);
+  for (std::size_t b = 0; b < loops.size(); ++b) {
+    double pm = 0.0;
+    for (const auto& a : loops[b]) pm = std::max(pm, SpectralRadius(a));
+    EXPECT_NEAR(r.per_mode_radius[b], pm, 1e-12 * pm);
+    const double ms = MeanSquareRadius(chain, loops[b]);
+    EXPECT_NEAR(r.mss_radius[b], ms, 1e-12 * ms);
+  }
+}
+
+// The structurally marginal case of the paper's model: an eigenvalue at
+// exactly 1 is per-mode stable ("≤ 1 + tol") and mean-square unstable; the
+// verdict path cannot decide there and hands it to the eigenvalues.
+TEST(BatchStabilityTest, MarginalModeFallsBackToEigenvalues) {
+  const MarkovChain chain(Eigen::MatrixXd::Constant(2, 2, 0.5));
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(3, 3);
+  A(0, 0) = 1.0;
+  A(1, 1) = 0.5;
+  A(2, 1) = 0.3;
+  StabilityKernel<3, 2> kernel(chain.transition(), 3);
+  const std::vector<Eigen::Matrix3d> loop = {A, A};
+  const TestVerdict pm = kernel.PerModeVerdict(loop);
+  const TestVerdict ms = kernel.MeanSquareVerdict(loop);
+  EXPECT_TRUE(pm.stable);
+  EXPECT_TRUE(pm.by_eigenvalues);
+  EXPECT_FALSE(ms.stable);
+  EXPECT_TRUE(ms.by_eigenvalues);
+  EXPECT_EQ(kernel.fallbacks(), 2);
+}
+
+TEST(BatchStabilityTest, NonFiniteLoopIsUnstable) {
+  const MarkovChain chain(Eigen::MatrixXd::Constant(2, 2, 0.5));
+  Loops loops = {{Eigen::MatrixXd::Zero(2, 2), Eigen::MatrixXd::Constant(2, 2, NAN)},
+                 {Eigen::MatrixXd::Zero(2, 2), Eigen::MatrixXd::Zero(2, 2)}};
+  const BatchStabilityResult r = AssessBatch(chain, loops);
+  EXPECT_EQ(r.per_mode_stable[0], 0);
+  EXPECT_EQ(r.mss_stable[0], 0);
+  EXPECT_EQ(r.per_mode_stable[1], 1);
+  EXPECT_EQ(r.mss_stable[1], 1);
+  EXPECT_EQ(r.non_finite, 1);
+}
+
+TEST(BatchStabilityTest, BitIdenticalForAnyThreadCount) {
+  const Case c = Sweep(4, 2, 300, false, 3);
+  BatchStabilityOptions o;
+  o.radii = true;
+  const BatchStabilityResult one = AssessBatch(c.chain, c.loops, o);
+  o.threads = 3;
+  const BatchStabilityResult three = AssessBatch(c.chain, c.loops, o);
+  EXPECT_EQ(one.mss_radius, three.mss_radius);
+  EXPECT_EQ(one.per_mode_stable, three.per_mode_stable);
+}
+
+TEST(BatchStabilityTest, RejectsInconsistentSizes) {
+  const MarkovChain chain(Eigen::MatrixXd::Constant(2, 2, 0.5));
+  EXPECT_THROW(AssessBatch(chain, {{Eigen::MatrixXd::Zero(2, 2)}}), std::invalid_argument);
+  EXPECT_THROW(AssessBatch(chain, {{Eigen::MatrixXd::Zero(2, 2), Eigen::MatrixXd::Zero(3, 3)}}),
+               std::invalid_argument);
+}
+
+// The fixed-size kernel (n = 4, s = 2) allocates nothing per test, on either
+// path (Eigen aborts on a heap allocation while malloc is disallowed).
+TEST(BatchStabilityTest, FixedSizeKernelDoesNotAllocate) {
+  const Case c = Sweep(4, 2, 30, false, 11);
+  StabilityKernel<4, 2> kernel(c.chain.transition(), 4);
+  std::vector<Eigen::Matrix4d> A(2);
+  double sink = 0.0;
+  for (const auto& loop : c.loops) {
+    A[0] = loop[0];
+    A[1] = loop[1];
+    Eigen::internal::set_is_malloc_allowed(false);
+    sink += kernel.PerModeVerdict(A).stable + kernel.MeanSquareVerdict(A).stable;
+    sink += kernel.PerModeRadius(A) + kernel.MeanSquareRadius(A);
+    Eigen::internal::set_is_malloc_allowed(true);
+  }
+  EXPECT_TRUE(std::isfinite(sink));
+}
+
+}  // namespace
+}  // namespace mjls::core
