@@ -97,9 +97,6 @@ class LqrStep {
   std::vector<typename LqrMatrices<N, M>::Weight> R_;
 };
 
-template <int N>
-using SizeConstant = std::integral_constant<int, N>;
-
 // Calls fn(SizeConstant<N>{}, SizeConstant<M>{}) with the fixed sizes of an
 // (n, m) system that has a fixed-size instantiation, else with Eigen::Dynamic.
 // Only sizes whose fixed-size products round exactly as the dynamic ones are

@@ -12,6 +12,7 @@
 #include <functional>
 #include <limits>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -21,6 +22,10 @@
 #include "mjls/core/riccati.h"
 
 namespace mjls::core::internal {
+
+/// A size as a type, for the fixed-size dispatch of the steps (lqr_step.h, robust_step.h).
+template <int N>
+using SizeConstant = std::integral_constant<int, N>;
 
 /// One backward step: from P(k+1) (per mode) compute K(k) and P(k).
 using BackwardStep = std::function<void(const std::vector<Eigen::MatrixXd>& P_next,

@@ -10,3 +10,6 @@ mjls_add_test(NAME format_test SOURCES format_test.cc)
 # The private fixed-size LQR step (core/src/lqr_step.h).
 mjls_add_test(NAME lqr_step_test SOURCES lqr_step_test.cc)
 target_include_directories(lqr_step_test PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
+# The private RR-DMJLS step (core/src/robust_step.h) against the dense block solve.
+mjls_add_test(NAME robust_step_test SOURCES robust_step_test.cc)
+target_include_directories(robust_step_test PRIVATE ${PROJECT_SOURCE_DIR}/core/src)

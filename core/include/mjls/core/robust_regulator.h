@@ -29,8 +29,9 @@ struct RobustResult : RecursionResult {
   /// L_i (n×n) at k = 0: the closed-loop matrix x_{k+1} = L_i x_k of the nominal
   /// system under the robust gain, as the block solution returns it.
   std::vector<Eigen::MatrixXd> L;
-  /// Smallest estimated reciprocal condition number of the block matrix seen
-  /// during the recursion (LU-based estimate, 1 = perfect).
+  /// Smallest estimated reciprocal condition number of the block matrix M seen
+  /// during the recursion (1 = perfect): Higham's 1-norm estimate, as
+  /// PartialPivLU::rcond() would give it, evaluated with the block solves.
   double min_rcond = 1.0;
   /// λ_i used per mode (0 where H_i = 0; +inf in the exact limit).
   std::vector<double> lambda;
@@ -38,9 +39,11 @@ struct RobustResult : RecursionResult {
 };
 
 /// RR-DMJLS backward recursion (Cerri & Terra; block form in DESIGN.md): per
-/// mode and step, one LU factorization of the (4n+2m+l)-square block matrix M
-/// and one solve with the block right-hand side; K_i = X₆, L_i = X₅,
-/// P_i = −X₃ + F̂ᵀX₄. Ψ_i = Σ_j p_ij P_j as in LQR. Where H_i = 0 the
+/// mode and step, the solution of M X = rhs with the (4n+2m+l)-square block
+/// matrix M; K_i = X₆, L_i = X₅, P_i = −X₃ + F̂ᵀX₄. Ψ_i = Σ_j p_ij P_j as in
+/// LQR. M is solved by block elimination (an n×n and an (m+l)×(m+l) system
+/// per mode and step; fixed-size storage for one input, three or four states
+/// and at most one uncertainty row), not by a dense LU. Where H_i = 0 the
 /// uncertainty rows are dropped (λ = 0: no penalty), so RR reduces to LQR as μ → ∞.
 /// Requires system.has_uncertainty() and Q_i ≻ 0; throws std::invalid_argument
 /// otherwise. Ill-conditioning is reported (min_rcond, warnings), not thrown.
