@@ -1,8 +1,8 @@
 // Kernels of mjls::core: one backward step and whole designs of LQR-DMJLS and
 // RR-DMJLS, the Newton–Kleinman steady-state solver, and the mean-square
 // radius (symmetric-subspace versus the full s·n² operator). The LQR recursion
-// runs in fixed-size storage for n = 4, m = 1 (the SRPAR plant) and dynamic
-// storage for the n = 3 cross-check: compare their per-step times.
+// and the RR elimination run in fixed-size storage for m = 1 and n = 3 (the
+// cross-check) or n = 4 (the SRPAR size).
 //
 //   ./build/release/benchmarks/core_benchmark --benchmark_repetitions=5 \
 //       --benchmark_report_aggregates_only=true
@@ -40,7 +40,7 @@ BENCHMARK(BM_LqrRecursion2000Steps)->Unit(benchmark::kMillisecond);
 
 // Two modes, four states, one input (the fixed-size path of the recursion):
 // the cross-check modes with a fourth, slightly unstable state coupled in.
-JumpLinearSystem FourStateSystem() {
+JumpLinearSystem FourStateSystem(bool with_uncertainty = false) {
   const JumpLinearSystem three = CrossCheckSystem();
   std::vector<Eigen::MatrixXd> F, B;
   for (int i = 0; i < 2; ++i) {
@@ -52,7 +52,11 @@ JumpLinearSystem FourStateSystem() {
     F.push_back(Fi);
     B.push_back(Bi);
   }
-  return JumpLinearSystem(three.chain(), F, B);
+  if (!with_uncertainty) return JumpLinearSystem(three.chain(), F, B);
+  // The cross-check uncertainty (H = e3, E_F = 0.05 e3ᵀ, E_B = 0.1), padded.
+  const ModeUncertainty u{Eigen::Vector4d(0, 0, 1, 0), Eigen::RowVector4d(0, 0, 0.05, 0),
+                          Eigen::MatrixXd::Constant(1, 1, 0.1)};
+  return JumpLinearSystem(three.chain(), F, B, {u, u});
 }
 
 void BM_LqrRecursion2000StepsFourStates(benchmark::State& state) {
@@ -92,6 +96,22 @@ void BM_RobustRecursion2000Steps(benchmark::State& state) {
 }
 BENCHMARK(BM_RobustRecursion2000Steps)->Unit(benchmark::kMillisecond);
 
+// The SRPAR size (n = 4, m = 1, l = 1; fixed-size path of the elimination).
+void BM_RobustRecursion2000StepsFourStates(benchmark::State& state) {
+  const JumpLinearSystem system = FourStateSystem(true);
+  const QuadraticWeights weights = UnitWeights(2, 4, 1);
+  RobustOptions options;
+  options.mu = 1e2;
+  options.recursion.max_iterations = 2000;
+  options.recursion.tolerance = 0.0;
+  const auto terminal = ScaledIdentityTerminal(system, 1e10);
+  if (SolveRobustRecursion(system, weights, terminal, options).termination != Termination::kHorizonReached)
+    state.SkipWithError("the four-state robust recursion did not run all 2000 steps");
+  for (auto _ : state) benchmark::DoNotOptimize(SolveRobustRecursion(system, weights, terminal, options));
+  state.SetItemsProcessed(state.iterations() * 2000);
+}
+BENCHMARK(BM_RobustRecursion2000StepsFourStates)->Unit(benchmark::kMillisecond);
+
 void BM_LqrToConvergence(benchmark::State& state) {
   const JumpLinearSystem system = CrossCheckSystem();
   const QuadraticWeights weights = UnitWeights(2, 3, 1);
@@ -99,6 +119,16 @@ void BM_LqrToConvergence(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(SolveLqrRecursion(system, weights, terminal));
 }
 BENCHMARK(BM_LqrToConvergence)->Unit(benchmark::kMicrosecond);
+
+void BM_LqrToConvergenceFourStates(benchmark::State& state) {
+  const JumpLinearSystem system = FourStateSystem();
+  const QuadraticWeights weights = UnitWeights(2, 4, 1);
+  const auto terminal = ScaledIdentityTerminal(system, 1.0);
+  if (!SolveLqrRecursion(system, weights, terminal).converged())
+    state.SkipWithError("the four-state recursion did not converge");
+  for (auto _ : state) benchmark::DoNotOptimize(SolveLqrRecursion(system, weights, terminal));
+}
+BENCHMARK(BM_LqrToConvergenceFourStates)->Unit(benchmark::kMicrosecond);
 
 void BM_NewtonKleinman(benchmark::State& state) {
   const JumpLinearSystem system = CrossCheckSystem();

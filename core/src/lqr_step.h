@@ -7,7 +7,8 @@
 // products unroll. SolveLqrRecursion, SolveLqrAtHorizons, the Newton solver's
 // gain update and the fixed-point residual all take this step. The fixed-size
 // and dynamic instantiations evaluate the same expressions in the same order,
-// and give the same bits (tests/core/lqr_step_test.cc). Private to mjls::core.
+// and give the same bits for two and four states, the same up to round-off for
+// three (tests/core/lqr_step_test.cc). Private to mjls::core.
 
 #include <cmath>
 #include <type_traits>
@@ -98,17 +99,20 @@ class LqrStep {
 };
 
 // Calls fn(SizeConstant<N>{}, SizeConstant<M>{}) with the fixed sizes of an
-// (n, m) system that has a fixed-size instantiation, else with Eigen::Dynamic.
-// Only sizes whose fixed-size products round exactly as the dynamic ones are
-// instantiated (lqr_step_test checks them on random problems): one input and
-// two or four states. Odd sizes are not: with SSE packets of two doubles,
-// Eigen sums a fixed-size inner product of length 3 in another order than a
-// dynamic one, and the results differ in the last bit.
+// (n, m) system that has a fixed-size instantiation, else with Eigen::Dynamic:
+// one input and two, three or four states. For two and four states the
+// fixed-size products round exactly as the dynamic ones (lqr_step_test checks
+// the bits on random problems). Three states round differently: with SSE
+// packets of two doubles, Eigen sums a fixed-size inner product of length 3 in
+// another order than a dynamic one, so the results differ in the last bits
+// (tested to round-off); it is instantiated anyway because the dynamic path
+// allocates every temporary and costs four times as much per step.
 template <typename Fn>
 decltype(auto) DispatchOnSize(Eigen::Index n, Eigen::Index m, Fn&& fn) {
   if (m == 1) {
     switch (n) {
       case 2: return fn(SizeConstant<2>{}, SizeConstant<1>{});
+      case 3: return fn(SizeConstant<3>{}, SizeConstant<1>{});
       case 4: return fn(SizeConstant<4>{}, SizeConstant<1>{});
       default: break;
     }

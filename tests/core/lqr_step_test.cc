@@ -53,8 +53,9 @@ std::pair<std::vector<Eigen::MatrixXd>, std::vector<Eigen::MatrixXd>> Run(const 
   return {ToDynamicMatrices(K), ToDynamicMatrices(P)};
 }
 
+// `tolerance` relative to the largest entry; 0 asks for the same bits.
 template <int N, int M>
-void ExpectSameBits(std::uint64_t seed) {
+void ExpectSameResults(std::uint64_t seed, double tolerance) {
   std::mt19937_64 rng(seed);
   for (int trial = 0; trial < 12; ++trial) {
     const Problem p = RandomProblem(1 + trial % 3, N, M, rng);
@@ -62,23 +63,29 @@ void ExpectSameBits(std::uint64_t seed) {
     const auto dynamic = Run<Eigen::Dynamic, Eigen::Dynamic>(p, 300);
     for (int i = 0; i < p.system.num_modes(); ++i) {
       ASSERT_TRUE(fixed.first[i].allFinite());
-      EXPECT_TRUE(test::CompareMatrices(fixed.first[i], dynamic.first[i], 0.0)) << "K, n = " << N << ", trial " << trial;
-      EXPECT_TRUE(test::CompareMatrices(fixed.second[i], dynamic.second[i], 0.0)) << "P, n = " << N << ", trial " << trial;
+      EXPECT_TRUE(test::CompareMatrices(fixed.first[i], dynamic.first[i], tolerance, test::Tolerance::kRelative))
+          << "K, n = " << N << ", trial " << trial;
+      EXPECT_TRUE(test::CompareMatrices(fixed.second[i], dynamic.second[i], tolerance, test::Tolerance::kRelative))
+          << "P, n = " << N << ", trial " << trial;
     }
   }
 }
 
 TEST(LqrStepTest, FixedSizeGivesTheBitsOfDynamicSize) {
-  ExpectSameBits<2, 1>(1);
-  ExpectSameBits<4, 1>(3);
+  ExpectSameResults<2, 1>(1, 0.0);
+  ExpectSameResults<4, 1>(3, 0.0);
 }
+
+// Three states sum inner products in another order (lqr_step.h): round-off
+// only, after 300 steps from 1e10·I.
+TEST(LqrStepTest, ThreeStatesGiveDynamicSizeToRoundOff) { ExpectSameResults<3, 1>(5, 1e-12); }
 
 // Every dispatched size is one of those checked above.
 TEST(LqrStepTest, DispatchesOnlyTheCheckedSizes) {
   auto fixed = [](auto N, auto M) { return decltype(N)::value != Eigen::Dynamic && decltype(M)::value != Eigen::Dynamic; };
   for (int n = 1; n <= 6; ++n)
     for (int m = 1; m <= 2; ++m)
-      EXPECT_EQ(DispatchOnSize(n, m, fixed), m == 1 && (n == 2 || n == 4)) << n << "x" << m;
+      EXPECT_EQ(DispatchOnSize(n, m, fixed), m == 1 && n >= 2 && n <= 4) << n << "x" << m;
 }
 
 // The first step by hand: Ψ = P(N) = I (one mode), then K = −S⁻¹BᵀF and the Joseph form.

@@ -55,8 +55,9 @@ std::vector<Eigen::MatrixXd> ScaledIdentityTerminal(const JumpLinearSystem& syst
 ///   Ψ_i = Σ_j p_ij P_j,  S_i = R_i + B_iᵀΨ_iB_i,  K_i = −S_i⁻¹B_iᵀΨ_iF_i,
 ///   P_i ← F_iᵀ(Ψ_i − Ψ_iB_iS_i⁻¹B_iᵀΨ_i)F_i + Q_i,
 /// the last evaluated in the Joseph form (F_i + B_iK_i)ᵀΨ_i(F_i + B_iK_i) + K_iᵀR_iK_i + Q_i.
-/// Systems with one input and two or four states (the SRPAR plant) run in
-/// fixed-size storage, with the same arithmetic and the same bits. Throws std::invalid_argument for inconsistent
+/// Systems with one input and two, three or four states (the SRPAR plant has
+/// four) run in fixed-size storage, with the same arithmetic: the same bits as
+/// the dynamic-size path for two and four states, the same up to round-off for three. Throws std::invalid_argument for inconsistent
 /// sizes, a terminal cost that is not symmetric PSD, or invalid options;
 /// non-convergence and divergence are reported in the result.
 [[nodiscard]] RecursionResult SolveLqrRecursion(const JumpLinearSystem& system,
