@@ -3,6 +3,7 @@ add_library(mjls_core
   src/matrix_checks.cc
   src/jump_linear_system.cc
   src/discretization.cc
+  src/distribution.cc
   src/types.cc
   src/format.cc
   src/parallel_for.cc

@@ -5,14 +5,13 @@
 #include <thread>
 #include <vector>
 
+#include "mjls/core/distribution.h"
+
 namespace mjls::core {
 
 int ParallelFor(int count, int threads, const std::function<void(int, int, int)>& body) {
   if (count <= 0) return 0;
   const int chunks = std::max(1, std::min(threads, count));
-  auto begin_of = [count, chunks](int k) {
-    return static_cast<int>(static_cast<long long>(count) * k / chunks);
-  };
   if (chunks == 1) {
     body(0, count, 0);
     return 1;
@@ -22,7 +21,8 @@ int ParallelFor(int count, int threads, const std::function<void(int, int, int)>
   pool.reserve(static_cast<std::size_t>(chunks));
   auto run = [&](int k) {
     try {
-      body(begin_of(k), begin_of(k + 1), k);
+      const Block b = BlockOf(count, chunks, k);
+      body(b.begin, b.end, k);
     } catch (...) {
       errors[static_cast<std::size_t>(k)] = std::current_exception();
     }

@@ -34,8 +34,8 @@ bool RobustnessOptions::IsValid(std::string* why) const {
   if (B_v_min > B_v_max) return fail("B_v: expected [lo, hi] with lo <= hi");
   std::string spread;
   if (!relative_std.IsValid(&spread)) return fail("relative_std." + spread);
-  // Every test keeps two radii: bound the memory (1e8 tests = 1.6 GB).
-  if (static_cast<double>(plants) * grid_K * grid_B > 1e8)
+  // Kept radii are two doubles per test: bound the memory (1e8 tests = 1.6 GB).
+  if (keep_radii && static_cast<double>(plants) * grid_K * grid_B > 1e8)
     return fail("plants x grid: expected at most 1e8 tests, got " +
                 std::to_string(static_cast<double>(plants) * grid_K * grid_B));
   if (!(tolerance >= 0.0) || !(tolerance < 1.0)) return fail("tolerance: expected a number in [0, 1)");
@@ -235,12 +235,95 @@ double WorstMssRadius(const RobustnessResult& result, double K_v_min) {
   return worst;
 }
 
+namespace {
+
+// A distributed study: every process computed its block of plants; combine the
+// tallies (integer sums and maxima: exact, so the same as one process merging
+// its chunks) and the worker threads used.
+void AllReduce(core::Communicator* comm, Tally* t, int* threads) {
+  const std::size_t points = t->grid_pm.size();
+  std::vector<long long> counts(t->grid_pm);
+  counts.insert(counts.end(), t->grid_ms.begin(), t->grid_ms.end());
+  counts.insert(counts.end(), {t->per_mode_only, t->mss_only, t->non_finite, *threads});
+  comm->AllReduceSum(&counts);
+  std::copy(counts.begin(), counts.begin() + points, t->grid_pm.begin());
+  std::copy(counts.begin() + points, counts.begin() + 2 * points, t->grid_ms.begin());
+  t->per_mode_only = counts[2 * points];
+  t->mss_only = counts[2 * points + 1];
+  t->non_finite = counts[2 * points + 2];
+  *threads = static_cast<int>(counts[2 * points + 3]);
+  // Worst radii are finite or +∞ (Tally::Worse maps NaN to +∞), never NaN.
+  std::vector<double> worst(t->worst_pm);
+  worst.insert(worst.end(), t->worst_ms.begin(), t->worst_ms.end());
+  comm->AllReduceMax(&worst);
+  std::copy(worst.begin(), worst.begin() + points, t->worst_pm.begin());
+  std::copy(worst.begin() + points, worst.end(), t->worst_ms.begin());
+}
+
+// The per-test radii of the other processes' plants (plant-major, so each
+// process's tests are one block), copied bit for bit.
+void AllGatherRadii(core::Communicator* comm, int plants, long long points, RobustnessResult* r) {
+  std::vector<int> counts(static_cast<std::size_t>(comm->size()));
+  for (int k = 0; k < comm->size(); ++k) {
+    const core::Block b = core::BlockOf(plants, comm->size(), k);
+    counts[k] = static_cast<int>((b.end - b.begin) * points);  // ≤ 1e8 tests (IsValid)
+  }
+  comm->AllGather(&r->per_mode_radius, counts);
+  comm->AllGather(&r->mss_radius, counts);
+}
+
+// The perturbed humans of the plants outside [mine.begin, mine.end): drawn
+// again from (seed, plant) rather than gathered. PerturbedPlant costs a few
+// normal draws, nothing next to one plant's tests, and needs no message.
+void FillOtherHumans(const RobustnessProblem& problem, const RobustnessOptions& options, core::Block mine,
+                     std::vector<HumanParameters>* humans) {
+  const std::size_t s = problem.nominal.size();
+  for (int p = 0; p < options.plants; ++p) {
+    if (p >= mine.begin && p < mine.end) continue;
+    const std::vector<HumanParameters> h =
+        PerturbedPlant(problem.nominal, options.relative_std, options.seed, static_cast<std::uint64_t>(p));
+    std::copy(h.begin(), h.end(), humans->begin() + static_cast<std::ptrdiff_t>(p * s));
+  }
+}
+
+// Fractions and per-grid-point summaries from the total tally.
+void Summarize(const RobustnessOptions& options, const Tally& total, RobustnessResult* result) {
+  const long long points = result->num_points();
+  result->grid.resize(static_cast<std::size_t>(points));
+  long long stable_pm = 0, stable_ms = 0;
+  for (int iK = 0; iK < options.grid_K; ++iK) {
+    for (int iB = 0; iB < options.grid_B; ++iB) {
+      const long long point = iK * options.grid_B + iB;
+      GridPointSummary& g = result->grid[point];
+      g.K_v = result->K_v_values[iK];
+      g.B_v = result->B_v_values[iB];
+      g.worst_per_mode_radius = total.worst_pm[point];
+      g.worst_mss_radius = total.worst_ms[point];
+      g.per_mode_stable_fraction = static_cast<double>(total.grid_pm[point]) / options.plants;
+      g.mss_stable_fraction = static_cast<double>(total.grid_ms[point]) / options.plants;
+      stable_pm += total.grid_pm[point];
+      stable_ms += total.grid_ms[point];
+      result->worst_per_mode_radius = Tally::Worse(result->worst_per_mode_radius, g.worst_per_mode_radius);
+      result->worst_mss_radius = Tally::Worse(result->worst_mss_radius, g.worst_mss_radius);
+    }
+  }
+  result->per_mode_only = total.per_mode_only;
+  result->mss_only = total.mss_only;
+  result->non_finite = total.non_finite;
+  const double tests = static_cast<double>(result->tests);
+  result->per_mode_stable_fraction = static_cast<double>(stable_pm) / tests;
+  result->mss_stable_fraction = static_cast<double>(stable_ms) / tests;
+}
+
+}  // namespace
+
 RobustnessResult RunRobustnessStudy(const RobustnessProblem& problem,
                                     const RobustnessOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument("robustness." + why);
   CheckProblem(problem);
   const int s = static_cast<int>(problem.nominal.size());
+  core::Communicator* comm = options.communicator;
 
   RobustnessResult result;
   result.plants = options.plants;
@@ -257,44 +340,42 @@ RobustnessResult RunRobustnessStudy(const RobustnessProblem& problem,
     result.mss_radius.resize(static_cast<std::size_t>(result.tests));
   }
 
+  // This process's plants: all of them, or its block of a distributed study.
+  const core::Block mine =
+      comm == nullptr ? core::Block{0, options.plants} : core::BlockOf(options.plants, comm->size(), comm->rank());
+  const int count = mine.end - mine.begin;
+
   // Static contiguous split of the plants; every test writes its own slot and
   // the tallies are integer counts and maxima, so the result is bit-identical
   // for any thread count. An exception in a worker (e.g. a perturbed plant
-  // that fails validation) is rethrown here after the join.
-  const int max_chunks = std::max(1, std::min(options.threads, options.plants));
+  // that fails validation) is rethrown here after the join; in a distributed
+  // study on every process, so that none is left waiting in a collective.
+  const int max_chunks = std::max(1, std::min(options.threads, count));
   std::vector<Tally> tallies(static_cast<std::size_t>(max_chunks), Tally(points));
   Worker worker{&problem, &options, &result.K_v_values, &result.B_v_values,
                 &result.humans, &result.per_mode_radius, &result.mss_radius};
-  result.threads = core::ParallelFor(options.plants, options.threads, [&](int begin, int end, int chunk) {
-    worker.Dispatch(begin, end, &tallies[static_cast<std::size_t>(chunk)]);
-  });
+  std::exception_ptr error;
+  try {
+    result.threads = core::ParallelFor(count, options.threads, [&](int begin, int end, int chunk) {
+      worker.Dispatch(mine.begin + begin, mine.begin + end, &tallies[static_cast<std::size_t>(chunk)]);
+    });
+  } catch (...) {
+    if (comm == nullptr) throw;
+    error = std::current_exception();
+  }
   Tally total(points);
   for (const Tally& t : tallies) total.Merge(t);
 
-  result.grid.resize(static_cast<std::size_t>(points));
-  long long stable_pm = 0, stable_ms = 0;
-  for (int iK = 0; iK < options.grid_K; ++iK) {
-    for (int iB = 0; iB < options.grid_B; ++iB) {
-      const long long point = iK * options.grid_B + iB;
-      GridPointSummary& g = result.grid[point];
-      g.K_v = result.K_v_values[iK];
-      g.B_v = result.B_v_values[iB];
-      g.worst_per_mode_radius = total.worst_pm[point];
-      g.worst_mss_radius = total.worst_ms[point];
-      g.per_mode_stable_fraction = static_cast<double>(total.grid_pm[point]) / options.plants;
-      g.mss_stable_fraction = static_cast<double>(total.grid_ms[point]) / options.plants;
-      stable_pm += total.grid_pm[point];
-      stable_ms += total.grid_ms[point];
-      result.worst_per_mode_radius = Tally::Worse(result.worst_per_mode_radius, g.worst_per_mode_radius);
-      result.worst_mss_radius = Tally::Worse(result.worst_mss_radius, g.worst_mss_radius);
-    }
+  if (comm != nullptr) {
+    std::vector<long long> failed{error ? 1 : 0};
+    comm->AllReduceSum(&failed);
+    if (error) std::rethrow_exception(error);
+    if (failed[0] > 0) throw std::runtime_error("robustness: the study failed on another process");
+    AllReduce(comm, &total, &result.threads);
+    if (options.keep_radii) AllGatherRadii(comm, options.plants, points, &result);
+    FillOtherHumans(problem, options, mine, &result.humans);
   }
-  result.per_mode_only = total.per_mode_only;
-  result.mss_only = total.mss_only;
-  result.non_finite = total.non_finite;
-  const double tests = static_cast<double>(result.tests);
-  result.per_mode_stable_fraction = static_cast<double>(stable_pm) / tests;
-  result.mss_stable_fraction = static_cast<double>(stable_ms) / tests;
+  Summarize(options, total, &result);
   return result;
 }
 

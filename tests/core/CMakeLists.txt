@@ -5,6 +5,7 @@ mjls_add_test(NAME riccati_test SOURCES riccati_test.cc)
 mjls_add_test(NAME robust_regulator_test SOURCES robust_regulator_test.cc)
 mjls_add_test(NAME stability_test SOURCES stability_test.cc)
 mjls_add_test(NAME parallel_for_test SOURCES parallel_for_test.cc)
+mjls_add_test(NAME distribution_test SOURCES distribution_test.cc)
 mjls_add_test(NAME stability_monte_carlo_test SOURCES stability_monte_carlo_test.cc LABELS slow)
 mjls_add_test(NAME format_test SOURCES format_test.cc)
 # The private fixed-size LQR step (core/src/lqr_step.h).

@@ -3,6 +3,7 @@
 #include "mjls/hri/robustness.h"
 
 #include <cmath>
+#include <cstring>
 #include <set>
 
 #include <Eigen/Eigenvalues>
@@ -11,6 +12,7 @@
 #include "mjls/core/riccati.h"
 #include "mjls/hri/srpar.h"
 #include "mjls/core/stability.h"
+#include "fake_communicator.h"
 #include "srpar_fixtures.h"
 #include "test_utils.h"
 
@@ -216,6 +218,107 @@ TEST(RobustnessStudy, BitIdenticalForAnyThreadCountAndReproducibleForASeed) {
   EXPECT_NE(other.per_mode_radius, one.per_mode_radius);
 }
 
+// Bit for bit (NaN included), not numerically equal.
+bool SameBits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+// Every field of a distributed study against the one-process study, except
+// `threads` (the total over processes).
+void ExpectSameStudy(const RobustnessResult& a, const RobustnessResult& b, const std::string& where) {
+  SCOPED_TRACE(where);
+  EXPECT_EQ(a.tests, b.tests);
+  EXPECT_TRUE(SameBits(a.per_mode_radius, b.per_mode_radius));
+  EXPECT_TRUE(SameBits(a.mss_radius, b.mss_radius));
+  EXPECT_TRUE(SameBits(a.per_mode_stable_fraction, b.per_mode_stable_fraction));
+  EXPECT_TRUE(SameBits(a.mss_stable_fraction, b.mss_stable_fraction));
+  EXPECT_TRUE(SameBits(a.worst_per_mode_radius, b.worst_per_mode_radius));
+  EXPECT_TRUE(SameBits(a.worst_mss_radius, b.worst_mss_radius));
+  EXPECT_EQ(a.per_mode_only, b.per_mode_only);
+  EXPECT_EQ(a.mss_only, b.mss_only);
+  EXPECT_EQ(a.non_finite, b.non_finite);
+  ASSERT_EQ(a.grid.size(), b.grid.size());
+  for (std::size_t k = 0; k < a.grid.size(); ++k) {
+    const GridPointSummary &x = a.grid[k], &y = b.grid[k];
+    EXPECT_TRUE(SameBits(x.worst_per_mode_radius, y.worst_per_mode_radius)) << "point " << k;
+    EXPECT_TRUE(SameBits(x.worst_mss_radius, y.worst_mss_radius)) << "point " << k;
+    EXPECT_TRUE(SameBits(x.per_mode_stable_fraction, y.per_mode_stable_fraction)) << "point " << k;
+    EXPECT_TRUE(SameBits(x.mss_stable_fraction, y.mss_stable_fraction)) << "point " << k;
+  }
+  ASSERT_EQ(a.humans.size(), b.humans.size());
+  for (std::size_t k = 0; k < a.humans.size(); ++k) {
+    EXPECT_TRUE(SameBits(a.humans[k].J_h, b.humans[k].J_h)) << "human " << k;
+    EXPECT_TRUE(SameBits(a.humans[k].C_h, b.humans[k].C_h)) << "human " << k;
+    EXPECT_TRUE(SameBits(a.humans[k].K_h, b.humans[k].K_h)) << "human " << k;
+  }
+}
+
+// The plants split over "processes" (threads sharing a fake communicator):
+// every rank returns the one-process result, bit for bit, for 2, 3 and more
+// ranks than plants (empty blocks), with 1 or 2 threads per rank, with and
+// without kept radii; and each rank computed only its own block.
+TEST(RobustnessStudy, DistributedOverProcessesIsBitIdenticalToOneProcess) {
+  const RobustnessProblem problem = Problem();
+  for (int plants : {12, 2}) {
+    for (bool keep : {true, false}) {
+      RobustnessOptions options = SmallOptions();
+      options.plants = plants;
+      options.keep_radii = keep;
+      options.B_v_max = 60.0;  // some unstable loops: the maxima and counts matter
+      const RobustnessResult one = RunRobustnessStudy(problem, options);
+      ASSERT_GT(one.mss_stable_fraction, 0.0);
+      ASSERT_LT(one.mss_stable_fraction, 1.0);
+      for (int size : {2, 3, 5}) {
+        for (int threads : {1, 2}) {
+          std::vector<RobustnessResult> results(static_cast<std::size_t>(size));
+          std::vector<int> collectives(static_cast<std::size_t>(size));
+          test::RunRanks(size, [&](test::FakeCommunicator& comm) {
+            RobustnessOptions o = options;
+            o.threads = threads;
+            o.communicator = &comm;
+            results[comm.rank()] = RunRobustnessStudy(problem, o);
+            collectives[comm.rank()] = comm.collectives();
+          });
+          int expected_threads = 0;  // Σ over ranks of min(threads, block size)
+          for (int r = 0; r < size; ++r) {
+            const core::Block b = core::BlockOf(plants, size, r);
+            expected_threads += std::min(threads, b.end - b.begin);
+          }
+          for (int r = 0; r < size; ++r) {
+            const std::string where = std::to_string(plants) + " plants, keep_radii " + std::to_string(keep) +
+                                      ", rank " + std::to_string(r) + " of " + std::to_string(size) + ", " +
+                                      std::to_string(threads) + " threads";
+            ExpectSameStudy(results[r], one, where);
+            EXPECT_EQ(results[r].threads, expected_threads) << where;
+            EXPECT_GT(collectives[r], 0) << where;
+          }
+        }
+      }
+    }
+  }
+}
+
+// Bad options are refused on every rank alike, before any collective (so no
+// rank is left waiting for the others).
+TEST(RobustnessStudy, DistributedRefusesBadInputBeforeAnyCollective) {
+  RobustnessOptions options = SmallOptions();
+  options.grid_K = 0;
+  std::vector<int> collectives(3, -1), threw(3, 0);
+  test::RunRanks(3, [&](test::FakeCommunicator& comm) {
+    RobustnessOptions o = options;
+    o.communicator = &comm;
+    try {
+      (void)RunRobustnessStudy(Problem(), o);
+    } catch (const std::invalid_argument&) {
+      threw[comm.rank()] = 1;
+    }
+    collectives[comm.rank()] = comm.collectives();
+  });
+  EXPECT_EQ(threw, std::vector<int>(3, 1));
+  EXPECT_EQ(collectives, std::vector<int>(3, 0));
+}
+
 // Eq. (23): each mode is perturbed with its own draws (not one common factor),
 // around the nominal with the requested spread.
 TEST(RobustnessStudy, ModesPerturbedIndependentlyWithRequestedSpread) {
@@ -268,6 +371,13 @@ TEST(RobustnessStudy, RejectsInvalidInput) {
   p = Problem();
   p.transition(0, 0) = 0.7;  // row sums to 1.1
   EXPECT_THROW((void)RunRobustnessStudy(p, SmallOptions()), std::invalid_argument);
+  // Kept radii are bounded at 1e8 tests; without them only the tallies grow.
+  o = SmallOptions();
+  o.plants = 1000000;
+  o.grid_K = o.grid_B = 21;
+  EXPECT_FALSE(o.IsValid(nullptr));
+  o.keep_radii = false;
+  EXPECT_TRUE(o.IsValid(nullptr));
 }
 
 }  // namespace

@@ -11,9 +11,10 @@
 
 #include <Eigen/Dense>
 
+#include "mjls/core/distribution.h"
 #include "mjls/core/markov_chain.h"
-#include "mjls/hri/srpar.h"
 #include "mjls/core/stability.h"
+#include "mjls/hri/srpar.h"
 
 namespace mjls::hri {
 
@@ -44,10 +45,17 @@ struct RobustnessOptions {
   std::uint64_t seed = 1;
   /// Per-mode stable iff max_i r_σ(A_i) ≤ 1 + tolerance; MSS iff r_σ(𝒯) < 1 − tolerance.
   double tolerance = core::kStabilityTolerance;
-  /// Worker threads (≥ 1).
+  /// Worker threads (≥ 1), per process.
   int threads = 1;
-  /// Keep every test's radii (plants × grid points doubles, twice).
+  /// Keep every test's radii (plants × grid points doubles, twice; at most 1e8 tests).
   bool keep_radii = true;
+  /// The processes the plants are split over (not owned; nullptr: this process
+  /// computes every plant). Process r computes the plants
+  /// core::BlockOf(plants, size, r) with `threads` threads; the tallies (and
+  /// the radii, if keep_radii) are then combined so that every process returns
+  /// the same result, bit-identical to a one-process study. Collective: every
+  /// process calls RunRobustnessStudy with the same problem and options.
+  core::Communicator* communicator = nullptr;
 
   /// The minimal-impedance case: K_v = B_v = 0, a single grid point.
   static RobustnessOptions MinimalImpedance(const RobustnessOptions& base);
@@ -89,6 +97,7 @@ struct RobustnessResult {
   /// The perturbed humans, plants × modes (plant-major).
   std::vector<HumanParameters> humans;
   double tolerance = core::kStabilityTolerance;
+  /// Worker threads used, summed over the processes of a distributed study.
   int threads = 1;
 
   int num_points() const { return grid_K * grid_B; }
@@ -108,7 +117,9 @@ std::vector<HumanParameters> PerturbedPlant(const std::vector<HumanParameters>& 
 double WorstMssRadius(const RobustnessResult& result, double K_v_min);
 
 /// Runs the study. Throws std::invalid_argument for invalid options or an
-/// inconsistent problem (sizes, robot, chain). Bit-identical for any thread count.
+/// inconsistent problem (sizes, robot, chain), on every process alike, before
+/// any collective operation. Bit-identical for any thread and process count
+/// (except `threads`, the total of threads used).
 [[nodiscard]] RobustnessResult RunRobustnessStudy(const RobustnessProblem& problem,
                                                   const RobustnessOptions& options);
 
