@@ -12,6 +12,7 @@
 #include "mjls/hri/design.h"
 #include "mjls/hri/robustness.h"
 #include "mjls/tuning/tune.h"
+#include "fake_communicator.h"
 #include "srpar_fixtures.h"
 #include "test_utils.h"
 
@@ -145,6 +146,37 @@ TEST(Evaluator, UncertaintyScaleZeroIsLqr) {
   for (int i = 0; i < 2; ++i)
     EXPECT_TRUE(test::CompareMatrices(e_rr.K[i], e_lqr.K[i], 1e-6, test::Tolerance::kRelative)) << "mode " << i + 1;
   EXPECT_EQ(e_rr.mss_stable_fraction, e_lqr.mss_stable_fraction);
+}
+
+// Each evaluation's study split over 2 or 3 processes gives every process the
+// one-process evaluation (the smooth surrogate uses the gathered radii).
+TEST(Evaluator, DistributedEvaluationIsTheOneProcessEvaluation) {
+  for (Objective objective : {Objective::kWorstRadius, Objective::kStableFraction}) {
+    TuningProblem p = Problem(objective);
+    p.plants = 5;
+    const Evaluator one(p);
+    const std::vector<double> x = one.StartPoint();
+    const Evaluation e = one.Evaluate(x);
+    for (int size : {2, 3}) {
+      std::vector<Evaluation> results(static_cast<std::size_t>(size));
+      std::vector<int> collectives(static_cast<std::size_t>(size));
+      test::RunRanks(size, [&](test::FakeCommunicator& comm) {
+        TuningProblem q = p;
+        q.communicator = &comm;
+        results[comm.rank()] = Evaluator(q).Evaluate(x);
+        collectives[comm.rank()] = comm.collectives();
+      });
+      for (int c : collectives) EXPECT_GT(c, 0) << "the study was not split";
+      for (const Evaluation& d : results) {
+        EXPECT_EQ(d.value, e.value) << ToString(objective) << ", " << size << " processes";
+        EXPECT_EQ(d.smooth_value, e.smooth_value);
+        EXPECT_EQ(d.mss_stable_fraction, e.mss_stable_fraction);
+        EXPECT_EQ(d.worst_radius, e.worst_radius);
+        EXPECT_EQ(d.robust_region, e.robust_region);
+        EXPECT_EQ(d.feasible, e.feasible);
+      }
+    }
+  }
 }
 
 TEST(Evaluator, RefusesBadProblems) {

@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "fake_communicator.h"
+
 namespace mjls::tuning {
 namespace {
 
@@ -172,6 +174,28 @@ TEST(Tune, StopFlagKeepsTheBestSoFar) {
   EXPECT_EQ(r.termination, "interrupted");
   EXPECT_EQ(r.evaluations, 7);
   EXPECT_TRUE(r.found_feasible);
+}
+
+// A distributed run: an interrupt seen by one process stops every process at
+// the same evaluation (else the others would wait for it in the next study).
+TEST(Tune, AStopOnOneProcessStopsEveryProcessAtTheSameEvaluation) {
+  std::vector<TuneResult> results(2);
+  test::RunRanks(2, [&](test::FakeCommunicator& comm) {
+    const Paraboloid problem(1.3, 0.6, false);
+    std::atomic<bool> stop{false};
+    TuneOptions o;
+    o.max_evals = 100;
+    o.stop = &stop;
+    o.communicator = &comm;
+    o.on_evaluation = [&](const HistoryEntry& h, bool) {
+      if (comm.rank() == 1 && h.index == 7) stop.store(true);
+    };
+    results[comm.rank()] = Tune(problem, o);
+  });
+  for (const TuneResult& r : results) {
+    EXPECT_EQ(r.termination, "interrupted");
+    EXPECT_EQ(r.evaluations, 7);
+  }
 }
 
 TEST(Tune, MultistartSharesTheBudget) {

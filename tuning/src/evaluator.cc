@@ -94,6 +94,7 @@ Evaluation Evaluator::Evaluate(const std::vector<double>& x) const {
   e.value = e.smooth_value = Maximized(problem_.objective) ? 0.0 : kRadiusCap;
   hri::RobustnessOptions options = hri::StudyOptions(sc, sc.impedance.reference, problem_.threads);
   options.plants = problem_.plants;
+  options.communicator = problem_.communicator;
   if (problem_.objective == Objective::kImpedanceMargin) {
     options.K_v_min = options.K_v_max = sc.impedance.K_v;
     options.B_v_min = options.B_v_max = sc.impedance.B_v;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <vector>
 
 #include "run.h"
 
@@ -15,13 +16,18 @@ Run::Run(const SearchProblem& problem, const TuneOptions& options)
 
 bool Run::ShouldStop() {
   if (!stop_reason_.empty()) return true;
-  if (options_.stop != nullptr && options_.stop->load()) {
+  // The flag and the clock are this process's own: agree on them (a sum of
+  // wishes) so that every process of a distributed run stops at the same call.
+  std::vector<long long> wish{
+      options_.stop != nullptr && options_.stop->load(),
+      options_.max_seconds > 0.0 &&
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count() >= options_.max_seconds};
+  if (options_.communicator != nullptr) options_.communicator->AllReduceSum(&wish);
+  if (wish[0] > 0) {
     stop_reason_ = "interrupted";
   } else if (evaluations() >= options_.max_evals) {
     stop_reason_ = "max_evals";
-  } else if (options_.max_seconds > 0.0 &&
-             std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count() >=
-                 options_.max_seconds) {
+  } else if (wish[1] > 0) {
     stop_reason_ = "max_seconds";
   }
   return !stop_reason_.empty();

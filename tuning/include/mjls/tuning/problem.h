@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "mjls/core/distribution.h"
 #include "mjls/core/types.h"
 #include "mjls/hri/performance.h"
 #include "mjls/hri/scenario.h"
@@ -86,7 +87,12 @@ struct TuningProblem {
   hri::ForceLoopOptions force_loop;
   /// Smooth-max temperature of the gradient-based formulation of worst-radius.
   double smooth_temperature = 2e-3;
+  /// Study threads, per process.
   int threads = 1;
+  /// The processes each evaluation's study is split over (not owned; nullptr:
+  /// this process alone). See hri::RobustnessOptions::communicator: every
+  /// process evaluates the same x and gets the same Evaluation.
+  core::Communicator* communicator = nullptr;
 
   /// Throws std::invalid_argument naming the field (e.g. "parameters[2] (mu):
   /// expected lower < upper").

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "mjls/core/distribution.h"
 #include "mjls/tuning/evaluator.h"
 
 namespace mjls::tuning {
@@ -41,6 +42,12 @@ struct TuneOptions {
   std::vector<Evaluation> replay;
   /// Called after every evaluation (new or replayed), in order.
   std::function<void(const HistoryEntry&, bool replayed)> on_evaluation;
+  /// The processes running this same tuning, each evaluation's study split
+  /// over them (TuningProblem::communicator; not owned; nullptr: one process).
+  /// The stops that are not deterministic (`stop`, max_seconds) are agreed
+  /// over them — any process's wish stops all — so every process follows the
+  /// same path through the same evaluations.
+  core::Communicator* communicator = nullptr;
 
   bool IsValid(std::string* why) const;
 };
