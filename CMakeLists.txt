@@ -3,6 +3,11 @@ project(mjls VERSION 0.1.0 LANGUAGES CXX)
 
 option(MJLS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MJLS_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+# MPI for `mpirun -np N mjls analyze|tune` (docs/MPI.md). AUTO: with MPI when
+# find_package(MPI) finds it (so the release preset CI builds includes it and
+# runs the 2-rank test), without otherwise; ON: MPI required; OFF: never.
+set(MJLS_WITH_MPI AUTO CACHE STRING "Build the MPI support of mjls analyze/tune: AUTO, ON or OFF")
+set_property(CACHE MJLS_WITH_MPI PROPERTY STRINGS AUTO ON OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -17,6 +22,19 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(THREADS_PREFER_PTHREAD_FLAG ON)
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.3 REQUIRED CONFIG)
+set(MJLS_MPI_ENABLED OFF)
+if(NOT MJLS_WITH_MPI STREQUAL "AUTO" AND NOT MJLS_WITH_MPI)
+  message(STATUS "mjls: MPI off (MJLS_WITH_MPI=${MJLS_WITH_MPI})")
+else()
+  set(MPI_CXX_SKIP_MPICXX ON)  # the C API only; no MPI C++ bindings
+  if(MJLS_WITH_MPI STREQUAL "AUTO")
+    find_package(MPI COMPONENTS CXX QUIET)
+  else()
+    find_package(MPI COMPONENTS CXX REQUIRED)
+  endif()
+  set(MJLS_MPI_ENABLED ${MPI_CXX_FOUND})
+  message(STATUS "mjls: MPI ${MJLS_MPI_ENABLED} (MJLS_WITH_MPI=${MJLS_WITH_MPI}; mpiexec: ${MPIEXEC_EXECUTABLE})")
+endif()
 
 include(GNUInstallDirs)
 

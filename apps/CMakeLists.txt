@@ -20,6 +20,7 @@ add_library(mjls_apps STATIC
   analyze_command.cc
   reproduce_command.cc
   calibrate_command.cc
+  processes.cc
 )
 include(${CMAKE_CURRENT_SOURCE_DIR}/scenario_embed.cmake)
 target_include_directories(mjls_apps PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -29,4 +30,11 @@ target_compile_options(mjls_apps PRIVATE -Wall -Wextra)
 
 add_executable(mjls main.cc)
 target_link_libraries(mjls PRIVATE mjls_apps glog::glog)
+# MPI only in the executable (main.cc, mpi_session.cc): the libraries and
+# mjls_apps see core::Communicator, never an MPI header.
+if(MJLS_MPI_ENABLED)
+  target_sources(mjls PRIVATE mpi_session.cc)
+  target_link_libraries(mjls PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(mjls PRIVATE MJLS_WITH_MPI)
+endif()
 install(TARGETS mjls RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -5,7 +5,6 @@
 #include <chrono>
 #include <iostream>
 #include <memory>
-#include <thread>
 #include <utility>
 #include <vector>
 
@@ -13,6 +12,7 @@
 
 #include "cli_support.h"
 #include "commands.h"
+#include "processes.h"
 #include "report.h"
 #include "scenario_file.h"
 
@@ -29,8 +29,6 @@ struct AnalyzeArgs {
   int threads = 0;
   std::string json, csv;
 };
-
-int DefaultThreads() { return std::max(1u, std::thread::hardware_concurrency()); }
 
 void ParseGrid(const std::string& text, int grid[2]) {
   const std::string error = "--grid: expected two integers >= 1 as nK,nB, got '" + text + "'";
@@ -68,7 +66,7 @@ void RunAnalyze(const AnalyzeArgs& args) {
   if (args.study_case != "variable" && args.study_case != "minimal")
     throw BadInput("--case: expected variable or minimal, got '" + args.study_case + "'");
   if (args.plants < 0) throw BadInput("--plants: expected an integer >= 1");
-  if (args.threads < 0) throw BadInput("--threads: expected an integer >= 1 (or 0: hardware concurrency)");
+  if (args.threads < 0) throw BadInput("--threads: expected an integer >= 1 (or 0: the default)");
   hri::Scenario sc = LoadScenario(args.scenario);
   hri::ReferenceConversion reference = sc.impedance.reference;
   if (!args.reference.empty() && !FromString(args.reference, &reference))
@@ -84,6 +82,7 @@ void RunAnalyze(const AnalyzeArgs& args) {
   hri::RobustnessOptions options = hri::StudyOptions(sc, reference, threads);
   if (args.study_case == "minimal") options = hri::RobustnessOptions::MinimalImpedance(options);
   options.keep_radii = false;
+  options.communicator = Processes();
   const hri::RobustnessResult result = hri::RunRobustnessStudy(problem, options);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
@@ -96,10 +95,12 @@ void RunAnalyze(const AnalyzeArgs& args) {
   out["horizon"] = sc.lqr.horizon;
   if (method == core::DesignMethod::kRobust) out["mu"] = sc.rr.mu;
   out["seed"] = std::to_string(sc.robustness.seed);
-  out["threads"] = result.threads;
+  out["threads"] = result.threads;  // over all processes
   out["seconds"] = seconds;
   out["study"] = StudyJson(result, true);
 
+  // Rank 0 reports (after the last collective: a failed file stops no one).
+  if (!Reports()) return;
   // Files first: an unwritable path ends the command with its one error line.
   std::vector<std::pair<std::string, std::string>> files;
   if (!args.json.empty()) files.emplace_back(args.json, DumpJson(out));
@@ -121,7 +122,7 @@ void RegisterAnalyzeCommand(CLI::App& app) {
   cmd->add_option("--reference", args->reference, "torque or force (default: the scenario's impedance.reference)");
   cmd->add_option("--grid", args->grid, "nK,nB grid points (default: robustness.grid)");
   cmd->add_option("--plants", args->plants, "perturbed plants (default: robustness.plants_per_mode)");
-  cmd->add_option("--threads", args->threads, "worker threads (default: hardware concurrency)");
+  cmd->add_option("--threads", args->threads, "worker threads per process (default: hardware concurrency; 1 per MPI process)");
   cmd->add_option("--json", args->json, "write the study (summary and grid) as JSON");
   cmd->add_option("--csv", args->csv, "write the per-grid-point worst radii and fractions as CSV");
   cmd->callback([args] { RunAnalyze(*args); });

@@ -9,14 +9,30 @@
 
 #include "cli_support.h"
 #include "commands.h"
+#include "processes.h"
+#ifdef MJLS_WITH_MPI
+#include "mpi_session.h"
+#endif
 
-int main(int argc, char** argv) {
-  // Ceres (identify, calibrate) logs through glog; its outcomes are reported in
-  // the results the commands print, so glog stays quiet: FATAL only, which
-  // aborts anyway. Set once, before any fit (the libraries leave glog alone).
-  // No google::InitGoogleLogging: it would write log files.
-  FLAGS_minloglevel = google::GLOG_FATAL;
+namespace {
 
+// Under MPI, analyze and tune split their work over the processes; any other
+// subcommand would only run N times over, writing the same files: refuse it.
+void RefuseUndistributedCommands(CLI::App& app) {
+  if (mjls::apps::Processes() == nullptr) return;
+  for (CLI::App* cmd : app.get_subcommands({})) {
+    const std::string name = cmd->get_name();
+    if (name == "analyze" || name == "tune") continue;
+    cmd->preparse_callback([name](std::size_t) {
+      throw mjls::apps::BadInput(name + ": not split over MPI processes; run it without mpirun/srun "
+                                 "(analyze and tune are)");
+    });
+  }
+}
+
+// Parses the command line and runs one subcommand; returns the exit code after
+// printing the one line of an error.
+int RunCommandLine(int argc, char** argv) {
   CLI::App app{"mjls: Markov jump linear systems for human-robot interaction"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "mjls 0.1.0");
@@ -27,6 +43,7 @@ int main(int argc, char** argv) {
   mjls::apps::RegisterReproduceCommand(app);
   mjls::apps::RegisterCalibrateCommand(app);
   mjls::apps::RegisterTuneCommand(app);
+  RefuseUndistributedCommands(app);
 
   try {
     app.parse(argc, argv);
@@ -51,6 +68,32 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::cerr << "mjls: internal error: " << e.what() << "\n";
     return 1;
+  } catch (const mjls::apps::SilentExit& e) {
+    return e.code;  // a process that does not report; rank 0 printed the error
   }
   return mjls::apps::kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Ceres (identify, calibrate) logs through glog; its outcomes are reported in
+  // the results the commands print, so glog stays quiet: FATAL only, which
+  // aborts anyway. Set once, before any fit (the libraries leave glog alone).
+  // No google::InitGoogleLogging: it would write log files.
+  FLAGS_minloglevel = google::GLOG_FATAL;
+#ifdef MJLS_WITH_MPI
+  mjls::apps::MpiSession mpi(&argc, &argv);
+  mjls::apps::SetProcesses(mpi.world());
+  const int code = RunCommandLine(argc, argv);
+  // Bad input is refused by every process alike before any collective, a
+  // failed output file is rank 0's last step, and the failures of a study or
+  // of a rank-0-only step are agreed (OnReportingProcess): all those end every
+  // process normally. An internal error may have struck this process alone
+  // while the others wait for it in a collective: end them all.
+  if (code == 1 && mpi.world() != nullptr) mpi.Abort(code);
+  return code;
+#else
+  return RunCommandLine(argc, argv);
+#endif
 }

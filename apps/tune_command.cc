@@ -16,6 +16,7 @@
 
 #include "cli_support.h"
 #include "commands.h"
+#include "processes.h"
 #include "mjls/core/format.h"
 #include "mjls/tuning.h"
 #include "scenario_file.h"
@@ -115,7 +116,8 @@ tuning::TuningProblem BuildProblem(const TuneArgs& args) {
   problem.kv_min = args.kv_min;
   problem.bandwidth_floor = args.bandwidth_floor;
   problem.floor_margin = args.floor_margin;
-  problem.threads = args.threads > 0 ? args.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  problem.threads = args.threads > 0 ? args.threads : DefaultThreads();
+  problem.communicator = Processes();
   return problem;
 }
 
@@ -175,6 +177,7 @@ nlohmann::json Validation(const tuning::Evaluator& ev, const tuning::Evaluation&
   hri::RobustnessOptions o = hri::StudyOptions(sc, sc.impedance.reference, ev.problem().threads);
   o.plants = plants;
   o.keep_radii = false;
+  o.communicator = Processes();
   const hri::RobustnessResult r = hri::RunRobustnessStudy(hri::StudyProblem(sc, e.K), o);
   return {{"plants", plants}, {"seed", std::to_string(sc.robustness.seed)},
           {"mss_stable_fraction", r.mss_stable_fraction}, {"per_mode_stable_fraction", r.per_mode_stable_fraction},
@@ -220,6 +223,27 @@ std::string TunedHeader(const TuneArgs& args, const tuning::TuneResult& r) {
          std::to_string(r.evaluations) + " evaluations (" + r.termination + ").";
 }
 
+// Rank 0's part, after the last collective: the files (both or neither:
+// rendered first, then written) and the summary.
+void Report(const TuneArgs& args, const tuning::TuneResult& result, const nlohmann::json& j, const std::string& yaml,
+            int validate) {
+  WriteFileAtomically(args.out, yaml);
+  if (!args.json.empty()) WriteFileAtomically(args.json, DumpJson(j) + "\n");
+
+  std::cout << "mjls tune: " << args.controller << ", " << args.objective << " " << core::FormatNumber(result.initial.value, 6)
+            << " -> " << core::FormatNumber(result.best.value, 6) << " (" << result.evaluations << " evaluations, "
+            << result.termination << ")\n";
+  for (std::size_t i = 0; i < result.best.loops.size(); ++i)
+    std::cout << "  mode " << i + 1 << ": DC gain " << core::FormatNumber(result.best.loops[i].dc_gain, 4)
+              << ", bandwidth " << core::FormatNumber(result.best.loops[i].f3db_hz, 4) << " Hz (ratio "
+              << core::FormatNumber(result.best.bandwidth_ratio[i], 3) << ")\n";
+  if (validate > 0)
+    std::cout << "  " << validate << " plants per mode (scenario study): MSS fraction "
+              << core::FormatNumber(j["validation"]["initial"]["mss_stable_fraction"].get<double>(), 4) << " -> "
+              << core::FormatNumber(j["validation"]["best"]["mss_stable_fraction"].get<double>(), 4) << "\n";
+  std::cout << "  wrote " << args.out << (args.json.empty() ? "" : ", " + args.json) << "\n";
+}
+
 void RunTune(const TuneArgs& args) {
   if (args.out.empty()) throw BadInput("--out: required (the tuned scenario YAML)");
   const tuning::Evaluator evaluator(BuildProblem(args));
@@ -230,15 +254,18 @@ void RunTune(const TuneArgs& args) {
   options.seed = args.seed;
   options.starts = args.starts;
   options.stop = &g_stop;
+  options.communicator = Processes();
   std::string why;
   if (!options.IsValid(&why)) throw BadInput("--" + why);
   if (!args.resume.empty()) options.replay = ReadHistory(args.resume, evaluator);
+  // The history is rank 0's file; every process learns whether writing it failed.
   std::unique_ptr<HistoryWriter> history;
-  if (!args.history.empty()) history = std::make_unique<HistoryWriter>(args.history, evaluator);
+  if (!args.history.empty())
+    OnReportingProcess([&] { history = std::make_unique<HistoryWriter>(args.history, evaluator); });
   Progress progress(evaluator, args.max_evals);
   options.on_evaluation = [&](const tuning::HistoryEntry& h, bool replayed) {
-    if (history) history->Append(h.index, h.evaluation);
-    progress.Report(h, replayed);
+    if (!args.history.empty()) OnReportingProcess([&] { history->Append(h.index, h.evaluation); });
+    if (Reports()) progress.Report(h, replayed);
   };
 
   g_stop.store(false);
@@ -266,22 +293,7 @@ void RunTune(const TuneArgs& args) {
   nlohmann::json j = ResultJson(args, evaluator, result, validate);
   j["timing"] = {{"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}};
   const std::string yaml = EmitScenario(Export(evaluator, result.best.x), TunedHeader(args, result));
-  // Both outputs or neither: render first, then write.
-  WriteFileAtomically(args.out, yaml);
-  if (!args.json.empty()) WriteFileAtomically(args.json, DumpJson(j) + "\n");
-
-  std::cout << "mjls tune: " << args.controller << ", " << args.objective << " " << core::FormatNumber(result.initial.value, 6)
-            << " -> " << core::FormatNumber(result.best.value, 6) << " (" << result.evaluations << " evaluations, "
-            << result.termination << ")\n";
-  for (std::size_t i = 0; i < result.best.loops.size(); ++i)
-    std::cout << "  mode " << i + 1 << ": DC gain " << core::FormatNumber(result.best.loops[i].dc_gain, 4)
-              << ", bandwidth " << core::FormatNumber(result.best.loops[i].f3db_hz, 4) << " Hz (ratio "
-              << core::FormatNumber(result.best.bandwidth_ratio[i], 3) << ")\n";
-  if (validate > 0)
-    std::cout << "  " << validate << " plants per mode (scenario study): MSS fraction "
-              << core::FormatNumber(j["validation"]["initial"]["mss_stable_fraction"].get<double>(), 4) << " -> "
-              << core::FormatNumber(j["validation"]["best"]["mss_stable_fraction"].get<double>(), 4) << "\n";
-  std::cout << "  wrote " << args.out << (args.json.empty() ? "" : ", " + args.json) << "\n";
+  if (Reports()) Report(args, result, j, yaml, validate);
   if (result.termination == "interrupted") throw NumericalFailure("interrupted; the best design so far was written");
 }
 

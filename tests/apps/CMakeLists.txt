@@ -11,3 +11,12 @@ mjls_add_test(NAME tune_command_test SOURCES tune_command_test.cc
               LIBS nlohmann_json::nlohmann_json yaml-cpp CLI)
 mjls_add_test(NAME identification_command_test SOURCES identify_command_test.cc
               LIBS nlohmann_json::nlohmann_json yaml-cpp CLI)
+
+# MPI builds: `mpirun -np 2 mjls analyze|tune` writes the files one process
+# writes (bit for bit; wall-clock lines aside). Label mpi.
+if(MJLS_MPI_ENABLED AND MPIEXEC_EXECUTABLE)
+  add_test(NAME mpi_bit_identity
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_bit_identity.sh $<TARGET_FILE:mjls> ${MPIEXEC_EXECUTABLE}
+                   ${CMAKE_CURRENT_BINARY_DIR}/mpi_bit_identity)
+  set_tests_properties(mpi_bit_identity PROPERTIES LABELS mpi TIMEOUT 300)
+endif()
