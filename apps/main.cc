@@ -84,6 +84,10 @@ int main(int argc, char** argv) {
   FLAGS_minloglevel = google::GLOG_FATAL;
 #ifdef MJLS_WITH_MPI
   mjls::apps::MpiSession mpi(&argc, &argv);
+  if (!mpi.launch_error().empty()) {
+    std::cerr << "mjls: error: " << mpi.launch_error() << "\n";
+    return mjls::apps::kExitBadInput;
+  }
   mjls::apps::SetProcesses(mpi.world());
   const int code = RunCommandLine(argc, argv);
   // Bad input is refused by every process alike before any collective, a

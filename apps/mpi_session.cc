@@ -60,23 +60,33 @@ class MpiCommunicator final : public core::Communicator {
   int rank_ = 0, size_ = 1;
 };
 
+void Silence() {
+  const int null = open("/dev/null", O_WRONLY);
+  if (null >= 0) {
+    dup2(null, STDOUT_FILENO);
+    dup2(null, STDERR_FILENO);
+    close(null);
+  }
+}
+
 }  // namespace
 
 MpiSession::MpiSession(int* argc, char*** argv) {
-  if (!LaunchedByMpi()) return;
+  if (!LaunchedByMpi()) {
+    const char* tasks = std::getenv("SLURM_STEP_NUM_TASKS");
+    if (tasks != nullptr && std::atoi(tasks) > 1) {
+      launch_error_ = std::string("srun started ") + tasks +
+                      " tasks without MPI: launch with srun --mpi=pmix (see srun --mpi=list) or mpirun";
+      const char* task = std::getenv("SLURM_PROCID");
+      if (task != nullptr && std::atoi(task) != 0) Silence();
+    }
+    return;
+  }
   int provided = 0;
   PMPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided);
   initialized_ = true;
   auto world = std::make_unique<MpiCommunicator>();
-  if (world->rank() != 0) {
-    // Only rank 0 reports: everything else a process would print goes nowhere.
-    const int null = open("/dev/null", O_WRONLY);
-    if (null >= 0) {
-      dup2(null, STDOUT_FILENO);
-      dup2(null, STDERR_FILENO);
-      close(null);
-    }
-  }
+  if (world->rank() != 0) Silence();  // only rank 0 reports: the rest goes nowhere
   if (world->size() > 1) world_ = std::move(world);
 }
 

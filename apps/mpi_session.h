@@ -5,6 +5,7 @@
 // so that a plain `mjls` in an MPI build runs exactly as in a build without.
 
 #include <memory>
+#include <string>
 
 #include "mjls/core/distribution.h"
 
@@ -24,12 +25,17 @@ class MpiSession {
 
   /// MPI_COMM_WORLD when initialized with more than one process, else nullptr.
   core::Communicator* world() { return world_.get(); }
+  /// Non-empty when Slurm started several tasks without an MPI launch (plain
+  /// `srun` without `--mpi=pmix`): each would run the whole command alone and
+  /// write the same files, so main() refuses (exit 2; task 0 prints it).
+  const std::string& launch_error() const { return launch_error_; }
   /// Ends every process with `code` (MPI_Abort): for an error that may have
   /// left other processes waiting in a collective operation.
   [[noreturn]] void Abort(int code);
 
  private:
   bool initialized_ = false;
+  std::string launch_error_;
   std::unique_ptr<core::Communicator> world_;
 };
 

@@ -34,8 +34,8 @@ bool RobustnessOptions::IsValid(std::string* why) const {
   if (B_v_min > B_v_max) return fail("B_v: expected [lo, hi] with lo <= hi");
   std::string spread;
   if (!relative_std.IsValid(&spread)) return fail("relative_std." + spread);
-  // Kept radii are two doubles per test: bound the memory (1e8 tests = 1.6 GB).
-  if (keep_radii && static_cast<double>(plants) * grid_K * grid_B > 1e8)
+  // Every test keeps two radii: bound the memory (1e8 tests = 1.6 GB).
+  if (static_cast<double>(plants) * grid_K * grid_B > 1e8)
     return fail("plants x grid: expected at most 1e8 tests, got " +
                 std::to_string(static_cast<double>(plants) * grid_K * grid_B));
   if (!(tolerance >= 0.0) || !(tolerance < 1.0)) return fail("tolerance: expected a number in [0, 1)");

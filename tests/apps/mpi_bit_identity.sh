@@ -5,7 +5,7 @@
 # first line (which carries the time). One process runs --threads 2, the MPI
 # runs --threads 1 per rank, so the total of threads ("threads" in JSON) agrees.
 # Also: rank 1 prints nothing (stdout would come twice), bad input exits 2
-# with one line from rank 0.
+# with one line from rank 0, and srun tasks without MPI are refused.
 # Usage: mpi_bit_identity.sh MJLS MPIEXEC WORK_DIR
 set -euo pipefail
 mjls=$1 mpiexec=$2 work=$3
@@ -60,6 +60,14 @@ code=$?
 set -e
 [ "$code" -eq 2 ] || fail "bad input: exit $code, expected 2"
 [ "$(wc -l < bad.err)" -eq 1 ] || fail "bad input: $(wc -l < bad.err) lines on stderr, expected 1: $(cat bad.err)"
+
+# Several Slurm tasks without an MPI launch (plain srun): refused, not run N times.
+set +e
+SLURM_STEP_NUM_TASKS=2 SLURM_PROCID=0 "$mjls" analyze --grid 1,1 --plants 2 > srun.out 2> srun.err
+code=$?
+set -e
+[ "$code" -eq 2 ] || fail "srun without MPI: exit $code, expected 2"
+grep -q "srun --mpi=pmix" srun.err || fail "srun without MPI: $(cat srun.err)"
 
 if [ "$failures" -gt 0 ]; then
   echo "$failures check(s) failed in $work" >&2

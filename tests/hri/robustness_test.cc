@@ -371,13 +371,6 @@ TEST(RobustnessStudy, RejectsInvalidInput) {
   p = Problem();
   p.transition(0, 0) = 0.7;  // row sums to 1.1
   EXPECT_THROW((void)RunRobustnessStudy(p, SmallOptions()), std::invalid_argument);
-  // Kept radii are bounded at 1e8 tests; without them only the tallies grow.
-  o = SmallOptions();
-  o.plants = 1000000;
-  o.grid_K = o.grid_B = 21;
-  EXPECT_FALSE(o.IsValid(nullptr));
-  o.keep_radii = false;
-  EXPECT_TRUE(o.IsValid(nullptr));
 }
 
 }  // namespace

@@ -47,7 +47,7 @@ struct RobustnessOptions {
   double tolerance = core::kStabilityTolerance;
   /// Worker threads (≥ 1), per process.
   int threads = 1;
-  /// Keep every test's radii (plants × grid points doubles, twice; at most 1e8 tests).
+  /// Keep every test's radii (plants × grid points doubles, twice).
   bool keep_radii = true;
   /// The processes the plants are split over (not owned; nullptr: this process
   /// computes every plant). Process r computes the plants
