@@ -272,18 +272,26 @@ void AllGatherRadii(core::Communicator* comm, int plants, long long points, Robu
   comm->AllGather(&r->mss_radius, counts);
 }
 
-// The perturbed humans of the plants outside [mine.begin, mine.end): drawn
-// again from (seed, plant) rather than gathered. PerturbedPlant costs a few
-// normal draws, nothing next to one plant's tests, and needs no message.
-void FillOtherHumans(const RobustnessProblem& problem, const RobustnessOptions& options, core::Block mine,
-                     std::vector<HumanParameters>* humans) {
-  const std::size_t s = problem.nominal.size();
-  for (int p = 0; p < options.plants; ++p) {
-    if (p >= mine.begin && p < mine.end) continue;
-    const std::vector<HumanParameters> h =
-        PerturbedPlant(problem.nominal, options.relative_std, options.seed, static_cast<std::uint64_t>(p));
-    std::copy(h.begin(), h.end(), humans->begin() + static_cast<std::ptrdiff_t>(p * s));
+// The perturbed humans of the other processes' plants, gathered (3 doubles
+// per mode and plant, copied bit for bit) rather than drawn again: seeding a
+// plant's stream costs ~10 µs, 10 s per rank for 10⁶ plants, while the whole
+// table is 48 MB for 10⁶ two-mode plants, one message.
+void AllGatherHumans(core::Communicator* comm, int plants, std::vector<HumanParameters>* humans) {
+  const std::size_t per_plant = 3 * humans->size() / static_cast<std::size_t>(plants);
+  std::vector<int> counts(static_cast<std::size_t>(comm->size()));
+  for (int k = 0; k < comm->size(); ++k) {
+    const core::Block b = core::BlockOf(plants, comm->size(), k);
+    counts[k] = static_cast<int>((b.end - b.begin) * per_plant);  // ≤ 1e8 tests, so plants·modes·3 < 2³¹
   }
+  std::vector<double> packed(3 * humans->size());
+  for (std::size_t k = 0; k < humans->size(); ++k) {
+    packed[3 * k] = (*humans)[k].J_h;
+    packed[3 * k + 1] = (*humans)[k].C_h;
+    packed[3 * k + 2] = (*humans)[k].K_h;
+  }
+  comm->AllGather(&packed, counts);
+  for (std::size_t k = 0; k < humans->size(); ++k)
+    (*humans)[k] = {packed[3 * k], packed[3 * k + 1], packed[3 * k + 2]};
 }
 
 // Fractions and per-grid-point summaries from the total tally.
@@ -373,7 +381,7 @@ RobustnessResult RunRobustnessStudy(const RobustnessProblem& problem,
     if (failed[0] > 0) throw std::runtime_error("robustness: the study failed on another process");
     AllReduce(comm, &total, &result.threads);
     if (options.keep_radii) AllGatherRadii(comm, options.plants, points, &result);
-    FillOtherHumans(problem, options, mine, &result.humans);
+    AllGatherHumans(comm, options.plants, &result.humans);
   }
   Summarize(options, total, &result);
   return result;
