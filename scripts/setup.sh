@@ -10,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   gnuplot-nox
+  openmpi-bin libopenmpi-dev
 )
 peer_packages=(python3-numpy python3-yaml octave)
 

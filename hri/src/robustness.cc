@@ -210,12 +210,107 @@ double WorstMssRadius(const RobustnessResult& result, double K_v_min) {
   return worst;
 }
 
+namespace {
+
+// A distributed study: every process computed its block of plants; combine the
+// tallies (integer sums and maxima: exact, so the same as one process merging
+// its chunks) and the worker threads used.
+void AllReduce(core::Communicator* comm, Tally* t, int* threads) {
+  const std::size_t points = t->grid_pm.size();
+  std::vector<long long> counts(t->grid_pm);
+  counts.insert(counts.end(), t->grid_ms.begin(), t->grid_ms.end());
+  counts.insert(counts.end(), {t->per_mode_only, t->mss_only, t->non_finite, t->fallbacks, *threads});
+  comm->AllReduceSum(&counts);
+  std::copy(counts.begin(), counts.begin() + points, t->grid_pm.begin());
+  std::copy(counts.begin() + points, counts.begin() + 2 * points, t->grid_ms.begin());
+  t->per_mode_only = counts[2 * points];
+  t->mss_only = counts[2 * points + 1];
+  t->non_finite = counts[2 * points + 2];
+  t->fallbacks = counts[2 * points + 3];
+  *threads = static_cast<int>(counts[2 * points + 4]);
+  // Worst radii are finite or +∞ (Tally::Worse maps NaN to +∞), never NaN.
+  std::vector<double> worst(t->worst_pm);
+  worst.insert(worst.end(), t->worst_ms.begin(), t->worst_ms.end());
+  comm->AllReduceMax(&worst);
+  std::copy(worst.begin(), worst.begin() + points, t->worst_pm.begin());
+  std::copy(worst.begin() + points, worst.end(), t->worst_ms.begin());
+}
+
+// The per-test radii of the other processes' plants (plant-major, so each
+// process's tests are one block), copied bit for bit.
+void AllGatherRadii(core::Communicator* comm, int plants, long long points, RobustnessResult* r) {
+  std::vector<int> counts(static_cast<std::size_t>(comm->size()));
+  for (int k = 0; k < comm->size(); ++k) {
+    const core::Block b = core::BlockOf(plants, comm->size(), k);
+    counts[k] = static_cast<int>((b.end - b.begin) * points);  // ≤ 1e8 tests (IsValid)
+  }
+  comm->AllGather(&r->per_mode_radius, counts);
+  comm->AllGather(&r->mss_radius, counts);
+}
+
+// The perturbed humans of the other processes' plants, gathered (3 doubles
+// per mode and plant, copied bit for bit) rather than drawn again: seeding a
+// plant's stream costs ~10 µs, 10 s per rank for 10⁶ plants, while the whole
+// table is 48 MB for 10⁶ two-mode plants, one message.
+void AllGatherHumans(core::Communicator* comm, int plants, std::vector<HumanParameters>* humans) {
+  const std::size_t per_plant = 3 * humans->size() / static_cast<std::size_t>(plants);
+  std::vector<int> counts(static_cast<std::size_t>(comm->size()));
+  for (int k = 0; k < comm->size(); ++k) {
+    const core::Block b = core::BlockOf(plants, comm->size(), k);
+    counts[k] = static_cast<int>((b.end - b.begin) * per_plant);  // ≤ 1e8 tests, so plants·modes·3 < 2³¹
+  }
+  std::vector<double> packed(3 * humans->size());
+  for (std::size_t k = 0; k < humans->size(); ++k) {
+    packed[3 * k] = (*humans)[k].J_h;
+    packed[3 * k + 1] = (*humans)[k].C_h;
+    packed[3 * k + 2] = (*humans)[k].K_h;
+  }
+  comm->AllGather(&packed, counts);
+  for (std::size_t k = 0; k < humans->size(); ++k)
+    (*humans)[k] = {packed[3 * k], packed[3 * k + 1], packed[3 * k + 2]};
+}
+
+// Fractions and per-grid-point summaries from the total tally.
+void Summarize(const RobustnessOptions& options, const Tally& total, RobustnessResult* result) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  const long long points = result->num_points();
+  result->grid.resize(static_cast<std::size_t>(points));
+  long long stable_pm = 0, stable_ms = 0;
+  for (int iK = 0; iK < options.grid_K; ++iK) {
+    for (int iB = 0; iB < options.grid_B; ++iB) {
+      const long long point = iK * options.grid_B + iB;
+      GridPointSummary& g = result->grid[point];
+      g.K_v = result->K_v_values[iK];
+      g.B_v = result->B_v_values[iB];
+      g.worst_per_mode_radius = result->radii ? total.worst_pm[point] : kNaN;
+      g.worst_mss_radius = result->radii ? total.worst_ms[point] : kNaN;
+      g.per_mode_stable_fraction = static_cast<double>(total.grid_pm[point]) / options.plants;
+      g.mss_stable_fraction = static_cast<double>(total.grid_ms[point]) / options.plants;
+      stable_pm += total.grid_pm[point];
+      stable_ms += total.grid_ms[point];
+      result->worst_per_mode_radius = Tally::Worse(result->worst_per_mode_radius, g.worst_per_mode_radius);
+      result->worst_mss_radius = Tally::Worse(result->worst_mss_radius, g.worst_mss_radius);
+    }
+  }
+  result->per_mode_only = total.per_mode_only;
+  result->mss_only = total.mss_only;
+  result->non_finite = total.non_finite;
+  result->fallbacks = total.fallbacks;
+  if (!result->radii) result->worst_per_mode_radius = result->worst_mss_radius = kNaN;
+  const double tests = static_cast<double>(result->tests);
+  result->per_mode_stable_fraction = static_cast<double>(stable_pm) / tests;
+  result->mss_stable_fraction = static_cast<double>(stable_ms) / tests;
+}
+
+}  // namespace
+
 RobustnessResult RunRobustnessStudy(const RobustnessProblem& problem,
                                     const RobustnessOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument("robustness." + why);
   CheckProblem(problem);
   const int s = static_cast<int>(problem.nominal.size());
+  core::Communicator* comm = options.communicator;
 
   RobustnessResult result;
   result.plants = options.plants;
@@ -233,47 +328,42 @@ RobustnessResult RunRobustnessStudy(const RobustnessProblem& problem,
     result.mss_radius.resize(static_cast<std::size_t>(result.tests));
   }
 
+  // This process's plants: all of them, or its block of a distributed study.
+  const core::Block mine =
+      comm == nullptr ? core::Block{0, options.plants} : core::BlockOf(options.plants, comm->size(), comm->rank());
+  const int count = mine.end - mine.begin;
+
   // Static contiguous split of the plants; every test writes its own slot and
   // the tallies are integer counts and maxima, so the result is bit-identical
   // for any thread count. An exception in a worker (e.g. a perturbed plant
-  // that fails validation) is rethrown here after the join.
-  const int max_chunks = std::max(1, std::min(options.threads, options.plants));
+  // that fails validation) is rethrown here after the join; in a distributed
+  // study on every process, so that none is left waiting in a collective.
+  const int max_chunks = std::max(1, std::min(options.threads, count));
   std::vector<Tally> tallies(static_cast<std::size_t>(max_chunks), Tally(points));
   Worker worker{&problem, &options, &result.K_v_values, &result.B_v_values,
                 &result.humans, &result.per_mode_radius, &result.mss_radius};
-  result.threads = core::ParallelFor(options.plants, options.threads, [&](int begin, int end, int chunk) {
-    worker.Dispatch(begin, end, &tallies[static_cast<std::size_t>(chunk)]);
-  });
+  std::exception_ptr error;
+  try {
+    result.threads = core::ParallelFor(count, options.threads, [&](int begin, int end, int chunk) {
+      worker.Dispatch(mine.begin + begin, mine.begin + end, &tallies[static_cast<std::size_t>(chunk)]);
+    });
+  } catch (...) {
+    if (comm == nullptr) throw;
+    error = std::current_exception();
+  }
   Tally total(points);
   for (const Tally& t : tallies) total.Merge(t);
-  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-  result.grid.resize(static_cast<std::size_t>(points));
-  long long stable_pm = 0, stable_ms = 0;
-  for (int iK = 0; iK < options.grid_K; ++iK) {
-    for (int iB = 0; iB < options.grid_B; ++iB) {
-      const long long point = iK * options.grid_B + iB;
-      GridPointSummary& g = result.grid[point];
-      g.K_v = result.K_v_values[iK];
-      g.B_v = result.B_v_values[iB];
-      g.worst_per_mode_radius = result.radii ? total.worst_pm[point] : kNaN;
-      g.worst_mss_radius = result.radii ? total.worst_ms[point] : kNaN;
-      g.per_mode_stable_fraction = static_cast<double>(total.grid_pm[point]) / options.plants;
-      g.mss_stable_fraction = static_cast<double>(total.grid_ms[point]) / options.plants;
-      stable_pm += total.grid_pm[point];
-      stable_ms += total.grid_ms[point];
-      result.worst_per_mode_radius = Tally::Worse(result.worst_per_mode_radius, g.worst_per_mode_radius);
-      result.worst_mss_radius = Tally::Worse(result.worst_mss_radius, g.worst_mss_radius);
-    }
+  if (comm != nullptr) {
+    std::vector<long long> failed{error ? 1 : 0};
+    comm->AllReduceSum(&failed);
+    if (error) std::rethrow_exception(error);
+    if (failed[0] > 0) throw std::runtime_error("robustness: the study failed on another process");
+    AllReduce(comm, &total, &result.threads);
+    if (options.keep_radii && result.radii) AllGatherRadii(comm, options.plants, points, &result);
+    AllGatherHumans(comm, options.plants, &result.humans);
   }
-  result.per_mode_only = total.per_mode_only;
-  result.mss_only = total.mss_only;
-  result.non_finite = total.non_finite;
-  result.fallbacks = total.fallbacks;
-  if (!result.radii) result.worst_per_mode_radius = result.worst_mss_radius = kNaN;
-  const double tests = static_cast<double>(result.tests);
-  result.per_mode_stable_fraction = static_cast<double>(stable_pm) / tests;
-  result.mss_stable_fraction = static_cast<double>(stable_ms) / tests;
+  Summarize(options, total, &result);
   return result;
 }
 
