@@ -61,8 +61,7 @@ void BM_KernelVerdicts(benchmark::State& state) {
   StabilityKernel<4, 2> kernel(S().P, 4);
   const std::vector<Eigen::Matrix4d> A = {S().A[0], S().A[1]};
   for (auto _ : state) {
-    benchmark::DoNotOptimize(kernel.PerModeVerdict(A).stable);
-    benchmark::DoNotOptimize(kernel.MeanSquareVerdict(A).stable);
+    benchmark::DoNotOptimize(kernel.Decide(A).mean_square.stable);
   }
 }
 BENCHMARK(BM_KernelVerdicts);

@@ -42,8 +42,9 @@ void AssessRange(const MarkovChain& chain, const std::vector<std::vector<Eigen::
       pm.stable = pm.finite && Assess(rp, StabilityCriterion::kPerMode, options.tolerance).stable;
       ms.stable = ms.finite && Assess(rm, StabilityCriterion::kMeanSquare, options.tolerance).stable;
     } else {
-      pm = kernel.PerModeVerdict(A);
-      ms = kernel.MeanSquareVerdict(A);
+      const typename Kernel::Verdicts v = kernel.Decide(A);
+      pm = v.per_mode;
+      ms = v.mean_square;
     }
     out->per_mode_stable[b] = pm.stable;
     out->mss_stable[b] = ms.stable;

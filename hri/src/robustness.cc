@@ -175,8 +175,9 @@ struct Worker {
           for (int i = 0; i < s; ++i) A[i] = A1[i] - bv * Gw[i] - kv * Gp[i];
           const long long point = iK * nB + iB;
           if (verdicts) {
-            const core::TestVerdict pm = kernel.PerModeVerdict(A), ms = kernel.MeanSquareVerdict(A);
-            tally->AddVerdicts(point, pm.stable, ms.stable, pm.finite && ms.finite);
+            const typename Kernel::Verdicts v = kernel.Decide(A);
+            tally->AddVerdicts(point, v.per_mode.stable, v.mean_square.stable,
+                               v.per_mode.finite && v.mean_square.finite);
             continue;
           }
           const double worst = kernel.PerModeRadius(A);

@@ -126,13 +126,13 @@ TEST(BatchStabilityTest, MarginalModeFallsBackToEigenvalues) {
   A(2, 1) = 0.3;
   StabilityKernel<3, 2> kernel(chain.transition(), 3);
   const std::vector<Eigen::Matrix3d> loop = {A, A};
-  const TestVerdict pm = kernel.PerModeVerdict(loop);
-  const TestVerdict ms = kernel.MeanSquareVerdict(loop);
+  const TestVerdict pm = kernel.Decide(loop).per_mode;
+  const TestVerdict ms = kernel.Decide(loop).mean_square;
   EXPECT_TRUE(pm.stable);
   EXPECT_TRUE(pm.by_eigenvalues);
   EXPECT_FALSE(ms.stable);
   EXPECT_TRUE(ms.by_eigenvalues);
-  EXPECT_EQ(kernel.fallbacks(), 2);
+  EXPECT_EQ(kernel.fallbacks(), 4);  // two calls, both criteria
 }
 
 TEST(BatchStabilityTest, NonFiniteLoopIsUnstable) {
@@ -176,7 +176,8 @@ TEST(BatchStabilityTest, FixedSizeKernelDoesNotAllocate) {
     A[0] = loop[0];
     A[1] = loop[1];
     Eigen::internal::set_is_malloc_allowed(false);
-    sink += kernel.PerModeVerdict(A).stable + kernel.MeanSquareVerdict(A).stable;
+    const StabilityKernel<4, 2>::Verdicts v = kernel.Decide(A);
+    sink += v.per_mode.stable + v.mean_square.stable;
     sink += kernel.PerModeRadius(A) + kernel.MeanSquareRadius(A);
     Eigen::internal::set_is_malloc_allowed(true);
   }

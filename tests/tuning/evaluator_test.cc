@@ -84,7 +84,11 @@ TEST(Evaluator, ObjectivesMatchADirectComputation) {
     }
     EXPECT_DOUBLE_EQ(e.mss_stable_fraction, static_cast<double>(stable) / tests);
     EXPECT_DOUBLE_EQ(e.robust_region, static_cast<double>(robust_points) / radii.size());
-    EXPECT_NEAR(e.worst_radius, worst, 1e-9 * worst);
+    // The fraction objectives run the verdict path: no radii.
+    if (objective == Objective::kWorstRadius)
+      EXPECT_NEAR(e.worst_radius, worst, 1e-9 * worst);
+    else
+      EXPECT_TRUE(std::isnan(e.worst_radius)) << ToString(objective);
     const double expected = objective == Objective::kStableFraction ? e.mss_stable_fraction
                             : objective == Objective::kRobustRegion ? e.robust_region
                                                                     : e.worst_radius;
@@ -171,7 +175,7 @@ TEST(Evaluator, DistributedEvaluationIsTheOneProcessEvaluation) {
         EXPECT_EQ(d.value, e.value) << ToString(objective) << ", " << size << " processes";
         EXPECT_EQ(d.smooth_value, e.smooth_value);
         EXPECT_EQ(d.mss_stable_fraction, e.mss_stable_fraction);
-        EXPECT_EQ(d.worst_radius, e.worst_radius);
+        EXPECT_TRUE(d.worst_radius == e.worst_radius || (std::isnan(d.worst_radius) && std::isnan(e.worst_radius)));
         EXPECT_EQ(d.robust_region, e.robust_region);
         EXPECT_EQ(d.feasible, e.feasible);
       }

@@ -8,14 +8,14 @@
 //   symmetric tuples, so r_σ(𝒯) < ρ iff X − 𝒯X/ρ = I has a positive-definite
 //   solution, and then X ⪰ I (X = Σ_k (𝒯/ρ)^k I); if r_σ(𝒯) ≥ ρ the unique
 //   solution (when there is one) is not positive definite. One LU of size
-//   s·n(n+1)/2 and a Cholesky of X_i − I/2 per mode decide, whenever the
-//   computed X is accurate to well under 1/2: the kernel checks that with the
-//   LU's condition estimate and the size of X, and otherwise (near r_σ = ρ,
-//   where the system is ill-conditioned) refuses to decide and falls back to
+//   s·n(n+1)/2 and Choleskys of X_i − I/2 and of the residual decide (see
+//   LyapunovDecision for why that is exact), and otherwise (near r_σ = ρ,
+//   where the system is ill-conditioned) the kernel refuses and falls back to
 //   the eigenvalue path. The per-mode criterion is the one-mode case:
-//   r_σ(A_i) ≤ 1 + tol iff r_σ(A_i ⊗ A_i) < (1 + tol)².
+//   r_σ(A_i) ≤ 1 + tol iff r_σ(A_i ⊗ A_i) < (1 + tol)². All of it on the
+//   loop balanced by a common diagonal similarity (exact powers of 2).
 // - Radii: r_σ(A_i) by a fixed-size eigen-solve, r_σ(𝒯) by the eigenvalues of
-//   𝒯 on symmetric tuples (as core::MeanSquareRadius).
+//   𝒯 on symmetric tuples (as core::MeanSquareRadius), in fixed-size storage.
 //
 // StabilityKernel<N, S> is fixed-size (no heap allocation per test) when N and
 // S are compile-time sizes; AssessBatch dispatches any (n, s) to a fixed-size
@@ -66,7 +66,6 @@ class StabilityKernel {
         balanced_(static_cast<std::size_t>(s_)) {
     const int dm = n_ * (n_ + 1) / 2;
     X_.resize(n_, n_);
-    Y_.resize(n_, n_);
     sum_.resize(n_, n_);
     scale_.resize(n_);
     for (MatN& b : balanced_) b.resize(n_, n_);
@@ -74,34 +73,24 @@ class StabilityKernel {
     T_.resize(s_ * dm, s_ * dm);
   }
 
-  /// max_i r_σ(A_i) ≤ 1 + tolerance (the paper's eq. 19). `A` holds s matrices.
-  TestVerdict PerModeVerdict(const std::vector<MatN>& A) {
-    TestVerdict v;
-    if (!AllFinite(A)) return NonFinite();
-    const double scale = (1.0 + tolerance_) * (1.0 + tolerance_);
-    v.stable = true;
-    Balance(A);
-    for (int i = 0; i < s_ && v.stable; ++i) {
-      SymmetricKronecker(balanced_[i], &K_[i]);
-      const int decision = LyapunovDecision(K_[i], scale, /*modes=*/1, &lu_m_, &rhs_m_, &x_m_);
-      if (decision == kUndecided) return FromRadius(PerModeRadius(A), StabilityCriterion::kPerMode);
-      v.stable = decision == kStable;
-    }
-    return v;
-  }
+  /// Both verdicts of one test.
+  struct Verdicts {
+    TestVerdict per_mode;     ///< max_i r_σ(A_i) ≤ 1 + tolerance (the paper's eq. 19)
+    TestVerdict mean_square;  ///< r_σ(𝒯) < 1 − tolerance
+  };
 
-  /// r_σ(𝒯) < 1 − tolerance (mean-square stability).
-  TestVerdict MeanSquareVerdict(const std::vector<MatN>& A) {
-    if (!AllFinite(A)) return NonFinite();
-    Balance(A);
-    BuildOperator(balanced_);
-    const int decision = LyapunovDecision(T_, 1.0 - tolerance_, s_, &lu_, &rhs_, &x_);
-    if (decision == kUndecided) {
-      BuildOperator(A);  // the eigenvalue path exactly as core::MeanSquareRadius
-      return FromRadius(EigenMeanSquareRadius(), StabilityCriterion::kMeanSquare);
+  /// Both verdicts of the loop `A` (s matrices), sharing the balancing and
+  /// the per-mode blocks A_i ⊗ A_i of 𝒯.
+  Verdicts Decide(const std::vector<MatN>& A) {
+    Verdicts v;
+    if (!AllFinite(A)) {
+      v.per_mode.finite = v.mean_square.finite = false;
+      return v;
     }
-    TestVerdict v;
-    v.stable = decision == kStable;
+    Balance(A);
+    for (int i = 0; i < s_; ++i) SymmetricKronecker(balanced_[i], &K_[i]);
+    v.per_mode = PerModeVerdict(A);
+    v.mean_square = MeanSquareVerdict(A);
     return v;
   }
 
@@ -117,34 +106,113 @@ class StabilityKernel {
     return worst;
   }
 
-  /// r_σ(𝒯) on symmetric tuples; +∞ for a non-finite loop, NaN if the eigen-solve fails.
-  /// The Perron root by shifted inverse iteration, certified to 1e-14
-  /// relative by Collatz–Wielandt bounds; the eigenvalues of 𝒯 when that does
-  /// not converge (e.g. a Perron vector on the boundary of the cone) and when
-  /// the root lies within 1e-12 of the verdict's threshold 1 − tolerance, so
-  /// that verdicts there are the eigenvalue path's.
+  /// r_σ(𝒯) on symmetric tuples (all eigenvalues, as core::MeanSquareRadius);
+  /// +∞ for a non-finite loop, NaN if the eigen-solve fails.
   double MeanSquareRadius(const std::vector<MatN>& A) {
     if (!AllFinite(A)) return std::numeric_limits<double>::infinity();
-    Balance(A);
-    BuildOperator(balanced_);
-    double radius = 0.0;
-    if (PerronRoot(&radius) && std::abs(radius - (1.0 - tolerance_)) > 1e-12) return radius;
-    ++radius_fallbacks_;
     BuildOperator(A);
     return EigenMeanSquareRadius();
   }
 
   /// Verdicts the verdict path refused (decided by eigenvalues) so far.
   long long fallbacks() const { return fallbacks_; }
-  /// Mean-square radii the Perron iteration left to the eigen-solver so far.
-  long long radius_fallbacks() const { return radius_fallbacks_; }
 
  private:
   enum { kStable = 0, kUnstable = 1, kUndecided = 2 };
-  // Accept the LU's answer only if max|X| / rcond(I − 𝒯/ρ) ≤ this: the
-  // forward error of X is then about d·u·growth·1e11 ≲ 1e-3, far below the
-  // margin 1/2 between X ⪰ I (stable) and X ⋡ 0 (unstable).
-  static constexpr double kMaxErrorGrowth = 1e11;
+  static bool AllFinite(const std::vector<MatN>& A) {
+    for (const MatN& a : A)
+      if (!a.allFinite()) return false;
+    return true;
+  }
+  static TestVerdict NonFinite() {
+    TestVerdict v;
+    v.finite = false;
+    return v;
+  }
+  TestVerdict FromRadius(double radius, StabilityCriterion criterion) {
+    ++fallbacks_;
+    TestVerdict v;
+    v.by_eigenvalues = true;
+    v.finite = std::isfinite(radius);
+    v.stable = v.finite && Assess(radius, criterion, tolerance_).stable;
+    return v;
+  }
+
+  // Decides r_σ(T) < rho for a positive operator T on `modes` symmetric
+  // n×n blocks (T square of size modes·n(n+1)/2), or refuses. With T̃ = T/ρ
+  // and X̂ the LU solution of X − T̃X = I:
+  // - stable if X̂ − I/2 ≻ 0 and R = X̂ − T̃X̂ ≻ I/2: a Lyapunov certificate
+  //   (X ≻ 0 and X − T̃X ≻ 0 imply r_σ(T̃) < 1) that holds however X̂ was
+  //   computed, up to the rounding of R;
+  // - unstable if X̂ − I/2 ⊁ 0 while the LU's forward error is provably
+  //   below 1/2 *were the loop stable*: then ‖(I − T̃)⁻¹‖ = ‖X‖ (a positive
+  //   inverse), so the error is ≲ γ (1 + ‖T̃‖) ‖X̂‖², and a stable loop
+  //   (X ⪰ I) would have passed the first test;
+  // - undecided otherwise (near r_σ = ρ, where the system is ill-conditioned).
+  template <typename MatT, typename Lu, typename Vec>
+  int LyapunovDecision(const MatT& T, double rho, int modes, Lu* lu, Vec* rhs, Vec* x, Vec* tx) {
+    // LU backward error d·u·growth with room for the norm conversions.
+    constexpr double kGamma = 1e-13;
+    const Eigen::Index size = T.rows();
+    const int dm = n_ * (n_ + 1) / 2;
+    lu->compute(MatT::Identity(size, size) - T / rho);
+    rhs->setZero(size);
+    for (int i = 0; i < modes; ++i)
+      for (int a = 0, k = 0; a < n_; ++a)
+        for (int b = a; b < n_; ++b, ++k) (*rhs)(i * dm + k) = a == b ? 1.0 : 0.0;
+    x->noalias() = lu->solve(*rhs);
+    tx->noalias() = T * *rhs;  // T(I): ‖T̃‖ = ‖T̃(I)‖ for a positive operator
+    const double t_norm = n_ * tx->cwiseAbs().maxCoeff() / rho;
+    const double x_max = n_ * x->cwiseAbs().maxCoeff();
+    if (!(kGamma * (1.0 + t_norm) * x_max * x_max <= 0.05)) return kUndecided;  // also NaN
+    for (int i = 0; i < modes; ++i) {
+      Unpack(*x, i * dm, &X_);
+      X_.diagonal().array() -= 0.5;
+      llt_.compute(X_);
+      if (llt_.info() != Eigen::Success) return kUnstable;
+    }
+    tx->noalias() = T * *x;
+    *tx = *x - *tx / rho;  // R = X̂ − T̃X̂, ≈ I
+    for (int i = 0; i < modes; ++i) {
+      Unpack(*tx, i * dm, &X_);
+      X_.diagonal().array() -= 0.5;
+      llt_.compute(X_);
+      if (llt_.info() != Eigen::Success) return kUndecided;
+    }
+    return kStable;
+  }
+
+  template <typename Vec>
+  void Unpack(const Vec& v, int offset, MatN* M) const {
+    for (int a = 0, k = 0; a < n_; ++a)
+      for (int b = a; b < n_; ++b, ++k) (*M)(a, b) = (*M)(b, a) = v(offset + k);
+  }
+
+  // The per-mode verdict from the blocks K_ of the balanced loop.
+  TestVerdict PerModeVerdict(const std::vector<MatN>& A) {
+    const double scale = (1.0 + tolerance_) * (1.0 + tolerance_);
+    TestVerdict v;
+    v.stable = true;
+    for (int i = 0; i < s_ && v.stable; ++i) {
+      const int decision = LyapunovDecision(K_[i], scale, /*modes=*/1, &lu_m_, &rhs_m_, &x_m_, &tx_m_);
+      if (decision == kUndecided) return FromRadius(PerModeRadius(A), StabilityCriterion::kPerMode);
+      v.stable = decision == kStable;
+    }
+    return v;
+  }
+
+  // The mean-square verdict from the blocks K_ of the balanced loop.
+  TestVerdict MeanSquareVerdict(const std::vector<MatN>& A) {
+    AssembleSecondMomentOperator(transition_, K_.data(), &T_);
+    const int decision = LyapunovDecision(T_, 1.0 - tolerance_, s_, &lu_, &rhs_, &x_, &tx_);
+    if (decision == kUndecided) {
+      BuildOperator(A);  // the eigenvalue path exactly as core::MeanSquareRadius
+      return FromRadius(EigenMeanSquareRadius(), StabilityCriterion::kMeanSquare);
+    }
+    TestVerdict v;
+    v.stable = decision == kStable;
+    return v;
+  }
 
   // balanced_[i] = D⁻¹ A_i D with one diagonal D of powers of 2 for all
   // modes (exact in floating point; radii and verdicts are invariant under a
@@ -186,111 +254,6 @@ class StabilityKernel {
     return eig_d_.eigenvalues().cwiseAbs().maxCoeff();
   }
 
-  static bool AllFinite(const std::vector<MatN>& A) {
-    for (const MatN& a : A)
-      if (!a.allFinite()) return false;
-    return true;
-  }
-  static TestVerdict NonFinite() {
-    TestVerdict v;
-    v.finite = false;
-    return v;
-  }
-  TestVerdict FromRadius(double radius, StabilityCriterion criterion) {
-    ++fallbacks_;
-    TestVerdict v;
-    v.by_eigenvalues = true;
-    v.finite = std::isfinite(radius);
-    v.stable = v.finite && Assess(radius, criterion, tolerance_).stable;
-    return v;
-  }
-
-  // Decides r_σ(T) < rho for a positive operator T on `modes` symmetric
-  // n×n blocks (T square of size modes·n(n+1)/2), or refuses.
-  template <typename MatT, typename Lu, typename Vec>
-  int LyapunovDecision(const MatT& T, double rho, int modes, Lu* lu, Vec* rhs, Vec* x) {
-    const Eigen::Index size = T.rows();
-    const int dm = n_ * (n_ + 1) / 2;
-    lu->compute(MatT::Identity(size, size) - T / rho);
-    rhs->setZero(size);
-    for (int i = 0; i < modes; ++i)
-      for (int a = 0, k = 0; a < n_; ++a)
-        for (int b = a; b < n_; ++b, ++k) (*rhs)(i * dm + k) = a == b ? 1.0 : 0.0;
-    x->noalias() = lu->solve(*rhs);
-    const double rcond = lu->rcond();
-    const double x_max = x->cwiseAbs().maxCoeff();
-    if (!(x_max <= kMaxErrorGrowth * rcond)) return kUndecided;  // also NaN
-    for (int i = 0; i < modes; ++i) {
-      Unpack(*x, i * dm, &X_);
-      X_.diagonal().array() -= 0.5;
-      llt_.compute(X_);
-      if (llt_.info() != Eigen::Success) return kUnstable;
-    }
-    return kStable;
-  }
-
-  // Collatz–Wielandt bounds of r_σ(T_) from a positive-definite tuple y:
-  // lo = min_i λ_min(Y_i⁻¹ (TY)_i) ≤ r_σ ≤ hi = max_i λ_max(Y_i⁻¹ (TY)_i).
-  // False if some Y_i is not positive definite.
-  template <typename Vec>
-  bool CollatzWielandt(const Vec& y, const Vec& ty, double* lo, double* hi) {
-    const int dm = n_ * (n_ + 1) / 2;
-    *lo = std::numeric_limits<double>::infinity();
-    *hi = 0.0;
-    for (int i = 0; i < s_; ++i) {
-      Unpack(y, i * dm, &X_);
-      Unpack(ty, i * dm, &Y_);
-      llt_.compute(X_);
-      if (llt_.info() != Eigen::Success) return false;
-      // M = L⁻¹ (TY)_i L⁻ᵀ, symmetric, with the generalized eigenvalues.
-      llt_.matrixL().solveInPlace(Y_);
-      Y_.transposeInPlace();
-      llt_.matrixL().solveInPlace(Y_);
-      sym_.compute(Y_, Eigen::EigenvaluesOnly);
-      *lo = std::min(*lo, sym_.eigenvalues()(0));
-      *hi = std::max(*hi, sym_.eigenvalues()(n_ - 1));
-    }
-    return true;
-  }
-
-  template <typename Vec>
-  void Unpack(const Vec& v, int offset, MatN* M) const {
-    for (int a = 0, k = 0; a < n_; ++a)
-      for (int b = a; b < n_; ++b, ++k) (*M)(a, b) = (*M)(b, a) = v(offset + k);
-  }
-
-  // r_σ(T_) for the positive operator T_: inverse iteration with the shift
-  // σ = hi + (hi − lo) > r_σ, so (σI − T)⁻¹ = Σ T^k/σ^(k+1) is positive and
-  // keeps the iterate in the interior of the cone, and the bracket [lo, hi]
-  // closes on the Perron root. False if it does not close in a few steps.
-  bool PerronRoot(double* radius) {
-    constexpr int kMaxSteps = 8;
-    constexpr double kRelativeGap = 1e-14;
-    const Eigen::Index size = T_.rows();
-    const int dm = n_ * (n_ + 1) / 2;
-    y_.setZero(size);
-    for (int i = 0; i < s_; ++i)
-      for (int a = 0, k = 0; a < n_; ++a)
-        for (int b = a; b < n_; ++b, ++k) y_(i * dm + k) = a == b ? 1.0 : 0.0;
-    for (int step = 0; step <= kMaxSteps; ++step) {
-      ty_.noalias() = T_ * y_;
-      double lo = 0.0, hi = 0.0;
-      if (!CollatzWielandt(y_, ty_, &lo, &hi)) return false;
-      lo = std::max(lo, 0.0);
-      if (hi - lo <= kRelativeGap * hi) {
-        *radius = 0.5 * (lo + hi);
-        return true;
-      }
-      if (step == kMaxSteps) break;
-      lu_.compute(std::max(hi + (hi - lo), 1e-300) * MatD::Identity(size, size) - T_);
-      y_ = lu_.solve(y_);
-      const double scale = y_.cwiseAbs().maxCoeff();
-      if (!(scale > 0.0) || !std::isfinite(scale)) return false;
-      y_ /= scale;
-    }
-    return false;
-  }
-
   using VecD = Eigen::Matrix<double, kD, 1>;
   using VecDm = Eigen::Matrix<double, kDm, 1>;
 
@@ -302,17 +265,15 @@ class StabilityKernel {
   MatN sum_;
   Eigen::Matrix<double, N, 1> scale_;
   MatD T_;
-  MatN X_, Y_;
+  MatN X_;
   Eigen::PartialPivLU<MatD> lu_;
   Eigen::PartialPivLU<MatDm> lu_m_;
-  VecD rhs_, x_, y_, ty_;
-  VecDm rhs_m_, x_m_;
+  VecD rhs_, x_, tx_;
+  VecDm rhs_m_, x_m_, tx_m_;
   Eigen::LLT<MatN> llt_;
-  Eigen::SelfAdjointEigenSolver<MatN> sym_;
   Eigen::EigenSolver<MatN> eig_n_;
   Eigen::EigenSolver<MatD> eig_d_;
   long long fallbacks_ = 0;
-  long long radius_fallbacks_ = 0;
 };
 
 /// What AssessBatch computes.
