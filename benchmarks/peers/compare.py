@@ -46,8 +46,9 @@ def mjls_summary(d):
     s = d["study"]
     return {"plants": s["plants"], "tests": s["tests"], "seconds": d["seconds"],
             "per_mode": s["per_mode_stable_fraction"], "mss": s["mss_stable_fraction"],
-            "grid_pm": [g["worst_per_mode_radius"] for g in s["grid_points"]],
-            "grid_ms": [g["worst_mss_radius"] for g in s["grid_points"]]}
+            # --fractions-only (the verdict path) writes no radii.
+            "grid_pm": [g.get("worst_per_mode_radius") for g in s["grid_points"]],
+            "grid_ms": [g.get("worst_mss_radius") for g in s["grid_points"]]}
 
 
 def peer_summary(d):
