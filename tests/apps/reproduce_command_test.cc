@@ -122,6 +122,26 @@ TEST(AnalyzeCommand, WritesJsonAndCsvWithBothCriteria) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 7);  // header + 6 points
 }
 
+// --fractions-only: the verdict path gives the same fractions and counts as
+// the radii path, and its outputs carry no radii (nor pretend to).
+TEST(AnalyzeCommand, FractionsOnlyGivesTheSameVerdictsWithoutRadii) {
+  const std::string dir = TempDir("fractions_only");
+  const std::string base = "analyze --grid 4,4 --plants 30 --threads 1 ";
+  ASSERT_EQ(test::RunMjls(base + "--json '" + dir + "/r.json'").exit_code, 0);
+  const test::CommandResult v =
+      test::RunMjls(base + "--fractions-only --json '" + dir + "/v.json' --csv '" + dir + "/v.csv'");
+  ASSERT_EQ(v.exit_code, 0) << v.output;
+  EXPECT_NE(v.output.find("verdict path"), std::string::npos) << v.output;
+  const nlohmann::json r = nlohmann::json::parse(Read(dir + "/r.json"))["study"];
+  const nlohmann::json f = nlohmann::json::parse(Read(dir + "/v.json"))["study"];
+  for (const char* key : {"per_mode_stable_fraction", "mss_stable_fraction", "per_mode_only", "mss_only", "tests"})
+    EXPECT_EQ(f[key], r[key]) << key;
+  EXPECT_EQ(f["path"], "verdicts");
+  EXPECT_FALSE(f.contains("worst_mss_radius"));
+  EXPECT_FALSE(f["grid_points"][0].contains("worst_mss_radius"));
+  EXPECT_EQ(Read(dir + "/v.csv").substr(0, 52), "K_v,B_v,per_mode_stable_fraction,mss_stable_fraction");
+}
+
 // An output file that cannot be written is the user's error (exit 2, one line
 // naming the path), and neither file of a --json/--csv pair is left behind.
 TEST(AnalyzeCommand, UnwritableOutputExitsTwoNamingThePathAndWritesNothing) {
