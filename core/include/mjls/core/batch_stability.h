@@ -124,11 +124,6 @@ class StabilityKernel {
       if (!a.allFinite()) return false;
     return true;
   }
-  static TestVerdict NonFinite() {
-    TestVerdict v;
-    v.finite = false;
-    return v;
-  }
   TestVerdict FromRadius(double radius, StabilityCriterion criterion) {
     ++fallbacks_;
     TestVerdict v;
