@@ -37,10 +37,8 @@ void AssessRange(const MarkovChain& chain, const std::vector<std::vector<Eigen::
       const double rp = kernel.PerModeRadius(A), rm = kernel.MeanSquareRadius(A);
       out->per_mode_radius[b] = std::isnan(rp) ? std::numeric_limits<double>::infinity() : rp;
       out->mss_radius[b] = std::isnan(rm) ? std::numeric_limits<double>::infinity() : rm;
-      pm.finite = std::isfinite(rp);
-      ms.finite = std::isfinite(rm);
-      pm.stable = pm.finite && Assess(rp, StabilityCriterion::kPerMode, options.tolerance).stable;
-      ms.stable = ms.finite && Assess(rm, StabilityCriterion::kMeanSquare, options.tolerance).stable;
+      pm = VerdictFromRadius(rp, StabilityCriterion::kPerMode, options.tolerance);
+      ms = VerdictFromRadius(rm, StabilityCriterion::kMeanSquare, options.tolerance);
     } else {
       const typename Kernel::Verdicts v = kernel.Decide(A);
       pm = v.per_mode;

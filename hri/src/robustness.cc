@@ -100,11 +100,9 @@ struct Tally {
   }
 
   void Add(long long point, double rp, double rm, double tolerance) {
-    const bool sp =
-        std::isfinite(rp) && core::Assess(rp, core::StabilityCriterion::kPerMode, tolerance).stable;
-    const bool sm =
-        std::isfinite(rm) && core::Assess(rm, core::StabilityCriterion::kMeanSquare, tolerance).stable;
-    AddVerdicts(point, sp, sm, std::isfinite(rp) && std::isfinite(rm));
+    const core::TestVerdict pm = core::VerdictFromRadius(rp, core::StabilityCriterion::kPerMode, tolerance);
+    const core::TestVerdict ms = core::VerdictFromRadius(rm, core::StabilityCriterion::kMeanSquare, tolerance);
+    AddVerdicts(point, pm.stable, ms.stable, pm.finite && ms.finite);
     worst_pm[point] = Worse(worst_pm[point], rp);
     worst_ms[point] = Worse(worst_ms[point], rm);
   }

@@ -43,6 +43,16 @@ struct TestVerdict {
   bool by_eigenvalues = false;
 };
 
+/// The verdict of an already computed radius (NaN or +∞, e.g. a failed
+/// eigen-solve or a non-finite loop: unstable and not finite).
+inline TestVerdict VerdictFromRadius(double radius, StabilityCriterion criterion,
+                                     double tolerance = kStabilityTolerance) {
+  TestVerdict v;
+  v.finite = std::isfinite(radius);
+  v.stable = Assess(radius, criterion, tolerance).stable;  // false for NaN and +∞
+  return v;
+}
+
 /// Per test of a fixed (n, s): verdicts and radii, reusing its workspace.
 /// Not thread-safe: one kernel per thread.
 template <int N, int S>
@@ -126,10 +136,8 @@ class StabilityKernel {
   }
   TestVerdict FromRadius(double radius, StabilityCriterion criterion) {
     ++fallbacks_;
-    TestVerdict v;
+    TestVerdict v = VerdictFromRadius(radius, criterion, tolerance_);
     v.by_eigenvalues = true;
-    v.finite = std::isfinite(radius);
-    v.stable = v.finite && Assess(radius, criterion, tolerance_).stable;
     return v;
   }
 
