@@ -17,6 +17,8 @@ add_library(mjls_apps STATIC
   tune_command.cc
   report.cc
   report_reproduce.cc
+  gains_file.cc
+  report_scoreboard.cc
   analyze_command.cc
   reproduce_command.cc
   calibrate_command.cc

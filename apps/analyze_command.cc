@@ -1,6 +1,7 @@
 // `mjls analyze [--scenario FILE] [--controller lqr|rr] [--case variable|minimal]
 //   [--reference torque|force] [--grid nK,nB] [--plants N] [--threads T]
-//   [--json OUT] [--csv OUT] [--fractions-only]`: one robustness study of the paper's Section 6.
+//   [--json OUT] [--csv OUT] [--fractions-only] [--gains paper-lqr|paper-rr|FILE]`: one robustness
+//   study of the paper's Section 6, of the scenario's design or of given gains.
 
 #include <chrono>
 #include <iostream>
@@ -12,6 +13,7 @@
 
 #include "cli_support.h"
 #include "commands.h"
+#include "gains_file.h"
 #include "processes.h"
 #include "report.h"
 #include "scenario_file.h"
@@ -29,6 +31,7 @@ struct AnalyzeArgs {
   int threads = 0;
   std::string json, csv;
   bool fractions_only = false;
+  std::string gains;  // empty: design on the scenario
 };
 
 void ParseGrid(const std::string& text, int grid[2]) {
@@ -44,9 +47,9 @@ void ParseGrid(const std::string& text, int grid[2]) {
   }
 }
 
-void PrintSummary(core::DesignMethod method, const std::string& study_case, hri::ReferenceConversion reference,
+void PrintSummary(const std::string& controller, const std::string& study_case, hri::ReferenceConversion reference,
                   const hri::RobustnessResult& result, double seconds) {
-  std::cout << "mjls analyze: " << ToString(method) << ", " << study_case << " impedance, reference "
+  std::cout << "mjls analyze: " << controller << ", " << study_case << " impedance, reference "
             << ToString(reference) << "; " << result.plants << " plants x " << result.num_points()
             << " grid points = " << result.tests << " tests (" << Format(seconds, 3) << " s, " << result.threads
             << " threads)\n";
@@ -80,9 +83,16 @@ void RunAnalyze(const AnalyzeArgs& args) {
   if (args.plants > 0) sc.robustness.plants_per_mode = args.plants;
   const int threads = args.threads > 0 ? args.threads : DefaultThreads();
 
+  // Given gains are checked before anything is computed; otherwise both designs run.
+  const std::vector<Eigen::MatrixXd> given =
+      args.gains.empty() ? std::vector<Eigen::MatrixXd>()
+                         : LoadGains(args.gains, static_cast<int>(sc.transition.rows()), 1, 4);
   const auto t0 = std::chrono::steady_clock::now();
-  const hri::ScenarioDesign design = DesignOrFail(sc, method == core::DesignMethod::kRobust);
-  const std::vector<Eigen::MatrixXd>& K = method == core::DesignMethod::kLqr ? design.lqr.K : design.rr.K;
+  hri::ScenarioDesign design;
+  if (given.empty()) design = DesignOrFail(sc, method == core::DesignMethod::kRobust);
+  const std::vector<Eigen::MatrixXd>& K =
+      !given.empty() ? given : method == core::DesignMethod::kLqr ? design.lqr.K : design.rr.K;
+  const std::string controller = given.empty() ? std::string(ToString(method)) : "gains " + DescribeGains(args.gains);
   const hri::RobustnessProblem problem = hri::StudyProblem(sc, K);
   hri::RobustnessOptions options = hri::StudyOptions(sc, reference, threads);
   if (args.study_case == "minimal") options = hri::RobustnessOptions::MinimalImpedance(options);
@@ -94,12 +104,16 @@ void RunAnalyze(const AnalyzeArgs& args) {
 
   nlohmann::json out;
   out["scenario"] = args.scenario.empty() ? "scenarios/srpar_paper.yaml (embedded)" : args.scenario;
-  out["controller"] = ToString(method);
+  out["controller"] = given.empty() ? ToString(method) : "given";
   out["case"] = args.study_case;
   out["reference"] = ToString(reference);
   out["gains"] = GainsJson(K);
-  out["horizon"] = sc.lqr.horizon;
-  if (method == core::DesignMethod::kRobust) out["mu"] = sc.rr.mu;
+  if (!given.empty()) {
+    out["gains_source"] = args.gains;
+  } else {
+    out["horizon"] = sc.lqr.horizon;
+    if (method == core::DesignMethod::kRobust) out["mu"] = sc.rr.mu;
+  }
   out["seed"] = std::to_string(sc.robustness.seed);
   out["threads"] = result.threads;  // over all processes
   out["seconds"] = seconds;
@@ -112,7 +126,7 @@ void RunAnalyze(const AnalyzeArgs& args) {
   if (!args.json.empty()) files.emplace_back(args.json, DumpJson(out));
   if (!args.csv.empty()) files.emplace_back(args.csv, StudyGridCsv(result));
   WriteFilesAtomically(files);
-  PrintSummary(method, args.study_case, reference, result, seconds);
+  PrintSummary(controller, args.study_case, reference, result, seconds);
 }
 
 }  // namespace
@@ -122,7 +136,8 @@ void RegisterAnalyzeCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "analyze", "Robustness study (paper Section 6): perturbed plants x K_v x B_v grid, both stability criteria");
   cmd->add_option("--scenario", args->scenario, "Scenario file (default: embedded scenarios/srpar_paper.yaml)");
-  cmd->add_option("--controller", args->controller, "lqr or rr")->capture_default_str();
+  CLI::Option* controller =
+      cmd->add_option("--controller", args->controller, "lqr or rr: the design to study")->capture_default_str();
   cmd->add_option("--case", args->study_case, "variable (the robustness grid) or minimal (K_v = B_v = 0)")
       ->capture_default_str();
   cmd->add_option("--reference", args->reference, "torque or force (default: the scenario's impedance.reference)");
@@ -134,6 +149,11 @@ void RegisterAnalyzeCommand(CLI::App& app) {
   cmd->add_flag("--fractions-only", args->fractions_only,
                 "stable fractions only, by the verdict path (coupled Lyapunov solve + Cholesky, eigenvalues only "
                 "near r = 1): the same verdicts, several times faster; no radii in the outputs");
+  cmd->add_option("--gains", args->gains,
+                  "study these gains instead of designing: paper-lqr (Table 3), paper-rr (Table 5), or a YAML/JSON "
+                  "file {\"gains\": [[K1, K2, K3, K_int], ...]} with one row per mode (the JSON of mjls design is "
+                  "accepted as is)")
+      ->excludes(controller);
   cmd->callback([args] { RunAnalyze(*args); });
 }
 

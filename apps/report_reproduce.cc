@@ -13,6 +13,28 @@ namespace {
 
 using Markdown = std::ostringstream;
 
+// The scoreboard and the warnings, right under the header.
+void ScoreboardSection(Markdown& md, const ReproduceData& d, const hri::PublishedResults& paper) {
+  const std::vector<ScoreRow> rows = Scoreboard(d, paper);
+  md << "## Scoreboard\n\n"
+     << "Every number the paper publishes, ours, and a verdict: **reproduced** (within the rounding of the printed "
+        "digits; a stable fraction also within "
+     << Format(d.diagnosis_options.sampling_sigmas)
+     << " standard errors of the difference of two Monte-Carlo samples, ours and the paper's "
+     << paper.plants_per_mode
+     << " plants per mode), **not reproducible from the text** (it differs and depends on an input the paper does "
+        "not give; the missing inputs are named) or **differs**. Fractions are per-mode, as the paper's eq. (19); "
+        "the last four fraction rows test the same claims with the paper's own gains on our robot (section 4).\n\n"
+     << "| published number | source | paper | ours | verdict | why |\n|---|---|---:|---:|---|---|\n";
+  for (const ScoreRow& r : rows)
+    md << "| " << r.number << " | " << r.source << " | " << r.paper << " | " << r.ours << " | **" << ToString(r.verdict)
+       << "** | " << r.detail << " |\n";
+  md << "\n" << ScoreboardSummary(rows) << ".\n\n";
+  const std::vector<std::string> warnings = ReproduceWarnings(d);
+  for (const auto& w : warnings) md << "- **Warning:** " << w << ".\n";
+  if (!warnings.empty()) md << "\n";
+}
+
 // Exact agreement of an input we copied from the paper.
 std::string Same(double ours, double paper, double rel = 1e-12) {
   return std::abs(ours - paper) <= rel * std::max(1.0, std::abs(paper)) ? "equal" : "DIFFERS";
@@ -37,8 +59,8 @@ void Header(Markdown& md, const ReproduceData& d) {
   md << "# mjls reproduce — report\n\n"
      << "Paper: *Complementary Stability of Markovian Systems: Series Elastic Actuators and Human-Robot "
         "Interaction* (Sections 5-6). Scenario: `"
-     << d.scenario_name << "` (the effective values are in `scenario.yaml`). " << d.threads
-     << " threads; computed in " << Format(d.seconds, 3) << " s.\n\n"
+     << d.scenario_name << "` (the effective values are in `scenario.yaml`; run times are in `timing.json`, "
+        "so that two runs give the same report.md and results.json byte for byte).\n\n"
      << "Stability criteria, reported side by side everywhere: **per-mode** = max_i r_σ(A_i) ≤ 1 + tol (what the "
         "paper's eq. (19) computes); **mean-square (MSS)** = r_σ(𝒯) < 1 − tol (Costa, Fragoso & Marques 2005); tol = "
      << Format(d.scenario->robustness.tolerance, 3)
@@ -146,14 +168,17 @@ void GainsSection(Markdown& md, const ReproduceData& d, const hri::PublishedResu
      << " steps (min rcond " << Format(d.design.rr.min_rcond, 3) << ").\n\n";
 }
 
-void RobustnessRow(Markdown& md, const ReproduceData& d, const std::string& name, const hri::PublishedNumber& published,
+void RobustnessRow(Markdown& md, const ReproduceData& d, int published_plants, const std::string& name, const hri::PublishedNumber& published,
                    const hri::RobustnessResult& r, const std::string& note) {
-  const double diff = r.per_mode_stable_fraction - published.value;
-  const bool agrees = hri::FractionAgrees(r.per_mode_stable_fraction, published.value, d.diagnosis_options);
+  const hri::FractionComparison c = hri::CompareFraction(r, core::StabilityCriterion::kPerMode, published,
+                                                         published_plants, d.diagnosis_options);
   md << "| " << name << " | " << Percent(published.value) << " | " << Percent(r.per_mode_stable_fraction) << " | "
-     << Format(100.0 * diff, 4) << " pp | " << Percent(r.mss_stable_fraction) << " | "
+     << Format(100.0 * c.difference, 4) << " pp | " << Percent(r.mss_stable_fraction) << " | "
      << Format(r.worst_per_mode_radius, 8) << " | " << Format(r.worst_mss_radius, 8) << " | "
-     << (agrees ? "reproduces (within " + Format(100.0 * d.diagnosis_options.fraction_agreement) + " pp)" : note)
+     << (c.agrees ? "reproduces (within rounding and " + Format(d.diagnosis_options.sampling_sigmas) +
+                        " standard errors, " + Format(100.0 * d.diagnosis_options.sampling_sigmas * c.standard_error, 2) +
+                        " pp)"
+                  : note)
      << " |\n";
 }
 
@@ -167,10 +192,10 @@ void RobustnessTable(Markdown& md, const ReproduceData& d, const hri::PublishedR
   const std::string grid_note =
       "depends on the robot constants (Table I) and on the unpublished K_v × B_v grid (ours " +
       std::to_string(sc.robustness.grid[0]) + " × " + std::to_string(sc.robustness.grid[1]) + ")";
-  RobustnessRow(md, d, "LQR-DMJLS, minimal", paper.lqr_minimal_fraction, d.lqr.minimal,
+  RobustnessRow(md, d, paper.plants_per_mode, "LQR-DMJLS, minimal", paper.lqr_minimal_fraction, d.lqr.minimal,
                 "per-mode radius is exactly 1 at K_v = 0 (marginal mode); the verdict hinges on the tolerance");
-  RobustnessRow(md, d, "LQR-DMJLS, variable (" + primary + ")", paper.lqr_variable_fraction, d.lqr.variable, grid_note);
-  RobustnessRow(md, d, "LQR-DMJLS, variable (" + std::string(ToString(other)) + ")", paper.lqr_variable_fraction,
+  RobustnessRow(md, d, paper.plants_per_mode, "LQR-DMJLS, variable (" + primary + ")", paper.lqr_variable_fraction, d.lqr.variable, grid_note);
+  RobustnessRow(md, d, paper.plants_per_mode, "LQR-DMJLS, variable (" + std::string(ToString(other)) + ")", paper.lqr_variable_fraction,
                 d.lqr.variable_other,
                 other == hri::ReferenceConversion::kTorque
                     ? "torque reference: the impedance feedback is multiplied by 𝒥 = " + Format(sc.robot.jacobian) +
@@ -181,11 +206,11 @@ void RobustnessTable(Markdown& md, const ReproduceData& d, const hri::PublishedR
   const std::string rr_note = rr_fails
       ? "our RR gains (from our uncertainty bound, not Table 4; Section 2) already fail on the nominal plant"
       : "our RR uncertainty and μ are not the paper's Table 4";
-  RobustnessRow(md, d, "RR-DMJLS, minimal", paper.rr_minimal_fraction, d.rr.minimal,
+  RobustnessRow(md, d, paper.plants_per_mode, "RR-DMJLS, minimal", paper.rr_minimal_fraction, d.rr.minimal,
                 rr_fails ? rr_note : "per-mode radius is exactly 1 at K_v = 0 (marginal mode)");
-  RobustnessRow(md, d, "RR-DMJLS, variable (" + primary + ")", paper.rr_variable_fraction, d.rr.variable,
+  RobustnessRow(md, d, paper.plants_per_mode, "RR-DMJLS, variable (" + primary + ")", paper.rr_variable_fraction, d.rr.variable,
                 rr_note + "; " + grid_note);
-  RobustnessRow(md, d, "RR-DMJLS, variable (" + std::string(ToString(other)) + ")", paper.rr_variable_fraction,
+  RobustnessRow(md, d, paper.plants_per_mode, "RR-DMJLS, variable (" + std::string(ToString(other)) + ")", paper.rr_variable_fraction,
                 d.rr.variable_other, rr_note);
 }
 
@@ -229,11 +254,58 @@ void RobustnessSection(Markdown& md, const ReproduceData& d, const hri::Publishe
   StabilityByDamping(md, d);
 }
 
-void MetricRow(Markdown& md, const std::string& metric, const hri::PublishedNumber& paper, double ours, double other,
-               double lqr, double lqr_other, const std::string& note) {
-  md << "| " << metric << " | " << Format(paper.value) << " | " << Format(ours, 5) << " | "
-     << Format(ours - paper.value, 4) << " | " << Format(other, 5) << " | " << Format(lqr, 5) << " | "
-     << Format(lqr_other, 5) << " | " << (paper.WithinRounding(ours) ? "within rounding; " : "") << note << " |\n";
+// One row of section 4: a published table's gains on our nominal plant and in the study.
+void PublishedGainsRow(Markdown& md, const std::string& name, const PublishedGainsStudies& s,
+                       const hri::NominalClosedLoop& nominal, const hri::PublishedNumber& paper_minimal,
+                       const hri::PublishedNumber& paper_variable) {
+  md << "| " << name << " | " << List(nominal.mode_radius, 6) << " | " << Format(nominal.mss_radius, 6) << " | "
+     << Percent(s.minimal.per_mode_stable_fraction, 4) << " | " << Percent(s.minimal.mss_stable_fraction, 4) << " | "
+     << Percent(s.variable.per_mode_stable_fraction, 4) << " | " << Percent(s.variable.mss_stable_fraction, 4) << " | "
+     << Percent(paper_minimal.value) << " / " << Percent(paper_variable.value) << " |\n";
+}
+
+// Section 4: Tables 3 and 5 studied on the scenario's robot (the direct test of the paper's claims).
+void PublishedGainsSection(Markdown& md, const ReproduceData& d, const hri::PublishedResults& paper) {
+  const hri::Scenario& sc = *d.scenario;
+  md << "## 4. The published gains on our robot\n\n";
+  if (!d.published_applicable) {
+    md << "Not run: the scenario has " << sc.transition.rows() << " modes, Tables 3 and 5 have "
+       << paper.lqr_gains.size() << ".\n\n";
+    return;
+  }
+  const hri::RobustnessResult& v = d.published_lqr.variable;
+  md << "The paper publishes its gains but not its robot (Table I). Its claims (LQR-DMJLS stable in "
+     << Percent(paper.lqr_minimal_fraction.value) << " / " << Percent(paper.lqr_variable_fraction.value)
+     << " of the tests, RR-DMJLS in " << Percent(paper.rr_minimal_fraction.value) << " / "
+     << Percent(paper.rr_variable_fraction.value)
+     << ") are tested directly by the same study of the published gains, here on our robot: the same " << v.plants
+     << " perturbed plants, " << v.grid_K << " × " << v.grid_B << " grid, " << ToString(sc.impedance.reference)
+     << " reference; verdicts by the eigenvalue-free verdict path (`mjls analyze --gains paper-lqr|paper-rr "
+        "--fractions-only` gives the same fractions).\n\n"
+     << "| gains | nominal r_σ(F_i + B_iK_i) | nominal MSS radius | minimal, per-mode | minimal, MSS | variable, "
+        "per-mode | variable, MSS | paper (minimal / variable) |\n|---|---:|---:|---:|---:|---:|---:|---:|\n";
+  PublishedGainsRow(md, "Table 3 (LQR-DMJLS)", d.published_lqr, d.published_nominal.lqr, paper.lqr_minimal_fraction,
+                    paper.lqr_variable_fraction);
+  PublishedGainsRow(md, "Table 5 (RR-DMJLS)", d.published_rr, d.published_nominal.rr, paper.rr_minimal_fraction,
+                    paper.rr_variable_fraction);
+  const double lqr = d.published_lqr.variable.per_mode_stable_fraction;
+  const double rr = d.published_rr.variable.per_mode_stable_fraction;
+  md << "\nOn our robot the Table 5 gains are per-mode stable in " << Percent(rr, 4)
+     << " of the variable-impedance tests and the Table 3 gains in " << Percent(lqr, 4) << ": the paper's ordering "
+     << "(RR-DMJLS more robust than LQR-DMJLS) " << (rr > lqr ? "holds" : "does not hold")
+     << " here. With another robot the fractions change; the paper's robot constants are not in its text.\n\n";
+}
+
+// One metric of the four interaction runs; a diverged run says when.
+void MetricRow(Markdown& md, const std::string& metric, const hri::PublishedNumber& paper,
+               double hri::InteractionResult::*value, const ReproduceData& d, const std::string& note) {
+  const double Ts = d.scenario->sample_time;
+  const hri::InteractionResult& run = d.interaction;
+  auto cell = [&](const hri::InteractionResult& r) { return MetricText(r.*value, r, Ts); };
+  md << "| " << metric << " | " << Format(paper.value) << " | " << cell(run) << " | "
+     << (run.finite ? Format(run.*value - paper.value, 4) : "—") << " | " << cell(d.interaction_other) << " | "
+     << cell(d.interaction_lqr) << " | " << cell(d.interaction_lqr_other) << " | "
+     << (run.finite && paper.WithinRounding(run.*value) ? "within rounding; " : "") << note << " |\n";
 }
 
 // Section 4: the interaction test of Section 6.1 and its metrics (eqs. 24-25).
@@ -242,7 +314,7 @@ void InteractionSection(Markdown& md, const ReproduceData& d, const hri::Publish
   const auto& so = sc.simulation.options;
   const std::string primary = ToString(sc.impedance.reference);
   const std::string other = ToString(OtherReference(sc.impedance.reference));
-  md << "## 4. Interaction test (Section 6.1, Fig. 5)\n\n"
+  md << "## 5. Interaction test (Section 6.1, Fig. 5)\n\n"
      << ToString(sc.simulation.controller) << "-DMJLS with K_v = " << Format(so.impedance.K_v)
      << ", B_v = " << Format(so.impedance.B_v) << " (paper: " << ToString(paper.interaction_controller)
      << ", K_v = " << Format(paper.interaction_K_v) << ", B_v = " << Format(paper.interaction_B_v)
@@ -256,14 +328,14 @@ void InteractionSection(Markdown& md, const ReproduceData& d, const hri::Publish
   md << ".\n\n| metric (eqs. 24-25) | paper | ours (" << primary << ") | ours − paper | ours (" << other
      << ") | LQR-DMJLS (" << primary << ") | LQR-DMJLS (" << other << ") | note |\n|---|---:|---:|---:|---:|---:|---:|---|\n";
   const std::string sim_note = "reference trajectory, human torque and duration are not published (ours above)";
-  MetricRow(md, "K_r [N m/rad]", paper.K_r, d.interaction.K_r, d.interaction_other.K_r, d.interaction_lqr.K_r,
-            d.interaction_lqr_other.K_r, sim_note);
-  MetricRow(md, "B_r [N m s/rad]", paper.B_r, d.interaction.B_r, d.interaction_other.B_r, d.interaction_lqr.B_r,
-            d.interaction_lqr_other.B_r, sim_note + "; B_r is sensitive to the torque-tracking lag");
+  MetricRow(md, "K_r [N m/rad]", paper.K_r, &hri::InteractionResult::K_r, d, sim_note);
+  MetricRow(md, "B_r [N m s/rad]", paper.B_r, &hri::InteractionResult::B_r, d,
+            sim_note + "; B_r is sensitive to the torque-tracking lag");
   const hri::InteractionDiagnosis& run = d.interaction_diagnosis;
   if (run.diverged)
-    md << "\n**The primary interaction run diverged** after " << Format(run.diverged_after, 4)
-       << " s (the closed loop is unstable with these gains); K_r and B_r are not meaningful (null in results.json).\n";
+    md << "\n**The primary interaction run diverged at t = " << Format(run.diverged_after, 3)
+       << " s** (the closed loop is unstable with these gains); it has no K_r and B_r (null in results.json, "
+          "with `diverged_at`).\n";
   md << "\nRMS torque tracking error τ_plat − τ_d: " << Format(d.interaction.torque_tracking_rms, 4) << " N·m ("
      << primary << "), " << Format(d.interaction_other.torque_tracking_rms, 4) << " N·m (" << other << ")"
      << (run.diverged ? "; the primary run diverged" : "") << ".\n\n";
@@ -271,7 +343,7 @@ void InteractionSection(Markdown& md, const ReproduceData& d, const hri::Publish
 
 // Section 5: uncontrollable modes and the nominal closed loops.
 void StructureSection(Markdown& md, const ReproduceData& d) {
-  md << "## 5. Structural facts\n\n";
+  md << "## 6. Structural facts\n\n";
   if (d.nominal.uncontrollable.empty()) {
     md << "No uncontrollable marginal eigenvalue found in the nominal (F_i, B_i) (PBH test).\n\n";
   } else {
@@ -297,7 +369,7 @@ void ConversionSection(Markdown& md, const ReproduceData& d, const hri::Publishe
       force ? d.lqr.variable.per_mode_stable_fraction : d.lqr.variable_other.per_mode_stable_fraction;
   const double fraction_torque =
       force ? d.lqr.variable_other.per_mode_stable_fraction : d.lqr.variable.per_mode_stable_fraction;
-  md << "## 6. Reference conversion: why `" << ToString(d.scenario->impedance.reference) << "` is the default\n\n"
+  md << "## 7. Reference conversion: why `" << ToString(d.scenario->impedance.reference) << "` is the default\n\n"
      << "Eq. (15) feeds the impedance torque τ_d into the force loop as r = F_d. Read literally (`torque`) a torque "
         "[N·m] is used as a force [N]; `force` uses F_d = τ_d/𝒥, so that the platform torque 𝒥F_s tracks τ_d. "
         "Only `force` makes the interaction metrics mean what eqs. (24)-(25) say (K_r ≈ K_v): in the interaction "
@@ -309,7 +381,7 @@ void ConversionSection(Markdown& md, const ReproduceData& d, const hri::Publishe
 }
 
 void UnknownAndFiles(Markdown& md, const hri::PublishedResults& paper, const std::vector<std::string>& figures) {
-  md << "## 8. Not available in the paper's text\n\n";
+  md << "## 9. Not available in the paper's text\n\n";
   for (const auto& u : paper.unknown_here) md << "- " << u << "\n";
   md << "\n## Files\n\n- `results.json`, `scenario.yaml`, `data/*.csv` (figure data, full precision)\n";
   if (figures.empty()) {
@@ -319,12 +391,62 @@ void UnknownAndFiles(Markdown& md, const hri::PublishedResults& paper, const std
   }
 }
 
+// Fractions under both criteria and their sampling standard errors.
+void FractionsJson(const hri::RobustnessResult& minimal, const hri::RobustnessResult& variable, nlohmann::json* r) {
+  using core::StabilityCriterion;
+  (*r)["minimal"] = minimal.per_mode_stable_fraction;
+  (*r)["variable"] = variable.per_mode_stable_fraction;
+  (*r)["mss_minimal"] = minimal.mss_stable_fraction;
+  (*r)["mss_variable"] = variable.mss_stable_fraction;
+  (*r)["standard_error"] = {
+      {"minimal", hri::StableFractionStandardError(minimal, StabilityCriterion::kPerMode)},
+      {"variable", hri::StableFractionStandardError(variable, StabilityCriterion::kPerMode)},
+      {"mss_minimal", hri::StableFractionStandardError(minimal, StabilityCriterion::kMeanSquare)},
+      {"mss_variable", hri::StableFractionStandardError(variable, StabilityCriterion::kMeanSquare)}};
+}
+
+nlohmann::json PublishedGainsJson(const ReproduceData& d) {
+  if (!d.published_applicable) return nullptr;
+  auto table = [](const PublishedGainsStudies& s, const hri::NominalClosedLoop& nominal) {
+    nlohmann::json r;
+    r["gains"] = GainsJson(s.K);
+    FractionsJson(s.minimal, s.variable, &r);
+    r["nominal_mode_radius"] = nominal.mode_radius;
+    r["nominal_mss_radius"] = nominal.mss_radius;
+    r["eigenvalue_fallbacks"] = s.minimal.fallbacks + s.variable.fallbacks;
+    return r;
+  };
+  const hri::RobustnessResult& v = d.published_lqr.variable;
+  return {{"lqr", table(d.published_lqr, d.published_nominal.lqr)},
+          {"rr", table(d.published_rr, d.published_nominal.rr)},
+          {"source", "Tables 3 (lqr) and 5 (rr) of the paper, on the scenario's robot"},
+          {"reference", ToString(d.scenario->impedance.reference)},
+          {"plants", v.plants},
+          {"grid", {v.grid_K, v.grid_B}},
+          {"path", "verdicts"}};
+}
+
+nlohmann::json ScoreboardJson(const ReproduceData& d, const hri::PublishedResults& paper) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const ScoreRow& r : Scoreboard(d, paper))
+    rows.push_back({{"number", r.number}, {"source", r.source}, {"paper", r.paper}, {"ours", r.ours},
+                    {"verdict", ToString(r.verdict)}, {"detail", r.detail}});
+  return rows;
+}
+
+// Seconds simulated before a run diverged; null when it did not.
+nlohmann::json DivergedAt(const hri::InteractionResult& run, double sample_time) {
+  if (run.finite) return nullptr;
+  return hri::DiagnoseInteraction(run, sample_time).diverged_after;
+}
+
+nlohmann::json MetricsJson(const hri::InteractionResult& run, double sample_time) {
+  return {{"K_r", run.K_r}, {"B_r", run.B_r}, {"diverged_at", DivergedAt(run, sample_time)}};
+}
+
 nlohmann::json StudiesJson(const ControllerStudies& s, const std::string& other) {
   nlohmann::json r;
-  r["minimal"] = s.minimal.per_mode_stable_fraction;
-  r["variable"] = s.variable.per_mode_stable_fraction;
-  r["mss_minimal"] = s.minimal.mss_stable_fraction;
-  r["mss_variable"] = s.variable.mss_stable_fraction;
+  FractionsJson(s.minimal, s.variable, &r);
   r["variable_" + other] = s.variable_other.per_mode_stable_fraction;
   r["mss_variable_" + other] = s.variable_other.mss_stable_fraction;
   r["worst_radius"] = {{"minimal", s.minimal.worst_per_mode_radius},
@@ -348,9 +470,11 @@ std::string ReproduceReportMarkdown(const ReproduceData& d, const hri::Published
                                     const std::vector<std::string>& figures) {
   Markdown md;
   Header(md, d);
+  ScoreboardSection(md, d, paper);
   InputsSection(md, *d.scenario, paper);
   GainsSection(md, d, paper);
   RobustnessSection(md, d, paper);
+  PublishedGainsSection(md, d, paper);
   InteractionSection(md, d, paper);
   StructureSection(md, d);
   ConversionSection(md, d, paper);
@@ -359,7 +483,7 @@ std::string ReproduceReportMarkdown(const ReproduceData& d, const hri::Published
   return md.str();
 }
 
-nlohmann::json ReproduceResultsJson(const ReproduceData& d) {
+nlohmann::json ReproduceResultsJson(const ReproduceData& d, const hri::PublishedResults& paper) {
   const hri::Scenario& sc = *d.scenario;
   const hri::ReferenceConversion primary = sc.impedance.reference;
   const std::string other = ToString(OtherReference(primary));
@@ -384,23 +508,26 @@ nlohmann::json ReproduceResultsJson(const ReproduceData& d) {
                      {"criterion_of_fractions", "per_mode (paper eq. 19); mss_* = mean-square"},
                      {"tolerance", sc.robustness.tolerance},
                      {"seed", std::to_string(sc.robustness.seed)}};
+  const double Ts = sc.sample_time;
   j["interaction"] = {{"K_r", d.interaction.K_r},
                       {"B_r", d.interaction.B_r},
+                      {"diverged_at", DivergedAt(d.interaction, Ts)},
                       {"reference", ToString(primary)},
                       {"controller", ToString(sc.simulation.controller)},
                       {"torque_tracking_rms", d.interaction.torque_tracking_rms},
                       {"mode_occupancy", d.interaction.mode_occupancy},
                       {"finite", d.interaction.finite},
-                      {other, {{"K_r", d.interaction_other.K_r}, {"B_r", d.interaction_other.B_r}}},
-                      {"lqr", {{ToString(primary), {{"K_r", d.interaction_lqr.K_r}, {"B_r", d.interaction_lqr.B_r}}},
-                               {other, {{"K_r", d.interaction_lqr_other.K_r}, {"B_r", d.interaction_lqr_other.B_r}}}}}};
+                      {other, MetricsJson(d.interaction_other, Ts)},
+                      {"lqr", {{ToString(primary), MetricsJson(d.interaction_lqr, Ts)},
+                               {other, MetricsJson(d.interaction_lqr_other, Ts)}}}};
   nlohmann::json unc_modes = nlohmann::json::array();
   for (const auto& u : d.nominal.uncontrollable)
     unc_modes.push_back({{"mode", u.mode + 1}, {"eigenvalue", u.eigenvalue.real()}, {"rank_margin", u.rank_margin}});
   j["uncontrollable_modes"] = unc_modes;
-  j["seconds"] = d.seconds;
-  j["threads"] = d.threads;
   j["tuned"] = TunedDesignsJson(d.tuned);
+  j["published_gains"] = PublishedGainsJson(d);
+  j["scoreboard"] = ScoreboardJson(d, paper);
+  j["warnings"] = ReproduceWarnings(d);
   return j;
 }
 

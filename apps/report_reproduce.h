@@ -24,11 +24,17 @@ struct ControllerStudies {
   hri::RobustnessResult variable_other;  ///< the grid, the other conversion
 };
 
+/// The published gains of one table (3 or 5) on the scenario's robot, by the
+/// verdict path (fractions and counts, no radii).
+struct PublishedGainsStudies {
+  std::vector<Eigen::MatrixXd> K;
+  hri::RobustnessResult minimal, variable;  ///< the scenario's reference conversion
+};
+
 /// Everything `mjls reproduce` computed.
 struct ReproduceData {
   const hri::Scenario* scenario = nullptr;
   std::string scenario_name;
-  int threads = 1;
   hri::ScenarioDesign design;
   hri::NominalAnalysis nominal;  ///< PBH test and nominal closed-loop radii of both designs
   hri::DiagnosisOptions diagnosis_options;
@@ -41,8 +47,42 @@ struct ReproduceData {
   hri::InteractionResult interaction_lqr, interaction_lqr_other;
   hri::InteractionDiagnosis interaction_diagnosis;  ///< of `interaction`
   std::vector<TunedDesign> tuned;  ///< the shipped tuned designs on this run's study
-  double seconds = 0.0;
+  /// Tables 3 and 5 on the scenario's robot; only when the scenario has as many
+  /// modes as the tables (published_applicable).
+  bool published_applicable = false;
+  PublishedGainsStudies published_lqr, published_rr;
+  hri::NominalAnalysis published_nominal;  ///< lqr = Table 3, rr = Table 5 on the nominal plant
 };
+
+/// How a published number fares (the scoreboard that opens report.md).
+enum class ScoreVerdict { kReproduced, kDiffers, kNotReproducible };
+const char* ToString(ScoreVerdict verdict);
+
+/// One published number next to ours.
+struct ScoreRow {
+  std::string number;  ///< e.g. "LQR K2, mode 1"
+  std::string source;  ///< e.g. "Table 3"
+  std::string paper;   ///< as printed (percentages in %)
+  std::string ours;    ///< formatted, or "diverged at t = 1.17 s"
+  ScoreVerdict verdict = ScoreVerdict::kReproduced;
+  /// Why: "within rounding", the measured difference, the missing inputs.
+  std::string detail;
+};
+
+/// Every published number of `paper` (Tables 3 and 5, the four fractions, K_r,
+/// B_r) with ours, and the four fractions again with the published gains on
+/// our robot (when applicable), each with a verdict: reproduced (within the published rounding, and
+/// for a fraction the sampling error of both samples), not reproducible from
+/// the text (it differs and depends on an input the paper omits: Table I,
+/// Table 4, N, the grid, the test trajectory) or differs.
+std::vector<ScoreRow> Scoreboard(const ReproduceData& data, const hri::PublishedResults& paper);
+/// The counts: "6 of 26 comparisons reproduced, 20 not reproducible from the text".
+std::string ScoreboardSummary(const std::vector<ScoreRow>& rows);
+/// What a reader must not miss: a design that does not stabilize its own nominal
+/// plant, an interaction run that diverged (with when). Report, stderr and results.json.
+std::vector<std::string> ReproduceWarnings(const ReproduceData& data);
+/// "diverged at t = 1.17 s" for a diverged run, else Format(value, digits).
+std::string MetricText(double value, const hri::InteractionResult& run, double sample_time, int digits = 5);
 
 /// The conversion that is not `reference` (the report's second column).
 hri::ReferenceConversion OtherReference(hri::ReferenceConversion reference);
@@ -50,7 +90,7 @@ hri::ReferenceConversion OtherReference(hri::ReferenceConversion reference);
 /// report.md: every published number of `paper` next to ours.
 std::string ReproduceReportMarkdown(const ReproduceData& data, const hri::PublishedResults& paper,
                                     const std::vector<std::string>& figures);
-/// results.json (schema in README.md).
-nlohmann::json ReproduceResultsJson(const ReproduceData& data);
+/// results.json (schema in README.md); no run times (two runs give the same bytes).
+nlohmann::json ReproduceResultsJson(const ReproduceData& data, const hri::PublishedResults& paper);
 
 }  // namespace mjls::apps

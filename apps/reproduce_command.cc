@@ -2,8 +2,11 @@
 // the project's main job. Designs LQR-DMJLS and RR-DMJLS on the nominal SRPAR
 // plant, runs the robustness studies of Section 6 (both controllers, minimal
 // and variable impedance, both reference conversions, both stability
-// criteria), the interaction test of Section 6.1, and writes report.md,
-// results.json, scenario.yaml, data/*.csv and figures/*.png into DIR.
+// criteria), the published gains (Tables 3 and 5) on the same robot, the
+// interaction test of Section 6.1, and writes report.md, results.json,
+// timing.json, scenario.yaml, data/*.csv and figures/*.png into DIR. Run times
+// go to stderr and timing.json only, so that two runs give the same report.md
+// and results.json byte for byte.
 //
 // Order of work: every input is validated and gnuplot is located before
 // anything is computed; all results and figures are produced in memory / a
@@ -28,6 +31,7 @@
 
 #include "cli_support.h"
 #include "commands.h"
+#include "gains_file.h"
 #include "mjls/hri/diagnosis.h"
 #include "paper_results_file.h"
 #include "report.h"
@@ -225,6 +229,25 @@ ControllerStudies StudyStage(const hri::Scenario& sc, const std::vector<Eigen::M
   return st;
 }
 
+// Tables 3 and 5 on the scenario's robot, both cases, by the verdict path.
+void PublishedGainsStage(const hri::Scenario& sc, int threads, ReproduceData* data) {
+  hri::ScenarioDesign tables;
+  tables.lqr.K = PublishedGains(core::DesignMethod::kLqr);
+  tables.rr.K = PublishedGains(core::DesignMethod::kRobust);
+  const auto modes = static_cast<std::size_t>(sc.transition.rows());
+  data->published_applicable = tables.lqr.K.size() == modes && tables.rr.K.size() == modes;
+  if (!data->published_applicable) return;
+  data->published_nominal = hri::AnalyzeNominal(sc, tables);
+  hri::RobustnessOptions variable = hri::StudyOptions(sc, sc.impedance.reference, threads);
+  variable.verdicts_only = true;
+  for (auto [study, K] : {std::pair{&data->published_lqr, &tables.lqr.K}, std::pair{&data->published_rr, &tables.rr.K}}) {
+    study->K = *K;
+    const hri::RobustnessProblem problem = hri::StudyProblem(sc, *K);
+    study->minimal = hri::RunRobustnessStudy(problem, hri::RobustnessOptions::MinimalImpedance(variable));
+    study->variable = hri::RunRobustnessStudy(problem, variable);
+  }
+}
+
 // The interaction test with the scenario's controller and with LQR-DMJLS, both conversions.
 void InteractionStage(const hri::Scenario& sc, ReproduceData* data) {
   const auto& K = sc.simulation.controller == core::DesignMethod::kRobust ? data->design.rr.K : data->design.lqr.K;
@@ -315,19 +338,40 @@ Files FigureStage(const hri::Scenario& sc, Files* files) {
   return pngs;
 }
 
+// The closing summary and the warnings, on stderr (with the run time: stdout
+// and the report carry no time).
 void PrintSummary(const ReproduceArgs& args, const ReproduceData& data, double seconds) {
-  auto fractions = [](const ControllerStudies& s) {
-    return "minimal " + Percent(s.minimal.per_mode_stable_fraction) + " / " + Percent(s.minimal.mss_stable_fraction) +
-           ", variable " + Percent(s.variable.per_mode_stable_fraction) + " / " +
-           Percent(s.variable.mss_stable_fraction);
+  auto fractions = [](const hri::RobustnessResult& minimal, const hri::RobustnessResult& variable) {
+    return "minimal " + Percent(minimal.per_mode_stable_fraction) + " / " + Percent(minimal.mss_stable_fraction) +
+           ", variable " + Percent(variable.per_mode_stable_fraction) + " / " + Percent(variable.mss_stable_fraction);
   };
-  std::cout << "mjls reproduce: wrote " << args.out << "/report.md, results.json, scenario.yaml"
+  const hri::Scenario& sc = *data.scenario;
+  std::cerr << "mjls reproduce: wrote " << args.out << "/report.md, results.json, timing.json, scenario.yaml"
             << (args.no_figures ? " (figures skipped: --no-figures)" : ", figures/*.png") << " in "
             << Format(seconds, 3) << " s\n";
-  std::cout << "  LQR-DMJLS stable (per-mode / MSS): " << fractions(data.lqr) << "\n";
-  std::cout << "  RR-DMJLS  stable (per-mode / MSS): " << fractions(data.rr) << "\n";
-  std::cout << "  interaction: K_r = " << Format(data.interaction.K_r, 5) << ", B_r = " << Format(data.interaction.B_r, 5)
-            << "\n";
+  std::cerr << "  scoreboard: " << ScoreboardSummary(Scoreboard(data, PaperResults())) << "\n";
+  std::cerr << "  LQR-DMJLS stable (per-mode / MSS): " << fractions(data.lqr.minimal, data.lqr.variable) << "\n";
+  std::cerr << "  RR-DMJLS  stable (per-mode / MSS): " << fractions(data.rr.minimal, data.rr.variable) << "\n";
+  if (data.published_applicable) {
+    std::cerr << "  Table 3 gains on our robot:        "
+              << fractions(data.published_lqr.minimal, data.published_lqr.variable) << "\n";
+    std::cerr << "  Table 5 gains on our robot:        "
+              << fractions(data.published_rr.minimal, data.published_rr.variable) << "\n";
+  }
+  const double Ts = sc.sample_time;
+  std::cerr << "  interaction (" << (sc.simulation.controller == core::DesignMethod::kRobust ? "RR" : "LQR")
+            << "-DMJLS, K_v = " << Format(sc.simulation.options.impedance.K_v)
+            << ", B_v = " << Format(sc.simulation.options.impedance.B_v) << "): ";
+  if (data.interaction.finite)
+    std::cerr << "K_r = " << Format(data.interaction.K_r, 5) << ", B_r = " << Format(data.interaction.B_r, 5) << "\n";
+  else
+    std::cerr << MetricText(0.0, data.interaction, Ts) << "\n";
+  for (const auto& w : ReproduceWarnings(data)) std::cerr << "  warning: " << w << "\n";
+}
+
+// Run time and threads: they vary between runs, so they stay out of report.md and results.json.
+std::string TimingJson(double seconds, int threads) {
+  return DumpJson({{"seconds", seconds}, {"threads", threads}});
 }
 
 void RunReproduce(const ReproduceArgs& args) {
@@ -340,7 +384,6 @@ void RunReproduce(const ReproduceArgs& args) {
   ReproduceData data;
   data.scenario = &sc;
   data.scenario_name = args.scenario.empty() ? "scenarios/srpar_paper.yaml (embedded default)" : args.scenario;
-  data.threads = threads;
   progress("designing LQR-DMJLS and RR-DMJLS on the nominal plant (N = " + std::to_string(sc.lqr.horizon) + ")");
   DesignStage(sc, &data);
   data.lqr = StudyStage(sc, data.design.lqr.K, "LQR-DMJLS", threads, progress);
@@ -349,6 +392,8 @@ void RunReproduce(const ReproduceArgs& args) {
   InteractionStage(sc, &data);
   progress("tuned designs (scenarios/srpar_tuned_*.yaml)");
   data.tuned = AssessTunedDesigns(sc, data.design.lqr.K, threads);
+  progress("the published gains (Tables 3 and 5) on our robot");
+  PublishedGainsStage(sc, threads, &data);
 
   Files files = DataFiles(data);
   Files pngs;
@@ -356,7 +401,6 @@ void RunReproduce(const ReproduceArgs& args) {
     progress("figures (gnuplot)");
     pngs = FigureStage(sc, &files);
   }
-  data.seconds = progress.Elapsed();
   std::vector<std::string> figure_names;
   for (const auto& p : pngs) figure_names.push_back(p.first);
   const std::string report = ReproduceReportMarkdown(data, PaperResults(), figure_names);
@@ -364,8 +408,9 @@ void RunReproduce(const ReproduceArgs& args) {
   progress("writing " + args.out + "/");
   files.insert(files.end(), pngs.begin(), pngs.end());
   files.emplace_back("scenario.yaml", EmitScenario(sc));
-  files.emplace_back("results.json", DumpJson(ReproduceResultsJson(data)));
+  files.emplace_back("results.json", DumpJson(ReproduceResultsJson(data, PaperResults())));
   files.emplace_back("report.md", report);
+  files.emplace_back("timing.json", TimingJson(progress.Elapsed(), threads));
   for (auto& file : files) file.first = args.out + "/" + file.first;
   WriteFilesAtomically(files);
   progress("done");
@@ -380,7 +425,7 @@ void RegisterReproduceCommand(CLI::App& app) {
       "reproduce", "Reproduce the paper end to end: gains, robustness studies, interaction test, report and figures");
   cmd->add_option("--scenario", args->scenario, "Scenario file (default: embedded scenarios/srpar_paper.yaml)");
   cmd->add_option("--out", args->out, "Output directory")->capture_default_str();
-  cmd->add_flag("--quiet", args->quiet, "No progress on stderr, no summary on stdout");
+  cmd->add_flag("--quiet", args->quiet, "No progress, summary or warnings on stderr (errors only)");
   cmd->add_option("--threads", args->threads, "Worker threads (default: hardware concurrency)");
   cmd->add_flag("--no-figures", args->no_figures, "Skip the gnuplot figures (data files are still written)");
   cmd->callback([args] { RunReproduce(*args); });

@@ -5,9 +5,11 @@ Everything a peer needs to run exactly mjls's variable-impedance robustness
 study, in one JSON file:
   - from the scenario YAML: sample time, robot constants, nominal human modes,
     transition matrix, relative std of eq. (23), seed;
-  - from mjls's own `analyze --json` output: the gains K_i designed on the
-    nominal plant (so every implementation studies the same controller), the
-    K_v and B_v ranges, the grid, the tolerance and the reference conversion.
+  - from mjls's own `analyze --json` output (variable or minimal case): the
+    gains K_i designed on the nominal plant or given by `--gains` (so every
+    implementation studies the same controller; study_numpy.py --gains reads
+    published gains itself), the K_v and B_v ranges, the grid, the tolerance
+    and the reference conversion.
 No number is invented here: the peers discretize, close the loop and compute
 the radii themselves.
 
@@ -30,14 +32,13 @@ def main():
         sc = yaml.safe_load(f)
     with open(args.mjls_json) as f:
         run = json.load(f)
-    study = run["study"]
-    if run["case"] != "variable":
-        raise SystemExit("spec.py: expected an mjls run of the variable-impedance case")
+    study = run["study"]  # the variable case, or the minimal one (a 1 x 1 grid at K_v = B_v = 0)
 
     robot = {k: float(v) for k, v in sc["robot"].items()}
     spec = {
-        "source": {"scenario": args.scenario, "mjls_json": args.mjls_json,
-                   "controller": run["controller"], "horizon": run["horizon"]},
+        "source": {"scenario": args.scenario, "mjls_json": args.mjls_json, "case": run["case"],
+                   "controller": run["controller"], "horizon": run.get("horizon"),
+                   "gains_source": run.get("gains_source")},
         "sample_time": float(sc["sample_time"]),
         "robot": robot,
         # c in r = c * tau_d: 1 for the torque reference (eq. 15 literally), 1/J for force.

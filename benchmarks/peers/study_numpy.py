@@ -17,6 +17,10 @@ the same study as hri::RunRobustnessStudy, independently:
      (s * n(n+1)/2 = 20 unknowns; the same spectral radius as the n^2 form).
 Radii come from batched numpy.linalg.eigvals over stacks of matrices.
 
+--gains paper-lqr|paper-rr reads Table 3 or 5 from reference/paper_results.yaml
+itself, and --gains FILE a JSON/YAML file {"gains": [[K1, K2, K3, K_int], ...]}
+(or the JSON of `mjls design`, "modes": [{"K": [[...]]}]), instead of the spec's gains.
+
 Prints a human summary and (with --json) writes fractions, per-plant fraction
 variances (for the agreement rule of run.sh), tests, seconds, tests/s.
 """
@@ -192,6 +196,25 @@ def blas_info():
     return info
 
 
+REFERENCE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "reference", "paper_results.yaml")
+
+
+def load_gains(source):
+    """(modes, 4) gains: paper-lqr / paper-rr (Tables 3, 5), or a JSON/YAML file."""
+    import yaml  # JSON is YAML
+    if source in ("paper-lqr", "paper-rr"):
+        with open(REFERENCE) as f:
+            paper = yaml.safe_load(f)
+        return np.asarray(paper["lqr_gains" if source == "paper-lqr" else "rr_gains"], dtype=float)
+    with open(source) as f:
+        doc = yaml.safe_load(f)
+    if "gains" in doc:
+        rows = doc["gains"]
+    else:
+        rows = [np.asarray(m["K"], dtype=float).ravel() for m in doc["modes"]]
+    return np.asarray(rows, dtype=float).reshape(len(rows), -1)
+
+
 def run(spec, plants, seed, chunk):
     Ts = spec["sample_time"]
     robot = spec["robot"]
@@ -268,9 +291,14 @@ def main():
     ap.add_argument("--seed", type=int, default=None, help="NumPy RNG seed (default: the spec's seed)")
     ap.add_argument("--chunk", type=int, default=32, help="plants per vectorized batch (memory vs overhead)")
     ap.add_argument("--json", help="write the result as JSON")
+    ap.add_argument("--gains", help="paper-lqr, paper-rr or a gains file, instead of the spec's gains")
     args = ap.parse_args()
     with open(args.spec) as f:
         spec = json.load(f)
+    if args.gains:
+        spec["gains"] = load_gains(args.gains).tolist()
+        if len(spec["gains"]) != len(spec["human_modes"]) or any(len(k) != 4 for k in spec["gains"]):
+            raise SystemExit("study_numpy.py: --gains: expected one [K1, K2, K3, K_int] per mode")
     plants = args.plants if args.plants > 0 else spec["plants"]
     seed = spec["seed"] if args.seed is None else args.seed
     res = run(spec, plants, seed, max(1, args.chunk))

@@ -58,8 +58,7 @@ bool DiagnosisOptions::IsValid(std::string* why) const {
   const double inf = std::numeric_limits<double>::max();
   if (!InRange(zero_column, 0.0, inf)) return fail("zero_column", "a finite number >= 0", zero_column);
   if (!InRange(marginal_band, 0.0, inf)) return fail("marginal_band", "a finite number >= 0", marginal_band);
-  if (!InRange(fraction_agreement, 0.0, inf))
-    return fail("fraction_agreement", "a finite number >= 0", fraction_agreement);
+  if (!InRange(sampling_sigmas, 0.0, inf)) return fail("sampling_sigmas", "a finite number >= 0", sampling_sigmas);
   return true;
 }
 
@@ -120,8 +119,51 @@ std::vector<double> PerModeStableFractionByB_v(const RobustnessResult& result) {
   return fraction;
 }
 
-bool FractionAgrees(double ours, double published, const DiagnosisOptions& options) {
-  return std::abs(ours - published) <= options.fraction_agreement;
+namespace {
+
+const std::vector<double>& PlantFractions(const RobustnessResult& result, core::StabilityCriterion criterion) {
+  return criterion == core::StabilityCriterion::kPerMode ? result.plant_per_mode_stable_fraction
+                                                         : result.plant_mss_stable_fraction;
+}
+
+double StudyFraction(const RobustnessResult& result, core::StabilityCriterion criterion) {
+  return criterion == core::StabilityCriterion::kPerMode ? result.per_mode_stable_fraction
+                                                         : result.mss_stable_fraction;
+}
+
+// Sample variance of the per-plant fractions (NaN below 2 plants).
+double PlantVariance(const RobustnessResult& result, core::StabilityCriterion criterion) {
+  const std::vector<double>& f = PlantFractions(result, criterion);
+  if (f.size() < 2) return std::numeric_limits<double>::quiet_NaN();
+  double mean = 0.0;
+  for (double x : f) mean += x;
+  mean /= static_cast<double>(f.size());
+  double sum = 0.0;
+  for (double x : f) sum += (x - mean) * (x - mean);
+  return sum / static_cast<double>(f.size() - 1);
+}
+
+}  // namespace
+
+double StableFractionStandardError(const RobustnessResult& result, core::StabilityCriterion criterion) {
+  return std::sqrt(PlantVariance(result, criterion) / static_cast<double>(PlantFractions(result, criterion).size()));
+}
+
+FractionComparison CompareFraction(const RobustnessResult& result, core::StabilityCriterion criterion,
+                                   const PublishedNumber& published, int published_plants,
+                                   const DiagnosisOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw std::invalid_argument("DiagnosisOptions." + why);
+  if (published_plants < 1) throw std::invalid_argument("CompareFraction: expected published_plants >= 1");
+  FractionComparison c;
+  c.ours = StudyFraction(result, criterion);
+  c.difference = c.ours - published.value;
+  const double plants = static_cast<double>(PlantFractions(result, criterion).size());
+  c.standard_error = std::sqrt(PlantVariance(result, criterion) * (1.0 / plants + 1.0 / published_plants));
+  // Without a variance (fewer than 2 plants) only the rounding counts.
+  const double sampling = std::isfinite(c.standard_error) ? options.sampling_sigmas * c.standard_error : 0.0;
+  c.agrees = std::abs(c.difference) <= published.half_unit * (1.0 + 1e-12) + sampling;
+  return c;
 }
 
 InteractionDiagnosis DiagnoseInteraction(const InteractionResult& result, double sample_time) {

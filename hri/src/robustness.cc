@@ -5,6 +5,7 @@
 #include <exception>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 #include "mjls/core/batch_stability.h"
 #include "mjls/core/parallel_for.h"
@@ -99,20 +100,23 @@ struct Tally {
     return std::max(current, r);
   }
 
-  void Add(long long point, double rp, double rm, double tolerance) {
+  // Returns {per-mode stable, mean-square stable}.
+  std::pair<bool, bool> Add(long long point, double rp, double rm, double tolerance) {
     const core::TestVerdict pm = core::VerdictFromRadius(rp, core::StabilityCriterion::kPerMode, tolerance);
     const core::TestVerdict ms = core::VerdictFromRadius(rm, core::StabilityCriterion::kMeanSquare, tolerance);
     AddVerdicts(point, pm.stable, ms.stable, pm.finite && ms.finite);
     worst_pm[point] = Worse(worst_pm[point], rp);
     worst_ms[point] = Worse(worst_ms[point], rm);
+    return {pm.stable, ms.stable};
   }
 
-  void AddVerdicts(long long point, bool sp, bool sm, bool finite) {
+  std::pair<bool, bool> AddVerdicts(long long point, bool sp, bool sm, bool finite) {
     non_finite += !finite;
     grid_pm[point] += sp;
     grid_ms[point] += sm;
     per_mode_only += sp && !sm;
     mss_only += sm && !sp;
+    return {sp, sm};
   }
 
   void Merge(const Tally& other) {
@@ -138,6 +142,8 @@ struct Worker {
   std::vector<HumanParameters>* humans;  // written at disjoint indices
   std::vector<double>* per_mode;         // per test, disjoint indices (empty unless keep_radii)
   std::vector<double>* mss;
+  std::vector<double>* plant_pm;         // per plant, disjoint indices
+  std::vector<double>* plant_ms;
 
   template <int N, int S>
   void Run(int begin, int end, Tally* tally) const {
@@ -167,27 +173,33 @@ struct Worker {
         Gw[i] = c * plant.B_r * z.row(0);
         Gp[i] = c * plant.B_r * z.row(1);
       }
+      long long stable_pm = 0, stable_ms = 0;
       for (int iK = 0; iK < nK; ++iK) {
         for (int iB = 0; iB < nB; ++iB) {
           const double kv = (*K_v)[iK], bv = (*B_v)[iB];
           for (int i = 0; i < s; ++i) A[i] = A1[i] - bv * Gw[i] - kv * Gp[i];
           const long long point = iK * nB + iB;
+          std::pair<bool, bool> stable;
           if (verdicts) {
             const typename Kernel::Verdicts v = kernel.Decide(A);
-            tally->AddVerdicts(point, v.per_mode.stable, v.mean_square.stable,
-                               v.per_mode.finite && v.mean_square.finite);
-            continue;
+            stable = tally->AddVerdicts(point, v.per_mode.stable, v.mean_square.stable,
+                                        v.per_mode.finite && v.mean_square.finite);
+          } else {
+            const double worst = kernel.PerModeRadius(A);
+            const double rm = kernel.MeanSquareRadius(A);
+            stable = tally->Add(point, worst, rm, options->tolerance);
+            if (keep) {
+              const long long t = static_cast<long long>(p) * points + point;
+              (*per_mode)[t] = worst;
+              (*mss)[t] = rm;
+            }
           }
-          const double worst = kernel.PerModeRadius(A);
-          const double rm = kernel.MeanSquareRadius(A);
-          tally->Add(point, worst, rm, options->tolerance);
-          if (keep) {
-            const long long t = static_cast<long long>(p) * points + point;
-            (*per_mode)[t] = worst;
-            (*mss)[t] = rm;
-          }
+          stable_pm += stable.first;
+          stable_ms += stable.second;
         }
       }
+      (*plant_pm)[p] = static_cast<double>(stable_pm) / static_cast<double>(points);
+      (*plant_ms)[p] = static_cast<double>(stable_ms) / static_cast<double>(points);
     }
     tally->fallbacks += kernel.fallbacks();
   }
@@ -245,6 +257,17 @@ void AllGatherRadii(core::Communicator* comm, int plants, long long points, Robu
   }
   comm->AllGather(&r->per_mode_radius, counts);
   comm->AllGather(&r->mss_radius, counts);
+}
+
+// The per-plant stable fractions of the other processes' plants, copied bit for bit.
+void AllGatherPlantFractions(core::Communicator* comm, int plants, RobustnessResult* r) {
+  std::vector<int> counts(static_cast<std::size_t>(comm->size()));
+  for (int k = 0; k < comm->size(); ++k) {
+    const core::Block b = core::BlockOf(plants, comm->size(), k);
+    counts[k] = b.end - b.begin;
+  }
+  comm->AllGather(&r->plant_per_mode_stable_fraction, counts);
+  comm->AllGather(&r->plant_mss_stable_fraction, counts);
 }
 
 // The perturbed humans of the other processes' plants, gathered (3 doubles
@@ -321,6 +344,8 @@ RobustnessResult RunRobustnessStudy(const RobustnessProblem& problem,
   const long long points = result.num_points();
   result.tests = points * options.plants;
   result.humans.resize(static_cast<std::size_t>(options.plants) * s);
+  result.plant_per_mode_stable_fraction.resize(static_cast<std::size_t>(options.plants));
+  result.plant_mss_stable_fraction.resize(static_cast<std::size_t>(options.plants));
   result.radii = !options.verdicts_only;
   if (options.keep_radii && result.radii) {
     result.per_mode_radius.resize(static_cast<std::size_t>(result.tests));
@@ -340,7 +365,8 @@ RobustnessResult RunRobustnessStudy(const RobustnessProblem& problem,
   const int max_chunks = std::max(1, std::min(options.threads, count));
   std::vector<Tally> tallies(static_cast<std::size_t>(max_chunks), Tally(points));
   Worker worker{&problem, &options, &result.K_v_values, &result.B_v_values,
-                &result.humans, &result.per_mode_radius, &result.mss_radius};
+                &result.humans, &result.per_mode_radius, &result.mss_radius,
+                &result.plant_per_mode_stable_fraction, &result.plant_mss_stable_fraction};
   std::exception_ptr error;
   try {
     result.threads = core::ParallelFor(count, options.threads, [&](int begin, int end, int chunk) {
@@ -361,6 +387,7 @@ RobustnessResult RunRobustnessStudy(const RobustnessProblem& problem,
     AllReduce(comm, &total, &result.threads);
     if (options.keep_radii && result.radii) AllGatherRadii(comm, options.plants, points, &result);
     AllGatherHumans(comm, options.plants, &result.humans);
+    AllGatherPlantFractions(comm, options.plants, &result);
   }
   Summarize(options, total, &result);
   return result;

@@ -162,14 +162,39 @@ TEST(PerModeStableFractionByB_v, AveragesOverK_vAtEachB_v) {
   EXPECT_THROW((void)PerModeStableFractionByB_v(r), std::invalid_argument);
 }
 
-TEST(FractionAgrees, HalfAPercentagePointBothWays) {
-  EXPECT_TRUE(FractionAgrees(0.4916, 0.4916));
-  EXPECT_TRUE(FractionAgrees(0.4965, 0.4916));
-  EXPECT_TRUE(FractionAgrees(0.4867, 0.4916));
-  EXPECT_FALSE(FractionAgrees(0.4967, 0.4916));
-  EXPECT_FALSE(FractionAgrees(0.4865, 0.4916));
-  EXPECT_FALSE(FractionAgrees(0.4426, 0.4916));  // today's LQR variable-impedance fraction
-  EXPECT_FALSE(FractionAgrees(0.9940, 1.0));
+// A study of 4 plants whose per-plant fractions are `f` (the study fraction is their mean).
+RobustnessResult PlantsWithFractions(const std::vector<double>& f) {
+  RobustnessResult r;
+  r.plant_per_mode_stable_fraction = f;
+  r.plant_mss_stable_fraction = f;
+  double mean = 0.0;
+  for (double x : f) mean += x / static_cast<double>(f.size());
+  r.per_mode_stable_fraction = r.mss_stable_fraction = mean;
+  return r;
+}
+
+// f = {0.4, 0.5, 0.6, 0.5}: mean 0.5, sample variance 0.02/3, SE = sqrt(0.02/12).
+TEST(StableFractionStandardError, IsThatOfTheMeanOfThePlantFractions) {
+  const RobustnessResult r = PlantsWithFractions({0.4, 0.5, 0.6, 0.5});
+  EXPECT_NEAR(StableFractionStandardError(r, core::StabilityCriterion::kPerMode), std::sqrt(0.02 / 12.0), 1e-15);
+  EXPECT_TRUE(std::isnan(StableFractionStandardError(PlantsWithFractions({0.5}), core::StabilityCriterion::kMeanSquare)));
+}
+
+// Agreement = the published rounding plus 3 standard errors of the difference of
+// the two samples: SE = sqrt(Var (1/4 + 1/1000)).
+TEST(CompareFraction, RoundingPlusThreeStandardErrorsOfTheDifference) {
+  const RobustnessResult r = PlantsWithFractions({0.4, 0.5, 0.6, 0.5});
+  const double se = std::sqrt(0.02 / 3.0 * (0.25 + 0.001));
+  const PublishedNumber near{0.5 + 3.0 * se, 0.00005};
+  const FractionComparison c = CompareFraction(r, core::StabilityCriterion::kPerMode, near, 1000);
+  EXPECT_NEAR(c.standard_error, se, 1e-15);
+  EXPECT_NEAR(c.difference, -3.0 * se, 1e-15);
+  EXPECT_TRUE(c.agrees);
+  EXPECT_FALSE(CompareFraction(r, core::StabilityCriterion::kPerMode, {0.5 + 3.0 * se + 0.0002, 0.00005}, 1000).agrees);
+  // Every plant stable everywhere: no sampling spread, only the rounding of "100 %" (1.00).
+  const RobustnessResult all = PlantsWithFractions({1.0, 1.0, 1.0, 1.0});
+  EXPECT_TRUE(CompareFraction(all, core::StabilityCriterion::kMeanSquare, {1.0, 0.005}, 1000).agrees);
+  EXPECT_THROW((void)CompareFraction(r, core::StabilityCriterion::kPerMode, near, 0), std::invalid_argument);
 }
 
 // Today's RR gains make the interaction run blow up; LQR's do not.

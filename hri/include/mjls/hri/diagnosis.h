@@ -3,7 +3,8 @@
 // Diagnoses of a scenario's designs and studies: the findings a reproduction
 // report explains (RR-DMJLS without integral action, gains that fail on the
 // nominal plant, mean-square radii at the structural z = 1 mode, a diverged
-// interaction run, a stable fraction that agrees with the published one,
+// interaction run, a stable fraction that agrees with the published one within
+// rounding and sampling error,
 // where on the K_v × B_v grid the loop is unstable).
 // Numbers and verdicts only, with their thresholds as documented options; the
 // wording is the command line's.
@@ -14,6 +15,7 @@
 #include "mjls/core/stability.h"
 #include "mjls/hri/design.h"
 #include "mjls/hri/interaction.h"
+#include "mjls/hri/published.h"
 #include "mjls/hri/robustness.h"
 #include "mjls/hri/scenario.h"
 
@@ -29,9 +31,10 @@ struct DiagnosisOptions {
   /// A mean-square radius in [1 − tolerance, 1 + marginal_band] is marginal: the
   /// structural z = 1 mode (DESIGN.md), which the strict "< 1 − tol" verdict calls unstable. ≥ 0.
   double marginal_band = 1e-6;
-  /// A stable fraction agrees with the published one when |ours − published| ≤
-  /// fraction_agreement (default 0.005: half a percentage point). ≥ 0.
-  double fraction_agreement = 0.005;
+  /// A stable fraction agrees with a published one when the difference is within
+  /// the published rounding plus sampling_sigmas standard errors of the
+  /// difference of the two samples (CompareFraction). ≥ 0.
+  double sampling_sigmas = 3.0;
 
   /// False (with the field named in *why, if given) unless every threshold is finite and in range.
   bool IsValid(std::string* why) const;
@@ -91,8 +94,29 @@ struct DesignDiagnosis {
 /// Section 6: "instability occurs for big values of B_v"). grid_B entries.
 [[nodiscard]] std::vector<double> PerModeStableFractionByB_v(const RobustnessResult& result);
 
-/// |ours − published| ≤ options.fraction_agreement, for stable fractions in [0, 1].
-[[nodiscard]] bool FractionAgrees(double ours, double published, const DiagnosisOptions& options = {});
+/// The sampling standard error of a study's stable fraction under `criterion`:
+/// the plants are independent draws, the grid points of one plant are not, so
+/// SE = sqrt(Var(f_p) / plants), f_p = the plant's stable fraction over the grid
+/// (RobustnessResult::plant_*; sample variance). NaN with fewer than 2 plants.
+[[nodiscard]] double StableFractionStandardError(const RobustnessResult& result, core::StabilityCriterion criterion);
+
+/// A study's stable fraction against a published one.
+struct FractionComparison {
+  double ours = 0.0;
+  double difference = 0.0;  ///< ours − published
+  /// Of the difference: sqrt(Var(f_p) · (1/plants + 1/published_plants)), both
+  /// samples drawn from the same distribution if they agree (Var(f_p) is ours).
+  double standard_error = 0.0;
+  /// |difference| ≤ published half unit + sampling_sigmas · standard_error.
+  bool agrees = false;
+};
+
+/// Compares result's fraction under `criterion` with `published`, itself the
+/// fraction of a sample of `published_plants` (≥ 1) plants. Throws
+/// std::invalid_argument for invalid options or published_plants < 1.
+[[nodiscard]] FractionComparison CompareFraction(const RobustnessResult& result, core::StabilityCriterion criterion,
+                                                 const PublishedNumber& published, int published_plants,
+                                                 const DiagnosisOptions& options = {});
 
 /// Whether an interaction run blew up, and when.
 struct InteractionDiagnosis {

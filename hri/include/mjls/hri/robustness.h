@@ -98,6 +98,12 @@ struct RobustnessResult {
   /// Per test (if keep_radii): max_i r_σ(A_i) and r_σ(𝒯).
   std::vector<double> per_mode_radius;
   std::vector<double> mss_radius;
+  /// Per plant: the fraction of its grid points stable under each criterion
+  /// (f_p; the study fraction is their mean). Plants are independent draws and
+  /// the grid points of one plant are not: the sampling error of a study
+  /// fraction is that of the mean of f_p (hri::StableFractionStandardError).
+  std::vector<double> plant_per_mode_stable_fraction;
+  std::vector<double> plant_mss_stable_fraction;
   /// The perturbed humans, plants × modes (plant-major).
   std::vector<HumanParameters> humans;
   double tolerance = core::kStabilityTolerance;

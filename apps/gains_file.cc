@@ -1,0 +1,80 @@
+#include "gains_file.h"
+
+#include "cli_support.h"
+#include "mjls/hri/published.h"
+#include "paper_results_file.h"
+
+namespace mjls::apps {
+namespace {
+
+std::string Size(Eigen::Index rows, Eigen::Index cols) { return std::to_string(rows) + "x" + std::to_string(cols); }
+
+// The per-mode gain nodes of a file: "gains" (ours, and `analyze --json`), or
+// "modes[i].K" (`design --json`).
+std::vector<Eigen::MatrixXd> ReadGainNodes(const YAML::Node& root) {
+  if (!root.IsMap()) throw BadInput("file: expected a mapping with gains: [[K1, K2, K3, K_int], ...]");
+  std::vector<Eigen::MatrixXd> K;
+  if (const YAML::Node gains = root["gains"]) {
+    if (!gains.IsSequence() || gains.size() == 0)
+      throw BadInput("gains: expected a list with one gain per mode, [[K1, K2, K3, K_int], ...]");
+    for (std::size_t i = 0; i < gains.size(); ++i) K.push_back(ReadMatrix(gains[i], "gains[" + std::to_string(i) + "]"));
+    return K;
+  }
+  const YAML::Node modes = root["modes"];
+  if (!modes) throw BadInput("gains: missing required key (expected gains: [[K1, K2, K3, K_int], ...] or the JSON of mjls design)");
+  if (!modes.IsSequence() || modes.size() == 0) throw BadInput("modes: expected a list of modes with K");
+  for (std::size_t i = 0; i < modes.size(); ++i) {
+    const std::string where = "modes[" + std::to_string(i) + "]";
+    K.push_back(ReadMatrix(Require(modes[i], where, "K"), where + ".K"));
+  }
+  return K;
+}
+
+void CheckSizes(const std::vector<Eigen::MatrixXd>& K, const std::string& field, int modes, int inputs, int states) {
+  if (static_cast<int>(K.size()) != modes)
+    throw BadInput(field + ": expected " + std::to_string(modes) + " gains (one per mode of the scenario), got " +
+                   std::to_string(K.size()));
+  for (std::size_t i = 0; i < K.size(); ++i) {
+    const std::string where = field + "[" + std::to_string(i) + "]" + (field == "modes" ? ".K" : "");
+    if (K[i].rows() != inputs || K[i].cols() != states)
+      throw BadInput(where + ": expected " + Size(inputs, states) + " (the scenario's inputs x states, [K1, K2, K3, "
+                     "K_int]), got " + Size(K[i].rows(), K[i].cols()));
+    if (!K[i].allFinite()) throw BadInput(where + ": expected finite numbers");
+  }
+}
+
+}  // namespace
+
+std::vector<Eigen::MatrixXd> PublishedGains(core::DesignMethod table) {
+  const hri::PublishedResults& paper = PaperResults();
+  return hri::PublishedResults::Values(table == core::DesignMethod::kLqr ? paper.lqr_gains : paper.rr_gains);
+}
+
+std::vector<Eigen::MatrixXd> LoadGains(const std::string& source, int modes, int inputs, int states) {
+  if (source == "paper-lqr" || source == "paper-rr") {
+    const std::vector<Eigen::MatrixXd> K =
+        PublishedGains(source == "paper-lqr" ? core::DesignMethod::kLqr : core::DesignMethod::kRobust);
+    try {
+      CheckSizes(K, "gains", modes, inputs, states);
+    } catch (const std::invalid_argument& e) {
+      throw BadInput("--gains " + source + ": the published table does not fit the scenario: " + e.what());
+    }
+    return K;
+  }
+  const YAML::Node root = LoadYamlFile(source);
+  try {
+    const std::vector<Eigen::MatrixXd> K = ReadGainNodes(root);
+    CheckSizes(K, root["gains"] ? "gains" : "modes", modes, inputs, states);
+    return K;
+  } catch (const std::invalid_argument& e) {
+    throw BadInput(source + ": " + e.what());
+  }
+}
+
+std::string DescribeGains(const std::string& source) {
+  if (source == "paper-lqr") return "Table 3 (paper-lqr)";
+  if (source == "paper-rr") return "Table 5 (paper-rr)";
+  return source;
+}
+
+}  // namespace mjls::apps
