@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs, on Debian 12, every package mjls needs to build, test and plot.
 # A no-op (no apt-get call) when all of them are already installed.
-# --peers: also the optional packages of benchmarks/peers (NumPy, Octave; CI does not need them).
+# --peers: also Octave, the optional second peer of benchmarks/peers (CI does not need it).
+# NumPy and PyYAML are always installed: the test published_gains_numpy_peer runs the NumPy peer.
 set -euo pipefail
 
 packages=(
@@ -11,8 +12,9 @@ packages=(
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   gnuplot-nox
   openmpi-bin libopenmpi-dev
+  python3-numpy python3-yaml
 )
-peer_packages=(python3-numpy python3-yaml octave)
+peer_packages=(octave)
 
 case "${1:-}" in
   "") ;;

@@ -20,3 +20,13 @@ if(MJLS_MPI_ENABLED AND MPIEXEC_EXECUTABLE)
                    ${CMAKE_CURRENT_BINARY_DIR}/mpi_bit_identity)
   set_tests_properties(mpi_bit_identity PROPERTIES LABELS mpi TIMEOUT 300)
 endif()
+
+# The published gains (Tables 3 and 5) on the default robot: mjls against the
+# independent NumPy study (benchmarks/peers), stable fractions within ±0.03.
+# Debian's python3 with NumPy and PyYAML (scripts/setup.sh installs them).
+set(MJLS_PEER_PYTHON /usr/bin/python3 CACHE FILEPATH "Python 3 with NumPy and PyYAML for the peer tests")
+add_test(NAME published_gains_numpy_peer
+         COMMAND ${MJLS_PEER_PYTHON} ${PROJECT_SOURCE_DIR}/benchmarks/peers/check_published_gains.py
+                 --mjls $<TARGET_FILE:mjls> --scenario ${PROJECT_SOURCE_DIR}/scenarios/srpar_paper.yaml
+                 --plants 400 --tolerance 0.03 --out ${CMAKE_CURRENT_BINARY_DIR}/published_gains_peer)
+set_tests_properties(published_gains_numpy_peer PROPERTIES TIMEOUT 300)

@@ -14,6 +14,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "mjls/hri/diagnosis.h"
+#include "gains_file.h"
 #include "paper_results_file.h"
 #include "report.h"
 #include "scenario_file.h"
@@ -260,7 +261,7 @@ TEST(ReproduceCommand, SmallScenarioEndToEnd) {
     for (const auto& b : t["bandwidth"]) EXPECT_GT(b["ratio"].get<double>(), 0.75);
   }
   const std::string report = Read(out + "/report.md");
-  EXPECT_NE(report.find("## 7. Tuned designs"), std::string::npos);
+  EXPECT_NE(report.find("## 8. Tuned designs"), std::string::npos);
   for (const char* s : {"49.16", "239.8", "80.98", "49.47", "2.97", "Table 3", "Table 5", "mean-square"})
     EXPECT_NE(report.find(s), std::string::npos) << s;
   // The effective scenario reproduces the run: same gains from it.
@@ -274,6 +275,167 @@ TEST(ReproduceCommand, SmallScenarioEndToEnd) {
       ASSERT_GT(png.size(), 8u) << f;
       EXPECT_EQ(png.substr(1, 3), "PNG") << f;
     }
+  }
+}
+
+// Two runs (1 and 2 threads) give the same report.md and results.json byte for
+// byte: run times and threads are only in timing.json (and on stderr). Run on
+// the small scenario with a 2 s interaction test, long enough for today's RR
+// run to diverge, so that every section, the scoreboard and the warnings are
+// exercised.
+TEST(ReproduceCommand, TwoRunsGiveByteIdenticalReportAndResults) {
+  const std::string dir = TempDir("twice");
+  YAML::Node small = Small();
+  small["simulation"]["duration"] = 2.0;
+  const std::string path = Write(dir, "small.yaml", small);
+  std::string report[2], results[2];
+  for (int k = 0; k < 2; ++k) {
+    const std::string out = dir + "/out" + std::to_string(k);
+    const test::CommandResult r = test::RunMjls("reproduce --quiet --no-figures --threads " + std::to_string(k + 1) +
+                                                " --scenario '" + path + "' --out '" + out + "'");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    report[k] = Read(out + "/report.md");
+    results[k] = Read(out + "/results.json");
+    const nlohmann::json timing = nlohmann::json::parse(Read(out + "/timing.json"));
+    EXPECT_GT(timing["seconds"].get<double>(), 0.0);
+    EXPECT_EQ(timing["threads"].get<int>(), k + 1);
+  }
+  ASSERT_FALSE(report[0].empty());
+  EXPECT_TRUE(report[0] == report[1]) << "report.md differs between two runs";
+  EXPECT_TRUE(results[0] == results[1]) << "results.json differs between two runs";
+  const nlohmann::json j = nlohmann::json::parse(results[0]);
+  EXPECT_FALSE(j.contains("seconds"));
+  EXPECT_FALSE(j.contains("threads"));
+
+  // The scoreboard opens the report: one row per published number (16 gains,
+  // 4 fractions, K_r, B_r) and the four fractions with the published gains.
+  const std::string& md = report[0];
+  ASSERT_NE(md.find("## Scoreboard"), std::string::npos);
+  EXPECT_LT(md.find("## Scoreboard"), md.find("## 1. Inputs"));
+  ASSERT_EQ(j["scoreboard"].size(), 26u);
+  for (const auto& row : j["scoreboard"]) {
+    const std::string verdict = row["verdict"];
+    EXPECT_TRUE(verdict == "reproduced" || verdict == "differs" || verdict == "not reproducible from the text")
+        << verdict;
+    EXPECT_NE(md.find("| " + row["number"].get<std::string>() + " | "), std::string::npos) << row.dump();
+    if (verdict == "not reproducible from the text")
+      EXPECT_EQ(row["detail"].get<std::string>().rfind("needs Table I", 0), 0u) << row.dump();
+  }
+  EXPECT_EQ(md.find("Largest relative difference"), std::string::npos);
+  // Table 3 printed with its digits, and the gains within rounding say so (no relative difference).
+  EXPECT_NE(md.find("| LQR K2, mode 1 | Table 3 | -5.60 |"), std::string::npos);
+
+  // A diverged run says when, in the report and results.json; not "nan".
+  const nlohmann::json& interaction = j["interaction"];
+  ASSERT_TRUE(interaction.contains("diverged_at"));
+  ASSERT_FALSE(interaction["diverged_at"].is_null()) << "the small scenario's RR run no longer diverges";
+  const double t = interaction["diverged_at"].get<double>();
+  EXPECT_GT(t, 0.0);
+  EXPECT_LT(t, 2.0);
+  EXPECT_TRUE(interaction["K_r"].is_null());
+  EXPECT_NE(md.find("diverged at t = " + Format(t, 3) + " s"), std::string::npos);
+  EXPECT_TRUE(interaction["lqr"]["force"]["diverged_at"].is_null());
+  const std::string scoreboard = md.substr(0, md.find("## 1. Inputs"));
+  EXPECT_EQ(scoreboard.find("nan"), std::string::npos) << scoreboard;
+
+  // Our RR design fails on its own nominal plant: flagged in the report and results.json.
+  const hri::Scenario sc = LoadScenario(path);
+  const hri::ScenarioDesign design = hri::DesignControllers(sc);
+  const hri::DesignDiagnosis d = hri::DiagnoseDesign(design, hri::AnalyzeNominal(sc, design), sc.robustness.tolerance);
+  ASSERT_TRUE(d.rr_unstable_on_nominal);
+  EXPECT_NE(scoreboard.find("RR-DMJLS (our design) does not stabilize its own nominal plant"), std::string::npos);
+  bool flagged = false;
+  for (const auto& w : j["warnings"]) flagged |= w.get<std::string>().find("does not stabilize") != std::string::npos;
+  EXPECT_TRUE(flagged);
+
+  // The published gains: both tables, both cases, both criteria, equal to
+  // `analyze --gains` on the same scenario (the same plants and grid).
+  ASSERT_NE(md.find("## 4. The published gains on our robot"), std::string::npos);
+  for (const char* table : {"lqr", "rr"}) {
+    for (const char* c : {"minimal", "variable"}) {
+      const std::string json = dir + "/" + table + "_" + c + ".json";
+      const test::CommandResult a = test::RunMjls("analyze --fractions-only --scenario '" + path + "' --gains paper-" +
+                                                  table + " --case " + c + " --json '" + json + "'");
+      ASSERT_EQ(a.exit_code, 0) << a.output;
+      const nlohmann::json study = nlohmann::json::parse(Read(json))["study"];
+      const nlohmann::json& ours = j["published_gains"][table];
+      EXPECT_EQ(ours[c].get<double>(), study["per_mode_stable_fraction"].get<double>()) << table << " " << c;
+      EXPECT_EQ(ours[std::string("mss_") + c].get<double>(), study["mss_stable_fraction"].get<double>())
+          << table << " " << c;
+    }
+  }
+}
+
+// `analyze --gains`: the published tables by name, a gains file and the JSON
+// of `mjls design` as is; the same gains give the same study.
+TEST(AnalyzeCommand, GainsFromTablesAndFiles) {
+  const std::string dir = TempDir("gains");
+  const std::string base = "analyze --fractions-only --plants 5 --grid 3,3 --gains ";
+  ASSERT_EQ(test::RunMjls(base + "paper-lqr --json '" + dir + "/table.json'").exit_code, 0);
+  const nlohmann::json table = nlohmann::json::parse(Read(dir + "/table.json"));
+  EXPECT_EQ(table["controller"], "given");
+  EXPECT_EQ(table["gains_source"], "paper-lqr");
+  const std::vector<Eigen::MatrixXd> K = PublishedGains(core::DesignMethod::kLqr);
+  ASSERT_EQ(table["gains"].size(), K.size());
+  for (std::size_t i = 0; i < K.size(); ++i)
+    for (int c = 0; c < 4; ++c) EXPECT_EQ(table["gains"][i][c].get<double>(), K[i](0, c));
+  // The same gains as a YAML file, as the JSON of `design` (modes[].K), and the
+  // analyze output itself (it has "gains").
+  std::ofstream(dir + "/g.yaml") << "gains:\n  - [-0.07, -5.60, -0.33, 239.8]\n  - [-0.04, -2.78, 0.18, 147.0]\n";
+  std::ofstream(dir + "/design.json")
+      << R"({"method": "lqr", "converged": true, "modes": [{"K": [[-0.07, -5.60, -0.33, 239.8]], "P": [[1]]},)"
+      << R"( {"K": [[-0.04, -2.78, 0.18, 147.0]], "P": [[1]]}], "mu": null})";
+  for (const std::string file : {dir + "/g.yaml", dir + "/design.json", dir + "/table.json"}) {
+    ASSERT_EQ(test::RunMjls(base + "'" + file + "' --json '" + dir + "/f.json'").exit_code, 0) << file;
+    const nlohmann::json f = nlohmann::json::parse(Read(dir + "/f.json"));
+    EXPECT_EQ(f["gains"], table["gains"]) << file;
+    EXPECT_EQ(f["study"], table["study"]) << file;
+  }
+  // Table 5 is another controller.
+  ASSERT_EQ(test::RunMjls(base + "paper-rr --json '" + dir + "/rr.json'").exit_code, 0);
+  EXPECT_NE(nlohmann::json::parse(Read(dir + "/rr.json"))["gains"], table["gains"]);
+}
+
+// Bad gains: exit 2, one line naming the field, nothing written.
+TEST(AnalyzeCommand, BadGainsExitTwoNamingTheFieldAndWriteNothing) {
+  const std::string dir = TempDir("bad_gains");
+  const std::string three_state = dir + "/three.json";
+  ASSERT_EQ(test::RunMjls("design '" + std::string(MJLS_SOURCE_DIR) + "/examples/two_mode_rr.yaml' --method rr --json '" +
+                          three_state + "'")
+                .exit_code,
+            0);
+  struct Case {
+    std::string name, text, expected;
+  };
+  const std::vector<Case> cases = {
+      {"no gains", "gain: [[1, 2, 3, 4], [1, 2, 3, 4]]\n", "gains: missing required key"},
+      {"one mode", "gains: [[1, 2, 3, 4]]\n", "gains: expected 2 gains"},
+      {"short row", "gains: [[1, 2, 3, 4], [1, 2, 3]]\n", "gains[1]: expected 1x4"},
+      {"not a number", "gains: [[1, 2, x, 4], [1, 2, 3, 4]]\n", "gains[0][2]: expected a number"},
+      {"not a list", "gains: 3\n", "gains: expected a list"},
+      {"mode without K", "modes: [{K: [[1, 2, 3, 4]]}, {P: [[1]]}]\n", "modes[1].K: missing required key"},
+  };
+  for (const Case& c : cases) {
+    const std::string file = dir + "/bad.yaml";
+    std::ofstream(file) << c.text;
+    const std::string json = dir + "/out.json";
+    const test::CommandResult r = test::RunMjls("analyze --plants 2 --grid 2,2 --gains '" + file + "' --json '" + json + "'");
+    EXPECT_EQ(r.exit_code, 2) << c.name << ": " << r.output;
+    EXPECT_NE(r.output.find(c.expected), std::string::npos) << c.name << ": " << r.output;
+    EXPECT_NE(r.output.find(file), std::string::npos) << c.name << ": " << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << c.name << ": " << r.output;
+    EXPECT_FALSE(Exists(json)) << c.name;
+  }
+  // The design JSON of a 3-state problem: the size check names the field.
+  const test::CommandResult r = test::RunMjls("analyze --plants 2 --grid 2,2 --gains '" + three_state + "' --json '" +
+                                              dir + "/out.json'");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("modes[0].K: expected 1x4"), std::string::npos) << r.output;
+  EXPECT_FALSE(Exists(dir + "/out.json"));
+  for (const std::string args : {"--gains '" + dir + "/missing.yaml'", std::string("--gains paper-lqr --controller rr")}) {
+    const test::CommandResult m = test::RunMjls("analyze --plants 2 --grid 2,2 " + args + " --json '" + dir + "/out.json'");
+    EXPECT_EQ(m.exit_code, 2) << args << ": " << m.output;
+    EXPECT_FALSE(Exists(dir + "/out.json")) << args;
   }
 }
 

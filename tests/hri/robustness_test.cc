@@ -163,7 +163,10 @@ TEST(RobustnessStudy, FractionsMatchDirectLoop) {
   const std::vector<double> Bv = Linspace(options.B_v_min, options.B_v_max, options.grid_B);
   int stable_pm = 0, stable_ms = 0, tests = 0;
   double worst_pm = 0.0;
+  ASSERT_EQ(result.plant_per_mode_stable_fraction.size(), static_cast<std::size_t>(options.plants));
+  ASSERT_EQ(result.plant_mss_stable_fraction.size(), static_cast<std::size_t>(options.plants));
   for (int p = 0; p < options.plants; ++p) {
+    const int plant_pm = stable_pm, plant_ms = stable_ms;  // counts before this plant
     const auto humans = PerturbedPlant(problem.nominal, options.relative_std, options.seed, p);
     for (int iK = 0; iK < options.grid_K; ++iK) {
       for (int iB = 0; iB < options.grid_B; ++iB) {
@@ -187,6 +190,9 @@ TEST(RobustnessStudy, FractionsMatchDirectLoop) {
         ++tests;
       }
     }
+    // Plant p's own fractions over its 12 grid points.
+    EXPECT_DOUBLE_EQ(result.plant_per_mode_stable_fraction[p], (stable_pm - plant_pm) / 12.0) << "plant " << p;
+    EXPECT_DOUBLE_EQ(result.plant_mss_stable_fraction[p], (stable_ms - plant_ms) / 12.0) << "plant " << p;
   }
   ASSERT_EQ(result.tests, tests);
   EXPECT_DOUBLE_EQ(result.per_mode_stable_fraction, static_cast<double>(stable_pm) / tests);
@@ -219,6 +225,8 @@ TEST(RobustnessStudy, VerdictPathEqualsRadiiPath) {
     EXPECT_EQ(verdicts.mss_stable_fraction, radii.mss_stable_fraction);
     EXPECT_EQ(verdicts.per_mode_only, radii.per_mode_only);
     EXPECT_EQ(verdicts.mss_only, radii.mss_only);
+    EXPECT_EQ(verdicts.plant_per_mode_stable_fraction, radii.plant_per_mode_stable_fraction);
+    EXPECT_EQ(verdicts.plant_mss_stable_fraction, radii.plant_mss_stable_fraction);
     for (std::size_t g = 0; g < radii.grid.size(); ++g) {
       EXPECT_EQ(verdicts.grid[g].per_mode_stable_fraction, radii.grid[g].per_mode_stable_fraction) << g;
       EXPECT_EQ(verdicts.grid[g].mss_stable_fraction, radii.grid[g].mss_stable_fraction) << g;
@@ -265,6 +273,8 @@ void ExpectSameStudy(const RobustnessResult& a, const RobustnessResult& b, const
   EXPECT_EQ(a.tests, b.tests);
   EXPECT_TRUE(SameBits(a.per_mode_radius, b.per_mode_radius));
   EXPECT_TRUE(SameBits(a.mss_radius, b.mss_radius));
+  EXPECT_TRUE(SameBits(a.plant_per_mode_stable_fraction, b.plant_per_mode_stable_fraction));
+  EXPECT_TRUE(SameBits(a.plant_mss_stable_fraction, b.plant_mss_stable_fraction));
   EXPECT_TRUE(SameBits(a.per_mode_stable_fraction, b.per_mode_stable_fraction));
   EXPECT_TRUE(SameBits(a.mss_stable_fraction, b.mss_stable_fraction));
   EXPECT_TRUE(SameBits(a.worst_per_mode_radius, b.worst_per_mode_radius));
