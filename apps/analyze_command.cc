@@ -134,7 +134,9 @@ void RunAnalyze(const AnalyzeArgs& args) {
 void RegisterAnalyzeCommand(CLI::App& app) {
   auto args = std::make_shared<AnalyzeArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "analyze", "Robustness study (paper Section 6): perturbed plants x K_v x B_v grid, both stability criteria");
+      "analyze",
+      "Robustness study (paper Section 6) of the scenario's design or of given gains (--gains): perturbed plants x "
+      "K_v x B_v grid, both stability criteria");
   cmd->add_option("--scenario", args->scenario, "Scenario file (default: embedded scenarios/srpar_paper.yaml)");
   CLI::Option* controller =
       cmd->add_option("--controller", args->controller, "lqr or rr: the design to study")->capture_default_str();

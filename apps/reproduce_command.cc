@@ -422,7 +422,9 @@ void RunReproduce(const ReproduceArgs& args) {
 void RegisterReproduceCommand(CLI::App& app) {
   auto args = std::make_shared<ReproduceArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "reproduce", "Reproduce the paper end to end: gains, robustness studies, interaction test, report and figures");
+      "reproduce",
+      "Reproduce the paper end to end: a scoreboard of every published number, gains, robustness studies, the "
+      "published gains on our robot, interaction test, report and figures");
   cmd->add_option("--scenario", args->scenario, "Scenario file (default: embedded scenarios/srpar_paper.yaml)");
   cmd->add_option("--out", args->out, "Output directory")->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "No progress, summary or warnings on stderr (errors only)");
