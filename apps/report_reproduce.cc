@@ -314,9 +314,10 @@ void InteractionSection(Markdown& md, const ReproduceData& d, const hri::Publish
   const auto& so = sc.simulation.options;
   const std::string primary = ToString(sc.impedance.reference);
   const std::string other = ToString(OtherReference(sc.impedance.reference));
+  auto name = [](core::DesignMethod m) { return m == core::DesignMethod::kRobust ? "RR-DMJLS" : "LQR-DMJLS"; };
   md << "## 5. Interaction test (Section 6.1, Fig. 5)\n\n"
-     << ToString(sc.simulation.controller) << "-DMJLS with K_v = " << Format(so.impedance.K_v)
-     << ", B_v = " << Format(so.impedance.B_v) << " (paper: " << ToString(paper.interaction_controller)
+     << name(sc.simulation.controller) << " with K_v = " << Format(so.impedance.K_v)
+     << ", B_v = " << Format(so.impedance.B_v) << " (paper: " << name(paper.interaction_controller)
      << ", K_v = " << Format(paper.interaction_K_v) << ", B_v = " << Format(paper.interaction_B_v)
      << "). Not in the paper, our choices (scenario `simulation:`): duration " << Format(so.duration)
      << " s, φ_d = " << Format(so.reference_amplitude) << " sin(2π·" << Format(so.reference_frequency)
@@ -336,9 +337,11 @@ void InteractionSection(Markdown& md, const ReproduceData& d, const hri::Publish
     md << "\n**The primary interaction run diverged at t = " << Format(run.diverged_after, 3)
        << " s** (the closed loop is unstable with these gains); it has no K_r and B_r (null in results.json, "
           "with `diverged_at`).\n";
-  md << "\nRMS torque tracking error τ_plat − τ_d: " << Format(d.interaction.torque_tracking_rms, 4) << " N·m ("
-     << primary << "), " << Format(d.interaction_other.torque_tracking_rms, 4) << " N·m (" << other << ")"
-     << (run.diverged ? "; the primary run diverged" : "") << ".\n\n";
+  auto rms = [&](const hri::InteractionResult& r) {
+    return r.finite ? Format(r.torque_tracking_rms, 4) + " N·m" : MetricText(0.0, r, sc.sample_time);
+  };
+  md << "\nRMS torque tracking error τ_plat − τ_d: " << rms(d.interaction) << " (" << primary << "), "
+     << rms(d.interaction_other) << " (" << other << ").\n\n";
 }
 
 // Section 5: uncontrollable modes and the nominal closed loops.
