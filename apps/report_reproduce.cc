@@ -24,7 +24,7 @@ void ScoreboardSection(Markdown& md, const ReproduceData& d, const hri::Publishe
      << paper.plants_per_mode
      << " plants per mode), **not reproducible from the text** (it differs and depends on an input the paper does "
         "not give; the missing inputs are named) or **differs**. Fractions are per-mode, as the paper's eq. (19); "
-        "the last four fraction rows test the same claims with the paper's own gains on our robot (section 4).\n\n"
+        "the rows \"… gains on our robot\" test the same claims with the paper's own gains (section 4).\n\n"
      << "| published number | source | paper | ours | verdict | why |\n|---|---|---:|---:|---|---|\n";
   for (const ScoreRow& r : rows)
     md << "| " << r.number << " | " << r.source << " | " << r.paper << " | " << r.ours << " | **" << ToString(r.verdict)
