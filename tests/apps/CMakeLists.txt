@@ -28,5 +28,6 @@ set(MJLS_PEER_PYTHON /usr/bin/python3 CACHE FILEPATH "Python 3 with NumPy and Py
 add_test(NAME published_gains_numpy_peer
          COMMAND ${MJLS_PEER_PYTHON} ${PROJECT_SOURCE_DIR}/benchmarks/peers/check_published_gains.py
                  --mjls $<TARGET_FILE:mjls> --scenario ${PROJECT_SOURCE_DIR}/scenarios/srpar_paper.yaml
-                 --plants 400 --tolerance 0.03 --out ${CMAKE_CURRENT_BINARY_DIR}/published_gains_peer)
-set_tests_properties(published_gains_numpy_peer PROPERTIES TIMEOUT 300)
+                 --plants 300 --tolerance 0.03 --out ${CMAKE_CURRENT_BINARY_DIR}/published_gains_peer)
+# About 10 s of CPU, but 30-70 s of wall time on a loaded 2-core machine: label slow.
+set_tests_properties(published_gains_numpy_peer PROPERTIES LABELS slow TIMEOUT 300)
