@@ -17,11 +17,14 @@ std::vector<Eigen::MatrixXd> ReadGainNodes(const YAML::Node& root) {
   if (const YAML::Node gains = root["gains"]) {
     if (!gains.IsSequence() || gains.size() == 0)
       throw BadInput("gains: expected a list with one gain per mode, [[K1, K2, K3, K_int], ...]");
-    for (std::size_t i = 0; i < gains.size(); ++i) K.push_back(ReadMatrix(gains[i], "gains[" + std::to_string(i) + "]"));
+    for (std::size_t i = 0; i < gains.size(); ++i)
+      K.push_back(ReadMatrix(gains[i], "gains[" + std::to_string(i) + "]"));
     return K;
   }
   const YAML::Node modes = root["modes"];
-  if (!modes) throw BadInput("gains: missing required key (expected gains: [[K1, K2, K3, K_int], ...] or the JSON of mjls design)");
+  if (!modes)
+    throw BadInput("gains: missing required key (expected gains: [[K1, K2, K3, K_int], ...] or the JSON of "
+                   "mjls design)");
   if (!modes.IsSequence() || modes.size() == 0) throw BadInput("modes: expected a list of modes with K");
   for (std::size_t i = 0; i < modes.size(); ++i) {
     const std::string where = "modes[" + std::to_string(i) + "]";
