@@ -8,6 +8,9 @@ find_package(glog REQUIRED CONFIG)
 add_library(mjls_apps STATIC
   cli_support.cc
   problem_file.cc
+  gains_file.cc
+  stability_command.cc
+  export_command.cc
   design_command.cc
   identification_commands.cc
   scenario_file.cc
@@ -17,7 +20,6 @@ add_library(mjls_apps STATIC
   tune_command.cc
   report.cc
   report_reproduce.cc
-  gains_file.cc
   report_scoreboard.cc
   analyze_command.cc
   reproduce_command.cc

@@ -6,12 +6,15 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <system_error>
 #include <utility>
 
 #include <unistd.h>
+
+#include "mjls/core/format.h"
 
 namespace mjls::apps {
 
@@ -225,6 +228,22 @@ void EmitMatrix(YAML::Emitter& out, const Eigen::MatrixXd& M) {
     out << YAML::EndSeq;
   }
   out << YAML::EndSeq;
+}
+
+std::string ShortestDecimals(const std::string& text) {
+  static const std::regex number(R"((^|[\s\[,{:])(-?[0-9]+\.[0-9]+(e[-+]?[0-9]+)?|-?[0-9]+e[-+]?[0-9]+)(?=$|[\s\],}]))");
+  std::string out;
+  auto begin = std::sregex_iterator(text.begin(), text.end(), number);
+  std::size_t last = 0;
+  for (auto it = begin; it != std::sregex_iterator(); ++it) {
+    const std::smatch& m = *it;
+    const std::size_t start = static_cast<std::size_t>(m.position(2));
+    out += text.substr(last, start - last);
+    out += core::FormatNumber(std::strtod(m.str(2).c_str(), nullptr));
+    last = start + m.length(2);
+  }
+  out += text.substr(last);
+  return out;
 }
 
 nlohmann::json ToJson(const Eigen::MatrixXd& M) {

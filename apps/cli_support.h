@@ -67,6 +67,10 @@ void RejectUnknownKeys(const YAML::Node& node, const std::string& where,
 /// Writes a matrix to YAML flow style (list of rows) with full precision.
 void EmitMatrix(YAML::Emitter& out, const Eigen::MatrixXd& M);
 
+/// Emitted YAML with every floating-point literal rewritten in its shortest
+/// exact form (core::FormatNumber): 0.1, not 0.10000000000000001 (the same double).
+std::string ShortestDecimals(const std::string& yaml);
+
 /// JSON conversions (matrices as lists of rows).
 nlohmann::json ToJson(const Eigen::MatrixXd& M);
 nlohmann::json ToJson(const Eigen::VectorXd& v);

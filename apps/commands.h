@@ -15,5 +15,7 @@ void RegisterAnalyzeCommand(CLI::App& app);
 void RegisterReproduceCommand(CLI::App& app);
 void RegisterCalibrateCommand(CLI::App& app);
 void RegisterTuneCommand(CLI::App& app);
+void RegisterStabilityCommand(CLI::App& app);
+void RegisterExportCommand(CLI::App& app);
 
 }  // namespace mjls::apps

@@ -1,7 +1,6 @@
 // `mjls design PROBLEM.yaml --method lqr|rr [--json OUT.json] [--steady-state]`
 
 #include <cmath>
-#include <complex>
 #include <iostream>
 #include <limits>
 
@@ -61,12 +60,6 @@ std::string FormatRow(const Eigen::MatrixXd& M, Eigen::Index r) {
   return row + "]";
 }
 
-std::string Describe(std::complex<double> z) {
-  std::string text = Format(z.real(), 12);
-  if (z.imag() != 0.0) text += (z.imag() > 0 ? "+" : "-") + Format(std::abs(z.imag()), 12) + "i";
-  return text;
-}
-
 core::DesignMethod CheckArgs(const DesignArgs& args) {
   core::DesignMethod method;
   if (!FromString(args.method, &method))
@@ -120,16 +113,17 @@ DesignOutcome SolveRobust(const DesignProblem& problem, const std::string& path)
 // warnings; a finished design that does not stabilize becomes kNotStabilizing.
 ClosedLoopCheck CheckClosedLoop(const core::JumpLinearSystem& system, double tolerance, DesignOutcome* outcome) {
   ClosedLoopCheck check;
+  std::vector<core::UncontrollableMode> uncontrollable;
   if (!outcome->K.empty()) {
-    const auto A = core::ClosedLoop(system, outcome->K);
-    check.radii = core::ModeSpectralRadii(A);
-    check.mss_radius = core::MeanSquareRadius(system.chain(), A);
+    const core::ClosedLoopStability loop = core::AssessClosedLoop(system, outcome->K, tolerance);
+    check.radii = loop.mode_radius;
+    check.mss_radius = loop.mean_square.radius;
+    check.mss_stable = loop.mean_square.stable;
+    uncontrollable = loop.uncontrollable;
+  } else {
+    uncontrollable = core::FindUncontrollableModes(system);
   }
-  check.mss_stable = core::Assess(check.mss_radius, core::StabilityCriterion::kMeanSquare, tolerance).stable;
-  for (const auto& u : core::FindUncontrollableModes(system))
-    outcome->warnings.push_back("mode " + std::to_string(u.mode + 1) + ": eigenvalue " + Describe(u.eigenvalue) +
-                                " (|z| = " + Format(std::abs(u.eigenvalue)) +
-                                ") is uncontrollable (PBH); no gain can move it");
+  for (const auto& u : uncontrollable) outcome->warnings.push_back(DescribeUncontrollable(u));
   if (Finished(*outcome) && !check.mss_stable) {
     outcome->termination = core::Termination::kNotStabilizing;
     outcome->message = "the gains do not stabilize the closed loop in the mean square sense (r_sigma(T) = " +

@@ -43,6 +43,8 @@ int RunCommandLine(int argc, char** argv) {
   mjls::apps::RegisterReproduceCommand(app);
   mjls::apps::RegisterCalibrateCommand(app);
   mjls::apps::RegisterTuneCommand(app);
+  mjls::apps::RegisterStabilityCommand(app);
+  mjls::apps::RegisterExportCommand(app);
   RefuseUndistributedCommands(app);
 
   try {

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "cli_support.h"
+#include "mjls/core/discretization.h"
 
 namespace mjls::apps {
 namespace {
@@ -19,34 +20,106 @@ auto WithContext(const std::string& where, Fn&& fn) -> decltype(fn()) {
   }
 }
 
-// The per-mode matrices of `modes:` (uncertainty for every mode or none).
-struct ModeMatrices {
-  std::vector<Eigen::MatrixXd> F, B, Q, R;
-  std::vector<core::ModeUncertainty> uncertainty;
-};
+const std::vector<std::string> kTopKeys = {"transition", "modes", "Q",         "R",      "sample_time", "terminal",
+                                           "horizon",    "tolerance", "robust", "name",   "description"};
+const std::vector<std::string> kModeKeys = {"F", "A", "B", "Q", "R", "H", "E_F", "E_B"};
 
-ModeMatrices ReadModes(const YAML::Node& root, int s) {
+// The mapping, its known keys, and not a scenario file.
+void CheckKeys(const YAML::Node& root) {
+  if (!root.IsMap()) throw BadInput("problem file: expected a mapping with transition and modes");
+  RefuseScenarioFile(root);
+  RejectUnknownKeys(root, "", kTopKeys);
+}
+
+core::MarkovChain ReadChain(const YAML::Node& root) {
+  const Eigen::MatrixXd transition = ReadMatrix(Require(root, "", "transition"), "transition");
+  return WithContext("transition", [&] { return core::MarkovChain(transition); });
+}
+
+// `sample_time:` present: every mode is continuous-time (A, B), discretized by ZOH.
+std::optional<double> ReadSampleTime(const YAML::Node& root) {
+  if (!root["sample_time"]) return std::nullopt;
+  const double T = ReadDouble(root["sample_time"], "sample_time");
+  if (!(T > 0.0) || !std::isfinite(T))
+    throw BadInput("sample_time: expected a finite number > 0 (seconds; the modes' A, B are discretized by ZOH)");
+  return T;
+}
+
+// The entries of `modes:`, one per row of the transition matrix.
+std::vector<YAML::Node> ModeNodes(const YAML::Node& root, int s) {
   const YAML::Node modes = Require(root, "", "modes");
   if (!modes.IsSequence() || static_cast<int>(modes.size()) != s)
     throw BadInput("modes: expected a list of " + std::to_string(s) + " entries (one per row of transition)");
-  ModeMatrices m;
+  std::vector<YAML::Node> nodes;
   for (int i = 0; i < s; ++i) {
-    const std::string where = "modes[" + std::to_string(i) + "]";
-    const YAML::Node mode = modes[i];
-    RejectUnknownKeys(mode, where, {"F", "B", "Q", "R", "H", "E_F", "E_B"});
-    m.F.push_back(ReadMatrix(Require(mode, where, "F"), where + ".F"));
-    m.B.push_back(ReadMatrix(Require(mode, where, "B"), where + ".B"));
-    m.Q.push_back(ReadMatrix(Require(mode, where, "Q"), where + ".Q"));
-    m.R.push_back(ReadMatrix(Require(mode, where, "R"), where + ".R"));
+    RejectUnknownKeys(modes[i], "modes[" + std::to_string(i) + "]", kModeKeys);
+    nodes.push_back(modes[i]);
+  }
+  return nodes;
+}
+
+std::string ModeKey(int i) { return "modes[" + std::to_string(i) + "]"; }
+
+// F_i, B_i of mode i: given (discrete time), or A_i, B_i discretized with sample time T.
+core::DiscretePair ReadPlant(const YAML::Node& mode, int i, const std::optional<double>& T) {
+  const std::string where = ModeKey(i);
+  if (T && mode["F"])
+    throw BadInput(where + ".F: with sample_time the modes are continuous-time: give A and B (dx/dt = A x + B u), "
+                           "not F");
+  if (!T && mode["A"])
+    throw BadInput(where + ".A: a continuous-time mode needs sample_time: (the ZOH sample time [s]) at the top "
+                           "level; or give the discrete-time F");
+  const Eigen::MatrixXd B = ReadMatrix(Require(mode, where, "B"), where + ".B");
+  if (!T) return {ReadMatrix(Require(mode, where, "F"), where + ".F"), B};
+  const Eigen::MatrixXd A = ReadMatrix(Require(mode, where, "A"), where + ".A");
+  return WithContext(where, [&] { return core::ZeroOrderHold(A, B, *T); });
+}
+
+core::JumpLinearSystem ReadSystem(const YAML::Node& root) {
+  core::MarkovChain chain = ReadChain(root);
+  const std::optional<double> T = ReadSampleTime(root);
+  const std::vector<YAML::Node> modes = ModeNodes(root, chain.num_modes());
+  std::vector<Eigen::MatrixXd> F, B;
+  std::vector<core::ModeUncertainty> uncertainty;
+  for (int i = 0; i < chain.num_modes(); ++i) {
+    const core::DiscretePair plant = ReadPlant(modes[i], i, T);
+    F.push_back(plant.F);
+    B.push_back(plant.G);
+    const std::string where = ModeKey(i);
+    const YAML::Node& mode = modes[i];
     const int present = (mode["H"] ? 1 : 0) + (mode["E_F"] ? 1 : 0) + (mode["E_B"] ? 1 : 0);
     if (present != 0 && present != 3) throw BadInput(where + ": expected all of H, E_F, E_B or none of them");
     if (present == 3)
-      m.uncertainty.push_back({ReadMatrix(mode["H"], where + ".H"), ReadMatrix(mode["E_F"], where + ".E_F"),
-                               ReadMatrix(mode["E_B"], where + ".E_B")});
+      uncertainty.push_back({ReadMatrix(mode["H"], where + ".H"), ReadMatrix(mode["E_F"], where + ".E_F"),
+                             ReadMatrix(mode["E_B"], where + ".E_B")});
   }
-  if (!m.uncertainty.empty() && static_cast<int>(m.uncertainty.size()) != s)
+  if (!uncertainty.empty() && static_cast<int>(uncertainty.size()) != chain.num_modes())
     throw BadInput("modes: H, E_F, E_B must be given for every mode or for none");
-  return m;
+  return WithContext("modes", [&] { return core::JumpLinearSystem(chain, F, B, uncertainty); });
+}
+
+// A weight: a number w is w·I (size×size), otherwise a matrix (list of rows).
+Eigen::MatrixXd ReadWeight(const YAML::Node& node, const std::string& where, int size) {
+  if (node.IsScalar()) return ReadDouble(node, where) * Eigen::MatrixXd::Identity(size, size);
+  return ReadMatrix(node, where);
+}
+
+// Q (or R) of every mode: one shared at the top level, or one per mode; never both.
+std::vector<Eigen::MatrixXd> ReadWeights(const YAML::Node& root, const std::string& key, int size) {
+  const YAML::Node modes = root["modes"];
+  std::vector<Eigen::MatrixXd> W;
+  for (std::size_t i = 0; i < modes.size(); ++i) {
+    const std::string where = ModeKey(static_cast<int>(i));
+    const YAML::Node own = modes[i][key];
+    if (root[key] && own)
+      throw BadInput(where + "." + key + ": given both here and at the top level (" + key +
+                     ": shared by all modes); keep one");
+    if (!root[key] && !own)
+      throw BadInput(where + "." + key + ": missing required key (or give one " + key +
+                     ": for all modes at the top level)");
+    W.push_back(own ? ReadWeight(own, where + "." + key, size) : ReadWeight(root[key], key, size));
+  }
+  return W;
 }
 
 // `terminal:` a scale of the identity (default 1) or one matrix per mode.
@@ -98,18 +171,119 @@ std::optional<core::RobustOptions> ReadRobust(const YAML::Node& root, const core
   return options;
 }
 
+// Prefixes errors with the file name.
+template <typename Fn>
+auto WithFile(const std::string& path, Fn&& fn) -> decltype(fn()) {
+  try {
+    return fn();
+  } catch (const std::invalid_argument& e) {
+    throw BadInput(path + ": " + e.what());
+  }
+}
+
+// Emitters: the decoders above read backwards.
+
+// The common value of every mode's Q (or R), if they are all equal.
+std::optional<Eigen::MatrixXd> Shared(const std::vector<Eigen::MatrixXd>& W) {
+  for (const auto& Wi : W)
+    if (Wi.rows() != W[0].rows() || Wi.cols() != W[0].cols() || Wi != W[0]) return std::nullopt;
+  return W[0];
+}
+
+// c when every P_i(N) = c·I.
+std::optional<double> IdentityScale(const std::vector<Eigen::MatrixXd>& terminal) {
+  const double c = terminal[0](0, 0);
+  for (const auto& P : terminal)
+    if (P != c * Eigen::MatrixXd::Identity(P.rows(), P.cols())) return std::nullopt;
+  return c;
+}
+
+void EmitNumber(YAML::Emitter& out, double value) {
+  if (std::isinf(value)) out << (value > 0 ? ".inf" : "-.inf");
+  else out << value;
+}
+
+void EmitKeyMatrix(YAML::Emitter& out, const std::string& key, const Eigen::MatrixXd& M) {
+  out << YAML::Key << key << YAML::Value;
+  EmitMatrix(out, M);
+}
+
+void EmitModes(const DesignProblem& p, const std::optional<Eigen::MatrixXd>& Q,
+               const std::optional<Eigen::MatrixXd>& R, YAML::Emitter& out) {
+  const core::JumpLinearSystem& sys = p.system;
+  out << YAML::Key << "modes" << YAML::Value << YAML::BeginSeq;
+  for (int i = 0; i < sys.num_modes(); ++i) {
+    out << YAML::BeginMap;
+    EmitKeyMatrix(out, "F", sys.F(i));
+    EmitKeyMatrix(out, "B", sys.B(i));
+    if (!Q) EmitKeyMatrix(out, "Q", p.weights.Q(i));
+    if (!R) EmitKeyMatrix(out, "R", p.weights.R(i));
+    if (sys.has_uncertainty()) {
+      EmitKeyMatrix(out, "H", sys.uncertainty(i).H);
+      EmitKeyMatrix(out, "E_F", sys.uncertainty(i).E_F);
+      EmitKeyMatrix(out, "E_B", sys.uncertainty(i).E_B);
+    }
+    out << YAML::EndMap;
+  }
+  out << YAML::EndSeq;
+}
+
+void EmitSettings(const DesignProblem& p, YAML::Emitter& out) {
+  out << YAML::Key << "terminal" << YAML::Value;
+  if (const std::optional<double> c = IdentityScale(p.terminal)) {
+    out << *c;
+  } else {
+    out << YAML::BeginSeq;
+    for (const auto& P : p.terminal) EmitMatrix(out, P);
+    out << YAML::EndSeq;
+  }
+  out << YAML::Key << "horizon" << YAML::Value << p.recursion.max_iterations;
+  out << YAML::Key << "tolerance" << YAML::Value << p.recursion.tolerance;
+  if (!p.robust) return;
+  out << YAML::Key << "robust" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "mu" << YAML::Value;
+  EmitNumber(out, p.robust->mu);
+  out << YAML::Key << "alpha" << YAML::Value << p.robust->alpha;
+  if (p.robust->rcond_warning != core::RobustOptions{}.rcond_warning)
+    out << YAML::Key << "rcond_warning" << YAML::Value << p.robust->rcond_warning;
+  out << YAML::EndMap;
+}
+
 }  // namespace
 
+std::string EmitDesignProblem(const DesignProblem& p, const std::vector<std::string>& comment) {
+  std::vector<Eigen::MatrixXd> Q, R;
+  for (int i = 0; i < p.weights.num_modes(); ++i) {
+    Q.push_back(p.weights.Q(i));
+    R.push_back(p.weights.R(i));
+  }
+  const std::optional<Eigen::MatrixXd> shared_Q = Shared(Q), shared_R = Shared(R);
+  YAML::Emitter out;
+  out << YAML::DoublePrecision(17) << YAML::BeginMap;
+  EmitKeyMatrix(out, "transition", p.system.chain().transition());
+  if (shared_Q) EmitKeyMatrix(out, "Q", *shared_Q);
+  if (shared_R) EmitKeyMatrix(out, "R", *shared_R);
+  EmitModes(p, shared_Q, shared_R, out);
+  EmitSettings(p, out);
+  out << YAML::EndMap;
+  std::string header;
+  for (const auto& line : comment) header += (line.empty() ? "#" : "# " + line) + "\n";
+  return header + ShortestDecimals(std::string(out.c_str())) + "\n";
+}
+
+void RefuseScenarioFile(const YAML::Node& root) {
+  if (!root.IsMap() || root["modes"] || !(root["robot"] || root["human_modes"])) return;
+  throw BadInput(
+      "this is a scenario file (robot:, human_modes:, lqr:, ...), which mjls analyze, reproduce, tune and calibrate "
+      "read with --scenario; mjls design and mjls stability read a problem file (transition:, modes:), and "
+      "`mjls export --scenario FILE --problem OUT.yaml` writes the scenario's one");
+}
+
 DesignProblem ParseDesignProblem(const YAML::Node& root) {
-  if (!root.IsMap()) throw BadInput("problem file: expected a mapping with transition and modes");
-  RejectUnknownKeys(root, "",
-                    {"transition", "modes", "terminal", "horizon", "tolerance", "robust", "name", "description"});
-  const Eigen::MatrixXd transition = ReadMatrix(Require(root, "", "transition"), "transition");
-  core::MarkovChain chain = WithContext("transition", [&] { return core::MarkovChain(transition); });
-  const ModeMatrices m = ReadModes(root, chain.num_modes());
-  core::JumpLinearSystem system =
-      WithContext("modes", [&] { return core::JumpLinearSystem(chain, m.F, m.B, m.uncertainty); });
-  core::QuadraticWeights weights = WithContext("modes", [&] { return core::QuadraticWeights(m.Q, m.R); });
+  CheckKeys(root);
+  core::JumpLinearSystem system = ReadSystem(root);
+  const int n = system.num_states(), m = system.num_inputs();
+  const std::vector<Eigen::MatrixXd> Q = ReadWeights(root, "Q", n), R = ReadWeights(root, "R", m);
+  core::QuadraticWeights weights = WithContext("modes", [&] { return core::QuadraticWeights(Q, R); });
   WithContext("modes", [&] { weights.CheckCompatible(system); });
   std::vector<Eigen::MatrixXd> terminal = ReadTerminal(root, system);
   const core::RecursionOptions recursion = ReadRecursion(root);
@@ -119,11 +293,17 @@ DesignProblem ParseDesignProblem(const YAML::Node& root) {
 
 DesignProblem LoadDesignProblem(const std::string& path) {
   const YAML::Node root = LoadYamlFile(path);
-  try {
-    return ParseDesignProblem(root);
-  } catch (const std::invalid_argument& e) {
-    throw BadInput(path + ": " + e.what());
-  }
+  return WithFile(path, [&] { return ParseDesignProblem(root); });
+}
+
+core::JumpLinearSystem ParseProblemSystem(const YAML::Node& root) {
+  CheckKeys(root);
+  return ReadSystem(root);
+}
+
+core::JumpLinearSystem LoadProblemSystem(const std::string& path) {
+  const YAML::Node root = LoadYamlFile(path);
+  return WithFile(path, [&] { return ParseProblemSystem(root); });
 }
 
 }  // namespace mjls::apps

@@ -27,8 +27,25 @@ struct DesignProblem {
 };
 
 /// Parses and validates a problem; throws std::invalid_argument naming the key
-/// (e.g. "modes[1].B: expected 3x1, got 2x1").
+/// (e.g. "modes[1].B: expected 3x1, got 2x1"). A scenario file is refused as
+/// such (RefuseScenarioFile).
 DesignProblem ParseDesignProblem(const YAML::Node& root);
 DesignProblem LoadDesignProblem(const std::string& path);
+
+/// The system alone (transition; each mode's F and B, or A and B with
+/// sample_time; H, E_F, E_B if given): what `mjls stability` reads. The design
+/// keys (Q, R, terminal, horizon, tolerance, robust) may be absent and are not read.
+core::JumpLinearSystem ParseProblemSystem(const YAML::Node& root);
+core::JumpLinearSystem LoadProblemSystem(const std::string& path);
+
+/// The problem as a problem file that ParseDesignProblem reads back to the same
+/// doubles (shortest exact decimals): Q and R written once at the top level
+/// when every mode has the same, terminal as a number when every P_i(N) is the
+/// same multiple of I. `comment` (lines without "# ") heads the file.
+std::string EmitDesignProblem(const DesignProblem& problem, const std::vector<std::string>& comment);
+
+/// Throws BadInput saying which commands read it if `root` is a scenario file
+/// (robot: or human_modes:, no modes:).
+void RefuseScenarioFile(const YAML::Node& root);
 
 }  // namespace mjls::apps

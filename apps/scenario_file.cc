@@ -1,11 +1,9 @@
 #include "scenario_file.h"
 
 #include <cmath>
-#include <regex>
 #include <stdexcept>
 
 #include "cli_support.h"
-#include "mjls/core/format.h"
 
 namespace mjls::apps {
 namespace {
@@ -237,12 +235,23 @@ auto WithFile(const std::string& path, F f) -> decltype(f()) {
 
 }  // namespace
 
+void RefuseProblemFile(const YAML::Node& root) {
+  if (!root.IsMap() || !root["modes"] || root["robot"] || root["human_modes"]) return;
+  throw BadInput(
+      "this is a design problem file (transition:, modes:), which mjls design and mjls stability read; "
+      "--scenario expects a scenario file (robot:, human_modes:, lqr:, rr:, ...; e.g. scenarios/srpar_paper.yaml)");
+}
+
 hri::RobotParameters LoadScenarioRobot(const std::string& path) {
   const YAML::Node root = LoadRoot(path);
-  return WithFile(path, [&] { return ParseRobot(Require(root, "", "robot")); });
+  return WithFile(path, [&] {
+    RefuseProblemFile(root);
+    return ParseRobot(Require(root, "", "robot"));
+  });
 }
 
 hri::Scenario ParseScenario(const YAML::Node& root) {
+  RefuseProblemFile(root);
   RejectUnknownKeys(root, "", {"sample_time", "robot", "human_modes", "transition", "lqr", "rr",
                                "impedance", "robustness", "simulation"});
   hri::Scenario sc;
@@ -263,27 +272,6 @@ hri::Scenario LoadScenario(const std::string& path) {
   const YAML::Node root = LoadRoot(path);
   return WithFile(path, [&] { return ParseScenario(root); });
 }
-
-namespace {
-
-// Rewrites every floating-point literal of emitted YAML in its shortest exact form.
-std::string ShortenNumbers(const std::string& text) {
-  static const std::regex number(R"((^|[\s\[,{:])(-?[0-9]+\.[0-9]+(e[-+]?[0-9]+)?|-?[0-9]+e[-+]?[0-9]+)(?=$|[\s\],}]))");
-  std::string out;
-  auto begin = std::sregex_iterator(text.begin(), text.end(), number);
-  std::size_t last = 0;
-  for (auto it = begin; it != std::sregex_iterator(); ++it) {
-    const std::smatch& m = *it;
-    const std::size_t start = static_cast<std::size_t>(m.position(2));
-    out += text.substr(last, start - last);
-    out += core::FormatNumber(std::strtod(m.str(2).c_str(), nullptr));
-    last = start + m.length(2);
-  }
-  out += text.substr(last);
-  return out;
-}
-
-}  // namespace
 
 namespace {
 
@@ -399,7 +387,7 @@ std::string EmitScenario(const hri::Scenario& sc, const std::string& comment) {
   out << YAML::Key << "sample_time" << YAML::Value << sc.sample_time;
   for (auto emit : {EmitPlant, EmitLqr, EmitRr, EmitImpedanceAndStudy, EmitSimulation}) emit(sc, out);
   out << YAML::EndMap;
-  return ShortenNumbers(std::string(out.c_str())) + "\n";
+  return ShortestDecimals(std::string(out.c_str())) + "\n";
 }
 
 hri::ScenarioDesign DesignOrFail(const hri::Scenario& scenario, bool with_rr) {

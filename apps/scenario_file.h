@@ -21,6 +21,11 @@ const std::string& PaperResultsText();
 /// The embedded tuned designs (scenarios/srpar_tuned_rr.yaml or _lqr.yaml).
 const std::string& TunedScenarioText(bool robust);
 
+/// Throws BadInput saying which commands read it if `root` is a design problem
+/// file (modes:, no robot: or human_modes:), so that a file given to the wrong
+/// command is named as such rather than refused key by key.
+void RefuseProblemFile(const YAML::Node& root);
+
 /// Decodes and validates (hri::Scenario::Validate); throws std::invalid_argument
 /// naming the key, e.g. "robustness.grid: expected two integers >= 1".
 hri::Scenario ParseScenario(const YAML::Node& root);

@@ -1,6 +1,8 @@
 #include "mjls/core/stability.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include <Eigen/Eigenvalues>
@@ -140,6 +142,21 @@ std::vector<UncontrollableMode> FindUncontrollableModes(const JumpLinearSystem& 
     }
   }
   return found;
+}
+
+ClosedLoopStability AssessClosedLoop(const JumpLinearSystem& system, const std::vector<Eigen::MatrixXd>& K,
+                                     double tolerance) {
+  const std::vector<Eigen::MatrixXd> A = ClosedLoop(system, K);
+  ClosedLoopStability result;
+  result.mode_radius = ModeSpectralRadii(A);
+  double worst = 0.0;
+  // A NaN radius (a failed eigensolver) must not pass as stable; std::max(x, NaN)
+  // would drop it, std::max(NaN, x) keeps it.
+  for (double r : result.mode_radius) worst = std::isnan(r) ? r : std::max(worst, r);
+  result.per_mode = Assess(worst, StabilityCriterion::kPerMode, tolerance);
+  result.mean_square = Assess(MeanSquareRadius(system.chain(), A), StabilityCriterion::kMeanSquare, tolerance);
+  result.uncontrollable = FindUncontrollableModes(system);
+  return result;
 }
 
 }  // namespace mjls::core

@@ -27,23 +27,25 @@ core::QuadraticWeights Weights(const Scenario& sc) {
   return core::QuadraticWeights(std::vector<Eigen::MatrixXd>(s, Q), std::vector<Eigen::MatrixXd>(s, R));
 }
 
+DesignInputs ScenarioDesignInputs(const Scenario& sc, bool with_uncertainty) {
+  core::JumpLinearSystem system = NominalSystem(sc, with_uncertainty);
+  core::RobustOptions robust;
+  robust.mu = sc.rr.mu;
+  robust.alpha = sc.rr.alpha;
+  robust.recursion.max_iterations = sc.lqr.horizon;
+  robust.recursion.tolerance = 0.0;  // exactly N steps: a finite-horizon design, as the paper's P_i(N)
+  std::vector<Eigen::MatrixXd> terminal = core::ScaledIdentityTerminal(system, sc.lqr.terminal);
+  return DesignInputs{std::move(system), Weights(sc), std::move(terminal), robust};
+}
+
 ScenarioDesign DesignControllers(const Scenario& sc, bool with_rr) {
   ScenarioDesign d;
-  const core::QuadraticWeights w = Weights(sc);
-  core::RecursionOptions rec;
-  rec.max_iterations = sc.lqr.horizon;
-  rec.tolerance = 0.0;  // exactly N steps: a finite-horizon design, as the paper's P_i(N)
-  const core::JumpLinearSystem nominal = NominalSystem(sc, false);
-  d.lqr = core::SolveLqrRecursion(nominal, w, core::ScaledIdentityTerminal(nominal, sc.lqr.terminal), rec);
+  const DesignInputs nominal = ScenarioDesignInputs(sc, false);
+  d.lqr = core::SolveLqrRecursion(nominal.system, nominal.weights, nominal.terminal, nominal.robust.recursion);
   if (!with_rr || d.lqr.termination == core::Termination::kDiverged) return d;
-  d.uncertainty = ResolveUncertainty(sc);
-  const core::JumpLinearSystem sys = BuildSrparJumpSystem(
-      sc.robot, sc.human_modes, core::MarkovChain(sc.transition), sc.sample_time, d.uncertainty);
-  core::RobustOptions ro;
-  ro.mu = sc.rr.mu;
-  ro.alpha = sc.rr.alpha;
-  ro.recursion = rec;
-  d.rr = core::SolveRobustRecursion(sys, w, core::ScaledIdentityTerminal(sys, sc.lqr.terminal), ro);
+  const DesignInputs uncertain = ScenarioDesignInputs(sc, true);
+  for (int i = 0; i < uncertain.system.num_modes(); ++i) d.uncertainty.push_back(uncertain.system.uncertainty(i));
+  d.rr = core::SolveRobustRecursion(uncertain.system, uncertain.weights, uncertain.terminal, uncertain.robust);
   return d;
 }
 

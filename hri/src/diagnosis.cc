@@ -18,12 +18,9 @@ constexpr int kStates = 4;
 bool InRange(double value, double lo, double hi) { return std::isfinite(value) && value >= lo && value <= hi; }
 
 NominalClosedLoop ClosedLoopOf(const core::JumpLinearSystem& nominal, const std::vector<Eigen::MatrixXd>& K) {
-  NominalClosedLoop loop;
-  if (K.empty()) return loop;
-  const std::vector<Eigen::MatrixXd> A = core::ClosedLoop(nominal, K);
-  loop.mode_radius = core::ModeSpectralRadii(A);
-  loop.mss_radius = core::MeanSquareRadius(nominal.chain(), A);
-  return loop;
+  if (K.empty()) return {};
+  const core::ClosedLoopStability loop = core::AssessClosedLoop(nominal, K);
+  return NominalClosedLoop{loop.mode_radius, loop.mean_square.radius};
 }
 
 void CheckGains(const std::vector<Eigen::MatrixXd>& lqr, const std::vector<Eigen::MatrixXd>& rr) {

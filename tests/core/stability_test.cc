@@ -136,5 +136,40 @@ TEST(StabilityTest, DetectsRepeatedMarginalEigenvalueWithOneInput) {
   EXPECT_TRUE(FindUncontrollableModes(JumpLinearSystem(one, {F}, {B2})).empty());
 }
 
+// Scalar modes, u = k_i x: A_i = f_i + b_i k_i = 1.5 and 0.1 (the closed loop
+// of UnstableModeButMeanSquareStable), so r = 1.5 and r_σ(𝒯) = 0.2·2.25 + 0.8·0.01
+// exactly; a 2-state mode adds a decoupled z = 1 that no gain moves.
+TEST(StabilityTest, AssessClosedLoopGivesBothCriteriaAndTheFixedModes) {
+  Eigen::MatrixXd P(2, 2);
+  P << 0.2, 0.8, 0.2, 0.8;
+  const auto scalar = [](double v) { return Eigen::MatrixXd::Constant(1, 1, v); };
+  const JumpLinearSystem system(MarkovChain(P), {scalar(2.0), scalar(0.5)}, {scalar(1.0), scalar(2.0)});
+  const ClosedLoopStability s = AssessClosedLoop(system, {scalar(-0.5), scalar(-0.2)});
+  ASSERT_EQ(s.mode_radius.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.mode_radius[0], 1.5);
+  EXPECT_NEAR(s.mode_radius[1], 0.1, 1e-15);
+  EXPECT_EQ(s.per_mode.criterion, StabilityCriterion::kPerMode);
+  EXPECT_DOUBLE_EQ(s.per_mode.radius, 1.5);
+  EXPECT_FALSE(s.per_mode.stable);
+  EXPECT_NEAR(s.mean_square.radius, 0.2 * 2.25 + 0.8 * 0.01, 1e-14);
+  EXPECT_TRUE(s.mean_square.stable);
+  EXPECT_TRUE(s.uncontrollable.empty());
+
+  const MarkovChain one(Eigen::MatrixXd::Ones(1, 1));
+  const JumpLinearSystem marginal(one, {M2(0.5, 0.0, 0.0, 1.0)}, {Eigen::MatrixXd(Eigen::Vector2d(1.0, 0.0))});
+  Eigen::MatrixXd K(1, 2);
+  K << -0.5, 7.0;  // any gain: the z = 1 of x₂ stays
+  const ClosedLoopStability m = AssessClosedLoop(marginal, {K}, 1e-9);
+  ASSERT_EQ(m.uncontrollable.size(), 1u);
+  EXPECT_NEAR(m.mode_radius[0], 1.0, 1e-12);
+  EXPECT_TRUE(m.per_mode.stable);       // ≤ 1 + tol: the paper's test passes
+  EXPECT_FALSE(m.mean_square.stable);   // < 1 − tol: not mean-square stable
+  EXPECT_NEAR(m.mean_square.radius, 1.0, 1e-12);
+
+  EXPECT_THROW(static_cast<void>(AssessClosedLoop(marginal, {K, K})), std::invalid_argument);
+  EXPECT_THROW(static_cast<void>(AssessClosedLoop(marginal, {K.transpose()})), std::invalid_argument);
+  EXPECT_THROW(static_cast<void>(AssessClosedLoop(marginal, {K}, -1.0)), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace mjls::core

@@ -67,4 +67,21 @@ std::vector<UncontrollableMode> FindUncontrollableModes(const JumpLinearSystem& 
                                                         double min_magnitude = 1.0 - 1e-9,
                                                         double rank_tolerance = 1e-9);
 
+/// The closed loop x_{k+1} = (F_i + B_i K_i) x_k of given gains under both
+/// criteria, with the eigenvalues of (F_i, B_i) that no gain can move.
+struct ClosedLoopStability {
+  std::vector<double> mode_radius;  ///< r_σ(F_i + B_i K_i), one per mode
+  StabilityVerdict per_mode;        ///< max_i mode_radius[i] ≤ 1 + tolerance (the paper's eq. 19)
+  StabilityVerdict mean_square;     ///< r_σ(𝒯) < 1 − tolerance
+  /// FindUncontrollableModes(system) with its defaults (|λ| ≥ 1 − 1e-9): each
+  /// stays an eigenvalue of F_i + B_i K_i for every K, so mode_radius[i] ≥ |λ|.
+  std::vector<UncontrollableMode> uncontrollable;
+};
+
+/// K: one m×n gain per mode (u = K_i x). Throws std::invalid_argument for gains
+/// of the wrong count or size (naming the mode) or a negative tolerance.
+[[nodiscard]] ClosedLoopStability AssessClosedLoop(const JumpLinearSystem& system,
+                                                   const std::vector<Eigen::MatrixXd>& K,
+                                                   double tolerance = kStabilityTolerance);
+
 }  // namespace mjls::core

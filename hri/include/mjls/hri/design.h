@@ -26,6 +26,21 @@ core::JumpLinearSystem NominalSystem(const Scenario& scenario, bool with_uncerta
 /// Q = diag(lqr.Q_diag), R = lqr.R in every mode.
 core::QuadraticWeights Weights(const Scenario& scenario);
 
+/// The design problem of a scenario, as DesignControllers solves it (and
+/// `mjls export` writes it): the nominal DMJLS (with the resolved RR
+/// uncertainty if asked), Q = diag(lqr.Q_diag) and R = lqr.R in every mode,
+/// P_i(N) = lqr.terminal · I, exactly lqr.horizon backward steps (recursion
+/// tolerance 0: a finite-horizon design, as the paper's P_i(N)), and rr.mu, rr.alpha.
+struct DesignInputs {
+  core::JumpLinearSystem system;
+  core::QuadraticWeights weights;
+  std::vector<Eigen::MatrixXd> terminal;
+  core::RobustOptions robust;  ///< robust.recursion: the options of both recursions
+};
+
+/// Throws std::invalid_argument for an invalid scenario.
+[[nodiscard]] DesignInputs ScenarioDesignInputs(const Scenario& scenario, bool with_uncertainty);
+
 /// LQR-DMJLS and RR-DMJLS gains designed on the nominal plant, both with
 /// exactly lqr.horizon backward steps from P_i(N) = lqr.terminal · I.
 struct ScenarioDesign {
