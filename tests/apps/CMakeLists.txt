@@ -31,3 +31,7 @@ add_test(NAME published_gains_numpy_peer
                  --plants 300 --tolerance 0.03 --out ${CMAKE_CURRENT_BINARY_DIR}/published_gains_peer)
 # About 10 s of CPU, but 30-70 s of wall time on a loaded 2-core machine: label slow.
 set_tests_properties(published_gains_numpy_peer PROPERTIES LABELS slow TIMEOUT 300)
+
+# Bring your own system: problem-file forms, `mjls stability` and `mjls export`.
+mjls_add_test(NAME problem_file_test SOURCES problem_file_test.cc LIBS mjls_apps)
+mjls_add_test(NAME system_commands_test SOURCES system_commands_test.cc LIBS mjls_apps CLI)

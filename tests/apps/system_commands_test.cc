@@ -1,0 +1,174 @@
+// `mjls stability` and `mjls export` through the binary: verdicts on cases
+// with closed-form radii, the gains of `mjls design` read as is, a scenario's
+// exported problem designed bit for bit like `mjls reproduce`, and refused input.
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "mjls/hri/design.h"
+#include "scenario_file.h"
+#include "test_utils.h"
+
+namespace mjls {
+namespace {
+
+namespace fs = std::filesystem;
+using test::RunMjls;
+
+class SystemCommandsTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("mjls_system_test_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
+  std::string Write(const std::string& name, const std::string& text) {
+    std::ofstream(Path(name)) << text;
+    return Path(name);
+  }
+  nlohmann::json Read(const std::string& name) const {
+    std::ifstream in(Path(name));
+    return nlohmann::json::parse(in);
+  }
+  // Bad input: exit 2, one line on stderr, no output file.
+  void ExpectRefused(const std::string& args, const std::string& text, const std::string& output) {
+    const auto r = RunMjls(args);
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find(text), std::string::npos) << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+    if (!output.empty()) EXPECT_FALSE(fs::exists(output)) << args;
+  }
+
+  fs::path dir_;
+};
+
+// Scalar modes with an i.i.d. chain (p = 0.2, 0.8): A_i = f_i + k_i = 1.5 and 0.1,
+// r_σ(𝒯) = Σ_j p_j A_j² = 0.458: per-mode unstable, mean-square stable.
+const char* kScalar = R"(transition: [[0.2, 0.8], [0.2, 0.8]]
+modes:
+  - {F: [[2.0]], B: [[1.0]]}
+  - {F: [[0.5]], B: [[2.0]]}
+)";
+
+TEST_F(SystemCommandsTest, StabilityGivesBothVerdictsInClosedForm) {
+  const std::string problem = Write("p.yaml", kScalar);
+  const std::string gains = Write("g.yaml", "gains: [[-0.5], [-0.2]]\n");
+  const auto r = RunMjls("stability " + problem + " --gains " + gains + " --json " + Path("out.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("per-mode (paper eq. 19, max_i r_sigma <= 1 + 1e-09): NOT stable"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("mean-square (r_sigma(T) < 1 - 1e-09): stable"), std::string::npos) << r.output;
+  const nlohmann::json j = Read("out.json");
+  EXPECT_DOUBLE_EQ(j["modes"][0]["spectral_radius"].get<double>(), 1.5);
+  EXPECT_EQ(j["modes"][0]["stable"], false);
+  EXPECT_EQ(j["modes"][1]["stable"], true);
+  EXPECT_EQ(j["per_mode"]["stable"], false);
+  EXPECT_NEAR(j["mean_square"]["radius"].get<double>(), 0.2 * 2.25 + 0.8 * 0.01, 1e-14);
+  EXPECT_EQ(j["mean_square"]["stable"], true);
+  EXPECT_TRUE(j["uncontrollable"].empty());
+  EXPECT_EQ(j["stability_tolerance"], 1e-9);
+}
+
+// x₂ at z = 1 is reached by no input: listed, and every gain leaves r = 1.
+TEST_F(SystemCommandsTest, StabilityListsTheModesNoGainMoves) {
+  const std::string problem = Write("p.yaml", "transition: [[1]]\nmodes:\n  - {F: [[0.5, 0], [0, 1]], B: [[1], [0]]}\n");
+  const std::string gains = Write("g.json", R"({"gains": [[-0.5, 3.0]]})");
+  const auto r = RunMjls("stability " + problem + " --gains " + gains + " --json " + Path("out.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("mode 1: eigenvalue 1 (|z| = 1) is uncontrollable (PBH)"), std::string::npos) << r.output;
+  const nlohmann::json j = Read("out.json");
+  ASSERT_EQ(j["uncontrollable"].size(), 1u);
+  EXPECT_EQ(j["uncontrollable"][0]["mode"], 1);
+  EXPECT_NEAR(j["uncontrollable"][0]["eigenvalue"][0].get<double>(), 1.0, 1e-12);
+  EXPECT_EQ(j["per_mode"]["stable"], true);      // ≤ 1 + tol
+  EXPECT_EQ(j["mean_square"]["stable"], false);  // < 1 − tol
+}
+
+// The JSON of `mjls design` is a gains file: stability finds the radii design reported.
+TEST_F(SystemCommandsTest, StabilityReadsTheDesignJsonAsIs) {
+  const std::string example = MJLS_SOURCE_DIR "/examples/two_mode_rr.yaml";
+  ASSERT_EQ(RunMjls("design " + example + " --method rr --json " + Path("design.json")).exit_code, 0);
+  const auto r = RunMjls("stability " + example + " --gains " + Path("design.json") + " --json " + Path("out.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json design = Read("design.json"), j = Read("out.json");
+  for (int i = 0; i < 2; ++i)
+    EXPECT_EQ(j["modes"][i]["spectral_radius"], design["modes"][i]["spectral_radius"]) << "mode " << i + 1;
+  EXPECT_EQ(j["mean_square"]["radius"], design["mss_spectral_radius"]);
+  EXPECT_EQ(j["mean_square"]["stable"], true);
+}
+
+TEST_F(SystemCommandsTest, StabilityRefusesBadInputAndWritesNothing) {
+  const std::string problem = Write("p.yaml", kScalar);
+  const std::string out = Path("out.json");
+  const std::string good = Write("g.yaml", "gains: [[-0.5], [-0.2]]\n");
+  ExpectRefused("stability " + problem + " --gains " + Write("few.yaml", "gains: [[-0.5]]\n") + " --json " + out,
+                "few.yaml: gains: expected 2 entries (one per mode), got 1", out);
+  ExpectRefused("stability " + problem + " --gains " + Write("wide.yaml", "gains: [[1, 2], [3, 4]]\n") + " --json " + out,
+                "wide.yaml: gains[0]: expected 1x1 (inputs x states), got 1x2", out);
+  ExpectRefused("stability " + problem + " --gains " + Path("missing.json") + " --json " + out, "cannot open file",
+                out);
+  ExpectRefused("stability " + problem + " --json " + out, "--gains is required", out);
+  ExpectRefused("stability " + problem + " --gains " + good + " --stability-tolerance -1 --json " + out,
+                "--stability-tolerance: expected a number in [0, 1)", out);
+  ExpectRefused("stability " + Write("bad.yaml", "transition: [[1]]\nmodes:\n  - {F: [[1, 2]], B: [[1]]}\n") +
+                    " --gains " + good + " --json " + out,
+                "bad.yaml: modes", out);
+  ExpectRefused("stability " + problem + " --gains " + good + " --json " + problem + "/out.json", "cannot write",
+                problem + "/out.json");
+}
+
+// The scenario's design path (as `mjls reproduce` runs it) against `mjls design`
+// on the exported file: the same doubles, bit for bit, for both methods.
+TEST_F(SystemCommandsTest, ExportedProblemDesignsTheGainsOfReproduce) {
+  const std::string problem = Path("srpar.yaml");
+  const auto r = RunMjls("export --problem " + problem);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const hri::ScenarioDesign reference = hri::DesignControllers(apps::LoadScenario(""));
+  for (const std::string method : {"lqr", "rr"}) {
+    // The default RR design does not stabilize mode 2 (r ≈ 1.19): design exits 3 and still writes the gains.
+    const auto d = RunMjls("design " + problem + " --method " + method + " --json " + Path(method + ".json"));
+    ASSERT_TRUE(d.exit_code == 0 || d.exit_code == 3) << d.output;
+    const nlohmann::json j = Read(method + ".json");
+    const auto& K = method == "lqr" ? reference.lqr.K : reference.rr.K;
+    ASSERT_EQ(j["iterations"], method == "lqr" ? reference.lqr.iterations : reference.rr.iterations);
+    for (int i = 0; i < 2; ++i)
+      for (int c = 0; c < 4; ++c)
+        EXPECT_EQ(j["modes"][i]["K"][0][c].get<double>(), K[i](0, c)) << method << " mode " << i + 1 << " K" << c + 1;
+  }
+  // The file says where it came from.
+  std::ifstream in(problem);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("State x = [dF_s/dt, F_s, phi_l, x_int]"), std::string::npos) << text;
+}
+
+TEST_F(SystemCommandsTest, ExportRefusesBadInputAndWritesNothing) {
+  const std::string out = Path("out.yaml");
+  ExpectRefused("export --scenario " + Path("missing.yaml") + " --problem " + out, "cannot open file", out);
+  ExpectRefused("export --scenario " + std::string(MJLS_SOURCE_DIR "/examples/two_mode_rr.yaml") + " --problem " + out,
+                "this is a design problem file", out);
+  ExpectRefused("export", "--problem is required", "");
+}
+
+// A file handed to the command that does not read it is named, with the command that does.
+TEST_F(SystemCommandsTest, WrongKindOfFileSaysWhichCommandReadsIt) {
+  const std::string example = MJLS_SOURCE_DIR "/examples/two_mode_rr.yaml";
+  ExpectRefused("analyze --scenario " + example + " --plants 1 --grid 1,1",
+                "two_mode_rr.yaml: this is a design problem file (transition:, modes:), which mjls design and "
+                "mjls stability read",
+                "");
+  const std::string scenario = MJLS_SOURCE_DIR "/scenarios/srpar_paper.yaml";
+  ExpectRefused("design " + scenario, "srpar_paper.yaml: this is a scenario file", "");
+  ExpectRefused("stability " + scenario + " --gains " + Write("g.yaml", "gains: [[1]]\n"),
+                "`mjls export --scenario FILE --problem OUT.yaml`", "");
+}
+
+}  // namespace
+}  // namespace mjls
