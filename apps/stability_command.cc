@@ -73,9 +73,12 @@ nlohmann::json StabilityJson(const StabilityArgs& args, const StabilityCheck& c)
 std::string Verdict(bool stable) { return stable ? "stable" : "NOT stable"; }
 
 void PrintSummary(const StabilityArgs& args, const StabilityCheck& c) {
-  const Eigen::Index n = c.K[0].cols(), m = c.K[0].rows();
-  std::cout << "mjls stability: " << args.problem << " (" << c.K.size() << " modes, " << n << " states, " << m
-            << (m == 1 ? " input" : " inputs") << "), gains from " << args.gains << "\n";
+  const auto count = [](std::size_t k, const std::string& what) {
+    return std::to_string(k) + " " + what + (k == 1 ? "" : "s");
+  };
+  std::cout << "mjls stability: " << args.problem << " (" << count(c.K.size(), "mode") << ", "
+            << count(c.K[0].cols(), "state") << ", " << count(c.K[0].rows(), "input") << "), gains from "
+            << args.gains << "\n";
   for (std::size_t i = 0; i < c.K.size(); ++i)
     std::cout << "  mode " << i + 1 << ": r_sigma(F+BK) = " << Format(c.loop.mode_radius[i], 10) << "  "
               << Verdict(c.mode_stable[i]) << "\n";
