@@ -9,8 +9,8 @@
 namespace mjls::apps {
 namespace {
 
-// Re-throws a core validation error with the file's key path in front, so
-// that "B of mode 2: expected 3x1" reads "modes[1].B: B of mode 2: expected 3x1".
+// Re-throws a validation error with the file's key path (or the file name) in
+// front, so that "B of mode 2: expected 3x1" reads "modes: B of mode 2: expected 3x1".
 template <typename Fn>
 auto WithContext(const std::string& where, Fn&& fn) -> decltype(fn()) {
   try {
@@ -171,16 +171,6 @@ std::optional<core::RobustOptions> ReadRobust(const YAML::Node& root, const core
   return options;
 }
 
-// Prefixes errors with the file name.
-template <typename Fn>
-auto WithFile(const std::string& path, Fn&& fn) -> decltype(fn()) {
-  try {
-    return fn();
-  } catch (const std::invalid_argument& e) {
-    throw BadInput(path + ": " + e.what());
-  }
-}
-
 // Emitters: the decoders above read backwards.
 
 // The common value of every mode's Q (or R), if they are all equal.
@@ -293,7 +283,7 @@ DesignProblem ParseDesignProblem(const YAML::Node& root) {
 
 DesignProblem LoadDesignProblem(const std::string& path) {
   const YAML::Node root = LoadYamlFile(path);
-  return WithFile(path, [&] { return ParseDesignProblem(root); });
+  return WithContext(path, [&] { return ParseDesignProblem(root); });
 }
 
 core::JumpLinearSystem ParseProblemSystem(const YAML::Node& root) {
@@ -303,7 +293,7 @@ core::JumpLinearSystem ParseProblemSystem(const YAML::Node& root) {
 
 core::JumpLinearSystem LoadProblemSystem(const std::string& path) {
   const YAML::Node root = LoadYamlFile(path);
-  return WithFile(path, [&] { return ParseProblemSystem(root); });
+  return WithContext(path, [&] { return ParseProblemSystem(root); });
 }
 
 }  // namespace mjls::apps
