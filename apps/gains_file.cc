@@ -35,13 +35,13 @@ std::vector<Eigen::MatrixXd> ReadGainNodes(const YAML::Node& root) {
 
 void CheckSizes(const std::vector<Eigen::MatrixXd>& K, const std::string& field, int modes, int inputs, int states) {
   if (static_cast<int>(K.size()) != modes)
-    throw BadInput(field + ": expected " + std::to_string(modes) + " gains (one per mode of the scenario), got " +
+    throw BadInput(field + ": expected " + std::to_string(modes) + " gains (one per mode), got " +
                    std::to_string(K.size()));
   for (std::size_t i = 0; i < K.size(); ++i) {
     const std::string where = field + "[" + std::to_string(i) + "]" + (field == "modes" ? ".K" : "");
     if (K[i].rows() != inputs || K[i].cols() != states)
-      throw BadInput(where + ": expected " + Size(inputs, states) + " (the scenario's inputs x states, [K1, K2, K3, "
-                     "K_int]), got " + Size(K[i].rows(), K[i].cols()));
+      throw BadInput(where + ": expected " + Size(inputs, states) + " (inputs x states), got " +
+                     Size(K[i].rows(), K[i].cols()));
     if (!K[i].allFinite()) throw BadInput(where + ": expected finite numbers");
   }
 }

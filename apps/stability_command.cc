@@ -78,7 +78,7 @@ void PrintSummary(const StabilityArgs& args, const StabilityCheck& c) {
   };
   std::cout << "mjls stability: " << args.problem << " (" << count(c.K.size(), "mode") << ", "
             << count(c.K[0].cols(), "state") << ", " << count(c.K[0].rows(), "input") << "), gains from "
-            << args.gains << "\n";
+            << DescribeGains(args.gains) << "\n";
   for (std::size_t i = 0; i < c.K.size(); ++i)
     std::cout << "  mode " << i + 1 << ": r_sigma(F+BK) = " << Format(c.loop.mode_radius[i], 10) << "  "
               << Verdict(c.mode_stable[i]) << "\n";
