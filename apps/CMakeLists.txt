@@ -15,6 +15,7 @@ add_library(mjls_apps STATIC
   tune_history.cc
   tuned_designs.cc
   tune_command.cc
+  figures.cc
   report.cc
   report_reproduce.cc
   gains_file.cc

@@ -8,8 +8,6 @@
 #include <sstream>
 #include <stdexcept>
 
-#include <sys/wait.h>
-
 #include "mjls/core/format.h"
 #include "mjls/hri/srpar.h"
 
@@ -124,23 +122,6 @@ std::string InteractionCsv(const hri::InteractionResult& r) {
        << "," << Full(r.tau_h[k]) << "," << Full(r.phi_l[k]) << "," << Full(r.phi_d[k]) << ","
        << Full(r.omega_l[k]) << "," << Full(r.omega_d[k]) << "," << Full(r.u[k]) << "\n";
   return os.str();
-}
-
-bool GnuplotAvailable() {
-  const int status = std::system("gnuplot --version > /dev/null 2>&1");
-  return status != -1 && WIFEXITED(status) && WEXITSTATUS(status) == 0;
-}
-
-void RunGnuplot(const std::string& dir, const std::string& script) {
-  const std::string command = "cd '" + dir + "' && gnuplot '" + script + "' 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) throw std::runtime_error("could not run gnuplot");
-  std::string output;
-  char buffer[4096];
-  while (fgets(buffer, sizeof buffer, pipe) != nullptr) output += buffer;
-  const int status = pclose(pipe);
-  if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0))
-    throw std::runtime_error("gnuplot failed on " + script + ": " + output);
 }
 
 }  // namespace mjls::apps

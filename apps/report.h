@@ -1,7 +1,7 @@
 #pragma once
 
 // Shared output of `mjls analyze` and `mjls reproduce`: a robustness study as
-// JSON and CSV, gains as JSON, and the gnuplot figures.
+// JSON and CSV, gains as JSON, number formatting (the figures: figures.h).
 
 #include <string>
 #include <vector>
@@ -33,11 +33,5 @@ std::string InteractionCsv(const hri::InteractionResult& result);
 std::string Format(double value, int digits = 6);
 /// A fraction in [0, 1] as a percentage: Format(100 · fraction, digits) + " %".
 std::string Percent(double fraction, int digits = 5);
-
-/// True if `gnuplot` can be run (looked up on PATH).
-bool GnuplotAvailable();
-/// Runs gnuplot on `script` in directory `dir`; throws std::runtime_error with
-/// gnuplot's output on failure.
-void RunGnuplot(const std::string& dir, const std::string& script);
 
 }  // namespace mjls::apps

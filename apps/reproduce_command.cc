@@ -1,10 +1,11 @@
-// `mjls reproduce [--scenario FILE] [--out DIR] [--quiet] [--threads T] [--no-figures]`:
+// `mjls reproduce [--scenario FILE] [--out DIR] [--quiet] [--threads T] [--no-figures] [--format png|svg|pdf]`:
 // the project's main job. Designs LQR-DMJLS and RR-DMJLS on the nominal SRPAR
 // plant, runs the robustness studies of Section 6 (both controllers, minimal
 // and variable impedance, both reference conversions, both stability
 // criteria), the published gains (Tables 3 and 5) on the same robot, the
 // interaction test of Section 6.1, and writes report.md, results.json,
-// timing.json, scenario.yaml, data/*.csv and figures/*.png into DIR. Run times
+// timing.json, scenario.yaml, data/*.csv and figures/*.{png,svg,pdf} with
+// their gnuplot scripts (figures.h) into DIR. Run times
 // go to stderr and timing.json only, so that two runs give the same report.md
 // and results.json byte for byte.
 //
@@ -31,6 +32,7 @@
 
 #include "cli_support.h"
 #include "commands.h"
+#include "figures.h"
 #include "gains_file.h"
 #include "mjls/hri/diagnosis.h"
 #include "paper_results_file.h"
@@ -47,6 +49,7 @@ struct ReproduceArgs {
   bool quiet = false;
   int threads = 0;
   bool no_figures = false;
+  std::string format = "png";
 };
 
 class Progress {
@@ -110,77 +113,6 @@ std::string PlantRadiiCsv(const hri::RobustnessResult& r) {
     os << p + 1 << "," << Format(r.per_mode_radius[p * points], 17) << "," << Format(r.mss_radius[p * points], 17)
        << "\n";
   return os.str();
-}
-
-// Dots mark grid points where every plant is stable, with the study's tolerance.
-std::string HeatmapScript(const std::string& csv, const std::string& png, const std::string& title,
-                          double tolerance) {
-  const std::string tol = Format(tolerance, 17);
-  std::ostringstream g;
-  g << "set terminal pngcairo size 1200,480 font ',10'\n"
-    << "set output '" << png << "'\n"
-    << "set datafile separator ','\n"
-    << "set multiplot layout 1,2 title '" << title << "'\n"
-    << "set xlabel 'K_v [N m/rad]'\nset ylabel 'B_v [N m s/rad]'\n"
-    << "set cblabel 'worst radius over plants'\n"
-    << "set palette defined (0 'dark-green', 0.5 'yellow', 1 'red')\n"
-    << "set key off\nset autoscale fix\n"
-    << "set title 'per-mode max_i r_{/Symbol s}(A_i) (paper eq. 19); dots: stable for every plant'\n"
-    << "plot '" << csv << "' skip 1 using 1:2:3 with image, '' skip 1 using 1:(($3 <= 1 + " << tol << ") ? $2 : 1/0) with points pt 7 ps 0.4 lc 'black'\n"
-    << "set title 'mean-square r_{/Symbol s}(T); dots: stable for every plant'\n"
-    << "plot '" << csv << "' skip 1 using 1:2:4 with image, '' skip 1 using 1:(($4 < 1 - " << tol << ") ? $2 : 1/0) with points pt 7 ps 0.4 lc 'black'\n"
-    << "unset multiplot\n";
-  return g.str();
-}
-
-std::string PlantScatterScript(const std::string& csv, const std::string& png, const std::string& title) {
-  std::ostringstream g;
-  g << "set terminal pngcairo size 900,420 font ',10'\n"
-    << "set output '" << png << "'\n"
-    << "set datafile separator ','\n"
-    << "set title '" << title << "'\n"
-    << "set xlabel 'perturbed plant'\nset ylabel 'spectral radius'\n"
-    << "set key bottom right\n"
-    << "plot '" << csv << "' skip 1 using 1:2 with points pt 7 ps 0.4 title 'per-mode max_i r(A_i)', "
-    << "'' skip 1 using 1:3 with points pt 7 ps 0.4 title 'mean-square r(T)', 1 with lines dt 2 lc 'black' title '1'\n";
-  return g.str();
-}
-
-std::string HistogramScript(const std::vector<std::pair<std::string, std::string>>& panels, const std::string& png) {
-  std::ostringstream g;
-  g << "set terminal pngcairo size 1200,800 font ',10'\n"
-    << "set output '" << png << "'\n"
-    << "set datafile separator ','\n"
-    << "set style fill transparent solid 0.5\n"
-    << "set multiplot layout 2,2 title 'Distribution of spectral radii over all tests (plants x grid points)'\n"
-    << "set xlabel 'spectral radius'\nset ylabel 'tests'\nset logscale y\nset yrange [0.8:*]\n";
-  for (const auto& [csv, title] : panels) {
-    g << "set title '" << title << "'\n"
-      << "set arrow 1 from 1, graph 0 to 1, graph 1 nohead dt 2\n"
-      << "plot '" << csv << "' skip 1 using (($1+$2)/2):($3 > 0 ? $3 : 1/0):($2-$1) with boxes title 'per-mode', "
-      << "'' skip 1 using (($1+$2)/2):($4 > 0 ? $4 : 1/0):($2-$1) with boxes title 'mean-square'\n";
-  }
-  g << "unset multiplot\n";
-  return g.str();
-}
-
-std::string InteractionScript(const std::string& csv, const std::string& png, const std::string& title) {
-  std::ostringstream g;
-  g << "set terminal pngcairo size 1000,900 font ',10'\n"
-    << "set output '" << png << "'\n"
-    << "set datafile separator ','\n"
-    << "set multiplot layout 4,1 title '" << title << "'\n"
-    << "set key top right\nset xlabel ''\n"
-    << "set ylabel 'torque [N m]'\n"
-    << "plot '" << csv << "' skip 1 using 1:4 with lines lc 'red' title 'tau_d (impedance law)', '' skip 1 using 1:3 with lines lc 'blue' title 'tau_{plat}'\n"
-    << "set ylabel 'phi_l [rad]'\n"
-    << "plot '" << csv << "' skip 1 using 1:7 with lines lc 'red' title 'phi_d', '' skip 1 using 1:6 with lines lc 'blue' title 'phi_l'\n"
-    << "set ylabel 'omega_l [rad/s]'\n"
-    << "plot '" << csv << "' skip 1 using 1:9 with lines lc 'red' title 'omega_d', '' skip 1 using 1:8 with lines lc 'blue' title 'omega_l'\n"
-    << "set ylabel 'mode'\nset xlabel 't [s]'\nset yrange [0.5:*]\nset ytics 1\n"
-    << "plot '" << csv << "' skip 1 using 1:2 with steps lc 'blue' title 'theta (1 active, 2 passive)'\n"
-    << "unset multiplot\n";
-  return g.str();
 }
 
 using Files = std::vector<std::pair<std::string, std::string>>;  // relative path, content
@@ -283,59 +215,25 @@ Files DataFiles(const ReproduceData& data) {
   };
 }
 
-struct Plot {
-  std::string png, script;
-};
-
-// The figures: Figs. 3-5 of the paper, the other conversion and the radius histograms.
-std::vector<Plot> Plots(const hri::Scenario& sc) {
-  const std::string ref = ToString(sc.impedance.reference);
-  const std::string other = ToString(OtherReference(sc.impedance.reference));
-  const double tol = sc.robustness.tolerance;
-  const std::string impedance = "K_v = " + Format(sc.simulation.options.impedance.K_v) +
-                                ", B_v = " + Format(sc.simulation.options.impedance.B_v);
-  return {
-      {"fig3a_lqr_minimal.png", PlantScatterScript("lqr_minimal_plants.csv", "fig3a_lqr_minimal.png",
-                                                   "Fig. 3(a): LQR-DMJLS, minimal impedance (K_v = B_v = 0)")},
-      {"fig3b_lqr_variable.png",
-       HeatmapScript("lqr_variable_grid.csv", "fig3b_lqr_variable.png",
-                     "Fig. 3(b): LQR-DMJLS, variable impedance, worst over plants (" + ref + " reference)", tol)},
-      {"fig3b_lqr_variable_" + other + ".png",
-       HeatmapScript("lqr_variable_" + other + "_grid.csv", "fig3b_lqr_variable_" + other + ".png",
-                     "LQR-DMJLS, variable impedance, worst over plants (" + other + " reference)", tol)},
-      {"fig4a_rr_minimal.png", PlantScatterScript("rr_minimal_plants.csv", "fig4a_rr_minimal.png",
-                                                  "Fig. 4(a): RR-DMJLS, minimal impedance (K_v = B_v = 0)")},
-      {"fig4b_rr_variable.png",
-       HeatmapScript("rr_variable_grid.csv", "fig4b_rr_variable.png",
-                     "Fig. 4(b): RR-DMJLS, variable impedance, worst over plants (" + ref + " reference)", tol)},
-      {"radius_histograms.png", HistogramScript({{"lqr_minimal_histogram.csv", "LQR-DMJLS, minimal impedance"},
-                                                 {"lqr_variable_histogram.csv", "LQR-DMJLS, variable impedance"},
-                                                 {"rr_minimal_histogram.csv", "RR-DMJLS, minimal impedance"},
-                                                 {"rr_variable_histogram.csv", "RR-DMJLS, variable impedance"}},
-                                                "radius_histograms.png")},
-      {"fig5_interaction.png",
-       InteractionScript("interaction.csv", "fig5_interaction.png",
-                         "Fig. 5: interaction test, " + std::string(ToString(sc.simulation.controller)) + "-DMJLS, " +
-                             impedance)},
-      {"fig5_interaction_lqr.png", InteractionScript("interaction_lqr.csv", "fig5_interaction_lqr.png",
-                                                     "Interaction test with LQR-DMJLS (for comparison), " + impedance)},
-  };
-}
-
-// Runs gnuplot on the data files in a temporary directory; returns the PNGs
-// and appends the scripts to `files`.
-Files FigureStage(const hri::Scenario& sc, Files* files) {
+// Runs gnuplot on the figure scripts in a temporary copy of the output's
+// layout (data/*.csv, figures/*.gp, run from figures/ as shipped); returns the
+// figures and appends the scripts to `files`.
+Files FigureStage(const ReproduceData& data, FigureFormat format, Files* files) {
   TempDir tmp;
-  for (const auto& [path, content] : *files) WriteLocal(tmp.path() + "/" + path.substr(path.find('/') + 1), content);
-  Files pngs;
-  for (const auto& p : Plots(sc)) {
-    const std::string script = p.png.substr(0, p.png.size() - 4) + ".gp";
-    WriteLocal(tmp.path() + "/" + script, p.script);
-    RunGnuplot(tmp.path(), script);
-    pngs.emplace_back("figures/" + p.png, ReadFile(tmp.path() + "/" + p.png));
-    files->emplace_back("figures/" + script, p.script);
+  std::filesystem::create_directories(tmp.path() + "/data");
+  std::filesystem::create_directories(tmp.path() + "/figures");
+  for (const auto& [path, content] : *files)
+    if (path.rfind("data/", 0) == 0) WriteLocal(tmp.path() + "/" + path, content);
+  const std::string dir = tmp.path() + "/figures";
+  Files figures;
+  for (const Figure& f : ReproduceFigures(data, format)) {
+    const std::string script = f.name + ".gp", output = f.name + "." + ToString(format);
+    WriteLocal(dir + "/" + script, f.script);
+    RunGnuplot(dir, script);
+    figures.emplace_back("figures/" + output, ReadFile(dir + "/" + output));
+    files->emplace_back("figures/" + script, f.script);
   }
-  return pngs;
+  return figures;
 }
 
 // The closing summary and the warnings, on stderr (with the run time: stdout
@@ -347,7 +245,7 @@ void PrintSummary(const ReproduceArgs& args, const ReproduceData& data, double s
   };
   const hri::Scenario& sc = *data.scenario;
   std::cerr << "mjls reproduce: wrote " << args.out << "/report.md, results.json, timing.json, scenario.yaml"
-            << (args.no_figures ? " (figures skipped: --no-figures)" : ", figures/*.png") << " in "
+            << (args.no_figures ? " (figures skipped: --no-figures)" : ", figures/*." + args.format) << " in "
             << Format(seconds, 3) << " s\n";
   std::cerr << "  scoreboard: " << ScoreboardSummary(Scoreboard(data, PaperResults())) << "\n";
   std::cerr << "  LQR-DMJLS stable (per-mode / MSS): " << fractions(data.lqr.minimal, data.lqr.variable) << "\n";
@@ -397,9 +295,11 @@ void RunReproduce(const ReproduceArgs& args) {
 
   Files files = DataFiles(data);
   Files pngs;
+  FigureFormat format = FigureFormat::kPng;
+  FromString(args.format, &format);  // checked by the parser (IsMember)
   if (!args.no_figures) {
     progress("figures (gnuplot)");
-    pngs = FigureStage(sc, &files);
+    pngs = FigureStage(data, format, &files);
   }
   std::vector<std::string> figure_names;
   for (const auto& p : pngs) figure_names.push_back(p.first);
@@ -430,6 +330,11 @@ void RegisterReproduceCommand(CLI::App& app) {
   cmd->add_flag("--quiet", args->quiet, "No progress, summary or warnings on stderr (errors only)");
   cmd->add_option("--threads", args->threads, "Worker threads (default: hardware concurrency)");
   cmd->add_flag("--no-figures", args->no_figures, "Skip the gnuplot figures (data files are still written)");
+  cmd->add_option("--format", args->format,
+                  "Figure file format: png, svg or pdf (vector, for papers); the figures/*.gp scripts regenerate "
+                  "them from their folder (cd OUT/figures && gnuplot NAME.gp)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"png", "svg", "pdf"}));
   cmd->callback([args] { RunReproduce(*args); });
 }
 

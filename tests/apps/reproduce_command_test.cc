@@ -16,6 +16,7 @@
 #include "mjls/hri/diagnosis.h"
 #include "gains_file.h"
 #include "paper_results_file.h"
+#include "figures.h"
 #include "report.h"
 #include "scenario_file.h"
 #include "test_utils.h"
