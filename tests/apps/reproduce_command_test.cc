@@ -438,6 +438,60 @@ TEST(AnalyzeCommand, BadGainsExitTwoNamingTheFieldAndWriteNothing) {
     EXPECT_EQ(m.exit_code, 2) << args << ": " << m.output;
     EXPECT_FALSE(Exists(dir + "/out.json")) << args;
   }
+
+// The figure scripts run as shipped: from OUT/figures, reading ../data, they
+// regenerate each figure (here as SVG, the vector format for papers).
+TEST(ReproduceCommand, SvgFiguresAndTheirScriptsRunFromTheirFolder) {
+  if (!GnuplotAvailable()) GTEST_SKIP() << "gnuplot not on PATH";
+  const std::string dir = TempDir("svg");
+  const std::string path = Write(dir, "small.yaml", Small());
+  const std::string out = dir + "/out";
+  const test::CommandResult r =
+      test::RunMjls("reproduce --quiet --format svg --scenario '" + path + "' --out '" + out + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  int scripts = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(out + "/figures")) {
+    if (entry.path().extension() != ".gp") continue;
+    ++scripts;
+    const std::string figure = entry.path().stem().string() + ".svg";
+    const std::string svg = Read(out + "/figures/" + figure);
+    EXPECT_NE(svg.find("<svg"), std::string::npos) << figure;
+    std::filesystem::remove(out + "/figures/" + figure);
+    const test::CommandResult g =
+        test::RunCommand("cd '" + out + "/figures' && gnuplot '" + entry.path().filename().string() + "'");
+    EXPECT_EQ(g.exit_code, 0) << entry.path() << ": " << g.output;
+    EXPECT_EQ(Read(out + "/figures/" + figure), svg) << figure << " not regenerated as shipped";
+  }
+  EXPECT_EQ(scripts, 8);
+  EXPECT_FALSE(Exists(out + "/figures/fig5_interaction.png"));
+}
+
+// gnuplot runs without a shell: an apostrophe and a command in TMPDIR (where
+// the figures are rendered) neither break the run nor execute; PDF output.
+TEST(ReproduceCommand, ShellTextInTmpdirIsNotExecuted) {
+  if (!GnuplotAvailable()) GTEST_SKIP() << "gnuplot not on PATH";
+  const std::string dir = TempDir("tmpdir_quote");
+  const std::string marker = dir + "/injected";
+  const std::string tmp = dir + "/q'; touch " + marker + "; echo '";
+  std::filesystem::create_directories(tmp);
+  const std::string path = Write(dir, "small.yaml", Small());
+  const std::string out = dir + "/out";
+  // The shell of the test harness gets TMPDIR double-quoted (it has no " or $).
+  const test::CommandResult r = test::RunCommand("TMPDIR=\"" + tmp + "\" '" MJLS_BINARY "' reproduce --quiet --format pdf "
+                                                 "--scenario '" + path + "' --out '" + out + "'");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_FALSE(Exists(marker)) << "a command in TMPDIR was executed";
+  EXPECT_EQ(Read(out + "/figures/fig3b_lqr_variable.pdf").substr(0, 5), "%PDF-");
+  EXPECT_EQ(Read(out + "/figures/fig5_interaction.pdf").substr(0, 5), "%PDF-");
+}
+
+// --format accepts png, svg, pdf only: exit 2 naming the flag, nothing written.
+TEST(ReproduceCommand, UnknownFigureFormatExitsTwo) {
+  const std::string dir = TempDir("bad_format");
+  const test::CommandResult r = test::RunMjls("reproduce --format jpeg --out '" + dir + "/out'");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--format"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out"));
 }
 
 }  // namespace
