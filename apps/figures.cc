@@ -71,8 +71,8 @@ std::string Preamble(const std::string& name, FigureFormat format, int width, in
       g << "set terminal svg size " << width << "," << height
         << " dynamic enhanced font 'DejaVu Sans,10' background rgb 'white'\n";
       break;
-    case FigureFormat::kPdf:  // the same layout on a page of 160 px per inch
-      g << "set terminal pdfcairo size " << Format(width / 160.0) << "in," << Format(height / 160.0)
+    case FigureFormat::kPdf:  // the same layout at 185 px per inch: 1200 px = 6.5 in, a paper's text width
+      g << "set terminal pdfcairo size " << Format(width / 185.0, 3) << "in," << Format(height / 185.0, 3)
         << "in enhanced font 'DejaVu Sans,7'\n";
       break;
   }
