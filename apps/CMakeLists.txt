@@ -16,6 +16,7 @@ add_library(mjls_apps STATIC
   tuned_designs.cc
   tune_command.cc
   figures.cc
+  progress.cc
   report.cc
   report_reproduce.cc
   gains_file.cc

@@ -15,6 +15,7 @@
 #include "commands.h"
 #include "gains_file.h"
 #include "processes.h"
+#include "progress.h"
 #include "report.h"
 #include "scenario_file.h"
 
@@ -32,6 +33,7 @@ struct AnalyzeArgs {
   std::string json, csv;
   bool fractions_only = false;
   std::string gains;  // empty: design on the scenario
+  bool quiet = false;
 };
 
 void ParseGrid(const std::string& text, int grid[2]) {
@@ -88,8 +90,12 @@ void RunAnalyze(const AnalyzeArgs& args) {
       args.gains.empty() ? std::vector<Eigen::MatrixXd>()
                          : LoadGains(args.gains, static_cast<int>(sc.transition.rows()), 1, 4);
   const auto t0 = std::chrono::steady_clock::now();
+  ProgressReporter progress("mjls analyze", args.quiet);
   hri::ScenarioDesign design;
-  if (given.empty()) design = DesignOrFail(sc, method == core::DesignMethod::kRobust);
+  if (given.empty()) {
+    progress.Phase("designing " + std::string(ToString(method)) + "-DMJLS (N = " + std::to_string(sc.lqr.horizon) + ")");
+    design = DesignOrFail(sc, method == core::DesignMethod::kRobust);
+  }
   const std::vector<Eigen::MatrixXd>& K =
       !given.empty() ? given : method == core::DesignMethod::kLqr ? design.lqr.K : design.rr.K;
   const std::string controller = given.empty() ? std::string(ToString(method)) : "gains " + DescribeGains(args.gains);
@@ -99,6 +105,12 @@ void RunAnalyze(const AnalyzeArgs& args) {
   options.keep_radii = false;
   options.verdicts_only = args.fractions_only;
   options.communicator = Processes();
+  options.progress = progress.Callback();
+  const core::Block mine = Processes() == nullptr ? core::Block{0, options.plants}
+                                                  : core::BlockOf(options.plants, Processes()->size(), Processes()->rank());
+  progress.Phase("study of " + std::to_string(options.plants) + " plants x " +
+                     std::to_string(options.grid_K * options.grid_B) + " grid points",
+                 mine.end - mine.begin, "plants");
   const hri::RobustnessResult result = hri::RunRobustnessStudy(problem, options);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
@@ -125,8 +137,10 @@ void RunAnalyze(const AnalyzeArgs& args) {
   std::vector<std::pair<std::string, std::string>> files;
   if (!args.json.empty()) files.emplace_back(args.json, DumpJson(out));
   if (!args.csv.empty()) files.emplace_back(args.csv, StudyGridCsv(result));
+  progress.Phase("writing outputs");
   WriteFilesAtomically(files);
-  PrintSummary(controller, args.study_case, reference, result, seconds);
+  progress.Finish();
+  if (!args.quiet) PrintSummary(controller, args.study_case, reference, result, seconds);
 }
 
 }  // namespace
@@ -156,6 +170,7 @@ void RegisterAnalyzeCommand(CLI::App& app) {
                   "file {\"gains\": [[K1, K2, K3, K_int], ...]} with one row per mode (the JSON of mjls design is "
                   "accepted as is)")
       ->excludes(controller);
+  cmd->add_flag("--quiet", args->quiet, "No progress on stderr, no summary on stdout (errors only)");
   cmd->callback([args] { RunAnalyze(*args); });
 }
 

@@ -24,6 +24,7 @@
 #include "mjls/hri/srpar.h"
 #include "mjls/identification/calibration.h"
 #include "paper_results_file.h"
+#include "progress.h"
 #include "scenario_file.h"
 
 namespace mjls::apps {
@@ -37,6 +38,7 @@ struct CalibrateArgs {
   std::string scenario_out;
   bool fit_horizon = false;
   bool no_fit = false;
+  bool quiet = false;
   int horizon = 0;  // 0: the scenario's lqr.horizon
   int min_horizon = 50;
   int max_horizon = 20000;
@@ -179,7 +181,8 @@ std::vector<std::string> PositiveStarts(const id::CalibrationOptions& options, i
 }
 
 id::CalibrationResult FitOrEvaluate(const CalibrateArgs& args, const id::CalibrationOptions& options,
-                                    const id::CalibrationProblem& problem, std::ostream& os) {
+                                    const id::CalibrationProblem& problem, std::ostream& os,
+                                    ProgressReporter* progress) {
   if (args.no_fit) {
     id::CalibrationResult result = id::EvaluateRobot(problem, problem.initial, options.horizon);
     result.message = "no fit (--no-fit): the scenario's robot evaluated as is";
@@ -190,6 +193,7 @@ id::CalibrationResult FitOrEvaluate(const CalibrateArgs& args, const id::Calibra
   os << "  fitting {" << free_list << "}" << (options.fit_horizon ? " and N" : "")
      << " in log space, bounds x0/" << options.bound_factor << " .. x0*" << options.bound_factor << ", "
      << options.multistarts << " starts (seed " << options.seed << ")\n";
+  progress->Phase("fitting the robot constants to Table 3", options.multistarts, "starts");
   return id::CalibrateRobot(problem, options);
 }
 
@@ -350,14 +354,19 @@ void RunCalibrate(const CalibrateArgs& args) {
   hri::Scenario sc = LoadScenario(args.scenario);
   const std::string source = args.scenario.empty() ? "embedded scenarios/srpar_paper.yaml" : args.scenario;
   const std::vector<double> mus = args.mu_sweep.empty() ? std::vector<double>{} : ParseMuList(args.mu_sweep);
-  const id::CalibrationOptions options = MakeOptions(args, sc);
+  id::CalibrationOptions options = MakeOptions(args, sc);
+  ProgressReporter progress("mjls calibrate", args.quiet);
+  options.progress = progress.Callback();
+  std::ostream nothing(nullptr);  // --quiet: the summary is not printed
+  std::ostream& os = args.quiet ? nothing : std::cout;
   id::CalibrationProblem problem = ProblemFromScenario(sc);
   const std::vector<std::string> notes = args.no_fit ? std::vector<std::string>{} : PositiveStarts(options, &problem);
 
-  std::cout << "mjls calibrate: " << source << "\n";
-  for (const auto& n : notes) std::cout << "  note: " << n << "\n";
-  const id::CalibrationResult result = FitOrEvaluate(args, options, problem, std::cout);
-  PrintCalibration(args, options, problem, result, std::cout);
+  os << "mjls calibrate: " << source << "\n";
+  for (const auto& n : notes) os << "  note: " << n << "\n";
+  const id::CalibrationResult result = FitOrEvaluate(args, options, problem, os, &progress);
+  progress.Finish();
+  PrintCalibration(args, options, problem, result, os);
 
   nlohmann::json out;
   out["scenario"] = source;
@@ -370,7 +379,7 @@ void RunCalibrate(const CalibrateArgs& args) {
   }
   if (!mus.empty()) {
     const hri::MuStudyResult study = hri::RunMuStudy(sc, mus, PaperResults().rr_gains);
-    PrintMuStudy(sc, study, std::cout);
+    PrintMuStudy(sc, study, os);
     out["mu_study"] = MuStudyJson(study);
   }
   if (!args.json.empty()) WriteFileAtomically(args.json, DumpJson(out));
@@ -406,6 +415,7 @@ void RegisterCalibrateCommand(CLI::App& app) {
   cmd->add_option("--max-iterations", args->max_iterations, "Ceres iterations per start")->capture_default_str();
   cmd->add_option("--mu-sweep", args->mu_sweep,
                   "comma-separated mu values: RR-DMJLS gains on the derived uncertainty with the fitted robot");
+  cmd->add_flag("--quiet", args->quiet, "No progress on stderr, no summary on stdout (errors only)");
   cmd->callback([args] { RunCalibrate(*args); });
 }
 

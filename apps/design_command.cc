@@ -24,6 +24,7 @@ struct DesignArgs {
   std::string method = "lqr";
   std::string json;
   bool steady_state = false;
+  bool quiet = false;
   double stability_tolerance = core::kStabilityTolerance;
 };
 
@@ -188,7 +189,7 @@ void RunDesign(const DesignArgs& args) {
   const ClosedLoopCheck check = CheckClosedLoop(problem.system, args.stability_tolerance, &outcome);
   if (!args.json.empty())
     WriteFileAtomically(args.json, DumpJson(DesignJson(method, outcome, check, args.stability_tolerance)));
-  PrintSummary(args, method, outcome, check);
+  if (!args.quiet) PrintSummary(args, method, outcome, check);
   if (!Succeeded(outcome, check)) throw NumericalFailure(outcome.message);
 }
 
@@ -207,6 +208,7 @@ void RegisterDesignCommand(CLI::App& app) {
   cmd->add_option("--stability-tolerance", args->stability_tolerance,
                   "mean-square stable iff r_sigma(T) < 1 - tolerance")
       ->capture_default_str();
+  cmd->add_flag("--quiet", args->quiet, "No summary on stdout (errors only)");
   cmd->callback([args] { RunDesign(*args); });
 }
 

@@ -15,6 +15,7 @@
 
 #include "cli_support.h"
 #include "commands.h"
+#include "progress.h"
 #include "scenario_file.h"
 #include "mjls/hri/srpar.h"
 #include "mjls/identification/identify.h"
@@ -167,6 +168,7 @@ struct IdentifyArgs {
   std::string loss = "huber", covariance = "hac", interpolation = "cubic";
   double gap_factor = 3.0;
   int substeps = 2, threads = 1;
+  bool quiet = false;
 };
 
 void RunIdentify(const IdentifyArgs& args) {
@@ -192,15 +194,23 @@ void RunIdentify(const IdentifyArgs& args) {
   }
   std::string why;
   if (!options.IsValid(&why)) throw BadInput(why);
+  ProgressReporter progress("mjls identify", args.quiet);
+  progress.Phase("reading " + std::to_string(args.logs.size()) + " log(s)", static_cast<long long>(args.logs.size()),
+                 "logs");
   std::vector<id::ExperimentLog> logs;
-  for (const auto& path : args.logs) logs.push_back(id::ReadLogCsv(path));
+  for (const auto& path : args.logs) {
+    logs.push_back(id::ReadLogCsv(path));
+    progress.Advance();
+  }
+  progress.Phase("fitting J_h, C_h, K_h per mode");
   const id::IdentificationResult result = id::Identify(logs, robot, options);
+  progress.Finish();
 
   // Everything validated and computed: now write.
   const std::string json = args.json.empty() ? "" : DumpJson(ResultJson(result)) + "\n";
   const std::string scenario_text =
       args.scenario_out.empty() ? "" : ScenarioWithModes(scenario, result);
-  std::cout << Table(result, scenario.name, options);
+  if (!args.quiet) std::cout << Table(result, scenario.name, options);
   // The JSON records a failed fit too (exit 3); a scenario for analyze and
   // reproduce is written only from finite estimates.
   if (!args.json.empty()) WriteFileAtomically(args.json, json);
@@ -219,6 +229,7 @@ struct SimulateArgs {
   id::SyntheticLogOptions o;
   double sample_rate = 0.0;  // 0: from the scenario's sample_time, else 500 Hz
   double encoder_counts = 0.0;
+  bool quiet = false;
 };
 
 void RunSimulate(SimulateArgs args) {
@@ -241,6 +252,7 @@ void RunSimulate(SimulateArgs args) {
   id::ExperimentLog log = id::SimulateLog(robot, human, transition, args.o);
   const std::string text = id::FormatLogCsv(log);
   WriteFileAtomically(args.log, text);
+  if (args.quiet) return;
   int switches = 0;
   std::vector<int> count(human.size() + 1, 0);
   for (std::size_t k = 0; k < log.size(); ++k) {
@@ -281,6 +293,7 @@ void RegisterIdentifyCommand(CLI::App& app) {
                   "a time step above this many median steps splits a segment")->capture_default_str();
   cmd->add_option("--substeps", args->substeps, "RK4 sub-steps per sample interval")->capture_default_str();
   cmd->add_option("--threads", args->threads, "threads for Ceres")->capture_default_str();
+  cmd->add_flag("--quiet", args->quiet, "No progress on stderr, no table on stdout (errors only)");
   cmd->callback([args] { RunIdentify(*args); });
 }
 
@@ -327,6 +340,7 @@ void RegisterSimulateCommand(CLI::App& app) {
   cmd->add_flag("--piecewise-linear-input", o.piecewise_linear_input,
                 "drive the truth with linearly interpolated sampled inputs (exact for "
                 "`identify --interpolation linear`)");
+  cmd->add_flag("--quiet", args->quiet, "No summary on stdout (errors only)");
   cmd->callback([args] { RunSimulate(*args); });
 }
 

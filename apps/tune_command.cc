@@ -17,6 +17,7 @@
 #include "cli_support.h"
 #include "commands.h"
 #include "processes.h"
+#include "progress.h"
 #include "mjls/core/format.h"
 #include "mjls/tuning.h"
 #include "scenario_file.h"
@@ -33,6 +34,7 @@ struct TuneArgs {
   std::vector<std::string> bounds;   // NAME=LO:HI
   std::string optimizer = "nlopt:LN_BOBYQA";
   int max_evals = 200;
+  bool quiet = false;
   double max_seconds = 0.0;
   std::uint64_t seed = 1;
   int starts = 1;
@@ -121,10 +123,11 @@ tuning::TuningProblem BuildProblem(const TuneArgs& args) {
   return problem;
 }
 
-// One line on stderr at most every second (and at the end): evaluation, best, ETA.
+// Counts the evaluations on the command's progress line, with the best
+// feasible value so far.
 class Progress {
  public:
-  Progress(const tuning::Evaluator& ev, int max_evals) : ev_(ev), max_evals_(max_evals) {}
+  Progress(const tuning::Evaluator& ev, ProgressReporter* reporter) : ev_(ev), reporter_(reporter) {}
 
   void Report(const tuning::HistoryEntry& h, bool replayed) {
     const tuning::Evaluation& e = h.evaluation;
@@ -132,24 +135,17 @@ class Progress {
       best_ = e.value;
       have_best_ = true;
     }
-    const double elapsed = Seconds();
-    if (elapsed - last_ < 1.0 && h.index < max_evals_) return;
-    last_ = elapsed;
-    const double eta = h.index > 0 ? elapsed / h.index * (max_evals_ - h.index) : 0.0;
-    std::fprintf(stderr, "tune: eval %d/%d%s  %s %s  best feasible %s  elapsed %.1f s  ETA %.0f s\n", h.index,
-                 max_evals_, replayed ? " (replayed)" : "", tuning::ToString(ev_.problem().objective),
-                 core::FormatNumber(e.value, 6).c_str(), have_best_ ? core::FormatNumber(best_, 6).c_str() : "none",
-                 elapsed, eta);
+    reporter_->Detail(std::string(replayed ? "replayed; " : "") + "best feasible " +
+                      tuning::ToString(ev_.problem().objective) + " " +
+                      (have_best_ ? core::FormatNumber(best_, 6) : std::string("none")));
+    reporter_->Advance();
   }
 
  private:
   bool Better(double a, double b) const { return tuning::Maximized(ev_.problem().objective) ? a > b : a < b; }
-  double Seconds() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
 
   const tuning::Evaluator& ev_;
-  int max_evals_;
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-  double last_ = -1.0;
+  ProgressReporter* reporter_;
   double best_ = 0.0;
   bool have_best_ = false;
 };
@@ -229,6 +225,7 @@ void Report(const TuneArgs& args, const tuning::TuneResult& result, const nlohma
             int validate) {
   WriteFileAtomically(args.out, yaml);
   if (!args.json.empty()) WriteFileAtomically(args.json, DumpJson(j) + "\n");
+  if (args.quiet) return;
 
   std::cout << "mjls tune: " << args.controller << ", " << args.objective << " " << core::FormatNumber(result.initial.value, 6)
             << " -> " << core::FormatNumber(result.best.value, 6) << " (" << result.evaluations << " evaluations, "
@@ -262,7 +259,9 @@ void RunTune(const TuneArgs& args) {
   std::unique_ptr<HistoryWriter> history;
   if (!args.history.empty())
     OnReportingProcess([&] { history = std::make_unique<HistoryWriter>(args.history, evaluator); });
-  Progress progress(evaluator, args.max_evals);
+  ProgressReporter reporter("mjls tune", args.quiet);
+  Progress progress(evaluator, &reporter);
+  reporter.Phase("tuning (" + args.optimizer + ")", args.max_evals, "evaluations");
   options.on_evaluation = [&](const tuning::HistoryEntry& h, bool replayed) {
     if (!args.history.empty()) OnReportingProcess([&] { history->Append(h.index, h.evaluation); });
     if (Reports()) progress.Report(h, replayed);
@@ -288,11 +287,13 @@ void RunTune(const TuneArgs& args) {
                            core::FormatNumber(result.initial.violation, 4) +
                            (args.history.empty() ? "" : "; history in " + args.history));
 
+  reporter.Phase("validating the initial and the best design on the scenario's study");
   const int validate = args.validate_plants < 0 ? evaluator.problem().scenario.robustness.plants_per_mode
                                                 : args.validate_plants;
   nlohmann::json j = ResultJson(args, evaluator, result, validate);
   j["timing"] = {{"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}};
   const std::string yaml = EmitScenario(Export(evaluator, result.best.x), TunedHeader(args, result));
+  reporter.Finish();
   if (Reports()) Report(args, result, j, yaml, validate);
   if (result.termination == "interrupted") throw NumericalFailure("interrupted; the best design so far was written");
 }
@@ -346,6 +347,7 @@ void RegisterTuneCommand(CLI::App& app) {
   cmd->add_option("--json", args->json, "the run as JSON (initial, best, bandwidth, gains, validation)");
   cmd->add_option("--history", args->history, "one CSV row per evaluation (written as the run goes)");
   cmd->add_option("--resume", args->resume, "replay a history file, then continue where it ended");
+  cmd->add_flag("--quiet", args->quiet, "No progress on stderr, no summary on stdout (errors only)");
   cmd->callback([args] { RunTune(*args); });
 }
 

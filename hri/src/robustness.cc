@@ -200,6 +200,7 @@ struct Worker {
       }
       (*plant_pm)[p] = static_cast<double>(stable_pm) / static_cast<double>(points);
       (*plant_ms)[p] = static_cast<double>(stable_ms) / static_cast<double>(points);
+      if (options->progress) options->progress(1);
     }
     tally->fallbacks += kernel.fallbacks();
   }

@@ -499,7 +499,10 @@ CalibrationResult CalibrateRobot(const CalibrationProblem& problem, const Calibr
   // Each start writes its own slot; exceptions reach the caller after the join.
   std::vector<SolveOutcome> outcomes(options.multistarts);
   core::ParallelFor(options.multistarts, options.num_threads, [&](int begin, int end, int) {
-    for (int m = begin; m < end; ++m) outcomes[m] = SolveStart(problem, design, options, space, starts[m]);
+    for (int m = begin; m < end; ++m) {
+      outcomes[m] = SolveStart(problem, design, options, space, starts[m]);
+      if (options.progress) options.progress(1);
+    }
   });
 
   std::vector<StartSummary> summaries;

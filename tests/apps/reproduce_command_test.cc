@@ -124,6 +124,52 @@ TEST(AnalyzeCommand, WritesJsonAndCsvWithBothCriteria) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 7);  // header + 6 points
 }
 
+// Progress is only counted and printed: the outputs of a study are the same
+// bytes with it (on a pseudo-terminal: the carriage-return line, counted to
+// 100 %; in a pipe: one line per phase) and without it (--quiet: nothing on
+// stderr or stdout). Wall-clock fields aside.
+TEST(AnalyzeCommand, ProgressChangesNoResultAndQuietPrintsNothing) {
+  const std::string dir = TempDir("progress");
+  const std::string path = Write(dir, "small.yaml", Small());
+  const std::string base = std::string("'") + MJLS_BINARY + "' analyze --scenario '" + path +
+                           "' --grid 3,3 --plants 40 --threads 2 --json '" + dir;
+  const test::CommandResult quiet = test::RunCommand(base + "/quiet.json' --quiet");
+  ASSERT_EQ(quiet.exit_code, 0) << quiet.output;
+  EXPECT_TRUE(quiet.output.empty()) << quiet.output;
+  const test::CommandResult piped = test::RunCommand(base + "/piped.json'");
+  ASSERT_EQ(piped.exit_code, 0) << piped.output;
+  EXPECT_NE(piped.output.find("mjls analyze: study of 40 plants x 9 grid points\n"), std::string::npos) << piped.output;
+  EXPECT_EQ(piped.output.find('\r'), std::string::npos) << piped.output;
+  // script(1) gives the command a terminal.
+  const test::CommandResult terminal =
+      test::RunCommand("script -qec \"" + base + "/terminal.json'\" /dev/null");
+  ASSERT_EQ(terminal.exit_code, 0) << terminal.output;
+  EXPECT_NE(terminal.output.find("\rmjls analyze: study of 40 plants x 9 grid points: 100 % (40/40 plants)"),
+            std::string::npos)
+      << terminal.output;
+  auto study = [&](const std::string& name) {
+    nlohmann::json j = nlohmann::json::parse(Read(dir + "/" + name));
+    j.erase("seconds");
+    return j.dump();
+  };
+  EXPECT_EQ(study("piped.json"), study("quiet.json"));
+  EXPECT_EQ(study("terminal.json"), study("quiet.json"));
+}
+
+// --quiet on the other subcommands: nothing but errors.
+TEST(Commands, QuietPrintsNothing) {
+  const std::string dir = TempDir("quiet");
+  const std::string log = dir + "/log.csv";
+  for (const std::string& args :
+       {std::string("design '") + MJLS_SOURCE_DIR + "/examples/two_mode_rr.yaml' --method rr --quiet",
+        "simulate --log '" + log + "' --quiet", "identify '" + log + "' --quiet",
+        std::string("calibrate --no-fit --quiet")}) {
+    const test::CommandResult r = test::RunMjls(args);
+    EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 3) << args << ": " << r.output;
+    EXPECT_TRUE(r.output.empty()) << args << ": " << r.output;
+  }
+}
+
 // --fractions-only: the verdict path gives the same fractions and counts as
 // the radii path, and its outputs carry no radii (nor pretend to).
 TEST(AnalyzeCommand, FractionsOnlyGivesTheSameVerdictsWithoutRadii) {

@@ -12,6 +12,7 @@
 #include <Eigen/Dense>
 
 #include "mjls/core/distribution.h"
+#include "mjls/core/progress.h"
 #include "mjls/core/markov_chain.h"
 #include "mjls/core/stability.h"
 #include "mjls/hri/srpar.h"
@@ -60,6 +61,9 @@ struct RobustnessOptions {
   /// the same result, bit-identical to a one-process study. Collective: every
   /// process calls RunRobustnessStudy with the same problem and options.
   core::Communicator* communicator = nullptr;
+  /// Called with 1 as each of this process's plants is done (from the worker
+  /// threads); empty: not reported. No effect on the result.
+  core::ProgressCallback progress;
 
   /// The minimal-impedance case: K_v = B_v = 0, a single grid point.
   static RobustnessOptions MinimalImpedance(const RobustnessOptions& base);

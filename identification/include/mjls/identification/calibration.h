@@ -14,6 +14,7 @@
 
 #include <Eigen/Dense>
 
+#include "mjls/core/progress.h"
 #include "mjls/hri/published.h"
 #include "mjls/hri/srpar.h"
 
@@ -78,6 +79,9 @@ struct CalibrationOptions {
   /// Relative step of the central differences on the log-parameters.
   double relative_step = 1e-6;
   int num_threads = 1;
+  /// Called with 1 as each start is solved (from the worker threads); empty:
+  /// not reported. No effect on the result.
+  core::ProgressCallback progress;
 
   bool IsValid(std::string* why) const;
 };
