@@ -137,9 +137,8 @@ void RunAnalyze(const AnalyzeArgs& args) {
   std::vector<std::pair<std::string, std::string>> files;
   if (!args.json.empty()) files.emplace_back(args.json, DumpJson(out));
   if (!args.csv.empty()) files.emplace_back(args.csv, StudyGridCsv(result));
-  progress.Phase("writing outputs");
-  WriteFilesAtomically(files);
   progress.Finish();
+  WriteFilesAtomically(files);
   if (!args.quiet) PrintSummary(controller, args.study_case, reference, result, seconds);
 }
 

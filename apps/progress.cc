@@ -6,9 +6,17 @@
 #include <unistd.h>
 
 #include "processes.h"
-#include "report.h"
+#include "report.h"  // Format
 
 namespace mjls::apps {
+namespace {
+// "3.1 s".
+std::string Seconds(double s) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f s", s);
+  return text;
+}
+}  // namespace
 
 ProgressReporter::ProgressReporter(std::string command, bool silent)
     : command_(std::move(command)), silent_(silent || !Reports()), terminal_(::isatty(STDERR_FILENO) == 1) {
@@ -57,24 +65,24 @@ void ProgressReporter::Detail(const std::string& text) {
   detail_ = text;
 }
 
-double ProgressReporter::Seconds() const {
+double ProgressReporter::Elapsed() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - phase_start_).count();
 }
 
 // "\r<command>: <what>: 45 % (450/1000 plants), 3 s, ETA 4 s" and clear to the
 // end of the line; `final` ends the line (the phase is over).
 void ProgressReporter::DrawLocked(bool final) {
-  const double elapsed = Seconds();
+  const double elapsed = Elapsed();
   std::string line = "\r" + command_ + ": " + what_;
   if (total_ > 0) {
     const long long done = std::min(done_.load(std::memory_order_relaxed), total_);
     const double fraction = static_cast<double>(done) / static_cast<double>(total_);
     line += ": " + Format(100.0 * fraction, 3) + " % (" + std::to_string(done) + "/" + std::to_string(total_) +
-            (unit_.empty() ? "" : " " + unit_) + "), " + Format(elapsed, 2) + " s";
-    if (!final && done > 0) line += ", ETA " + Format(elapsed / fraction - elapsed, 2) + " s";
+            (unit_.empty() ? "" : " " + unit_) + "), " + Seconds(elapsed);
+    if (!final && done > 0) line += ", ETA " + Seconds(elapsed / fraction - elapsed);
     if (!detail_.empty()) line += "; " + detail_;
   } else if (final) {
-    line += ": " + Format(elapsed, 2) + " s";
+    line += ": " + Seconds(elapsed);
   }
   line += "\033[K";
   if (final) {

@@ -43,7 +43,7 @@ class ProgressReporter {
  private:
   void Loop();
   void DrawLocked(bool final);
-  double Seconds() const;
+  double Elapsed() const;  // in the current phase [s]
 
   const std::string command_;
   const bool silent_;
