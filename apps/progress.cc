@@ -20,7 +20,7 @@ std::string Seconds(double s) {
 
 ProgressReporter::ProgressReporter(std::string command, bool silent)
     : command_(std::move(command)), silent_(silent || !Reports()), terminal_(::isatty(STDERR_FILENO) == 1) {
-  if (!silent_ && terminal_) thread_ = std::thread([this] { Loop(); });
+  if (!silent_) thread_ = std::thread([this] { Loop(); });
 }
 
 ProgressReporter::~ProgressReporter() { Finish(); }
@@ -50,12 +50,10 @@ void ProgressReporter::Phase(const std::string& what, long long total, const std
   total_ = total;
   done_.store(0, std::memory_order_relaxed);
   phase_start_ = std::chrono::steady_clock::now();
+  printed_ = false;
   if (terminal_) {
     DrawLocked(false);
     open_line_ = true;
-  } else {
-    std::fprintf(stderr, "%s: %s\n", command_.c_str(), what.c_str());
-    std::fflush(stderr);
   }
 }
 
@@ -99,7 +97,14 @@ void ProgressReporter::Loop() {
   while (!stop_) {
     if (wake_.wait_until(lock, next, [this] { return stop_; })) break;
     next += std::chrono::seconds(1);  // at most one redraw a second
-    if (open_line_) DrawLocked(false);
+    if (open_line_) {
+      DrawLocked(false);
+    } else if (!terminal_ && !printed_ && !what_.empty() && Elapsed() >= 1.0) {
+      // Not a terminal: one plain line for a phase that has lasted a second.
+      std::fprintf(stderr, "%s: %s\n", command_.c_str(), what_.c_str());
+      std::fflush(stderr);
+      printed_ = true;
+    }
   }
 }
 

@@ -3,7 +3,9 @@
 // The progress of a long command on stderr (analyze, calibrate, identify, tune).
 // On a terminal: one line updated in place (carriage return) at most once a
 // second, with the percentage and an ETA of the counted phase. Otherwise: one
-// plain line per phase, flushed at once. --quiet, or a process that does not
+// plain line per phase that lasts more than a second (quick work and quick
+// failures stay silent: bad input is one error line), flushed at once.
+// --quiet, or a process that does not
 // report (processes.h): nothing. Results never depend on it: it only counts.
 
 #include <atomic>
@@ -55,6 +57,7 @@ class ProgressReporter {
   std::string what_, unit_, detail_;
   long long total_ = 0;
   bool open_line_ = false;  // a terminal line not yet ended by '\n'
+  bool printed_ = false;    // not a terminal: the phase's line was printed
   std::chrono::steady_clock::time_point phase_start_;
   std::thread thread_;
 };

@@ -126,7 +126,7 @@ TEST(AnalyzeCommand, WritesJsonAndCsvWithBothCriteria) {
 
 // Progress is only counted and printed: the outputs of a study are the same
 // bytes with it (on a pseudo-terminal: the carriage-return line, counted to
-// 100 %; in a pipe: one line per phase) and without it (--quiet: nothing on
+// 100 %; in a pipe: one line per phase longer than a second) and without it (--quiet: nothing on
 // stderr or stdout). Wall-clock fields aside.
 TEST(AnalyzeCommand, ProgressChangesNoResultAndQuietPrintsNothing) {
   const std::string dir = TempDir("progress");
@@ -138,8 +138,15 @@ TEST(AnalyzeCommand, ProgressChangesNoResultAndQuietPrintsNothing) {
   EXPECT_TRUE(quiet.output.empty()) << quiet.output;
   const test::CommandResult piped = test::RunCommand(base + "/piped.json'");
   ASSERT_EQ(piped.exit_code, 0) << piped.output;
-  EXPECT_NE(piped.output.find("mjls analyze: study of 40 plants x 9 grid points\n"), std::string::npos) << piped.output;
+  EXPECT_EQ(piped.output.find("mjls analyze: study"), std::string::npos) << "a phase under a second: " << piped.output;
   EXPECT_EQ(piped.output.find('\r'), std::string::npos) << piped.output;
+  // A phase that lasts more than a second gets its one plain line.
+  const test::CommandResult long_piped = test::RunCommand(std::string("'") + MJLS_BINARY + "' analyze --scenario '" +
+                                                          path + "' --grid 11,11 --plants 400 --threads 2");
+  ASSERT_EQ(long_piped.exit_code, 0) << long_piped.output;
+  EXPECT_NE(long_piped.output.find("mjls analyze: study of 400 plants x 121 grid points\n"), std::string::npos)
+      << long_piped.output;
+  EXPECT_EQ(long_piped.output.find('\r'), std::string::npos) << long_piped.output;
   // script(1) gives the command a terminal.
   const test::CommandResult terminal =
       test::RunCommand("script -qec \"" + base + "/terminal.json'\" /dev/null");
