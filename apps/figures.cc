@@ -205,7 +205,7 @@ std::string InteractionScript(const std::string& name, FigureFormat format, cons
         << " > 0 ? a" << c << " : 1\n";
   g << "set multiplot layout 4,1 margins 0.09,0.78,0.07,0.9 spacing 0,0.025 title " << Quote(heading) << "\n"
     << "set xrange [0:" << Format(duration, 10) << "]\nset format x ''\nunset xlabel\n"
-    << "set key outside right top vertical Left reverse\nset grid xtics ytics lc rgb '#dddddd'\n";
+    << "set key outside right top vertical\nset grid xtics ytics lc rgb '#dddddd'\n";
   if (run.diverged)
     g << "set arrow 1 from first " << Format(run.diverged_after, 10) << ", graph 0 to first "
       << Format(run.diverged_after, 10) << ", graph 1 nohead front dt 3 lw 1.5 lc 'black'\n";

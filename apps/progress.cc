@@ -1,6 +1,7 @@
 #include "progress.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include <unistd.h>
@@ -10,12 +11,8 @@
 
 namespace mjls::apps {
 namespace {
-// "3.1 s".
-std::string Seconds(double s) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.1f s", s);
-  return text;
-}
+// "3.1 s": tenths of a second are enough for a progress line.
+std::string Seconds(double s) { return Format(std::round(10.0 * s) / 10.0) + " s"; }
 }  // namespace
 
 ProgressReporter::ProgressReporter(std::string command, bool silent)
