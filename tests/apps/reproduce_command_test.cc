@@ -491,6 +491,7 @@ TEST(AnalyzeCommand, BadGainsExitTwoNamingTheFieldAndWriteNothing) {
     EXPECT_EQ(m.exit_code, 2) << args << ": " << m.output;
     EXPECT_FALSE(Exists(dir + "/out.json")) << args;
   }
+}
 
 // The figure scripts run as shipped: from OUT/figures, reading ../data, they
 // regenerate each figure (here as SVG, the vector format for papers).
