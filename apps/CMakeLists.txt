@@ -18,6 +18,8 @@ add_library(mjls_apps STATIC
   tune_history.cc
   tuned_designs.cc
   tune_command.cc
+  figures.cc
+  progress.cc
   report.cc
   report_reproduce.cc
   report_scoreboard.cc

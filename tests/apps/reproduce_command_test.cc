@@ -16,6 +16,7 @@
 #include "mjls/hri/diagnosis.h"
 #include "gains_file.h"
 #include "paper_results_file.h"
+#include "figures.h"
 #include "report.h"
 #include "scenario_file.h"
 #include "test_utils.h"
@@ -121,6 +122,59 @@ TEST(AnalyzeCommand, WritesJsonAndCsvWithBothCriteria) {
   EXPECT_EQ(j["study"]["grid_points"].size(), 6u);
   const std::string csv = Read(dir + "/a.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 7);  // header + 6 points
+}
+
+// Progress is only counted and printed: the outputs of a study are the same
+// bytes with it (on a pseudo-terminal: the carriage-return line, counted to
+// 100 %; in a pipe: one line per phase longer than a second) and without it (--quiet: nothing on
+// stderr or stdout). Wall-clock fields aside.
+TEST(AnalyzeCommand, ProgressChangesNoResultAndQuietPrintsNothing) {
+  const std::string dir = TempDir("progress");
+  const std::string path = Write(dir, "small.yaml", Small());
+  const std::string base = std::string("'") + MJLS_BINARY + "' analyze --scenario '" + path +
+                           "' --grid 3,3 --plants 40 --threads 2 --json '" + dir;
+  const test::CommandResult quiet = test::RunCommand(base + "/quiet.json' --quiet");
+  ASSERT_EQ(quiet.exit_code, 0) << quiet.output;
+  EXPECT_TRUE(quiet.output.empty()) << quiet.output;
+  const test::CommandResult piped = test::RunCommand(base + "/piped.json'");
+  ASSERT_EQ(piped.exit_code, 0) << piped.output;
+  EXPECT_EQ(piped.output.find("mjls analyze: study"), std::string::npos) << "a phase under a second: " << piped.output;
+  EXPECT_EQ(piped.output.find('\r'), std::string::npos) << piped.output;
+  // A phase that lasts more than a second gets its one plain line.
+  const test::CommandResult long_piped = test::RunCommand(std::string("'") + MJLS_BINARY + "' analyze --scenario '" +
+                                                          path + "' --grid 11,11 --plants 400 --threads 2");
+  ASSERT_EQ(long_piped.exit_code, 0) << long_piped.output;
+  EXPECT_NE(long_piped.output.find("mjls analyze: study of 400 plants x 121 grid points\n"), std::string::npos)
+      << long_piped.output;
+  EXPECT_EQ(long_piped.output.find('\r'), std::string::npos) << long_piped.output;
+  // script(1) gives the command a terminal.
+  const test::CommandResult terminal =
+      test::RunCommand("script -qec \"" + base + "/terminal.json'\" /dev/null");
+  ASSERT_EQ(terminal.exit_code, 0) << terminal.output;
+  EXPECT_NE(terminal.output.find("\rmjls analyze: study of 40 plants x 9 grid points: 100 % (40/40 plants)"),
+            std::string::npos)
+      << terminal.output;
+  auto study = [&](const std::string& name) {
+    nlohmann::json j = nlohmann::json::parse(Read(dir + "/" + name));
+    j.erase("seconds");
+    return j.dump();
+  };
+  EXPECT_EQ(study("piped.json"), study("quiet.json"));
+  EXPECT_EQ(study("terminal.json"), study("quiet.json"));
+}
+
+// --quiet on the other subcommands: nothing but errors.
+TEST(Commands, QuietPrintsNothing) {
+  const std::string dir = TempDir("quiet");
+  const std::string log = dir + "/log.csv";
+  for (const std::string& args :
+       {std::string("design '") + MJLS_SOURCE_DIR + "/examples/two_mode_rr.yaml' --method rr --quiet",
+        "simulate --log '" + log + "' --quiet", "identify '" + log + "' --quiet",
+        std::string("calibrate --no-fit --quiet")}) {
+    const test::CommandResult r = test::RunMjls(args);
+    EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 3) << args << ": " << r.output;
+    EXPECT_TRUE(r.output.empty()) << args << ": " << r.output;
+  }
 }
 
 // --fractions-only: the verdict path gives the same fractions and counts as
@@ -437,6 +491,61 @@ TEST(AnalyzeCommand, BadGainsExitTwoNamingTheFieldAndWriteNothing) {
     EXPECT_EQ(m.exit_code, 2) << args << ": " << m.output;
     EXPECT_FALSE(Exists(dir + "/out.json")) << args;
   }
+}
+
+// The figure scripts run as shipped: from OUT/figures, reading ../data, they
+// regenerate each figure (here as SVG, the vector format for papers).
+TEST(ReproduceCommand, SvgFiguresAndTheirScriptsRunFromTheirFolder) {
+  if (!GnuplotAvailable()) GTEST_SKIP() << "gnuplot not on PATH";
+  const std::string dir = TempDir("svg");
+  const std::string path = Write(dir, "small.yaml", Small());
+  const std::string out = dir + "/out";
+  const test::CommandResult r =
+      test::RunMjls("reproduce --quiet --format svg --scenario '" + path + "' --out '" + out + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  int scripts = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(out + "/figures")) {
+    if (entry.path().extension() != ".gp") continue;
+    ++scripts;
+    const std::string figure = entry.path().stem().string() + ".svg";
+    const std::string svg = Read(out + "/figures/" + figure);
+    EXPECT_NE(svg.find("<svg"), std::string::npos) << figure;
+    std::filesystem::remove(out + "/figures/" + figure);
+    const test::CommandResult g =
+        test::RunCommand("cd '" + out + "/figures' && gnuplot '" + entry.path().filename().string() + "'");
+    EXPECT_EQ(g.exit_code, 0) << entry.path() << ": " << g.output;
+    EXPECT_EQ(Read(out + "/figures/" + figure), svg) << figure << " not regenerated as shipped";
+  }
+  EXPECT_EQ(scripts, 8);
+  EXPECT_FALSE(Exists(out + "/figures/fig5_interaction.png"));
+}
+
+// gnuplot runs without a shell: an apostrophe and a command in TMPDIR (where
+// the figures are rendered) neither break the run nor execute; PDF output.
+TEST(ReproduceCommand, ShellTextInTmpdirIsNotExecuted) {
+  if (!GnuplotAvailable()) GTEST_SKIP() << "gnuplot not on PATH";
+  const std::string dir = TempDir("tmpdir_quote");
+  const std::string marker = dir + "/injected";
+  const std::string tmp = dir + "/q'; touch " + marker + "; echo '";
+  std::filesystem::create_directories(tmp);
+  const std::string path = Write(dir, "small.yaml", Small());
+  const std::string out = dir + "/out";
+  // The shell of the test harness gets TMPDIR double-quoted (it has no " or $).
+  const test::CommandResult r = test::RunCommand("TMPDIR=\"" + tmp + "\" '" MJLS_BINARY "' reproduce --quiet --format pdf "
+                                                 "--scenario '" + path + "' --out '" + out + "'");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_FALSE(Exists(marker)) << "a command in TMPDIR was executed";
+  EXPECT_EQ(Read(out + "/figures/fig3b_lqr_variable.pdf").substr(0, 5), "%PDF-");
+  EXPECT_EQ(Read(out + "/figures/fig5_interaction.pdf").substr(0, 5), "%PDF-");
+}
+
+// --format accepts png, svg, pdf only: exit 2 naming the flag, nothing written.
+TEST(ReproduceCommand, UnknownFigureFormatExitsTwo) {
+  const std::string dir = TempDir("bad_format");
+  const test::CommandResult r = test::RunMjls("reproduce --format jpeg --out '" + dir + "/out'");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--format"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out"));
 }
 
 }  // namespace
