@@ -77,13 +77,12 @@ void BM_KernelRadii(benchmark::State& state) {
 BENCHMARK(BM_KernelRadii);
 
 // One study; items = tests, so the report shows time per test.
-// Args: threads, verdicts only (0/1), plants.
+// Args: threads, verdicts only (0/1), plants, grid points per axis (grid × grid).
 void BM_RobustnessStudy(benchmark::State& state) {
   RobustnessProblem problem{Robot(), S().humans, S().P, 0.002, S().K};
   RobustnessOptions o;
   o.plants = static_cast<int>(state.range(2));
-  o.grid_K = 11;
-  o.grid_B = 11;
+  o.grid_K = o.grid_B = static_cast<int>(state.range(3));
   o.threads = static_cast<int>(state.range(0));
   o.verdicts_only = state.range(1) != 0;
   o.keep_radii = false;
@@ -96,25 +95,36 @@ void BM_RobustnessStudy(benchmark::State& state) {
   state.SetItemsProcessed(tests);
 }
 BENCHMARK(BM_RobustnessStudy)
-    ->ArgNames({"threads", "verdicts", "plants"})
-    ->Args({1, 0, 40})
-    ->Args({2, 0, 40})
-    ->Args({1, 1, 40})
-    ->Args({2, 1, 40})
-    ->Args({1, 1, 400})
+    ->ArgNames({"threads", "verdicts", "plants", "grid"})
+    ->Args({1, 0, 40, 11})
+    ->Args({2, 0, 40, 11})
+    ->Args({1, 1, 40, 11})
+    ->Args({2, 1, 40, 11})
+    ->Args({1, 1, 400, 11})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+// The scaling table (README "Scaling"): verdict path vs plants and grid points.
+BENCHMARK(BM_RobustnessStudy)
+    ->Name("BM_StudyScaling")
+    ->ArgNames({"threads", "verdicts", "plants", "grid"})
+    ->ArgsProduct({{1}, {1}, {10, 100, 1000}, {11}})
+    ->ArgsProduct({{1}, {1}, {100}, {3, 31}})
+    ->ArgsProduct({{2}, {1}, {100, 1000}, {11}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
 // The generic batch (core::AssessBatch) on random loops of n states and s
 // modes scaled to r_σ(𝒯) ∈ [0.5, 1.5]: time per test vs n and s, both paths.
-// Args: n, s, radii (0/1).
+// Args: n, s, radii (0/1). Fewer loops for the large sizes (one verdict on
+// s·n(n+1)/2 = 420 unknowns takes milliseconds).
 void BM_AssessBatch(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0)), s = static_cast<int>(state.range(1));
+  const int count = n * n * s > 400 ? 8 : 64;
   std::mt19937_64 rng(static_cast<std::uint64_t>(100 * n + s));
   std::normal_distribution<double> g(0.0, 1.0);
   std::uniform_real_distribution<double> spread(0.5, 1.5);
   const MarkovChain chain(Eigen::MatrixXd::Constant(s, s, 1.0 / s));
-  std::vector<std::vector<Eigen::MatrixXd>> loops(64, std::vector<Eigen::MatrixXd>(s, Eigen::MatrixXd(n, n)));
+  std::vector<std::vector<Eigen::MatrixXd>> loops(count, std::vector<Eigen::MatrixXd>(s, Eigen::MatrixXd(n, n)));
   for (auto& loop : loops) {
     for (auto& a : loop)
       for (Eigen::Index k = 0; k < a.size(); ++k) a(k) = g(rng);
@@ -124,12 +134,19 @@ void BM_AssessBatch(benchmark::State& state) {
   BatchStabilityOptions o;
   o.radii = state.range(2) != 0;
   for (auto _ : state) benchmark::DoNotOptimize(AssessBatch(chain, loops, o).fallbacks);
-  state.SetItemsProcessed(static_cast<long long>(state.iterations()) * 64);
+  state.SetItemsProcessed(static_cast<long long>(state.iterations()) * count);
 }
 BENCHMARK(BM_AssessBatch)
     ->ArgNames({"n", "s", "radii"})
     ->ArgsProduct({{4}, {2, 4, 8}, {0, 1}})
     ->ArgsProduct({{8, 12, 20}, {2}, {0, 1}})
+    ->Unit(benchmark::kMicrosecond);
+// The scaling table: the verdict path over n = 4…20 (s = 2) and s = 2…8 (n = 4, 8).
+BENCHMARK(BM_AssessBatch)
+    ->Name("BM_BatchScaling")
+    ->ArgNames({"n", "s", "radii"})
+    ->ArgsProduct({{4, 8, 12, 16, 20}, {2}, {0}})
+    ->ArgsProduct({{4, 8}, {4, 6, 8}, {0}})
     ->Unit(benchmark::kMicrosecond);
 
 }  // namespace

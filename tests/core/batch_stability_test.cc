@@ -116,9 +116,11 @@ TEST(BatchStabilityTest, RadiiMatchCore) {
 }
 
 // The structurally marginal case of the paper's model: an eigenvalue at
-// exactly 1 is per-mode stable ("≤ 1 + tol") and mean-square unstable; the
-// verdict path cannot decide there and hands it to the eigenvalues.
-TEST(BatchStabilityTest, MarginalModeFallsBackToEigenvalues) {
+// exactly 1 is per-mode stable ("≤ 1 + tol"), which the Lyapunov certificate
+// proves without eigenvalues, and mean-square unstable ("< 1 − tol"), which
+// the forward error bound cannot (r_σ(𝒯) = 1 is 1e-9 from ρ): the eigenvalues
+// decide that one.
+TEST(BatchStabilityTest, MarginalModeIsCertifiedPerModeStable) {
   const MarkovChain chain(Eigen::MatrixXd::Constant(2, 2, 0.5));
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(3, 3);
   A(0, 0) = 1.0;
@@ -129,10 +131,10 @@ TEST(BatchStabilityTest, MarginalModeFallsBackToEigenvalues) {
   const TestVerdict pm = kernel.Decide(loop).per_mode;
   const TestVerdict ms = kernel.Decide(loop).mean_square;
   EXPECT_TRUE(pm.stable);
-  EXPECT_TRUE(pm.by_eigenvalues);
+  EXPECT_FALSE(pm.by_eigenvalues);
   EXPECT_FALSE(ms.stable);
   EXPECT_TRUE(ms.by_eigenvalues);
-  EXPECT_EQ(kernel.fallbacks(), 4);  // two calls, both criteria
+  EXPECT_EQ(kernel.fallbacks(), 2);  // two calls, the mean-square criterion
 }
 
 TEST(BatchStabilityTest, NonFiniteLoopIsUnstable) {

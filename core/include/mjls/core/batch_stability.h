@@ -23,6 +23,8 @@
 
 #include <cmath>
 #include <limits>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -33,6 +35,90 @@
 #include "mjls/core/stability.h"
 
 namespace mjls::core {
+
+namespace internal {
+
+// Fixed-size dense kernels of the verdict path (D, N compile-time sizes). For
+// these sizes Eigen's PartialPivLU takes its blocked path (D > 16: packing and
+// GEMM calls on 20×20) and its LLT a generic loop; these are the same
+// algorithms (right-looking LU with partial pivoting, Cholesky), unrolled by
+// the compiler, so the same error bounds hold.
+
+/// LU with partial pivoting of a D×D matrix, column-major, in place.
+template <int D>
+struct SmallLu {
+  double a[D * D];
+  int pivot[D];
+
+  /// Factors I − T/ρ (T column-major, D×D).
+  void FactorShiftedIdentity(const double* T, double rho) {
+    const double inv = 1.0 / rho;
+    for (int k = 0; k < D * D; ++k) a[k] = -T[k] * inv;
+    for (int k = 0; k < D; ++k) a[k * D + k] += 1.0;
+    for (int k = 0; k < D; ++k) {
+      const int p = PivotRow(a + k * D, k);
+      pivot[k] = p;
+      if (p != k)
+        for (int j = 0; j < D; ++j) std::swap(a[j * D + k], a[j * D + p]);
+      const double scale = 1.0 / a[k * D + k];  // ±inf for a singular matrix: caught by the caller's finite check
+      for (int i = k + 1; i < D; ++i) a[k * D + i] *= scale;
+      for (int j = k + 1; j < D; ++j) {
+        const double f = a[j * D + k];
+        for (int i = k + 1; i < D; ++i) a[j * D + i] -= a[k * D + i] * f;
+      }
+    }
+  }
+
+  // The first row i ≥ k of the column with the largest |column[i]| (as
+  // Eigen's): the maximum by independent partial maxima (a serial
+  // compare-and-select chain costs more than the whole update), then its index.
+  static int PivotRow(const double* column, int k) {
+    double m[4] = {0.0, 0.0, 0.0, 0.0};
+    int i = k;
+    for (; i + 4 <= D; i += 4)
+      for (int l = 0; l < 4; ++l) m[l] = std::max(m[l], std::abs(column[i + l]));
+    for (; i < D; ++i) m[0] = std::max(m[0], std::abs(column[i]));
+    const double best = std::max(std::max(m[0], m[1]), std::max(m[2], m[3]));
+    for (i = k; i < D; ++i)
+      if (std::abs(column[i]) == best) return i;
+    return k;  // a NaN column: any row; the caller's finite check refuses the solution
+  }
+
+  /// x ← (LU)⁻¹ x.
+  void Solve(double* x) const {
+    for (int k = 0; k < D; ++k) std::swap(x[k], x[pivot[k]]);
+    for (int k = 0; k < D; ++k)
+      for (int i = k + 1; i < D; ++i) x[i] -= a[k * D + i] * x[k];
+    for (int k = D - 1; k >= 0; --k) {
+      x[k] /= a[k * D + k];
+      for (int i = 0; i < k; ++i) x[i] -= a[k * D + i] * x[k];
+    }
+  }
+};
+
+/// Whether S − shift·I ≻ 0 for the symmetric N×N matrix S stored packed
+/// (rows of the upper triangle, as SymmetricKronecker's basis): Cholesky.
+template <int N>
+bool ShiftedPositiveDefinite(const double* packed, double shift) {
+  double L[N][N];
+  for (int r = 0, k = 0; r < N; ++r)
+    for (int c = r; c < N; ++c, ++k) L[c][r] = packed[k] - (r == c ? shift : 0.0);
+  for (int j = 0; j < N; ++j) {
+    double d = L[j][j];
+    for (int k = 0; k < j; ++k) d -= L[j][k] * L[j][k];
+    if (!(d > 0.0)) return false;
+    L[j][j] = std::sqrt(d);
+    const double inv = 1.0 / L[j][j];
+    for (int i = j + 1; i < N; ++i) {
+      double v = L[i][j];
+      for (int k = 0; k < j; ++k) v -= L[i][k] * L[j][k];
+      L[i][j] = v * inv;
+    }
+  }
+  return true;
+}
+
+}  // namespace internal
 
 /// The outcome of one test under one criterion.
 struct TestVerdict {
@@ -146,7 +232,9 @@ class StabilityKernel {
   // and X̂ the LU solution of X − T̃X = I:
   // - stable if X̂ − I/2 ≻ 0 and R = X̂ − T̃X̂ ≻ I/2: a Lyapunov certificate
   //   (X ≻ 0 and X − T̃X ≻ 0 imply r_σ(T̃) < 1) that holds however X̂ was
-  //   computed, up to the rounding of R;
+  //   computed, up to the rounding of R and of the Choleskys, ≲ γ (1 + ‖T̃‖) ‖X̂‖
+  //   (so it also decides loops close to the boundary, e.g. the SRPAR's
+  //   structurally marginal mode at r = 1 against 1 + tol);
   // - unstable if X̂ − I/2 ⊁ 0 while the LU's forward error is provably
   //   below 1/2 *were the loop stable*: then ‖(I − T̃)⁻¹‖ = ‖X‖ (a positive
   //   inverse), so the error is ≲ γ (1 + ‖T̃‖) ‖X̂‖², and a stable loop
@@ -158,31 +246,45 @@ class StabilityKernel {
     constexpr double kGamma = 1e-13;
     const Eigen::Index size = T.rows();
     const int dm = n_ * (n_ + 1) / 2;
-    lu->compute(MatT::Identity(size, size) - T / rho);
     rhs->setZero(size);
     for (int i = 0; i < modes; ++i)
       for (int a = 0, k = 0; a < n_; ++a)
         for (int b = a; b < n_; ++b, ++k) (*rhs)(i * dm + k) = a == b ? 1.0 : 0.0;
-    x->noalias() = lu->solve(*rhs);
+    if constexpr (kFixed) {
+      lu->FactorShiftedIdentity(T.data(), rho);
+      *x = *rhs;
+      lu->Solve(x->data());
+    } else {
+      lu->compute(MatT::Identity(size, size) - T / rho);
+      x->noalias() = lu->solve(*rhs);
+    }
     tx->noalias() = T * *rhs;  // T(I): ‖T̃‖ = ‖T̃(I)‖ for a positive operator
     const double t_norm = n_ * tx->cwiseAbs().maxCoeff() / rho;
     const double x_max = n_ * x->cwiseAbs().maxCoeff();
-    if (!(kGamma * (1.0 + t_norm) * x_max * x_max <= 0.05)) return kUndecided;  // also NaN
-    for (int i = 0; i < modes; ++i) {
-      Unpack(*x, i * dm, &X_);
-      X_.diagonal().array() -= 0.5;
-      llt_.compute(X_);
-      if (llt_.info() != Eigen::Success) return kUnstable;
-    }
+    // The rounding of R and of the Choleskys, relative to the margin 1/2.
+    const double rounding = kGamma * (1.0 + t_norm) * x_max;
+    if (!(rounding <= 0.05)) return kUndecided;  // also NaN
+    for (int i = 0; i < modes; ++i)
+      if (!HalfShiftedPositiveDefinite(*x, i * dm))
+        return rounding * x_max <= 0.05 ? kUnstable : kUndecided;  // the forward error bound
     tx->noalias() = T * *x;
     *tx = *x - *tx / rho;  // R = X̂ − T̃X̂, ≈ I
-    for (int i = 0; i < modes; ++i) {
-      Unpack(*tx, i * dm, &X_);
+    for (int i = 0; i < modes; ++i)
+      if (!HalfShiftedPositiveDefinite(*tx, i * dm)) return kUndecided;
+    return kStable;
+  }
+
+  // Whether the symmetric block at `offset` of v, minus I/2, is positive definite.
+  template <typename Vec>
+  bool HalfShiftedPositiveDefinite(const Vec& v, int offset) {
+    if constexpr (kFixed) {
+      return internal::ShiftedPositiveDefinite<N>(v.data() + offset, 0.5);
+    } else {
+      Unpack(v, offset, &X_);
       X_.diagonal().array() -= 0.5;
       llt_.compute(X_);
-      if (llt_.info() != Eigen::Success) return kUndecided;
+      return llt_.info() == Eigen::Success;
     }
-    return kStable;
   }
 
   template <typename Vec>
@@ -269,8 +371,11 @@ class StabilityKernel {
   Eigen::Matrix<double, N, 1> scale_;
   MatD T_;
   MatN X_;
-  Eigen::PartialPivLU<MatD> lu_;
-  Eigen::PartialPivLU<MatDm> lu_m_;
+  // Fixed sizes: the unrolled LU (internal::SmallLu); dynamic: Eigen's blocked one.
+  using LuD = std::conditional_t<kFixed, internal::SmallLu<kD>, Eigen::PartialPivLU<MatD>>;
+  using LuDm = std::conditional_t<kFixed, internal::SmallLu<kDm>, Eigen::PartialPivLU<MatDm>>;
+  LuD lu_;
+  LuDm lu_m_;
   VecD rhs_, x_, tx_;
   VecDm rhs_m_, x_m_, tx_m_;
   Eigen::LLT<MatN> llt_;
