@@ -5,7 +5,9 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <random>
+#include <vector>
 
 #include "mjls/core/batch_stability.h"
 #include "mjls/core/riccati.h"
@@ -17,6 +19,10 @@
 namespace {
 
 using namespace mjls::core;
+
+// Min and max over repetitions, beside Google Benchmark's mean/median/stddev.
+double Min(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
+double Max(const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); }
 using namespace mjls::hri;
 
 RobotParameters Robot() { return mjls::test::EstimatedRobot(); }
@@ -110,6 +116,8 @@ BENCHMARK(BM_RobustnessStudy)
     ->ArgsProduct({{1}, {1}, {10, 100, 1000}, {11}})
     ->ArgsProduct({{1}, {1}, {100}, {3, 31}})
     ->ArgsProduct({{2}, {1}, {100, 1000}, {11}})
+    ->ComputeStatistics("min", Min)
+    ->ComputeStatistics("max", Max)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
@@ -147,6 +155,8 @@ BENCHMARK(BM_AssessBatch)
     ->ArgNames({"n", "s", "radii"})
     ->ArgsProduct({{4, 8, 12, 16, 20}, {2}, {0}})
     ->ArgsProduct({{4, 8}, {4, 6, 8}, {0}})
+    ->ComputeStatistics("min", Min)
+    ->ComputeStatistics("max", Max)
     ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
