@@ -15,18 +15,19 @@ echo "load at start: $(cut -d' ' -f1-3 /proc/loadavg)"
 
 "$build/benchmarks/analysis_benchmark" --benchmark_filter='BM_BatchScaling|BM_StudyScaling' \
   --benchmark_repetitions=$reps --benchmark_report_aggregates_only=true \
-  --benchmark_out="$out/bench.json" --benchmark_out_format=json >/dev/null
+  --benchmark_out="$out/bench.json" --benchmark_out_format=json >/dev/null 2>&1
 python3 - "$out/bench.json" <<'PY'
 import json, sys
 unit = {"ns": 1e-3, "us": 1.0, "ms": 1e3, "s": 1e6}  # to µs
-rows = {}
-for b in json.load(open(sys.argv[1]))["benchmarks"]:
-    if b.get("run_type") != "aggregate":
-        continue
-    u = unit[b["time_unit"]]
-    tests = b["items_per_second"] * b["real_time"] * u * 1e-6  # tests per iteration
-    rows.setdefault(b["run_name"], {})[b["aggregate_name"]] = (u * b["real_time"] / tests,
-                                                               u * b["cpu_time"] / tests)
+rows, tests = {}, {}
+runs = [b for b in json.load(open(sys.argv[1]))["benchmarks"] if b.get("run_type") == "aggregate"]
+for b in runs:  # tests per iteration (constant), from the median's rate
+    if b["aggregate_name"] == "median":
+        tests[b["run_name"]] = b["items_per_second"] * b["real_time"] * unit[b["time_unit"]] * 1e-6
+for b in runs:
+    if b["aggregate_name"] in ("median", "min", "max"):
+        u = unit[b["time_unit"]] / tests[b["run_name"]]
+        rows.setdefault(b["run_name"], {})[b["aggregate_name"]] = (u * b["real_time"], u * b["cpu_time"])
 print("| benchmark | µs per test (wall): median | min | max | CPU of the calling thread: median |")
 print("|---|---:|---:|---:|---:|")
 for name, a in rows.items():
