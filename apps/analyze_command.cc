@@ -4,6 +4,7 @@
 //   study of the paper's Section 6, of the scenario's design or of given gains.
 
 #include <chrono>
+#include <optional>
 #include <iostream>
 #include <memory>
 #include <utility>
@@ -27,7 +28,7 @@ struct AnalyzeArgs {
   std::string study_case = "variable";
   std::string reference;
   std::string grid;
-  int plants = 0;
+  std::optional<int> plants;  // unset: robustness.plants_per_mode
   int threads = 0;
   std::string json, csv;
   bool fractions_only = false;
@@ -73,15 +74,15 @@ void RunAnalyze(const AnalyzeArgs& args) {
     throw BadInput("--controller: expected lqr or rr, got '" + args.controller + "'");
   if (args.study_case != "variable" && args.study_case != "minimal")
     throw BadInput("--case: expected variable or minimal, got '" + args.study_case + "'");
-  if (args.plants < 0) throw BadInput("--plants: expected an integer >= 1");
-  if (args.threads < 0) throw BadInput("--threads: expected an integer >= 1 (or 0: the default)");
+  if (args.plants && *args.plants < 1) throw BadInput("--plants: expected an integer >= 1, got " + std::to_string(*args.plants));
+  const int threads = ResolveThreads(args.threads);
+  CheckOutputPaths({{"--json", args.json}, {"--csv", args.csv}}, {args.scenario});
   hri::Scenario sc = LoadScenario(args.scenario);
   hri::ReferenceConversion reference = sc.impedance.reference;
   if (!args.reference.empty() && !FromString(args.reference, &reference))
     throw BadInput("--reference: expected torque or force, got '" + args.reference + "'");
   if (!args.grid.empty()) ParseGrid(args.grid, sc.robustness.grid);
-  if (args.plants > 0) sc.robustness.plants_per_mode = args.plants;
-  const int threads = args.threads > 0 ? args.threads : DefaultThreads();
+  if (args.plants) sc.robustness.plants_per_mode = *args.plants;
 
   // Given gains are checked before anything is computed; otherwise both designs run.
   const std::vector<Eigen::MatrixXd> given =
@@ -145,7 +146,7 @@ void RegisterAnalyzeCommand(CLI::App& app) {
   cmd->add_option("--reference", args->reference, "torque or force (default: the scenario's impedance.reference)");
   cmd->add_option("--grid", args->grid, "nK,nB grid points (default: robustness.grid)");
   cmd->add_option("--plants", args->plants, "perturbed plants (default: robustness.plants_per_mode)");
-  cmd->add_option("--threads", args->threads, "worker threads per process (default: hardware concurrency; 1 per MPI process)");
+  cmd->add_option("--threads", args->threads, "worker threads per process (default: the hardware count; 1 per MPI process)");
   cmd->add_option("--json", args->json, "write the study (summary and grid) as JSON");
   cmd->add_option("--csv", args->csv, "write the per-grid-point worst radii and fractions as CSV");
   cmd->add_flag("--fractions-only", args->fractions_only,

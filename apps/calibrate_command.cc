@@ -20,6 +20,7 @@
 
 #include "cli_support.h"
 #include "commands.h"
+#include "processes.h"
 #include "mjls/hri/mu_study.h"
 #include "mjls/hri/srpar.h"
 #include "mjls/identification/calibration.h"
@@ -45,7 +46,7 @@ struct CalibrateArgs {
   int multistarts = 8;
   double start_spread = 10.0;
   std::uint64_t seed = 1;
-  int threads = 2;
+  int threads = 0;
   int max_iterations = 200;
   std::string mu_sweep;  // comma-separated μ values
 };
@@ -140,7 +141,7 @@ id::CalibrationOptions MakeOptions(const CalibrateArgs& args, const hri::Scenari
   options.multistarts = args.multistarts;
   options.start_spread = args.start_spread;
   options.seed = args.seed;
-  options.num_threads = args.threads;
+  options.num_threads = ResolveThreads(args.threads);
   options.max_iterations = args.max_iterations;
   if (args.fit_horizon)
     options.horizon = std::clamp(options.horizon, options.min_horizon, options.max_horizon);
@@ -338,15 +339,15 @@ nlohmann::json MuStudyJson(const hri::MuStudyResult& study) {
   return {{"uncertainty", unc}, {"rows", rows}};
 }
 
-void WriteScenario(const std::string& path, const std::string& source, const hri::Scenario& sc) {
-  const std::string text = "# Written by `mjls calibrate` from " + source +
+std::string ScenarioText(const std::string& source, const hri::Scenario& sc) {
+  return "# Written by `mjls calibrate` from " + source +
                            ": robot values fitted so that LQR-DMJLS reproduces the paper's Table 3 gains\n"
                            "# (not Jutinico et al. 2017, Table I).\n" +
                            EmitScenario(sc);
-  WriteFileAtomically(path, text);
 }
 
 void RunCalibrate(const CalibrateArgs& args) {
+  CheckOutputPaths({{"--json", args.json}, {"--scenario-out", args.scenario_out}}, {args.scenario});
   hri::Scenario sc = LoadScenario(args.scenario);
   const std::string source = args.scenario.empty() ? "embedded scenarios/srpar_paper.yaml" : args.scenario;
   const std::vector<double> mus = args.mu_sweep.empty() ? std::vector<double>{} : ParseMuList(args.mu_sweep);
@@ -373,8 +374,10 @@ void RunCalibrate(const CalibrateArgs& args) {
     PrintMuStudy(sc, study, std::cout);
     out["mu_study"] = MuStudyJson(study);
   }
-  if (!args.json.empty()) WriteFileAtomically(args.json, DumpJson(out));
-  if (!args.scenario_out.empty() && result.success) WriteScenario(args.scenario_out, source, sc);
+  std::vector<std::pair<std::string, std::string>> files;
+  if (!args.json.empty()) files.emplace_back(args.json, DumpJson(out));
+  if (!args.scenario_out.empty() && result.success) files.emplace_back(args.scenario_out, ScenarioText(source, sc));
+  WriteFilesAtomically(files);
   if (!result.success) throw NumericalFailure(result.message);
 }
 
@@ -401,8 +404,8 @@ void RegisterCalibrateCommand(CLI::App& app) {
   cmd->add_option("--start-spread", args->start_spread,
                   "random starts are log-uniform in start/s .. start*s")
       ->capture_default_str();
-  cmd->add_option("--seed", args->seed, "seed of the random starts")->capture_default_str();
-  cmd->add_option("--threads", args->threads, "starts solved in parallel")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "seed of the random starts")->capture_default_str()->check(CLI::NonNegativeNumber);
+  cmd->add_option("--threads", args->threads, "starts solved in parallel (default: the hardware count)");
   cmd->add_option("--max-iterations", args->max_iterations, "Ceres iterations per start")->capture_default_str();
   cmd->add_option("--mu-sweep", args->mu_sweep,
                   "comma-separated mu values: RR-DMJLS gains on the derived uncertainty with the fitted robot");

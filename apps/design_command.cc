@@ -175,6 +175,7 @@ void PrintSummary(const DesignArgs& args, core::DesignMethod method, const Desig
 // --json path ends the command with its one error line.
 void RunDesign(const DesignArgs& args) {
   const core::DesignMethod method = CheckArgs(args);
+  CheckOutputPaths({{"--json", args.json}}, {args.problem});
   const DesignProblem problem = LoadDesignProblem(args.problem);
   DesignOutcome outcome = method == core::DesignMethod::kRobust ? SolveRobust(problem, args.problem)
                           : args.steady_state                   ? SolveSteadyState(problem, args.stability_tolerance)

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -15,6 +16,7 @@
 
 #include "cli_support.h"
 #include "commands.h"
+#include "processes.h"
 #include "scenario_file.h"
 #include "mjls/hri/srpar.h"
 #include "mjls/identification/identify.h"
@@ -160,13 +162,30 @@ std::string ScenarioWithModes(const ScenarioNode& scenario, const id::Identifica
   return std::string(out.c_str()) + "\n";
 }
 
+// Why the result holds no usable estimate ("" when every mode has one): a
+// non-finite estimate, a fit that did not converge, or a covariance that
+// shows a parameter not identifiable from the data (zero or constant input,
+// pure noise, values out of range).
+std::string IdentificationFailure(const id::IdentificationResult& result) {
+  for (const auto& m : result.modes) {
+    const std::string mode = "mode " + std::to_string(m.mode) + ": ";
+    if (!std::isfinite(m.estimate.J_h) || !std::isfinite(m.estimate.C_h) || !std::isfinite(m.estimate.K_h))
+      return mode + "the fit gave non-finite estimates";
+    if (!m.converged) return mode + "the fit did not converge; no estimates (see the warnings)";
+    if (!m.covariance_ok)
+      return mode + "J_h, C_h, K_h are not identifiable from these data (rank-deficient covariance: is the "
+                    "input F_s exciting, the log not pure noise?)";
+  }
+  return "";
+}
+
 struct IdentifyArgs {
   std::vector<std::string> logs;
   std::string scenario, json, scenario_out;
   int modes = 0;
   std::string loss = "huber", covariance = "hac", interpolation = "cubic";
   double gap_factor = 3.0;
-  int substeps = 2, threads = 1;
+  int substeps = 2, threads = 0;
 };
 
 void RunIdentify(const IdentifyArgs& args) {
@@ -182,7 +201,11 @@ void RunIdentify(const IdentifyArgs& args) {
   }
   options.gap_factor = args.gap_factor;
   options.substeps = args.substeps;
-  options.num_threads = args.threads;
+  options.num_threads = ResolveThreads(args.threads);
+  RejectRepeatedInputs(args.logs, "logs");
+  std::vector<std::string> inputs = args.logs;
+  inputs.push_back(args.scenario);
+  CheckOutputPaths({{"--json", args.json}, {"--scenario-out", args.scenario_out}}, inputs);
   const ScenarioNode scenario = LoadScenarioNode(args.scenario);
   const hri::RobotParameters robot = ReadRobot(scenario);
   options.num_modes = args.modes;
@@ -202,33 +225,34 @@ void RunIdentify(const IdentifyArgs& args) {
       args.scenario_out.empty() ? "" : ScenarioWithModes(scenario, result);
   std::cout << Table(result, scenario.name, options);
   // The JSON records a failed fit too (exit 3); a scenario for analyze and
-  // reproduce is written only from finite estimates.
-  if (!args.json.empty()) WriteFileAtomically(args.json, json);
-  for (const auto& m : result.modes) {
-    if (!std::isfinite(m.estimate.J_h) || !std::isfinite(m.estimate.C_h) ||
-        !std::isfinite(m.estimate.K_h)) {
-      throw NumericalFailure("mode " + std::to_string(m.mode) + ": the fit gave non-finite estimates" +
-                             (args.scenario_out.empty() ? "" : "; --scenario-out not written"));
-    }
-  }
-  if (!args.scenario_out.empty()) WriteFileAtomically(args.scenario_out, scenario_text);
+  // reproduce is written only from estimates, both files together.
+  std::vector<std::pair<std::string, std::string>> files;
+  if (!args.json.empty()) files.emplace_back(args.json, json);
+  const std::string failure = IdentificationFailure(result);
+  if (failure.empty() && !args.scenario_out.empty()) files.emplace_back(args.scenario_out, scenario_text);
+  WriteFilesAtomically(files);
+  if (!failure.empty())
+    throw NumericalFailure(failure + (args.scenario_out.empty() ? "" : "; --scenario-out not written"));
 }
 
 struct SimulateArgs {
   std::string log, scenario;
   id::SyntheticLogOptions o;
-  double sample_rate = 0.0;  // 0: from the scenario's sample_time, else 500 Hz
+  std::optional<double> sample_rate;  // unset: from the scenario's sample_time, else 500 Hz
   double encoder_counts = 0.0;
 };
 
 void RunSimulate(SimulateArgs args) {
+  CheckOutputPaths({{"--log", args.log}}, {args.scenario});
   const ScenarioNode scenario = LoadScenarioNode(args.scenario);
   const hri::RobotParameters robot = ReadRobot(scenario);
   const std::vector<hri::HumanParameters> human = ReadHumanModes(scenario);
   const Eigen::MatrixXd transition =
       ReadMatrix(Require(scenario.root, "", "transition"), "transition");
-  if (args.sample_rate > 0) {
-    args.o.sample_rate = args.sample_rate;
+  if (args.sample_rate) {
+    if (!(*args.sample_rate > 0 && std::isfinite(*args.sample_rate)))
+      throw BadInput("--sample-rate: expected a finite number > 0 [Hz], got " + Format(*args.sample_rate));
+    args.o.sample_rate = *args.sample_rate;
   } else if (scenario.root["sample_time"]) {
     const double ts = ReadDouble(scenario.root["sample_time"], "sample_time");
     if (!(ts > 0)) throw BadInput(scenario.name + ": sample_time: expected > 0");
@@ -280,7 +304,7 @@ void RegisterIdentifyCommand(CLI::App& app) {
   cmd->add_option("--gap-factor", args->gap_factor,
                   "a time step above this many median steps splits a segment")->capture_default_str();
   cmd->add_option("--substeps", args->substeps, "RK4 sub-steps per sample interval")->capture_default_str();
-  cmd->add_option("--threads", args->threads, "threads for Ceres")->capture_default_str();
+  cmd->add_option("--threads", args->threads, "threads for Ceres (default: the hardware count)");
   cmd->callback([args] { RunIdentify(*args); });
 }
 
@@ -296,7 +320,7 @@ void RegisterSimulateCommand(CLI::App& app) {
   cmd->add_option("--duration", o.duration, "logged time [s] (gaps excluded)")->capture_default_str();
   cmd->add_option("--sample-rate", args->sample_rate,
                   "[Hz] (default: 1/sample_time of the scenario, else 500)");
-  cmd->add_option("--seed", o.seed, "random seed")->capture_default_str();
+  cmd->add_option("--seed", o.seed, "random seed")->capture_default_str()->check(CLI::NonNegativeNumber);
   cmd->add_option("--segment-min", o.segment_min, "shortest mode dwell [s]")->capture_default_str();
   cmd->add_option("--segment-max", o.segment_max, "longest mode dwell [s]")->capture_default_str();
   cmd->add_option("--initial-mode", o.initial_mode, "first mode (0: random)")->capture_default_str();

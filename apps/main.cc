@@ -1,8 +1,12 @@
 // The `mjls` command line: one subcommand per job (see commands.h).
 
 #include <exception>
+#include <filesystem>
 #include <iostream>
+#include <new>
+#include <string>
 #include <stdexcept>
+#include <system_error>
 
 #include <CLI/CLI.hpp>
 #include <glog/logging.h>
@@ -30,6 +34,8 @@ void RefuseUndistributedCommands(CLI::App& app) {
   }
 }
 
+std::string Escape(const char* message) { return mjls::apps::EscapeControlCharacters(message); }
+
 // Parses the command line and runs one subcommand; returns the exit code after
 // printing the one line of an error.
 int RunCommandLine(int argc, char** argv) {
@@ -56,19 +62,30 @@ int RunCommandLine(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "mjls: " << e.what() << " (see mjls --help)\n";
+    std::cerr << "mjls: " << Escape(e.what()) << " (see mjls --help)\n";
     return mjls::apps::kExitBadInput;
   } catch (const std::invalid_argument& e) {
-    std::cerr << "mjls: error: " << e.what() << "\n";
+    std::cerr << "mjls: error: " << Escape(e.what()) << "\n";
     return mjls::apps::kExitBadInput;
   } catch (const mjls::apps::NumericalFailure& e) {
-    std::cerr << "mjls: numerical failure: " << e.what() << "\n";
+    std::cerr << "mjls: numerical failure: " << Escape(e.what()) << "\n";
     return mjls::apps::kExitNumericalFailure;
   } catch (const YAML::Exception& e) {
-    std::cerr << "mjls: error: " << e.what() << "\n";
+    std::cerr << "mjls: error: " << Escape(e.what()) << "\n";
     return mjls::apps::kExitBadInput;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A path the user gave that the file system refused (it names the path).
+    std::cerr << "mjls: error: " << Escape(e.what()) << "\n";
+    return mjls::apps::kExitBadInput;
+  } catch (const std::system_error& e) {
+    // std::thread could not start a thread (e.g. under an address-space limit).
+    std::cerr << "mjls: resource failure: " << Escape(e.what()) << " (try fewer --threads)\n";
+    return mjls::apps::kExitNumericalFailure;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "mjls: resource failure: out of memory\n";
+    return mjls::apps::kExitNumericalFailure;
   } catch (const std::exception& e) {
-    std::cerr << "mjls: internal error: " << e.what() << "\n";
+    std::cerr << "mjls: internal error: " << Escape(e.what()) << "\n";
     return 1;
   } catch (const mjls::apps::SilentExit& e) {
     return e.code;  // a process that does not report; rank 0 printed the error
@@ -84,6 +101,7 @@ int main(int argc, char** argv) {
   // aborts anyway. Set once, before any fit (the libraries leave glog alone).
   // No google::InitGoogleLogging: it would write log files.
   FLAGS_minloglevel = google::GLOG_FATAL;
+  mjls::apps::InstallSignalCleanup();
 #ifdef MJLS_WITH_MPI
   mjls::apps::MpiSession mpi(&argc, &argv);
   if (!mpi.launch_error().empty()) {

@@ -143,8 +143,8 @@ core::RecursionOptions ReadRecursion(const YAML::Node& root) {
   core::RecursionOptions recursion;
   if (root["horizon"]) {
     const double horizon = ReadDouble(root["horizon"], "horizon");
-    if (!(horizon >= 1.0) || horizon != std::floor(horizon) || horizon > 2e9)
-      throw BadInput("horizon: expected an integer number of steps >= 1");
+    if (!(horizon >= 1.0) || horizon != std::floor(horizon) || horizon > core::kMaxRecursionSteps)
+      throw BadInput("horizon: expected an integer number of steps in 1.." + std::to_string(core::kMaxRecursionSteps));
     recursion.max_iterations = static_cast<int>(horizon);
   }
   if (root["tolerance"]) recursion.tolerance = ReadDouble(root["tolerance"], "tolerance");

@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <exception>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <system_error>
 #include <thread>
 #include <stdexcept>
 #include <vector>
@@ -29,6 +33,10 @@ int ExitCodeOf(const std::exception_ptr& error) {
     return kExitNumericalFailure;
   } catch (const YAML::Exception&) {
     return kExitBadInput;
+  } catch (const std::filesystem::filesystem_error&) {
+    return kExitBadInput;
+  } catch (const std::system_error&) {
+    return kExitNumericalFailure;  // main(): a thread could not be started
   } catch (...) {
     return 1;
   }
@@ -43,6 +51,18 @@ bool Reports() { return g_processes == nullptr || g_processes->rank() == 0; }
 int DefaultThreads() {
   if (g_processes != nullptr) return 1;
   return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+int ResolveThreads(int requested) {
+  if (requested < 0) throw BadInput("--threads: expected an integer >= 1 (or 0: the hardware count), got " +
+                                    std::to_string(requested));
+  if (requested == 0) return DefaultThreads();
+  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (requested <= hardware) return requested;
+  if (Reports())
+    std::cerr << "mjls: warning: --threads " << requested << " is above the " << hardware
+              << " hardware threads; using " << hardware << "\n";
+  return hardware;
 }
 
 void OnReportingProcess(const std::function<void()>& step) {

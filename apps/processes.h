@@ -23,6 +23,13 @@ bool Reports();
 /// concurrency, or 1 under MPI (one process per core is the usual layout).
 int DefaultThreads();
 
+/// The value of every command's --threads: 0 (the default) is DefaultThreads();
+/// a count above the hardware's is capped there, with a warning on stderr
+/// (more threads than cores only slow the work and can exhaust the address
+/// space); negative throws BadInput. Work splitters cap it further at the work
+/// (core::ParallelFor: at most one thread per item).
+int ResolveThreads(int requested);
+
 /// Thrown on the processes that do not report when a step that only the
 /// reporting process runs failed there: main() exits with `code`, silently.
 struct SilentExit {

@@ -11,7 +11,8 @@
 // Order of work: every input is validated and gnuplot is located before
 // anything is computed; all results and figures are produced in memory / a
 // temporary directory; only then are the files written, all staged before any
-// is renamed into place (WriteFilesAtomically). Each stage below is one call
+// is renamed into place: DIR is staged as a fresh sibling directory and
+// swapped in whole (WriteDirectoryAtomically), old files never mix with new. Each stage below is one call
 // into mjls::hri; the findings the report explains come from hri/diagnosis.h.
 
 #include <chrono>
@@ -34,6 +35,7 @@
 #include "gains_file.h"
 #include "mjls/hri/diagnosis.h"
 #include "paper_results_file.h"
+#include "processes.h"
 #include "report.h"
 #include "report_reproduce.h"
 #include "scenario_file.h"
@@ -82,13 +84,18 @@ class TempDir {
     std::string templ = std::string(base != nullptr && *base ? base : "/tmp") + "/mjls-reproduce-XXXXXX";
     std::vector<char> buffer(templ.begin(), templ.end());
     buffer.push_back('\0');
-    if (mkdtemp(buffer.data()) == nullptr) throw std::runtime_error("cannot create a temporary directory");
+    if (mkdtemp(buffer.data()) == nullptr)
+      throw BadInput("cannot create a temporary directory in " + templ.substr(0, templ.rfind('/')) + " (TMPDIR)");
     path_ = buffer.data();
+    RegisterTemporaryPath(path_, true);  // removed on SIGINT/SIGTERM too
   }
   ~TempDir() {
     std::error_code ignored;
     if (!path_.empty()) std::filesystem::remove_all(path_, ignored);
+    ReleaseTemporaryPath(path_);
   }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
   const std::string& path() const { return path_; }
 
  private:
@@ -187,10 +194,8 @@ using Files = std::vector<std::pair<std::string, std::string>>;  // relative pat
 
 // Every input is checked, and gnuplot located, before anything is computed.
 void CheckArgs(const ReproduceArgs& args) {
-  if (args.threads < 0) throw BadInput("--threads: expected an integer >= 1 (or 0: hardware concurrency)");
   if (args.out.empty()) throw BadInput("--out: expected a directory");
-  if (std::filesystem::exists(args.out) && !std::filesystem::is_directory(args.out))
-    throw BadInput("--out: " + args.out + " exists and is not a directory");
+  CheckOutputDirectory("--out", args.out, "results.json");
 }
 
 void CheckGnuplot(bool figures) {
@@ -378,7 +383,7 @@ void RunReproduce(const ReproduceArgs& args) {
   CheckArgs(args);
   const hri::Scenario sc = LoadScenario(args.scenario);
   CheckGnuplot(!args.no_figures);
-  const int threads = args.threads > 0 ? args.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = ResolveThreads(args.threads);
   Progress progress(args.quiet);
 
   ReproduceData data;
@@ -411,8 +416,7 @@ void RunReproduce(const ReproduceArgs& args) {
   files.emplace_back("results.json", DumpJson(ReproduceResultsJson(data, PaperResults())));
   files.emplace_back("report.md", report);
   files.emplace_back("timing.json", TimingJson(progress.Elapsed(), threads));
-  for (auto& file : files) file.first = args.out + "/" + file.first;
-  WriteFilesAtomically(files);
+  WriteDirectoryAtomically(args.out, files);
   progress("done");
   if (!args.quiet) PrintSummary(args, data, progress.Elapsed());
 }
@@ -426,9 +430,9 @@ void RegisterReproduceCommand(CLI::App& app) {
       "Reproduce the paper end to end: a scoreboard of every published number, gains, robustness studies, the "
       "published gains on our robot, interaction test, report and figures");
   cmd->add_option("--scenario", args->scenario, "Scenario file (default: embedded scenarios/srpar_paper.yaml)");
-  cmd->add_option("--out", args->out, "Output directory")->capture_default_str();
+  cmd->add_option("--out", args->out, "Output directory, replaced as a whole (new, empty, or an earlier reproduction)")->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "No progress, summary or warnings on stderr (errors only)");
-  cmd->add_option("--threads", args->threads, "Worker threads (default: hardware concurrency)");
+  cmd->add_option("--threads", args->threads, "Worker threads (default: the hardware count)");
   cmd->add_flag("--no-figures", args->no_figures, "Skip the gnuplot figures (data files are still written)");
   cmd->callback([args] { RunReproduce(*args); });
 }

@@ -116,7 +116,7 @@ tuning::TuningProblem BuildProblem(const TuneArgs& args) {
   problem.kv_min = args.kv_min;
   problem.bandwidth_floor = args.bandwidth_floor;
   problem.floor_margin = args.floor_margin;
-  problem.threads = args.threads > 0 ? args.threads : DefaultThreads();
+  problem.threads = ResolveThreads(args.threads);
   problem.communicator = Processes();
   return problem;
 }
@@ -227,8 +227,9 @@ std::string TunedHeader(const TuneArgs& args, const tuning::TuneResult& r) {
 // rendered first, then written) and the summary.
 void Report(const TuneArgs& args, const tuning::TuneResult& result, const nlohmann::json& j, const std::string& yaml,
             int validate) {
-  WriteFileAtomically(args.out, yaml);
-  if (!args.json.empty()) WriteFileAtomically(args.json, DumpJson(j) + "\n");
+  std::vector<std::pair<std::string, std::string>> files{{args.out, yaml}};
+  if (!args.json.empty()) files.emplace_back(args.json, DumpJson(j) + "\n");
+  WriteFilesAtomically(files);
 
   std::cout << "mjls tune: " << args.controller << ", " << args.objective << " " << core::FormatNumber(result.initial.value, 6)
             << " -> " << core::FormatNumber(result.best.value, 6) << " (" << result.evaluations << " evaluations, "
@@ -246,6 +247,7 @@ void Report(const TuneArgs& args, const tuning::TuneResult& result, const nlohma
 
 void RunTune(const TuneArgs& args) {
   if (args.out.empty()) throw BadInput("--out: required (the tuned scenario YAML)");
+  CheckOutputPaths({{"--out", args.out}, {"--json", args.json}}, {args.scenario, args.resume, args.history});
   const tuning::Evaluator evaluator(BuildProblem(args));
   tuning::TuneOptions options;
   options.optimizer = args.optimizer;
@@ -324,7 +326,7 @@ void RegisterTuneCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--max-evals", args->max_evals, "evaluation budget (one study each)")->capture_default_str();
   cmd->add_option("--max-seconds", args->max_seconds, "wall-clock budget (0: none)")->capture_default_str();
-  cmd->add_option("--seed", args->seed, "random starts and NLopt's stochastic algorithms")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "random starts and NLopt's stochastic algorithms")->capture_default_str()->check(CLI::NonNegativeNumber);
   cmd->add_option("--starts", args->starts, "local optimizers: the start, then random points (budget shared)")
       ->capture_default_str();
   cmd->add_option("--plants", args->plants, "perturbed plants per mode of the tuning study (drawn once)")
@@ -339,7 +341,7 @@ void RegisterTuneCommand(CLI::App& app) {
   cmd->add_option("--floor-margin", args->floor_margin,
                   "head-room kept on both floors: ratio >= floor + this, |DC gain - 1| <= 0.05 - this")
       ->capture_default_str();
-  cmd->add_option("--threads", args->threads, "study threads (default: hardware concurrency)");
+  cmd->add_option("--threads", args->threads, "study threads (default: the hardware count)");
   cmd->add_option("--validate-plants", args->validate_plants,
                   "re-run the start and the best on this many plants per mode (default: robustness.plants_per_mode; 0: skip)");
   cmd->add_option("--out", args->out, "the tuned scenario (YAML, accepted by analyze, reproduce, tune)")->required();

@@ -72,8 +72,10 @@ HorizonGains RunLqrAtHorizons(const JumpLinearSystem& system, const QuadraticWei
 }  // namespace
 
 bool RecursionOptions::IsValid(std::string* why) const {
-  if (max_iterations < 1) {
-    if (why != nullptr) *why = "max_iterations: expected at least 1 step, got " + std::to_string(max_iterations);
+  if (max_iterations < 1 || max_iterations > kMaxRecursionSteps) {
+    if (why != nullptr)
+      *why = "max_iterations: expected 1.." + std::to_string(kMaxRecursionSteps) + " steps, got " +
+             std::to_string(max_iterations);
     return false;
   }
   if (!(tolerance >= 0.0) || !std::isfinite(tolerance)) {

@@ -6,6 +6,7 @@
 
 #include "mjls/core/format.h"
 #include "mjls/core/markov_chain.h"
+#include "mjls/core/riccati.h"
 #include "checks.h"
 
 namespace mjls::hri {
@@ -32,7 +33,8 @@ void ValidateLqr(const LqrScenario& lqr) {
       Fail(Index("lqr.Q_diag", k), "expected a number >= 0");
   RequirePositive(lqr.R, "lqr.R");
   RequirePositive(lqr.terminal, "lqr.terminal");
-  if (lqr.horizon < 1) Fail("lqr.horizon", "expected an integer >= 1");
+  if (lqr.horizon < 1 || lqr.horizon > core::kMaxRecursionSteps)
+    Fail("lqr.horizon", "expected an integer in 1.." + std::to_string(core::kMaxRecursionSteps));
 }
 
 void ValidateRr(const RrScenario& rr, int s) {

@@ -65,7 +65,8 @@ bool UncertaintyBoundOptions::IsValid(std::string* why) const {
     if (why != nullptr) *why = message;
     return false;
   };
-  if (samples < 1) return fail("samples: expected at least 1, got " + std::to_string(samples));
+  if (samples < 1 || samples > kMaxSamples)
+    return fail("samples: expected 1.." + std::to_string(kMaxSamples) + ", got " + std::to_string(samples));
   if (!(coverage > 0.0) || !(coverage <= 1.0))
     return fail("coverage: expected a number in (0, 1], got " + std::to_string(coverage));
   if (!(inflation >= 1.0) || !std::isfinite(inflation))

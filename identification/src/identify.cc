@@ -123,7 +123,14 @@ Eigen::MatrixXd AssessConditioning(const IdentificationOptions& options, const s
                                    OutputErrorProblem* problem, std::vector<double>* residuals,
                                    internal::SparseJacobian* jacobian, ModeEstimate* est,
                                    std::vector<std::string>* warnings) {
-  problem->Evaluate(residuals, jacobian);
+  if (!problem->Evaluate(residuals, jacobian)) {
+    // No Jacobian: nothing to assess or to invert (EstimateCovariance stops at rcond 0).
+    est->reciprocal_condition = 0.0;
+    est->converged = false;
+    warnings->push_back(tag + "the residuals cannot be evaluated at the estimate (non-finite values; are the "
+                              "logged values within range?)");
+    return Eigen::MatrixXd::Zero(kNumParams, kNumParams);
+  }
   Eigen::MatrixXd normal = internal::NormalMatrix(*jacobian);
   est->reciprocal_condition = internal::ScaledReciprocalCondition(normal);
   if (est->reciprocal_condition < options.ill_conditioned_rcond) {
@@ -249,7 +256,8 @@ bool IdentificationOptions::IsValid(std::string* why) const {
     if (why != nullptr) *why = m;
     return false;
   };
-  if (num_modes < 0) return fail("num_modes: expected >= 0" + Got(num_modes));
+  if (num_modes < 0 || num_modes > kMaxModes)
+    return fail("num_modes: expected 0.." + std::to_string(kMaxModes) + Got(num_modes));
   if (!(gap_factor > 1.0)) return fail("gap_factor: expected > 1" + Got(gap_factor));
   if (min_segment_samples < 6) {
     return fail("min_segment_samples: expected >= 6" + Got(min_segment_samples));
@@ -287,13 +295,14 @@ int ValidateLogs(const std::vector<ExperimentLog>& logs, const IdentificationOpt
   }
   for (const auto& log : logs) {
     for (std::size_t k = 0; k < log.size(); ++k) {
-      if (log.mode[k] < 1 || log.mode[k] > s) {
+      if (log.mode[k] < 1 || log.mode[k] > s || log.mode[k] > kMaxModes) {
         throw std::invalid_argument(log.source + ":" + std::to_string(log.line[k]) +
                                     ": column 'mode': label " + std::to_string(log.mode[k]) +
-                                    " outside 1.." + std::to_string(s));
+                                    " outside 1.." + std::to_string(std::min(s, kMaxModes)));
       }
     }
   }
+  s = std::min(s, kMaxModes);  // a larger label was refused above
   std::vector<int> samples(s + 1, 0), segments(s + 1, 0);
   for (std::size_t i = 0; i < logs.size(); ++i) {
     for (const Segment& seg : SplitSegments(logs[i], static_cast<int>(i), options.gap_factor)) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -47,6 +48,10 @@ double ParseNumber(const std::string& text, const std::string& source, int line,
   return value;
 }
 
+void RejectNul(const std::string& text, const std::string& source, int line) {
+  if (text.find('\0') != std::string::npos) Fail(source, line, "a NUL byte (expected a text CSV file)");
+}
+
 }  // namespace
 
 ExperimentLog ParseLogCsv(std::istream& in, const std::string& source) {
@@ -58,6 +63,8 @@ ExperimentLog ParseLogCsv(std::istream& in, const std::string& source) {
   int header_line = 0;
   while (std::getline(in, text)) {
     ++line_number;
+    if (line_number == 1 && text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);  // a UTF-8 BOM
+    RejectNul(text, source, line_number);
     const std::string trimmed = Trim(text);
     if (trimmed.empty() || trimmed[0] == '#') continue;
     header = SplitFields(trimmed);
@@ -87,6 +94,7 @@ ExperimentLog ParseLogCsv(std::istream& in, const std::string& source) {
 
   while (std::getline(in, text)) {
     ++line_number;
+    RejectNul(text, source, line_number);
     const std::string trimmed = Trim(text);
     if (trimmed.empty() || trimmed[0] == '#') continue;
     const std::vector<std::string> fields = SplitFields(trimmed);
@@ -124,7 +132,9 @@ ExperimentLog ParseLogCsv(std::istream& in, const std::string& source) {
 }
 
 ExperimentLog ReadLogCsv(const std::string& path) {
-  std::ifstream in(path);
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw std::invalid_argument(path + ": is a directory, expected a CSV log");
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw std::invalid_argument(path + ": cannot open log file");
   return ParseLogCsv(in, path);
 }

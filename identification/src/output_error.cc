@@ -214,15 +214,16 @@ SolveSummary OutputErrorProblem::Solve(const Weights& weights, bool robust) {
   return out;
 }
 
-void OutputErrorProblem::Evaluate(std::vector<double>* residuals, SparseJacobian* jacobian) {
+bool OutputErrorProblem::Evaluate(std::vector<double>* residuals, SparseJacobian* jacobian) {
   double cost = 0.0;
   ceres::CRSMatrix crs;
-  impl_->problem->Evaluate(ceres::Problem::EvaluateOptions(), &cost, residuals, nullptr, &crs);
+  if (!impl_->problem->Evaluate(ceres::Problem::EvaluateOptions(), &cost, residuals, nullptr, &crs)) return false;
   jacobian->num_rows = crs.num_rows;
   jacobian->num_cols = crs.num_cols;
   jacobian->rows = std::move(crs.rows);
   jacobian->cols = std::move(crs.cols);
   jacobian->values = std::move(crs.values);
+  return true;
 }
 
 bool OutputErrorProblem::ThetaInverseNormal(Eigen::Matrix3d* block) {

@@ -54,8 +54,10 @@ class OutputErrorProblem {
   const std::vector<std::array<double, 2>>& x0() const;
 
   /// Whitened residuals and their Jacobian at the current parameters, as in
-  /// the last Solve.
-  void Evaluate(std::vector<double>* residuals, SparseJacobian* jacobian);
+  /// the last Solve. False when they cannot be evaluated there (a residual
+  /// block failed: non-finite values, e.g. F_s of 1e300); the outputs are
+  /// then unspecified.
+  [[nodiscard]] bool Evaluate(std::vector<double>* residuals, SparseJacobian* jacobian);
 
   /// The θ block of (J̃ᵀJ̃)⁻¹ (ceres::Covariance, dense SVD). False when Ceres
   /// finds the problem rank deficient.

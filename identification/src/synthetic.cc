@@ -52,8 +52,10 @@ bool SyntheticLogOptions::IsValid(std::string* why) const {
   if (!(sample_rate > 0 && std::isfinite(sample_rate))) return fail("sample_rate: expected > 0 Hz, got " + Num(sample_rate));
   if (!(segment_min > 0 && segment_max >= segment_min && std::isfinite(segment_max)))
     return fail("segment_min/segment_max: expected 0 < min <= max, got " + Num(segment_min) + ", " + Num(segment_max));
-  if (!(excitation_phi > 0)) return fail("excitation_phi: expected > 0");
-  if (!(f_min > 0 && f_max >= f_min)) return fail("f_min/f_max: expected 0 < f_min <= f_max");
+  if (!(excitation_phi > 0 && std::isfinite(excitation_phi)))
+    return fail("excitation_phi: expected a finite number > 0, got " + Num(excitation_phi));
+  if (!(f_min > 0 && f_max >= f_min && std::isfinite(f_max)))
+    return fail("f_min/f_max: expected finite 0 < f_min <= f_max");
   if (f_max > 0.5 * sample_rate) return fail("f_max: above the Nyquist frequency " + Num(0.5 * sample_rate) + " Hz");
   if (num_sines < 1) return fail("num_sines: expected >= 1");
   if (!(phi_noise >= 0)) return fail("phi_noise: expected >= 0, got " + Num(phi_noise));
@@ -61,10 +63,18 @@ bool SyntheticLogOptions::IsValid(std::string* why) const {
   if (!(force_noise >= 0)) return fail("force_noise: expected >= 0, got " + Num(force_noise));
   if (!(outlier_rate >= 0 && outlier_rate <= 1)) return fail("outlier_rate: expected in [0, 1], got " + Num(outlier_rate));
   if (!(outlier_magnitude >= 0)) return fail("outlier_magnitude: expected >= 0");
-  if (gaps < 0) return fail("gaps: expected >= 0, got " + std::to_string(gaps));
-  if (!(gap_duration > 0)) return fail("gap_duration: expected > 0, got " + Num(gap_duration));
+  if (gaps < 0 || gaps > kMaxSyntheticGaps)
+    return fail("gaps: expected 0.." + std::to_string(kMaxSyntheticGaps) + ", got " + std::to_string(gaps));
+  if (!(gap_duration > 0 && std::isfinite(gap_duration)))
+    return fail("gap_duration: expected a finite number > 0, got " + Num(gap_duration));
   if (!(omega_noise >= 0)) return fail("omega_noise: expected >= 0");
   if (!(tau_h_amplitude >= 0)) return fail("tau_h_amplitude: expected >= 0");
+  for (const double v : {phi_noise, encoder_resolution, force_noise, outlier_magnitude, omega_noise, tau_h_amplitude})
+    if (!std::isfinite(v)) return fail("noise, resolution and amplitude options: expected finite numbers, got " + Num(v));
+  const double samples = (duration + gaps * gap_duration) * sample_rate;
+  if (!(samples <= kMaxSyntheticSamples))
+    return fail("duration/sample_rate: (duration + gaps x gap_duration) x sample_rate = " + Num(samples) +
+                " samples, above the cap of " + Num(kMaxSyntheticSamples));
   if (simulation_substeps < 1) return fail("simulation_substeps: expected >= 1");
   if (initial_mode < 0) return fail("initial_mode: expected >= 0");
   return true;

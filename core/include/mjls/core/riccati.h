@@ -10,9 +10,13 @@
 
 namespace mjls::core {
 
+/// The most backward steps a recursion runs (a cap on the time a file can ask
+/// for: 1e6 steps of s = 2, n = 4 take about a second).
+inline constexpr int kMaxRecursionSteps = 1000000;
+
 /// Options of the backward recursions (LQR-DMJLS and RR-DMJLS).
 struct RecursionOptions {
-  /// Maximum number of backward steps N.
+  /// Maximum number of backward steps N, 1..kMaxRecursionSteps.
   int max_iterations = 100000;
   /// Stop when max_i ||K_i(k) − K_i(k+1)||_F / max(||K_i(k)||_F, 1e-300) is below
   /// this. Zero runs exactly max_iterations steps (a finite-horizon design).

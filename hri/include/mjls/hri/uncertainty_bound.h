@@ -32,8 +32,9 @@
 namespace mjls::hri {
 
 struct UncertaintyBoundOptions {
-  /// Perturbed plants drawn per mode.
+  /// Perturbed plants drawn per mode, 1..kMaxSamples.
   int samples = 2000;
+  static constexpr int kMaxSamples = 1000000;
   /// Fraction of the sampled plants whose projected deviation must satisfy
   /// ||Δ|| ≤ 1, in (0, 1]; 1 covers every sample (the smallest such bound).
   double coverage = 1.0;

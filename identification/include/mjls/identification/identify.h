@@ -36,8 +36,11 @@ enum class CovarianceModel { kWhite, kHac };
 const char* ToString(CovarianceModel model);  // "white", "hac"
 bool FromString(const std::string& name, CovarianceModel* model);
 
+/// The most modes one identification handles (a cap checked before allocating).
+inline constexpr int kMaxModes = 100;
+
 struct IdentificationOptions {
-  /// Number of modes s; labels must lie in 1..s. 0: the largest label seen.
+  /// Number of modes s (at most kMaxModes); labels must lie in 1..s. 0: the largest label seen.
   int num_modes = 0;
   /// A time step larger than gap_factor × median step splits a segment.
   double gap_factor = 3.0;

@@ -15,6 +15,12 @@
 
 namespace mjls::identification {
 
+/// Caps checked by SyntheticLogOptions::IsValid before anything is allocated:
+/// samples simulated, (duration + gaps × gap_duration) × sample_rate (10 M
+/// samples is 5.5 h at 500 Hz, about 0.6 GB of CSV), and gaps.
+inline constexpr double kMaxSyntheticSamples = 1e7;
+inline constexpr int kMaxSyntheticGaps = 10000;
+
 struct SyntheticLogOptions {
   double duration = 20.0;        ///< s of logged time (gaps excluded), > 0
   double sample_rate = 500.0;    ///< Hz, > 0

@@ -1,0 +1,397 @@
+// Reliability of the `mjls` binary (issue 11): outputs written atomically and
+// as a set, special files written through, caps refused before allocating,
+// numerical failure exit 3, bad input exit 2 with one line, signals during the
+// write phase leave the old output intact. One end-to-end case per bug.
+
+#include <algorithm>
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include "scenario_file.h"
+#include "test_utils.h"
+
+namespace mjls::apps {
+namespace {
+
+namespace fs = std::filesystem;
+using test::CommandResult;
+using test::RunCommand;
+using test::RunMjls;
+
+const std::string kProblem = std::string(MJLS_SOURCE_DIR) + "/examples/two_mode_rr.yaml";
+const std::string kIdScenario = std::string(MJLS_SOURCE_DIR) + "/scenarios/identification_example.yaml";
+
+class Reliability : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("mjls_reliability_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
+  std::string Write(const std::string& name, const std::string& text) const {
+    std::ofstream(Path(name), std::ios::binary) << text;
+    return Path(name);
+  }
+  // Every file below the test directory, relative ("a/b.csv").
+  std::vector<std::string> Files() const {
+    std::vector<std::string> out;
+    for (const auto& e : fs::recursive_directory_iterator(dir_)) out.push_back(e.path().lexically_relative(dir_).string());
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+  fs::path dir_;
+};
+
+std::string Read(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+int Lines(const std::string& text) { return static_cast<int>(std::count(text.begin(), text.end(), '\n')); }
+
+bool Contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+std::string Quote(const std::string& path) { return "'" + path + "'"; }
+
+// ---- Bug 1: identify on F_s = 1e300 -----------------------------------------
+
+// A simulated log with every F_s replaced by `value`.
+std::string LogWithForce(const std::string& log, const std::string& value) {
+  std::istringstream in(log);
+  std::ostringstream out;
+  std::string line;
+  std::getline(in, line);
+  out << line << "\n";  // header t,mode,phi_l,F_s...
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    cells[3] = value;
+    for (std::size_t k = 0; k < cells.size(); ++k) out << (k ? "," : "") << cells[k];
+    out << "\n";
+  }
+  return out.str();
+}
+
+TEST_F(Reliability, IdentifyOnHugeForceExitsThreeWithAReasonAndNoScenario) {
+  ASSERT_EQ(RunMjls("simulate --scenario " + Quote(kIdScenario) + " --log " + Quote(Path("a.csv")) +
+                    " --duration 20 --seed 3")
+                .exit_code,
+            0);
+  const std::string log = Read(Path("a.csv"));
+  ASSERT_TRUE(Contains(log.substr(0, log.find('\n')), "F_s")) << log.substr(0, 80);
+  for (const std::string value : {"1e300", "1e160"}) {
+    Write("big.csv", LogWithForce(log, value));
+    const CommandResult r = RunMjls("identify " + Quote(Path("big.csv")) + " --scenario " + Quote(kIdScenario) +
+                                    " --json " + Quote(Path("out.json")) + " --scenario-out " +
+                                    Quote(Path("id.yaml")));
+    EXPECT_EQ(r.exit_code, 3) << value << ": " << r.output;
+    EXPECT_TRUE(Contains(r.output, "numerical failure: mode 1:")) << r.output;
+    EXPECT_TRUE(Contains(r.output, "--scenario-out not written")) << r.output;
+    EXPECT_FALSE(fs::exists(Path("id.yaml")));
+  }
+}
+
+TEST_F(Reliability, IdentifyOnConstantInputExitsThreeAndWritesNoScenario) {
+  ASSERT_EQ(RunMjls("simulate --scenario " + Quote(kIdScenario) + " --log " + Quote(Path("a.csv")) +
+                    " --duration 20 --seed 3")
+                .exit_code,
+            0);
+  Write("flat.csv", LogWithForce(Read(Path("a.csv")), "0"));
+  const CommandResult r = RunMjls("identify " + Quote(Path("flat.csv")) + " --scenario " + Quote(kIdScenario) +
+                                  " --scenario-out " + Quote(Path("id.yaml")));
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_FALSE(fs::exists(Path("id.yaml")));
+}
+
+TEST_F(Reliability, TheSameLogTwiceIsRefused) {
+  ASSERT_EQ(RunMjls("simulate --scenario " + Quote(kIdScenario) + " --log " + Quote(Path("a.csv")) +
+                    " --duration 20 --seed 3")
+                .exit_code,
+            0);
+  fs::create_symlink(Path("a.csv"), Path("b.csv"));
+  const CommandResult r =
+      RunMjls("identify " + Quote(Path("a.csv")) + " " + Quote(Path("b.csv")) + " --scenario " + Quote(kIdScenario));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_TRUE(Contains(r.output, "given twice")) << r.output;
+}
+
+// ---- Bug 2: devices, FIFOs and symlinks --------------------------------------
+
+TEST_F(Reliability, JsonOntoAFifoIsWrittenThroughAndTheFifoStays) {
+  const std::string fifo = Path("pipe");
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const CommandResult r = RunCommand("cat " + Quote(fifo) + " > " + Quote(Path("got")) + " & '" MJLS_BINARY
+                                     "' design " + Quote(kProblem) + " --method rr --json " + Quote(fifo) +
+                                     "; code=$?; wait; exit $code");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::is_fifo(fifo));
+  EXPECT_TRUE(Contains(Read(Path("got")), "\"mss_spectral_radius\"")) << Read(Path("got"));
+  EXPECT_EQ(Files(), (std::vector<std::string>{"got", "pipe"}));
+}
+
+TEST_F(Reliability, JsonOntoADeviceNodeIsWrittenThroughAndTheDeviceStays) {
+  if (::geteuid() != 0) GTEST_SKIP() << "mknod needs root";
+  const std::string null = Path("null");
+  ASSERT_EQ(::mknod(null.c_str(), S_IFCHR | 0666, makedev(1, 3)), 0);  // a /dev/null
+  const CommandResult r = RunMjls("design " + Quote(kProblem) + " --method rr --json " + Quote(null));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::is_character_file(null)) << "the device was replaced";
+  EXPECT_EQ(Files(), (std::vector<std::string>{"null"}));
+}
+
+TEST_F(Reliability, JsonOntoASymlinkReplacesItsTargetAtomically) {
+  fs::create_directories(Path("real"));
+  Write("real/design.json", "old");
+  fs::create_symlink(Path("real/design.json"), Path("link.json"));
+  const CommandResult r = RunMjls("design " + Quote(kProblem) + " --method rr --json " + Quote(Path("link.json")));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::is_symlink(Path("link.json")));
+  EXPECT_TRUE(Contains(Read(Path("real/design.json")), "\"mss_spectral_radius\""));
+  EXPECT_EQ(Files(), (std::vector<std::string>{"link.json", "real", "real/design.json"}));
+}
+
+// ---- Bug 3: outputs as a set --------------------------------------------------
+
+// A second output whose directory cannot be written (under a regular file, so
+// also as root): exit 2 naming the flag, before computing, and no first output.
+TEST_F(Reliability, AnUnwritableSecondOutputLeavesNoFirstOutput) {
+  Write("file", "x");
+  const std::string bad = Path("file") + "/out";
+  const std::vector<std::string> commands = {
+      "analyze --plants 2 --grid 2,2 --json " + Quote(Path("a.json")) + " --csv " + Quote(bad + ".csv"),
+      "calibrate --no-fit --json " + Quote(Path("a.json")) + " --scenario-out " + Quote(bad + ".yaml"),
+      "identify " + Quote(Path("missing.csv")) + " --scenario " + Quote(kIdScenario) + " --json " +
+          Quote(Path("a.json")) + " --scenario-out " + Quote(bad + ".yaml"),
+      "tune --out " + Quote(Path("a.yaml")) + " --json " + Quote(bad + ".json"),
+  };
+  for (const auto& c : commands) {
+    const CommandResult r = RunMjls(c);
+    EXPECT_EQ(r.exit_code, 2) << c << "\n" << r.output;
+    EXPECT_TRUE(Contains(r.output, bad)) << r.output;
+    EXPECT_EQ(Lines(r.output), 1) << r.output;
+    EXPECT_EQ(Files(), (std::vector<std::string>{"file"})) << c;
+  }
+}
+
+TEST_F(Reliability, AReadOnlyDirectoryForTheSecondOutputLeavesNoFirstOutput) {
+  if (::geteuid() == 0) GTEST_SKIP() << "root writes read-only directories";
+  fs::create_directories(Path("ro"));
+  fs::permissions(Path("ro"), fs::perms::owner_read | fs::perms::owner_exec);
+  const CommandResult r = RunMjls("analyze --plants 2 --grid 2,2 --json " + Quote(Path("a.json")) + " --csv " +
+                                  Quote(Path("ro/a.csv")));
+  fs::permissions(Path("ro"), fs::perms::owner_all);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_FALSE(fs::exists(Path("a.json")));
+}
+
+// The small scenario of reproduce_command_test, written to `path`.
+void WriteSmallScenario(const std::string& path, int plants) {
+  YAML::Node root = YAML::Load(DefaultScenarioText());
+  root["robustness"]["plants_per_mode"] = plants;
+  root["robustness"]["grid"] = YAML::Load("[2, 2]");
+  root["simulation"]["duration"] = 0.5;
+  root["lqr"]["horizon"] = 1500;
+  YAML::Emitter out;
+  out << root;
+  std::ofstream(path) << out.c_str() << "\n";
+}
+
+// SIGTERM while reproduce writes (each file slowed by 150 ms) over an earlier
+// run: the old directory is intact, and no staging directory, temporary file
+// or $TMPDIR/mjls-reproduce-* is left.
+TEST_F(Reliability, SigtermDuringReproducesWritePhaseLeavesTheOldOutput) {
+  WriteSmallScenario(Path("s1.yaml"), 4);
+  WriteSmallScenario(Path("s2.yaml"), 5);
+  fs::create_directories(Path("tmp"));
+  const std::string out = Path("out");
+  const std::string base = "reproduce --quiet --no-figures --threads 2 --out " + Quote(out) + " --scenario ";
+  ASSERT_EQ(RunMjls(base + Quote(Path("s1.yaml"))).exit_code, 0);
+  const std::string old_results = Read(out + "/results.json");
+  ASSERT_FALSE(old_results.empty());
+
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const std::string command = "exec env MJLS_TEST_WRITE_DELAY_MS=150 TMPDIR=" + Quote(Path("tmp")) + " '" +
+                                MJLS_BINARY + "' " + base + Quote(Path("s2.yaml")) + " >/dev/null 2>&1";
+    ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  const fs::path staging = dir_ / (".out.staging." + std::to_string(child));
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (!fs::exists(staging) && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_TRUE(fs::exists(staging)) << "the write phase never started";
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));  // a few files staged
+  ASSERT_EQ(::kill(child, SIGTERM), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM) << "status " << status;
+  EXPECT_EQ(Read(out + "/results.json"), old_results);
+  for (const auto& f : Files()) {
+    EXPECT_FALSE(Contains(f, ".staging.")) << f;
+    EXPECT_FALSE(Contains(f, ".tmp.")) << f;
+    EXPECT_FALSE(Contains(f, "mjls-reproduce-")) << f;
+  }
+  // A finished second run replaces the set: none of the old files stay beside the new.
+  ASSERT_EQ(RunMjls(base + Quote(Path("s2.yaml"))).exit_code, 0);
+  EXPECT_NE(Read(out + "/results.json"), old_results);
+}
+
+TEST_F(Reliability, ReproduceRefusesADirectoryOfOtherFiles) {
+  Write("notes.txt", "mine");
+  const CommandResult r = RunMjls("reproduce --quiet --no-figures --out " + Quote(dir_.string()));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_TRUE(Contains(r.output, "no results.json")) << r.output;
+  EXPECT_EQ(Files(), (std::vector<std::string>{"notes.txt"}));
+}
+
+// ---- Bug 4: threads -------------------------------------------------------------
+
+TEST_F(Reliability, ThreadsAboveTheHardwareAreCappedWithAWarning) {
+  // 10000 threads under a 4 GB address space aborted before the cap.
+  const CommandResult r =
+      RunCommand("ulimit -v 4000000; '" MJLS_BINARY "' analyze --plants 2 --grid 2,2 --threads 10000");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(Contains(r.output, "warning: --threads 10000 is above the")) << r.output;
+  for (const std::string c : {"analyze --threads -1", "identify x.csv --threads -2", "reproduce --threads -1"}) {
+    const CommandResult bad = RunMjls(c);
+    EXPECT_EQ(bad.exit_code, 2) << c << ": " << bad.output;
+    EXPECT_TRUE(Contains(bad.output, "--threads")) << bad.output;
+  }
+}
+
+// ---- Bug 6: caps ------------------------------------------------------------------
+
+TEST_F(Reliability, SizeLikeInputsAreCappedBeforeAllocating) {
+  const std::string sim = "simulate --scenario " + Quote(kIdScenario) + " --log " + Quote(Path("l.csv")) + " ";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"identify " + Quote(kProblem) + " --modes 2000000000", "num_modes"},
+      {sim + "--gaps 1000000000", "gaps"},
+      {sim + "--duration 1e12", "above the cap"},
+      {sim + "--sample-rate 1e12", "above the cap"},
+  };
+  for (const auto& [c, text] : cases) {
+    const CommandResult r = RunCommand("ulimit -v 2000000; timeout 60 '" MJLS_BINARY "' " + c);
+    EXPECT_EQ(r.exit_code, 2) << c << ": " << r.output;
+    EXPECT_TRUE(Contains(r.output, text)) << c << ": " << r.output;
+    EXPECT_EQ(Lines(r.output), 1) << r.output;
+  }
+  EXPECT_FALSE(fs::exists(Path("l.csv")));
+}
+
+TEST_F(Reliability, FileCapsAndAliasBombsExitTwo) {
+  std::string problem = Read(kProblem);
+  problem.replace(problem.find("horizon: 2000"), 13, "horizon: 2e9");
+  const CommandResult h = RunMjls("design " + Quote(Write("h.yaml", problem)));
+  EXPECT_EQ(h.exit_code, 2) << h.output;
+  EXPECT_TRUE(Contains(h.output, "horizon:")) << h.output;
+
+  YAML::Node scenario = YAML::Load(DefaultScenarioText());
+  scenario["rr"]["bound"]["samples"] = 2000000000;
+  YAML::Emitter e;
+  e << scenario;
+  const CommandResult b = RunMjls("analyze --scenario " + Quote(Write("b.yaml", e.c_str())));
+  EXPECT_EQ(b.exit_code, 2) << b.output;
+  EXPECT_TRUE(Contains(b.output, "rr.bound.samples")) << b.output;
+
+  // Nine levels of ten aliases each: 1e9 nodes from a file of a few hundred bytes.
+  std::string bomb = "a0: &a0 [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n";
+  for (int k = 1; k <= 9; ++k) {
+    const std::string p = "*a" + std::to_string(k - 1);
+    bomb += "a" + std::to_string(k) + ": &a" + std::to_string(k) + " [" + p;
+    for (int j = 1; j < 10; ++j) bomb += ", " + p;
+    bomb += "]\n";
+  }
+  const CommandResult a = RunCommand("timeout 60 '" MJLS_BINARY "' design " + Quote(Write("bomb.yaml", bomb)));
+  EXPECT_EQ(a.exit_code, 2) << a.output;
+  EXPECT_TRUE(Contains(a.output, "anchors and aliases")) << a.output;
+}
+
+// ---- Bug 7: silent wrong output ------------------------------------------------------
+
+TEST_F(Reliability, NonFiniteExcitationIsRefused) {
+  for (const std::string v : {"inf", "nan", "1e400"}) {
+    const CommandResult r = RunMjls("simulate --scenario " + Quote(kIdScenario) + " --log " + Quote(Path("l.csv")) +
+                                    " --excitation " + v);
+    EXPECT_EQ(r.exit_code, 2) << v << ": " << r.output;
+    EXPECT_FALSE(fs::exists(Path("l.csv")));
+  }
+}
+
+TEST_F(Reliability, ANonSymmetricTerminalIsRefusedByBothMethods) {
+  std::string problem = Read(kProblem);
+  problem.replace(problem.find("terminal: 1.0e10"), 16,
+                  "terminal: [[[1, 2, 0], [0, 1, 0], [0, 0, 1]], [[1, 0, 0], [0, 1, 0], [0, 0, 1]]]");
+  const std::string path = Write("p.yaml", problem);
+  for (const std::string method : {"lqr", "rr"}) {
+    const CommandResult r = RunMjls("design " + Quote(path) + " --method " + method + " --json " + Quote(Path("d.json")));
+    EXPECT_EQ(r.exit_code, 2) << method << ": " << r.output;
+    EXPECT_TRUE(Contains(r.output, "symmetric")) << r.output;
+    EXPECT_FALSE(fs::exists(Path("d.json")));
+  }
+}
+
+// ---- Degraded behaviours ---------------------------------------------------------------
+
+TEST_F(Reliability, AnOutputEqualToAnInputOrToAnotherOutputIsRefused) {
+  const std::string copy = Write("p.yaml", Read(kProblem));
+  const CommandResult same = RunMjls("design " + Quote(copy) + " --json " + Quote(copy));
+  EXPECT_EQ(same.exit_code, 2) << same.output;
+  EXPECT_TRUE(Contains(same.output, "same file as input")) << same.output;
+  EXPECT_EQ(Read(copy), Read(kProblem));
+  const CommandResult two =
+      RunMjls("analyze --plants 2 --grid 2,2 --json " + Quote(Path("x")) + " --csv " + Quote(Path("./x")));
+  EXPECT_EQ(two.exit_code, 2) << two.output;
+  EXPECT_TRUE(Contains(two.output, "--csv")) << two.output;
+  EXPECT_FALSE(fs::exists(Path("x")));
+}
+
+TEST_F(Reliability, ZeroNegativeAndNanFlagsAreRefused) {
+  const std::string sim = "simulate --scenario " + Quote(kIdScenario) + " --log " + Quote(Path("l.csv")) + " ";
+  for (const std::string c : {std::string("analyze --plants 0"), std::string("analyze --plants -3"),
+                              sim + "--sample-rate -5", sim + "--sample-rate nan", sim + "--sample-rate 0",
+                              sim + "--seed -1"}) {
+    const CommandResult r = RunMjls(c);
+    EXPECT_EQ(r.exit_code, 2) << c << ": " << r.output;
+    EXPECT_EQ(Lines(r.output), 1) << r.output;
+  }
+  EXPECT_FALSE(fs::exists(Path("l.csv")));
+}
+
+TEST_F(Reliability, InputFileMessages) {
+  fs::create_directories(Path("d"));
+  const CommandResult dir = RunMjls("design " + Quote(Path("d")));
+  EXPECT_EQ(dir.exit_code, 2) << dir.output;
+  EXPECT_TRUE(Contains(dir.output, "is a directory")) << dir.output;
+  const CommandResult two = RunMjls("design " + Quote(Write("two.yaml", Read(kProblem) + "---\na: 1\n")));
+  EXPECT_EQ(two.exit_code, 2) << two.output;
+  EXPECT_TRUE(Contains(two.output, "one YAML document")) << two.output;
+  // A control character in an echoed value stays escaped: one line.
+  const CommandResult ctl = RunMjls("design " + Quote(kProblem) + " --method \"$(printf 'rr\\nx\\033')\"");
+  EXPECT_EQ(ctl.exit_code, 2) << ctl.output;
+  EXPECT_EQ(Lines(ctl.output), 1) << ctl.output;
+}
+
+}  // namespace
+}  // namespace mjls::apps
