@@ -112,7 +112,9 @@ internal::Weights RefineOutputError(const std::vector<SegmentData>& data,
   est->message = summary.message;
   est->estimate = FromLog(problem->theta());
   if (!est->converged) {
-    warnings->push_back(tag + "output-error fit did not converge (" + summary.message + ")");
+    std::string message = summary.message;  // Ceres' may span lines; a warning is one
+    std::replace(message.begin(), message.end(), '\n', ' ');
+    warnings->push_back(tag + "output-error fit did not converge (" + message + ")");
   }
   return weights;
 }

@@ -86,7 +86,7 @@ TEST(CalibrateCommand, BadInputExitsTwoNamingTheFlag) {
       {"--free K_s,K_s", "--free: parameter K_s listed twice"},
       {"--multistarts 0", "--multistarts: expected at least 1"},
       {"--bound-factor 0.5", "--bound-factor: expected a finite number > 1"},
-      {"--threads 0", "--threads: expected at least 1"},
+      {"--threads -1", "--threads: expected an integer >= 1"},
       {"--max-iterations 0", "--max-iterations: expected at least 1"},
       {"--start-spread 0.5", "--start-spread: expected a finite number >= 1"},
       {"--fit-horizon --min-horizon 500 --max-horizon 100", "--min-horizon/--max-horizon: expected"},

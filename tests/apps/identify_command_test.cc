@@ -155,7 +155,8 @@ TEST_F(IdentifyCommand, BadScenarioAndOptionsExitTwo) {
 TEST_F(IdentifyCommand, NumericalTroubleIsReportedWithoutSolverLogLines) {
   // A static load (constant F_s) leaves J_h and C_h unidentifiable: Ceres'
   // covariance logs an error through glog, which the command keeps off
-  // stderr; the trouble is in the table's warnings instead.
+  // stderr; the trouble is in the table's warnings, and no estimate is
+  // reported as one: exit 3 with the reason.
   std::string text = "t,mode,phi_l,F_s\n";
   for (int k = 0; k < 2000; ++k) {
     char row[96];
@@ -165,8 +166,10 @@ TEST_F(IdentifyCommand, NumericalTroubleIsReportedWithoutSolverLogLines) {
   }
   const auto run = RunMjls("identify '" + Write("static.csv", text) + "' --scenario '" + kScenario +
                            "' --modes 1");
-  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_EQ(run.exit_code, 3) << run.output;
   EXPECT_NE(run.output.find("rank deficient"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("numerical failure: mode 1: J_h, C_h, K_h are not identifiable"), std::string::npos)
+      << run.output;
   EXPECT_EQ(run.output.find("InitGoogleLogging"), std::string::npos) << run.output;
   EXPECT_EQ(run.output.find(".cc:"), std::string::npos) << run.output;  // glog's "file.cc:line]"
 }

@@ -207,14 +207,14 @@ TEST(ReproduceCommand, ReportStatesTheLibraryVerdicts) {
   EXPECT_EQ(report.find("already fail on the nominal plant") != std::string::npos, d.rr_unstable_on_nominal);
 }
 
-// An --out that cannot be created: exit 2 naming it, after the computation, and nothing written.
+// An --out that cannot be created: exit 2 naming it, before computing, and nothing written.
 TEST(ReproduceCommand, UnwritableOutExitsTwoNamingThePath) {
   const std::string dir = TempDir("unwritable_out");
   const std::string path = Write(dir, "small.yaml", Small());
   const test::CommandResult r =
       test::RunMjls("reproduce --quiet --no-figures --scenario '" + path + "' --out /proc/nope/out");
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("/proc/nope/out/"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--out: cannot write /proc/nope/out"), std::string::npos) << r.output;
   EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
 }
 
