@@ -228,7 +228,9 @@ bool OutputErrorProblem::Evaluate(std::vector<double>* residuals, SparseJacobian
 
 bool OutputErrorProblem::ThetaInverseNormal(Eigen::Matrix3d* block) {
   ceres::Covariance::Options cov_options;
-  cov_options.algorithm_type = ceres::DENSE_SVD;
+  // SPARSE_QR (SuiteSparse): DENSE_SVD materialised the whole Jacobian densely, rows x (3 +
+  // 2 x segments) doubles, ~1.5 KB per log row; rank deficiency is screened before (rcond).
+  cov_options.algorithm_type = ceres::SPARSE_QR;
   cov_options.null_space_rank = 0;
   cov_options.min_reciprocal_condition_number = 1e-14;
   cov_options.num_threads = impl_->options.num_threads;

@@ -387,6 +387,28 @@ TEST_F(Reliability, InputFileMessages) {
   const CommandResult two = RunMjls("design " + Quote(Write("two.yaml", Read(kProblem) + "---\na: 1\n")));
   EXPECT_EQ(two.exit_code, 2) << two.output;
   EXPECT_TRUE(Contains(two.output, "one YAML document")) << two.output;
+  // A subnormal number is a number; one beyond a double's range is not.
+  std::string problem = Read(kProblem);
+  problem.replace(problem.find("E_B: [[0.1]]"), 12, "E_B: [[1e-310]]");
+  EXPECT_EQ(RunMjls("design " + Quote(Write("sub.yaml", problem)) + " --method rr").exit_code, 0);
+  problem.replace(problem.find("E_B: [[1e-310]]"), 15, "E_B: [[1e400]]");
+  const CommandResult big = RunMjls("design " + Quote(Write("big.yaml", problem)) + " --method rr");
+  EXPECT_EQ(big.exit_code, 2) << big.output;
+  EXPECT_TRUE(Contains(big.output, "modes[0].E_B[0][0]: 1e400 is beyond the range of a double")) << big.output;
+  // A CSV log: a UTF-8 BOM is accepted, a NUL byte refused with its line.
+  ASSERT_EQ(RunMjls("simulate --scenario " + Quote(kIdScenario) + " --log " + Quote(Path("a.csv")) +
+                    " --duration 20 --seed 3")
+                .exit_code,
+            0);
+  const std::string log = Read(Path("a.csv"));
+  const std::string id = "identify --scenario " + Quote(kIdScenario) + " ";
+  const CommandResult bom = RunMjls(id + Quote(Write("bom.csv", "\xEF\xBB\xBF" + log)));
+  EXPECT_EQ(bom.exit_code, 0) << bom.output;
+  std::string nul = log;
+  nul.insert(nul.find('\n', nul.find('\n') + 1) + 3, 1, '\0');  // on line 3
+  const CommandResult n = RunMjls(id + Quote(Write("nul.csv", nul)));
+  EXPECT_EQ(n.exit_code, 2) << n.output;
+  EXPECT_TRUE(Contains(n.output, "nul.csv:3: a NUL byte")) << n.output;
   // A control character in an echoed value stays escaped: one line.
   const CommandResult ctl = RunMjls("design " + Quote(kProblem) + " --method \"$(printf 'rr\\nx\\033')\"");
   EXPECT_EQ(ctl.exit_code, 2) << ctl.output;
