@@ -3,6 +3,7 @@ project(mjls VERSION 0.1.0 LANGUAGES CXX)
 
 option(MJLS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MJLS_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(MJLS_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang; the fuzz preset)" OFF)
 # MPI for `mpirun -np N mjls analyze|tune` (docs/MPI.md). AUTO: with MPI when
 # find_package(MPI) finds it (so the release preset CI builds includes it and
 # runs the 2-rank test), without otherwise; ON: MPI required; OFF: never.
@@ -50,6 +51,9 @@ if(MJLS_BUILD_TESTS)
 endif()
 if(MJLS_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+if(MJLS_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 # find_package(mjls CONFIG) for downstream projects: mjls::core, mjls::hri,

@@ -49,6 +49,11 @@ class Reliability : public ::testing::Test {
     std::ofstream(Path(name), std::ios::binary) << text;
     return Path(name);
   }
+  // A 20 s two-mode log of the identification example as `name`.
+  bool Simulate(const std::string& name) const {
+    return RunMjls("simulate --scenario '" + kIdScenario + "' --log '" + Path(name) + "' --duration 20 --seed 3")
+               .exit_code == 0;
+  }
   // Every file below the test directory, relative ("a/b.csv").
   std::vector<std::string> Files() const {
     std::vector<std::string> out;
@@ -93,10 +98,7 @@ std::string LogWithForce(const std::string& log, const std::string& value) {
 }
 
 TEST_F(Reliability, IdentifyOnHugeForceExitsThreeWithAReasonAndNoScenario) {
-  ASSERT_EQ(RunMjls("simulate --scenario " + Quote(kIdScenario) + " --log " + Quote(Path("a.csv")) +
-                    " --duration 20 --seed 3")
-                .exit_code,
-            0);
+  ASSERT_TRUE(Simulate("a.csv"));
   const std::string log = Read(Path("a.csv"));
   ASSERT_TRUE(Contains(log.substr(0, log.find('\n')), "F_s")) << log.substr(0, 80);
   for (const std::string value : {"1e300", "1e160"}) {
@@ -112,10 +114,7 @@ TEST_F(Reliability, IdentifyOnHugeForceExitsThreeWithAReasonAndNoScenario) {
 }
 
 TEST_F(Reliability, IdentifyOnConstantInputExitsThreeAndWritesNoScenario) {
-  ASSERT_EQ(RunMjls("simulate --scenario " + Quote(kIdScenario) + " --log " + Quote(Path("a.csv")) +
-                    " --duration 20 --seed 3")
-                .exit_code,
-            0);
+  ASSERT_TRUE(Simulate("a.csv"));
   Write("flat.csv", LogWithForce(Read(Path("a.csv")), "0"));
   const CommandResult r = RunMjls("identify " + Quote(Path("flat.csv")) + " --scenario " + Quote(kIdScenario) +
                                   " --scenario-out " + Quote(Path("id.yaml")));
@@ -124,10 +123,7 @@ TEST_F(Reliability, IdentifyOnConstantInputExitsThreeAndWritesNoScenario) {
 }
 
 TEST_F(Reliability, TheSameLogTwiceIsRefused) {
-  ASSERT_EQ(RunMjls("simulate --scenario " + Quote(kIdScenario) + " --log " + Quote(Path("a.csv")) +
-                    " --duration 20 --seed 3")
-                .exit_code,
-            0);
+  ASSERT_TRUE(Simulate("a.csv"));
   fs::create_symlink(Path("a.csv"), Path("b.csv"));
   const CommandResult r =
       RunMjls("identify " + Quote(Path("a.csv")) + " " + Quote(Path("b.csv")) + " --scenario " + Quote(kIdScenario));
@@ -396,10 +392,7 @@ TEST_F(Reliability, InputFileMessages) {
   EXPECT_EQ(big.exit_code, 2) << big.output;
   EXPECT_TRUE(Contains(big.output, "modes[0].E_B[0][0]: 1e400 is beyond the range of a double")) << big.output;
   // A CSV log: a UTF-8 BOM is accepted, a NUL byte refused with its line.
-  ASSERT_EQ(RunMjls("simulate --scenario " + Quote(kIdScenario) + " --log " + Quote(Path("a.csv")) +
-                    " --duration 20 --seed 3")
-                .exit_code,
-            0);
+  ASSERT_TRUE(Simulate("a.csv"));
   const std::string log = Read(Path("a.csv"));
   const std::string id = "identify --scenario " + Quote(kIdScenario) + " ";
   const CommandResult bom = RunMjls(id + Quote(Write("bom.csv", "\xEF\xBB\xBF" + log)));

@@ -1,0 +1,24 @@
+# libFuzzer targets (clang only; the `fuzz` preset): the parsers of user files.
+# Each links only what its parser needs, so the preset builds in minutes.
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "MJLS_BUILD_FUZZERS needs clang (cmake --preset fuzz)")
+endif()
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+set(MJLS_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all)
+
+# CSV experiment logs (identification::ParseLogCsv).
+add_executable(fuzz_log_csv log_csv_fuzz.cc ${PROJECT_SOURCE_DIR}/identification/src/log.cc)
+target_include_directories(fuzz_log_csv PRIVATE ${PROJECT_SOURCE_DIR}/identification/include)
+
+# YAML loading with its caps and the design problem file (apps/problem_file.cc).
+add_executable(fuzz_problem_file problem_file_fuzz.cc ${PROJECT_SOURCE_DIR}/apps/problem_file.cc
+               ${PROJECT_SOURCE_DIR}/apps/cli_support.cc)
+target_include_directories(fuzz_problem_file PRIVATE ${PROJECT_SOURCE_DIR}/apps)
+target_link_libraries(fuzz_problem_file PRIVATE mjls_core yaml-cpp nlohmann_json::nlohmann_json)
+
+foreach(t fuzz_log_csv fuzz_problem_file)
+  target_compile_features(${t} PRIVATE cxx_std_17)
+  target_compile_options(${t} PRIVATE ${MJLS_FUZZ_FLAGS})
+  target_link_options(${t} PRIVATE ${MJLS_FUZZ_FLAGS})
+endforeach()

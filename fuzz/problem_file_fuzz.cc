@@ -1,0 +1,21 @@
+// libFuzzer: any bytes as a design problem file are parsed by the rules of
+// `mjls design` (LoadYamlText's caps, then ParseDesignProblem) and either give
+// a problem or std::invalid_argument (BadInput); nothing else.
+
+#include <cstddef>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+#include "cli_support.h"
+#include "problem_file.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  try {
+    const YAML::Node root =
+        mjls::apps::LoadYamlText(std::string(reinterpret_cast<const char*>(data), size), "fuzz.yaml");
+    (void)mjls::apps::ParseDesignProblem(root);
+  } catch (const std::invalid_argument&) {
+  }
+  return 0;
+}

@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets (cmake --preset fuzz: clang, ASan + UBSan) and
+# runs each for SECONDS (default 60; first argument) on a seed corpus made from
+# examples/, scenarios/ and a log simulated by the release build's mjls.
+# Longer runs: bash scripts/fuzz.sh 3600. A finding is written as
+# build/fuzz/corpus/<target>/crash-* and ends the script with a failure.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds=${1:-60}
+cmake --preset fuzz >/dev/null
+cmake --build --preset fuzz -j2
+corpus=build/fuzz/corpus
+mkdir -p "$corpus/fuzz_problem_file" "$corpus/fuzz_log_csv"
+cp examples/*.yaml scenarios/*.yaml "$corpus/fuzz_problem_file/"
+if [ -x build/release/apps/mjls ] && [ ! -f "$corpus/fuzz_log_csv/simulated.csv" ]; then
+  build/release/apps/mjls simulate --scenario scenarios/identification_example.yaml \
+    --log "$corpus/fuzz_log_csv/simulated.csv" --duration 2 --log-omega --log-tau-h --gaps 1 >/dev/null
+fi
+printf 't,mode,phi_l,F_s\n0,1,0.1,2\n0.002,2,0.2,3\n' > "$corpus/fuzz_log_csv/small.csv"
+for target in fuzz_problem_file fuzz_log_csv; do
+  echo "scripts/fuzz.sh: $target for $seconds s"
+  (cd "$corpus/$target" && ASAN_OPTIONS=detect_leaks=1 "../../$target" -max_total_time="$seconds" \
+     -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 . 2>&1 | grep -E "stat::number_of_executed_units|Done|ERROR|SUMMARY|crash-" || true)
+  if ls "$corpus/$target"/crash-* "$corpus/$target"/leak-* "$corpus/$target"/timeout-* >/dev/null 2>&1; then
+    echo "scripts/fuzz.sh: $target found a failing input in $corpus/$target" >&2
+    exit 1
+  fi
+done
