@@ -3,7 +3,7 @@
 # runs each for SECONDS (default 60; first argument) on a seed corpus made from
 # examples/, scenarios/ and a log simulated by the release build's mjls.
 # Longer runs: bash scripts/fuzz.sh 3600. A finding is written as
-# build/fuzz/corpus/<target>/crash-* and ends the script with a failure.
+# build/fuzz/corpus/<target>/{crash,leak,timeout,oom}-* and ends the script with a failure.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
@@ -19,9 +19,10 @@ fi
 printf 't,mode,phi_l,F_s\n0,1,0.1,2\n0.002,2,0.2,3\n' > "$corpus/fuzz_log_csv/small.csv"
 for target in fuzz_problem_file fuzz_log_csv; do
   echo "scripts/fuzz.sh: $target for $seconds s"
-  (cd "$corpus/$target" && ASAN_OPTIONS=detect_leaks=1 "../../$target" -max_total_time="$seconds" \
+  (cd "$corpus/$target" && ASAN_OPTIONS=detect_leaks=1 "../../fuzz/$target" -max_total_time="$seconds" \
      -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 . 2>&1 | grep -E "stat::number_of_executed_units|Done|ERROR|SUMMARY|crash-" || true)
-  if ls "$corpus/$target"/crash-* "$corpus/$target"/leak-* "$corpus/$target"/timeout-* >/dev/null 2>&1; then
+  if compgen -G "$corpus/$target/crash-*" >/dev/null || compgen -G "$corpus/$target/leak-*" >/dev/null ||
+     compgen -G "$corpus/$target/timeout-*" >/dev/null || compgen -G "$corpus/$target/oom-*" >/dev/null; then
     echo "scripts/fuzz.sh: $target found a failing input in $corpus/$target" >&2
     exit 1
   fi
