@@ -49,6 +49,7 @@ std::vector<std::string> Header(const hri::Scenario& sc, const std::string& name
 }
 
 void RunExport(const ExportArgs& args) {
+  CheckOutputPaths({{"--problem", args.problem}}, {args.scenario});
   const hri::Scenario sc = LoadScenario(args.scenario);
   const hri::DesignInputs in = hri::ScenarioDesignInputs(sc, true);
   const DesignProblem problem{in.system, in.weights, in.terminal, in.robust.recursion, in.robust};

@@ -95,6 +95,7 @@ void PrintSummary(const StabilityArgs& args, const StabilityCheck& c) {
 // The JSON is written before the summary is printed, so that an unwritable
 // --json path ends the command with its one error line.
 void RunStability(const StabilityArgs& args) {
+  CheckOutputPaths({{"--json", args.json}}, {args.problem, args.gains});
   const StabilityCheck c = Check(args);
   if (!args.json.empty()) WriteFileAtomically(args.json, DumpJson(StabilityJson(args, c)));
   PrintSummary(args, c);
