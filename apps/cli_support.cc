@@ -26,6 +26,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
+
 #include "mjls/core/format.h"
 
 namespace mjls::apps {
@@ -398,19 +401,38 @@ void CountNodes(const YAML::Node& node, long long* count) {
   }
 }
 
+// Counts documents; ignores their content.
+class DocumentCounter : public YAML::EventHandler {
+ public:
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
 }  // namespace
 
 YAML::Node LoadYamlText(const std::string& text, const std::string& name) {
-  std::vector<YAML::Node> documents;
+  YAML::Node root;
+  int documents = 0;
   try {
-    documents = YAML::LoadAll(text);
+    root = YAML::Load(text);
+    // Not YAML::LoadAll: yaml-cpp 0.7's loop never ends on some malformed
+    // flow text (e.g. a line ", [1]]"), handing out empty documents forever.
+    std::istringstream stream(text);
+    YAML::Parser parser(stream);
+    DocumentCounter counter;
+    while (documents < 2 && parser.HandleNextDocument(counter)) ++documents;
   } catch (const YAML::Exception& e) {
     throw BadInput(name + ": not valid YAML (" + e.msg + " at line " + std::to_string(e.mark.line + 1) + ")");
   }
-  if (documents.size() > 1)
-    throw BadInput(name + ": expected one YAML document, got " + std::to_string(documents.size()) +
-                   " (a second '---')");
-  const YAML::Node root = documents.empty() ? YAML::Node() : documents.front();
+  if (documents > 1)
+    throw BadInput(name + ": expected one YAML document, got more (a second '---', or text after the end of the first)");
   long long count = 0;
   CountNodes(root, &count);
   if (count > kMaxYamlNodes)

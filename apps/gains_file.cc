@@ -60,7 +60,7 @@ std::vector<Eigen::MatrixXd> LoadGains(const std::string& source, int modes, int
     try {
       CheckSizes(K, "gains", modes, inputs, states);
     } catch (const std::invalid_argument& e) {
-      throw BadInput("--gains " + source + ": the published table does not fit the scenario: " + e.what());
+      throw BadInput("--gains " + source + ": the published table does not fit this system: " + e.what());
     }
     return K;
   }

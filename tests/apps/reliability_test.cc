@@ -383,6 +383,12 @@ TEST_F(Reliability, InputFileMessages) {
   const CommandResult two = RunMjls("design " + Quote(Write("two.yaml", Read(kProblem) + "---\na: 1\n")));
   EXPECT_EQ(two.exit_code, 2) << two.output;
   EXPECT_TRUE(Contains(two.output, "one YAML document")) << two.output;
+  // The fuzzer's finding (fuzz/findings/problem_file_timeout.yaml): yaml-cpp's
+  // LoadAll never returned on this text; `timeout` turns a hang into exit 124.
+  const CommandResult flow =
+      RunCommand("timeout 20 '" + std::string(MJLS_BINARY) + "' design " + Quote(Write("flow.yaml", ", [1]]\na: 1\n")));
+  EXPECT_EQ(flow.exit_code, 2) << flow.output;
+  EXPECT_TRUE(Contains(flow.output, "one YAML document")) << flow.output;
   // A subnormal number is a number; one beyond a double's range is not.
   std::string problem = Read(kProblem);
   problem.replace(problem.find("E_B: [[0.1]]"), 12, "E_B: [[1e-310]]");
