@@ -20,6 +20,7 @@ namespace {
 struct ExportArgs {
   std::string scenario;
   std::string problem;
+  bool quiet = false;
 };
 
 std::string ScenarioName(const std::string& path) {
@@ -55,6 +56,7 @@ void RunExport(const ExportArgs& args) {
   const DesignProblem problem{in.system, in.weights, in.terminal, in.robust.recursion, in.robust};
   const std::string name = ScenarioName(args.scenario);
   WriteFileAtomically(args.problem, EmitDesignProblem(problem, Header(sc, name)));
+  if (args.quiet) return;
   std::cout << "mjls export: wrote " << args.problem << " (" << in.system.num_modes() << " modes, "
             << in.system.num_states() << " states, " << in.system.num_inputs() << " input) from " << name
             << "; `mjls design " << args.problem << " --method lqr|rr` designs its gains\n";
@@ -70,6 +72,7 @@ void RegisterExportCommand(CLI::App& app) {
       "a problem file of `mjls design`, e.g. to cross-check the gains with your own code");
   cmd->add_option("--scenario", args->scenario, "Scenario file (default: embedded scenarios/srpar_paper.yaml)");
   cmd->add_option("--problem", args->problem, "Problem file (YAML) to write")->required();
+  cmd->add_flag("--quiet", args->quiet, "No summary on stdout (errors only)");
   cmd->callback([args] { RunExport(*args); });
 }
 

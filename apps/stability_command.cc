@@ -23,6 +23,7 @@ struct StabilityArgs {
   std::string gains;
   std::string json;
   double tolerance = core::kStabilityTolerance;
+  bool quiet = false;
 };
 
 // What the command found: the gains and their closed loop.
@@ -98,7 +99,7 @@ void RunStability(const StabilityArgs& args) {
   CheckOutputPaths({{"--json", args.json}}, {args.problem, args.gains});
   const StabilityCheck c = Check(args);
   if (!args.json.empty()) WriteFileAtomically(args.json, DumpJson(StabilityJson(args, c)));
-  PrintSummary(args, c);
+  if (!args.quiet) PrintSummary(args, c);
 }
 
 }  // namespace
@@ -121,6 +122,7 @@ void RegisterStabilityCommand(CLI::App& app) {
   cmd->add_option("--stability-tolerance", args->tolerance,
                   "per-mode stable iff r_sigma(A_i) <= 1 + tolerance; mean-square stable iff r_sigma(T) < 1 - tolerance")
       ->capture_default_str();
+  cmd->add_flag("--quiet", args->quiet, "No summary on stdout (errors only)");
   cmd->callback([args] { RunStability(*args); });
 }
 

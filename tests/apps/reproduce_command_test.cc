@@ -170,7 +170,8 @@ TEST(Commands, QuietPrintsNothing) {
   for (const std::string& args :
        {std::string("design '") + MJLS_SOURCE_DIR + "/examples/two_mode_rr.yaml' --method rr --quiet",
         "simulate --log '" + log + "' --quiet", "identify '" + log + "' --quiet",
-        std::string("calibrate --no-fit --quiet")}) {
+        std::string("calibrate --no-fit --quiet"), "export --problem '" + dir + "/p.yaml' --quiet",
+        "stability '" + dir + "/p.yaml' --gains paper-lqr --quiet"}) {
     const test::CommandResult r = test::RunMjls(args);
     EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 3) << args << ": " << r.output;
     EXPECT_TRUE(r.output.empty()) << args << ": " << r.output;
