@@ -557,6 +557,9 @@ void RejectUnknownKeys(const YAML::Node& node, const std::string& where,
   if (!node.IsMap()) throw BadInput((where.empty() ? "file" : where) + ": expected a mapping");
   std::set<std::string> seen;
   for (const auto& entry : node) {
+    if (!entry.first.IsScalar())
+      throw BadInput((where.empty() ? "" : where + ": ") + "line " + std::to_string(entry.first.Mark().line + 1) +
+                     ": expected a key name, got a " + (entry.first.IsSequence() ? "sequence" : "mapping"));
     const std::string key = entry.first.as<std::string>();
     // yaml-cpp keeps both entries of a repeated key and lookups see the first:
     // refuse it rather than silently ignore the second value.

@@ -389,6 +389,15 @@ TEST_F(Reliability, InputFileMessages) {
       RunCommand("timeout 20 '" + std::string(MJLS_BINARY) + "' design " + Quote(Write("flow.yaml", ", [1]]\na: 1\n")));
   EXPECT_EQ(flow.exit_code, 2) << flow.output;
   EXPECT_TRUE(Contains(flow.output, "one YAML document")) << flow.output;
+  // A key that is not a name (a sequence) is named by its line, with the file.
+  const std::string problem_text = Read(kProblem);
+  const CommandResult key = RunMjls("design " + Quote(Write("key.yaml", problem_text + "[1, 2]: 3\n")));
+  EXPECT_EQ(key.exit_code, 2) << key.output;
+  EXPECT_EQ(Lines(key.output), 1) << key.output;
+  EXPECT_TRUE(Contains(key.output, "key.yaml: line " +
+                                       std::to_string(std::count(problem_text.begin(), problem_text.end(), '\n') + 1) +
+                                       ": expected a key name, got a sequence"))
+      << key.output;
   // A subnormal number is a number; one beyond a double's range is not.
   std::string problem = Read(kProblem);
   problem.replace(problem.find("E_B: [[0.1]]"), 12, "E_B: [[1e-310]]");
