@@ -43,6 +43,7 @@
 #include <ceres/ceres.h>
 
 #include "mjls/core/jump_linear_system.h"
+#include "mjls/core/riccati.h"
 #include "mjls/core/markov_chain.h"
 #include "mjls/core/parallel_for.h"
 #include "mjls/core/riccati.h"
@@ -278,13 +279,17 @@ bool CalibrationOptions::IsValid(std::string* why) const {
     if (why != nullptr) *why = "bound_factor: expected a finite number > 1";
     return false;
   }
-  if (min_horizon < 1 || max_horizon < min_horizon) {
-    if (why != nullptr) *why = "min_horizon/max_horizon: expected 1 <= min_horizon <= max_horizon";
+  if (min_horizon < 1 || max_horizon < min_horizon || max_horizon > core::kMaxRecursionSteps) {
+    if (why != nullptr)
+      *why = "min_horizon/max_horizon: expected 1 <= min_horizon <= max_horizon <= " +
+             std::to_string(core::kMaxRecursionSteps);
     return false;
   }
-  if (horizon < 1 || (fit_horizon && (horizon < min_horizon || horizon > max_horizon))) {
-    if (why != nullptr) *why = "horizon: expected at least 1 step (and within [min_horizon, max_horizon] when fitted), got " +
-           std::to_string(horizon);
+  if (horizon < 1 || horizon > core::kMaxRecursionSteps ||
+      (fit_horizon && (horizon < min_horizon || horizon > max_horizon))) {
+    if (why != nullptr)
+      *why = "horizon: expected 1.." + std::to_string(core::kMaxRecursionSteps) +
+             " steps (and within [min_horizon, max_horizon] when fitted), got " + std::to_string(horizon);
     return false;
   }
   if (multistarts < 1) {

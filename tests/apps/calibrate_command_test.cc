@@ -90,6 +90,8 @@ TEST(CalibrateCommand, BadInputExitsTwoNamingTheFlag) {
       {"--max-iterations 0", "--max-iterations: expected at least 1"},
       {"--start-spread 0.5", "--start-spread: expected a finite number >= 1"},
       {"--fit-horizon --min-horizon 500 --max-horizon 100", "--min-horizon/--max-horizon: expected"},
+      {"--fit-horizon --max-horizon 2000000000", "max_horizon <= 1000000"},
+      {"--horizon 2000000 --no-fit", "--horizon: expected 1..1000000 steps"},
       {"--horizon -3 --no-fit", "--horizon: expected a number of steps >= 1"},
       {"--mu-sweep 1e3,-5 --no-fit", "--mu-sweep: expected a comma-separated list of positive numbers (or inf), got '-5'"},
       {"--mu-sweep abc --no-fit", "got 'abc'"},
