@@ -11,7 +11,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   gnuplot-nox
-  clang
+  clang libclang-rt-14-dev  # libFuzzer and the sanitizer runtimes (clang only recommends them)
   openmpi-bin libopenmpi-dev
   python3-numpy python3-yaml
 )
