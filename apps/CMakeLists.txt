@@ -7,6 +7,7 @@ find_package(glog REQUIRED CONFIG)
 # Command implementations live in one static library so that tests can link them.
 add_library(mjls_apps STATIC
   cli_support.cc
+  output_files.cc
   problem_file.cc
   gains_file.cc
   stability_command.cc

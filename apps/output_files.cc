@@ -1,0 +1,355 @@
+#include "output_files.h"
+
+#include <cerrno>
+#include <chrono>
+#include <climits>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <system_error>
+#include <thread>
+#include <utility>
+
+#include <fcntl.h>
+#include <pthread.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "cli_support.h"
+
+namespace mjls::apps {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+[[noreturn]] void CannotWrite(const std::string& path, const std::string& reason) {
+  throw BadInput("cannot write " + path + ": " + reason);
+}
+
+// ---- Temporary paths removed on SIGINT/SIGTERM/SIGHUP ----------------------
+// A fixed table (no allocation in the handler); mutated with the signals
+// blocked on the calling thread, so the handler never sees half an entry.
+struct TemporaryEntry {
+  char path[PATH_MAX];
+  bool tree;
+  bool used;
+};
+constexpr int kMaxTemporaries = 256;
+TemporaryEntry g_temporaries[kMaxTemporaries];
+
+class SignalsBlocked {
+ public:
+  SignalsBlocked() {
+    sigset_t set;
+    sigemptyset(&set);
+    sigaddset(&set, SIGINT);
+    sigaddset(&set, SIGTERM);
+    sigaddset(&set, SIGHUP);
+    pthread_sigmask(SIG_BLOCK, &set, &old_);
+  }
+  ~SignalsBlocked() { pthread_sigmask(SIG_SETMASK, &old_, nullptr); }
+
+ private:
+  sigset_t old_;
+};
+
+// Only async-signal-safe calls: unlink, rmdir, fork, execve, waitpid, raise.
+extern "C" void RemoveTemporariesAndReraise(int signal_number) {
+  for (int k = kMaxTemporaries - 1; k >= 0; --k) {
+    TemporaryEntry& e = g_temporaries[k];
+    if (!e.used) continue;
+    if (!e.tree) {
+      ::unlink(e.path);
+      continue;
+    }
+    const pid_t child = ::fork();
+    if (child == 0) {
+      char rm[] = "/bin/rm", flags[] = "-rf", end[] = "--";
+      char* argv[] = {rm, flags, end, e.path, nullptr};
+      char* envp[] = {nullptr};
+      ::execve(rm, argv, envp);
+      ::_exit(127);
+    }
+    if (child > 0) ::waitpid(child, nullptr, 0);
+  }
+  ::signal(signal_number, SIG_DFL);
+  ::raise(signal_number);
+}
+
+// A temporary registered for the lifetime of the object.
+class Temporary {
+ public:
+  Temporary(fs::path path, bool tree) : path_(std::move(path)) { RegisterTemporaryPath(path_.string(), tree); }
+  ~Temporary() { ReleaseTemporaryPath(path_.string()); }
+  Temporary(const Temporary&) = delete;
+  Temporary& operator=(const Temporary&) = delete;
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+// Creates the missing parent directories of `target` one by one, appending
+// each one created to `created` (outermost first) so that a failure can
+// remove them again.
+void CreateParents(const fs::path& target, std::vector<fs::path>* created) {
+  std::vector<fs::path> missing;
+  std::error_code ec;
+  for (fs::path p = target.parent_path(); !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
+    missing.push_back(p);
+    if (p == p.parent_path()) break;
+  }
+  for (auto it = missing.rbegin(); it != missing.rend(); ++it) {
+    const bool made = fs::create_directory(*it, ec);
+    if (ec) CannotWrite(target.string(), "cannot create directory " + it->string() + " (" + ec.message() + ")");
+    if (made) created->push_back(*it);
+  }
+}
+
+void RemoveCreated(const std::vector<fs::path>& created) {
+  std::error_code ignored;
+  // Innermost first; a directory that holds anything else stays.
+  for (auto it = created.rbegin(); it != created.rend(); ++it) fs::remove(*it, ignored);
+}
+
+// The file a write to `path` lands in: a symlink's final target (which may not
+// exist yet), else `path` itself.
+fs::path WriteTarget(const fs::path& path) {
+  std::error_code ec;
+  if (!fs::is_symlink(fs::symlink_status(path, ec))) return path;
+  const fs::path resolved = fs::weakly_canonical(path, ec);
+  if (ec) CannotWrite(path.string(), "cannot resolve the symlink (" + ec.message() + ")");
+  return resolved;
+}
+
+// An existing file that is neither regular nor a directory: a device, a FIFO,
+// a socket. Written directly, never renamed onto.
+bool IsSpecialFile(const fs::path& target) {
+  std::error_code ec;
+  const fs::file_status st = fs::status(target, ec);
+  return !ec && fs::exists(st) && !fs::is_regular_file(st) && !fs::is_directory(st);
+}
+
+// Slows every file written (milliseconds from MJLS_TEST_WRITE_DELAY_MS): the
+// tests' way to signal a command during its write phase. Unset: no delay.
+void TestWriteDelay() {
+  static const int ms = [] {
+    const char* v = std::getenv("MJLS_TEST_WRITE_DELAY_MS");
+    return v != nullptr ? std::atoi(v) : 0;
+  }();
+  if (ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(ms));
+}
+
+void WriteContent(const fs::path& file, const std::string& content, std::ios::openmode mode,
+                  const std::string& name) {
+  std::ofstream out(file, std::ios::binary | mode);
+  if (!out) CannotWrite(name, std::generic_category().message(errno));
+  out << content;
+  out.flush();
+  if (!out) CannotWrite(name, std::generic_category().message(errno));
+  TestWriteDelay();
+}
+
+// Writes `content` to a new temporary file beside `target` (registered for
+// removal on a signal) and returns it.
+std::unique_ptr<Temporary> Stage(const fs::path& target, const std::string& name, const std::string& content) {
+  std::error_code ec;
+  if (fs::is_directory(target, ec)) CannotWrite(name, "is a directory");
+  auto tmp = std::make_unique<Temporary>(target.string() + ".tmp." + std::to_string(::getpid()), false);
+  try {
+    WriteContent(tmp->path(), content, std::ios::trunc, name);
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove(tmp->path(), ignored);
+    throw;
+  }
+  return tmp;
+}
+
+// The identity of a path for "same file" checks: the device and inode when it
+// exists, else its absolute, symlink-resolved spelling.
+std::string FileIdentity(const fs::path& path) {
+  struct stat st;
+  if (::stat(path.c_str(), &st) == 0) return "inode:" + std::to_string(st.st_dev) + ":" + std::to_string(st.st_ino);
+  std::error_code ec;
+  const fs::path resolved = fs::weakly_canonical(fs::absolute(path, ec), ec);
+  return "path:" + (ec ? path.string() : resolved.string());
+}
+
+// Why `path` cannot be written as an output, or "" when it can.
+std::string WhyNotWritable(const fs::path& path) {
+  std::error_code ec;
+  const fs::path target = WriteTarget(path);
+  if (fs::is_directory(target, ec)) return "is a directory";
+  if (IsSpecialFile(target)) return ::access(target.c_str(), W_OK) == 0 ? "" : std::strerror(errno);
+  fs::path dir = target.parent_path();
+  if (dir.empty()) dir = ".";
+  while (!fs::exists(fs::symlink_status(dir, ec)) && dir.has_parent_path() && dir != dir.parent_path())
+    dir = dir.parent_path();
+  if (!fs::is_directory(dir, ec)) return dir.string() + " is not a directory";
+  // Probe by creating a file: permission bits alone do not tell (root, read-only mounts, /proc).
+  const fs::path probe = dir / (".mjls-probe." + std::to_string(::getpid()));
+  const int fd = ::open(probe.c_str(), O_CREAT | O_EXCL | O_WRONLY | O_CLOEXEC, 0600);
+  if (fd < 0) return "cannot create files in " + dir.string() + " (" + std::strerror(errno) + ")";
+  ::close(fd);
+  ::unlink(probe.c_str());
+  return "";
+}
+
+}  // namespace
+
+void RegisterTemporaryPath(const std::string& path, bool tree) {
+  if (path.size() >= PATH_MAX) return;  // not removable on a signal; removed on scope exit
+  SignalsBlocked blocked;
+  for (auto& e : g_temporaries) {
+    if (e.used) continue;
+    std::memcpy(e.path, path.c_str(), path.size() + 1);
+    e.tree = tree;
+    e.used = true;
+    return;
+  }
+}
+
+void ReleaseTemporaryPath(const std::string& path) {
+  SignalsBlocked blocked;
+  for (auto& e : g_temporaries)
+    if (e.used && path == e.path) {
+      e.used = false;
+      return;
+    }
+}
+
+void InstallSignalCleanup() {
+  struct sigaction action {};
+  action.sa_handler = RemoveTemporariesAndReraise;
+  sigemptyset(&action.sa_mask);
+  for (int s : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&action.sa_mask, s);
+  for (int s : {SIGINT, SIGTERM, SIGHUP}) ::sigaction(s, &action, nullptr);
+}
+
+void CheckOutputPaths(const std::vector<OutputPath>& outputs, const std::vector<std::string>& inputs) {
+  std::vector<std::pair<std::string, std::string>> seen;  // identity, flag
+  for (const auto& input : inputs)
+    if (!input.empty()) seen.emplace_back(FileIdentity(input), "input " + input);
+  for (const auto& [flag, path] : outputs) {
+    if (path.empty()) continue;
+    const std::string why = WhyNotWritable(path);
+    if (!why.empty()) throw BadInput(flag + ": cannot write " + path + ": " + why);
+    const std::string id = FileIdentity(WriteTarget(path));
+    for (const auto& [other, what] : seen)
+      if (other == id) throw BadInput(flag + ": " + path + " is the same file as " + what);
+    seen.emplace_back(id, flag);
+  }
+}
+
+void RejectRepeatedInputs(const std::vector<std::string>& paths, const std::string& what) {
+  for (std::size_t a = 0; a < paths.size(); ++a)
+    for (std::size_t b = 0; b < a; ++b)
+      if (FileIdentity(paths[a]) == FileIdentity(paths[b]))
+        throw BadInput(what + ": " + paths[a] + " is the same file as " + paths[b] + " (given twice)");
+}
+
+void WriteFilesAtomically(const std::vector<std::pair<std::string, std::string>>& files) {
+  std::vector<fs::path> created;
+  std::vector<std::unique_ptr<Temporary>> staged;  // per file; null for a device/FIFO
+  std::vector<fs::path> targets;
+  std::vector<std::string> identities;
+  try {
+    for (const auto& [path, content] : files) {
+      const fs::path target = WriteTarget(path);
+      const std::string id = FileIdentity(target);
+      for (const auto& other : identities)
+        if (other == id) CannotWrite(path, "given twice as an output");
+      identities.push_back(id);
+      targets.push_back(target);
+      if (IsSpecialFile(target)) {
+        staged.emplace_back();
+        continue;
+      }
+      CreateParents(target, &created);
+      staged.push_back(Stage(target, path, content));
+    }
+    for (std::size_t k = 0; k < files.size(); ++k) {
+      if (!staged[k]) continue;
+      std::error_code ec;
+      fs::rename(staged[k]->path(), targets[k], ec);
+      if (ec) CannotWrite(files[k].first, ec.message());
+      staged[k].reset();
+    }
+  } catch (...) {
+    std::error_code ignored;
+    for (const auto& tmp : staged)
+      if (tmp) fs::remove(tmp->path(), ignored);
+    RemoveCreated(created);
+    throw;
+  }
+  for (std::size_t k = 0; k < files.size(); ++k)
+    if (IsSpecialFile(targets[k])) WriteContent(targets[k], files[k].second, std::ios::out, files[k].first);
+}
+
+void WriteFileAtomically(const std::string& path, const std::string& content) {
+  WriteFilesAtomically({{path, content}});
+}
+
+void CheckOutputDirectory(const std::string& flag, const std::string& dir, const std::string& marker) {
+  std::error_code ec;
+  const fs::path target = WriteTarget(fs::path(dir).lexically_normal());
+  if (fs::exists(target, ec)) {
+    if (!fs::is_directory(target, ec)) throw BadInput(flag + ": " + dir + " exists and is not a directory");
+    if (!fs::is_empty(target, ec) && !fs::exists(target / marker, ec))
+      throw BadInput(flag + ": " + dir + " holds files but no " + marker +
+                     " of an earlier run; give a new or empty directory (it is replaced as a whole)");
+  }
+  const fs::path parent = fs::absolute(target, ec).parent_path();
+  const std::string why = WhyNotWritable(parent / ".mjls-staging");
+  if (!why.empty()) throw BadInput(flag + ": cannot write " + dir + ": " + why);
+}
+
+void WriteDirectoryAtomically(const std::string& dir,
+                              const std::vector<std::pair<std::string, std::string>>& files) {
+  std::error_code ec;
+  const fs::path target = WriteTarget(fs::path(dir).lexically_normal());
+  if (fs::exists(target, ec) && !fs::is_directory(target, ec)) CannotWrite(dir, "exists and is not a directory");
+  fs::path parent = fs::absolute(target, ec).parent_path();
+  const std::string prefix = "." + fs::absolute(target, ec).filename().string() + ".staging.";
+  std::vector<fs::path> created;
+  CreateParents(parent / "x", &created);
+  // Staging directories of runs that were killed (SIGKILL) and whose process is gone.
+  for (const auto& entry : fs::directory_iterator(parent, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    const long pid = std::atol(name.c_str() + prefix.size());
+    if (pid > 0 && pid != ::getpid() && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH)
+      fs::remove_all(entry.path(), ec);
+  }
+  Temporary staging(parent / (prefix + std::to_string(::getpid())), true);
+  std::error_code ignored;
+  try {
+    fs::remove_all(staging.path(), ignored);
+    if (!fs::create_directory(staging.path(), ec))
+      CannotWrite(dir, "cannot create " + staging.path().string() + " (" + ec.message() + ")");
+    for (const auto& [relative, content] : files) {
+      const fs::path file = staging.path() / relative;
+      fs::create_directories(file.parent_path(), ec);
+      if (ec) CannotWrite((fs::path(dir) / relative).string(), ec.message());
+      WriteContent(file, content, std::ios::trunc, (fs::path(dir) / relative).string());
+    }
+    const bool exists = fs::exists(target, ec);
+    const int moved = exists ? ::renameat2(AT_FDCWD, staging.path().c_str(), AT_FDCWD, target.c_str(), RENAME_EXCHANGE)
+                             : ::rename(staging.path().c_str(), target.c_str());
+    if (moved != 0) CannotWrite(dir, std::strerror(errno));
+  } catch (...) {
+    fs::remove_all(staging.path(), ignored);
+    RemoveCreated(created);
+    throw;
+  }
+  fs::remove_all(staging.path(), ignored);  // the old directory, swapped out
+}
+
+}  // namespace mjls::apps

@@ -1,0 +1,65 @@
+// Output files of the commands: checked before any work, written atomically
+// (one file, a set, or a whole directory), and temporaries removed on a signal.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace mjls::apps {
+
+/// One output file of a command: the flag that names it and its path ("" when
+/// the output was not asked for).
+struct OutputPath {
+  std::string flag;
+  std::string path;
+};
+
+/// Run by every command before it computes anything: each requested output
+/// must be writable (its nearest existing parent a writable directory, or an
+/// existing device/FIFO that is writable), not a directory, not the same file
+/// as an input or as another output (symlinks and hard links resolved).
+/// Throws BadInput("<flag>: <path>: <reason>").
+void CheckOutputPaths(const std::vector<OutputPath>& outputs, const std::vector<std::string>& inputs);
+
+/// Throws BadInput("<what>: <path> given twice ...") when two of `paths` are
+/// the same file (e.g. one log given twice would halve its variance).
+void RejectRepeatedInputs(const std::vector<std::string>& paths, const std::string& what);
+
+/// Writes `content` to `path` through a temporary file in the same directory
+/// and a rename, so a reader never sees a partial file. Creates missing parent
+/// directories. A symlink is written through: its final target is replaced
+/// atomically, the link stays. A device or FIFO is never renamed onto: it is
+/// opened and written directly. A path that cannot be written is the user's
+/// error: throws BadInput("cannot write <path>: <OS reason>") and leaves no
+/// temporary file and no directory it created.
+void WriteFileAtomically(const std::string& path, const std::string& content);
+/// Every (path, content) as WriteFileAtomically, all staged (and checked)
+/// before any is renamed into place: a path that cannot be written leaves
+/// none of the files. Devices and FIFOs are written last, after the renames.
+void WriteFilesAtomically(const std::vector<std::pair<std::string, std::string>>& files);
+
+/// Writes `files` (paths relative to `dir`) as the whole content of `dir`:
+/// into a fresh sibling directory `.<name>.staging.<pid>`, then swapped in
+/// with one atomic rename (RENAME_EXCHANGE when `dir` exists), the old
+/// directory then removed. A reader sees the old set or the new set, never a
+/// mix; a failure or a SIGINT/SIGTERM leaves the old directory as it was and
+/// no staging directory (SIGKILL leaves the staging directory, removed by the
+/// next run). Throws BadInput naming the path it could not write.
+void WriteDirectoryAtomically(const std::string& dir,
+                              const std::vector<std::pair<std::string, std::string>>& files);
+
+/// The check of CheckOutputPaths for a directory that WriteDirectoryAtomically
+/// will replace: its parent writable; when it exists, a directory that is
+/// empty or holds `marker` (a file an earlier run wrote: a directory of other
+/// files is not replaced). Throws BadInput("<flag>: <dir>: <reason>").
+void CheckOutputDirectory(const std::string& flag, const std::string& dir, const std::string& marker);
+
+/// Temporary files and directories removed if the process gets SIGINT, SIGTERM
+/// or SIGHUP (main() installs the handler, which then re-raises the signal).
+/// `tree`: a directory removed with its content.
+void InstallSignalCleanup();
+void RegisterTemporaryPath(const std::string& path, bool tree);
+void ReleaseTemporaryPath(const std::string& path);
+
+}  // namespace mjls::apps
