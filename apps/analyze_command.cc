@@ -137,6 +137,11 @@ AnalyzeReport RunAnalyze(const AnalyzeSettings& settings, hri::Scenario sc, cons
   options.verdicts_only = settings.fractions_only;
   options.communicator = Processes();
   options.progress = progress.Callback();
+  if (settings.on_plant)
+    options.progress = [shown = options.progress, hook = settings.on_plant](long long units) {
+      if (shown) shown(units);
+      hook(units);
+    };
   const core::Block mine = Processes() == nullptr ? core::Block{0, options.plants}
                                                   : core::BlockOf(options.plants, Processes()->size(), Processes()->rank());
   progress.Phase("study of " + std::to_string(options.plants) + " plants x " +

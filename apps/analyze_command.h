@@ -10,6 +10,7 @@
 #include <Eigen/Dense>
 #include <nlohmann/json.hpp>
 
+#include "mjls/core/progress.h"
 #include "mjls/hri/robustness.h"
 #include "mjls/hri/scenario.h"
 
@@ -27,6 +28,9 @@ struct AnalyzeSettings {
   bool fractions_only = false;
   bool keep_radii = false;  ///< per-test radii in the result (mjls.analyze(radii=True)); never in the JSON
   bool quiet = false;  ///< no progress on stderr
+  /// Called with 1 as each plant of the study is done, from its threads; it
+  /// may throw to abandon the study (mjls.analyze on Ctrl-C). Empty: none.
+  core::ProgressCallback on_plant;
 };
 
 /// Throws BadInput naming the flag for a value no scenario can make valid.

@@ -1,4 +1,5 @@
-// `mjls identify`: human ankle impedance per mode from logs (identification/).
+// `mjls identify`: human ankle impedance per mode from logs (identification/),
+// the function shared with the Python module (identify_command.h) and the command.
 // `mjls simulate --log`: synthetic logs for tests and for planning experiments.
 
 #include "identify_command.h"
@@ -24,6 +25,7 @@
 #include "commands.h"
 #include "identify_switching.h"
 #include "mat_file.h"
+#include "problem_file.h"
 #include "processes.h"
 #include "progress.h"
 #include "scenario_file.h"
@@ -55,6 +57,7 @@ ScenarioNode LoadScenarioNode(const std::string& path) {
 // (scenario_file.h's ParseRobot wants all ten keys, which a log-only scenario
 // such as scenarios/identification_example.yaml need not have.)
 hri::RobotParameters ReadRobot(const ScenarioNode& scenario) {
+  if (!scenario.context.empty()) return WithContext(scenario.context, [&] { return ReadRobot({scenario.root, scenario.name}); });
   const YAML::Node robot = Require(scenario.root, "", "robot");
   hri::RobotParameters r;
   r.J_plat = ReadDouble(Require(robot, "robot", "J_plat"), "robot.J_plat");
@@ -227,12 +230,15 @@ id::IdentificationOptions CheckIdentifySettings(const IdentifySettings& settings
   options.gap_factor = settings.gap_factor;
   options.substeps = settings.substeps;
   options.num_threads = ResolveThreads(settings.threads);
+  if (settings.bootstrap != 0 && (settings.bootstrap < 2 || settings.bootstrap > 10000)) {
+    throw BadInput("--bootstrap: expected 0 (none) or 2..10000 replicates, got " + std::to_string(settings.bootstrap));
+  }
   return options;
 }
 
 id::IdentificationOptions IdentificationOptionsFor(const IdentifySettings& settings, const ScenarioNode& scenario) {
   id::IdentificationOptions options = CheckIdentifySettings(settings);
-  options.num_modes = settings.modes;
+  options.num_modes = std::max(settings.modes, 0);
   if (options.num_modes == 0 && scenario.root["human_modes"] && scenario.root["human_modes"].IsSequence()) {
     options.num_modes = static_cast<int>(scenario.root["human_modes"].size());
   }
@@ -241,22 +247,7 @@ id::IdentificationOptions IdentificationOptionsFor(const IdentifySettings& setti
   return options;
 }
 
-namespace {
-
-struct IdentifyArgs {
-  std::vector<std::string> logs;
-  std::string scenario, json, scenario_out, mat, columns, labels_out;
-  std::string modes;  ///< "", a count, or "auto"
-  bool ignore_mode_column = false;
-  int bootstrap = 0;
-  std::uint64_t seed = 1;
-  IdentifySettings settings;  ///< settings.modes is set from `modes`
-  bool quiet = false;
-};
-
-// --modes: 0 when not given, kAutoModes for "auto", else the count (≥ 1; the
-// upper caps are checked by the options it goes to).
-constexpr int kAutoModes = -1;
+// The upper caps of --modes are checked by the options it goes to.
 int ParseModes(const std::string& text) {
   if (text.empty()) return 0;
   if (text == "auto") return kAutoModes;
@@ -269,21 +260,32 @@ int ParseModes(const std::string& text) {
   return static_cast<int>(v);
 }
 
+IdentifySetup SetUpIdentify(const IdentifySettings& settings, ScenarioNode scenario) {
+  CheckIdentifySettings(settings);
+  const hri::RobotParameters robot = ReadRobot(scenario);
+  const id::IdentificationOptions options = IdentificationOptionsFor(settings, scenario);
+  return {std::move(scenario), robot, options, settings};
+}
+
+namespace {
+
 // Decides between the labeled path (every log has a mode column and it is
 // used) and the unlabeled one; refuses what cannot be meant.
-bool UseLabels(const IdentifyArgs& args, const std::vector<id::ExperimentLog>& logs, int modes) {
+bool UseLabels(const IdentifySettings& settings, const IdentifyRequest& request,
+               const std::vector<id::ExperimentLog>& logs) {
+  const int modes = settings.modes;
   const id::ExperimentLog* with = nullptr;
   const id::ExperimentLog* without = nullptr;
   for (const auto& log : logs) (log.has_mode ? with : without) = &log;
-  if (!args.ignore_mode_column && without == nullptr) {
+  if (!settings.ignore_mode_column && without == nullptr) {
     if (modes == kAutoModes)
       throw BadInput("--modes auto: the logs have a mode column; add --ignore-mode-column to identify the modes from the data");
-    if (args.bootstrap > 0) throw BadInput("--bootstrap: only for logs without a mode column (or with --ignore-mode-column)");
-    if (!args.labels_out.empty())
+    if (settings.bootstrap > 0) throw BadInput("--bootstrap: only for logs without a mode column (or with --ignore-mode-column)");
+    if (request.labels)
       throw BadInput("--labels-out: only for logs without a mode column (or with --ignore-mode-column)");
     return true;
   }
-  if (!args.ignore_mode_column && with != nullptr) {
+  if (!settings.ignore_mode_column && with != nullptr) {
     throw BadInput(without->source + ": no 'mode' column, but " + with->source +
                    " has one: give --ignore-mode-column to identify all logs without labels");
   }
@@ -291,16 +293,77 @@ bool UseLabels(const IdentifyArgs& args, const std::vector<id::ExperimentLog>& l
     throw BadInput((without != nullptr ? without->source + ": no 'mode' column" : std::string("--ignore-mode-column")) +
                    ": give --modes S (the number of modes) or --modes auto to identify the modes from the data");
   }
+  if (modes > id::kMaxSwitchingModes) {
+    throw BadInput("--modes: at most " + std::to_string(id::kMaxSwitchingModes) + " modes without a mode column, got " +
+                   std::to_string(modes));
+  }
   return false;
 }
 
-struct Outputs {
-  nlohmann::json json;  ///< written by --json and --mat
-  std::string scenario, labels, text;
-  std::string failure;  ///< "" when every mode has usable estimates
+IdentifyOutputs IdentifyUnlabeled(const IdentifySetup& setup, const std::vector<id::ExperimentLog>& logs,
+                                  const IdentifyRequest& request, ProgressReporter* progress) {
+  const int modes = setup.settings.modes;
+  id::SwitchingOptions switching;
+  switching.num_modes = modes == kAutoModes ? 1 : modes;
+  SwitchingReport report;
+  id::BootstrapResult bootstrap;
+  if (modes == kAutoModes) {
+    progress->Phase("HMM for 1..4 modes, BIC, then J_h, C_h, K_h per mode");
+    id::ModeSelection selection = id::SelectModeCount(logs, setup.robot, setup.options, switching, 4);
+    report.result = std::move(selection.result);
+    report.selection = selection.table;
+  } else {
+    progress->Phase("HMM for " + std::to_string(modes) + " modes, then J_h, C_h, K_h per mode");
+    report.result = id::IdentifySwitching(logs, setup.robot, setup.options, switching);
+  }
+  if (!report.result.failure.empty()) throw NumericalFailure(report.result.failure);
+  const int replicates = setup.settings.bootstrap;
+  if (replicates > 0) {
+    progress->Phase("parametric bootstrap, " + std::to_string(replicates) + " simulated logs");
+    bootstrap = id::BootstrapSwitching(logs, setup.robot, setup.options, switching, report.result, replicates,
+                                       setup.settings.seed);
+    report.bootstrap = &bootstrap;
+  }
+  progress->Finish();
+  for (auto& w : id::DistinguishabilityWarnings(report.result, report.bootstrap)) report.result.fit.warnings.push_back(w);
+  IdentifyOutputs out;
+  out.json = IdentificationJson(report.result.fit);
+  AddSwitchingJson(report, &out.json);
+  if (request.labels) out.labels = LabelsCsv(logs, report.result);
+  if (request.scenario) out.scenario = ScenarioWithModes(setup.scenario, report.result.fit, &report.result);
+  out.text = SwitchingText(report) + "\n" + Table(report.result.fit, setup.scenario.name, setup.options);
+  out.failure = IdentificationFailure(report.result.fit);
+  out.sample_labels = std::move(report.result.labels);
+  return out;
+}
+
+}  // namespace
+
+IdentifyOutputs RunIdentification(const IdentifySetup& setup, const std::vector<id::ExperimentLog>& logs,
+                                  const IdentifyRequest& request, ProgressReporter* progress) {
+  if (!UseLabels(setup.settings, request, logs)) return IdentifyUnlabeled(setup, logs, request, progress);
+  progress->Phase("fitting J_h, C_h, K_h per mode");
+  const id::IdentificationResult result = id::Identify(logs, setup.robot, setup.options);
+  progress->Finish();
+  IdentifyOutputs out;
+  out.json = IdentificationJson(result);
+  if (request.scenario) out.scenario = ScenarioWithModes(setup.scenario, result);
+  out.text = Table(result, setup.scenario.name, setup.options);
+  out.failure = IdentificationFailure(result);
+  return out;
+}
+
+namespace {
+
+struct IdentifyArgs {
+  std::vector<std::string> logs;
+  std::string scenario, json, scenario_out, mat, columns, labels_out;
+  std::string modes;          ///< "", a count, or "auto" (ParseModes)
+  IdentifySettings settings;  ///< settings.modes is set from `modes`
+  bool quiet = false;
 };
 
-void WriteOutputs(const IdentifyArgs& args, const Outputs& out) {
+void WriteOutputs(const IdentifyArgs& args, const IdentifyOutputs& out) {
   if (!args.quiet) std::cout << out.text;
   // The JSON, MAT (and labels) record a failed fit too (exit 3); a scenario for
   // analyze and reproduce is written only from estimates, all files together.
@@ -314,45 +377,9 @@ void WriteOutputs(const IdentifyArgs& args, const Outputs& out) {
     throw NumericalFailure(out.failure + (args.scenario_out.empty() ? "" : "; --scenario-out not written"));
 }
 
-Outputs IdentifyUnlabeled(const IdentifyArgs& args, const std::vector<id::ExperimentLog>& logs,
-                          const ScenarioNode& scenario, const hri::RobotParameters& robot,
-                          const id::IdentificationOptions& options, int modes, ProgressReporter* progress) {
-  id::SwitchingOptions switching;
-  switching.num_modes = modes == kAutoModes ? 1 : modes;
-  SwitchingReport report;
-  id::BootstrapResult bootstrap;
-  if (modes == kAutoModes) {
-    progress->Phase("HMM for 1..4 modes, BIC, then J_h, C_h, K_h per mode");
-    id::ModeSelection selection = id::SelectModeCount(logs, robot, options, switching, 4);
-    report.result = std::move(selection.result);
-    report.selection = selection.table;
-  } else {
-    progress->Phase("HMM for " + std::to_string(modes) + " modes, then J_h, C_h, K_h per mode");
-    report.result = id::IdentifySwitching(logs, robot, options, switching);
-  }
-  if (!report.result.failure.empty()) throw NumericalFailure(report.result.failure);
-  if (args.bootstrap > 0) {
-    progress->Phase("parametric bootstrap, " + std::to_string(args.bootstrap) + " simulated logs");
-    bootstrap = id::BootstrapSwitching(logs, robot, options, switching, report.result, args.bootstrap, args.seed);
-    report.bootstrap = &bootstrap;
-  }
-  progress->Finish();
-  for (auto& w : id::DistinguishabilityWarnings(report.result, report.bootstrap)) report.result.fit.warnings.push_back(w);
-  Outputs out;
-  out.json = IdentificationJson(report.result.fit);
-  AddSwitchingJson(report, &out.json);
-  out.labels = LabelsCsv(logs, report.result);
-  out.scenario = ScenarioWithModes(scenario, report.result.fit, &report.result);
-  out.text = SwitchingText(report) + "\n" + Table(report.result.fit, scenario.name, options);
-  out.failure = IdentificationFailure(report.result.fit);
-  return out;
-}
-
-void RunIdentify(const IdentifyArgs& args) {
-  CheckIdentifySettings(args.settings);
-  if (args.bootstrap != 0 && (args.bootstrap < 2 || args.bootstrap > 10000)) {
-    throw BadInput("--bootstrap: expected 0 (none) or 2..10000 replicates, got " + std::to_string(args.bootstrap));
-  }
+void RunIdentifyCommand(const IdentifyArgs& args) {
+  IdentifySettings settings = args.settings;
+  CheckIdentifySettings(settings);  // the flags first, then the files
   id::LogColumnMap columns;
   try {
     columns = id::ParseLogColumnMap(args.columns);
@@ -367,12 +394,8 @@ void RunIdentify(const IdentifyArgs& args) {
                     {"--scenario-out", args.scenario_out},
                     {"--labels-out", args.labels_out}},
                    inputs);
-  const ScenarioNode scenario = LoadScenarioNode(args.scenario);
-  const hri::RobotParameters robot = ReadRobot(scenario);
-  const int modes = ParseModes(args.modes);
-  IdentifySettings settings = args.settings;
-  settings.modes = std::max(modes, 0);
-  const id::IdentificationOptions options = IdentificationOptionsFor(settings, scenario);
+  settings.modes = ParseModes(args.modes);
+  const IdentifySetup setup = SetUpIdentify(settings, LoadScenarioNode(args.scenario));
   ProgressReporter progress("mjls identify", args.quiet);
   progress.Phase("reading " + std::to_string(args.logs.size()) + " log(s)", static_cast<long long>(args.logs.size()),
                  "logs");
@@ -381,25 +404,8 @@ void RunIdentify(const IdentifyArgs& args) {
     logs.push_back(ReadLogFile(path, columns, /*mode_required=*/false));
     progress.Advance();
   }
-  if (!UseLabels(args, logs, modes)) {
-    if (modes > id::kMaxSwitchingModes) {
-      throw BadInput("--modes: at most " + std::to_string(id::kMaxSwitchingModes) +
-                     " modes without a mode column, got " + std::to_string(modes));
-    }
-    WriteOutputs(args, IdentifyUnlabeled(args, logs, scenario, robot, options, modes, &progress));
-    return;
-  }
-  progress.Phase("fitting J_h, C_h, K_h per mode");
-  const id::IdentificationResult result = id::Identify(logs, robot, options);
-  progress.Finish();
-
-  // Everything validated and computed: now write.
-  Outputs out;
-  out.json = IdentificationJson(result);
-  out.scenario = args.scenario_out.empty() ? "" : ScenarioWithModes(scenario, result);
-  out.text = Table(result, scenario.name, options);
-  out.failure = IdentificationFailure(result);
-  WriteOutputs(args, out);
+  // Everything validated and computed before anything is written.
+  WriteOutputs(args, RunIdentification(setup, logs, {!args.scenario_out.empty(), !args.labels_out.empty()}, &progress));
 }
 
 struct SimulateArgs {
@@ -473,14 +479,14 @@ void RegisterIdentifyCommand(CLI::App& app) {
                   "number of modes s (default: length of the scenario's human_modes, else the "
                   "largest label). Logs without a mode column need it: S, or auto (S = 1..4 by BIC); "
                   "the modes are then decoded from the data (HMM) and numbered by increasing K_h");
-  cmd->add_flag("--ignore-mode-column", args->ignore_mode_column,
+  cmd->add_flag("--ignore-mode-column", args->settings.ignore_mode_column,
                 "decode the modes from the data even when the logs have a mode column");
   cmd->add_option("--labels-out", args->labels_out,
                   "without mode column: write the decoded mode of every sample (t,mode,probability)");
-  cmd->add_option("--bootstrap", args->bootstrap,
+  cmd->add_option("--bootstrap", args->settings.bootstrap,
                   "without mode column: standard errors from N simulated logs re-identified from scratch "
                   "(segmentation included; 0: none)")->capture_default_str();
-  cmd->add_option("--seed", args->seed, "random seed of --bootstrap")->capture_default_str();
+  cmd->add_option("--seed", args->settings.seed, "random seed of --bootstrap")->capture_default_str();
   cmd->add_option("--loss", args->settings.loss, "robust loss: huber, cauchy or none")->capture_default_str();
   cmd->add_option("--covariance", args->settings.covariance,
                   "standard errors: hac (coloured residuals) or white")->capture_default_str();
@@ -491,7 +497,7 @@ void RegisterIdentifyCommand(CLI::App& app) {
   cmd->add_option("--substeps", args->settings.substeps, "RK4 sub-steps per sample interval")->capture_default_str();
   cmd->add_option("--threads", args->settings.threads, "threads for Ceres (default: the hardware count)");
   cmd->add_flag("--quiet", args->quiet, "No progress on stderr, no table on stdout (errors only)");
-  cmd->callback([args] { RunIdentify(*args); });
+  cmd->callback([args] { RunIdentifyCommand(*args); });
 }
 
 void RegisterSimulateCommand(CLI::App& app) {

@@ -148,10 +148,12 @@ nlohmann::json Parameters(const tuning::Evaluator& ev, const std::vector<double>
   return j;
 }
 
-nlohmann::json Validation(const tuning::Evaluator& ev, const tuning::Evaluation& e, int plants) {
+nlohmann::json Validation(const tuning::Evaluator& ev, const tuning::Evaluation& e, int plants,
+                          const core::ProgressCallback& on_plant) {
   hri::Scenario sc = ev.ScenarioAt(e.x);
   hri::RobustnessOptions o = hri::StudyOptions(sc, sc.impedance.reference, ev.problem().threads);
   o.plants = plants;
+  o.progress = on_plant;
   o.keep_radii = false;
   o.communicator = Processes();
   const hri::RobustnessResult r = hri::RunRobustnessStudy(hri::StudyProblem(sc, e.K), o);
@@ -188,7 +190,8 @@ nlohmann::json ResultJson(const TuneArgs& args, const tuning::Evaluator& ev, con
   j["worst_radius"] = b.worst_radius;
   j["robust_region"] = b.robust_region;
   if (validate_plants > 0)
-    j["validation"] = {{"initial", Validation(ev, r.initial, validate_plants)}, {"best", Validation(ev, b, validate_plants)}};
+    j["validation"] = {{"initial", Validation(ev, r.initial, validate_plants, args.on_validation_plant)},
+                       {"best", Validation(ev, b, validate_plants, args.on_validation_plant)}};
   return j;
 }
 

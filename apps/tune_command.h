@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "mjls/core/progress.h"
 #include "mjls/hri/scenario.h"
 #include "mjls/tuning/tune.h"
 
@@ -38,6 +39,8 @@ struct TuneArgs {
   int threads = 0;
   int validate_plants = -1;  // -1: the scenario's plants_per_mode; 0: skip
   std::string out, json, history, resume;
+  /// Called per plant of the validation studies; may throw to abandon them (mjls.tune on Ctrl-C). Empty: none.
+  core::ProgressCallback on_validation_plant;
 };
 
 /// A finished search: the JSON of --json, the tuned scenario of --out, and

@@ -4,6 +4,7 @@
 // messages and the numbers are the CLI's.
 
 #include <atomic>
+#include <cstdint>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -19,10 +20,12 @@
 #include "design_command.h"
 #include "gains_file.h"
 #include "identify_command.h"
+#include "interrupt.h"
 #include "mat_file.h"
 #include "mjls/core/stability.h"
 #include "mjls/identification/log.h"
 #include "problem_file.h"
+#include "progress.h"
 #include "scenario_file.h"
 #include "tune_command.h"
 
@@ -63,6 +66,13 @@ ScenarioArgument ReadScenarioArgument(const py::object& scenario) {
 }
 
 int Threads(const py::object& threads) { return threads.is_none() ? 0 : threads.cast<int>(); }
+
+// A study's progress callback as its cancel hook: throws once `stop` is set.
+core::ProgressCallback AbandonOnStop(const std::atomic<bool>* stop) {
+  return [stop](long long) {
+    if (stop->load(std::memory_order_relaxed)) throw Interrupted();
+  };
+}
 
 py::dict Design(const py::object& problem, const std::string& method, bool steady_state, double tolerance) {
   const apps::DesignSettings settings{method, steady_state, tolerance};
@@ -171,6 +181,8 @@ py::dict Analyze(const py::object& scenario, const std::string& controller, cons
   settings.fractions_only = fractions_only;
   settings.keep_radii = radii;
   settings.quiet = true;
+  std::atomic<bool> stop{false};
+  settings.on_plant = AbandonOnStop(&stop);
   apps::CheckAnalyzeSettings(settings);
   const ScenarioArgument sa = ReadScenarioArgument(scenario);
   std::string gains_source;
@@ -179,8 +191,7 @@ py::dict Analyze(const py::object& scenario, const std::string& controller, cons
   if (gains_as_data) gains_source = "python";
   const YAML::Node gains_node = gains_as_data ? GainsNode(gains) : YAML::Node();
   apps::AnalyzeReport report;
-  {
-    py::gil_scoped_release release;
+  RunInterruptibly(&stop, [&] {
     const hri::Scenario sc = sa.is_dict ? apps::WithContext("scenario", [&] { return apps::ParseScenario(sa.node); })
                                         : apps::LoadScenario(sa.path);
     const int modes = static_cast<int>(sc.transition.rows());
@@ -192,7 +203,7 @@ py::dict Analyze(const py::object& scenario, const std::string& controller, cons
                               : sa.path.empty() ? "scenarios/srpar_paper.yaml (embedded)"
                                                 : sa.path;
     report = apps::RunAnalyze(settings, sc, label, K, gains_source);
-  }
+  });
   py::dict out = FromJson(report.json);
   out["arrays"] = StudyArrays(report.result);
   return out;
@@ -230,20 +241,51 @@ std::vector<id::ExperimentLog> ReadLogs(const py::object& logs, const std::strin
   py::gil_scoped_release release;
   for (std::size_t i = 0, p = 0; i < items.size(); ++i) {
     if (csv[i].empty()) {
-      out.push_back(apps::ReadLogFile(paths[p++], columns));
+      out.push_back(apps::ReadLogFile(paths[p++], columns, /*mode_required=*/false));
     } else {
       std::istringstream in(csv[i]);
-      out.push_back(id::ParseLogCsv(in, "logs[" + std::to_string(i) + "]"));
+      out.push_back(id::ParseLogCsv(in, "logs[" + std::to_string(i) + "]", {}, /*mode_required=*/false));
     }
   }
   return out;
 }
 
-py::dict Identify(const py::object& logs, const py::object& scenario, int modes, const std::string& loss,
+// modes=None | S | "auto", as the text of --modes (ParseModes gives the CLI's messages).
+std::string ModesText(const py::object& modes) {
+  if (modes.is_none()) return "";
+  if (py::isinstance<py::str>(modes)) return modes.cast<std::string>();
+  if (PyIndex_Check(modes.ptr()) && !py::isinstance<py::bool_>(modes))  // int, NumPy integers
+    return py::str(py::int_(modes)).cast<std::string>();
+  throw BadInput("--modes: expected a positive number of modes or auto, got " + py::repr(modes).cast<std::string>());
+}
+
+// The decoded modes as arrays: t, mode, probability (and log, 1-based, with several logs), as --labels-out.
+py::dict LabelArrays(const std::vector<id::ExperimentLog>& logs, const std::vector<id::SampleLabels>& labels) {
+  std::vector<double> t, probability;
+  std::vector<int> mode, log;
+  for (std::size_t i = 0; i < logs.size(); ++i) {
+    t.insert(t.end(), logs[i].t.begin(), logs[i].t.end());
+    mode.insert(mode.end(), labels[i].mode.begin(), labels[i].mode.end());
+    probability.insert(probability.end(), labels[i].probability.begin(), labels[i].probability.end());
+    log.insert(log.end(), logs[i].size(), static_cast<int>(i) + 1);
+  }
+  py::dict out;
+  if (logs.size() > 1) out["log"] = py::array_t<int>(log.size(), log.data());
+  out["t"] = ToArray(t);
+  out["mode"] = py::array_t<int>(mode.size(), mode.data());
+  out["probability"] = ToArray(probability);
+  return out;
+}
+
+py::dict Identify(const py::object& logs, const py::object& scenario, const py::object& modes, bool ignore_mode_column,
+                  int bootstrap, long long seed, bool scenario_out, const std::string& loss,
                   const std::string& covariance, const std::string& interpolation, double gap_factor, int substeps,
                   const py::object& threads, const std::string& columns) {
   apps::IdentifySettings settings;
-  settings.modes = modes;
+  settings.ignore_mode_column = ignore_mode_column;
+  settings.bootstrap = bootstrap;
+  if (seed < 0) throw BadInput("--seed: expected an integer >= 0");
+  settings.seed = static_cast<std::uint64_t>(seed);
   settings.loss = loss;
   settings.covariance = covariance;
   settings.interpolation = interpolation;
@@ -251,21 +293,22 @@ py::dict Identify(const py::object& logs, const py::object& scenario, int modes,
   settings.substeps = substeps;
   settings.threads = Threads(threads);
   apps::CheckIdentifySettings(settings);
+  settings.modes = apps::ParseModes(ModesText(modes));
   const ScenarioArgument sa = ReadScenarioArgument(scenario);
-  const apps::ScenarioNode node = sa.is_dict ? apps::ScenarioNode{sa.node, "scenario"} : apps::LoadScenarioNode(sa.path);
-  const hri::RobotParameters robot =
-      sa.is_dict ? apps::WithContext("scenario", [&] { return apps::ReadRobot(node); }) : apps::ReadRobot(node);
-  const id::IdentificationOptions options = apps::IdentificationOptionsFor(settings, node);
+  const apps::IdentifySetup setup = apps::SetUpIdentify(
+      settings, sa.is_dict ? apps::ScenarioNode{sa.node, "scenario", "scenario"} : apps::LoadScenarioNode(sa.path));
   const std::vector<id::ExperimentLog> data = ReadLogs(logs, columns);
-  id::IdentificationResult result;
+  apps::IdentifyOutputs out;
   {
     py::gil_scoped_release release;
-    result = id::Identify(data, robot, options);
+    apps::ProgressReporter silent("mjls identify", /*silent=*/true);
+    out = apps::RunIdentification(setup, data, {scenario_out, false}, &silent);
   }
-  const nlohmann::json json = apps::IdentificationJson(result);
-  const std::string failure = apps::IdentificationFailure(result);
-  if (!failure.empty()) RaiseNumericalError(failure, json);
-  return FromJson(json);
+  if (!out.failure.empty()) RaiseNumericalError(out.failure, out.json);
+  py::dict result = FromJson(out.json);
+  if (!out.sample_labels.empty()) result["labels"] = LabelArrays(data, out.sample_labels);
+  if (scenario_out) result["scenario_out"] = out.scenario;
+  return result;
 }
 
 // --parameters as a list or a comma-separated string; --bounds as a dict
@@ -324,13 +367,13 @@ py::dict Tune(const py::object& scenario, const py::kwargs& kwargs) {
   }
   const ScenarioArgument sa = ReadScenarioArgument(scenario);
   args.scenario = sa.path;
+  std::atomic<bool> stop{false};
+  args.on_validation_plant = AbandonOnStop(&stop);
   apps::TuneReport report;
-  {
-    py::gil_scoped_release release;
+  RunInterruptibly(&stop, [&] {
     if (sa.is_dict) args.scenario_value = apps::WithContext("scenario", [&] { return apps::ParseScenario(sa.node); });
-    const std::atomic<bool> never{false};
-    report = apps::RunTuning(args, &never);
-  }
+    report = apps::RunTuning(args, &stop);
+  });
   py::dict out = FromJson(report.json);
   out["tuned_scenario"] = report.scenario_yaml;
   return out;
@@ -373,15 +416,22 @@ void DefineModule(py::module_& m) {
         arg("plants") = py::none(), arg("threads") = py::none(), arg("gains") = py::none(),
         arg("fractions_only") = false, arg("radii") = false,
         "The robustness study of `mjls analyze` (paper Section 6); the dict of its --json, plus 'arrays'\n"
-        "(K_v, B_v, per grid point fractions and worst radii; per test radii with radii=True).");
-  m.def("identify", &Identify, arg("logs"), arg("scenario") = py::none(), py::kw_only(), arg("modes") = 0,
+        "(K_v, B_v, per grid point fractions and worst radii; per test radii with radii=True).\n"
+        "Ctrl-C raises KeyboardInterrupt within one plant per thread.");
+  m.def("identify", &Identify, arg("logs"), arg("scenario") = py::none(), py::kw_only(), arg("modes") = py::none(),
+        arg("ignore_mode_column") = false, arg("bootstrap") = 0, arg("seed") = 1, arg("scenario_out") = false,
         arg("loss") = "huber", arg("covariance") = "hac", arg("interpolation") = "cubic", arg("gap_factor") = 3.0,
         arg("substeps") = 2, arg("threads") = py::none(), arg("columns") = "",
-        "Human ankle J_h, C_h, K_h per mode from logs (CSV/.mat paths or dicts of columns t, mode, phi_l,\n"
-        "F_s [, omega_l, tau_h]); the dict of `mjls identify --json`.");
+        "Human ankle J_h, C_h, K_h per mode from logs (CSV/.mat paths or dicts of columns t, [mode,] phi_l,\n"
+        "F_s [, omega_l, tau_h]); the dict of `mjls identify --json`. Logs without a mode column (or with\n"
+        "ignore_mode_column=True) need modes=S or modes='auto' (HMM; S = 1..4 by BIC); the dict then also\n"
+        "holds 'labels' (arrays t, mode, probability: the decoded mode of every sample, as --labels-out).\n"
+        "bootstrap=N, seed: the parametric bootstrap of --bootstrap. scenario_out=True adds 'scenario_out',\n"
+        "the YAML of --scenario-out.");
   m.def("tune", &Tune, arg("scenario") = py::none(),
         "`mjls tune` with its flags as keywords (max_evals=..., plants=...); the dict of its --json plus\n"
-        "'tuned_scenario', the YAML of --out.");
+        "'tuned_scenario', the YAML of --out. Ctrl-C raises KeyboardInterrupt after the current evaluation\n"
+        "(or plant of the validation study); nothing is returned (the history file keeps the evaluations).");
 }
 
 }  // namespace mjls::python

@@ -8,13 +8,16 @@ The functions of the ``mjls`` command line, with Python arguments and results:
   per-mode spectral radii and mean-square stability of x_{k+1} = A_theta x_k;
 - ``analyze(scenario=None, controller="lqr", case="variable", ...)``: the
   robustness study of the paper's Section 6;
-- ``identify(logs, scenario=None, **options)``: human ankle J_h, C_h, K_h per mode;
+- ``identify(logs, scenario=None, modes=None|S|"auto", **options)``: human ankle
+  J_h, C_h, K_h per mode; logs without a mode column need ``modes`` (HMM) and
+  give ``labels`` (the decoded mode of every sample) too;
 - ``tune(scenario=None, **options)``: design parameters for stability margin.
 
 Results are the dicts of the CLI's ``--json`` output (matrices as 2-D NumPy
 arrays). Bad input raises ``ValueError`` with the CLI's message; a numerical
 failure raises ``mjls.NumericalError`` (its ``result`` attribute holds the
-dict the CLI writes before it exits 3).
+dict the CLI writes before it exits 3). Ctrl-C during ``analyze`` or ``tune``
+raises ``KeyboardInterrupt``.
 """
 
 from ._mjls import NumericalError, analyze, design, identify, mode_radii, mss_radius, mss_stable, tune

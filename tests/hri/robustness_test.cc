@@ -2,6 +2,7 @@
 
 #include "mjls/hri/robustness.h"
 
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <set>
@@ -294,6 +295,25 @@ TEST(RobustnessStudy, BitIdenticalForAnyThreadCountAndReproducibleForASeed) {
   options.seed = 43;
   const RobustnessResult other = RunRobustnessStudy(problem, options);
   EXPECT_NE(other.per_mode_radius, one.per_mode_radius);
+}
+
+// The progress callback as a cancel hook (mjls.analyze on Ctrl-C): once it
+// throws, every worker stops at its next plant and the study rethrows.
+TEST(RobustnessStudy, AProgressCallbackThatThrowsAbandonsTheStudy) {
+  struct Abandoned {};
+  const RobustnessProblem problem = Problem();
+  RobustnessOptions options = SmallOptions();
+  options.plants = 40;
+  for (int threads : {1, 2, 3}) {
+    options.threads = threads;
+    std::atomic<int> calls{0};
+    options.progress = [&](long long) {
+      if (++calls >= 5) throw Abandoned();
+    };
+    EXPECT_THROW(RunRobustnessStudy(problem, options), Abandoned) << threads << " threads";
+    // The fifth call throws, and each other worker throws at its next one.
+    EXPECT_LE(calls.load(), 4 + threads) << threads << " threads";
+  }
 }
 
 // Bit for bit (NaN included), not numerically equal.

@@ -12,7 +12,7 @@ namespace mjls::core {
 /// Called with the number of units just finished (a computation documents its
 /// unit and total), from any worker thread, concurrently: it must be
 /// thread-safe and cheap (e.g. one relaxed atomic add). Empty: not reported.
-/// It must not throw, and it has no effect on the computation's result.
+/// It must not throw (unless the computation documents that a throw abandons it), and it has no effect on the result.
 using ProgressCallback = std::function<void(long long units)>;
 
 }  // namespace mjls::core

@@ -70,8 +70,8 @@ struct RobustnessOptions {
   /// the same result, bit-identical to a one-process study. Collective: every
   /// process calls RunRobustnessStudy with the same problem and options.
   core::Communicator* communicator = nullptr;
-  /// Called with 1 as each of this process's plants is done (from the worker
-  /// threads); empty: not reported. No effect on the result.
+  /// Called with 1 as each of this process's plants is done (from the worker threads); empty: not reported. No effect on
+  /// the result. It may throw to abandon the study: rethrown after the join (each worker stops at its next call).
   core::ProgressCallback progress;
 
   /// The minimal-impedance case: K_v = B_v = 0, a single grid point.
