@@ -27,36 +27,55 @@ sys.exit(1)
 DEADLINE_S = 5.0
 
 
+CALLS = {
+    "tune": "mjls.tune(plants=20, threads=1, max_evals=100000)",
+    # Two evaluations, then a validation on 20000 plants per mode.
+    "tune_during_validation": "mjls.tune(plants=4, threads=2, max_evals=2, validate_plants=20000)",
+    "analyze": "mjls.analyze(plants=1000000, threads=2, fractions_only=True)",
+}
+
+
+def interrupt(call):
+    """Runs `call` in a child, sends SIGINT 1.5 s in; (seconds until it exited, exit code, stdout, stderr, running)."""
+    child = subprocess.Popen([sys.executable, "-c", CHILD.format(call=call)], stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True, env=os.environ)
+    try:
+        started = child.stdout.readline().strip() == "running"
+        time.sleep(1.5)  # inside the call
+        running = started and child.poll() is None
+        sent = time.monotonic()
+        child.send_signal(signal.SIGINT)
+        out, err = child.communicate(timeout=60)
+        return time.monotonic() - sent, child.returncode, out.strip(), err, running
+    finally:
+        if child.poll() is None:
+            child.kill()
+            child.wait()
+
+
 class Interrupt(unittest.TestCase):
-    def interrupt(self, call):
-        child = subprocess.Popen([sys.executable, "-c", CHILD.format(call=call)], stdout=subprocess.PIPE,
-                                 stderr=subprocess.PIPE, text=True, env=os.environ)
-        try:
-            self.assertEqual(child.stdout.readline().strip(), "running")
-            time.sleep(1.5)  # inside the call
-            self.assertIsNone(child.poll(), "the call ended before the interrupt")
-            sent = time.monotonic()
-            child.send_signal(signal.SIGINT)
-            out, err = child.communicate(timeout=60)
-            elapsed = time.monotonic() - sent
-        finally:
-            if child.poll() is None:
-                child.kill()
-                child.wait()
-        self.assertEqual(child.returncode, 0, err)
-        self.assertEqual(out.strip(), "KeyboardInterrupt", err)
+    def check(self, name):
+        elapsed, code, out, err, running = interrupt(CALLS[name])
+        self.assertTrue(running, "the call ended before the interrupt: " + err)
+        self.assertEqual(code, 0, err)
+        self.assertEqual(out, "KeyboardInterrupt", err)
         self.assertLess(elapsed, DEADLINE_S)
 
     def test_tune(self):
-        self.interrupt("mjls.tune(plants=20, threads=1, max_evals=100000)")
+        self.check("tune")
 
     def test_tune_during_validation(self):
-        # Two evaluations, then a validation on 20000 plants per mode.
-        self.interrupt("mjls.tune(plants=4, threads=2, max_evals=2, validate_plants=20000)")
+        self.check("tune_during_validation")
 
     def test_analyze(self):
-        self.interrupt("mjls.analyze(plants=1000000, threads=2, fractions_only=True)")
+        self.check("analyze")
 
 
 if __name__ == "__main__":
-    unittest.main()
+    # --measure: the time from SIGINT to the child's exit, per call (README "Python").
+    if sys.argv[1:] == ["--measure"]:
+        for name, call in CALLS.items():
+            elapsed, code, out, _, running = interrupt(call)
+            print("%-24s %.3f s  exit %d  %s%s" % (name, elapsed, code, out, "" if running else "  (ended early)"))
+    else:
+        unittest.main()
