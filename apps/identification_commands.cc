@@ -57,7 +57,8 @@ ScenarioNode LoadScenarioNode(const std::string& path) {
 // (scenario_file.h's ParseRobot wants all ten keys, which a log-only scenario
 // such as scenarios/identification_example.yaml need not have.)
 hri::RobotParameters ReadRobot(const ScenarioNode& scenario) {
-  if (!scenario.context.empty()) return WithContext(scenario.context, [&] { return ReadRobot({scenario.root, scenario.name}); });
+  if (!scenario.context.empty())  // the same, its messages prefixed with the context
+    return WithContext(scenario.context, [&] { return ReadRobot({scenario.root, scenario.name}); });
   const YAML::Node robot = Require(scenario.root, "", "robot");
   hri::RobotParameters r;
   r.J_plat = ReadDouble(Require(robot, "robot", "J_plat"), "robot.J_plat");
