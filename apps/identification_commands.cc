@@ -44,9 +44,9 @@ constexpr char kDefaultScenarioName[] = "scenarios/srpar_paper.yaml";
 }  // namespace
 
 ScenarioNode LoadScenarioNode(const std::string& path) {
-  if (!path.empty()) return {LoadYamlFile(path), path};
+  if (!path.empty()) return {LoadYamlFile(path), path, ""};
   try {
-    return {YAML::Load(DefaultScenarioText()), std::string(kDefaultScenarioName) + " (built in)"};
+    return {YAML::Load(DefaultScenarioText()), std::string(kDefaultScenarioName) + " (built in)", ""};
   } catch (const YAML::Exception& e) {
     throw BadInput(std::string(kDefaultScenarioName) + " (built in): not valid YAML (" + e.msg + ")");
   }
@@ -58,7 +58,7 @@ ScenarioNode LoadScenarioNode(const std::string& path) {
 // such as scenarios/identification_example.yaml need not have.)
 hri::RobotParameters ReadRobot(const ScenarioNode& scenario) {
   if (!scenario.context.empty())  // the same, its messages prefixed with the context
-    return WithContext(scenario.context, [&] { return ReadRobot({scenario.root, scenario.name}); });
+    return WithContext(scenario.context, [&] { return ReadRobot({scenario.root, scenario.name, ""}); });
   const YAML::Node robot = Require(scenario.root, "", "robot");
   hri::RobotParameters r;
   r.J_plat = ReadDouble(Require(robot, "robot", "J_plat"), "robot.J_plat");

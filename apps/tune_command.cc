@@ -270,6 +270,7 @@ TuneReport RunTuning(const TuneArgs& args, const std::atomic<bool>* stop) {
   options.on_evaluation = [&](const tuning::HistoryEntry& h, bool replayed) {
     if (!args.history.empty()) OnReportingProcess([&] { history->Append(h.index, h.evaluation); });
     if (Reports()) progress.Report(h, replayed);
+    if (args.on_evaluation) args.on_evaluation();
   };
 
   const auto start = std::chrono::steady_clock::now();

@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -41,6 +42,8 @@ struct TuneArgs {
   std::string out, json, history, resume;
   /// Called per plant of the validation studies; may throw to abandon them (mjls.tune on Ctrl-C). Empty: none.
   core::ProgressCallback on_validation_plant;
+  /// Called after each evaluation (replayed ones too), from the search's thread (mjls.tune's progress). Empty: none.
+  std::function<void()> on_evaluation;
 };
 
 /// A finished search: the JSON of --json, the tuned scenario of --out, and

@@ -23,6 +23,10 @@ struct Interrupted : std::runtime_error {
 /// cancel hook (tuning's stop flag, or a study progress callback that throws
 /// Interrupted); once `body` has returned, that Python exception is raised
 /// (py::error_already_set). Otherwise `body`'s exception, if any, is rethrown.
-void RunInterruptibly(std::atomic<bool>* stop, const std::function<void()>& body);
+/// `poll`, if given, is called with the GIL at each check and once after
+/// `body` returns (a progress= callback); a Python exception it raises is
+/// treated as an interrupt.
+void RunInterruptibly(std::atomic<bool>* stop, const std::function<void()>& body,
+                      const std::function<void()>& poll = {});
 
 }  // namespace mjls::python

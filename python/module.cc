@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -67,12 +68,31 @@ ScenarioArgument ReadScenarioArgument(const py::object& scenario) {
 
 int Threads(const py::object& threads) { return threads.is_none() ? 0 : threads.cast<int>(); }
 
-// A study's progress callback as its cancel hook: throws once `stop` is set.
-core::ProgressCallback AbandonOnStop(const std::atomic<bool>* stop) {
-  return [stop](long long) {
-    if (stop->load(std::memory_order_relaxed)) throw Interrupted();
-  };
-}
+// A long call (analyze, tune): its cancel hook `stop` (RunInterruptibly) and
+// `done` of `total` units for a progress(done, total) callback.
+struct Watch {
+  std::atomic<bool> stop{false};
+  std::atomic<long long> done{0}, total{0};
+
+  // A study's progress callback: throws once `stop` is set, else counts (if `count`).
+  core::ProgressCallback OnPlant(bool count) {
+    return [this, count](long long units) {
+      if (stop.load(std::memory_order_relaxed)) throw Interrupted();
+      if (count) done.fetch_add(units, std::memory_order_relaxed);
+    };
+  }
+  // RunInterruptibly's poll: progress(done, total) when the count changed; empty for None.
+  std::function<void()> Poll(const py::object& progress) {
+    if (progress.is_none()) return {};
+    if (!PyCallable_Check(progress.ptr())) throw BadInput("progress: expected None or a callable progress(done, total)");
+    return [this, progress, last = -1LL]() mutable {
+      const long long d = done.load();
+      if (d == last) return;
+      last = d;
+      progress(d, total.load());
+    };
+  }
+};
 
 py::dict Design(const py::object& problem, const std::string& method, bool steady_state, double tolerance) {
   const apps::DesignSettings settings{method, steady_state, tolerance};
@@ -170,7 +190,8 @@ YAML::Node GainsNode(const py::object& gains) {
 
 py::dict Analyze(const py::object& scenario, const std::string& controller, const std::string& study_case,
                  const py::object& reference, const py::object& grid, const py::object& plants,
-                 const py::object& threads, const py::object& gains, bool fractions_only, bool radii) {
+                 const py::object& threads, const py::object& gains, bool fractions_only, bool radii,
+                 const py::object& progress) {
   apps::AnalyzeSettings settings;
   settings.controller = controller;
   settings.study_case = study_case;
@@ -181,8 +202,9 @@ py::dict Analyze(const py::object& scenario, const std::string& controller, cons
   settings.fractions_only = fractions_only;
   settings.keep_radii = radii;
   settings.quiet = true;
-  std::atomic<bool> stop{false};
-  settings.on_plant = AbandonOnStop(&stop);
+  Watch watch;
+  settings.on_plant = watch.OnPlant(/*count=*/true);
+  const std::function<void()> poll = watch.Poll(progress);
   apps::CheckAnalyzeSettings(settings);
   const ScenarioArgument sa = ReadScenarioArgument(scenario);
   std::string gains_source;
@@ -191,7 +213,7 @@ py::dict Analyze(const py::object& scenario, const std::string& controller, cons
   if (gains_as_data) gains_source = "python";
   const YAML::Node gains_node = gains_as_data ? GainsNode(gains) : YAML::Node();
   apps::AnalyzeReport report;
-  RunInterruptibly(&stop, [&] {
+  RunInterruptibly(&watch.stop, [&] {
     const hri::Scenario sc = sa.is_dict ? apps::WithContext("scenario", [&] { return apps::ParseScenario(sa.node); })
                                         : apps::LoadScenario(sa.path);
     const int modes = static_cast<int>(sc.transition.rows());
@@ -202,8 +224,9 @@ py::dict Analyze(const py::object& scenario, const std::string& controller, cons
     const std::string label = sa.is_dict ? "scenario (dict)"
                               : sa.path.empty() ? "scenarios/srpar_paper.yaml (embedded)"
                                                 : sa.path;
+    watch.total = settings.plants.value_or(sc.robustness.plants_per_mode);
     report = apps::RunAnalyze(settings, sc, label, K, gains_source);
-  });
+  }, poll);
   py::dict out = FromJson(report.json);
   out["arrays"] = StudyArrays(report.result);
   return out;
@@ -338,6 +361,7 @@ std::vector<std::string> BoundsText(const py::object& bounds) {
 py::dict Tune(const py::object& scenario, const py::kwargs& kwargs) {
   apps::TuneArgs args;
   args.quiet = true;
+  py::object progress = py::none();
   for (const auto& item : kwargs) {
     const std::string key = item.first.cast<std::string>();
     const py::object v = py::reinterpret_borrow<py::object>(item.second);
@@ -362,18 +386,22 @@ py::dict Tune(const py::object& scenario, const py::kwargs& kwargs) {
     else if (key == "validate_plants") args.validate_plants = v.cast<int>();
     else if (key == "history") AsPath(v, &args.history);
     else if (key == "resume") AsPath(v, &args.resume);
+    else if (key == "progress") progress = v;
     else
       throw py::type_error("tune() got an unexpected keyword argument '" + key + "'");
   }
   const ScenarioArgument sa = ReadScenarioArgument(scenario);
   args.scenario = sa.path;
-  std::atomic<bool> stop{false};
-  args.on_validation_plant = AbandonOnStop(&stop);
+  Watch watch;
+  watch.total = args.max_evals;
+  args.on_validation_plant = watch.OnPlant(/*count=*/false);
+  args.on_evaluation = [&watch] { watch.done.fetch_add(1, std::memory_order_relaxed); };
+  const std::function<void()> poll = watch.Poll(progress);
   apps::TuneReport report;
-  RunInterruptibly(&stop, [&] {
+  RunInterruptibly(&watch.stop, [&] {
     if (sa.is_dict) args.scenario_value = apps::WithContext("scenario", [&] { return apps::ParseScenario(sa.node); });
-    report = apps::RunTuning(args, &stop);
-  });
+    report = apps::RunTuning(args, &watch.stop);
+  }, poll);
   py::dict out = FromJson(report.json);
   out["tuned_scenario"] = report.scenario_yaml;
   return out;
@@ -414,10 +442,11 @@ void DefineModule(py::module_& m) {
   m.def("analyze", &Analyze, arg("scenario") = py::none(), py::kw_only(), arg("controller") = "lqr",
         arg("case") = "variable", arg("reference") = py::none(), arg("grid") = py::none(),
         arg("plants") = py::none(), arg("threads") = py::none(), arg("gains") = py::none(),
-        arg("fractions_only") = false, arg("radii") = false,
+        arg("fractions_only") = false, arg("radii") = false, arg("progress") = py::none(),
         "The robustness study of `mjls analyze` (paper Section 6); the dict of its --json, plus 'arrays'\n"
         "(K_v, B_v, per grid point fractions and worst radii; per test radii with radii=True).\n"
-        "Ctrl-C raises KeyboardInterrupt within one plant per thread.");
+        "Ctrl-C raises KeyboardInterrupt within one plant per thread. progress(done, total): called with the\n"
+        "plants done about every 50 ms (and at the end); an exception it raises abandons the study.");
   m.def("identify", &Identify, arg("logs"), arg("scenario") = py::none(), py::kw_only(), arg("modes") = py::none(),
         arg("ignore_mode_column") = false, arg("bootstrap") = 0, arg("seed") = 1, arg("scenario_out") = false,
         arg("loss") = "huber", arg("covariance") = "hac", arg("interpolation") = "cubic", arg("gap_factor") = 3.0,
@@ -431,7 +460,9 @@ void DefineModule(py::module_& m) {
   m.def("tune", &Tune, arg("scenario") = py::none(),
         "`mjls tune` with its flags as keywords (max_evals=..., plants=...); the dict of its --json plus\n"
         "'tuned_scenario', the YAML of --out. Ctrl-C raises KeyboardInterrupt after the current evaluation\n"
-        "(or plant of the validation study); nothing is returned (the history file keeps the evaluations).");
+        "(or plant of the validation study); nothing is returned (the history file keeps the evaluations).\n"
+        "progress=callable(done, total): the evaluations done of max_evals, about every 50 ms (and at the end);\n"
+        "an exception it raises abandons the search.");
 }
 
 }  // namespace mjls::python

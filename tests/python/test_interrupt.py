@@ -1,4 +1,4 @@
-"""Ctrl-C stops mjls.tune and mjls.analyze within seconds with KeyboardInterrupt."""
+"""Ctrl-C stops mjls.tune and mjls.analyze within seconds with KeyboardInterrupt; their progress= callback."""
 
 import os
 import signal
@@ -6,6 +6,8 @@ import subprocess
 import sys
 import time
 import unittest
+
+import mjls
 
 # The child: prints "running", then a call that would take minutes; on
 # KeyboardInterrupt prints "KeyboardInterrupt" and exits 0.
@@ -69,6 +71,35 @@ class Interrupt(unittest.TestCase):
 
     def test_analyze(self):
         self.check("analyze")
+
+
+class Progress(unittest.TestCase):
+    def test_analyze_counts_plants_to_the_total(self):
+        calls = []
+        result = mjls.analyze(plants=300, grid=(3, 3), threads=2, fractions_only=True,
+                              progress=lambda done, total: calls.append((done, total)))
+        self.assertEqual(calls[-1], (300, 300))
+        self.assertEqual(sorted(calls), calls)  # the count only grows, one call per new count
+        self.assertEqual(len(set(calls)), len(calls))
+        self.assertEqual(result["study"]["tests"], 300 * 9)
+
+    def test_tune_counts_evaluations(self):
+        calls = []
+        result = mjls.tune(plants=4, threads=2, max_evals=6, validate_plants=0,
+                           progress=lambda done, total: calls.append((done, total)))
+        self.assertEqual(calls[-1], (result["evaluations"], 6))
+
+    def test_an_exception_in_the_callback_abandons_the_call(self):
+        def stop(done, total):
+            raise RuntimeError("enough after %d of %d" % (done, total))
+        start = time.monotonic()
+        with self.assertRaisesRegex(RuntimeError, r"^enough after \d+ of 1000000$"):
+            mjls.analyze(plants=1000000, threads=2, fractions_only=True, progress=stop)
+        with self.assertRaisesRegex(RuntimeError, r"^enough after \d+ of 100000$"):
+            mjls.tune(plants=20, threads=1, max_evals=100000, progress=stop)
+        self.assertLess(time.monotonic() - start, 2 * DEADLINE_S)
+        with self.assertRaisesRegex(ValueError, r"^progress: expected None or a callable progress\(done, total\)$"):
+            mjls.analyze(progress=3)
 
 
 if __name__ == "__main__":
