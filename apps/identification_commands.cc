@@ -291,7 +291,8 @@ bool UseLabels(const IdentifySettings& settings, const IdentifyRequest& request,
                    " has one: give --ignore-mode-column to identify all logs without labels");
   }
   if (modes == 0) {
-    throw BadInput((without != nullptr ? without->source + ": no 'mode' column" : std::string("--ignore-mode-column")) +
+    throw BadInput((without != nullptr ? without->source + (without->rows_are_lines ? ": no 'mode' column" : ": no 'mode' variable")
+                                       : std::string("--ignore-mode-column")) +
                    ": give --modes S (the number of modes) or --modes auto to identify the modes from the data");
   }
   if (modes > id::kMaxSwitchingModes) {
@@ -326,6 +327,7 @@ IdentifyOutputs IdentifyUnlabeled(const IdentifySetup& setup, const std::vector<
     report.bootstrap = &bootstrap;
   }
   progress->Finish();
+  UseBootstrapErrors(&report);
   for (auto& w : id::DistinguishabilityWarnings(report.result, report.bootstrap)) report.result.fit.warnings.push_back(w);
   IdentifyOutputs out;
   out.json = IdentificationJson(report.result.fit);

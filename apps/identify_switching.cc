@@ -24,7 +24,31 @@ nlohmann::json Number(double v) { return std::isfinite(v) ? nlohmann::json(v) : 
 
 constexpr const char* kNames[3] = {"J_h", "C_h", "K_h"};
 
+nlohmann::json ErrorsJson(const std::vector<id::ModeEstimate>& modes) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& m : modes) {
+    nlohmann::json std_error, ci;
+    for (int a = 0; a < 3; ++a) {
+      std_error[kNames[a]] = Number(m.std_error[a]);
+      ci[kNames[a]] = nlohmann::json::array({Number(m.ci95[a][0]), Number(m.ci95[a][1])});
+    }
+    out.push_back({{"mode", m.mode}, {"std", std_error}, {"ci95", ci}});
+  }
+  return out;
+}
+
 }  // namespace
+
+void UseBootstrapErrors(SwitchingReport* report) {
+  if (report->bootstrap == nullptr) {
+    report->result.fit.warnings.push_back(
+        "the per-mode std and 95 % intervals are the output-error fit's, which takes the decoded segmentation as "
+        "known; --bootstrap N (e.g. 200) gives ones that include its uncertainty");
+    return;
+  }
+  report->output_error = report->result.fit.modes;
+  id::UseBootstrapUncertainty(*report->bootstrap, &report->result);
+}
 
 void AddSwitchingJson(const SwitchingReport& report, nlohmann::json* json) {
   const id::SwitchingResult& r = report.result;
@@ -41,6 +65,13 @@ void AddSwitchingJson(const SwitchingReport& report, nlohmann::json* json) {
                     {"samples", r.samples},
                     {"em_iterations", r.em_iterations},
                     {"ambiguous_fraction", r.ambiguous_fraction}};
+  if (report.output_error.empty()) {
+    (*json)["uncertainty"] = {{"std", "output_error"}, {"segmentation", "taken as known"}};
+  } else {
+    (*json)["uncertainty"] = {{"std", "bootstrap"},
+                              {"segmentation", "re-estimated in every replicate"},
+                              {"output_error", ErrorsJson(report.output_error)}};
+  }
   if (!report.selection.empty()) {
     nlohmann::json table = nlohmann::json::array();
     for (const auto& row : report.selection) {
@@ -53,19 +84,8 @@ void AddSwitchingJson(const SwitchingReport& report, nlohmann::json* json) {
   }
   if (report.bootstrap != nullptr) {
     const id::BootstrapResult& b = *report.bootstrap;
-    nlohmann::json modes = nlohmann::json::array();
-    for (std::size_t m = 0; m < b.std_error.size(); ++m) {
-      nlohmann::json std_error, ci;
-      for (int a = 0; a < 3; ++a) {
-        std_error[kNames[a]] = Number(b.std_error[m][a]);
-        ci[kNames[a]] = nlohmann::json::array({Number(b.ci95[m][a][0]), Number(b.ci95[m][a][1])});
-      }
-      modes.push_back({{"mode", m + 1}, {"std", std_error}, {"ci95", ci}});
-    }
-    (*json)["bootstrap"] = {{"replicates", b.replicates},
-                            {"failed", b.failed},
-                            {"modes", modes},
-                            {"label_accuracy", b.label_accuracy}};
+    (*json)["bootstrap"] = {
+        {"replicates", b.replicates}, {"failed", b.failed}, {"label_accuracy", b.label_accuracy}};
   }
 }
 
@@ -95,12 +115,13 @@ std::string SwitchingText(const SwitchingReport& report) {
   if (report.bootstrap != nullptr) {
     const id::BootstrapResult& b = *report.bootstrap;
     os << "\nparametric bootstrap (" << b.replicates << " replicates, " << b.failed
-       << " failed; segmentation re-estimated in each):\n";
-    for (std::size_t m = 0; m < b.std_error.size(); ++m) {
-      os << "  mode " << m + 1 << ":";
+       << " failed; segmentation re-estimated in each): the std errors and 95% CIs of the table below are its;\n"
+       << "the output-error fit's (segmentation taken as known) were:\n";
+    for (const auto& m : report.output_error) {
+      os << "  mode " << m.mode << ":";
       for (int a = 0; a < 3; ++a) {
-        os << " " << kNames[a] << " std " << Format(b.std_error[m][a], 3) << " [" << Format(b.ci95[m][a][0], 5)
-           << ", " << Format(b.ci95[m][a][1], 5) << "]" << (a < 2 ? "," : "");
+        os << " " << kNames[a] << " std " << Format(m.std_error[a], 3) << " [" << Format(m.ci95[a][0], 5) << ", "
+           << Format(m.ci95[a][1], 5) << "]" << (a < 2 ? "," : "");
       }
       os << "\n";
     }

@@ -20,10 +20,20 @@ struct SwitchingReport {
   identification::SwitchingResult result;
   std::vector<identification::ModeCount> selection;   ///< empty unless --modes auto
   const identification::BootstrapResult* bootstrap = nullptr;  ///< null without --bootstrap
+  /// The output-error (segmentation taken as known) estimates whose errors
+  /// UseBootstrapErrors replaced; empty otherwise.
+  std::vector<identification::ModeEstimate> output_error;
 };
 
-/// "transition", "dwell_time_s", "log_likelihood", "hmm" and, when present,
-/// "model_selection" and "bootstrap", added to `json`.
+/// With a bootstrap, makes the per-mode std, ci95 and covariance the
+/// bootstrap's (segmentation re-estimated) and keeps the output-error ones in
+/// report->output_error; without one, adds a warning that the per-mode errors
+/// take the decoded segmentation as known.
+void UseBootstrapErrors(SwitchingReport* report);
+
+/// "transition", "dwell_time_s", "log_likelihood", "hmm", "uncertainty" (what
+/// the per-mode std and ci95 are) and, when present, "model_selection" and
+/// "bootstrap", added to `json`.
 void AddSwitchingJson(const SwitchingReport& report, nlohmann::json* json);
 
 /// The text after the per-mode table: chain, dwell times, BIC table, bootstrap.

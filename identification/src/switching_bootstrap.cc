@@ -1,11 +1,22 @@
 // Parametric bootstrap of IdentifySwitching (switching.h): logs simulated
 // from the fitted model and re-identified from scratch, so that the spread
 // includes the segmentation.
+//
+// The simulated logs keep the logged input and the decoded mode path: the
+// bootstrap is conditional on both, as a fixed-design residual bootstrap is
+// on its regressors. Drawing a new path from the fitted chain (the first
+// version) pairs the input of one mode with the dynamics of another: where
+// the input's amplitude follows the mode (a stiff person is pushed harder, as
+// in `mjls simulate --log`), a stiff mode fed a soft mode's input is barely
+// excited and vice versa, which made the bootstrap SDs 2x too large for the
+// stiff mode and 3-4x too small for the soft one (README, coverage study).
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
+#include <stdexcept>
+#include <string>
 
 #include "mjls/identification/switching.h"
 
@@ -13,27 +24,6 @@ namespace mjls::identification {
 namespace {
 
 constexpr double kBlockSeconds = 1.0;  // residual blocks: the HAC's longest lag
-
-// A mode path from the fitted chain on the samples of `log`: each gap-free
-// stretch starts in the fitted label of its first sample.
-std::vector<int> DrawModes(const ExperimentLog& log, const SampleLabels& fitted, const Eigen::MatrixXd& P,
-                           double gap_factor, std::mt19937_64* rng) {
-  std::vector<int> mode(log.size());
-  ExperimentLog one_mode = log;
-  std::fill(one_mode.mode.begin(), one_mode.mode.end(), 1);
-  for (const Segment& seg : SplitSegments(one_mode, 0, gap_factor)) {
-    int m = fitted.mode[seg.begin];
-    for (std::size_t k = seg.begin; k < seg.end; ++k) {
-      if (k > seg.begin) {
-        const Eigen::RowVectorXd row = P.row(m - 1);
-        std::discrete_distribution<int> next(row.data(), row.data() + row.size());
-        m = 1 + next(*rng);
-      }
-      mode[k] = m;
-    }
-  }
-  return mode;
-}
 
 // The fitted model's φ_l response to the input of `log` along log.mode (the
 // state carried across switches, restarted at gaps from the logged φ_l and
@@ -71,16 +61,55 @@ std::vector<double> ModelResponse(const ExperimentLog& log, const hri::RobotPara
   return response;
 }
 
-// Circular moving-block resample of `residual` (blocks of `block` samples):
-// keeps the colour that force noise filtered by the dynamics gives it.
-std::vector<double> BlockResample(const std::vector<double>& residual, std::size_t block, std::mt19937_64* rng) {
-  const std::size_t n = residual.size();
+// Takes out of `residual` (φ_l minus ModelResponse along decoded.mode) the
+// free response from the best initial state of each decoded run, so that it
+// becomes the output-error fit's residual (which has a free initial state per
+// segment). What is left out is the carried-over error of the previous run:
+// resampled into the middle of a run it would be noise the data do not have.
+void RemoveInitialStates(const ExperimentLog& decoded, const hri::RobotParameters& robot,
+                         const IdentificationOptions& options, const SwitchingResult& fit,
+                         std::vector<double>* residual) {
+  ExperimentLog unforced = decoded;  // the free response: no input
+  std::fill(unforced.F_s.begin(), unforced.F_s.end(), 0.0);
+  std::fill(unforced.tau_h.begin(), unforced.tau_h.end(), 0.0);
+  std::vector<double> h1, h2, omega;
+  for (const Segment& run : SplitSegments(decoded, 0, options.gap_factor)) {
+    if (run.size() < 3) continue;
+    const hri::HumanParameters& human = fit.fit.modes[run.mode - 1].estimate;
+    SimulateSegment(unforced, run, robot, human, 1.0, 0.0, options, &h1, &omega);
+    SimulateSegment(unforced, run, robot, human, 0.0, 1.0, options, &h2, &omega);
+    Eigen::Matrix2d normal = Eigen::Matrix2d::Zero();
+    Eigen::Vector2d rhs = Eigen::Vector2d::Zero();
+    for (std::size_t k = run.begin; k < run.end; ++k) {
+      const Eigen::Vector2d h(h1[k - run.begin], h2[k - run.begin]);
+      normal += h * h.transpose();
+      rhs += h * (*residual)[k];
+    }
+    const Eigen::Vector2d x0 = normal.ldlt().solve(rhs);
+    if (!x0.allFinite()) continue;
+    for (std::size_t k = run.begin; k < run.end; ++k) {
+      (*residual)[k] -= x0(0) * h1[k - run.begin] + x0(1) * h2[k - run.begin];
+    }
+  }
+}
+
+// Noise for `decoded`: each run of mode m filled with circular blocks of
+// `block` samples (cut at the run's end) from pool[m], that mode's residuals.
+// Blocks keep the colour that force noise filtered by the dynamics gives
+// them; drawing within the mode keeps both its coloured and its white
+// (quantisation) level, which differ in ratio from mode to mode.
+std::vector<double> BlockResample(const ExperimentLog& decoded, const std::vector<std::vector<double>>& pool,
+                                  std::size_t block, std::mt19937_64* rng) {
   std::vector<double> out;
-  out.reserve(n);
-  std::uniform_int_distribution<std::size_t> start(0, n - 1);
-  while (out.size() < n) {
+  out.reserve(decoded.size());
+  while (out.size() < decoded.size()) {
+    const std::vector<double>& from = pool[decoded.mode[out.size()] - 1];
+    std::uniform_int_distribution<std::size_t> start(0, from.size() - 1);
     const std::size_t b = start(*rng);
-    for (std::size_t j = 0; j < block && out.size() < n; ++j) out.push_back(residual[(b + j) % n]);
+    const int m = decoded.mode[out.size()];
+    for (std::size_t j = 0; j < block && out.size() < decoded.size() && decoded.mode[out.size()] == m; ++j) {
+      out.push_back(from[(b + j) % from.size()]);
+    }
   }
   return out;
 }
@@ -93,6 +122,34 @@ double Quantile(std::vector<double> v, double q) {
   return v[i] + (x - i) * (v[i + 1] - v[i]);
 }
 
+// Per mode the covariance, standard deviations and 2.5/97.5 % quantiles of
+// the replicates' (J_h, C_h, K_h); NaN with fewer than two replicates.
+void Summarise(const std::vector<std::vector<std::array<double, 3>>>& draws, BootstrapResult* out) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::size_t s = draws.size();
+  out->std_error.assign(s, {nan, nan, nan});
+  out->ci95.assign(s, {{{nan, nan}, {nan, nan}, {nan, nan}}});
+  out->covariance.assign(s, {{{nan, nan, nan}, {nan, nan, nan}, {nan, nan, nan}}});
+  if (out->replicates < 2) return;
+  for (std::size_t m = 0; m < s; ++m) {
+    const std::size_t n = draws[m].size();
+    std::array<double, 3> mean{};
+    for (const auto& d : draws[m])
+      for (int a = 0; a < 3; ++a) mean[a] += d[a] / n;
+    for (int a = 0; a < 3; ++a) {
+      for (int b = 0; b < 3; ++b) {
+        double ss = 0.0;
+        for (const auto& d : draws[m]) ss += (d[a] - mean[a]) * (d[b] - mean[b]);
+        out->covariance[m][a][b] = ss / (n - 1);
+      }
+      out->std_error[m][a] = std::sqrt(out->covariance[m][a][a]);
+      std::vector<double> v;
+      for (const auto& d : draws[m]) v.push_back(d[a]);
+      out->ci95[m][a] = {Quantile(v, 0.025), Quantile(v, 0.975)};
+    }
+  }
+}
+
 }  // namespace
 
 BootstrapResult BootstrapSwitching(const std::vector<ExperimentLog>& logs, const hri::RobotParameters& robot,
@@ -102,17 +159,19 @@ BootstrapResult BootstrapSwitching(const std::vector<ExperimentLog>& logs, const
   const int s = static_cast<int>(fit.fit.modes.size());
   SwitchingOptions again = switching;
   again.num_modes = s;
-  // Output residuals of the fit on the decoded labels, per log.
-  std::vector<std::vector<double>> residual(logs.size());
+  // Per log, the fitted model's response along the decoded labels; per mode,
+  // the pool of its output-error residuals (all logs, in order).
+  std::vector<ExperimentLog> decoded = logs;
+  std::vector<std::vector<double>> response(logs.size()), pool(s);
   for (std::size_t i = 0; i < logs.size(); ++i) {
-    ExperimentLog decoded = logs[i];
-    decoded.mode = fit.labels[i].mode;
-    const std::vector<double> response = ModelResponse(decoded, robot, options, fit);
-    residual[i].resize(logs[i].size());
-    // Standardised by the decoded mode's σ_phi, rescaled by the drawn mode's below.
-    for (std::size_t k = 0; k < logs[i].size(); ++k) {
-      residual[i][k] = (logs[i].phi_l[k] - response[k]) / fit.fit.modes[decoded.mode[k] - 1].sigma_phi;
-    }
+    decoded[i].mode = fit.labels[i].mode;
+    decoded[i].has_omega_l = false;
+    decoded[i].omega_l.clear();
+    response[i] = ModelResponse(decoded[i], robot, options, fit);
+    std::vector<double> residual(logs[i].size());
+    for (std::size_t k = 0; k < logs[i].size(); ++k) residual[k] = logs[i].phi_l[k] - response[i][k];
+    RemoveInitialStates(decoded[i], robot, options, fit, &residual);
+    for (std::size_t k = 0; k < logs[i].size(); ++k) pool[decoded[i].mode[k] - 1].push_back(residual[k]);
   }
   const std::size_t block = static_cast<std::size_t>(std::max(1.0, std::round(kBlockSeconds / fit.sample_time)));
   std::vector<std::vector<std::array<double, 3>>> draws(s);
@@ -120,16 +179,10 @@ BootstrapResult BootstrapSwitching(const std::vector<ExperimentLog>& logs, const
   for (int r = 0; r < replicates; ++r) {
     std::seed_seq seq{seed, static_cast<std::uint64_t>(r)};
     std::mt19937_64 rng(seq);
-    std::vector<ExperimentLog> simulated = logs;
+    std::vector<ExperimentLog> simulated = decoded;
     for (std::size_t i = 0; i < logs.size(); ++i) {
-      simulated[i].mode = DrawModes(logs[i], fit.labels[i], fit.transition, options.gap_factor, &rng);
-      const std::vector<double> response = ModelResponse(simulated[i], robot, options, fit);
-      const std::vector<double> noise = BlockResample(residual[i], block, &rng);
-      for (std::size_t k = 0; k < response.size(); ++k) {
-        simulated[i].phi_l[k] = response[k] + fit.fit.modes[simulated[i].mode[k] - 1].sigma_phi * noise[k];
-      }
-      simulated[i].has_omega_l = false;
-      simulated[i].omega_l.clear();
+      const std::vector<double> noise = BlockResample(decoded[i], pool, block, &rng);
+      for (std::size_t k = 0; k < noise.size(); ++k) simulated[i].phi_l[k] = response[i][k] + noise[k];
     }
     const SwitchingResult again_fit = IdentifySwitching(simulated, robot, options, again);
     if (!again_fit.failure.empty()) {
@@ -150,22 +203,21 @@ BootstrapResult BootstrapSwitching(const std::vector<ExperimentLog>& logs, const
     out.label_accuracy.push_back(static_cast<double>(right) / total);
     ++out.replicates;
   }
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  out.std_error.assign(s, {nan, nan, nan});
-  out.ci95.assign(s, {{{nan, nan}, {nan, nan}, {nan, nan}}});
-  if (out.replicates < 2) return out;
-  for (int m = 0; m < s; ++m) {
-    for (int a = 0; a < 3; ++a) {
-      std::vector<double> v;
-      for (const auto& d : draws[m]) v.push_back(d[a]);
-      double mean = 0.0, ss = 0.0;
-      for (double x : v) mean += x / v.size();
-      for (double x : v) ss += (x - mean) * (x - mean);
-      out.std_error[m][a] = std::sqrt(ss / (v.size() - 1));
-      out.ci95[m][a] = {Quantile(v, 0.025), Quantile(v, 0.975)};
-    }
-  }
+  Summarise(draws, &out);
   return out;
+}
+
+void UseBootstrapUncertainty(const BootstrapResult& bootstrap, SwitchingResult* fit) {
+  if (bootstrap.std_error.size() != fit->fit.modes.size()) {
+    throw std::invalid_argument("bootstrap: " + std::to_string(bootstrap.std_error.size()) + " modes, the fit has " +
+                                std::to_string(fit->fit.modes.size()));
+  }
+  for (std::size_t m = 0; m < fit->fit.modes.size(); ++m) {
+    ModeEstimate& est = fit->fit.modes[m];
+    est.std_error = bootstrap.std_error[m];
+    est.ci95 = bootstrap.ci95[m];
+    est.covariance = bootstrap.covariance[m];
+  }
 }
 
 }  // namespace mjls::identification

@@ -93,6 +93,12 @@ TEST_F(IdentifyUnlabeled, TwoModesWriteTransitionDwellLabelsAndScenario) {
     EXPECT_GT(j["dwell_time_s"][i].get<double>(), 0.8);
   }
   EXPECT_TRUE(j["log_likelihood"].is_number());
+  // Without --bootstrap the errors take the segmentation as known, and say so.
+  EXPECT_EQ(j["uncertainty"]["std"], "output_error");
+  EXPECT_EQ(j["uncertainty"]["segmentation"], "taken as known");
+  EXPECT_NE(run.output.find("warning: the per-mode std and 95 % intervals are the output-error fit's, which takes the "
+                            "decoded segmentation as known"),
+            std::string::npos) << run.output;
   // Labels: one row per sample, header t,mode,probability; compared with the simulated truth.
   std::ifstream labels(File("labels.csv")), truth(File("a.csv"));
   std::string l, t;
@@ -151,15 +157,22 @@ TEST_F(IdentifyUnlabeled, BootstrapGivesStandardErrorsWithTheSegmentation) {
                            Path("chain.yaml") + " --json " + Path("o.json"));
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_NE(run.output.find("parametric bootstrap ("), std::string::npos) << run.output;
+  EXPECT_EQ(run.output.find("takes the decoded segmentation as known"), std::string::npos) << run.output;
   const nlohmann::json j = nlohmann::json::parse(std::ifstream(File("o.json")));
-  ASSERT_EQ(j["bootstrap"]["modes"].size(), 2u);
   EXPECT_EQ(j["bootstrap"]["replicates"].get<int>() + j["bootstrap"]["failed"].get<int>(), 3);
+  // The per-mode std and ci95 are the bootstrap's; the output-error ones are kept.
+  EXPECT_EQ(j["uncertainty"]["std"], "bootstrap");
+  const auto& output_error = j["uncertainty"]["output_error"];
+  ASSERT_EQ(output_error.size(), 2u);
   for (int m = 0; m < 2; ++m) {
     for (const char* p : {"J_h", "C_h", "K_h"}) {
-      const double se = j["bootstrap"]["modes"][m]["std"][p].get<double>();
+      const double se = j["modes"][m]["std"][p].get<double>();
       const double value = j["modes"][m][p].get<double>();
       EXPECT_GT(se, 0.0) << p;
       EXPECT_LT(se, 0.1 * value) << p;
+      EXPECT_NE(se, output_error[m]["std"][p].get<double>()) << p;
+      EXPECT_GT(output_error[m]["std"][p].get<double>(), 0.0) << p;
+      EXPECT_LE(j["modes"][m]["ci95"][p][0].get<double>(), j["modes"][m]["ci95"][p][1].get<double>()) << p;
     }
   }
 }

@@ -124,6 +124,57 @@ TEST_F(MatCommand, MatLogsV5AndV73GiveTheCsvEstimates) {
   EXPECT_EQ(Text("rc.json"), Text("csv.json"));
 }
 
+// A MAT log without a `mode` variable takes the unlabeled path (HMM) as a CSV
+// without a mode column does: the same estimates and labels, and without
+// --modes the same refusal, naming the variable.
+TEST_F(MatCommand, MatLogWithoutModeIsDecodedLikeTheCsv) {
+  const id::ExperimentLog log = SimulatedLog();
+  const std::size_t n = log.size();
+  std::ofstream raw(Path("raw.csv"));
+  raw.precision(17);
+  raw << "t,phi_l,F_s,omega_l\n";
+  for (std::size_t k = 0; k < n; ++k) raw << log.t[k] << "," << log.phi_l[k] << "," << log.F_s[k] << "," << log.omega_l[k] << "\n";
+  raw.close();
+  const auto vars = [&](bool rows) {
+    const std::size_t r = rows ? 1 : n, c = rows ? n : 1;
+    std::vector<MatVarPtr> v;
+    v.push_back(DoubleVar("t", r, c, log.t));
+    v.push_back(DoubleVar("phi_l", r, c, log.phi_l));
+    v.push_back(DoubleVar("F_s", r, c, log.F_s));
+    v.push_back(DoubleVar("omega_l", r, c, log.omega_l));
+    return v;
+  };
+  ASSERT_TRUE(mjls::test::WriteMat(Path("v5.mat"), MAT_FT_MAT5, vars(false)));
+  ASSERT_TRUE(mjls::test::WriteMat(Path("v73.mat"), MAT_FT_MAT73, vars(true)));
+  const std::string common = " --modes 2 --scenario '" + kScenario + "' --threads 1 --quiet";
+  auto run = RunMjls("identify " + Quoted("raw.csv") + common + " --json " + Quoted("csv.json") + " --labels-out " +
+                     Quoted("csv_labels.csv"));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  // The decoding is right (modes by increasing K_h: the scenario's mode 1, K_h 200, is decoded as 2).
+  std::ifstream labels(Path("csv_labels.csv"));
+  std::string line;
+  std::getline(labels, line);
+  std::size_t right = 0;
+  for (std::size_t k = 0; k < n && std::getline(labels, line); ++k) {
+    const int decoded = std::stoi(line.substr(line.find(',') + 1));
+    right += decoded == 3 - log.mode[k];
+  }
+  EXPECT_GE(right, 0.95 * n);
+  for (const std::string name : {"v5.mat", "v73.mat"}) {
+    run = RunMjls("identify " + Quoted(name) + common + " --json " + Quoted(name + ".json") + " --labels-out " +
+                  Quoted(name + ".csv"));
+    ASSERT_EQ(run.exit_code, 0) << name << ": " << run.output;
+    ExpectSameEstimates(Json(name + ".json"), Json("csv.json"), name);
+    EXPECT_EQ(Json(name + ".json")["transition"], Json("csv.json")["transition"]) << name;
+    EXPECT_EQ(Text(name + ".csv"), Text("csv_labels.csv")) << name;
+  }
+  run = RunMjls("identify " + Quoted("v5.mat") + " --scenario '" + kScenario + "' --json " + Quoted("x.json"));
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_NE(run.output.find("v5.mat: no 'mode' variable: give --modes S (the number of modes) or --modes auto"),
+            std::string::npos) << run.output;
+  EXPECT_FALSE(fs::exists(Path("x.json")));
+}
+
 TEST_F(MatCommand, BadColumnsAndMatPathsAreRefusedBeforeComputing) {
   std::ofstream(Path("a.csv")) << "t,mode,phi_l,F_s\n0,1,0,0\n";
   struct Case {

@@ -8,3 +8,5 @@ mjls_add_test(NAME identification_coverage_test SOURCES coverage_test.cc LIBS mj
 # Unlabeled logs (HMM/EM); also the private HMM recursions (identification/src/hmm.h).
 mjls_add_test(NAME identification_switching_test SOURCES switching_test.cc LIBS mjls::identification)
 target_include_directories(identification_switching_test PRIVATE ${PROJECT_SOURCE_DIR}/identification/src)
+# The bootstrap's spread against the spread over independent logs (12 fits + 16 bootstrap fits).
+mjls_add_test(NAME identification_switching_bootstrap_test SOURCES switching_bootstrap_test.cc LIBS mjls::identification)

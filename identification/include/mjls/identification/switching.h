@@ -94,17 +94,20 @@ struct ModeSelection {
                                             const SwitchingOptions& switching, int max_modes = 4);
 
 /// Parametric bootstrap: `replicates` logs simulated from the fitted model
-/// (the logged input, a mode path drawn from the fitted chain, the fitted
-/// dynamics, plus the fit's φ_l output residuals, standardised by their mode's
-/// σ_phi, resampled in circular blocks of 1 s (which keeps their colour) and
-/// scaled by the drawn mode's σ_phi) each re-identified from scratch
-/// (segmentation included); a replicate that loses a mode counts as failed. Per mode the standard deviation and the
-/// 2.5/97.5 % quantiles of (J_h, C_h, K_h) over the replicates.
+/// along the decoded mode path with the logged input (the bootstrap is
+/// conditional on both, as a fixed-design residual bootstrap is on its
+/// regressors), the fitted dynamics, plus the fit's φ_l output residuals,
+/// standardised by their mode's σ_phi, resampled in circular blocks of 1 s
+/// (which keeps their colour) and scaled by the σ_phi of the mode they land
+/// in; each re-identified from scratch (HMM and segmentation included); a
+/// replicate that loses a mode counts as failed. Per mode the standard
+/// deviation and the 2.5/97.5 % quantiles of (J_h, C_h, K_h) over the replicates.
 struct BootstrapResult {
   int replicates = 0;  ///< that gave a fit
   int failed = 0;      ///< that did not (a mode lost)
   std::vector<std::array<double, 3>> std_error;
   std::vector<std::array<std::array<double, 2>, 3>> ci95;
+  std::vector<std::array<std::array<double, 3>, 3>> covariance;  ///< of (J_h, C_h, K_h) per mode
   std::vector<double> label_accuracy;  ///< per replicate, fraction of samples decoded right
 };
 
@@ -114,6 +117,12 @@ struct BootstrapResult {
                                                  const SwitchingOptions& switching,
                                                  const SwitchingResult& fit, int replicates,
                                                  std::uint64_t seed);
+
+/// Puts the bootstrap's standard deviations, 95 % intervals and covariance
+/// (over the replicates) in place of the output-error ones of fit->fit, which
+/// take the decoded segmentation as known. Throws std::invalid_argument when
+/// the mode counts differ.
+void UseBootstrapUncertainty(const BootstrapResult& bootstrap, SwitchingResult* fit);
 
 /// Pairs of modes that the data do not tell apart: every parameter's 95 %
 /// interval overlaps (bootstrap intervals when `bootstrap` is not null, else
