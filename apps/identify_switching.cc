@@ -41,6 +41,7 @@ nlohmann::json ErrorsJson(const std::vector<id::ModeEstimate>& modes) {
 
 void UseBootstrapErrors(SwitchingReport* report) {
   if (report->bootstrap == nullptr) {
+    if (report->result.fit.modes.size() < 2) return;  // one mode: no segmentation to estimate
     report->result.fit.warnings.push_back(
         "the per-mode std and 95 % intervals are the output-error fit's, which takes the decoded segmentation as "
         "known; --bootstrap N (e.g. 200) gives ones that include its uncertainty");

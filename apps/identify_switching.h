@@ -27,8 +27,8 @@ struct SwitchingReport {
 
 /// With a bootstrap, makes the per-mode std, ci95 and covariance the
 /// bootstrap's (segmentation re-estimated) and keeps the output-error ones in
-/// report->output_error; without one, adds a warning that the per-mode errors
-/// take the decoded segmentation as known.
+/// report->output_error; without one and with two modes or more, adds a
+/// warning that the per-mode errors take the decoded segmentation as known.
 void UseBootstrapErrors(SwitchingReport* report);
 
 /// "transition", "dwell_time_s", "log_likelihood", "hmm", "uncertainty" (what

@@ -165,6 +165,42 @@ TEST(IdentifySwitching, ForcedTwoModesOnASingleModeLogSaysSo) {
   EXPECT_TRUE(r.fit.modes.empty());
 }
 
+// A person and robot no other test uses, on noisy 30 s logs: a single-mode
+// log is called single-mode, and modes 10 % apart in K_h only are flagged.
+const hri::RobotParameters kOtherRobot = LoadSideRobot(0.03, 0.25, 0.07);
+const hri::HumanParameters kOtherPerson = {0.025, 1.1, 60.0};
+
+TEST(SelectModeCount, SingleModeLogOfAnotherPersonSaysSo) {
+  SyntheticLogOptions o = Noisy(77, 30.0);
+  o.force_noise = 2.0;
+  const ExperimentLog log = SimulateLog(kOtherRobot, {kOtherPerson}, Eigen::MatrixXd::Ones(1, 1), o);
+  const ModeSelection sel = SelectModeCount({log}, kOtherRobot, {}, {}, 3);
+  EXPECT_EQ(sel.best, 1);
+  ASSERT_EQ(sel.result.fit.modes.size(), 1u);
+  ExpectParameters(sel.result.fit.modes[0], kOtherPerson, 0.01);
+  SwitchingOptions sw;
+  sw.num_modes = 2;
+  EXPECT_NE(IdentifySwitching({log}, kOtherRobot, {}, sw).failure.find("the logs do not support 2 modes"),
+            std::string::npos);
+}
+
+TEST(DistinguishabilityWarnings, ModesTenPercentApartInStiffnessAreFlagged) {
+  SyntheticLogOptions o = Noisy(77, 30.0);
+  o.force_noise = 2.0;
+  o.initial_mode = 0;
+  hri::HumanParameters stiffer = kOtherPerson;
+  stiffer.K_h *= 1.1;
+  const ExperimentLog log = SimulateLog(kOtherRobot, {kOtherPerson, stiffer}, AlwaysSwitch(2), o);
+  SwitchingOptions sw;
+  sw.num_modes = 2;
+  const SwitchingResult r = IdentifySwitching({log}, kOtherRobot, {}, sw);
+  ASSERT_TRUE(r.failure.empty()) << r.failure;
+  EXPECT_GT(r.ambiguous_fraction, 0.2);
+  const std::vector<std::string> w = DistinguishabilityWarnings(r, nullptr);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NE(w[0].find("have a posterior below 0.9 for their decoded mode"), std::string::npos) << w[0];
+}
+
 // Two modes whose intervals overlap in every parameter, or many ambiguous
 // samples, are named; distinct modes are not.
 TEST(DistinguishabilityWarnings, OverlappingIntervalsAndAmbiguousPosteriors) {
