@@ -47,13 +47,14 @@ NAMES = ("J_h", "C_h", "K_h")
 Z95 = 1.959963984540054
 
 
-def run_one(mjls, out, seed, duration, replicates):
+def run_one(mjls, out, seed, duration, replicates, outlier_rate):
     truth_csv, raw_csv, json_path = (os.path.join(out, f"{name}_{seed}.{ext}")
                                      for name, ext in (("truth", "csv"), ("raw", "csv"), ("id", "json")))
     subprocess.run([mjls, "simulate", "--log", truth_csv, "--scenario", os.path.join(out, "person.yaml"),
                     "--duration", str(duration), "--sample-rate", "500", "--segment-min", "0.8",
                     "--segment-max", "3", "--initial-mode", "0", "--encoder-counts", "16384",
-                    "--force-noise", "2", "--outlier-rate", "0.005", "--seed", str(seed), "--quiet"], check=True)
+                    "--force-noise", "2", "--outlier-rate", str(outlier_rate), "--seed", str(seed), "--quiet"],
+                   check=True)
     with open(truth_csv) as f, open(raw_csv, "w", newline="") as g:
         rows = csv.reader(f)
         writer = csv.writer(g)
@@ -70,9 +71,9 @@ def run_one(mjls, out, seed, duration, replicates):
         return seed, json.load(f)
 
 
-def summarise(fits, replicates, duration):
+def summarise(fits, replicates, duration, outlier_rate):
     m = len(fits)
-    lines = [f"{m} logs of {duration:g} s, bootstrap {replicates} replicates each; "
+    lines = [f"{m} logs of {duration:g} s, outlier rate {outlier_rate:g}, bootstrap {replicates} replicates each; "
              f"coverage Monte Carlo error ±{100 * math.sqrt(0.95 * 0.05 / m):.1f} points",
              "",
              "| mode | parameter | truth | mean error | empirical SD | median bootstrap SD | median HAC SE "
@@ -113,6 +114,8 @@ def main():
     parser.add_argument("--duration", type=float, default=15.0, help="log length in s (default 15)")
     parser.add_argument("--jobs", type=int, default=2, help="logs identified at once (default 2)")
     parser.add_argument("--first-seed", type=int, default=1001, help="seed of the first log (default 1001)")
+    parser.add_argument("--outlier-rate", type=float, default=0.005,
+                        help="fraction of F_s samples with a spike (default 0.005)")
     parser.add_argument("--out", help="directory for the JSON of each log (default: a temporary one)")
     args = parser.parse_args()
     if args.logs < 3 or args.bootstrap < 2 or args.jobs < 1 or not args.duration > 0:
@@ -124,13 +127,13 @@ def main():
         f.write(PERSON)
     seeds = range(args.first_seed, args.first_seed + args.logs)
     with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
-        done = list(pool.map(lambda s: run_one(mjls, out, s, args.duration, args.bootstrap), seeds))
+        done = list(pool.map(lambda s: run_one(mjls, out, s, args.duration, args.bootstrap, args.outlier_rate), seeds))
     failed = [seed for seed, j in done if j is None]
     fits = [j for _, j in done if j is not None]
     if failed:
         print(f"identification failed (exit != 0) on seeds {failed}; they are left out", file=sys.stderr)
     print(f"command: MJLS={mjls} {' '.join(sys.argv)}")
-    print(summarise(fits, args.bootstrap, args.duration))
+    print(summarise(fits, args.bootstrap, args.duration, args.outlier_rate))
 
 
 if __name__ == "__main__":

@@ -4,12 +4,15 @@
 //
 // The simulated logs keep the logged input and the decoded mode path: the
 // bootstrap is conditional on both, as a fixed-design residual bootstrap is
-// on its regressors. Drawing a new path from the fitted chain (the first
-// version) pairs the input of one mode with the dynamics of another: where
-// the input's amplitude follows the mode (a stiff person is pushed harder, as
-// in `mjls simulate --log`), a stiff mode fed a soft mode's input is barely
-// excited and vice versa, which made the bootstrap SDs 2x too large for the
-// stiff mode and 3-4x too small for the soft one (README, coverage study).
+// on its regressors. The first version drew a new path from the fitted chain,
+// which pairs the input of one mode with the dynamics of another: where the
+// input's amplitude follows the mode (a stiff person is pushed harder, as in
+// `mjls simulate --log`), a stiff mode fed a soft mode's input is barely
+// excited and vice versa. It also resampled residuals standardised by σ_phi
+// across modes, which scales a mode's white (quantisation) part by the ratio
+// of the modes' coloured parts, and kept the error carried over a switch.
+// Its SDs were 0.3-0.4x the spread over independent logs for the soft mode and
+// 1.3-1.6x for the stiff one (README, coverage study).
 
 #include <algorithm>
 #include <cmath>
@@ -114,17 +117,14 @@ std::vector<double> BlockResample(const ExperimentLog& decoded, const std::vecto
   return out;
 }
 
-double Quantile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  const double x = q * (v.size() - 1);
-  const std::size_t i = static_cast<std::size_t>(x);
-  if (i + 1 >= v.size()) return v.back();
-  return v[i] + (x - i) * (v[i + 1] - v[i]);
-}
-
-// Per mode the covariance, standard deviations and 2.5/97.5 % quantiles of
-// the replicates' (J_h, C_h, K_h); NaN with fewer than two replicates.
-void Summarise(const std::vector<std::vector<std::array<double, 3>>>& draws, BootstrapResult* out) {
+// Per mode the covariance and standard deviations of the replicates' (J_h,
+// C_h, K_h) and the 95 % intervals estimate · exp(±1.96 s_log), s_log the
+// standard deviation of the replicates' log θ (the output-error fit's form:
+// positive; percentile intervals need hundreds of replicates to cover).
+// NaN with fewer than two replicates.
+void Summarise(const std::vector<std::vector<std::array<double, 3>>>& draws, const SwitchingResult& fit,
+               BootstrapResult* out) {
+  constexpr double kZ95 = 1.959963984540054;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const std::size_t s = draws.size();
   out->std_error.assign(s, {nan, nan, nan});
@@ -133,19 +133,26 @@ void Summarise(const std::vector<std::vector<std::array<double, 3>>>& draws, Boo
   if (out->replicates < 2) return;
   for (std::size_t m = 0; m < s; ++m) {
     const std::size_t n = draws[m].size();
-    std::array<double, 3> mean{};
-    for (const auto& d : draws[m])
-      for (int a = 0; a < 3; ++a) mean[a] += d[a] / n;
+    const hri::HumanParameters& e = fit.fit.modes[m].estimate;
+    const std::array<double, 3> estimate = {e.J_h, e.C_h, e.K_h};
+    std::array<double, 3> mean{}, mean_log{};
+    for (const auto& d : draws[m]) {
+      for (int a = 0; a < 3; ++a) {
+        mean[a] += d[a] / n;
+        mean_log[a] += std::log(d[a]) / n;
+      }
+    }
     for (int a = 0; a < 3; ++a) {
+      double ss_log = 0.0;
+      for (const auto& d : draws[m]) ss_log += (std::log(d[a]) - mean_log[a]) * (std::log(d[a]) - mean_log[a]);
       for (int b = 0; b < 3; ++b) {
         double ss = 0.0;
         for (const auto& d : draws[m]) ss += (d[a] - mean[a]) * (d[b] - mean[b]);
         out->covariance[m][a][b] = ss / (n - 1);
       }
       out->std_error[m][a] = std::sqrt(out->covariance[m][a][a]);
-      std::vector<double> v;
-      for (const auto& d : draws[m]) v.push_back(d[a]);
-      out->ci95[m][a] = {Quantile(v, 0.025), Quantile(v, 0.975)};
+      const double s_log = std::sqrt(ss_log / (n - 1));
+      out->ci95[m][a] = {estimate[a] * std::exp(-kZ95 * s_log), estimate[a] * std::exp(kZ95 * s_log)};
     }
   }
 }
@@ -203,7 +210,7 @@ BootstrapResult BootstrapSwitching(const std::vector<ExperimentLog>& logs, const
     out.label_accuracy.push_back(static_cast<double>(right) / total);
     ++out.replicates;
   }
-  Summarise(draws, &out);
+  Summarise(draws, fit, &out);
   return out;
 }
 

@@ -101,7 +101,8 @@ struct ModeSelection {
 /// (which keeps their colour) and scaled by the σ_phi of the mode they land
 /// in; each re-identified from scratch (HMM and segmentation included); a
 /// replicate that loses a mode counts as failed. Per mode the standard
-/// deviation and the 2.5/97.5 % quantiles of (J_h, C_h, K_h) over the replicates.
+/// deviations and covariance of (J_h, C_h, K_h) over the replicates, and 95 %
+/// intervals estimate · exp(±1.96 s_log), s_log the SD of the replicates' log θ.
 struct BootstrapResult {
   int replicates = 0;  ///< that gave a fit
   int failed = 0;      ///< that did not (a mode lost)
