@@ -20,8 +20,8 @@ constexpr int kLogs = 12;        // independent logs: their SD has ≈ 21 % rela
 constexpr int kReplicates = 16;  // bootstrap replicates: ≈ 18 %
 // Per mode, the geometric mean over J_h, C_h, K_h of bootstrap SD / SD over
 // the logs must be within this factor of 1 (≈ 2.5 times the combined relative
-// error). Drawing a new mode path for the logged input (the first version)
-// gave 0.1-0.2 for the soft mode here.
+// error of log SD). A version that kept the decoded path but still resampled
+// σ-standardised residuals across modes gave 12x for the stiff mode here.
 constexpr double kSpreadFactor = 2.0;
 constexpr double kSeconds = 10.0;
 
