@@ -11,7 +11,8 @@ outliers); the mode column is cut and each log is identified with
   - the empirical SD of the estimates over the M logs (the truth about their spread),
   - the median bootstrap SD and the median output-error (HAC) standard error,
   - the coverage of the true value by the 95 % intervals: the output-error
-    (HAC) one, the bootstrap percentile one and estimate +- 1.96 bootstrap SD,
+    (HAC) one, the bootstrap one the binary reports (estimate * exp(+-1.96 s_log)
+    since the fix, percentiles before) and estimate +- 1.96 bootstrap SD,
 
 and prints a Markdown table (Monte Carlo error of a coverage near 95 %:
 sqrt(0.95 * 0.05 / M)). Works with the binaries before and after the
@@ -29,19 +30,13 @@ import csv
 import json
 import math
 import os
+import shutil
 import statistics
 import subprocess
 import sys
 import tempfile
 
-PERSON = """# A person (and robot) no test uses (as in identify_unlabeled_acceptance.sh).
-sample_time: 0.002
-robot: {J_plat: 0.04, C_plat: 0.4, jacobian: 0.09}
-human_modes:
-  - {J_h: 0.05, C_h: 2.5, K_h: 120.0}
-  - {J_h: 0.015, C_h: 0.6, K_h: 25.0}
-transition: [[0.0, 1.0], [1.0, 0.0]]
-"""
+PERSON = os.path.join(os.path.dirname(os.path.abspath(__file__)), "identify_unlabeled_person.yaml")
 TRUTH = [{"J_h": 0.015, "C_h": 0.6, "K_h": 25.0}, {"J_h": 0.05, "C_h": 2.5, "K_h": 120.0}]  # by increasing K_h
 NAMES = ("J_h", "C_h", "K_h")
 Z95 = 1.959963984540054
@@ -77,7 +72,7 @@ def summarise(fits, replicates, duration, outlier_rate):
              f"coverage Monte Carlo error ±{100 * math.sqrt(0.95 * 0.05 / m):.1f} points",
              "",
              "| mode | parameter | truth | mean error | empirical SD | median bootstrap SD | median HAC SE "
-             "| coverage HAC CI | coverage bootstrap percentile CI | coverage estimate ± 1.96 bootstrap SD |",
+             "| coverage HAC CI | coverage reported bootstrap CI | coverage estimate ± 1.96 bootstrap SD |",
              "|---|---|---|---|---|---|---|---|---|---|"]
     for mode in range(2):
         for name in NAMES:
@@ -123,8 +118,7 @@ def main():
     mjls = os.environ.get("MJLS", "build/release/apps/mjls")
     out = args.out or tempfile.mkdtemp(prefix="mjls_coverage_")
     os.makedirs(out, exist_ok=True)
-    with open(os.path.join(out, "person.yaml"), "w") as f:
-        f.write(PERSON)
+    shutil.copyfile(PERSON, os.path.join(out, "person.yaml"))
     seeds = range(args.first_seed, args.first_seed + args.logs)
     with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
         done = list(pool.map(lambda s: run_one(mjls, out, s, args.duration, args.bootstrap, args.outlier_rate), seeds))

@@ -17,15 +17,7 @@ shift || true
 seeds=("$@")
 [ ${#seeds[@]} -gt 0 ] || seeds=(201 202 203)
 mkdir -p "$out"
-cat > "$out/person.yaml" <<'YAML'
-# A person (and robot) no test uses.
-sample_time: 0.002
-robot: {J_plat: 0.04, C_plat: 0.4, jacobian: 0.09}
-human_modes:
-  - {J_h: 0.05, C_h: 2.5, K_h: 120.0}
-  - {J_h: 0.015, C_h: 0.6, K_h: 25.0}
-transition: [[0.0, 1.0], [1.0, 0.0]]
-YAML
+cp "$(dirname "$0")/identify_unlabeled_person.yaml" "$out/person.yaml"
 status=0
 for seed in "${seeds[@]}"; do
   "$MJLS" simulate --log "$out/truth_$seed.csv" --scenario "$out/person.yaml" --duration 30 --sample-rate 500 \

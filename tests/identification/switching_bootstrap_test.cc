@@ -25,20 +25,13 @@ constexpr int kReplicates = 16;  // bootstrap replicates: ≈ 18 %
 constexpr double kSpreadFactor = 2.0;
 constexpr double kSeconds = 10.0;
 
-SyntheticLogOptions Noisy(std::uint64_t seed) {
-  SyntheticLogOptions o;
-  o.duration = kSeconds;
-  o.seed = seed;
-  o.initial_mode = 0;
-  o.segment_min = 0.8;
-  o.segment_max = 3.0;
-  o.encoder_resolution = 2.0 * M_PI / 16384;
+// The acceptance noise: 2 N force noise, random first mode.
+SyntheticLogOptions Noisier(std::uint64_t seed) {
+  SyntheticLogOptions o = Noisy(seed, kSeconds);
   o.force_noise = 2.0;
-  o.outlier_rate = 0.005;
+  o.initial_mode = 0;
   return o;
 }
-
-Eigen::MatrixXd AlwaysSwitch() { return (Eigen::MatrixXd(2, 2) << 0.0, 1.0, 1.0, 0.0).finished(); }
 
 std::array<double, 3> Parameters(const ModeEstimate& m) { return {m.estimate.J_h, m.estimate.C_h, m.estimate.K_h}; }
 
@@ -50,7 +43,7 @@ TEST(BootstrapSwitching, SpreadMatchesTheSpreadOverIndependentLogs) {
   // Sums over the logs of the estimates and their squares, per mode and parameter.
   double sum[2][3] = {}, sum_sq[2][3] = {};
   for (int i = 0; i < kLogs; ++i) {
-    const std::vector<ExperimentLog> log = {SimulateLog(kRobot, kHuman, AlwaysSwitch(), Noisy(401 + i))};
+    const std::vector<ExperimentLog> log = {SimulateLog(kRobot, kHuman, AlwaysSwitch(2), Noisier(401 + i))};
     SwitchingResult fit = IdentifySwitching(log, kRobot, {}, sw);
     ASSERT_TRUE(fit.failure.empty()) << fit.failure;
     for (int m = 0; m < 2; ++m) {

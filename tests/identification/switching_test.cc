@@ -59,26 +59,6 @@ TEST(Hmm, StationaryDistributionIsInvariant) {
   EXPECT_NEAR(pi.sum(), 1.0, 1e-12);
 }
 
-// Always switch at the end of a dwell: a semi-Markov chain with mean dwell
-// (segment_min + segment_max) / 2.
-Eigen::MatrixXd AlwaysSwitch(int s) {
-  Eigen::MatrixXd P = Eigen::MatrixXd::Constant(s, s, 1.0 / (s - 1));
-  P.diagonal().setZero();
-  return P;
-}
-
-SyntheticLogOptions Noisy(std::uint64_t seed, double duration) {
-  SyntheticLogOptions o;
-  o.duration = duration;
-  o.seed = seed;
-  o.segment_min = 0.8;
-  o.segment_max = 3.0;
-  o.encoder_resolution = 2.0 * M_PI / 16384;
-  o.force_noise = 1.0;
-  o.outlier_rate = 0.005;
-  return o;
-}
-
 // Fraction of samples whose decoded mode is the true one after mapping the
 // true modes to K_h order.
 double LabelAccuracy(const ExperimentLog& log, const SampleLabels& labels,
