@@ -487,8 +487,9 @@ void RegisterIdentifyCommand(CLI::App& app) {
   cmd->add_option("--labels-out", args->labels_out,
                   "without mode column: write the decoded mode of every sample (t,mode,probability)");
   cmd->add_option("--bootstrap", args->settings.bootstrap,
-                  "without mode column: standard errors from N simulated logs re-identified from scratch "
-                  "(segmentation included; 0: none)")->capture_default_str();
+                  "without mode column: the per-mode std and 95% CI from N logs simulated along the decoded modes "
+                  "and re-identified from scratch (segmentation included; e.g. 200; 0: none, the output-error fit's)")
+      ->capture_default_str();
   cmd->add_option("--seed", args->settings.seed, "random seed of --bootstrap")->capture_default_str();
   cmd->add_option("--loss", args->settings.loss, "robust loss: huber, cauchy or none")->capture_default_str();
   cmd->add_option("--covariance", args->settings.covariance,

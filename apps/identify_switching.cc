@@ -40,11 +40,12 @@ nlohmann::json ErrorsJson(const std::vector<id::ModeEstimate>& modes) {
 }  // namespace
 
 void UseBootstrapErrors(SwitchingReport* report) {
-  if (report->bootstrap == nullptr) {
+  if (report->bootstrap == nullptr || report->bootstrap->replicates < 2) {
     if (report->result.fit.modes.size() < 2) return;  // one mode: no segmentation to estimate
     report->result.fit.warnings.push_back(
         "the per-mode std and 95 % intervals are the output-error fit's, which takes the decoded segmentation as "
-        "known; --bootstrap N (e.g. 200) gives ones that include its uncertainty");
+        "known; " + std::string(report->bootstrap == nullptr ? "--bootstrap N (e.g. 200) gives ones that include its uncertainty"
+                                                             : "fewer than 2 bootstrap replicates kept every mode"));
     return;
   }
   report->output_error = report->result.fit.modes;
@@ -116,7 +117,12 @@ std::string SwitchingText(const SwitchingReport& report) {
   if (report.bootstrap != nullptr) {
     const id::BootstrapResult& b = *report.bootstrap;
     os << "\nparametric bootstrap (" << b.replicates << " replicates, " << b.failed
-       << " failed; segmentation re-estimated in each): the std errors and 95% CIs of the table below are its;\n"
+       << " failed; segmentation re-estimated in each)";
+    if (report.output_error.empty()) {
+      os << ": too few replicates; the std errors and 95% CIs below are the output-error fit's\n";
+      return os.str();
+    }
+    os << ": the std errors and 95% CIs of the table below are its;\n"
        << "the output-error fit's (segmentation taken as known) were:\n";
     for (const auto& m : report.output_error) {
       os << "  mode " << m.mode << ":";

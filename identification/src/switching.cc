@@ -242,12 +242,13 @@ ModeSelection SelectModeCount(const std::vector<ExperimentLog>& logs, const hri:
 std::vector<std::string> DistinguishabilityWarnings(const SwitchingResult& fit, const BootstrapResult* bootstrap) {
   std::vector<std::string> warnings;
   const int s = static_cast<int>(fit.fit.modes.size());
+  const BootstrapResult* intervals = bootstrap != nullptr && bootstrap->replicates >= 2 ? bootstrap : nullptr;
   for (int i = 0; i < s; ++i) {
     for (int j = i + 1; j < s; ++j) {
       bool all_overlap = true;
       for (int a = 0; a < 3 && all_overlap; ++a) {
-        const auto& ci_i = bootstrap ? bootstrap->ci95[i][a] : fit.fit.modes[i].ci95[a];
-        const auto& ci_j = bootstrap ? bootstrap->ci95[j][a] : fit.fit.modes[j].ci95[a];
+        const auto& ci_i = intervals ? intervals->ci95[i][a] : fit.fit.modes[i].ci95[a];
+        const auto& ci_j = intervals ? intervals->ci95[j][a] : fit.fit.modes[j].ci95[a];
         if (!(std::isfinite(ci_i[0]) && std::isfinite(ci_i[1]) && std::isfinite(ci_j[0]) && std::isfinite(ci_j[1]))) {
           all_overlap = false;
         } else {
@@ -257,10 +258,19 @@ std::vector<std::string> DistinguishabilityWarnings(const SwitchingResult& fit, 
       if (all_overlap) {
         warnings.push_back("modes " + std::to_string(i + 1) + " and " + std::to_string(j + 1) +
                            " are not distinguishable: the 95 % intervals of J_h, C_h and K_h all overlap (" +
-                           (bootstrap ? "bootstrap" : "output-error, segmentation taken as known") +
+                           (intervals ? "bootstrap" : "output-error, segmentation taken as known") +
                            "); the log may hold fewer modes (try --modes auto)");
       }
     }
+  }
+  if (bootstrap != nullptr && bootstrap->failed > 0) {
+    warnings.push_back(std::to_string(bootstrap->failed) + " of " +
+                       std::to_string(bootstrap->failed + bootstrap->replicates) +
+                       " bootstrap replicates lost a mode (their logs, simulated from this fit, did not support " +
+                       std::to_string(fit.fit.modes.size()) +
+                       " modes): the modes may not be distinguishable" +
+                       (intervals ? "; the bootstrap errors come from the other " + std::to_string(bootstrap->replicates)
+                                  : std::string()));
   }
   if (fit.ambiguous_fraction > 0.05) {
     warnings.push_back(core::FormatNumber(100.0 * fit.ambiguous_fraction, 3) +

@@ -198,8 +198,18 @@ TEST(DistinguishabilityWarnings, OverlappingIntervalsAndAmbiguousPosteriors) {
   EXPECT_TRUE(DistinguishabilityWarnings(r, nullptr).empty());
   // Bootstrap intervals, when given, decide instead.
   BootstrapResult b;
+  b.replicates = 10;
   b.ci95.assign(2, {{{1.0, 2.0}, {1.0, 2.0}, {1.0, 2.0}}});
   EXPECT_EQ(DistinguishabilityWarnings(r, &b).size(), 1u);
+  // Replicates that lost a mode are named; with fewer than two kept, the fit's intervals decide.
+  b.failed = 3;
+  w = DistinguishabilityWarnings(r, &b);
+  ASSERT_EQ(w.size(), 2u);
+  EXPECT_NE(w[1].find("3 of 13 bootstrap replicates lost a mode"), std::string::npos) << w[1];
+  b.replicates = 1;
+  w = DistinguishabilityWarnings(r, &b);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NE(w[0].find("3 of 4 bootstrap replicates lost a mode"), std::string::npos) << w[0];
   r.ambiguous_fraction = 0.2;
   w = DistinguishabilityWarnings(r, nullptr);
   ASSERT_EQ(w.size(), 1u);

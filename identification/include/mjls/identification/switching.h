@@ -128,7 +128,8 @@ void UseBootstrapUncertainty(const BootstrapResult& bootstrap, SwitchingResult* 
 /// Pairs of modes that the data do not tell apart: every parameter's 95 %
 /// interval overlaps (bootstrap intervals when `bootstrap` is not null, else
 /// the output-error ones), or more than 5 % of the samples have a posterior
-/// below 0.9. One message per finding, empty when the modes are distinct.
+/// below 0.9, or bootstrap replicates lost a mode. One message per finding,
+/// empty when the modes are distinct.
 std::vector<std::string> DistinguishabilityWarnings(const SwitchingResult& fit,
                                                     const BootstrapResult* bootstrap);
 
