@@ -184,7 +184,8 @@ void RegisterAnalyzeCommand(CLI::App& app) {
   cmd->add_option("--reference", args->settings.reference, "torque or force (default: the scenario's impedance.reference)");
   cmd->add_option("--grid", args->settings.grid, "nK,nB grid points (default: robustness.grid)");
   cmd->add_option("--plants", args->settings.plants, "perturbed plants (default: robustness.plants_per_mode)");
-  cmd->add_option("--threads", args->settings.threads, "worker threads per process (default: the hardware count; 1 per MPI process)");
+  cmd->add_option("--threads", args->settings.threads, "worker threads per process (default: the hardware count; 1 per MPI process)")
+      ->check(kAtLeastOne);
   cmd->add_option("--json", args->json, "write the study (summary and grid) as JSON");
   cmd->add_option("--csv", args->csv, "write the per-grid-point worst radii and fractions as CSV");
   cmd->add_option("--mat", args->mat, "write the study as MATLAB variables (the JSON's content, .mat v5)");

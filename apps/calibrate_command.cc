@@ -131,7 +131,7 @@ std::string NameTheFlag(const std::string& why) {
 // The flags as calibration options; throws BadInput naming the flag.
 id::CalibrationOptions MakeOptions(const CalibrateArgs& args, const hri::Scenario& sc) {
   if (args.horizon < 0)
-    throw BadInput("--horizon: expected a number of steps >= 1 (or 0 for lqr.horizon), got " +
+    throw BadInput("--horizon: expected a number of steps >= 1, got " +
                    std::to_string(args.horizon));
   id::CalibrationOptions options;
   if (!args.free.empty()) options.free = ParseFreeList(args.free);
@@ -402,7 +402,7 @@ void RegisterCalibrateCommand(CLI::App& app) {
                   "write the scenario with the fitted robot (and horizon) to this file");
   cmd->add_flag("--fit-horizon", args->fit_horizon, "also fit the horizon N");
   cmd->add_flag("--no-fit", args->no_fit, "only evaluate the scenario's robot against Table 3");
-  cmd->add_option("--horizon", args->horizon, "N (or the start of the N fit); default: lqr.horizon");
+  cmd->add_option("--horizon", args->horizon, "N (or the start of the N fit); default: lqr.horizon")->check(kAtLeastOne);
   cmd->add_option("--min-horizon", args->min_horizon, "lower bound of the N fit")->capture_default_str();
   cmd->add_option("--max-horizon", args->max_horizon, "upper bound of the N fit")->capture_default_str();
   cmd->add_option("--free", args->free,
@@ -414,7 +414,7 @@ void RegisterCalibrateCommand(CLI::App& app) {
                   "random starts are log-uniform in start/s .. start*s")
       ->capture_default_str();
   cmd->add_option("--seed", args->seed, "seed of the random starts")->capture_default_str()->check(CLI::NonNegativeNumber);
-  cmd->add_option("--threads", args->threads, "starts solved in parallel (default: the hardware count)");
+  cmd->add_option("--threads", args->threads, "starts solved in parallel (default: the hardware count)")->check(kAtLeastOne);
   cmd->add_option("--max-iterations", args->max_iterations, "Ceres iterations per start")->capture_default_str();
   cmd->add_option("--mu-sweep", args->mu_sweep,
                   "comma-separated mu values: RR-DMJLS gains on the derived uncertainty with the fitted robot");

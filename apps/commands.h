@@ -4,6 +4,9 @@
 // throw std::invalid_argument for bad input (exit 2) and NumericalFailure for a
 // numerical failure after writing their output (exit 3); main() maps them.
 
+#include <exception>
+#include <string>
+
 #include <CLI/CLI.hpp>
 
 namespace mjls::apps {
@@ -17,5 +20,18 @@ void RegisterCalibrateCommand(CLI::App& app);
 void RegisterTuneCommand(CLI::App& app);
 void RegisterStabilityCommand(CLI::App& app);
 void RegisterExportCommand(CLI::App& app);
+
+/// A flag whose value counts something (threads, steps): an integer >= 1 when
+/// given; leaving the flag out is how a default is asked for, never 0.
+inline const CLI::Validator kAtLeastOne(
+    [](std::string& value) -> std::string {
+      try {
+        std::size_t used = 0;
+        if (std::stoll(value, &used) >= 1 && used == value.size()) return "";
+      } catch (const std::exception&) {
+      }
+      return "expected an integer >= 1, got " + value;
+    },
+    "INT>=1");
 
 }  // namespace mjls::apps

@@ -499,7 +499,7 @@ void RegisterIdentifyCommand(CLI::App& app) {
   cmd->add_option("--gap-factor", args->settings.gap_factor,
                   "a time step above this many median steps splits a segment")->capture_default_str();
   cmd->add_option("--substeps", args->settings.substeps, "RK4 sub-steps per sample interval")->capture_default_str();
-  cmd->add_option("--threads", args->settings.threads, "threads for Ceres (default: the hardware count)");
+  cmd->add_option("--threads", args->settings.threads, "threads for Ceres (default: the hardware count)")->check(kAtLeastOne);
   cmd->add_flag("--quiet", args->quiet, "No progress on stderr, no table on stdout (errors only)");
   cmd->callback([args] { RunIdentifyCommand(*args); });
 }

@@ -62,6 +62,11 @@ int RunCommandLine(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
+    // CLI11 says only "A subcommand is required" for a misspelt one: name it.
+    if (app.get_subcommands().empty() && argc > 1 && argv[1][0] != '-') {
+      std::cerr << "mjls: unknown subcommand '" << Escape(argv[1]) << "' (see mjls --help)\n";
+      return mjls::apps::kExitBadInput;
+    }
     std::cerr << "mjls: " << Escape(e.what()) << " (see mjls --help)\n";
     return mjls::apps::kExitBadInput;
   } catch (const std::invalid_argument& e) {

@@ -175,10 +175,19 @@ void RemoveCreated(const std::vector<fs::path>& created) {
 
 // The file a write to `path` lands in: a symlink's final target (which may not
 // exist yet), else `path` itself.
+// The links are followed one by one: weakly_canonical stops at a dangling
+// link, and renaming onto it would replace the link by a file.
 fs::path WriteTarget(const fs::path& path) {
   std::error_code ec;
-  if (!fs::is_symlink(fs::symlink_status(path, ec))) return path;
-  const fs::path resolved = fs::weakly_canonical(path, ec);
+  fs::path target = path;
+  for (int hops = 0; fs::is_symlink(fs::symlink_status(target, ec)); ++hops) {
+    if (hops == 40) CannotWrite(path.string(), "cannot resolve the symlink (too many levels of symbolic links)");
+    const fs::path link = fs::read_symlink(target, ec);
+    if (ec) CannotWrite(path.string(), "cannot resolve the symlink (" + ec.message() + ")");
+    target = link.is_absolute() ? link : target.parent_path() / link;
+  }
+  if (target == path) return path;
+  const fs::path resolved = fs::weakly_canonical(target, ec);
   if (ec) CannotWrite(path.string(), "cannot resolve the symlink (" + ec.message() + ")");
   return resolved;
 }

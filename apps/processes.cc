@@ -54,7 +54,7 @@ int DefaultThreads() {
 }
 
 int ResolveThreads(int requested) {
-  if (requested < 0) throw BadInput("--threads: expected an integer >= 1 (or 0: the hardware count), got " +
+  if (requested < 0) throw BadInput("--threads: expected an integer >= 1, got " +
                                     std::to_string(requested));
   if (requested == 0) return DefaultThreads();
   const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));

@@ -334,7 +334,7 @@ void RegisterReproduceCommand(CLI::App& app) {
   cmd->add_option("--scenario", args->scenario, "Scenario file (default: embedded scenarios/srpar_paper.yaml)");
   cmd->add_option("--out", args->out, "Output directory, replaced as a whole (new, empty, or an earlier reproduction)")->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "No progress, summary or warnings on stderr (errors only)");
-  cmd->add_option("--threads", args->threads, "Worker threads (default: the hardware count)");
+  cmd->add_option("--threads", args->threads, "Worker threads (default: the hardware count)")->check(kAtLeastOne);
   cmd->add_flag("--no-figures", args->no_figures, "Skip the gnuplot figures (data files are still written)");
   cmd->add_option("--format", args->format,
                   "Figure file format: png, svg or pdf (vector, for papers); the figures/*.gp scripts regenerate "

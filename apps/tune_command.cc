@@ -334,7 +334,7 @@ void RegisterTuneCommand(CLI::App& app) {
   cmd->add_option("--floor-margin", args->floor_margin,
                   "head-room kept on both floors: ratio >= floor + this, |DC gain - 1| <= 0.05 - this")
       ->capture_default_str();
-  cmd->add_option("--threads", args->threads, "study threads (default: the hardware count)");
+  cmd->add_option("--threads", args->threads, "study threads (default: the hardware count)")->check(kAtLeastOne);
   cmd->add_option("--validate-plants", args->validate_plants,
                   "re-run the start and the best on this many plants per mode (default: robustness.plants_per_mode; 0: skip)");
   cmd->add_option("--out", args->out, "the tuned scenario (YAML, accepted by analyze, reproduce, tune)")->required();

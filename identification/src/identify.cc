@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 #include <Eigen/Dense>
 
@@ -142,33 +143,46 @@ Eigen::MatrixXd AssessConditioning(const IdentificationOptions& options, const s
   return normal;
 }
 
-// Step 4: covariance of the log-parameters. ceres::Covariance gives (J̃ᵀJ̃)⁻¹
-// and detects rank deficiency; times s² it is the covariance for white
-// residuals (kWhite). kHac uses the Newey–West sandwich instead.
+// Step 4: covariance of the log-parameters. kWhite: ceres::Covariance gives
+// (J̃ᵀJ̃)⁻¹ and detects rank deficiency; times s² it is the covariance for white
+// residuals. kHac: the Newey–West sandwich, whose B⁻¹ comes from `normal`, so
+// Ceres' QR (about 250 bytes per residual row) is not formed; the rank screen
+// is the reciprocal condition number of the scaled Jacobian. The residuals
+// and the Jacobian are taken over and released as soon as they are used.
 void EstimateCovariance(const std::vector<SegmentData>& data, const IdentificationOptions& options,
-                        const std::string& tag, const std::vector<double>& residuals,
-                        const internal::SparseJacobian& jacobian, const Eigen::MatrixXd& normal,
+                        const std::string& tag, std::vector<double> residuals,
+                        internal::SparseJacobian jacobian, const Eigen::MatrixXd& normal,
                         bool omega_rows, double variance_factor, OutputErrorProblem* problem,
                         ModeEstimate* est, std::vector<std::string>* warnings) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   for (auto& row : est->covariance) row.fill(nan);
   est->std_error.fill(nan);
   for (auto& ci : est->ci95) ci = {nan, nan};
-  // Below kRankDeficientRcond the normal matrix is numerically singular: do not
-  // ask Ceres (which would log to stderr).
-  Eigen::Matrix3d inverse_normal;
-  est->covariance_ok = est->reciprocal_condition >= internal::kRankDeficientRcond &&
-                       problem->ThetaInverseNormal(&inverse_normal);
-  if (!est->covariance_ok) {
+  est->covariance_ok = false;
+  const auto rank_deficient = [&] {
     warnings->push_back(tag + "the covariance is rank deficient: at least one parameter is not "
                               "identifiable from these data (no standard errors reported)");
-    return;
-  }
-  Eigen::Matrix3d cov_log = inverse_normal * variance_factor;
+  };
+  // Below kRankDeficientRcond the normal matrix is numerically singular: do not
+  // ask Ceres (which would log to stderr).
+  if (est->reciprocal_condition < internal::kRankDeficientRcond) return rank_deficient();
+  Eigen::Matrix3d cov_log;
   if (options.covariance == CovarianceModel::kHac) {
+    // An estimate pinned at the top of the search box (e^29..e^30 SI, beyond
+    // any ankle) is not an estimate; Ceres' QR, on the unscaled Jacobian,
+    // flagged such fits (F_s = 1e155) as rank deficient.
+    for (double theta : problem->theta())
+      if (theta >= 29.0) return rank_deficient();
     cov_log = internal::HacCovariance(data, residuals, jacobian, normal, omega_rows,
                                       options.max_hac_lag_seconds, &est->hac_bandwidth);
+  } else {
+    residuals = {};
+    jacobian = {};
+    Eigen::Matrix3d inverse_normal;
+    if (!problem->ThetaInverseNormal(&inverse_normal)) return rank_deficient();
+    cov_log = inverse_normal * variance_factor;
   }
+  est->covariance_ok = true;
   internal::ReportUncertainty(cov_log, options.poorly_identified_rel_std, tag, est, warnings);
 }
 
@@ -189,8 +203,8 @@ ModeEstimate FitMode(int mode, const std::vector<SegmentData>& data,
   internal::SparseJacobian jacobian;
   const Eigen::MatrixXd normal =
       AssessConditioning(options, tag, &problem, &residuals, &jacobian, &est, warnings);
-  EstimateCovariance(data, options, tag, residuals, jacobian, normal, weights.use_omega,
-                     variance_factor, &problem, &est, warnings);
+  EstimateCovariance(data, options, tag, std::move(residuals), std::move(jacobian), normal,
+                     weights.use_omega, variance_factor, &problem, &est, warnings);
   internal::WarnAtLowerBound(problem.theta(), tag, warnings);
   if (est.replaced_force_samples > 0) {
     warnings->push_back(tag + std::to_string(est.replaced_force_samples) +
@@ -336,7 +350,7 @@ IdentificationResult Identify(const std::vector<ExperimentLog>& logs,
   const int s = ValidateLogs(logs, options);
 
   IdentificationResult result;
-  std::vector<std::vector<SegmentData>> per_mode(s + 1);
+  std::vector<std::vector<Segment>> per_mode(s + 1);
   for (std::size_t i = 0; i < logs.size(); ++i) {
     int dropped = 0;
     for (const Segment& seg : SplitSegments(logs[i], static_cast<int>(i), options.gap_factor)) {
@@ -344,7 +358,7 @@ IdentificationResult Identify(const std::vector<ExperimentLog>& logs,
         ++dropped;
         continue;
       }
-      per_mode[seg.mode].push_back(internal::PrepareSegment(logs[i], seg, robot, options));
+      per_mode[seg.mode].push_back(seg);
     }
     if (dropped > 0) {
       result.warnings.push_back(logs[i].source + ": " + std::to_string(dropped) +
@@ -353,8 +367,13 @@ IdentificationResult Identify(const std::vector<ExperimentLog>& logs,
                                 " samples ignored");
     }
   }
+  // One mode's segment copies at a time: memory is the log plus one mode's fit.
   for (int m = 1; m <= s; ++m) {
-    result.modes.push_back(FitMode(m, per_mode[m], robot, options, &result.warnings));
+    std::vector<SegmentData> data;
+    data.reserve(per_mode[m].size());
+    for (const Segment& seg : per_mode[m])
+      data.push_back(internal::PrepareSegment(logs[seg.log_index], seg, robot, options));
+    result.modes.push_back(FitMode(m, data, robot, options, &result.warnings));
   }
   return result;
 }

@@ -59,7 +59,7 @@ class OutputErrorProblem {
   /// then unspecified.
   [[nodiscard]] bool Evaluate(std::vector<double>* residuals, SparseJacobian* jacobian);
 
-  /// The θ block of (J̃ᵀJ̃)⁻¹ (ceres::Covariance, dense SVD). False when Ceres
+  /// The θ block of (J̃ᵀJ̃)⁻¹ (ceres::Covariance, SPARSE_QR). False when Ceres
   /// finds the problem rank deficient.
   bool ThetaInverseNormal(Eigen::Matrix3d* block);
 

@@ -44,3 +44,9 @@ set_tests_properties(published_gains_numpy_peer PROPERTIES LABELS slow TIMEOUT 3
 # Bring your own system: problem-file forms, `mjls stability` and `mjls export`.
 mjls_add_test(NAME problem_file_test SOURCES problem_file_test.cc LIBS mjls_apps)
 mjls_add_test(NAME system_commands_test SOURCES system_commands_test.cc LIBS mjls_apps CLI)
+
+# The hostile-input campaign (scripts/hostile_inputs.sh): the built `mjls`,
+# end to end, on one case per class of issue 11 (exit code, one-line message,
+# no partial output); fails unless every case passes.
+add_test(NAME hostile_inputs COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/hostile_inputs.sh $<TARGET_FILE:mjls>)
+set_tests_properties(hostile_inputs PROPERTIES TIMEOUT 900)

@@ -6,7 +6,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -19,8 +18,6 @@
 
 namespace mjls {
 namespace {
-
-namespace fs = std::filesystem;
 
 struct Mode {
   Eigen::MatrixXd F, B, Q, R, H, EF, EB;
@@ -179,19 +176,22 @@ Eigen::MatrixXd FromJson(const nlohmann::json& rows) {
 
 constexpr double kAgreement = 1e-8;
 
-TEST(DesignCrossCheckTest, AgreesWithIndependentImplementation) {
-  const fs::path dir = fs::temp_directory_path() / ("mjls_cross_check_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+class DesignCrossCheckTest : public test::TempDirTest {
+ protected:
+  DesignCrossCheckTest() : TempDirTest("cross_check") {}
+};
+
+TEST_F(DesignCrossCheckTest, AgreesWithIndependentImplementation) {
   std::mt19937_64 rng(20261214);
   int compared = 0;
   for (int trial = 0; trial < 12; ++trial) {
     const int s = 2 + trial % 3, n = 2 + trial % 4, m = 1 + (trial / 4) % 3;
     const Problem p = RandomProblem(rng, s, n, std::min(m, n));
-    const fs::path yaml = dir / ("p" + std::to_string(trial) + ".yaml");
+    const std::string yaml = Path("p" + std::to_string(trial) + ".yaml");
     std::ofstream(yaml) << ToYaml(p);
     for (const std::string method : {"lqr", "rr"}) {
-      const fs::path json = dir / ("o" + std::to_string(trial) + method + ".json");
-      const auto r = test::RunMjls("design " + yaml.string() + " --method " + method + " --json " + json.string());
+      const std::string json = Path("o" + std::to_string(trial) + method + ".json");
+      const auto r = test::RunMjls("design " + yaml + " --method " + method + " --json " + json);
       // 0 (stabilizing) or 3 (finite-horizon gains that do not stabilize): both write the gains.
       ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 3) << r.output;
       std::ifstream in(json);
@@ -206,7 +206,6 @@ TEST(DesignCrossCheckTest, AgreesWithIndependentImplementation) {
     }
   }
   EXPECT_EQ(compared, 24);
-  fs::remove_all(dir);
 }
 
 }  // namespace
