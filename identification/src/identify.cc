@@ -143,12 +143,12 @@ Eigen::MatrixXd AssessConditioning(const IdentificationOptions& options, const s
   return normal;
 }
 
-// Step 4: covariance of the log-parameters. kWhite: ceres::Covariance gives
-// (J̃ᵀJ̃)⁻¹ and detects rank deficiency; times s² it is the covariance for white
-// residuals. kHac: the Newey–West sandwich, whose B⁻¹ comes from `normal`, so
-// Ceres' QR (about 250 bytes per residual row) is not formed; the rank screen
-// is the reciprocal condition number of the scaled Jacobian. The residuals
-// and the Jacobian are taken over and released as soon as they are used.
+// Step 4: covariance of the log-parameters. ceres::Covariance gives
+// (J̃ᵀJ̃)⁻¹ and detects rank deficiency (its QR, on the unscaled Jacobian, also
+// catches fits that the scaled condition number passes: a static load, F_s =
+// 1e155); times s² it is the covariance for white residuals (kWhite). kHac
+// uses the Newey–West sandwich instead, computed first: the residuals and the
+// Jacobian, taken over here, are released before Ceres forms its own.
 void EstimateCovariance(const std::vector<SegmentData>& data, const IdentificationOptions& options,
                         const std::string& tag, std::vector<double> residuals,
                         internal::SparseJacobian jacobian, const Eigen::MatrixXd& normal,
@@ -158,31 +158,29 @@ void EstimateCovariance(const std::vector<SegmentData>& data, const Identificati
   for (auto& row : est->covariance) row.fill(nan);
   est->std_error.fill(nan);
   for (auto& ci : est->ci95) ci = {nan, nan};
-  est->covariance_ok = false;
-  const auto rank_deficient = [&] {
-    warnings->push_back(tag + "the covariance is rank deficient: at least one parameter is not "
-                              "identifiable from these data (no standard errors reported)");
-  };
   // Below kRankDeficientRcond the normal matrix is numerically singular: do not
   // ask Ceres (which would log to stderr).
-  if (est->reciprocal_condition < internal::kRankDeficientRcond) return rank_deficient();
-  Eigen::Matrix3d cov_log;
-  if (options.covariance == CovarianceModel::kHac) {
-    // An estimate pinned at the top of the search box (e^29..e^30 SI, beyond
-    // any ankle) is not an estimate; Ceres' QR, on the unscaled Jacobian,
-    // flagged such fits (F_s = 1e155) as rank deficient.
-    for (double theta : problem->theta())
-      if (theta >= 29.0) return rank_deficient();
-    cov_log = internal::HacCovariance(data, residuals, jacobian, normal, omega_rows,
-                                      options.max_hac_lag_seconds, &est->hac_bandwidth);
-  } else {
-    residuals = {};
-    jacobian = {};
-    Eigen::Matrix3d inverse_normal;
-    if (!problem->ThetaInverseNormal(&inverse_normal)) return rank_deficient();
-    cov_log = inverse_normal * variance_factor;
+  est->covariance_ok = est->reciprocal_condition >= internal::kRankDeficientRcond;
+  Eigen::Matrix3d hac = Eigen::Matrix3d::Zero();
+  int bandwidth = 0;
+  if (est->covariance_ok && options.covariance == CovarianceModel::kHac) {
+    hac = internal::HacCovariance(data, residuals, jacobian, normal, omega_rows, options.max_hac_lag_seconds,
+                                  &bandwidth);
   }
-  est->covariance_ok = true;
+  residuals = {};
+  jacobian = {};
+  Eigen::Matrix3d inverse_normal;
+  est->covariance_ok = est->covariance_ok && problem->ThetaInverseNormal(&inverse_normal);
+  if (!est->covariance_ok) {
+    warnings->push_back(tag + "the covariance is rank deficient: at least one parameter is not "
+                              "identifiable from these data (no standard errors reported)");
+    return;
+  }
+  Eigen::Matrix3d cov_log = inverse_normal * variance_factor;
+  if (options.covariance == CovarianceModel::kHac) {
+    cov_log = hac;
+    est->hac_bandwidth = bandwidth;
+  }
   internal::ReportUncertainty(cov_log, options.poorly_identified_rel_std, tag, est, warnings);
 }
 

@@ -47,6 +47,7 @@ mjls_add_test(NAME system_commands_test SOURCES system_commands_test.cc LIBS mjl
 
 # The hostile-input campaign (scripts/hostile_inputs.sh): the built `mjls`,
 # end to end, on one case per class of issue 11 (exit code, one-line message,
-# no partial output); fails unless every case passes.
+# no partial output); fails unless every case passes. About 180 runs of mjls:
+# 1-2 min of wall time on an idle 2-core machine, 8 min on a loaded one: label slow.
 add_test(NAME hostile_inputs COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/hostile_inputs.sh $<TARGET_FILE:mjls>)
-set_tests_properties(hostile_inputs PROPERTIES TIMEOUT 900)
+set_tests_properties(hostile_inputs PROPERTIES LABELS slow TIMEOUT 1500)
