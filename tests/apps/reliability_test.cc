@@ -157,6 +157,17 @@ TEST_F(Reliability, JsonOntoASymlinkReplacesItsTargetAtomically) {
   EXPECT_EQ(Files(), (std::vector<std::string>{"link.json", "real", "real/design.json"}));
 }
 
+// A dangling symlink: its target is created, the link stays (it was replaced by a file).
+TEST_F(Reliability, JsonOntoADanglingSymlinkCreatesItsTarget) {
+  fs::create_directories(Path("real"));
+  fs::create_symlink("real/design.json", Path("link.json"));
+  const CommandResult r = RunMjls("design " + Quote(kProblem) + " --method rr --json " + Quote(Path("link.json")));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::is_symlink(Path("link.json")));
+  EXPECT_TRUE(Contains(Read(Path("real/design.json")), "\"mss_spectral_radius\""));
+  EXPECT_EQ(Files(), (std::vector<std::string>{"link.json", "real", "real/design.json"}));
+}
+
 // ---- Bug 3: outputs as a set --------------------------------------------------
 
 // A second output whose directory cannot be written (under a regular file, so
@@ -261,7 +272,8 @@ TEST_F(Reliability, ThreadsAboveTheHardwareAreCappedWithAWarning) {
                                      "' analyze --plants 2 --grid 2,2 --threads 10000");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(Contains(r.output, "warning: --threads 10000 is above the")) << r.output;
-  for (const std::string c : {"analyze --threads -1", "identify x.csv --threads -2", "reproduce --threads -1"}) {
+  for (const std::string c : {"analyze --threads -1", "identify x.csv --threads -2", "reproduce --threads -1",
+                              "analyze --threads 0", "calibrate --no-fit --threads 0"}) {
     const CommandResult bad = RunMjls(c);
     EXPECT_EQ(bad.exit_code, 2) << c << ": " << bad.output;
     EXPECT_TRUE(Contains(bad.output, "--threads")) << bad.output;
@@ -420,9 +432,9 @@ TEST_F(Reliability, AnOutputEqualToAnInputOrToAnotherOutputIsRefused) {
 
 TEST_F(Reliability, ZeroNegativeAndNanFlagsAreRefused) {
   const std::string sim = "simulate --scenario " + Quote(kIdScenario) + " --log " + Quote(Path("l.csv")) + " ";
-  for (const std::string c : {std::string("analyze --plants 0"), std::string("analyze --plants -3"),
+  for (const std::string& c : {std::string("analyze --plants 0"), std::string("analyze --plants -3"),
                               sim + "--sample-rate -5", sim + "--sample-rate nan", sim + "--sample-rate 0",
-                              sim + "--seed -1"}) {
+                              sim + "--seed -1", std::string("calibrate --no-fit --horizon 0")}) {
     const CommandResult r = RunMjls(c);
     EXPECT_EQ(r.exit_code, 2) << c << ": " << r.output;
     EXPECT_EQ(Lines(r.output), 1) << r.output;
@@ -472,6 +484,10 @@ TEST_F(Reliability, InputFileMessages) {
   const CommandResult n = RunMjls(id + Quote(Write("nul.csv", nul)));
   EXPECT_EQ(n.exit_code, 2) << n.output;
   EXPECT_TRUE(Contains(n.output, "nul.csv:3: a NUL byte")) << n.output;
+  // A misspelt subcommand is named (CLI11 says only that one is required).
+  const CommandResult sub = RunMjls("desgin " + Quote(kProblem));
+  EXPECT_EQ(sub.exit_code, 2) << sub.output;
+  EXPECT_TRUE(Contains(sub.output, "unknown subcommand 'desgin'")) << sub.output;
   // A control character in an echoed value stays escaped: one line.
   const CommandResult ctl = RunMjls("design " + Quote(kProblem) + " --method \"$(printf 'rr\\nx\\033')\"");
   EXPECT_EQ(ctl.exit_code, 2) << ctl.output;
