@@ -9,6 +9,7 @@
 #include <Eigen/SVD>
 
 #include "mjls/core/second_moment.h"
+#include "mjls/core/spectral_radius.h"
 
 namespace mjls::core {
 namespace {
@@ -32,9 +33,8 @@ double SpectralRadius(const Eigen::MatrixXd& A) {
   if (A.size() == 0) return 0.0;
   if (!A.allFinite()) return std::numeric_limits<double>::infinity();
   if (A.rows() == 1) return std::abs(A(0, 0));
-  Eigen::EigenSolver<Eigen::MatrixXd> eig(A, /*computeEigenvectors=*/false);
-  if (eig.info() != Eigen::Success) return std::numeric_limits<double>::quiet_NaN();
-  return eig.eigenvalues().cwiseAbs().maxCoeff();
+  // Eigenvalues only: bit for bit EigenSolver(A, false)'s max |λ| (NaN where it fails).
+  return SpectralRadiusSolver<Eigen::Dynamic>().Compute(A);
 }
 
 std::vector<double> ModeSpectralRadii(const std::vector<Eigen::MatrixXd>& A) {

@@ -117,6 +117,17 @@ struct Tally {
     return {pm.stable, ms.stable};
   }
 
+  // As Add, with the mean-square verdict given and rm = −∞ for a radius
+  // proved below the worst so far (StabilityKernel::MeanSquareVerdictAbove).
+  std::pair<bool, bool> AddBounded(long long point, double rp, double rm, const core::TestVerdict& ms,
+                                   double tolerance) {
+    const core::TestVerdict pm = core::VerdictFromRadius(rp, core::StabilityCriterion::kPerMode, tolerance);
+    AddVerdicts(point, pm.stable, ms.stable, pm.finite && ms.finite);
+    worst_pm[point] = Worse(worst_pm[point], rp);
+    if (rm != -std::numeric_limits<double>::infinity()) worst_ms[point] = Worse(worst_ms[point], rm);
+    return {pm.stable, ms.stable};
+  }
+
   std::pair<bool, bool> AddVerdicts(long long point, bool sp, bool sm, bool finite) {
     non_finite += !finite;
     grid_pm[point] += sp;
@@ -191,15 +202,19 @@ struct Worker {
             const typename Kernel::Verdicts v = kernel.Decide(A);
             stable = tally->AddVerdicts(point, v.per_mode.stable, v.mean_square.stable,
                                         v.per_mode.finite && v.mean_square.finite);
+          } else if (!keep) {
+            // Only the grid point's worst radii: r_σ(𝒯) where it may raise the worst so far.
+            const double worst = kernel.PerModeRadius(A);
+            double rm;
+            const core::TestVerdict ms = kernel.MeanSquareVerdictAbove(A, tally->worst_ms[point], &rm);
+            stable = tally->AddBounded(point, worst, rm, ms, options->tolerance);
           } else {
             const double worst = kernel.PerModeRadius(A);
             const double rm = kernel.MeanSquareRadius(A);
             stable = tally->Add(point, worst, rm, options->tolerance);
-            if (keep) {
-              const long long t = static_cast<long long>(p) * points + point;
-              (*per_mode)[t] = worst;
-              (*mss)[t] = rm;
-            }
+            const long long t = static_cast<long long>(p) * points + point;
+            (*per_mode)[t] = worst;
+            (*mss)[t] = rm;
           }
           stable_pm += stable.first;
           stable_ms += stable.second;

@@ -15,7 +15,8 @@
 //   r_σ(A_i) ≤ 1 + tol iff r_σ(A_i ⊗ A_i) < (1 + tol)². All of it on the
 //   loop balanced by a common diagonal similarity (exact powers of 2).
 // - Radii: r_σ(A_i) by a fixed-size eigen-solve, r_σ(𝒯) by the eigenvalues of
-//   𝒯 on symmetric tuples (as core::MeanSquareRadius), in fixed-size storage.
+//   𝒯 on symmetric tuples (as core::MeanSquareRadius), in fixed-size storage
+//   (SpectralRadiusSolver: eigenvalues only, bit for bit EigenSolver's).
 //
 // StabilityKernel<N, S> is fixed-size (no heap allocation per test) when N and
 // S are compile-time sizes; AssessBatch dispatches any (n, s) to a fixed-size
@@ -32,6 +33,7 @@
 
 #include "mjls/core/markov_chain.h"
 #include "mjls/core/second_moment.h"
+#include "mjls/core/spectral_radius.h"
 #include "mjls/core/stability.h"
 
 namespace mjls::core {
@@ -195,9 +197,9 @@ class StabilityKernel {
     double worst = 0.0;
     for (int i = 0; i < s_; ++i) {
       if (!A[i].allFinite()) return std::numeric_limits<double>::infinity();
-      eig_n_.compute(A[i], false);
-      if (eig_n_.info() != Eigen::Success) return std::numeric_limits<double>::quiet_NaN();
-      worst = std::max(worst, eig_n_.eigenvalues().cwiseAbs().maxCoeff());
+      const double r = radius_n_.Compute(A[i]);
+      if (std::isnan(r)) return r;
+      worst = std::max(worst, r);
     }
     return worst;
   }
@@ -208,6 +210,37 @@ class StabilityKernel {
     if (!AllFinite(A)) return std::numeric_limits<double>::infinity();
     BuildOperator(A);
     return EigenMeanSquareRadius();
+  }
+
+  /// The mean-square verdict, and r_σ(𝒯) exactly as MeanSquareRadius gives
+  /// it unless the verdict path proves r_σ(𝒯) < floor (then *radius = −∞):
+  /// the worst radius over many tests, the worst so far as the floor, with
+  /// the eigen-solves of the tests that cannot raise it skipped. The maximum
+  /// is the same bits (a test is skipped only when a Lyapunov certificate at
+  /// ρ = floor, with its margin, places it below a radius already computed)
+  /// and the verdict is MeanSquareVerdict's, from the radius when computed.
+  TestVerdict MeanSquareVerdictAbove(const std::vector<MatN>& A, double floor, double* radius) {
+    if (!AllFinite(A)) {
+      *radius = std::numeric_limits<double>::infinity();
+      return VerdictFromRadius(*radius, StabilityCriterion::kMeanSquare, tolerance_);
+    }
+    Balance(A);
+    for (int i = 0; i < s_; ++i) SymmetricKronecker(balanced_[i], &K_[i]);
+    AssembleSecondMomentOperator(transition_, K_.data(), &T_);
+    const double rho = 1.0 - tolerance_;
+    const int decision = DecideOrProveUnstable(T_, rho, s_, &lu_, &rhs_, &x_, &tx_);
+    const bool below =
+        decision != kUndecided &&
+        ((decision == kStable && floor >= rho) ||
+         (floor > 0.0 && std::isfinite(floor) && LyapunovDecision(T_, floor, s_, &lu_, &rhs_, &x_, &tx_) == kStable));
+    if (below) {
+      *radius = -std::numeric_limits<double>::infinity();
+      TestVerdict v;
+      v.stable = decision == kStable;
+      return v;
+    }
+    *radius = MeanSquareRadius(A);
+    return VerdictFromRadius(*radius, StabilityCriterion::kMeanSquare, tolerance_);
   }
 
   /// The second shift of the verdict path: a loop left undecided at ρ is
@@ -377,11 +410,7 @@ class StabilityKernel {
   }
 
   // r_σ(T_) from all eigenvalues of T_ (as core::MeanSquareRadius).
-  double EigenMeanSquareRadius() {
-    eig_d_.compute(T_, false);
-    if (eig_d_.info() != Eigen::Success) return std::numeric_limits<double>::quiet_NaN();
-    return eig_d_.eigenvalues().cwiseAbs().maxCoeff();
-  }
+  double EigenMeanSquareRadius() { return radius_d_.Compute(T_); }
 
   using VecD = Eigen::Matrix<double, kD, 1>;
   using VecDm = Eigen::Matrix<double, kDm, 1>;
@@ -403,8 +432,9 @@ class StabilityKernel {
   VecD rhs_, x_, tx_;
   VecDm rhs_m_, x_m_, tx_m_;
   Eigen::LLT<MatN> llt_;
-  Eigen::EigenSolver<MatN> eig_n_;
-  Eigen::EigenSolver<MatD> eig_d_;
+  // Eigenvalues only, bit for bit EigenSolver's (spectral_radius.h).
+  SpectralRadiusSolver<N> radius_n_;
+  SpectralRadiusSolver<kD> radius_d_;
   long long fallbacks_ = 0;
 };
 
