@@ -109,6 +109,26 @@ BENCHMARK(BM_RobustnessStudy)
     ->Args({1, 1, 400, 11})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+// The radii path keeping every test's radii (reproduce's histograms): every
+// test's r_σ(𝒯) is an eigen-solve; without kept radii (above) only the tests
+// that may raise a grid point's worst radius are.
+void BM_RobustnessStudyKeptRadii(benchmark::State& state) {
+  RobustnessProblem problem{Robot(), S().humans, S().P, 0.002, S().K};
+  RobustnessOptions o;
+  o.plants = 40;
+  o.grid_K = o.grid_B = 11;
+  o.threads = static_cast<int>(state.range(0));
+  o.keep_radii = true;
+  long long tests = 0;
+  for (auto _ : state) {
+    const RobustnessResult r = RunRobustnessStudy(problem, o);
+    benchmark::DoNotOptimize(r.mss_radius.data());
+    tests += r.tests;
+  }
+  state.SetItemsProcessed(tests);
+}
+BENCHMARK(BM_RobustnessStudyKeptRadii)->ArgNames({"threads"})->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 // The scaling table (README "Scaling"): verdict path vs plants and grid points.
 BENCHMARK(BM_RobustnessStudy)
     ->Name("BM_StudyScaling")

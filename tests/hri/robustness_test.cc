@@ -11,6 +11,8 @@
 #include <gtest/gtest.h>
 
 #include "mjls/core/riccati.h"
+#include "mjls/core/second_moment.h"
+#include "mjls/core/spectral_radius.h"
 #include "mjls/hri/srpar.h"
 #include "mjls/core/stability.h"
 #include "mjls/hri/design.h"
@@ -421,6 +423,77 @@ TEST(RobustnessStudy, DistributedRefusesBadInputBeforeAnyCollective) {
 
 // Eq. (23): each mode is perturbed with its own draws (not one common factor),
 // around the nominal with the requested spread.
+// Without kept radii the study computes r_σ(𝒯) only where it may raise the
+// grid point's worst radius (StabilityKernel::MeanSquareVerdictAbove): every
+// field, worst radii included, is the same bits as the study that computes
+// and keeps every radius, for LQR gains (most tests skipped by the
+// certificate below the worst) and the RR gains (Jordan blocks at z = 1,
+// r_σ(𝒯) ≈ 1.18), minimal and variable impedance, one and two threads.
+TEST(RobustnessStudy, WorstRadiiWithoutKeptRadiiAreTheSameBits) {
+  const Scenario sc = test::PaperScenario();
+  const ScenarioDesign design = DesignControllers(sc);
+  for (const auto& [name, K] : {std::pair{"LQR", &design.lqr.K}, std::pair{"RR", &design.rr.K}}) {
+    const RobustnessProblem problem = StudyProblem(sc, *K);
+    for (bool minimal : {false, true}) {
+      RobustnessOptions options = StudyOptions(sc, sc.impedance.reference, 1);
+      options.plants = 25;
+      options.grid_K = options.grid_B = 6;
+      if (minimal) options = RobustnessOptions::MinimalImpedance(options);
+      options.keep_radii = true;
+      RobustnessResult kept = RunRobustnessStudy(problem, options);
+      kept.per_mode_radius.clear();
+      kept.mss_radius.clear();
+      for (int threads : {1, 2}) {
+        options.keep_radii = false;
+        options.threads = threads;
+        const RobustnessResult worst = RunRobustnessStudy(problem, options);
+        ExpectSameStudy(worst, kept,
+                        std::string(name) + (minimal ? " minimal, " : " variable, ") + std::to_string(threads) + " threads");
+      }
+    }
+  }
+}
+
+// The radii path's eigen-solver gives EigenSolver's bits on SRPAR loops: the
+// 20×20 operators r_σ(𝒯) and the 4×4 modes, LQR and RR gains (the RR modes'
+// defective eigenvalue at z = 1 is where any change of arithmetic would show).
+TEST(RobustnessStudy, SpectralRadiusSolverGivesEigenSolversBitsOnSrparLoops) {
+  const Scenario sc = test::PaperScenario();
+  const ScenarioDesign design = DesignControllers(sc);
+  using Mat20 = Eigen::Matrix<double, 20, 20>;
+  core::SpectralRadiusSolver<20> operator_solver;
+  core::SpectralRadiusSolver<4> mode_solver;
+  int compared = 0;
+  for (const auto& K : {design.lqr.K, design.rr.K}) {
+    const RobustnessProblem problem = StudyProblem(sc, K);
+    const RobustnessOptions options = StudyOptions(sc, sc.impedance.reference, 1);
+    const std::vector<double> Kv = Linspace(options.K_v_min, options.K_v_max, 8);
+    const std::vector<double> Bv = Linspace(options.B_v_min, options.B_v_max, 8);
+    for (int p = 0; p < 25; ++p) {
+      const auto humans = PerturbedPlant(problem.nominal, options.relative_std, options.seed, p);
+      for (double kv : Kv) {
+        for (double bv : Bv) {
+          std::vector<Eigen::Matrix4d> A;
+          for (int i = 0; i < 2; ++i)
+            A.push_back(ImpedanceClosedLoop(BuildSrparDiscrete(problem.robot, humans[i], problem.sample_time),
+                                            problem.K[i], {kv, bv, options.epsilon, options.reference},
+                                            problem.robot.jacobian));
+          Mat20 T;
+          core::SymmetricSecondMomentOperator(problem.transition, A, &T);
+          const double expected = Eigen::EigenSolver<Mat20>(T, false).eigenvalues().cwiseAbs().maxCoeff();
+          ASSERT_TRUE(SameBits(operator_solver.Compute(T), expected)) << "plant " << p << ", K_v " << kv << ", B_v " << bv;
+          for (const Eigen::Matrix4d& a : A) {
+            const double mode = Eigen::EigenSolver<Eigen::Matrix4d>(a, false).eigenvalues().cwiseAbs().maxCoeff();
+            ASSERT_TRUE(SameBits(mode_solver.Compute(a), mode)) << "plant " << p;
+          }
+          ++compared;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(compared, 2 * 25 * 64);
+}
+
 TEST(RobustnessStudy, ModesPerturbedIndependentlyWithRequestedSpread) {
   const auto nominal = PaperHumans();
   const HumanRelativeStd rel;
