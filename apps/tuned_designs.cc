@@ -48,7 +48,10 @@ std::vector<TunedDesign> AssessTunedDesigns(const hri::Scenario& run, const std:
     } else {
       tuned.robustness = run.robustness;  // the run's plants, grid and seed
       hri::RobustnessOptions o = hri::StudyOptions(tuned, run.impedance.reference, threads);
-      o.keep_radii = false;
+      // Fractions by the verdict path and only the one radius reported, the
+      // worst over K_v ≥ kKvMin, bounded by it (the radii path's, to the bit).
+      o.verdicts_only = true;
+      o.worst_mss_radius_K_v_min = kKvMin;
       t.assessment = hri::AssessDesign(tuned, t.method, reference_f3db, o, kKvMin);
     }
     out.push_back(std::move(t));

@@ -79,6 +79,12 @@ class LqrStep {
     }
   }
 
+  const StateMatrix& F(int i) const { return F_[i]; }
+  const typename LqrMatrices<N, M>::Input& B(int i) const { return B_[i]; }
+  const StateMatrix& Q(int i) const { return Q_[i]; }
+  const typename LqrMatrices<N, M>::Weight& R(int i) const { return R_[i]; }
+  const MarkovChain& chain() const { return chain_; }
+
   // From P(k+1) per mode, K(k) and P(k) per mode.
   void operator()(const std::vector<StateMatrix>& P_next, std::vector<GainMatrix>* K,
                   std::vector<StateMatrix>* P) const {

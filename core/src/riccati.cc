@@ -98,8 +98,8 @@ bool CoupledRiccatiOptions::IsValid(std::string* why) const {
     if (why != nullptr) *why = "tolerance: expected a positive number";
     return false;
   }
-  if (!(stability_tolerance >= 0.0)) {
-    if (why != nullptr) *why = "stability_tolerance: expected a number >= 0";
+  if (!(stability_tolerance >= 0.0) || !(stability_tolerance < 1.0)) {
+    if (why != nullptr) *why = "stability_tolerance: expected a number in [0, 1)";
     return false;
   }
   return true;
@@ -202,81 +202,6 @@ CoupledLyapunovResult SolveCoupledLyapunov(const MarkovChain& chain,
     result.residual = std::isfinite(relative) ? std::max(result.residual, relative)
                                               : std::numeric_limits<double>::infinity();
   }
-  return result;
-}
-
-CoupledRiccatiResult SolveCoupledRiccati(const JumpLinearSystem& system,
-                                         const QuadraticWeights& weights,
-                                         const CoupledRiccatiOptions& options) {
-  std::string why;
-  if (!options.IsValid(&why)) throw std::invalid_argument(why);
-  weights.CheckCompatible(system);
-  const int s = system.num_modes();
-  const internal::LqrStep<Eigen::Dynamic, Eigen::Dynamic> step(system, weights);
-  CoupledRiccatiResult result;
-
-  // Warm-up: value iteration from P = Q until the gains stabilize in the mean
-  // square sense (they do for a stabilizable, detectable problem).
-  std::vector<Eigen::MatrixXd> P(s), K;
-  for (int i = 0; i < s; ++i) P[i] = weights.Q(i);
-  bool stabilizing = false;
-  for (int k = 0; k < options.max_warmup_iterations; ++k) {
-    std::vector<Eigen::MatrixXd> P_new;
-    step(P, &K, &P_new);
-    result.warmup_iterations = k + 1;
-    P = std::move(P_new);
-    bool finite = true;
-    for (int i = 0; i < s; ++i) finite = finite && P[i].allFinite() && K[i].allFinite();
-    if (!finite) break;
-    // Checking is an eigenvalue problem of size s·n(n+1)/2: every step early
-    // on, then every 10th.
-    if (k < 50 || k % 10 == 0) {
-      const double radius = MeanSquareRadius(system.chain(), ClosedLoop(system, K));
-      if (radius < 1.0 - options.stability_tolerance) {
-        stabilizing = true;
-        break;
-      }
-    }
-  }
-  if (!stabilizing) {
-    result.termination = Termination::kNotStabilizing;
-    result.message = "no mean-square stabilizing gain found by " +
-                     std::to_string(result.warmup_iterations) +
-                     " value-iteration steps: the system may not be stabilizable";
-    result.K = K;
-    result.P = P;
-    result.mss_radius = K.empty() ? std::numeric_limits<double>::infinity()
-                                  : MeanSquareRadius(system.chain(), ClosedLoop(system, K));
-    result.residual = internal::FixedPointResidual<Eigen::MatrixXd>(step, P);
-    return result;
-  }
-
-  // Newton–Kleinman: each step one coupled Lyapunov solve.
-  for (int k = 0; k < options.max_iterations; ++k) {
-    const std::vector<Eigen::MatrixXd> A = ClosedLoop(system, K);
-    std::vector<Eigen::MatrixXd> W(s);
-    for (int i = 0; i < s; ++i) W[i] = weights.Q(i) + K[i].transpose() * weights.R(i) * K[i];
-    std::vector<Eigen::MatrixXd> P_new = SolveCoupledLyapunov(system.chain(), A, W).X;
-    result.iterations = k + 1;
-    const double change = internal::MaxRelativeChange(P_new, P);
-    P = std::move(P_new);
-    std::vector<Eigen::MatrixXd> unused;
-    step(P, &K, &unused);  // K ← −S⁻¹BᵀΨF at the new P
-    if (change < options.tolerance) {
-      result.termination = Termination::kConverged;
-      break;
-    }
-  }
-  result.K = K;
-  result.P = P;
-  result.residual = internal::FixedPointResidual<Eigen::MatrixXd>(step, P);
-  result.mss_radius = MeanSquareRadius(system.chain(), ClosedLoop(system, K));
-  result.stabilizing = result.mss_radius < 1.0 - options.stability_tolerance;
-  if (result.termination == Termination::kConverged && !result.stabilizing)
-    result.termination = Termination::kNotStabilizing;
-  result.message = std::string(ToString(result.termination)) + " after " +
-                   std::to_string(result.iterations) + " Newton steps (" +
-                   std::to_string(result.warmup_iterations) + " warm-up steps)";
   return result;
 }
 

@@ -46,6 +46,7 @@ bool RobustnessOptions::IsValid(std::string* why) const {
                 ", got " + core::FormatNumber(tests));
   if (!(tolerance >= 0.0) || !(tolerance < 1.0)) return fail("tolerance: expected a number in [0, 1)");
   if (threads < 1) return fail("threads: expected an integer >= 1, got " + std::to_string(threads));
+  if (std::isnan(worst_mss_radius_K_v_min)) return fail("worst_mss_radius_K_v_min: expected a number or +inf, got NaN");
   return true;
 }
 
@@ -97,6 +98,9 @@ struct Tally {
   std::vector<long long> grid_pm, grid_ms;   // stable counts per grid point
   std::vector<double> worst_pm, worst_ms;    // worst radius per grid point
   long long per_mode_only = 0, mss_only = 0, non_finite = 0, fallbacks = 0;
+  // The verdict path's bounded largest MSS radius (RobustnessOptions::worst_mss_radius_K_v_min).
+  double worst_bounded = -std::numeric_limits<double>::infinity();
+  long long bounded_radii = 0;
 
   explicit Tally(long long points)
       : grid_pm(points, 0), grid_ms(points, 0), worst_pm(points, 0.0), worst_ms(points, 0.0) {}
@@ -126,6 +130,29 @@ struct Tally {
     return {sp, sm};
   }
 
+  // Offers one test to the bounded largest MSS radius W: its radius is computed
+  // (as the radii path computes it) unless r_σ(𝒯) < W·(1 − kBoundMargin) is
+  // proved, by the MSS verdict (r_σ < 1 − tol, when that is below) or by a
+  // Lyapunov certificate. The margin covers the eigen-solver's error (≲ 1e-5
+  // relative even for a triple eigenvalue of 𝒯): a skipped test's computed
+  // radius would not exceed W, so the maximum is the radii path's, bit for bit.
+  template <typename Kernel>
+  void BoundWorstMss(Kernel* kernel, const std::vector<typename Kernel::MatN>& A, const core::TestVerdict& ms,
+                     double tolerance) {
+    constexpr double kBoundMargin = 1e-3;
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    if (worst_bounded == kInf) return;
+    if (!ms.finite) {  // the radii path's radius is +∞ or NaN (counted +∞)
+      worst_bounded = kInf;
+      return;
+    }
+    const double below = worst_bounded * (1.0 - kBoundMargin);
+    const bool proved_by_verdict = ms.stable && !ms.by_eigenvalues && below >= 1.0 - tolerance;
+    if (proved_by_verdict || kernel->MeanSquareRadiusProvedBelow(A, below)) return;
+    ++bounded_radii;
+    worst_bounded = Worse(worst_bounded, kernel->MeanSquareRadius(A));
+  }
+
   void Merge(const Tally& other) {
     for (std::size_t k = 0; k < grid_pm.size(); ++k) {
       grid_pm[k] += other.grid_pm[k];
@@ -137,6 +164,8 @@ struct Tally {
     mss_only += other.mss_only;
     non_finite += other.non_finite;
     fallbacks += other.fallbacks;
+    worst_bounded = std::max(worst_bounded, other.worst_bounded);  // −∞, finite or +∞: never NaN
+    bounded_radii += other.bounded_radii;
   }
 };
 
@@ -191,6 +220,8 @@ struct Worker {
             const typename Kernel::Verdicts v = kernel.Decide(A);
             stable = tally->AddVerdicts(point, v.per_mode.stable, v.mean_square.stable,
                                         v.per_mode.finite && v.mean_square.finite);
+            if (kv >= options->worst_mss_radius_K_v_min)
+              tally->BoundWorstMss(&kernel, A, v.mean_square, options->tolerance);
           } else {
             const double worst = kernel.PerModeRadius(A);
             const double rm = kernel.MeanSquareRadius(A);
@@ -223,6 +254,7 @@ struct Worker {
 }  // namespace
 
 double WorstMssRadius(const RobustnessResult& result, double K_v_min) {
+  if (!result.radii && K_v_min == result.worst_mss_radius_K_v_min) return result.worst_mss_radius_from_K_v;
   double worst = -std::numeric_limits<double>::infinity();
   for (const GridPointSummary& g : result.grid)
     if (g.K_v >= K_v_min) worst = std::max(worst, g.worst_mss_radius);
@@ -238,7 +270,7 @@ void AllReduce(core::Communicator* comm, Tally* t, int* threads) {
   const std::size_t points = t->grid_pm.size();
   std::vector<long long> counts(t->grid_pm);
   counts.insert(counts.end(), t->grid_ms.begin(), t->grid_ms.end());
-  counts.insert(counts.end(), {t->per_mode_only, t->mss_only, t->non_finite, t->fallbacks, *threads});
+  counts.insert(counts.end(), {t->per_mode_only, t->mss_only, t->non_finite, t->fallbacks, *threads, t->bounded_radii});
   comm->AllReduceSum(&counts);
   std::copy(counts.begin(), counts.begin() + points, t->grid_pm.begin());
   std::copy(counts.begin() + points, counts.begin() + 2 * points, t->grid_ms.begin());
@@ -247,12 +279,15 @@ void AllReduce(core::Communicator* comm, Tally* t, int* threads) {
   t->non_finite = counts[2 * points + 2];
   t->fallbacks = counts[2 * points + 3];
   *threads = static_cast<int>(counts[2 * points + 4]);
+  t->bounded_radii = counts[2 * points + 5];
   // Worst radii are finite or +∞ (Tally::Worse maps NaN to +∞), never NaN.
   std::vector<double> worst(t->worst_pm);
   worst.insert(worst.end(), t->worst_ms.begin(), t->worst_ms.end());
+  worst.push_back(t->worst_bounded);
   comm->AllReduceMax(&worst);
   std::copy(worst.begin(), worst.begin() + points, t->worst_pm.begin());
-  std::copy(worst.begin() + points, worst.end(), t->worst_ms.begin());
+  std::copy(worst.begin() + points, worst.begin() + 2 * points, t->worst_ms.begin());
+  t->worst_bounded = worst.back();
 }
 
 // The per-test radii of the other processes' plants (plant-major, so each
@@ -326,6 +361,11 @@ void Summarize(const RobustnessOptions& options, const Tally& total, RobustnessR
   result->mss_only = total.mss_only;
   result->non_finite = total.non_finite;
   result->fallbacks = total.fallbacks;
+  if (!result->radii && options.worst_mss_radius_K_v_min < std::numeric_limits<double>::infinity()) {
+    result->worst_mss_radius_K_v_min = options.worst_mss_radius_K_v_min;
+    result->worst_mss_radius_from_K_v = total.worst_bounded;
+    result->bounded_radii = total.bounded_radii;
+  }
   if (!result->radii) result->worst_per_mode_radius = result->worst_mss_radius = kNaN;
   const double tests = static_cast<double>(result->tests);
   result->per_mode_stable_fraction = static_cast<double>(stable_pm) / tests;

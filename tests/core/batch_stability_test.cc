@@ -201,6 +201,34 @@ TEST(BatchStabilityTest, MarginalModeIsCertifiedPerModeStable) {
   EXPECT_EQ(kernel.fallbacks(), 2);  // two calls, the mean-square criterion
 }
 
+// MeanSquareRadiusProvedBelow is a proof: never true at ρ ≤ r_σ(𝒯) (the
+// eigenvalue radius, on loops from 1e-10 below to far above ρ), and it proves
+// what is clearly below (ρ 1 % above the radius), for fixed and dynamic sizes.
+TEST(BatchStabilityTest, ProvedBelowNeverClaimsARadiusAtOrAboveTheBound) {
+  for (const auto& [n, s] : {std::pair{4, 2}, std::pair{3, 3}}) {
+    const Case c = Sweep(n, s, 600, false, 17 + n);
+    StabilityKernel<4, 2> fixed(c.chain.transition(), 4);
+    StabilityKernel<Eigen::Dynamic, Eigen::Dynamic> dynamic(c.chain.transition(), n);
+    int proved_clear = 0;
+    for (const auto& loop : c.loops) {
+      const double r = MeanSquareRadius(c.chain, loop);
+      for (const double rho : {r * (1.0 - 1e-10), r * (1.0 - 1e-3), 0.5 * r, r * 1.01}) {
+        const bool proved = n == 4 ? fixed.MeanSquareRadiusProvedBelow({loop[0], loop[1]}, rho)
+                                   : dynamic.MeanSquareRadiusProvedBelow(loop, rho);
+        if (rho <= r) EXPECT_FALSE(proved) << "r = " << r << ", rho = " << rho;
+        if (rho > r) proved_clear += proved;
+      }
+    }
+    EXPECT_GT(proved_clear, 500) << "n = " << n;  // of 600 loops, ρ = 1.01·r
+  }
+  StabilityKernel<4, 2> kernel(Eigen::MatrixXd::Constant(2, 2, 0.5), 4);
+  const std::vector<Eigen::Matrix4d> zero(2, Eigen::Matrix4d::Zero());
+  EXPECT_TRUE(kernel.MeanSquareRadiusProvedBelow(zero, 1e-3));
+  EXPECT_FALSE(kernel.MeanSquareRadiusProvedBelow(zero, 0.0));
+  EXPECT_FALSE(kernel.MeanSquareRadiusProvedBelow(zero, NAN));
+  EXPECT_FALSE(kernel.MeanSquareRadiusProvedBelow({Eigen::Matrix4d::Zero(), Eigen::Matrix4d::Constant(NAN)}, 1.0));
+}
+
 TEST(BatchStabilityTest, NonFiniteLoopIsUnstable) {
   const MarkovChain chain(Eigen::MatrixXd::Constant(2, 2, 0.5));
   Loops loops = {{Eigen::MatrixXd::Zero(2, 2), Eigen::MatrixXd::Constant(2, 2, NAN)},

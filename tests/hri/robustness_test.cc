@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <set>
 
 #include <Eigen/Eigenvalues>
@@ -351,6 +352,55 @@ void ExpectSameStudy(const RobustnessResult& a, const RobustnessResult& b, const
     EXPECT_TRUE(SameBits(a.humans[k].J_h, b.humans[k].J_h)) << "human " << k;
     EXPECT_TRUE(SameBits(a.humans[k].C_h, b.humans[k].C_h)) << "human " << k;
     EXPECT_TRUE(SameBits(a.humans[k].K_h, b.humans[k].K_h)) << "human " << k;
+  }
+}
+
+// The verdict path's bounded worst MSS radius (worst_mss_radius_K_v_min) is the
+// radii path's WorstMssRadius to the bit, for LQR gains (stable and unstable
+// loops), the scenario's RR gains (a Jordan block at z = 1 next to an unstable
+// mode) and a bound above the grid (−∞); any thread count; and only a few
+// radii are computed.
+TEST(RobustnessStudy, VerdictPathsBoundedWorstRadiusIsTheRadiiPaths) {
+  const Scenario sc = test::PaperScenario();
+  const std::vector<std::vector<Eigen::MatrixXd>> gains = {LqrGains(PaperSizeRobot()),
+                                                           LqrGains(PaperSizeRobot(), 300), DesignControllers(sc).rr.K};
+  for (std::size_t g = 0; g < gains.size(); ++g) {
+    RobustnessProblem problem = Problem();
+    problem.K = gains[g];
+    RobustnessOptions options = SmallOptions();
+    options.plants = 30;
+    options.grid_K = options.grid_B = 11;
+    options.B_v_max = 40.0;
+    const RobustnessResult radii = RunRobustnessStudy(problem, options);
+    options.verdicts_only = true;
+    for (double kv_min : {0.0, 10.0, 55.0, 200.0}) {
+      options.worst_mss_radius_K_v_min = kv_min;
+      for (int threads : {1, 3}) {
+        options.threads = threads;
+        const RobustnessResult bounded = RunRobustnessStudy(problem, options);
+        const std::string where = "gains " + std::to_string(g) + ", K_v >= " + std::to_string(kv_min) + ", " +
+                                  std::to_string(threads) + " threads";
+        ExpectSameVerdicts(bounded, radii);
+        EXPECT_TRUE(SameBits(WorstMssRadius(bounded, kv_min), WorstMssRadius(radii, kv_min)))
+            << where << ": " << WorstMssRadius(bounded, kv_min) << " vs " << WorstMssRadius(radii, kv_min);
+        // Few radii (the split over threads starts each thread's bound afresh).
+        EXPECT_LT(bounded.bounded_radii, bounded.tests / (threads == 1 ? 4 : 2)) << where;
+      }
+    }
+    EXPECT_EQ(WorstMssRadius(radii, 200.0), -std::numeric_limits<double>::infinity());
+    // Two processes: the bound and the count of radii reduced as well.
+    options.worst_mss_radius_K_v_min = 10.0;
+    std::vector<RobustnessResult> ranks(2);
+    test::RunRanks(2, [&](test::FakeCommunicator& comm) {
+      RobustnessOptions o = options;
+      o.communicator = &comm;
+      ranks[comm.rank()] = RunRobustnessStudy(problem, o);
+    });
+    for (const RobustnessResult& r : ranks) {
+      EXPECT_TRUE(SameBits(WorstMssRadius(r, 10.0), WorstMssRadius(radii, 10.0))) << "gains " << g;
+      EXPECT_EQ(r.bounded_radii, ranks[0].bounded_radii);  // summed over the ranks
+      EXPECT_GT(r.bounded_radii, 0);
+    }
   }
 }
 

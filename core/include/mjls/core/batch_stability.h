@@ -210,6 +210,17 @@ class StabilityKernel {
     return EigenMeanSquareRadius();
   }
 
+  /// Whether r_σ(𝒯) < rho is proved (rho > 0) by the Lyapunov certificate of
+  /// the verdict path, without eigenvalues; false means "not proved" (near
+  /// r_σ = rho, above it, or a non-finite loop). For bounding a largest radius.
+  bool MeanSquareRadiusProvedBelow(const std::vector<MatN>& A, double rho) {
+    if (!(rho > 0.0) || !std::isfinite(rho) || !AllFinite(A)) return false;
+    Balance(A);
+    for (int i = 0; i < s_; ++i) SymmetricKronecker(balanced_[i], &K_[i]);
+    AssembleSecondMomentOperator(transition_, K_.data(), &T_);
+    return LyapunovDecision(T_, rho, s_, &lu_, &rhs_, &x_, &tx_) == kStable;
+  }
+
   /// The second shift of the verdict path: a loop left undecided at ρ is
   /// proved unstable when r_σ ≥ kUnstableShift·ρ can be shown (see
   /// DecideOrProveUnstable).

@@ -101,7 +101,7 @@ struct CoupledRiccatiOptions {
   double tolerance = 1e-12;
   /// Value-iteration steps allowed to find an initial mean-square stabilizing gain.
   int max_warmup_iterations = 10000;
-  /// A closed loop is mean-square stable when r_σ(𝒯) < 1 − stability_tolerance.
+  /// A closed loop is mean-square stable when r_σ(𝒯) < 1 − stability_tolerance (in [0, 1)).
   double stability_tolerance = 1e-9;
 
   bool IsValid(std::string* why) const;

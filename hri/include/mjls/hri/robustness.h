@@ -6,6 +6,7 @@
 // per-mode criterion (eq. 19) and mean-square stability.
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,11 @@ struct RobustnessOptions {
   /// of core::StabilityKernel; no radii (keep_radii is then ignored and the
   /// worst radii are NaN). The verdicts equal those of the radii path.
   bool verdicts_only = false;
+  /// With verdicts_only: also the largest MSS radius over the grid points with
+  /// K_v ≥ this bound, exactly the radii path's hri::WorstMssRadius (same bits),
+  /// in RobustnessResult::worst_mss_radius_from_K_v. A test's radius is computed
+  /// only when the verdict path cannot prove it below the largest so far. +∞: not computed.
+  double worst_mss_radius_K_v_min = std::numeric_limits<double>::infinity();
   /// The processes the plants are split over (not owned; nullptr: this process
   /// computes every plant). Process r computes the plants
   /// core::BlockOf(plants, size, r) with `threads` threads; the tallies (and
@@ -126,6 +132,12 @@ struct RobustnessResult {
   bool radii = true;
   /// Verdicts the verdict path left to the eigenvalues (near r_σ = 1).
   long long fallbacks = 0;
+  /// A verdicts_only study's RobustnessOptions::worst_mss_radius_K_v_min and the
+  /// largest MSS radius over its grid points with K_v at or above it (−∞: none).
+  double worst_mss_radius_K_v_min = std::numeric_limits<double>::infinity();
+  double worst_mss_radius_from_K_v = -std::numeric_limits<double>::infinity();
+  /// Radii the bound above computed (the other tests were proved below it).
+  long long bounded_radii = 0;
 
   int num_points() const { return grid_K * grid_B; }
 };
@@ -140,7 +152,8 @@ std::vector<HumanParameters> PerturbedPlant(const std::vector<HumanParameters>& 
                                             std::uint64_t seed, std::uint64_t index);
 
 /// The largest worst MSS radius over the grid points with K_v ≥ K_v_min
-/// (−∞ when there is none; +∞ when a radius is not finite).
+/// (−∞ when there is none; +∞ when a radius is not finite). A verdicts_only
+/// study knows it only for its worst_mss_radius_K_v_min (−∞ otherwise, no radii).
 double WorstMssRadius(const RobustnessResult& result, double K_v_min);
 
 /// Runs the study. Throws std::invalid_argument for invalid options or an inconsistent problem (sizes, robot,
