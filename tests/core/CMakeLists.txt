@@ -15,3 +15,6 @@ target_include_directories(lqr_step_test PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 # The private RR-DMJLS step (core/src/robust_step.h) against the dense block solve.
 mjls_add_test(NAME robust_step_test SOURCES robust_step_test.cc)
 target_include_directories(robust_step_test PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
+# The private Newton–Kleinman solver (core/src/newton_kleinman.h): fixed sizes against dynamic.
+mjls_add_test(NAME newton_kleinman_test SOURCES newton_kleinman_test.cc)
+target_include_directories(newton_kleinman_test PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
