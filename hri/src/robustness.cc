@@ -5,11 +5,13 @@
 #include <exception>
 #include <limits>
 #include <stdexcept>
+#include <type_traits>
 #include <utility>
 
 #include "mjls/core/batch_stability.h"
 #include "mjls/core/format.h"
 #include "mjls/core/parallel_for.h"
+#include "mjls/core/row_family_stability.h"
 
 namespace mjls::hri {
 
@@ -173,6 +175,10 @@ struct Worker {
     const bool verdicts = options->verdicts_only;
     const bool keep = options->keep_radii && !verdicts;
     Kernel kernel(problem->transition, 4, options->tolerance);
+    // A plant's loops differ in their last (integrator) row only: with fixed
+    // sizes, its grid is one family of core::RowFamilyKernel.
+    using VerdictKernel = std::conditional_t<Kernel::kFixed, core::RowFamilyKernel<N, S>, Kernel>;
+    VerdictKernel verdict_kernel(problem->transition, 4, options->tolerance);
     std::vector<MatN> A(s), A1(s), Gw(s), Gp(s);
     // Per mode: A = F + B K + c B_r [−B_v −K_v](C2 + D2 K) = A₁ − c B_r (B_v z_ω + K_v z_φ),
     // with z_ω, z_φ the rows of C2 + D2 K. A₁ and the two rank-one terms are
@@ -191,6 +197,7 @@ struct Worker {
         Gw[i] = c * plant.B_r * z.row(0);
         Gp[i] = c * plant.B_r * z.row(1);
       }
+      if constexpr (Kernel::kFixed) verdict_kernel.NewFamily();
       long long stable_pm = 0, stable_ms = 0;
       for (int iK = 0; iK < nK; ++iK) {
         for (int iB = 0; iB < nB; ++iB) {
@@ -199,7 +206,7 @@ struct Worker {
           const long long point = iK * nB + iB;
           std::pair<bool, bool> stable;
           if (verdicts) {
-            const typename Kernel::Verdicts v = kernel.Decide(A);
+            const typename Kernel::Verdicts v = verdict_kernel.Decide(A);
             stable = tally->AddVerdicts(point, v.per_mode.stable, v.mean_square.stable,
                                         v.per_mode.finite && v.mean_square.finite);
           } else if (!keep) {
@@ -224,7 +231,7 @@ struct Worker {
       (*plant_ms)[p] = static_cast<double>(stable_ms) / static_cast<double>(points);
       if (options->progress) options->progress(1);
     }
-    tally->fallbacks += kernel.fallbacks();
+    tally->fallbacks += kernel.fallbacks() + verdict_kernel.fallbacks();
   }
 
   void Dispatch(int begin, int end, Tally* tally) const {

@@ -57,6 +57,11 @@ struct SmallLu {
     const double inv = 1.0 / rho;
     for (int k = 0; k < D * D; ++k) a[k] = -T[k] * inv;
     for (int k = 0; k < D; ++k) a[k * D + k] += 1.0;
+    Factor();
+  }
+
+  /// Factors the matrix already stored in `a`.
+  void Factor() {
     for (int k = 0; k < D; ++k) {
       const int p = PivotRow(a + k * D, k);
       pivot[k] = p;
@@ -118,6 +123,33 @@ bool ShiftedPositiveDefinite(const double* packed, double shift) {
     }
   }
   return true;
+}
+
+/// The diagonal similarity D (exact powers of 2, *scale) that balances Σ|A_i|
+/// (Parlett & Reinsch, LAPACK's dgebal; *sum is workspace). Radii and
+/// verdicts are invariant under it; physical states of very different scales
+/// (N, N/s, rad) otherwise make I − 𝒯/ρ look ill-conditioned far from the boundary.
+template <typename MatN, typename VecN>
+void BalancingScales(const std::vector<MatN>& A, MatN* sum, VecN* scale) {
+  const Eigen::Index n = A[0].rows();
+  *sum = A[0].cwiseAbs();
+  for (std::size_t i = 1; i < A.size(); ++i) *sum += A[i].cwiseAbs();
+  scale->setOnes(n);
+  for (int sweep = 0, changed = 1; changed && sweep < 20; ++sweep) {
+    changed = 0;
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const double c = sum->col(k).sum() - (*sum)(k, k), r = sum->row(k).sum() - (*sum)(k, k);
+      if (!(c > 0.0) || !(r > 0.0)) continue;
+      double f = 1.0, cc = c, rr = r;
+      while (cc < rr / 2.0) { cc *= 2.0; rr /= 2.0; f *= 2.0; }
+      while (cc >= rr * 2.0) { cc /= 2.0; rr *= 2.0; f /= 2.0; }
+      if (cc + rr >= 0.95 * (c + r)) continue;
+      changed = 1;
+      (*scale)(k) *= f;
+      sum->col(k) *= f;
+      sum->row(k) /= f;
+    }
+  }
 }
 
 }  // namespace internal
@@ -192,6 +224,10 @@ class StabilityKernel {
     return v;
   }
 
+  /// One verdict of the loop `A` (as Decide, for one criterion).
+  TestVerdict DecidePerMode(const std::vector<MatN>& A) { return DecideOne(A, true); }
+  TestVerdict DecideMeanSquare(const std::vector<MatN>& A) { return DecideOne(A, false); }
+
   /// max_i r_σ(A_i); +∞ for a non-finite loop, NaN if an eigen-solve fails.
   double PerModeRadius(const std::vector<MatN>& A) {
     double worst = 0.0;
@@ -253,6 +289,16 @@ class StabilityKernel {
 
  private:
   enum { kStable = 0, kUnstable = 1, kUndecided = 2 };
+  TestVerdict DecideOne(const std::vector<MatN>& A, bool per_mode) {
+    if (!AllFinite(A)) {
+      TestVerdict v;
+      v.finite = false;
+      return v;
+    }
+    Balance(A);
+    for (int i = 0; i < s_; ++i) SymmetricKronecker(balanced_[i], &K_[i]);
+    return per_mode ? PerModeVerdict(A) : MeanSquareVerdict(A);
+  }
   static bool AllFinite(const std::vector<MatN>& A) {
     for (const MatN& a : A)
       if (!a.allFinite()) return false;
@@ -376,30 +422,9 @@ class StabilityKernel {
     return v;
   }
 
-  // balanced_[i] = D⁻¹ A_i D with one diagonal D of powers of 2 for all
-  // modes (exact in floating point; radii and verdicts are invariant under a
-  // common similarity), after Parlett & Reinsch (LAPACK's dgebal) on Σ|A_i|.
-  // Physical states of very different scales (N, N/s, rad) otherwise make
-  // I − 𝒯/ρ look ill-conditioned far from the boundary.
+  // balanced_[i] = D⁻¹ A_i D (internal::BalancingScales).
   void Balance(const std::vector<MatN>& A) {
-    sum_ = A[0].cwiseAbs();
-    for (int i = 1; i < s_; ++i) sum_ += A[i].cwiseAbs();
-    scale_.setOnes(n_);
-    for (int sweep = 0, changed = 1; changed && sweep < 20; ++sweep) {
-      changed = 0;
-      for (int k = 0; k < n_; ++k) {
-        const double c = sum_.col(k).sum() - sum_(k, k), r = sum_.row(k).sum() - sum_(k, k);
-        if (!(c > 0.0) || !(r > 0.0)) continue;
-        double f = 1.0, cc = c, rr = r;
-        while (cc < rr / 2.0) { cc *= 2.0; rr /= 2.0; f *= 2.0; }
-        while (cc >= rr * 2.0) { cc /= 2.0; rr *= 2.0; f /= 2.0; }
-        if (cc + rr >= 0.95 * (c + r)) continue;
-        changed = 1;
-        scale_(k) *= f;
-        sum_.col(k) *= f;
-        sum_.row(k) /= f;
-      }
-    }
+    internal::BalancingScales(A, &sum_, &scale_);
     for (int i = 0; i < s_; ++i)
       balanced_[i] = scale_.asDiagonal().inverse() * A[i] * scale_.asDiagonal();
   }

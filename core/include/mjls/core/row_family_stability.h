@@ -1,0 +1,291 @@
+#pragma once
+
+// Verdicts for a family of closed-loop tuples that share all rows but the
+// last: A_i = [Â_i; a_iᵀ] with Â_i fixed, as the loops of one SRPAR plant over
+// its impedance grid (only the integrator row depends on K_v, B_v). The
+// verdicts are StabilityKernel's (batch_stability.h) exactly; only the way the
+// candidate X̂ is computed changes.
+//
+// A row (j; r, c) of 𝒯 (block j, entry r ≤ c) depends on rows r and c of the
+// A_i only, so of the s·n(n+1)/2 equations of X − 𝒯X/ρ = I the s·(n−1)n/2
+// with c < n − 1 are the same for the whole family. Once per family and
+// shift, Gauss–Jordan elimination with complete pivoting of those rows
+// expresses as many unknowns u through the others w: u = b − W w. Per loop
+// only the Schur complement of the remaining s·n rows (8 × 8 at n = 4, s = 2,
+// instead of the 20 × 20 LU) is formed and solved.
+//
+// That elimination is not the LU's backward-stable one, so nothing is assumed
+// about X̂; both verdicts are a posteriori, from the residual computed with
+// the loop's own 𝒯 (see PosterioriDecision). Whatever they leave undecided,
+// StabilityKernel decides (its LU at both shifts, then eigenvalues). A loop
+// whose first rows differ from its family's is still decided correctly, only
+// more slowly.
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "mjls/core/batch_stability.h"
+#include "mjls/core/second_moment.h"
+
+namespace mjls::core {
+
+namespace internal {
+
+/// The equations `rows` of an D×D system M x = e eliminated once (complete
+/// pivoting), and the solve of the remaining ones per system. M = I − T/ρ is
+/// read from T (column-major) on the fly.
+template <int D, int F>
+struct ReducedSystem {
+  static constexpr int kSize = D, V = D - F;
+  bool valid = false;
+  int u[F], w[V];  // the unknowns expressed by the fixed rows, and the rest
+  double W[F][V], b[F];
+
+  static double M(const double* T, double inv_rho, int r, int c) {
+    return (r == c ? 1.0 : 0.0) - T[c * D + r] * inv_rho;
+  }
+
+  /// Eliminates the fixed rows `fixed` of M (right-hand side e).
+  void Prepare(const double* T, double rho, const int* fixed, const double* e) {
+    const double inv = 1.0 / rho;
+    double a[F][D + 1];
+    int col[D];
+    for (int r = 0; r < F; ++r) {
+      for (int c = 0; c < D; ++c) a[r][c] = M(T, inv, fixed[r], c);
+      a[r][D] = e[fixed[r]];
+    }
+    for (int c = 0; c < D; ++c) col[c] = c;
+    valid = false;
+    for (int k = 0; k < F; ++k) {
+      int pr = k, pc = k;
+      double best = 0.0;
+      for (int r = k; r < F; ++r)
+        for (int c = k; c < D; ++c)
+          if (std::abs(a[r][col[c]]) > best) best = std::abs(a[r][col[c]]), pr = r, pc = c;
+      if (!(best > 0.0) || !std::isfinite(best)) return;  // NaN or rank-deficient fixed rows
+      for (int c = 0; c <= D; ++c) std::swap(a[k][c], a[pr][c]);
+      std::swap(col[k], col[pc]);
+      const double scale = 1.0 / a[k][col[k]];
+      for (int c = 0; c <= D; ++c) a[k][c] *= scale;
+      for (int r = 0; r < F; ++r) {
+        const double f = a[r][col[k]];
+        if (r == k || f == 0.0) continue;
+        for (int c = 0; c <= D; ++c) a[r][c] -= f * a[k][c];
+      }
+    }
+    for (int r = 0; r < F; ++r) {
+      u[r] = col[r];
+      b[r] = a[r][D];
+      for (int j = 0; j < V; ++j) W[r][j] = a[r][col[F + j]];
+    }
+    for (int j = 0; j < V; ++j) w[j] = col[F + j];
+    valid = true;
+  }
+
+  /// x of M x = e from the other rows `rest` of M and the eliminated ones;
+  /// false if the reduced system is singular or not finite.
+  bool Solve(const double* T, double rho, const int* rest, const double* e, double* x) const {
+    const double inv = 1.0 / rho;
+    SmallLu<V> lu;
+    double rhs[V];
+    for (int q = 0; q < V; ++q) {
+      double g[F];
+      for (int r = 0; r < F; ++r) g[r] = M(T, inv, rest[q], u[r]);
+      double y = e[rest[q]];
+      for (int r = 0; r < F; ++r) y -= g[r] * b[r];
+      rhs[q] = y;
+      for (int j = 0; j < V; ++j) {
+        double s = M(T, inv, rest[q], w[j]);
+        for (int r = 0; r < F; ++r) s -= g[r] * W[r][j];
+        lu.a[j * V + q] = s;
+      }
+    }
+    lu.Factor();
+    lu.Solve(rhs);
+    for (int j = 0; j < V; ++j) {
+      if (!std::isfinite(rhs[j])) return false;
+      x[w[j]] = rhs[j];
+    }
+    for (int r = 0; r < F; ++r) {
+      double y = b[r];
+      for (int j = 0; j < V; ++j) y -= W[r][j] * rhs[j];
+      x[u[r]] = y;
+    }
+    return true;
+  }
+};
+
+}  // namespace internal
+
+/// Both verdicts of loops of one family after another (NewFamily between
+/// families), with StabilityKernel's semantics and fallbacks. Fixed sizes only;
+/// not thread-safe: one kernel per thread.
+template <int N, int S>
+class RowFamilyKernel {
+ public:
+  static_assert(N != Eigen::Dynamic && S != Eigen::Dynamic, "fixed sizes only");
+  using Base = StabilityKernel<N, S>;
+  using MatN = typename Base::MatN;
+  using Verdicts = typename Base::Verdicts;
+  static constexpr int kDm = N * (N + 1) / 2;  // unknowns per mode
+  static constexpr int kFm = (N - 1) * N / 2;  // of which the family's fixed rows
+  static constexpr int kD = S * kDm;
+
+  /// As StabilityKernel's constructor (`n` is N).
+  RowFamilyKernel(const Eigen::MatrixXd& transition, int n, double tolerance = kStabilityTolerance)
+      : base_(transition, n, tolerance), transition_(transition), tolerance_(tolerance) {
+    for (int r = 0, k = 0, f = 0, v = 0; r < N; ++r)
+      for (int c = r; c < N; ++c, ++k) {
+        identity_[k] = r == c ? 1.0 : 0.0;
+        if (c < N - 1) fixed_m_[f++] = k; else rest_m_[v++] = k;
+      }
+    for (int j = 0; j < S; ++j) {
+      for (int k = 0; k < kFm; ++k) fixed_[j * kFm + k] = j * kDm + fixed_m_[k];
+      for (int k = 0; k < kDm - kFm; ++k) rest_[j * (kDm - kFm) + k] = j * kDm + rest_m_[k];
+      for (int k = 0; k < kDm; ++k) identity_[j * kDm + k] = identity_[k];
+    }
+  }
+
+  /// The next loops belong to a new family (their balancing and eliminations
+  /// are set up from the first of them).
+  void NewFamily() { ready_ = false; }
+
+  Verdicts Decide(const std::vector<MatN>& A) {
+    for (const MatN& a : A)
+      if (!a.allFinite()) return base_.Decide(A);  // not finite: unstable, as StabilityKernel
+    if (!ready_) {
+      internal::BalancingScales(A, &sum_, &scale_);
+      for (auto& p : prepared_) p = false;
+      ready_ = true;
+    }
+    for (int i = 0; i < S; ++i) {
+      balanced_[i] = scale_.asDiagonal().inverse() * A[i] * scale_.asDiagonal();
+      SymmetricKronecker(balanced_[i], &K_[i]);
+    }
+    AssembleSecondMomentOperator(transition_, K_, &T_);
+    Verdicts v;
+    v.per_mode = PerMode(A);
+    const double rho = 1.0 - tolerance_;
+    int decision = Reduced(T_.data(), rho, S, &ms_[0], &prepared_[0], fixed_, rest_);
+    if (decision == kUndecided &&
+        Reduced(T_.data(), Base::kUnstableShift * rho, S, &ms_[1], &prepared_[1], fixed_, rest_) == kUnstable)
+      decision = kUnstable;
+    if (decision == kUndecided) {
+      ++handed_over_;
+      v.mean_square = base_.DecideMeanSquare(A);
+    } else {
+      v.mean_square.stable = decision == kStable;
+    }
+    return v;
+  }
+
+  /// Verdicts decided by eigenvalues (StabilityKernel's fallback) so far.
+  long long fallbacks() const { return base_.fallbacks(); }
+  /// Verdicts this kernel left to StabilityKernel (its LU, then eigenvalues).
+  long long handed_over() const { return handed_over_; }
+
+ private:
+  enum { kStable = 0, kUnstable = 1, kUndecided = 2 };
+  using ReducedMs = internal::ReducedSystem<kD, S * kFm>;
+  using ReducedPm = internal::ReducedSystem<kDm, kFm>;
+
+  TestVerdict PerMode(const std::vector<MatN>& A) {
+    const double rho = (1.0 + tolerance_) * (1.0 + tolerance_);
+    bool undecided = false;
+    for (int i = 0; i < S; ++i) {
+      const double* K = K_[i].data();
+      bool* prepared = &prepared_[2 + 2 * i];
+      int decision = Reduced(K, rho, 1, &pm_[i][0], prepared, fixed_m_, rest_m_);
+      if (decision == kUndecided &&
+          Reduced(K, Base::kUnstableShift * rho, 1, &pm_[i][1], prepared + 1, fixed_m_, rest_m_) == kUnstable)
+        decision = kUnstable;
+      if (decision == kUnstable) return TestVerdict{};
+      undecided = undecided || decision == kUndecided;
+    }
+    if (undecided) {
+      ++handed_over_;
+      return base_.DecidePerMode(A);
+    }
+    TestVerdict v;
+    v.stable = true;
+    return v;
+  }
+
+  // r_σ(T) < ρ decided from the reduced solve, or kUndecided.
+  template <typename Sys>
+  int Reduced(const double* T, double rho, int modes, Sys* sys, bool* prepared, const int* fixed,
+              const int* rest) {
+    if (!*prepared) {
+      sys->Prepare(T, rho, fixed, identity_);
+      *prepared = true;
+    }
+    double x[Sys::kSize];
+    if (!sys->valid || !sys->Solve(T, rho, rest, identity_, x)) return kUndecided;
+    return PosterioriDecision<Sys::kSize>(T, rho, modes, x);
+  }
+
+  // Decides r_σ(T̃) < 1, T̃ = T/ρ a positive operator on `modes` symmetric
+  // blocks (T d×d column-major), from any candidate X̂ (packed, d) and the
+  // residual E = I − (X̂ − T̃X̂), computed here with rounding ≲ ε = γ(1 + ‖T̃‖)‖X̂‖
+  // (StabilityKernel's bound; norms n·max|entry| ≥ the largest spectral norm
+  // of a block):
+  // - stable if X̂ − I/2 ≻ 0 and X̂ − T̃X̂ ≻ I/2 (a Lyapunov certificate);
+  // - unstable if X̂ − I/2 ⊁ 0 while ‖X − X̂‖ ≤ (‖E‖ + ε)‖X̂‖/(1 − ‖E‖ − ε) ≤
+  //   0.05, a bound that holds were the loop stable: then X − X̂ = (I − T̃)⁻¹E
+  //   and ‖(I − T̃)⁻¹Y‖ ≤ ‖Y‖‖X‖ ((I − T̃)⁻¹ = Σ T̃ᵏ is positive, X = (I − T̃)⁻¹I),
+  //   and X ⪰ I would make X̂ − I/2 ⪰ 0.45 I;
+  // - undecided otherwise.
+  template <int D>
+  int PosterioriDecision(const double* T, double rho, int modes, const double* x) const {
+    constexpr double kGamma = 1e-13;  // as StabilityKernel::LyapunovDecision
+    double t_max = 0.0, x_max = 0.0;
+    for (int r = 0; r < D; ++r) {
+      double t = 0.0;  // T(I): ‖T̃‖ = ‖T̃(I)‖ for a positive operator
+      for (int c = 0; c < D; ++c) t += T[c * D + r] * identity_[c];
+      t_max = std::max(t_max, std::abs(t));
+      x_max = std::max(x_max, std::abs(x[r]));
+    }
+    const double t_norm = N * t_max / rho;
+    x_max *= N;
+    const double rounding = kGamma * (1.0 + t_norm) * x_max;
+    if (!(rounding <= 0.05)) return kUndecided;  // also NaN
+    const double inv = 1.0 / rho;
+    double R[D], e_max = 0.0;
+    for (int r = 0; r < D; ++r) {
+      double tx = 0.0;
+      for (int c = 0; c < D; ++c) tx += T[c * D + r] * x[c];
+      R[r] = x[r] - tx * inv;
+      e_max = std::max(e_max, std::abs(identity_[r] - R[r]));
+    }
+    if (!(e_max == e_max)) return kUndecided;
+    for (int i = 0; i < modes; ++i) {
+      if (!internal::ShiftedPositiveDefinite<N>(x + i * kDm, 0.5)) {
+        const double e = N * e_max + rounding;
+        return e < 1.0 && e * x_max / (1.0 - e) <= 0.05 ? kUnstable : kUndecided;
+      }
+    }
+    for (int i = 0; i < modes; ++i)
+      if (!internal::ShiftedPositiveDefinite<N>(R + i * kDm, 0.5)) return kUndecided;
+    return kStable;
+  }
+
+  Base base_;
+  Eigen::MatrixXd transition_;
+  double tolerance_;
+  bool ready_ = false;
+  bool prepared_[2 + 2 * S] = {};  // mean square at both shifts, then per mode and shift
+  MatN sum_, balanced_[S];
+  Eigen::Matrix<double, N, 1> scale_;
+  Eigen::Matrix<double, kDm, kDm> K_[S];
+  Eigen::Matrix<double, kD, kD> T_;
+  ReducedMs ms_[2];
+  ReducedPm pm_[S][2];
+  int fixed_m_[kFm], rest_m_[kDm - kFm], fixed_[S * kFm], rest_[S * (kDm - kFm)];
+  double identity_[kD];
+  long long handed_over_ = 0;
+};
+
+}  // namespace mjls::core
