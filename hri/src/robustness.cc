@@ -176,7 +176,8 @@ struct Worker {
     const bool keep = options->keep_radii && !verdicts;
     Kernel kernel(problem->transition, 4, options->tolerance);
     // A plant's loops differ in their last (integrator) row only: with fixed
-    // sizes, its grid is one family of core::RowFamilyKernel.
+    // sizes, its grid is one family of core::RowFamilyKernel (the first
+    // three rows of Gw and Gp are zero, so A's are A1's bit for bit).
     using VerdictKernel = std::conditional_t<Kernel::kFixed, core::RowFamilyKernel<N, S>, Kernel>;
     VerdictKernel verdict_kernel(problem->transition, 4, options->tolerance);
     std::vector<MatN> A(s), A1(s), Gw(s), Gp(s);
@@ -197,7 +198,6 @@ struct Worker {
         Gw[i] = c * plant.B_r * z.row(0);
         Gp[i] = c * plant.B_r * z.row(1);
       }
-      if constexpr (Kernel::kFixed) verdict_kernel.NewFamily();
       long long stable_pm = 0, stable_ms = 0;
       for (int iK = 0; iK < nK; ++iK) {
         for (int iB = 0; iB < nB; ++iB) {

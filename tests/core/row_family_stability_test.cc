@@ -106,7 +106,6 @@ Counts CheckFamilies(int families, bool per_mode, double shift, std::uint64_t se
     for (double& t : targets) t = boundary + t;
     for (int m = 0; m < 9; ++m) targets.push_back(boundary * spread(rng));
     std::shuffle(targets.begin(), targets.end(), rng);
-    kernel.NewFamily();
     const long long before = kernel.handed_over();
     for (double target : targets) {
       const double alpha = Place(chain, f, per_mode, target);
@@ -146,8 +145,8 @@ TEST(RowFamilyKernelTest, AgreesWithEigenvaluesOnFamiliesN4S2) { CheckBothCriter
 TEST(RowFamilyKernelTest, AgreesWithEigenvaluesOnFamiliesN3S2) { CheckBothCriteria<3, 2>(11); }
 TEST(RowFamilyKernelTest, AgreesWithEigenvaluesOnFamiliesN4S3) { CheckBothCriteria<4, 3>(21); }
 
-// Loops that are not one family (every row random, one NewFamily for all):
-// still the eigenvalue path's verdicts, the kernel only hands more over.
+// Loops that are not one family (every row random): still the eigenvalue
+// path's verdicts (each starts a family of its own).
 TEST(RowFamilyKernelTest, LoopsOutsideTheFamilyKeepTheirVerdicts) {
   std::mt19937_64 rng(5);
   std::normal_distribution<double> g(0.0, 1.0);

@@ -85,23 +85,26 @@ struct ReducedSystem {
     valid = true;
   }
 
-  /// x of M x = e from the other rows `rest` of M and the eliminated ones;
-  /// false if the reduced system is singular or not finite.
-  bool Solve(const double* T, double rho, const int* rest, const double* e, double* x) const {
+  /// x of M x = e from the other rows `rest` of M, given as those rows of T
+  /// (row-major, V×D), and the eliminated ones; false if the reduced system
+  /// is singular or not finite.
+  bool Solve(const double* rows, double rho, const int* rest, const double* e, double* x) const {
     const double inv = 1.0 / rho;
     SmallLu<V> lu;
     double rhs[V];
     for (int q = 0; q < V; ++q) {
-      double g[F];
-      for (int r = 0; r < F; ++r) g[r] = M(T, inv, rest[q], u[r]);
+      double g[D], s[V];  // row rest[q] of M
+      for (int c = 0; c < D; ++c) g[c] = -rows[q * D + c] * inv;
+      g[rest[q]] += 1.0;
       double y = e[rest[q]];
-      for (int r = 0; r < F; ++r) y -= g[r] * b[r];
+      for (int r = 0; r < F; ++r) y -= g[u[r]] * b[r];
       rhs[q] = y;
-      for (int j = 0; j < V; ++j) {
-        double s = M(T, inv, rest[q], w[j]);
-        for (int r = 0; r < F; ++r) s -= g[r] * W[r][j];
-        lu.a[j * V + q] = s;
+      for (int j = 0; j < V; ++j) s[j] = g[w[j]];
+      for (int r = 0; r < F; ++r) {
+        const double gr = g[u[r]];
+        for (int j = 0; j < V; ++j) s[j] -= gr * W[r][j];
       }
+      for (int j = 0; j < V; ++j) lu.a[j * V + q] = s[j];
     }
     lu.Factor();
     lu.Solve(rhs);
@@ -120,9 +123,9 @@ struct ReducedSystem {
 
 }  // namespace internal
 
-/// Both verdicts of loops of one family after another (NewFamily between
-/// families), with StabilityKernel's semantics and fallbacks. Fixed sizes only;
-/// not thread-safe: one kernel per thread.
+/// Both verdicts of loops, with StabilityKernel's semantics and fallbacks;
+/// fastest when consecutive loops are of one family. Fixed sizes only; not
+/// thread-safe: one kernel per thread.
 template <int N, int S>
 class RowFamilyKernel {
  public:
@@ -149,29 +152,21 @@ class RowFamilyKernel {
     }
   }
 
-  /// The next loops belong to a new family (their balancing and eliminations
-  /// are set up from the first of them).
-  void NewFamily() { ready_ = false; }
-
+  /// Both verdicts of the loop `A`. A loop whose first N − 1 rows equal the
+  /// previous loop's is of its family: only its last rows of 𝒯 are formed.
   Verdicts Decide(const std::vector<MatN>& A) {
     for (const MatN& a : A)
       if (!a.allFinite()) return base_.Decide(A);  // not finite: unstable, as StabilityKernel
-    if (!ready_) {
-      internal::BalancingScales(A, &sum_, &scale_);
-      for (auto& p : prepared_) p = false;
-      ready_ = true;
-    }
-    for (int i = 0; i < S; ++i) {
-      balanced_[i] = scale_.asDiagonal().inverse() * A[i] * scale_.asDiagonal();
-      SymmetricKronecker(balanced_[i], &K_[i]);
-    }
-    AssembleSecondMomentOperator(transition_, K_, &T_);
+    if (SameFamily(A))
+      UpdateLastRows(A);
+    else
+      StartFamily(A);
     Verdicts v;
     v.per_mode = PerMode(A);
     const double rho = 1.0 - tolerance_;
-    int decision = Reduced(T_.data(), rho, S, &ms_[0], &prepared_[0], fixed_, rest_);
+    int decision = Reduced(T_.data(), rows_, rho, S, &ms_[0], &prepared_[0], fixed_, rest_);
     if (decision == kUndecided &&
-        Reduced(T_.data(), Base::kUnstableShift * rho, S, &ms_[1], &prepared_[1], fixed_, rest_) == kUnstable)
+        Reduced(T_.data(), rows_, Base::kUnstableShift * rho, S, &ms_[1], &prepared_[1], fixed_, rest_) == kUnstable)
       decision = kUnstable;
     if (decision == kUndecided) {
       ++handed_over_;
@@ -189,6 +184,57 @@ class RowFamilyKernel {
 
  private:
   enum { kStable = 0, kUnstable = 1, kUndecided = 2 };
+
+  bool SameFamily(const std::vector<MatN>& A) const {
+    if (!ready_) return false;
+    for (int i = 0; i < S; ++i)
+      if (A[i].template topRows<N - 1>() != top_[i]) return false;
+    return true;
+  }
+
+  // The family's balancing (from its first loop), 𝒯 in full, and no eliminations yet.
+  void StartFamily(const std::vector<MatN>& A) {
+    internal::BalancingScales(A, &sum_, &scale_);
+    for (int i = 0; i < S; ++i) {
+      top_[i] = A[i].template topRows<N - 1>();
+      balanced_[i] = scale_.asDiagonal().inverse() * A[i] * scale_.asDiagonal();
+      SymmetricKronecker(balanced_[i], &K_[i]);
+    }
+    AssembleSecondMomentOperator(transition_, K_, &T_);
+    for (int i = 0; i < S; ++i)
+      for (int v = 0; v < N; ++v)
+        for (int c = 0; c < kDm; ++c) rows_m_[i][v * kDm + c] = K_[i](rest_m_[v], c);
+    for (int q = 0; q < S * N; ++q)
+      for (int c = 0; c < kD; ++c) rows_[q * kD + c] = T_(rest_[q], c);
+    for (bool& p : prepared_) p = false;
+    ready_ = true;
+  }
+
+  // The rows (r, N − 1) of each K_i (SymmetricKronecker's formula) and of 𝒯:
+  // the others are the family's.
+  void UpdateLastRows(const std::vector<MatN>& A) {
+    constexpr int c = N - 1;
+    for (int i = 0; i < S; ++i) {
+      MatN& B = balanced_[i];
+      for (int k = 0; k < N; ++k) B(c, k) = A[i](c, k) / scale_(c) * scale_(k);
+      for (int v = 0; v < N; ++v) {
+        const int r = v, row = rest_m_[v];  // packed (v, N − 1), v = 0..N − 1
+        for (int a = 0, column = 0; a < N; ++a)
+          for (int b = a; b < N; ++b, ++column) {
+            const double k = a == b ? B(r, a) * B(c, a) : B(r, a) * B(c, b) + B(r, b) * B(c, a);
+            K_[i](row, column) = rows_m_[i][v * kDm + column] = k;
+          }
+      }
+      for (int j = 0; j < S; ++j) {
+        const double p = transition_(i, j);
+        for (int v = 0; v < N; ++v)
+          for (int column = 0; column < kDm; ++column)
+            T_(j * kDm + rest_m_[v], i * kDm + column) = rows_[(j * N + v) * kD + i * kDm + column] =
+                p * rows_m_[i][v * kDm + column];
+      }
+    }
+  }
+
   using ReducedMs = internal::ReducedSystem<kD, S * kFm>;
   using ReducedPm = internal::ReducedSystem<kDm, kFm>;
 
@@ -198,9 +244,9 @@ class RowFamilyKernel {
     for (int i = 0; i < S; ++i) {
       const double* K = K_[i].data();
       bool* prepared = &prepared_[2 + 2 * i];
-      int decision = Reduced(K, rho, 1, &pm_[i][0], prepared, fixed_m_, rest_m_);
+      int decision = Reduced(K, rows_m_[i], rho, 1, &pm_[i][0], prepared, fixed_m_, rest_m_);
       if (decision == kUndecided &&
-          Reduced(K, Base::kUnstableShift * rho, 1, &pm_[i][1], prepared + 1, fixed_m_, rest_m_) == kUnstable)
+          Reduced(K, rows_m_[i], Base::kUnstableShift * rho, 1, &pm_[i][1], prepared + 1, fixed_m_, rest_m_) == kUnstable)
         decision = kUnstable;
       if (decision == kUnstable) return TestVerdict{};
       undecided = undecided || decision == kUndecided;
@@ -215,15 +261,16 @@ class RowFamilyKernel {
   }
 
   // r_σ(T) < ρ decided from the reduced solve, or kUndecided.
+  // `rows` holds the rows `rest` of T (row-major).
   template <typename Sys>
-  int Reduced(const double* T, double rho, int modes, Sys* sys, bool* prepared, const int* fixed,
-              const int* rest) {
+  int Reduced(const double* T, const double* rows, double rho, int modes, Sys* sys, bool* prepared,
+              const int* fixed, const int* rest) {
     if (!*prepared) {
       sys->Prepare(T, rho, fixed, identity_);
       *prepared = true;
     }
     double x[Sys::kSize];
-    if (!sys->valid || !sys->Solve(T, rho, rest, identity_, x)) return kUndecided;
+    if (!sys->valid || !sys->Solve(rows, rho, rest, identity_, x)) return kUndecided;
     return PosterioriDecision<Sys::kSize>(T, rho, modes, x);
   }
 
@@ -241,11 +288,19 @@ class RowFamilyKernel {
   template <int D>
   int PosterioriDecision(const double* T, double rho, int modes, const double* x) const {
     constexpr double kGamma = 1e-13;  // as StabilityKernel::LyapunovDecision
+    // T(I) (the sum of the diagonal columns; ‖T̃‖ = ‖T̃(I)‖ for a positive
+    // operator) and T X̂, column by column.
+    double ti[D] = {}, tx[D] = {};
+    for (int c = 0; c < D; ++c) {
+      const double* column = T + c * D;
+      const double xc = x[c];
+      if (identity_[c] != 0.0)
+        for (int r = 0; r < D; ++r) ti[r] += column[r];
+      for (int r = 0; r < D; ++r) tx[r] += column[r] * xc;
+    }
     double t_max = 0.0, x_max = 0.0;
     for (int r = 0; r < D; ++r) {
-      double t = 0.0;  // T(I): ‖T̃‖ = ‖T̃(I)‖ for a positive operator
-      for (int c = 0; c < D; ++c) t += T[c * D + r] * identity_[c];
-      t_max = std::max(t_max, std::abs(t));
+      t_max = std::max(t_max, std::abs(ti[r]));
       x_max = std::max(x_max, std::abs(x[r]));
     }
     const double t_norm = N * t_max / rho;
@@ -255,9 +310,7 @@ class RowFamilyKernel {
     const double inv = 1.0 / rho;
     double R[D], e_max = 0.0;
     for (int r = 0; r < D; ++r) {
-      double tx = 0.0;
-      for (int c = 0; c < D; ++c) tx += T[c * D + r] * x[c];
-      R[r] = x[r] - tx * inv;
+      R[r] = x[r] - tx[r] * inv;
       e_max = std::max(e_max, std::abs(identity_[r] - R[r]));
     }
     if (!(e_max == e_max)) return kUndecided;
@@ -275,12 +328,14 @@ class RowFamilyKernel {
   Base base_;
   Eigen::MatrixXd transition_;
   double tolerance_;
-  bool ready_ = false;
+  bool ready_ = false;  // a family has started
+  Eigen::Matrix<double, N - 1, N> top_[S];  // its first rows (unbalanced)
   bool prepared_[2 + 2 * S] = {};  // mean square at both shifts, then per mode and shift
   MatN sum_, balanced_[S];
   Eigen::Matrix<double, N, 1> scale_;
   Eigen::Matrix<double, kDm, kDm> K_[S];
   Eigen::Matrix<double, kD, kD> T_;
+  double rows_m_[S][N * kDm], rows_[S * N * kD];  // the rows (r, N − 1) of each K_i and of T_, row-major
   ReducedMs ms_[2];
   ReducedPm pm_[S][2];
   int fixed_m_[kFm], rest_m_[kDm - kFm], fixed_[S * kFm], rest_[S * (kDm - kFm)];
