@@ -167,6 +167,54 @@ TEST(RowFamilyKernelTest, LoopsOutsideTheFamilyKeepTheirVerdicts) {
   }
 }
 
+// The a posteriori instability proof must not take a bad solution of a stable
+// loop for instability: X̂ = X − c v vᵀ (v the eigenvector of X's smallest
+// eigenvalue in one block) fails X̂ − I/2 ≻ 0, and its residual must make the
+// forward error bound refuse; the exact solution of an unstable loop proves it.
+TEST(RowFamilyKernelTest, ABadCandidateOfAStableLoopIsNotProvedUnstable) {
+  std::mt19937_64 rng(17);
+  std::normal_distribution<double> g(0.0, 1.0);
+  const MarkovChain chain = RandomChain(2, &rng);
+  constexpr int kD = 20;
+  double identity[kD];
+  for (int i = 0, k = 0; i < 2; ++i)
+    for (int r = 0; r < 4; ++r)
+      for (int c = r; c < 4; ++c, ++k) identity[k] = r == c ? 1.0 : 0.0;
+  const Eigen::Map<const Eigen::Matrix<double, kD, 1>> e(identity);
+  int stable = 0, unstable = 0;
+  for (int k = 0; k < 200; ++k) {
+    std::vector<Eigen::MatrixXd> A(2, Eigen::MatrixXd(4, 4));
+    for (auto& a : A)
+      for (Eigen::Index i = 0; i < a.size(); ++i) a(i) = g(rng);
+    const double target = k % 2 == 0 ? 0.9 : 1.1;  // r_σ(𝒯)
+    const double scale = std::sqrt(target / MeanSquareRadius(chain, A));
+    for (auto& a : A) a *= scale;
+    Eigen::Matrix<double, kD, kD> T;
+    SymmetricSecondMomentOperator(chain.transition(), A, &T);
+    const double rho = 1.0 - kStabilityTolerance;
+    Eigen::Matrix<double, kD, 1> x = (Eigen::Matrix<double, kD, kD>::Identity() - T / rho).partialPivLu().solve(e);
+    const int exact = internal::PosterioriDecision<4, kD>(T.data(), rho, 2, x.data(), identity);
+    EXPECT_EQ(exact, target < 1.0 ? internal::kPosterioriStable : internal::kPosterioriUnstable) << k;
+    if (target > 1.0) {
+      ++unstable;
+      continue;
+    }
+    Eigen::Matrix4d X0;  // the first block, unpacked
+    for (int r = 0, i = 0; r < 4; ++r)
+      for (int c = r; c < 4; ++c, ++i) X0(r, c) = X0(c, r) = x(i);
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eig(X0);
+    const Eigen::Vector4d v = eig.eigenvectors().col(0);
+    const double c = eig.eigenvalues()(0) - 0.4;  // X̂'s smallest eigenvalue 0.4 < 1/2
+    for (int r = 0, i = 0; r < 4; ++r)
+      for (int cc = r; cc < 4; ++cc, ++i) x(i) -= c * v(r) * v(cc);
+    const int bad = internal::PosterioriDecision<4, kD>(T.data(), rho, 2, x.data(), identity);
+    EXPECT_EQ(bad, internal::kPosterioriUndecided) << k;
+    ++stable;
+  }
+  EXPECT_EQ(stable, 100);
+  EXPECT_EQ(unstable, 100);
+}
+
 TEST(RowFamilyKernelTest, NonFiniteLoopIsUnstable) {
   const MarkovChain chain(Eigen::MatrixXd::Constant(2, 2, 0.5));
   RowFamilyKernel<4, 2> kernel(chain.transition(), 4);

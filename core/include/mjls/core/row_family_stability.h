@@ -121,6 +121,61 @@ struct ReducedSystem {
   }
 };
 
+enum { kPosterioriStable = 0, kPosterioriUnstable = 1, kPosterioriUndecided = 2 };
+
+/// Decides r_σ(T̃) < 1 (kPosterioriStable, kPosterioriUnstable or
+/// kPosterioriUndecided), T̃ = T/ρ a positive operator on `modes` symmetric
+/// N×N blocks (T D×D column-major; `identity` the packed identity tuple), from
+/// any candidate X̂ (packed, D) and the residual E = I − (X̂ − T̃X̂), computed
+/// here with rounding ≲ ε = γ(1 + ‖T̃‖)‖X̂‖ (StabilityKernel's bound; norms
+/// n·max|entry| ≥ the largest spectral norm of a block):
+/// - stable if X̂ − I/2 ≻ 0 and X̂ − T̃X̂ ≻ I/2 (a Lyapunov certificate);
+/// - unstable if X̂ − I/2 ⊁ 0 while ‖X − X̂‖ ≤ (‖E‖ + ε)‖X̂‖/(1 − ‖E‖ − ε) ≤
+///   0.05, a bound that holds were the loop stable: then X − X̂ = (I − T̃)⁻¹E
+///   and ‖(I − T̃)⁻¹Y‖ ≤ ‖Y‖‖X‖ ((I − T̃)⁻¹ = Σ T̃ᵏ is positive, X = (I − T̃)⁻¹I),
+///   and X ⪰ I would make X̂ − I/2 ⪰ 0.45 I;
+/// - undecided otherwise.
+template <int N, int D>
+int PosterioriDecision(const double* T, double rho, int modes, const double* x, const double* identity) {
+  constexpr int kDm = N * (N + 1) / 2;
+  constexpr double kGamma = 1e-13;  // as StabilityKernel::LyapunovDecision
+  // T(I) (the sum of the diagonal columns; ‖T̃‖ = ‖T̃(I)‖ for a positive
+  // operator) and T X̂, column by column.
+  double ti[D] = {}, tx[D] = {};
+  for (int c = 0; c < D; ++c) {
+    const double* column = T + c * D;
+    const double xc = x[c];
+    if (identity[c] != 0.0)
+      for (int r = 0; r < D; ++r) ti[r] += column[r];
+    for (int r = 0; r < D; ++r) tx[r] += column[r] * xc;
+  }
+  double t_max = 0.0, x_max = 0.0;
+  for (int r = 0; r < D; ++r) {
+    t_max = std::max(t_max, std::abs(ti[r]));
+    x_max = std::max(x_max, std::abs(x[r]));
+  }
+  const double t_norm = N * t_max / rho;
+  x_max *= N;
+  const double rounding = kGamma * (1.0 + t_norm) * x_max;
+  if (!(rounding <= 0.05)) return kPosterioriUndecided;  // also NaN
+  const double inv = 1.0 / rho;
+  double R[D], e_max = 0.0;
+  for (int r = 0; r < D; ++r) {
+    R[r] = x[r] - tx[r] * inv;
+    e_max = std::max(e_max, std::abs(identity[r] - R[r]));
+  }
+  if (!(e_max == e_max)) return kPosterioriUndecided;
+  for (int i = 0; i < modes; ++i) {
+    if (!ShiftedPositiveDefinite<N>(x + i * kDm, 0.5)) {
+      const double e = N * e_max + rounding;
+      return e < 1.0 && e * x_max / (1.0 - e) <= 0.05 ? kPosterioriUnstable : kPosterioriUndecided;
+    }
+  }
+  for (int i = 0; i < modes; ++i)
+    if (!ShiftedPositiveDefinite<N>(R + i * kDm, 0.5)) return kPosterioriUndecided;
+  return kPosterioriStable;
+}
+
 }  // namespace internal
 
 /// Both verdicts of loops, with StabilityKernel's semantics and fallbacks;
@@ -183,7 +238,11 @@ class RowFamilyKernel {
   long long handed_over() const { return handed_over_; }
 
  private:
-  enum { kStable = 0, kUnstable = 1, kUndecided = 2 };
+  enum {
+    kStable = internal::kPosterioriStable,
+    kUnstable = internal::kPosterioriUnstable,
+    kUndecided = internal::kPosterioriUndecided
+  };
 
   bool SameFamily(const std::vector<MatN>& A) const {
     if (!ready_) return false;
@@ -271,58 +330,7 @@ class RowFamilyKernel {
     }
     double x[Sys::kSize];
     if (!sys->valid || !sys->Solve(rows, rho, rest, identity_, x)) return kUndecided;
-    return PosterioriDecision<Sys::kSize>(T, rho, modes, x);
-  }
-
-  // Decides r_σ(T̃) < 1, T̃ = T/ρ a positive operator on `modes` symmetric
-  // blocks (T d×d column-major), from any candidate X̂ (packed, d) and the
-  // residual E = I − (X̂ − T̃X̂), computed here with rounding ≲ ε = γ(1 + ‖T̃‖)‖X̂‖
-  // (StabilityKernel's bound; norms n·max|entry| ≥ the largest spectral norm
-  // of a block):
-  // - stable if X̂ − I/2 ≻ 0 and X̂ − T̃X̂ ≻ I/2 (a Lyapunov certificate);
-  // - unstable if X̂ − I/2 ⊁ 0 while ‖X − X̂‖ ≤ (‖E‖ + ε)‖X̂‖/(1 − ‖E‖ − ε) ≤
-  //   0.05, a bound that holds were the loop stable: then X − X̂ = (I − T̃)⁻¹E
-  //   and ‖(I − T̃)⁻¹Y‖ ≤ ‖Y‖‖X‖ ((I − T̃)⁻¹ = Σ T̃ᵏ is positive, X = (I − T̃)⁻¹I),
-  //   and X ⪰ I would make X̂ − I/2 ⪰ 0.45 I;
-  // - undecided otherwise.
-  template <int D>
-  int PosterioriDecision(const double* T, double rho, int modes, const double* x) const {
-    constexpr double kGamma = 1e-13;  // as StabilityKernel::LyapunovDecision
-    // T(I) (the sum of the diagonal columns; ‖T̃‖ = ‖T̃(I)‖ for a positive
-    // operator) and T X̂, column by column.
-    double ti[D] = {}, tx[D] = {};
-    for (int c = 0; c < D; ++c) {
-      const double* column = T + c * D;
-      const double xc = x[c];
-      if (identity_[c] != 0.0)
-        for (int r = 0; r < D; ++r) ti[r] += column[r];
-      for (int r = 0; r < D; ++r) tx[r] += column[r] * xc;
-    }
-    double t_max = 0.0, x_max = 0.0;
-    for (int r = 0; r < D; ++r) {
-      t_max = std::max(t_max, std::abs(ti[r]));
-      x_max = std::max(x_max, std::abs(x[r]));
-    }
-    const double t_norm = N * t_max / rho;
-    x_max *= N;
-    const double rounding = kGamma * (1.0 + t_norm) * x_max;
-    if (!(rounding <= 0.05)) return kUndecided;  // also NaN
-    const double inv = 1.0 / rho;
-    double R[D], e_max = 0.0;
-    for (int r = 0; r < D; ++r) {
-      R[r] = x[r] - tx[r] * inv;
-      e_max = std::max(e_max, std::abs(identity_[r] - R[r]));
-    }
-    if (!(e_max == e_max)) return kUndecided;
-    for (int i = 0; i < modes; ++i) {
-      if (!internal::ShiftedPositiveDefinite<N>(x + i * kDm, 0.5)) {
-        const double e = N * e_max + rounding;
-        return e < 1.0 && e * x_max / (1.0 - e) <= 0.05 ? kUnstable : kUndecided;
-      }
-    }
-    for (int i = 0; i < modes; ++i)
-      if (!internal::ShiftedPositiveDefinite<N>(R + i * kDm, 0.5)) return kUndecided;
-    return kStable;
+    return internal::PosterioriDecision<N, Sys::kSize>(T, rho, modes, x, identity_);
   }
 
   Base base_;
