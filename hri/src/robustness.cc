@@ -5,11 +5,13 @@
 #include <exception>
 #include <limits>
 #include <stdexcept>
+#include <type_traits>
 #include <utility>
 
 #include "mjls/core/batch_stability.h"
 #include "mjls/core/format.h"
 #include "mjls/core/parallel_for.h"
+#include "mjls/core/row_family_stability.h"
 
 namespace mjls::hri {
 
@@ -202,6 +204,11 @@ struct Worker {
     const bool verdicts = options->verdicts_only;
     const bool keep = options->keep_radii && !verdicts;
     Kernel kernel(problem->transition, 4, options->tolerance);
+    // A plant's loops differ in their last (integrator) row only: with fixed
+    // sizes, its grid is one family of core::RowFamilyKernel (the first
+    // three rows of Gw and Gp are zero, so A's are A1's bit for bit).
+    using VerdictKernel = std::conditional_t<Kernel::kFixed, core::RowFamilyKernel<N, S>, Kernel>;
+    VerdictKernel verdict_kernel(problem->transition, 4, options->tolerance);
     std::vector<MatN> A(s), A1(s), Gw(s), Gp(s);
     // Per mode: A = F + B K + c B_r [−B_v −K_v](C2 + D2 K) = A₁ − c B_r (B_v z_ω + K_v z_φ),
     // with z_ω, z_φ the rows of C2 + D2 K. A₁ and the two rank-one terms are
@@ -228,7 +235,7 @@ struct Worker {
           const long long point = iK * nB + iB;
           std::pair<bool, bool> stable;
           if (verdicts) {
-            const typename Kernel::Verdicts v = kernel.Decide(A);
+            const typename Kernel::Verdicts v = verdict_kernel.Decide(A);
             stable = tally->AddVerdicts(point, v.per_mode.stable, v.mean_square.stable,
                                         v.per_mode.finite && v.mean_square.finite);
             if (kv >= options->worst_mss_radius_K_v_min)
@@ -255,7 +262,7 @@ struct Worker {
       (*plant_ms)[p] = static_cast<double>(stable_ms) / static_cast<double>(points);
       if (options->progress) options->progress(1);
     }
-    tally->fallbacks += kernel.fallbacks();
+    tally->fallbacks += kernel.fallbacks() + verdict_kernel.fallbacks();
   }
 
   void Dispatch(int begin, int end, Tally* tally) const {
