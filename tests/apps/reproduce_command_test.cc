@@ -140,12 +140,13 @@ TEST(AnalyzeCommand, ProgressChangesNoResultAndQuietPrintsNothing) {
   ASSERT_EQ(piped.exit_code, 0) << piped.output;
   EXPECT_EQ(piped.output.find("mjls analyze: study"), std::string::npos) << "a phase under a second: " << piped.output;
   EXPECT_EQ(piped.output.find('\r'), std::string::npos) << piped.output;
-  // A phase that lasts more than a second gets its one plain line (121 000
-  // tests on one thread: about 3 s on the CI machine, so well over a second).
+  // A phase that lasts more than a second gets its one plain line (605 000
+  // tests on one thread, worst radii only: 0.6 s per 121 000 on the
+  // development machine, so about 3 s).
   const test::CommandResult long_piped = test::RunCommand(std::string("'") + MJLS_BINARY + "' analyze --scenario '" +
-                                                          path + "' --grid 11,11 --plants 1000 --threads 1");
+                                                          path + "' --grid 11,11 --plants 5000 --threads 1");
   ASSERT_EQ(long_piped.exit_code, 0) << long_piped.output;
-  EXPECT_NE(long_piped.output.find("mjls analyze: study of 1000 plants x 121 grid points\n"), std::string::npos)
+  EXPECT_NE(long_piped.output.find("mjls analyze: study of 5000 plants x 121 grid points\n"), std::string::npos)
       << long_piped.output;
   EXPECT_EQ(long_piped.output.find('\r'), std::string::npos) << long_piped.output;
   // script(1) gives the command a terminal.
