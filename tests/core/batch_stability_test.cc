@@ -8,20 +8,13 @@
 
 #include <gtest/gtest.h>
 
+#include "random_problems.h"
 namespace mjls::core {
 namespace {
 
 using Loops = std::vector<std::vector<Eigen::MatrixXd>>;
 
-MarkovChain RandomChain(int s, std::mt19937_64* rng) {
-  std::uniform_real_distribution<double> u(0.05, 1.0);
-  Eigen::MatrixXd P(s, s);
-  for (int i = 0; i < s; ++i) {
-    for (int j = 0; j < s; ++j) P(i, j) = u(*rng);
-    P.row(i) /= P.row(i).sum();
-  }
-  return MarkovChain(P);
-}
+using test::RandomChain;
 
 std::vector<Eigen::MatrixXd> RandomLoop(int n, int s, std::mt19937_64* rng) {
   std::normal_distribution<double> g(0.0, 1.0);

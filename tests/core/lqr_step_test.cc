@@ -10,32 +10,17 @@
 #include <gtest/gtest.h>
 
 #include "mjls/core/riccati.h"
+#include "random_problems.h"
 #include "test_utils.h"
 
 namespace mjls::core::internal {
 namespace {
 
-struct Problem {
-  JumpLinearSystem system;
-  QuadraticWeights weights;
-};
+using Problem = test::RandomControlProblem;
 
 // Open-loop unstable random modes, Q ⪰ 0 with a zero direction, R ≻ 0.
 Problem RandomProblem(int s, int n, int m, std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  auto random = [&](int r, int c) { return Eigen::MatrixXd(Eigen::MatrixXd::NullaryExpr(r, c, [&] { return u(rng); })); };
-  Eigen::MatrixXd P = random(s, s).cwiseAbs() + Eigen::MatrixXd::Constant(s, s, 0.05);
-  for (int i = 0; i < s; ++i) P.row(i) /= P.row(i).sum();
-  std::vector<Eigen::MatrixXd> F, B, Q, R;
-  for (int i = 0; i < s; ++i) {
-    F.push_back(1.3 * random(n, n));
-    B.push_back(random(n, m));
-    const Eigen::MatrixXd q = random(n, n - 1);
-    Q.push_back(q * q.transpose());
-    const Eigen::MatrixXd r = random(m, m);
-    R.push_back(r * r.transpose() + 0.1 * Eigen::MatrixXd::Identity(m, m));
-  }
-  return {JumpLinearSystem(MarkovChain(P), F, B), QuadraticWeights(Q, R)};
+  return test::RandomProblem(s, n, m, rng, {1.3, true, 0.1});
 }
 
 // `steps` steps of LqrStep<N, M> from 1e10·I (the paper's terminal cost), as dynamic matrices.

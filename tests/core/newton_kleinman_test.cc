@@ -14,6 +14,7 @@
 
 #include "mjls/core/riccati.h"
 #include "mjls/core/stability.h"
+#include "random_problems.h"
 #include "test_utils.h"
 
 namespace mjls::core::internal {
@@ -24,28 +25,8 @@ using test::Tolerance;
 
 constexpr double kRoundOff = 1e-11;  // relative to the largest entry
 
-struct Problem {
-  JumpLinearSystem system;
-  QuadraticWeights weights;
-};
-
-// Open-loop unstable random modes, Q ≻ 0, R ≻ 0.
-Problem RandomProblem(int s, int n, int m, std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  auto random = [&](int r, int c) { return Eigen::MatrixXd(Eigen::MatrixXd::NullaryExpr(r, c, [&] { return u(rng); })); };
-  Eigen::MatrixXd P = random(s, s).cwiseAbs() + Eigen::MatrixXd::Constant(s, s, 0.05);
-  for (int i = 0; i < s; ++i) P.row(i) /= P.row(i).sum();
-  std::vector<Eigen::MatrixXd> F, B, Q, R;
-  for (int i = 0; i < s; ++i) {
-    F.push_back(1.2 * random(n, n));
-    B.push_back(random(n, m));
-    const Eigen::MatrixXd q = random(n, n);
-    Q.push_back(q * q.transpose() + 0.1 * Eigen::MatrixXd::Identity(n, n));
-    const Eigen::MatrixXd r = random(m, m);
-    R.push_back(r * r.transpose() + 0.5 * Eigen::MatrixXd::Identity(m, m));
-  }
-  return {JumpLinearSystem(MarkovChain(P), F, B), QuadraticWeights(Q, R)};
-}
+using Problem = test::RandomControlProblem;
+using test::RandomProblem;
 
 template <int N, int M>
 CoupledRiccatiResult Solve(const Problem& p, const CoupledRiccatiOptions& options = {}) {

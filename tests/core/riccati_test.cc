@@ -11,6 +11,7 @@
 
 #include "mjls/core/robust_regulator.h"
 #include "mjls/core/stability.h"
+#include "random_problems.h"
 #include "test_utils.h"
 
 namespace mjls::core {
@@ -34,27 +35,9 @@ MarkovChain Chain(std::initializer_list<std::initializer_list<double>> rows) {
 
 Eigen::MatrixXd Scalar(double v) { return Eigen::MatrixXd::Constant(1, 1, v); }
 
+using RandomProblem = test::RandomControlProblem;
 // Random problem with open-loop unstable modes (spectral radius up to ~1.5).
-struct RandomProblem {
-  JumpLinearSystem system;
-  QuadraticWeights weights;
-};
-RandomProblem MakeRandomProblem(int s, int n, int m, std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  auto random = [&](int r, int c) { return Eigen::MatrixXd(Eigen::MatrixXd::NullaryExpr(r, c, [&] { return u(rng); })); };
-  Eigen::MatrixXd P = random(s, s).cwiseAbs() + Eigen::MatrixXd::Constant(s, s, 0.05);
-  for (int i = 0; i < s; ++i) P.row(i) /= P.row(i).sum();
-  std::vector<Eigen::MatrixXd> F, B, Q, R;
-  for (int i = 0; i < s; ++i) {
-    F.push_back(1.2 * random(n, n));
-    B.push_back(random(n, m));
-    const Eigen::MatrixXd q = random(n, n);
-    Q.push_back(q * q.transpose() + 0.1 * Eigen::MatrixXd::Identity(n, n));
-    const Eigen::MatrixXd r = random(m, m);
-    R.push_back(r * r.transpose() + 0.5 * Eigen::MatrixXd::Identity(m, m));
-  }
-  return {JumpLinearSystem(MarkovChain(P), F, B), QuadraticWeights(Q, R)};
-}
+RandomProblem MakeRandomProblem(int s, int n, int m, std::mt19937_64& rng) { return test::RandomProblem(s, n, m, rng); }
 
 // One mode: the recursion is the ordinary discrete Riccati iteration, whose
 // fixed point for x⁺ = a x + b u, cost q x² + r u² solves
