@@ -144,22 +144,20 @@ struct Tally {
   }
 
   // Offers one test to the bounded largest MSS radius W: its radius is computed
-  // (as the radii path computes it) unless r_σ(𝒯) < W·(1 − kBoundMargin) is
+  // (as the radii path computes it) unless r_σ(𝒯) < W·(1 − margin) is
   // proved, by the MSS verdict (r_σ < 1 − tol, when that is below) or by a
-  // Lyapunov certificate. The margin covers the eigen-solver's error (≲ 1e-5
-  // relative even for a triple eigenvalue of 𝒯): a skipped test's computed
-  // radius would not exceed W, so the maximum is the radii path's, bit for bit.
+  // Lyapunov certificate (margin: Kernel::kRadiusBoundMargin), so the maximum
+  // is the radii path's, bit for bit.
   template <typename Kernel>
   void BoundWorstMss(Kernel* kernel, const std::vector<typename Kernel::MatN>& A, const core::TestVerdict& ms,
                      double tolerance) {
-    constexpr double kBoundMargin = 1e-3;
     constexpr double kInf = std::numeric_limits<double>::infinity();
     if (worst_bounded == kInf) return;
     if (!ms.finite) {  // the radii path's radius is +∞ or NaN (counted +∞)
       worst_bounded = kInf;
       return;
     }
-    const double below = worst_bounded * (1.0 - kBoundMargin);
+    const double below = worst_bounded * (1.0 - Kernel::kRadiusBoundMargin);
     const bool proved_by_verdict = ms.stable && !ms.by_eigenvalues && below >= 1.0 - tolerance;
     if (proved_by_verdict || kernel->MeanSquareRadiusProvedBelow(A, below)) return;
     ++bounded_radii;

@@ -248,13 +248,20 @@ class StabilityKernel {
     return EigenMeanSquareRadius();
   }
 
+  /// The relative margin below a largest radius W so far under which a test
+  /// must be proved (r_σ(𝒯) < W·(1 − margin)) to skip its eigen-solve when
+  /// only the largest radius is wanted: it covers the eigen-solver's error
+  /// (≲ 1e-5 relative even for a triple eigenvalue of 𝒯), so a skipped test's
+  /// computed radius could not have exceeded W.
+  static constexpr double kRadiusBoundMargin = 1e-3;
+
   /// The mean-square verdict, and r_σ(𝒯) exactly as MeanSquareRadius gives
   /// it unless the verdict path proves r_σ(𝒯) < floor (then *radius = −∞):
   /// the worst radius over many tests, the worst so far as the floor, with
   /// the eigen-solves of the tests that cannot raise it skipped. The maximum
   /// is the same bits (a test is skipped only when a Lyapunov certificate at
-  /// ρ = floor, with its margin, places it below a radius already computed)
-  /// and the verdict is MeanSquareVerdict's, from the radius when computed.
+  /// ρ = floor·(1 − kRadiusBoundMargin) places it below a radius already
+  /// computed) and the verdict is MeanSquareVerdict's, from the radius when computed.
   TestVerdict MeanSquareVerdictAbove(const std::vector<MatN>& A, double floor, double* radius) {
     if (!AllFinite(A)) {
       *radius = std::numeric_limits<double>::infinity();
@@ -265,10 +272,11 @@ class StabilityKernel {
     AssembleSecondMomentOperator(transition_, K_.data(), &T_);
     const double rho = 1.0 - tolerance_;
     const int decision = DecideOrProveUnstable(T_, rho, s_, &lu_, &rhs_, &x_, &tx_);
+    const double bound = floor * (1.0 - kRadiusBoundMargin);
     const bool below =
         decision != kUndecided &&
-        ((decision == kStable && floor >= rho) ||
-         (floor > 0.0 && std::isfinite(floor) && LyapunovDecision(T_, floor, s_, &lu_, &rhs_, &x_, &tx_) == kStable));
+        ((decision == kStable && bound >= rho) ||
+         (bound > 0.0 && std::isfinite(bound) && LyapunovDecision(T_, bound, s_, &lu_, &rhs_, &x_, &tx_) == kStable));
     if (below) {
       *radius = -std::numeric_limits<double>::infinity();
       TestVerdict v;
