@@ -9,6 +9,7 @@ add_library(mjls_identification
   src/output_error.cc
   src/noise_estimation.cc
   src/hac_covariance.cc
+  src/segment_qr.cc
   src/diagnostics.cc
   src/synthetic.cc
   src/calibration.cc

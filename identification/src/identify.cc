@@ -1,8 +1,9 @@
 // Identification of (J_h, C_h, K_h) per mode: the steps of a fit, each in its
 // own file — spike repair (spike_repair.cc), equation-error start
 // (equation_error.cc), Ceres output-error refinement (output_error.cc), noise
-// levels (noise_estimation.cc), HAC covariance (hac_covariance.cc),
-// conditioning and uncertainty (diagnostics.cc) — put together here.
+// levels (noise_estimation.cc), covariance and rank test (segment_qr.cc), HAC
+// covariance (hac_covariance.cc), conditioning and uncertainty (diagnostics.cc)
+// — put together here.
 
 #include "mjls/identification/identify.h"
 
@@ -10,7 +11,6 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-#include <utility>
 
 #include <Eigen/Dense>
 
@@ -21,6 +21,7 @@
 #include "mjls/core/format.h"
 #include "noise_estimation.h"
 #include "output_error.h"
+#include "segment_qr.h"
 #include "segment_data.h"
 
 namespace mjls::identification {
@@ -143,34 +144,24 @@ Eigen::MatrixXd AssessConditioning(const IdentificationOptions& options, const s
   return normal;
 }
 
-// Step 4: covariance of the log-parameters. ceres::Covariance gives
-// (J̃ᵀJ̃)⁻¹ and detects rank deficiency (its QR, on the unscaled Jacobian, also
-// catches fits that the scaled condition number passes: a static load, F_s =
-// 1e155); times s² it is the covariance for white residuals (kWhite). kHac
-// uses the Newey–West sandwich instead, computed first: the residuals and the
-// Jacobian, taken over here, are released before Ceres forms its own.
+// Step 4: covariance of the log-parameters. The θ block of (J̃ᵀJ̃)⁻¹, by a QR
+// of J̃ one segment at a time that also detects rank deficiency (segment_qr.cc;
+// its test on the unscaled Jacobian also catches fits that the scaled
+// condition number passes: a static load, F_s = 1e155); times s² it is the
+// covariance for white residuals (kWhite). kHac uses the Newey–West sandwich.
 void EstimateCovariance(const std::vector<SegmentData>& data, const IdentificationOptions& options,
-                        const std::string& tag, std::vector<double> residuals,
-                        internal::SparseJacobian jacobian, const Eigen::MatrixXd& normal,
-                        bool omega_rows, double variance_factor, OutputErrorProblem* problem,
-                        ModeEstimate* est, std::vector<std::string>* warnings) {
+                        const std::string& tag, const std::vector<double>& residuals,
+                        const internal::SparseJacobian& jacobian, const Eigen::MatrixXd& normal,
+                        bool omega_rows, double variance_factor, ModeEstimate* est,
+                        std::vector<std::string>* warnings) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   for (auto& row : est->covariance) row.fill(nan);
   est->std_error.fill(nan);
   for (auto& ci : est->ci95) ci = {nan, nan};
-  // Below kRankDeficientRcond the normal matrix is numerically singular: do not
-  // ask Ceres (which would log to stderr).
-  est->covariance_ok = est->reciprocal_condition >= internal::kRankDeficientRcond;
-  Eigen::Matrix3d hac = Eigen::Matrix3d::Zero();
-  int bandwidth = 0;
-  if (est->covariance_ok && options.covariance == CovarianceModel::kHac) {
-    hac = internal::HacCovariance(data, residuals, jacobian, normal, omega_rows, options.max_hac_lag_seconds,
-                                  &bandwidth);
-  }
-  residuals = {};
-  jacobian = {};
+  // Below kRankDeficientRcond the normal matrix is numerically singular.
   Eigen::Matrix3d inverse_normal;
-  est->covariance_ok = est->covariance_ok && problem->ThetaInverseNormal(&inverse_normal);
+  est->covariance_ok = est->reciprocal_condition >= internal::kRankDeficientRcond &&
+                       internal::ThetaInverseNormal(data, jacobian, omega_rows, &inverse_normal);
   if (!est->covariance_ok) {
     warnings->push_back(tag + "the covariance is rank deficient: at least one parameter is not "
                               "identifiable from these data (no standard errors reported)");
@@ -178,8 +169,8 @@ void EstimateCovariance(const std::vector<SegmentData>& data, const Identificati
   }
   Eigen::Matrix3d cov_log = inverse_normal * variance_factor;
   if (options.covariance == CovarianceModel::kHac) {
-    cov_log = hac;
-    est->hac_bandwidth = bandwidth;
+    cov_log = internal::HacCovariance(data, residuals, jacobian, normal, omega_rows,
+                                      options.max_hac_lag_seconds, &est->hac_bandwidth);
   }
   internal::ReportUncertainty(cov_log, options.poorly_identified_rel_std, tag, est, warnings);
 }
@@ -201,8 +192,8 @@ ModeEstimate FitMode(int mode, const std::vector<SegmentData>& data,
   internal::SparseJacobian jacobian;
   const Eigen::MatrixXd normal =
       AssessConditioning(options, tag, &problem, &residuals, &jacobian, &est, warnings);
-  EstimateCovariance(data, options, tag, std::move(residuals), std::move(jacobian), normal,
-                     weights.use_omega, variance_factor, &problem, &est, warnings);
+  EstimateCovariance(data, options, tag, residuals, jacobian, normal, weights.use_omega,
+                     variance_factor, &est, warnings);
   internal::WarnAtLowerBound(problem.theta(), tag, warnings);
   if (est.replaced_force_samples > 0) {
     warnings->push_back(tag + std::to_string(est.replaced_force_samples) +

@@ -226,22 +226,4 @@ bool OutputErrorProblem::Evaluate(std::vector<double>* residuals, SparseJacobian
   return true;
 }
 
-bool OutputErrorProblem::ThetaInverseNormal(Eigen::Matrix3d* block) {
-  ceres::Covariance::Options cov_options;
-  // SPARSE_QR (SuiteSparse): DENSE_SVD materialised the whole Jacobian densely, rows x (3 +
-  // 2 x segments) doubles, ~1.5 KB per log row; rank deficiency is screened before (rcond).
-  cov_options.algorithm_type = ceres::SPARSE_QR;
-  cov_options.null_space_rank = 0;
-  cov_options.min_reciprocal_condition_number = 1e-14;
-  cov_options.num_threads = impl_->options.num_threads;
-  ceres::Covariance covariance(cov_options);
-  const double* theta = impl_->theta.data();
-  const std::vector<std::pair<const double*, const double*>> blocks = {{theta, theta}};
-  if (!covariance.Compute(blocks, impl_->problem.get())) return false;
-  double buffer[kNumParams * kNumParams];
-  covariance.GetCovarianceBlock(theta, theta, buffer);
-  *block = Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(buffer);
-  return true;
-}
-
 }  // namespace mjls::identification::internal

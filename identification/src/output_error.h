@@ -7,8 +7,6 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Dense>
-
 #include "diagnostics.h"
 #include "mjls/hri/srpar.h"
 #include "mjls/identification/identify.h"
@@ -58,10 +56,6 @@ class OutputErrorProblem {
   /// block failed: non-finite values, e.g. F_s of 1e300); the outputs are
   /// then unspecified.
   [[nodiscard]] bool Evaluate(std::vector<double>* residuals, SparseJacobian* jacobian);
-
-  /// The θ block of (J̃ᵀJ̃)⁻¹ (ceres::Covariance, SPARSE_QR). False when Ceres
-  /// finds the problem rank deficient.
-  bool ThetaInverseNormal(Eigen::Matrix3d* block);
 
  private:
   struct Impl;
