@@ -66,9 +66,9 @@ struct SegmentFactor {
   Eigen::Matrix<double, 2, kNumParams> S;
 };
 
-// Folds segment s's rows [row, row + rows) into its factor and T_s into theta;
-// *max_sq_norm receives the largest squared column norm seen so far.
-SegmentFactor FactorSegment(const SparseJacobian& jacobian, int s, int row, int rows,
+// Folds segment s's rows [row, row + rows), times scale, into its factor and
+// T_s into theta; *max_sq_norm receives the largest squared column norm so far.
+SegmentFactor FactorSegment(const SparseJacobian& jacobian, double scale, int s, int row, int rows,
                             RowQr<kNumParams>* theta, Eigen::Matrix<double, 1, kNumParams>* theta_sq,
                             double* max_sq_norm) {
   const int col0 = kNumParams + 2 * s;
@@ -79,7 +79,7 @@ SegmentFactor FactorSegment(const SparseJacobian& jacobian, int s, int row, int 
     for (int k = jacobian.rows[r]; k < jacobian.rows[r + 1]; ++k) {
       const int c = jacobian.cols[k];
       const int local = c < kNumParams ? 2 + c : c - col0;
-      if (local >= 0 && local < kLocal) a(local) = jacobian.values[k];
+      if (local >= 0 && local < kLocal) a(local) = scale * jacobian.values[k];
     }
     sq += a.cwiseAbs2();
     qr.Add(a);
@@ -95,6 +95,13 @@ SegmentFactor FactorSegment(const SparseJacobian& jacobian, int s, int row, int 
 
 bool ThetaInverseNormal(const std::vector<SegmentData>& data, const SparseJacobian& jacobian,
                         bool omega_rows, Eigen::Matrix3d* block) {
+  // J̃ times a power of two that brings its largest entry to [1, 2): exact, and
+  // neither the QR nor (J̃ᵀJ̃)⁻¹ of a rank that passes the test over- or underflows.
+  double max_abs = 0.0;
+  for (double v : jacobian.values) max_abs = std::max(max_abs, std::abs(v));
+  if (!(max_abs > 0.0) || !std::isfinite(max_abs)) return false;
+  const int exponent = std::ilogb(max_abs);
+  const double scale = std::ldexp(1.0, -exponent);
   RowQr<kNumParams> theta_qr;
   Eigen::Matrix<double, 1, kNumParams> theta_sq = Eigen::Matrix<double, 1, kNumParams>::Zero();
   double max_sq_norm = 0.0;
@@ -105,7 +112,7 @@ bool ThetaInverseNormal(const std::vector<SegmentData>& data, const SparseJacobi
     const int n = static_cast<int>(data[s].t.size());
     const int rows = omega_rows && data[s].has_omega ? 2 * n : n;
     factors.push_back(
-        FactorSegment(jacobian, static_cast<int>(s), row, rows, &theta_qr, &theta_sq, &max_sq_norm));
+        FactorSegment(jacobian, scale, static_cast<int>(s), row, rows, &theta_qr, &theta_sq, &max_sq_norm));
     row += rows;
   }
   max_sq_norm = std::max(max_sq_norm, theta_sq.maxCoeff());
@@ -133,7 +140,8 @@ bool ThetaInverseNormal(const std::vector<SegmentData>& data, const SparseJacobi
     const Eigen::Vector2d diag = R_inv.rowwise().squaredNorm() + W.rowwise().squaredNorm();
     if (dead(1.0 / std::sqrt(diag(0))) || dead(1.0 / std::sqrt(diag(1)))) return false;
   }
-  *block = cov;
+  // (J̃ᵀJ̃)⁻¹ = scale² times that of the scaled J̃.
+  *block = cov.unaryExpr([exponent](double v) { return std::ldexp(v, -2 * exponent); });
   return true;
 }
 

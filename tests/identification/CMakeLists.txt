@@ -10,3 +10,6 @@ mjls_add_test(NAME identification_switching_test SOURCES switching_test.cc LIBS 
 target_include_directories(identification_switching_test PRIVATE ${PROJECT_SOURCE_DIR}/identification/src)
 # The bootstrap's spread against the spread over independent logs (12 fits + 16 bootstrap fits).
 mjls_add_test(NAME identification_switching_bootstrap_test SOURCES switching_bootstrap_test.cc LIBS mjls::identification)
+# The private segment-wise QR of identify's covariance and rank test (identification/src/segment_qr.h).
+mjls_add_test(NAME identification_segment_qr_test SOURCES segment_qr_test.cc LIBS mjls::identification)
+target_include_directories(identification_segment_qr_test PRIVATE ${PROJECT_SOURCE_DIR}/identification/src)
