@@ -6,17 +6,18 @@
 // states first, θ last) has R_s, S_s in the rows of segment s and R_θ last, so
 //   (J̃ᵀJ̃)⁻¹_θθ = R_θ⁻¹ R_θ⁻ᵀ,
 //   (J̃ᵀJ̃)⁻¹_{x_s x_s} = R_s⁻¹ R_s⁻ᵀ + W_s W_sᵀ,   W_s = R_s⁻¹ S_s R_θ⁻¹.
-// This is what ceres::Covariance (SPARSE_QR) computes, whose SuiteSparseQR
-// orders the sparse initial-state columns first too, without holding J̃ and
-// its factorization at once (about 260 B per row of J̃).
+// This is what ceres::Covariance (SPARSE_QR) computed before (its
+// SuiteSparseQR orders the sparse initial-state columns first too; the θ
+// blocks agree to ~1e-15 relative), without its copy of J̃ and its
+// factorization, about 260 B per row of J̃.
 //
-// Rank test. |R_jj| is the distance of column j from the span of the columns
-// before it in this order (Heath's dead-column test of SuiteSparseQR compares
-// it with tol), and d_j = 1/√((J̃ᵀJ̃)⁻¹_jj) its distance from the span of all
-// the others. d_j ≤ the distance from the span of any subset of them, so
-// "some d_j ≤ tol" flags whatever a dead-column test flags in any column
-// order: the test is at least as strict as SuiteSparseQR's, whichever
-// fill-reducing order it picks.
+// Rank test, both parts against tol (segment_qr.h). |R_jj| is the distance
+// of column j from the span of the columns before it in this order (Heath's
+// dead-column test, as SuiteSparseQR does it); d_j = 1/√((J̃ᵀJ̃)⁻¹_jj) is its
+// distance from the span of all the others. d_j ≤ the distance from the span
+// of any subset of them, so "some d_j ≤ tol" flags whatever a dead-column
+// test flags in any column order: the test is at least as strict as
+// SuiteSparseQR's, whichever fill-reducing order it picks.
 
 #include "segment_qr.h"
 

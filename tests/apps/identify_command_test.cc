@@ -140,10 +140,10 @@ TEST_F(IdentifyCommand, BadScenarioAndOptionsExitTwo) {
 }
 
 TEST_F(IdentifyCommand, NumericalTroubleIsReportedWithoutSolverLogLines) {
-  // A static load (constant F_s) leaves J_h and C_h unidentifiable: Ceres'
-  // covariance logs an error through glog, which the command keeps off
-  // stderr; the trouble is in the table's warnings, and no estimate is
-  // reported as one: exit 3 with the reason.
+  // A static load (constant F_s) leaves J_h and C_h unidentifiable: the
+  // covariance's rank test flags it (the scaled condition number does not);
+  // no solver log line reaches stderr, the trouble is in the table's
+  // warnings, and no estimate is reported as one: exit 3 with the reason.
   std::string text = "t,mode,phi_l,F_s\n";
   for (int k = 0; k < 2000; ++k) {
     char row[96];

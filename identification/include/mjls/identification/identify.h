@@ -29,8 +29,8 @@ enum class InputInterpolation { kLinear, kCubic };
 const char* ToString(InputInterpolation interpolation);  // "linear", "cubic"
 bool FromString(const std::string& name, InputInterpolation* interpolation);
 
-/// How standard errors are computed: white residuals ((J̃ᵀJ̃)⁻¹ s², from
-/// ceres::Covariance) or the Newey–West sandwich that allows for residuals
+/// How standard errors are computed: white residuals ((J̃ᵀJ̃)⁻¹ s², by a QR of
+/// J̃ one segment at a time) or the Newey–West sandwich that allows for residuals
 /// coloured by force-sensor noise passing through the dynamics.
 enum class CovarianceModel { kWhite, kHac };
 const char* ToString(CovarianceModel model);  // "white", "hac"
