@@ -28,6 +28,7 @@
 #include <Eigen/Dense>
 
 #include "mjls/core/batch_stability.h"
+#include "mjls/core/jury_stability.h"
 #include "mjls/core/second_moment.h"
 
 namespace mjls::core {
@@ -260,6 +261,8 @@ class RowFamilyKernel {
       SymmetricKronecker(balanced_[i], &K_[i]);
     }
     AssembleSecondMomentOperator(transition_, K_, &T_);
+    if constexpr (N == 4)
+      for (int i = 0; i < S; ++i) jury_[i].Prepare(balanced_[i], 1.0 + tolerance_);
     for (int i = 0; i < S; ++i)
       for (int v = 0; v < N; ++v)
         for (int c = 0; c < kDm; ++c) rows_m_[i][v * kDm + c] = K_[i](rest_m_[v], c);
@@ -297,10 +300,19 @@ class RowFamilyKernel {
   using ReducedMs = internal::ReducedSystem<kD, S * kFm>;
   using ReducedPm = internal::ReducedSystem<kDm, kFm>;
 
+  // Per mode: the Jury test of its characteristic polynomial (N = 4), else
+  // (or when it cannot decide) the reduced Lyapunov system at ρ = (1 + tol)².
   TestVerdict PerMode(const std::vector<MatN>& A) {
     const double rho = (1.0 + tolerance_) * (1.0 + tolerance_);
     bool undecided = false;
     for (int i = 0; i < S; ++i) {
+      if constexpr (N == 4) {
+        double last[N];
+        for (int k = 0; k < N; ++k) last[k] = balanced_[i](N - 1, k);
+        const int jury = jury_[i].Decide(last);
+        if (jury == internal::kJuryUnstable) return TestVerdict{};
+        if (jury == internal::kJuryStable) continue;
+      }
       const double* K = K_[i].data();
       bool* prepared = &prepared_[2 + 2 * i];
       int decision = Reduced(K, rows_m_[i], rho, 1, &pm_[i][0], prepared, fixed_m_, rest_m_);
@@ -346,6 +358,7 @@ class RowFamilyKernel {
   double rows_m_[S][N * kDm], rows_[S * N * kD];  // the rows (r, N − 1) of each K_i and of T_, row-major
   ReducedMs ms_[2];
   ReducedPm pm_[S][2];
+  internal::JuryFamily4 jury_[S];  // per mode, N = 4 only
   int fixed_m_[kFm], rest_m_[kDm - kFm], fixed_[S * kFm], rest_[S * (kDm - kFm)];
   double identity_[kD];
   long long handed_over_ = 0;
