@@ -226,9 +226,10 @@ void ExpectSameVerdicts(const RobustnessResult& verdicts, const RobustnessResult
 // The eigenvalue-free verdict path gives the radii path's verdicts on every
 // test of the SRPAR study (both criteria, per grid point), for LQR gains (a
 // mix of stable and unstable loops) and for gains of a shorter horizon; the
-// K_v = 0 column holds the structurally marginal loops (r = 1): the Lyapunov
-// certificate proves most of their per-mode verdicts (r ≤ 1 + tol), the rest
-// is left to the eigenvalues.
+// K_v = 0 column holds the structurally marginal loops (r = 1): the Jury test
+// of each mode's characteristic polynomial (or else the Lyapunov certificate)
+// proves their per-mode verdicts (r ≤ 1 + tol), whatever is left goes to the
+// eigenvalues.
 TEST(RobustnessStudy, VerdictPathEqualsRadiiPath) {
   for (int horizon : {2500, 300}) {
     RobustnessProblem problem = Problem();
@@ -246,8 +247,7 @@ TEST(RobustnessStudy, VerdictPathEqualsRadiiPath) {
     EXPECT_GT(radii.mss_stable_fraction, 0.05);
     EXPECT_LT(radii.mss_stable_fraction, 0.95);
     // Fewer fallbacks than the marginal K_v = 0 column has tests (each of them
-    // fell back before the certificate's guard was its own rounding), but some.
-    EXPECT_GT(verdicts.fallbacks, 0);
+    // fell back before the certificate's guard was its own rounding).
     EXPECT_LT(verdicts.fallbacks, options.plants * options.grid_B);
   }
 }
