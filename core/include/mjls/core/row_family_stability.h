@@ -220,10 +220,8 @@ class RowFamilyKernel {
     Verdicts v;
     v.per_mode = PerMode(A);
     const double rho = 1.0 - tolerance_;
-    int decision = Reduced(T_.data(), rows_, rho, S, &ms_[0], &prepared_[0], fixed_, rest_);
-    if (decision == kUndecided &&
-        Reduced(T_.data(), rows_, Base::kUnstableShift * rho, S, &ms_[1], &prepared_[1], fixed_, rest_) == kUnstable)
-      decision = kUnstable;
+    int decision = MeanSquare(0, rho);
+    if (decision == kUndecided && MeanSquare(1, Base::kUnstableShift * rho) == kUnstable) decision = kUnstable;
     if (decision == kUndecided) {
       ++handed_over_;
       v.mean_square = base_.DecideMeanSquare(A);
@@ -266,8 +264,6 @@ class RowFamilyKernel {
     for (int i = 0; i < S; ++i)
       for (int v = 0; v < N; ++v)
         for (int c = 0; c < kDm; ++c) rows_m_[i][v * kDm + c] = K_[i](rest_m_[v], c);
-    for (int q = 0; q < S * N; ++q)
-      for (int c = 0; c < kD; ++c) rows_[q * kD + c] = T_(rest_[q], c);
     for (bool& p : prepared_) p = false;
     ready_ = true;
   }
@@ -291,8 +287,7 @@ class RowFamilyKernel {
         const double p = transition_(i, j);
         for (int v = 0; v < N; ++v)
           for (int column = 0; column < kDm; ++column)
-            T_(j * kDm + rest_m_[v], i * kDm + column) = rows_[(j * N + v) * kD + i * kDm + column] =
-                p * rows_m_[i][v * kDm + column];
+            T_(j * kDm + rest_m_[v], i * kDm + column) = p * rows_m_[i][v * kDm + column];
       }
     }
   }
@@ -345,6 +340,125 @@ class RowFamilyKernel {
     return internal::PosterioriDecision<N, Sys::kSize>(T, rho, modes, x, identity_);
   }
 
+  // The Schur complement of the mean-square system at one shift, as fixed
+  // vectors per family: with Φ(g) = (g_w − g_uᵀW, −g_u·b) (ReducedSystem's
+  // elimination of the fixed rows, applied to a row g of M = I − 𝒯/ρ, with
+  // the right-hand side last), row (j; v, N − 1) of the reduced system is
+  // Φ(e) + (0, 1_v=N−1) − Σ_i p_ij Φ(K_i row)/ρ, and K_i's row (v, N − 1) is
+  // linear in the last row ℓ_i of the balanced A_i for v < N − 1
+  // (Σ_k ℓ_ik L_vk) and quadratic for v = N − 1 (Σ_{a≤b} ℓ_ia ℓ_ib c_ab e_ab).
+  static constexpr int kV = S * N;  // the reduced system's size
+  struct SchurRows {
+    double identity[kV][kV + 1];            // Φ(e_rest[q]) plus the right-hand side
+    double linear[S][N - 1][N][kV + 1];     // Φ(L_vk in block i)
+    double quadratic[S][kDm][kV + 1];       // Φ(c_ab e_ab in block i)
+  };
+
+  // Φ(g) (see SchurRows) for the elimination `sys`.
+  static void Phi(const ReducedMs& sys, const double* g, double* out) {
+    constexpr int F = S * kFm;
+    for (int j = 0; j < kV; ++j) out[j] = g[sys.w[j]];
+    out[kV] = 0.0;
+    for (int r = 0; r < F; ++r) {
+      const double gr = g[sys.u[r]];
+      if (gr == 0.0) continue;
+      for (int j = 0; j < kV; ++j) out[j] -= gr * sys.W[r][j];
+      out[kV] -= gr * sys.b[r];
+    }
+  }
+
+  void PrepareSchurRows(const ReducedMs& sys, SchurRows* out) const {
+    constexpr int c = N - 1;
+    double g[kD];
+    for (int q = 0; q < kV; ++q) {
+      std::fill(g, g + kD, 0.0);
+      g[rest_[q]] = 1.0;
+      Phi(sys, g, out->identity[q]);
+      out->identity[q][kV] += identity_[rest_[q]];
+    }
+    for (int i = 0; i < S; ++i) {
+      const MatN& B = balanced_[i];  // rows 0..N − 2 are the family's
+      for (int v = 0; v < c; ++v)
+        for (int k = 0; k < N; ++k) {
+          std::fill(g, g + kD, 0.0);
+          for (int a = 0, column = 0; a < N; ++a)
+            for (int b = a; b < N; ++b, ++column)
+              g[i * kDm + column] = a == b ? (k == a ? B(v, a) : 0.0)
+                                           : (k == b ? B(v, a) : 0.0) + (k == a ? B(v, b) : 0.0);
+          Phi(sys, g, out->linear[i][v][k]);
+        }
+      for (int a = 0, column = 0; a < N; ++a)
+        for (int b = a; b < N; ++b, ++column) {
+          std::fill(g, g + kD, 0.0);
+          g[i * kDm + column] = a == b ? 1.0 : 2.0;
+          Phi(sys, g, out->quadratic[i][column]);
+        }
+    }
+  }
+
+  // The candidate X̂ of the mean-square system at shift `rho` from the
+  // Schur rows; false if the reduced system is singular or not finite.
+  bool SolveSchur(const ReducedMs& sys, const SchurRows& rows, double rho, double* x) const {
+    constexpr int c = N - 1, F = S * kFm;
+    const double inv = 1.0 / rho;
+    double q_rows[S][N][kV + 1];  // Φ(K_i row (v, N − 1))
+    for (int i = 0; i < S; ++i) {
+      double last[N];
+      for (int k = 0; k < N; ++k) last[k] = balanced_[i](c, k);
+      for (int v = 0; v < c; ++v) {
+        double* out = q_rows[i][v];
+        for (int j = 0; j <= kV; ++j) out[j] = 0.0;
+        for (int k = 0; k < N; ++k)
+          for (int j = 0; j <= kV; ++j) out[j] += last[k] * rows.linear[i][v][k][j];
+      }
+      double* out = q_rows[i][c];
+      for (int j = 0; j <= kV; ++j) out[j] = 0.0;
+      for (int a = 0, column = 0; a < N; ++a)
+        for (int b = a; b < N; ++b, ++column) {
+          const double m = last[a] * last[b];
+          for (int j = 0; j <= kV; ++j) out[j] += m * rows.quadratic[i][column][j];
+        }
+    }
+    internal::SmallLu<kV> lu;
+    double rhs[kV];
+    for (int jb = 0; jb < S; ++jb)
+      for (int v = 0; v < N; ++v) {
+        const int q = jb * N + v;
+        double row[kV + 1];
+        for (int j = 0; j <= kV; ++j) row[j] = rows.identity[q][j];
+        for (int i = 0; i < S; ++i) {
+          const double f = transition_(i, jb) * inv;
+          for (int j = 0; j <= kV; ++j) row[j] -= f * q_rows[i][v][j];
+        }
+        for (int j = 0; j < kV; ++j) lu.a[j * kV + q] = row[j];
+        rhs[q] = row[kV];
+      }
+    lu.Factor();
+    lu.Solve(rhs);
+    for (int j = 0; j < kV; ++j) {
+      if (!std::isfinite(rhs[j])) return false;
+      x[sys.w[j]] = rhs[j];
+    }
+    for (int r = 0; r < F; ++r) {
+      double y = sys.b[r];
+      for (int j = 0; j < kV; ++j) y -= sys.W[r][j] * rhs[j];
+      x[sys.u[r]] = y;
+    }
+    return true;
+  }
+
+  // r_σ(𝒯) < ρ decided from the Schur rows of shift `k` (0: ρ, 1: the second shift), or kUndecided.
+  int MeanSquare(int k, double rho) {
+    if (!prepared_[k]) {
+      ms_[k].Prepare(T_.data(), rho, fixed_, identity_);
+      if (ms_[k].valid) PrepareSchurRows(ms_[k], &schur_[k]);
+      prepared_[k] = true;
+    }
+    double x[kD];
+    if (!ms_[k].valid || !SolveSchur(ms_[k], schur_[k], rho, x)) return kUndecided;
+    return internal::PosterioriDecision<N, kD>(T_.data(), rho, S, x, identity_);
+  }
+
   Base base_;
   Eigen::MatrixXd transition_;
   double tolerance_;
@@ -355,8 +469,9 @@ class RowFamilyKernel {
   Eigen::Matrix<double, N, 1> scale_;
   Eigen::Matrix<double, kDm, kDm> K_[S];
   Eigen::Matrix<double, kD, kD> T_;
-  double rows_m_[S][N * kDm], rows_[S * N * kD];  // the rows (r, N − 1) of each K_i and of T_, row-major
+  double rows_m_[S][N * kDm];  // the rows (r, N − 1) of each K_i, row-major
   ReducedMs ms_[2];
+  SchurRows schur_[2];
   ReducedPm pm_[S][2];
   internal::JuryFamily4 jury_[S];  // per mode, N = 4 only
   int fixed_m_[kFm], rest_m_[kDm - kFm], fixed_[S * kFm], rest_[S * (kDm - kFm)];
