@@ -12,7 +12,10 @@
 // shift, Gauss–Jordan elimination with complete pivoting of those rows
 // expresses as many unknowns u through the others w: u = b − W w. Per loop
 // only the Schur complement of the remaining s·n rows (8 × 8 at n = 4, s = 2,
-// instead of the 20 × 20 LU) is formed and solved.
+// instead of the 20 × 20 LU) is formed, from vectors precomputed per family
+// (those rows are linear, one of them quadratic, in the last rows), and solved.
+// The per-mode verdict at n = 4 is the Jury test of each A_i's characteristic
+// polynomial (jury_stability.h), the reduced one-mode system where it refuses.
 //
 // That elimination is not the LU's backward-stable one, so nothing is assumed
 // about X̂; both verdicts are a posteriori, from the residual computed with
@@ -137,9 +140,11 @@ enum { kPosterioriStable = 0, kPosterioriUnstable = 1, kPosterioriUndecided = 2 
 ///   and X ⪰ I would make X̂ − I/2 ⪰ 0.45 I;
 /// - undecided otherwise.
 template <int N, int D>
+int PosterioriDecisionFrom(const double* ti, const double* tx, double rho, int modes, const double* x,
+                           const double* identity);
+
+template <int N, int D>
 int PosterioriDecision(const double* T, double rho, int modes, const double* x, const double* identity) {
-  constexpr int kDm = N * (N + 1) / 2;
-  constexpr double kGamma = 1e-13;  // as StabilityKernel::LyapunovDecision
   // T(I) (the sum of the diagonal columns; ‖T̃‖ = ‖T̃(I)‖ for a positive
   // operator) and T X̂, column by column.
   double ti[D] = {}, tx[D] = {};
@@ -150,6 +155,16 @@ int PosterioriDecision(const double* T, double rho, int modes, const double* x, 
       for (int r = 0; r < D; ++r) ti[r] += column[r];
     for (int r = 0; r < D; ++r) tx[r] += column[r] * xc;
   }
+  return PosterioriDecisionFrom<N, D>(ti, tx, rho, modes, x, identity);
+}
+
+/// PosterioriDecision from T(I) and T X̂ computed by the caller (any order of
+/// evaluation of those sums: the bound ε covers it).
+template <int N, int D>
+int PosterioriDecisionFrom(const double* ti, const double* tx, double rho, int modes, const double* x,
+                           const double* identity) {
+  constexpr int kDm = N * (N + 1) / 2;
+  constexpr double kGamma = 1e-13;  // as StabilityKernel::LyapunovDecision
   double t_max = 0.0, x_max = 0.0;
   for (int r = 0; r < D; ++r) {
     t_max = std::max(t_max, std::abs(ti[r]));
@@ -268,8 +283,9 @@ class RowFamilyKernel {
     ready_ = true;
   }
 
-  // The rows (r, N − 1) of each K_i (SymmetricKronecker's formula) and of 𝒯:
-  // the others are the family's.
+  // The rows (r, N − 1) of each K_i (SymmetricKronecker's formula): the
+  // others are the family's. 𝒯 = (P ⊗ I)·diag(K_i) is used blockwise; its
+  // fixed rows (T_, from the family's first loop) are all ReducedSystem reads.
   void UpdateLastRows(const std::vector<MatN>& A) {
     constexpr int c = N - 1;
     for (int i = 0; i < S; ++i) {
@@ -282,12 +298,6 @@ class RowFamilyKernel {
             const double k = a == b ? B(r, a) * B(c, a) : B(r, a) * B(c, b) + B(r, b) * B(c, a);
             K_[i](row, column) = rows_m_[i][v * kDm + column] = k;
           }
-      }
-      for (int j = 0; j < S; ++j) {
-        const double p = transition_(i, j);
-        for (int v = 0; v < N; ++v)
-          for (int column = 0; column < kDm; ++column)
-            T_(j * kDm + rest_m_[v], i * kDm + column) = p * rows_m_[i][v * kDm + column];
       }
     }
   }
@@ -456,7 +466,24 @@ class RowFamilyKernel {
     }
     double x[kD];
     if (!ms_[k].valid || !SolveSchur(ms_[k], schur_[k], rho, x)) return kUndecided;
-    return internal::PosterioriDecision<N, kD>(T_.data(), rho, S, x, identity_);
+    // 𝒯(I) and 𝒯X̂ blockwise, (𝒯Y)_j = Σ_i p_ij K_i y_i (the last rows of T_ are its first loop's).
+    double ti[kD] = {}, tx[kD] = {};
+    for (int i = 0; i < S; ++i) {
+      double ki[kDm] = {}, kx[kDm] = {};
+      const double* K = K_[i].data();
+      for (int c = 0; c < kDm; ++c) {
+        const double* column = K + c * kDm;
+        const double xc = x[i * kDm + c];
+        if (identity_[c] != 0.0)
+          for (int r = 0; r < kDm; ++r) ki[r] += column[r];
+        for (int r = 0; r < kDm; ++r) kx[r] += column[r] * xc;
+      }
+      for (int j = 0; j < S; ++j) {
+        const double p = transition_(i, j);
+        for (int r = 0; r < kDm; ++r) ti[j * kDm + r] += p * ki[r], tx[j * kDm + r] += p * kx[r];
+      }
+    }
+    return internal::PosterioriDecisionFrom<N, kD>(ti, tx, rho, S, x, identity_);
   }
 
   Base base_;
