@@ -23,6 +23,7 @@
 //   concurrently; StabilityKernel and SpectralRadiusSolver hold a workspace
 //   (one per thread).
 #include "mjls/core/batch_stability.h"
+#include "mjls/core/jury_stability.h"
 #include "mjls/core/row_family_stability.h"
 #include "mjls/core/discretization.h"
 #include "mjls/core/distribution.h"
