@@ -62,7 +62,7 @@ void PrintSummary(const std::string& controller, const std::string& study_case, 
   std::cout << "  per-mode stable but not MSS: " << result.per_mode_only
             << " tests; MSS but not per-mode stable: " << result.mss_only << " tests\n";
   if (!result.radii)
-    std::cout << "  verdict path (--fractions-only): coupled Lyapunov solves, no radii; " << result.fallbacks
+    std::cout << "  verdict path (--fractions-only): Jury tests per mode, coupled Lyapunov solves, no radii; " << result.fallbacks
               << " verdicts near r = 1 decided by eigenvalues\n";
 }
 
@@ -190,8 +190,8 @@ void RegisterAnalyzeCommand(CLI::App& app) {
   cmd->add_option("--csv", args->csv, "write the per-grid-point worst radii and fractions as CSV");
   cmd->add_option("--mat", args->mat, "write the study as MATLAB variables (the JSON's content, .mat v5)");
   cmd->add_flag("--fractions-only", args->settings.fractions_only,
-                "stable fractions only, by the verdict path (coupled Lyapunov solve + Cholesky, eigenvalues only "
-                "near r = 1): the same verdicts, several times faster; no radii in the outputs");
+                "stable fractions only, by the verdict path (per-mode Jury test, coupled Lyapunov solve + Cholesky, "
+                "eigenvalues only near r = 1): the same verdicts, several times faster; no radii in the outputs");
   cmd->add_option("--gains", args->gains,
                   "study these gains instead of designing: paper-lqr (Table 3), paper-rr (Table 5), or a YAML/JSON "
                   "file {\"gains\": [[K1, K2, K3, K_int], ...]} with one row per mode (the JSON of mjls design is "
