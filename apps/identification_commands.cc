@@ -117,6 +117,8 @@ nlohmann::json IdentificationJson(const id::IdentificationResult& result) {
     j["segments"] = m.segments;
     j["samples"] = m.samples;
     j["nrmse"] = Number(m.nrmse);
+    if (m.force_noise > 0 || m.phi_white_noise > 0)
+      j["noise_model"] = {{"F_s_N", Number(m.force_noise)}, {"phi_l_rad", Number(m.phi_white_noise)}};
     modes.push_back(j);
   }
   return {{"modes", modes}, {"warnings", result.warnings}};
@@ -137,6 +139,8 @@ std::string Table(const id::IdentificationResult& result, const std::string& rob
        << " samples, NRMSE " << Format(m.nrmse, 3) << ", sigma_phi " << Format(m.sigma_phi, 3)
        << " rad";
     if (m.sigma_omega > 0) os << ", sigma_omega " << Format(m.sigma_omega, 3) << " rad/s";
+    if (m.force_noise > 0 || m.phi_white_noise > 0)
+      os << "; noise model: F_s " << Format(m.force_noise, 3) << " N, phi_l " << Format(m.phi_white_noise, 3) << " rad (white)";
     os << (m.converged ? "" : " (NOT CONVERGED)") << "\n";
     char line[256];
     std::snprintf(line, sizeof line, "  %-4s %-10s %14s %12s   %-29s %12s\n", "", "unit",
@@ -223,7 +227,7 @@ id::IdentificationOptions CheckIdentifySettings(const IdentifySettings& settings
     throw BadInput("--loss: expected huber, cauchy or none, got '" + settings.loss + "'");
   }
   if (!id::FromString(settings.covariance, &options.covariance)) {
-    throw BadInput("--covariance: expected hac or white, got '" + settings.covariance + "'");
+    throw BadInput("--covariance: expected filtered, hac or white, got '" + settings.covariance + "'");
   }
   if (!id::FromString(settings.interpolation, &options.interpolation)) {
     throw BadInput("--interpolation: expected cubic or linear, got '" + settings.interpolation + "'");
@@ -493,7 +497,9 @@ void RegisterIdentifyCommand(CLI::App& app) {
   cmd->add_option("--seed", args->settings.seed, "random seed of --bootstrap")->capture_default_str();
   cmd->add_option("--loss", args->settings.loss, "robust loss: huber, cauchy or none")->capture_default_str();
   cmd->add_option("--covariance", args->settings.covariance,
-                  "standard errors: hac (coloured residuals) or white")->capture_default_str();
+                  "standard errors: filtered (white F_s noise through the fitted dynamics plus white phi_l noise; "
+                  "hac with omega_l logged), hac (Newey-West, the default before; narrower) or white")
+      ->capture_default_str();
   cmd->add_option("--interpolation", args->settings.interpolation,
                   "input interpolation between samples: cubic or linear")->capture_default_str();
   cmd->add_option("--gap-factor", args->settings.gap_factor,

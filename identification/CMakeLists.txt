@@ -8,6 +8,7 @@ add_library(mjls_identification
   src/equation_error.cc
   src/output_error.cc
   src/noise_estimation.cc
+  src/filtered_noise_covariance.cc
   src/hac_covariance.cc
   src/segment_qr.cc
   src/diagnostics.cc

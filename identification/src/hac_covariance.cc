@@ -111,6 +111,14 @@ Eigen::MatrixXd Meat(const std::vector<std::vector<Score>>& scores, int num_cols
 
 }  // namespace
 
+Eigen::MatrixXd PseudoInverseNormal(const Eigen::MatrixXd& normal) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(normal);
+  const Eigen::VectorXd ev = eig.eigenvalues();
+  Eigen::VectorXd inv = Eigen::VectorXd::Zero(ev.size());
+  for (Eigen::Index a = 0; a < ev.size(); ++a) inv(a) = ev(a) > 1e-14 * ev.maxCoeff() ? 1.0 / ev(a) : 0.0;
+  return eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose();
+}
+
 Eigen::Matrix3d HacCovariance(const std::vector<SegmentData>& data,
                               const std::vector<double>& residuals,
                               const SparseJacobian& jacobian, const Eigen::MatrixXd& normal,
@@ -120,12 +128,7 @@ Eigen::Matrix3d HacCovariance(const std::vector<SegmentData>& data,
   const int L = Bandwidth(data, scores.phi_res, max_lag_seconds);
   *bandwidth = L;
   const Eigen::MatrixXd M = Meat(scores.g, p, L);
-  // B⁻¹ by eigendecomposition, dropping eigenvalues below 1e-14 λ_max.
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(normal);
-  const Eigen::VectorXd ev = eig.eigenvalues();
-  Eigen::VectorXd inv = Eigen::VectorXd::Zero(p);
-  for (int a = 0; a < p; ++a) inv(a) = ev(a) > 1e-14 * ev.maxCoeff() ? 1.0 / ev(a) : 0.0;
-  const Eigen::MatrixXd Binv = eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose();
+  const Eigen::MatrixXd Binv = PseudoInverseNormal(normal);
   const Eigen::MatrixXd cov = Binv * M * Binv;
   return cov.topLeftCorner<3, 3>();
 }

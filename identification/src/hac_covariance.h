@@ -11,6 +11,9 @@
 
 namespace mjls::identification::internal {
 
+/// B⁻¹ by eigendecomposition, dropping eigenvalues below 1e-14 λ_max (the bread of both sandwiches).
+Eigen::MatrixXd PseudoInverseNormal(const Eigen::MatrixXd& normal);
+
 /// The sandwich Σ = B⁻¹ M B⁻¹ (see hac_covariance.cc) restricted to θ, from the
 /// whitened residuals and their Jacobian at the solution (rows and columns as
 /// in SparseJacobian; omega_rows when ω was fitted) and B = J̃ᵀJ̃. *bandwidth

@@ -16,6 +16,7 @@
 
 #include "diagnostics.h"
 #include "equation_error.h"
+#include "filtered_noise_covariance.h"
 #include "hac_covariance.h"
 #include "load_model.h"
 #include "mjls/core/format.h"
@@ -148,12 +149,13 @@ Eigen::MatrixXd AssessConditioning(const IdentificationOptions& options, const s
 // of J̃ one segment at a time that also detects rank deficiency (segment_qr.cc;
 // its test on the unscaled Jacobian also catches fits that the scaled
 // condition number passes: a static load, F_s = 1e155); times s² it is the
-// covariance for white residuals (kWhite). kHac uses the Newey–West sandwich.
-void EstimateCovariance(const std::vector<SegmentData>& data, const IdentificationOptions& options,
-                        const std::string& tag, const std::vector<double>& residuals,
-                        const internal::SparseJacobian& jacobian, const Eigen::MatrixXd& normal,
-                        bool omega_rows, double variance_factor, ModeEstimate* est,
-                        std::vector<std::string>* warnings) {
+// covariance for white residuals (kWhite). kHac uses the Newey–West sandwich,
+// kFiltered that of the filtered-noise model (filtered_noise_covariance.cc).
+void EstimateCovariance(const std::vector<SegmentData>& data, const hri::RobotParameters& robot,
+                        const IdentificationOptions& options, const std::string& tag,
+                        const std::vector<double>& residuals, const internal::SparseJacobian& jacobian,
+                        const Eigen::MatrixXd& normal, bool omega_rows, double variance_factor,
+                        ModeEstimate* est, std::vector<std::string>* warnings) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   for (auto& row : est->covariance) row.fill(nan);
   est->std_error.fill(nan);
@@ -168,7 +170,15 @@ void EstimateCovariance(const std::vector<SegmentData>& data, const Identificati
     return;
   }
   Eigen::Matrix3d cov_log = inverse_normal * variance_factor;
-  if (options.covariance == CovarianceModel::kHac) {
+  if (options.covariance == CovarianceModel::kFiltered && !omega_rows) {
+    // φ residuals only: with ω rows the HAC sandwich below stands in.
+    const hri::HumanParameters& h = est->estimate;
+    internal::FilteredNoiseLevels levels;
+    cov_log = internal::FilteredNoiseCovariance(data, residuals, jacobian, normal, robot.J_plat + h.J_h,
+                                                robot.C_plat + h.C_h, h.K_h, options.substeps, &levels);
+    est->force_noise = std::sqrt(levels.input_var) * est->sigma_phi / std::abs(robot.jacobian);
+    est->phi_white_noise = std::sqrt(levels.output_var) * est->sigma_phi;
+  } else if (options.covariance != CovarianceModel::kWhite) {
     cov_log = internal::HacCovariance(data, residuals, jacobian, normal, omega_rows,
                                       options.max_hac_lag_seconds, &est->hac_bandwidth);
   }
@@ -192,7 +202,7 @@ ModeEstimate FitMode(int mode, const std::vector<SegmentData>& data,
   internal::SparseJacobian jacobian;
   const Eigen::MatrixXd normal =
       AssessConditioning(options, tag, &problem, &residuals, &jacobian, &est, warnings);
-  EstimateCovariance(data, options, tag, residuals, jacobian, normal, weights.use_omega,
+  EstimateCovariance(data, robot, options, tag, residuals, jacobian, normal, weights.use_omega,
                      variance_factor, &est, warnings);
   internal::WarnAtLowerBound(problem.theta(), tag, warnings);
   if (est.replaced_force_samples > 0) {
@@ -242,18 +252,25 @@ bool FromString(const std::string& name, InputInterpolation* interpolation) {
 }
 
 const char* ToString(CovarianceModel model) {
-  return model == CovarianceModel::kWhite ? "white" : "hac";
+  switch (model) {
+    case CovarianceModel::kWhite:
+      return "white";
+    case CovarianceModel::kHac:
+      return "hac";
+    case CovarianceModel::kFiltered:
+      return "filtered";
+  }
+  return "unknown";
 }
 
 bool FromString(const std::string& name, CovarianceModel* model) {
-  if (name == "white") {
-    *model = CovarianceModel::kWhite;
-  } else if (name == "hac") {
-    *model = CovarianceModel::kHac;
-  } else {
-    return false;
+  for (CovarianceModel m : {CovarianceModel::kWhite, CovarianceModel::kHac, CovarianceModel::kFiltered}) {
+    if (name == ToString(m)) {
+      *model = m;
+      return true;
+    }
   }
-  return true;
+  return false;
 }
 
 bool IdentificationOptions::IsValid(std::string* why) const {

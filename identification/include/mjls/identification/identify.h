@@ -30,10 +30,15 @@ const char* ToString(InputInterpolation interpolation);  // "linear", "cubic"
 bool FromString(const std::string& name, InputInterpolation* interpolation);
 
 /// How standard errors are computed: white residuals ((J̃ᵀJ̃)⁻¹ s², by a QR of
-/// J̃ one segment at a time) or the Newey–West sandwich that allows for residuals
-/// coloured by force-sensor noise passing through the dynamics.
-enum class CovarianceModel { kWhite, kHac };
-const char* ToString(CovarianceModel model);  // "white", "hac"
+/// J̃ one segment at a time); the Newey–West sandwich that allows for residuals
+/// coloured by force-sensor noise passing through the dynamics (kHac, which
+/// underestimates the spread of the estimates by 10–25 % on logs of a few
+/// segments per mode); or the sandwich of the noise model itself (kFiltered):
+/// white noise on the input filtered by the fitted dynamics plus white φ_l
+/// noise, both levels estimated from the residuals. kFiltered needs φ-only
+/// residuals: with ω_l fitted, kHac is used instead.
+enum class CovarianceModel { kWhite, kHac, kFiltered };
+const char* ToString(CovarianceModel model);  // "white", "hac", "filtered"
 bool FromString(const std::string& name, CovarianceModel* model);
 
 /// The most modes one identification handles (a cap checked before allocating).
@@ -76,7 +81,7 @@ struct IdentificationOptions {
   double ill_conditioned_rcond = 1e-4;
   /// Warn when a parameter's relative standard error exceeds this.
   double poorly_identified_rel_std = 0.5;
-  CovarianceModel covariance = CovarianceModel::kHac;
+  CovarianceModel covariance = CovarianceModel::kFiltered;
   /// Longest autocorrelation lag (s) considered for the HAC bandwidth.
   double max_hac_lag_seconds = 1.0;
   int num_threads = 1;
@@ -99,7 +104,12 @@ struct ModeEstimate {
   double sigma_omega = 0.0;  ///< estimated ω_l noise level, rad/s (0 when not logged)
   int replaced_force_samples = 0;  ///< F_s spikes replaced by the Hampel filter
   double reciprocal_condition = 0.0;
-  int hac_bandwidth = 0;     ///< lags used by the HAC covariance (0 for white)
+  int hac_bandwidth = 0;     ///< lags used by the HAC covariance (0 unless it was used)
+  /// The noise levels of CovarianceModel::kFiltered (0 unless it was used):
+  /// white F_s noise (N, per sample; a white torque disturbance d counts as d/𝒥)
+  /// and white φ_l noise (rad) that together explain the residuals.
+  double force_noise = 0.0;
+  double phi_white_noise = 0.0;
   bool covariance_ok = false;
   bool converged = false;
   int iterations = 0;
