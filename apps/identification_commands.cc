@@ -227,7 +227,7 @@ id::IdentificationOptions CheckIdentifySettings(const IdentifySettings& settings
     throw BadInput("--loss: expected huber, cauchy or none, got '" + settings.loss + "'");
   }
   if (!id::FromString(settings.covariance, &options.covariance)) {
-    throw BadInput("--covariance: expected filtered, hac or white, got '" + settings.covariance + "'");
+    throw BadInput("--covariance: expected hac, filtered or white, got '" + settings.covariance + "'");
   }
   if (!id::FromString(settings.interpolation, &options.interpolation)) {
     throw BadInput("--interpolation: expected cubic or linear, got '" + settings.interpolation + "'");
@@ -497,8 +497,9 @@ void RegisterIdentifyCommand(CLI::App& app) {
   cmd->add_option("--seed", args->settings.seed, "random seed of --bootstrap")->capture_default_str();
   cmd->add_option("--loss", args->settings.loss, "robust loss: huber, cauchy or none")->capture_default_str();
   cmd->add_option("--covariance", args->settings.covariance,
-                  "standard errors: filtered (white F_s noise through the fitted dynamics plus white phi_l noise; "
-                  "hac with omega_l logged), hac (Newey-West, the default before; narrower) or white")
+                  "standard errors: hac (Newey-West; ~85-92 % coverage of its 95 % intervals on short logs), "
+                  "filtered (white F_s noise through the fitted dynamics plus white phi_l noise; hac when omega_l "
+                  "is logged) or white")
       ->capture_default_str();
   cmd->add_option("--interpolation", args->settings.interpolation,
                   "input interpolation between samples: cubic or linear")->capture_default_str();

@@ -20,8 +20,13 @@ bootstrap fix (it reads the segmentation-known errors from
 "uncertainty.output_error" when "uncertainty.std" is "bootstrap", else the
 bootstrap ones from "bootstrap.modes").
 
+With --labeled the logs keep their mode column and are identified without
+--modes and --bootstrap (the labeled output-error fit): only its standard
+errors (--covariance filtered|hac|white) are studied.
+
 usage: scripts/identify_bootstrap_coverage.py [--logs M] [--bootstrap B]
            [--duration S] [--jobs J] [--first-seed N] [--out DIR]
+           [--labeled] [--covariance NAME] [--outlier-rate R]
        (MJLS: the binary, default build/release/apps/mjls)
 """
 import argparse
@@ -42,7 +47,7 @@ NAMES = ("J_h", "C_h", "K_h")
 Z95 = 1.959963984540054
 
 
-def run_one(mjls, out, seed, duration, replicates, outlier_rate):
+def run_one(mjls, out, seed, duration, replicates, outlier_rate, labeled, covariance):
     truth_csv, raw_csv, json_path = (os.path.join(out, f"{name}_{seed}.{ext}")
                                      for name, ext in (("truth", "csv"), ("raw", "csv"), ("id", "json")))
     subprocess.run([mjls, "simulate", "--log", truth_csv, "--scenario", os.path.join(out, "person.yaml"),
@@ -50,20 +55,48 @@ def run_one(mjls, out, seed, duration, replicates, outlier_rate):
                     "--segment-max", "3", "--initial-mode", "0", "--encoder-counts", "16384",
                     "--force-noise", "2", "--outlier-rate", str(outlier_rate), "--seed", str(seed), "--quiet"],
                    check=True)
-    with open(truth_csv) as f, open(raw_csv, "w", newline="") as g:
-        rows = csv.reader(f)
-        writer = csv.writer(g)
-        for row in rows:
-            writer.writerow(row[:1] + row[2:])  # drop the mode column
-    result = subprocess.run([mjls, "identify", raw_csv, "--modes", "2", "--scenario", os.path.join(out, "person.yaml"),
-                             "--json", json_path, "--bootstrap", str(replicates), "--seed", str(seed),
-                             "--threads", "1", "--quiet"], capture_output=True, text=True)
-    os.remove(truth_csv)
-    os.remove(raw_csv)
+    command = [mjls, "identify", raw_csv, "--scenario", os.path.join(out, "person.yaml"), "--json", json_path,
+               "--threads", "1", "--quiet"] + (["--covariance", covariance] if covariance else [])
+    if labeled:
+        os.replace(truth_csv, raw_csv)
+    else:
+        with open(truth_csv) as f, open(raw_csv, "w", newline="") as g:
+            rows = csv.reader(f)
+            writer = csv.writer(g)
+            for row in rows:
+                writer.writerow(row[:1] + row[2:])  # drop the mode column
+        command += ["--modes", "2", "--bootstrap", str(replicates), "--seed", str(seed)]
+    result = subprocess.run(command, capture_output=True, text=True)
+    for path in (truth_csv, raw_csv):
+        if os.path.exists(path):
+            os.remove(path)
     if result.returncode != 0:
         return seed, None
     with open(json_path) as f:
         return seed, json.load(f)
+
+
+def summarise_labeled(fits, duration, outlier_rate):
+    m = len(fits)
+    lines = [f"{m} labeled logs of {duration:g} s, outlier rate {outlier_rate:g}; "
+             f"coverage Monte Carlo error ±{100 * math.sqrt(0.95 * 0.05 / m):.1f} points",
+             "",
+             "| mode | parameter | truth | mean error / SD | empirical SD | median SE | coverage 95 % CI |",
+             "|---|---|---|---|---|---|---|"]
+    for mode in range(2):  # the log's labels follow the scenario's human_modes: stiff first
+        for name in NAMES:
+            truth = TRUTH[1 - mode][name]
+            est = [j["modes"][mode][name] for j in fits]
+            se = [j["modes"][mode]["std"][name] for j in fits]
+            cover = sum(j["modes"][mode]["ci95"][name][0] <= truth <= j["modes"][mode]["ci95"][name][1] for j in fits)
+            sd = statistics.stdev(est)
+            lines.append(f"| {mode + 1} | {name} | {truth:g} | {(statistics.mean(est) - truth) / sd:+.2f} | {sd:.3g} "
+                         f"| {statistics.median(se):.3g} ({statistics.median(se) / sd:.2f}×) | {100 * cover / m:.0f} % |")
+    noise = [j["modes"][mode].get("noise_model", {}).get("F_s_N") for j in fits for mode in range(2)]
+    if all(v is not None for v in noise):
+        lines += ["", "noise model, F_s noise of modes 1, 2 (truth 2 N): median " +
+                  " / ".join(f"{statistics.median(noise[mode::2]):.3g} N" for mode in range(2))]
+    return "\n".join(lines)
 
 
 def summarise(fits, replicates, duration, outlier_rate):
@@ -112,6 +145,9 @@ def main():
     parser.add_argument("--outlier-rate", type=float, default=0.005,
                         help="fraction of F_s samples with a spike (default 0.005)")
     parser.add_argument("--out", help="directory for the JSON of each log (default: a temporary one)")
+    parser.add_argument("--labeled", action="store_true",
+                        help="keep the mode column: study the labeled fit's standard errors (no bootstrap)")
+    parser.add_argument("--covariance", help="identify's --covariance (default: the binary's default)")
     args = parser.parse_args()
     if args.logs < 3 or args.bootstrap < 2 or args.jobs < 1 or not args.duration > 0:
         sys.exit("expected --logs >= 3, --bootstrap >= 2, --jobs >= 1 and --duration > 0")
@@ -121,13 +157,17 @@ def main():
     shutil.copyfile(PERSON, os.path.join(out, "person.yaml"))
     seeds = range(args.first_seed, args.first_seed + args.logs)
     with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
-        done = list(pool.map(lambda s: run_one(mjls, out, s, args.duration, args.bootstrap, args.outlier_rate), seeds))
+        done = list(pool.map(lambda s: run_one(mjls, out, s, args.duration, args.bootstrap, args.outlier_rate,
+                                               args.labeled, args.covariance), seeds))
     failed = [seed for seed, j in done if j is None]
     fits = [j for _, j in done if j is not None]
     if failed:
         print(f"identification failed (exit != 0) on seeds {failed}; they are left out", file=sys.stderr)
     print(f"command: MJLS={mjls} {' '.join(sys.argv)}")
-    print(summarise(fits, args.bootstrap, args.duration, args.outlier_rate))
+    if args.labeled:
+        print(summarise_labeled(fits, args.duration, args.outlier_rate))
+    else:
+        print(summarise(fits, args.bootstrap, args.duration, args.outlier_rate))
 
 
 if __name__ == "__main__":

@@ -2,8 +2,10 @@
 // over repeated seeded noisy logs, and accuracy on held-out logs simulated with
 // parameters no other test uses (the acceptance criteria).
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -46,7 +48,8 @@ TEST(IdentificationCoverage, NinetyFivePercentIntervalsContainTheTruthAboutNinet
   const std::vector<hri::HumanParameters>& human = kHuman;
   const Eigen::MatrixXd P = Chain();
   constexpr int kSeeds = 40;
-  Coverage hac, white;
+  Coverage filtered, hac, white;
+  std::vector<double> force_noise;
   for (int s = 0; s < kSeeds; ++s) {
     SyntheticLogOptions o;
     o.duration = 20.0;
@@ -56,20 +59,30 @@ TEST(IdentificationCoverage, NinetyFivePercentIntervalsContainTheTruthAboutNinet
     o.force_noise = 1.0;
     o.outlier_rate = 0.005;
     const ExperimentLog log = SimulateLog(robot, human, P, o);
-    Score(Identify({log}, robot), human, &hac);
-    IdentificationOptions w;
+    IdentificationOptions f, h, w;
+    f.covariance = CovarianceModel::kFiltered;
+    h.covariance = CovarianceModel::kHac;
     w.covariance = CovarianceModel::kWhite;
+    const IdentificationResult r = Identify({log}, robot, f);
+    Score(r, human, &filtered);
+    for (const ModeEstimate& m : r.modes) force_noise.push_back(m.force_noise);
+    Score(Identify({log}, robot, h), human, &hac);
     Score(Identify({log}, robot, w), human, &white);
   }
-  const double rate = static_cast<double>(hac.inside) / hac.total;
-  const double white_rate = static_cast<double>(white.inside) / white.total;
-  std::printf("coverage over %d intervals: HAC %.3f, white %.3f; worst error %.3f%%\n", hac.total,
-              rate, white_rate, 100.0 * hac.worst);
-  // Loose bounds: binomial spread at n = 240 is ±3%; the HAC estimate itself is approximate.
-  EXPECT_GT(rate, 0.82);
-  EXPECT_LT(rate, 0.995);
-  // White-noise standard errors ignore the colouring by force noise: far too narrow.
-  EXPECT_LT(white_rate, rate - 0.2);
+  auto rate = [](const Coverage& c) { return static_cast<double>(c.inside) / c.total; };
+  std::nth_element(force_noise.begin(), force_noise.begin() + force_noise.size() / 2, force_noise.end());
+  const double median_noise = force_noise[force_noise.size() / 2];
+  std::printf("coverage over %d intervals: filtered %.3f, HAC %.3f, white %.3f; worst error %.3f%%; "
+              "median F_s noise of the noise model %.3f N (truth 1 N)\n",
+              filtered.total, rate(filtered), rate(hac), rate(white), 100.0 * filtered.worst, median_noise);
+  // Binomial spread at n = 240 is ±1.4 % (the six parameters of a log are not independent: more).
+  EXPECT_GT(rate(filtered), 0.925);
+  EXPECT_LT(rate(filtered), 0.99);
+  // The noise model's level is the simulated one (the free initial states' share accounted for).
+  EXPECT_NEAR(median_noise, 1.0, 0.04);
+  // Newey–West intervals are narrower; white-noise ones ignore the colouring: far too narrow.
+  EXPECT_LT(rate(hac), rate(filtered));
+  EXPECT_LT(rate(white), rate(filtered) - 0.2);
 }
 
 TEST(IdentificationHeldOut, AcceptanceLogsWithOtherParameters) {

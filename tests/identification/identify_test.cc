@@ -276,7 +276,7 @@ TEST(IdentificationEnums, RoundTripThroughStrings) {
     ASSERT_TRUE(FromString(ToString(l), &back));
     EXPECT_EQ(back, l);
   }
-  for (CovarianceModel c : {CovarianceModel::kWhite, CovarianceModel::kHac}) {
+  for (CovarianceModel c : {CovarianceModel::kWhite, CovarianceModel::kHac, CovarianceModel::kFiltered}) {
     CovarianceModel back = CovarianceModel::kWhite;
     ASSERT_TRUE(FromString(ToString(c), &back));
     EXPECT_EQ(back, c);
@@ -379,6 +379,40 @@ TEST(SpikeRepair, TheHalfWindowSetsWhereTheNoiseLevelIsMeasured) {
   EXPECT_LT(MaxPhiDifference(spiked, noisy, local, 1400), 0.1 * unrepaired);
   // The whole segment as the window: the loud part hides it.
   EXPECT_GT(MaxPhiDifference(spiked, noisy, global, 1400), 0.5 * unrepaired);
+}
+
+// The filtered-noise covariance (filtered_noise_covariance.cc) separates white
+// F_s noise, seen through the dynamics, from white φ_l noise: on a log with only
+// F_s noise it recovers that level and almost no white part; on one with only
+// φ_l noise it recovers that level and a small spurious F_s part (the lag-1
+// moment's sampling error), which only widens the intervals.
+TEST(FilteredNoiseCovariance, RecoversTheNoiseLevelsOfEachKind) {
+  SyntheticLogOptions force = Noisy(31, 30.0);
+  force.force_noise = 2.0;
+  force.encoder_resolution = 0.0;
+  force.outlier_rate = 0.0;
+  SyntheticLogOptions sensor = force;
+  sensor.force_noise = 0.0;
+  sensor.phi_noise = 2e-4;
+  IdentificationOptions filtered, white;
+  filtered.covariance = CovarianceModel::kFiltered;
+  white.covariance = CovarianceModel::kWhite;
+  const ExperimentLog sensor_log = SimulateLog(kRobot, kHuman, Chain(), sensor);
+  const IdentificationResult by_force = Identify({SimulateLog(kRobot, kHuman, Chain(), force)}, kRobot, filtered);
+  const IdentificationResult by_sensor = Identify({sensor_log}, kRobot, filtered);
+  const IdentificationResult by_sensor_white = Identify({sensor_log}, kRobot, white);
+  ASSERT_EQ(by_force.modes.size(), 2u);
+  for (int m = 0; m < 2; ++m) {
+    const ModeEstimate& f = by_force.modes[m];
+    const ModeEstimate& s = by_sensor.modes[m];
+    EXPECT_NEAR(f.force_noise, 2.0, 0.2) << "mode " << m + 1;
+    EXPECT_LT(f.phi_white_noise, 0.1 * f.sigma_phi) << "mode " << m + 1;
+    EXPECT_NEAR(s.phi_white_noise, 2e-4, 1e-5) << "mode " << m + 1;
+    EXPECT_LT(s.force_noise, 0.15 * 2.0) << "mode " << m + 1;
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_GT(s.std_error[a], 0.95 * by_sensor_white.modes[m].std_error[a]) << "mode " << m + 1 << ", " << a;
+    }
+  }
 }
 
 }  // namespace

@@ -81,7 +81,7 @@ struct IdentificationOptions {
   double ill_conditioned_rcond = 1e-4;
   /// Warn when a parameter's relative standard error exceeds this.
   double poorly_identified_rel_std = 0.5;
-  CovarianceModel covariance = CovarianceModel::kFiltered;
+  CovarianceModel covariance = CovarianceModel::kHac;
   /// Longest autocorrelation lag (s) considered for the HAC bandwidth.
   double max_hac_lag_seconds = 1.0;
   int num_threads = 1;
