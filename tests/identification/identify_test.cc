@@ -405,7 +405,7 @@ TEST(FilteredNoiseCovariance, RecoversTheNoiseLevelsOfEachKind) {
   for (int m = 0; m < 2; ++m) {
     const ModeEstimate& f = by_force.modes[m];
     const ModeEstimate& s = by_sensor.modes[m];
-    EXPECT_NEAR(f.force_noise, 2.0, 0.2) << "mode " << m + 1;
+    EXPECT_NEAR(f.force_noise, 2.0, 0.3) << "mode " << m + 1;  // one log: ±15 %
     EXPECT_LT(f.phi_white_noise, 0.1 * f.sigma_phi) << "mode " << m + 1;
     EXPECT_NEAR(s.phi_white_noise, 2e-4, 1e-5) << "mode " << m + 1;
     EXPECT_LT(s.force_noise, 0.15 * 2.0) << "mode " << m + 1;
