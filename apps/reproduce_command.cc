@@ -35,6 +35,7 @@
 #include "commands.h"
 #include "figures.h"
 #include "gains_file.h"
+#include "mjls/core/parallel_for.h"
 #include "mjls/hri/diagnosis.h"
 #include "paper_results_file.h"
 #include "processes.h"
@@ -224,21 +225,26 @@ Files DataFiles(const ReproduceData& data) {
 
 // Runs gnuplot on the figure scripts in a temporary copy of the output's
 // layout (data/*.csv, figures/*.gp, run from figures/ as shipped); returns the
-// figures and appends the scripts to `files`.
-Files FigureStage(const ReproduceData& data, FigureFormat format, Files* files) {
+// figures and appends the scripts to `files`. The gnuplot processes (one
+// script each, single-threaded) run `threads` at a time; each writes its own
+// file, and the first failure in script order is reported.
+Files FigureStage(const ReproduceData& data, FigureFormat format, int threads, Files* files) {
   TempDir tmp;
   std::filesystem::create_directories(tmp.path() + "/data");
   std::filesystem::create_directories(tmp.path() + "/figures");
   for (const auto& [path, content] : *files)
     if (path.rfind("data/", 0) == 0) WriteLocal(tmp.path() + "/" + path, content);
   const std::string dir = tmp.path() + "/figures";
+  const std::vector<Figure> all = ReproduceFigures(data, format);
+  for (const Figure& f : all) WriteLocal(dir + "/" + f.name + ".gp", f.script);
+  core::ParallelFor(static_cast<int>(all.size()), threads, [&](int begin, int end, int) {
+    for (int k = begin; k < end; ++k) RunGnuplot(dir, all[k].name + ".gp");
+  });
   Files figures;
-  for (const Figure& f : ReproduceFigures(data, format)) {
-    const std::string script = f.name + ".gp", output = f.name + "." + ToString(format);
-    WriteLocal(dir + "/" + script, f.script);
-    RunGnuplot(dir, script);
+  for (const Figure& f : all) {
+    const std::string output = f.name + "." + ToString(format);
     figures.emplace_back("figures/" + output, ReadFile(dir + "/" + output));
-    files->emplace_back("figures/" + script, f.script);
+    files->emplace_back("figures/" + f.name + ".gp", f.script);
   }
   return figures;
 }
@@ -306,7 +312,7 @@ void RunReproduce(const ReproduceArgs& args) {
   FromString(args.format, &format);  // checked by the parser (IsMember)
   if (!args.no_figures) {
     progress("figures (gnuplot)");
-    pngs = FigureStage(data, format, &files);
+    pngs = FigureStage(data, format, threads, &files);
   }
   std::vector<std::string> figure_names;
   for (const auto& p : pngs) figure_names.push_back(p.first);
