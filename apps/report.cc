@@ -88,28 +88,14 @@ std::string StudyGridCsv(const hri::RobustnessResult& r) {
 }
 
 std::string RadiusHistogramCsv(const hri::RobustnessResult& r, int bins) {
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (const auto* v : {&r.per_mode_radius, &r.mss_radius})
-    for (double x : *v)
-      if (std::isfinite(x)) {
-        lo = std::min(lo, x);
-        hi = std::max(hi, x);
-      }
   std::ostringstream os;
   os << "lo,hi,count_per_mode,count_mss\n";
-  if (!(lo <= hi) || bins < 1) return os.str();
-  if (hi == lo) hi = lo + 1e-12;
-  std::vector<long long> pm(bins, 0), ms(bins, 0);
-  auto bin = [&](double x) {
-    return std::min(bins - 1, static_cast<int>((x - lo) / (hi - lo) * bins));
-  };
-  for (double x : r.per_mode_radius)
-    if (std::isfinite(x)) ++pm[bin(x)];
-  for (double x : r.mss_radius)
-    if (std::isfinite(x)) ++ms[bin(x)];
+  if (bins < 1) return os.str();
+  const hri::RadiusHistogram h = hri::RadiusHistogramOf(r, bins);
+  if (h.per_mode.empty()) return os.str();  // no finite radius
   for (int b = 0; b < bins; ++b)
-    os << Full(lo + (hi - lo) * b / bins) << "," << Full(lo + (hi - lo) * (b + 1) / bins) << "," << pm[b]
-       << "," << ms[b] << "\n";
+    os << Full(h.lo + (h.hi - h.lo) * b / bins) << "," << Full(h.lo + (h.hi - h.lo) * (b + 1) / bins) << ","
+       << h.per_mode[b] << "," << h.mss[b] << "\n";
   return os.str();
 }
 

@@ -125,6 +125,9 @@ std::string PlantRadiiCsv(const hri::RobustnessResult& r) {
   return os.str();
 }
 
+// Bins of the radius histograms (data/*_histogram.csv).
+constexpr int kHistogramBins = 60;
+
 using Files = std::vector<std::pair<std::string, std::string>>;  // relative path, content
 
 // Every input is checked, and gnuplot located, before anything is computed.
@@ -155,12 +158,18 @@ ControllerStudies StudyStage(const hri::Scenario& sc, const std::vector<Eigen::M
   const hri::ReferenceConversion other = OtherReference(primary);
   const hri::RobustnessProblem problem = hri::StudyProblem(sc, K);
   const hri::RobustnessOptions variable = hri::StudyOptions(sc, primary, threads);
+  // The grid with the scenario's reference: its radii only as the report uses
+  // them (histogram, marginal count, worst radii), not every test's.
+  hri::RobustnessOptions binned = variable;
+  binned.keep_radii = false;
+  binned.histogram_bins = kHistogramBins;
+  binned.marginal_band = hri::DiagnosisOptions{}.marginal_band;
   ControllerStudies st;
   progress(name + ": minimal impedance, " + std::to_string(variable.plants) + " plants");
   st.minimal = hri::RunRobustnessStudy(problem, hri::RobustnessOptions::MinimalImpedance(variable));
   progress(name + ": variable impedance (" + ToString(primary) + " reference), " + std::to_string(variable.plants) +
            " plants x " + std::to_string(variable.grid_K * variable.grid_B) + " grid points");
-  st.variable = hri::RunRobustnessStudy(problem, variable);
+  st.variable = hri::RunRobustnessStudy(problem, binned);
   hri::RobustnessOptions alt = variable;
   alt.reference = other;
   alt.keep_radii = false;
@@ -214,10 +223,10 @@ Files DataFiles(const ReproduceData& data) {
       {"data/rr_variable_grid.csv", StudyGridCsv(data.rr.variable)},
       {"data/lqr_variable_" + other + "_grid.csv", StudyGridCsv(data.lqr.variable_other)},
       {"data/rr_variable_" + other + "_grid.csv", StudyGridCsv(data.rr.variable_other)},
-      {"data/lqr_variable_histogram.csv", RadiusHistogramCsv(data.lqr.variable, 60)},
-      {"data/rr_variable_histogram.csv", RadiusHistogramCsv(data.rr.variable, 60)},
-      {"data/lqr_minimal_histogram.csv", RadiusHistogramCsv(data.lqr.minimal, 60)},
-      {"data/rr_minimal_histogram.csv", RadiusHistogramCsv(data.rr.minimal, 60)},
+      {"data/lqr_variable_histogram.csv", RadiusHistogramCsv(data.lqr.variable, kHistogramBins)},
+      {"data/rr_variable_histogram.csv", RadiusHistogramCsv(data.rr.variable, kHistogramBins)},
+      {"data/lqr_minimal_histogram.csv", RadiusHistogramCsv(data.lqr.minimal, kHistogramBins)},
+      {"data/rr_minimal_histogram.csv", RadiusHistogramCsv(data.rr.minimal, kHistogramBins)},
       {"data/interaction.csv", InteractionCsv(data.interaction)},
       {"data/interaction_lqr.csv", InteractionCsv(data.interaction_lqr)},
   };

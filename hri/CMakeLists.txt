@@ -7,6 +7,7 @@ add_library(mjls_hri
   src/srpar.cc
   src/uncertainty_bound.cc
   src/robustness.cc
+  src/robustness_histogram.cc
   src/interaction.cc
   src/scenario.cc
   src/design.cc

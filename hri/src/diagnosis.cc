@@ -98,6 +98,13 @@ DesignDiagnosis DiagnoseDesign(const ScenarioDesign& design, const NominalAnalys
 }
 
 long long CountMarginalMeanSquare(const RobustnessResult& result, const DiagnosisOptions& options) {
+  if (result.mss_radius.empty() && result.marginal_mss >= 0) {
+    if (result.marginal_band != options.marginal_band)
+      throw std::invalid_argument("CountMarginalMeanSquare: the study counted marginal radii for marginal_band " +
+                                  std::to_string(result.marginal_band) + ", not " +
+                                  std::to_string(options.marginal_band));
+    return result.marginal_mss;
+  }
   long long marginal = 0;
   for (double radius : result.mss_radius)
     marginal += radius >= 1.0 - result.tolerance && radius <= 1.0 + options.marginal_band;

@@ -12,6 +12,7 @@
 #include "mjls/core/format.h"
 #include "mjls/core/parallel_for.h"
 #include "mjls/core/row_family_stability.h"
+#include "radius_bins.h"
 
 namespace mjls::hri {
 
@@ -38,15 +39,18 @@ bool RobustnessOptions::IsValid(std::string* why) const {
   if (!relative_std.IsValid(&spread)) return fail("relative_std." + spread);
   // Kept radii bound the memory; otherwise only the time is at stake.
   const double tests = static_cast<double>(plants) * grid_K * grid_B;
-  const bool stored = keep_radii && !verdicts_only;
+  const bool stored = (keep_radii || histogram_bins > 0) && !verdicts_only;
   const double cap = stored ? kMaxStoredTests : verdicts_only ? kMaxVerdictTests : kMaxRadiiTests;
   if (tests > cap)
     return fail("plants x grid: expected at most " + core::FormatNumber(cap) + " tests " +
-                (stored ? "when every test's radii are kept (16 bytes a test)"
+                (stored ? "when every test's radii are kept or binned (16 or 24 bytes a test)"
                         : verdicts_only ? "on the verdict path (about four core-days)"
                                         : "on the radii path (about four core-days; the verdict path allows 1e11)") +
                 ", got " + core::FormatNumber(tests));
   if (!(tolerance >= 0.0) || !(tolerance < 1.0)) return fail("tolerance: expected a number in [0, 1)");
+  if (histogram_bins < 0) return fail("histogram_bins: expected an integer >= 0, got " + std::to_string(histogram_bins));
+  if (!(marginal_band >= 0.0) || !std::isfinite(marginal_band))
+    return fail("marginal_band: expected a finite number >= 0");
   if (threads < 1) return fail("threads: expected an integer >= 1, got " + std::to_string(threads));
   if (std::isnan(worst_mss_radius_K_v_min)) return fail("worst_mss_radius_K_v_min: expected a number or +inf, got NaN");
   return true;
@@ -103,6 +107,11 @@ struct Tally {
   // The verdict path's bounded largest MSS radius (RobustnessOptions::worst_mss_radius_K_v_min).
   double worst_bounded = -std::numeric_limits<double>::infinity();
   long long bounded_radii = 0;
+  // A histogram study (RobustnessOptions::histogram_bins): the range of the
+  // finite radii, the marginal MSS radii and the MSS radii computed.
+  double min_pm = std::numeric_limits<double>::infinity(), max_pm = -min_pm;
+  double min_ms = std::numeric_limits<double>::infinity(), max_ms = -min_ms;
+  long long marginal = 0, histogram_radii = 0;
 
   explicit Tally(long long points)
       : grid_pm(points, 0), grid_ms(points, 0), worst_pm(points, 0.0), worst_ms(points, 0.0) {}
@@ -164,6 +173,38 @@ struct Tally {
     worst_bounded = Worse(worst_bounded, kernel->MeanSquareRadius(A));
   }
 
+  // A histogram study's test: the MSS verdict, and r_σ(𝒯) as the radii path
+  // computes it unless certificates prove floor ≤ r̂ < ceiling, where ceiling is
+  // the grid point's worst so far (the largest finite radius so far when that
+  // is +∞) and floor the smallest so far, raised above the marginal band for
+  // a loop that is not MSS: then r̂ can change neither a worst, nor the
+  // histogram's range, nor the marginal count, and *low, *high bracket it for
+  // the binning pass (radius = −∞). Otherwise *low = *high = the radius.
+  template <typename Kernel>
+  core::TestVerdict MssForHistogram(Kernel* kernel, const std::vector<typename Kernel::MatN>& A, long long point,
+                                    const RobustnessOptions& options, double* radius, double* low, double* high) {
+    const double ceiling = std::isfinite(worst_ms[point]) ? worst_ms[point] : max_ms;
+    core::TestVerdict ms = kernel->MeanSquareVerdictAbove(A, ceiling, radius);
+    if (*radius == -std::numeric_limits<double>::infinity()) {
+      const double floor = ms.stable ? min_ms : std::max(min_ms, 1.0 + options.marginal_band);
+      if (kernel->PrepareMeanSquareBounds(A) && kernel->MeanSquareRadiusAtLeast(floor)) {
+        *low = floor;
+        *high = ceiling;
+        return ms;
+      }
+      *radius = kernel->MeanSquareRadius(A);
+      ms = core::VerdictFromRadius(*radius, core::StabilityCriterion::kMeanSquare, options.tolerance);
+    }
+    ++histogram_radii;
+    *low = *high = *radius;
+    if (std::isfinite(*radius)) {
+      min_ms = std::min(min_ms, *radius);
+      max_ms = std::max(max_ms, *radius);
+    }
+    marginal += *radius >= 1.0 - options.tolerance && *radius <= 1.0 + options.marginal_band;
+    return ms;
+  }
+
   void Merge(const Tally& other) {
     for (std::size_t k = 0; k < grid_pm.size(); ++k) {
       grid_pm[k] += other.grid_pm[k];
@@ -177,7 +218,19 @@ struct Tally {
     fallbacks += other.fallbacks;
     worst_bounded = std::max(worst_bounded, other.worst_bounded);  // −∞, finite or +∞: never NaN
     bounded_radii += other.bounded_radii;
+    min_pm = std::min(min_pm, other.min_pm);
+    max_pm = std::max(max_pm, other.max_pm);
+    min_ms = std::min(min_ms, other.min_ms);
+    max_ms = std::max(max_ms, other.max_ms);
+    marginal += other.marginal;
+    histogram_radii += other.histogram_radii;
   }
+};
+
+// A histogram study's per-test record between its two passes: the per-mode
+// radius, and the MSS radius (low = high) or a bracket low ≤ r̂ < high.
+struct BinRecord {
+  std::vector<double> per_mode, low, high;
 };
 
 // One thread's share of the plants, [begin, end).
@@ -191,6 +244,34 @@ struct Worker {
   std::vector<double>* mss;
   std::vector<double>* plant_pm;         // per plant, disjoint indices
   std::vector<double>* plant_ms;
+  BinRecord* record;                     // per test, disjoint indices (a histogram study)
+
+  // A plant's loops: A = A₁ − B_v·Gw − K_v·Gp per mode (see Run).
+  template <typename MatN>
+  struct PlantLoops {
+    std::vector<MatN> A1, Gw, Gp;
+  };
+
+  // The perturbed humans of plant p (stored in *humans) and its loops.
+  template <typename MatN>
+  void BuildPlant(int p, PlantLoops<MatN>* loops) const {
+    const int s = static_cast<int>(problem->nominal.size());
+    const double c = options->reference == ReferenceConversion::kTorque ? 1.0 : 1.0 / problem->robot.jacobian;
+    const std::vector<HumanParameters> h =
+        PerturbedPlant(problem->nominal, options->relative_std, options->seed, static_cast<std::uint64_t>(p));
+    loops->A1.resize(s);
+    loops->Gw.resize(s);
+    loops->Gp.resize(s);
+    for (int i = 0; i < s; ++i) {
+      (*humans)[static_cast<std::size_t>(p) * s + i] = h[i];
+      const SrparDiscrete plant = BuildSrparDiscrete(problem->robot, h[i], problem->sample_time);
+      const Eigen::MatrixXd& K = problem->K[i];
+      const Eigen::MatrixXd z = plant.C2 + plant.D2 * K;  // 2×4: rows ω_l, φ_l
+      loops->A1[i] = plant.F + plant.B * K;
+      loops->Gw[i] = c * plant.B_r * z.row(0);
+      loops->Gp[i] = c * plant.B_r * z.row(1);
+    }
+  }
 
   template <int N, int S>
   void Run(int begin, int end, Tally* tally) const {
@@ -207,24 +288,15 @@ struct Worker {
     // three rows of Gw and Gp are zero, so A's are A1's bit for bit).
     using VerdictKernel = std::conditional_t<Kernel::kFixed, core::RowFamilyKernel<N, S>, Kernel>;
     VerdictKernel verdict_kernel(problem->transition, 4, options->tolerance);
-    std::vector<MatN> A(s), A1(s), Gw(s), Gp(s);
+    const bool histogram = !keep && !verdicts && options->histogram_bins > 0;
+    std::vector<MatN> A(s);
     // Per mode: A = F + B K + c B_r [−B_v −K_v](C2 + D2 K) = A₁ − c B_r (B_v z_ω + K_v z_φ),
     // with z_ω, z_φ the rows of C2 + D2 K. A₁ and the two rank-one terms are
     // computed once per plant; a grid point only combines them.
-    const double c =
-        options->reference == ReferenceConversion::kTorque ? 1.0 : 1.0 / problem->robot.jacobian;
+    PlantLoops<MatN> loops;
+    const auto& [A1, Gw, Gp] = loops;
     for (int p = begin; p < end; ++p) {
-      const std::vector<HumanParameters> h = PerturbedPlant(
-          problem->nominal, options->relative_std, options->seed, static_cast<std::uint64_t>(p));
-      for (int i = 0; i < s; ++i) {
-        (*humans)[static_cast<std::size_t>(p) * s + i] = h[i];
-        const SrparDiscrete plant = BuildSrparDiscrete(problem->robot, h[i], problem->sample_time);
-        const Eigen::MatrixXd& K = problem->K[i];
-        const Eigen::MatrixXd z = plant.C2 + plant.D2 * K;  // 2×4: rows ω_l, φ_l
-        A1[i] = plant.F + plant.B * K;
-        Gw[i] = c * plant.B_r * z.row(0);
-        Gp[i] = c * plant.B_r * z.row(1);
-      }
+      BuildPlant(p, &loops);
       long long stable_pm = 0, stable_ms = 0;
       for (int iK = 0; iK < nK; ++iK) {
         for (int iB = 0; iB < nB; ++iB) {
@@ -238,6 +310,18 @@ struct Worker {
                                         v.per_mode.finite && v.mean_square.finite);
             if (kv >= options->worst_mss_radius_K_v_min)
               tally->BoundWorstMss(&kernel, A, v.mean_square, options->tolerance);
+          } else if (histogram) {
+            const double worst = kernel.PerModeRadius(A);
+            const long long t = static_cast<long long>(p) * points + point;
+            double rm;
+            const core::TestVerdict ms =
+                tally->MssForHistogram(&kernel, A, point, *options, &rm, &record->low[t], &record->high[t]);
+            record->per_mode[t] = worst;
+            if (std::isfinite(worst)) {
+              tally->min_pm = std::min(tally->min_pm, worst);
+              tally->max_pm = std::max(tally->max_pm, worst);
+            }
+            stable = tally->AddBounded(point, worst, rm, ms, options->tolerance);
           } else if (!keep) {
             // Only the grid point's worst radii: r_σ(𝒯) where it may raise the worst so far.
             const double worst = kernel.PerModeRadius(A);
@@ -261,6 +345,61 @@ struct Worker {
       if (options->progress) options->progress(1);
     }
     tally->fallbacks += kernel.fallbacks() + verdict_kernel.fallbacks();
+  }
+
+  // The binning pass of a histogram study: the bins of the tests of plants
+  // [begin, end) in *counts (bins on range.lo, range.hi). An MSS radius pass 1
+  // did not compute is binned by certificates at the edges of the bins its
+  // bracket spans (the previous test's bin first), else computed.
+  template <int N, int S>
+  void Bin(int begin, int end, const RadiusHistogram& range, const std::vector<double>& thresholds,
+           RadiusHistogram* counts, long long* radii) const {
+    using Kernel = core::StabilityKernel<N, S>;
+    using MatN = typename Kernel::MatN;
+    const int s = static_cast<int>(problem->nominal.size());
+    const int nB = options->grid_B;
+    const long long points = static_cast<long long>(options->grid_K) * nB;
+    Kernel kernel(problem->transition, 4, options->tolerance);
+    std::vector<MatN> A(s);
+    PlantLoops<MatN> loops;
+    auto bin = [&](double x) { return RadiusBin(x, range.lo, range.hi, range.bins); };
+    for (int p = begin; p < end; ++p) {
+      bool built = false;
+      int guess = 0;
+      for (long long point = 0; point < points; ++point) {
+        const long long t = static_cast<long long>(p) * points + point;
+        if (std::isfinite(record->per_mode[t])) ++counts->per_mode[bin(record->per_mode[t])];
+        const double low = record->low[t], high = record->high[t];
+        if (!(low < high)) {  // computed in pass 1
+          if (std::isfinite(low)) ++counts->mss[guess = bin(low)];
+          continue;
+        }
+        int b = bin(low) == bin(high) ? bin(low) : -1;
+        if (b < 0) {
+          if (!built) BuildPlant(p, &loops);
+          built = true;
+          const double kv = (*K_v)[point / nB], bv = (*B_v)[point % nB];
+          for (int i = 0; i < s; ++i) A[i] = loops.A1[i] - bv * loops.Gw[i] - kv * loops.Gp[i];
+          kernel.PrepareMeanSquareBounds(A);  // a finite loop: pass 1 bracketed its radius
+          b = internal::MssBinByCertificates(&kernel, thresholds, bin(low), bin(high), guess);
+        }
+        if (b < 0) {
+          ++*radii;
+          const double r = kernel.MeanSquareRadius(A);
+          if (!std::isfinite(r)) continue;
+          b = bin(r);
+        }
+        ++counts->mss[guess = b];
+      }
+    }
+  }
+
+  void DispatchBin(int begin, int end, const RadiusHistogram& range, const std::vector<double>& thresholds,
+                   RadiusHistogram* counts, long long* radii) const {
+    if (problem->nominal.size() == 2)
+      Bin<4, 2>(begin, end, range, thresholds, counts, radii);
+    else
+      Bin<Eigen::Dynamic, Eigen::Dynamic>(begin, end, range, thresholds, counts, radii);
   }
 
   void Dispatch(int begin, int end, Tally* tally) const {
@@ -355,6 +494,39 @@ void AllGatherHumans(core::Communicator* comm, int plants, std::vector<HumanPara
     (*humans)[k] = {packed[3 * k], packed[3 * k + 1], packed[3 * k + 2]};
 }
 
+// The histogram of a histogram study (pass 2, RobustnessOptions::histogram_bins):
+// its range is that of the finite radii of pass 1, exact (the smallest and the
+// largest radius were computed), and every test is binned as its radius would be.
+void BinTests(const Worker& worker, const RobustnessOptions& options, const Tally& total, RobustnessResult* result) {
+  RadiusHistogram& h = result->histogram;
+  h.bins = options.histogram_bins;
+  h.lo = std::min(total.min_pm, total.min_ms);
+  h.hi = std::max(total.max_pm, total.max_ms);
+  result->marginal_band = options.marginal_band;
+  result->marginal_mss = total.marginal;
+  result->histogram_radii = total.histogram_radii;
+  if (!(h.lo <= h.hi)) return;  // no finite radius: no bins
+  if (h.hi == h.lo) h.hi = h.lo + 1e-12;
+  const std::vector<double> thresholds = internal::BinThresholds(h.lo, h.hi, h.bins);
+  RadiusHistogram zero = h;
+  zero.per_mode.assign(static_cast<std::size_t>(h.bins), 0);
+  zero.mss = zero.per_mode;
+  const int max_chunks = std::max(1, std::min(options.threads, options.plants));
+  std::vector<RadiusHistogram> counts(static_cast<std::size_t>(max_chunks), zero);
+  std::vector<long long> radii(static_cast<std::size_t>(max_chunks), 0);
+  core::ParallelFor(options.plants, options.threads, [&](int begin, int end, int chunk) {
+    worker.DispatchBin(begin, end, h, thresholds, &counts[chunk], &radii[chunk]);
+  });
+  h = zero;
+  for (std::size_t k = 0; k < counts.size(); ++k) {
+    for (int b = 0; b < h.bins; ++b) {
+      h.per_mode[b] += counts[k].per_mode[b];
+      h.mss[b] += counts[k].mss[b];
+    }
+    result->histogram_radii += radii[k];
+  }
+}
+
 // Fractions and per-grid-point summaries from the total tally.
 void Summarize(const RobustnessOptions& options, const Tally& total, RobustnessResult* result) {
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -406,6 +578,9 @@ RobustnessResult RunRobustnessStudy(const RobustnessProblem& problem,
                                 " plants for " + std::to_string(s) + " modes (the perturbed humans are kept), got " +
                                 std::to_string(options.plants));
   core::Communicator* comm = options.communicator;
+  const bool histogram = options.histogram_bins > 0 && !options.keep_radii && !options.verdicts_only;
+  if (histogram && comm != nullptr)
+    throw std::invalid_argument("robustness.histogram_bins: expected 0 in a distributed study (not supported)");
 
   RobustnessResult result;
   result.plants = options.plants;
@@ -425,6 +600,10 @@ RobustnessResult RunRobustnessStudy(const RobustnessProblem& problem,
     result.mss_radius.resize(static_cast<std::size_t>(result.tests));
   }
 
+  BinRecord record;
+  if (histogram)
+    for (auto* v : {&record.per_mode, &record.low, &record.high}) v->resize(static_cast<std::size_t>(result.tests));
+
   // This process's plants: all of them, or its block of a distributed study.
   const core::Block mine =
       comm == nullptr ? core::Block{0, options.plants} : core::BlockOf(options.plants, comm->size(), comm->rank());
@@ -439,7 +618,7 @@ RobustnessResult RunRobustnessStudy(const RobustnessProblem& problem,
   std::vector<Tally> tallies(static_cast<std::size_t>(max_chunks), Tally(points));
   Worker worker{&problem, &options, &result.K_v_values, &result.B_v_values,
                 &result.humans, &result.per_mode_radius, &result.mss_radius,
-                &result.plant_per_mode_stable_fraction, &result.plant_mss_stable_fraction};
+                &result.plant_per_mode_stable_fraction, &result.plant_mss_stable_fraction, &record};
   std::exception_ptr error;
   try {
     result.threads = core::ParallelFor(count, options.threads, [&](int begin, int end, int chunk) {
@@ -463,6 +642,7 @@ RobustnessResult RunRobustnessStudy(const RobustnessProblem& problem,
     AllGatherPlantFractions(comm, options.plants, &result);
   }
   Summarize(options, total, &result);
+  if (histogram) BinTests(worker, options, total, &result);
   return result;
 }
 

@@ -298,6 +298,30 @@ class StabilityKernel {
     return LyapunovDecision(T_, rho, s_, &lu_, &rhs_, &x_, &tx_) == kStable;
   }
 
+  /// Places r_σ(𝒯) against thresholds without its eigenvalues (binning radii):
+  /// PrepareMeanSquareBounds builds 𝒯 of the balanced loop `A` once (false for
+  /// a non-finite loop: nothing is prepared); then, for that loop,
+  /// MeanSquareRadiusBelow(c) proves that the radius MeanSquareRadius would
+  /// compute is < c (a Lyapunov certificate at c·(1 − kRadiusBoundMargin)) and
+  /// MeanSquareRadiusAtLeast(c) that it is ≥ c (an instability proof at
+  /// c·(1 + kRadiusBoundMargin)); false means "not proved" (within the margin
+  /// of c, ill-conditioned, or the other side). c > 0 finite, else false.
+  bool PrepareMeanSquareBounds(const std::vector<MatN>& A) {
+    if (!AllFinite(A)) return false;
+    Balance(A);
+    for (int i = 0; i < s_; ++i) SymmetricKronecker(balanced_[i], &K_[i]);
+    AssembleSecondMomentOperator(transition_, K_.data(), &T_);
+    return true;
+  }
+  bool MeanSquareRadiusBelow(double c) {
+    const double rho = c * (1.0 - kRadiusBoundMargin);
+    return rho > 0.0 && std::isfinite(rho) && LyapunovDecision(T_, rho, s_, &lu_, &rhs_, &x_, &tx_) == kStable;
+  }
+  bool MeanSquareRadiusAtLeast(double c) {
+    const double rho = c * (1.0 + kRadiusBoundMargin);
+    return rho > 0.0 && std::isfinite(rho) && LyapunovDecision(T_, rho, s_, &lu_, &rhs_, &x_, &tx_) == kUnstable;
+  }
+
   /// The second shift of the verdict path: a loop left undecided at ρ is
   /// proved unstable when r_σ ≥ kUnstableShift·ρ can be shown (see
   /// DecideOrProveUnstable).

@@ -84,8 +84,10 @@ struct DesignDiagnosis {
                                              double tolerance, const DiagnosisOptions& options = {});
 
 /// Tests of a study whose mean-square radius is marginal:
-/// 1 − result.tolerance ≤ r_σ(𝒯) ≤ 1 + options.marginal_band. Needs the
-/// per-test radii (RobustnessOptions::keep_radii); 0 without them.
+/// 1 − result.tolerance ≤ r_σ(𝒯) ≤ 1 + options.marginal_band. From the
+/// per-test radii (RobustnessOptions::keep_radii), or the study's own count
+/// (RobustnessOptions::histogram_bins; throws std::invalid_argument if it was
+/// counted for another band); 0 without either.
 [[nodiscard]] long long CountMarginalMeanSquare(const RobustnessResult& result,
                                                 const DiagnosisOptions& options = {});
 

@@ -69,6 +69,15 @@ struct RobustnessOptions {
   /// in RobustnessResult::worst_mss_radius_from_K_v. A test's radius is computed
   /// only when the verdict path cannot prove it below the largest so far. +∞: not computed.
   double worst_mss_radius_K_v_min = std::numeric_limits<double>::infinity();
+  /// On the radii path without kept radii (keep_radii = false): also the
+  /// histogram of every test's radii in this many bins (RobustnessResult::
+  /// histogram, the same counts as RadiusHistogramOf kept radii) and the count
+  /// of marginal mean-square radii, 1 − tolerance ≤ r_σ(𝒯) ≤ 1 + marginal_band
+  /// (RobustnessResult::marginal_mss). An MSS radius is computed only where
+  /// Lyapunov certificates cannot place it in one bin (near a bin edge), at a
+  /// grid point's worst, or at the smallest radius. 0: no histogram. Not with a communicator.
+  int histogram_bins = 0;
+  double marginal_band = 1e-6;
   /// The processes the plants are split over (not owned; nullptr: this process
   /// computes every plant). Process r computes the plants
   /// core::BlockOf(plants, size, r) with `threads` threads; the tallies (and
@@ -95,6 +104,18 @@ struct GridPointSummary {
   double per_mode_stable_fraction = 0.0;
   double mss_stable_fraction = 0.0;
 };
+
+/// Counts of radii in `bins` equal bins on [lo, hi], the smallest and the
+/// largest finite radius of either criterion (hi = lo + 1e-12 when they are
+/// equal); per_mode and mss are empty when no radius is finite.
+struct RadiusHistogram {
+  int bins = 0;
+  double lo = 0.0, hi = 0.0;
+  std::vector<long long> per_mode, mss;
+};
+
+/// The bin of a finite radius x ≥ lo: min(bins − 1, ⌊(x − lo)/(hi − lo)·bins⌋) (at least 0).
+int RadiusBin(double x, double lo, double hi, int bins);
 
 /// Result of a study. Test t = plant · num_points + point, point = iK · grid_B + iB.
 struct RobustnessResult {
@@ -138,6 +159,13 @@ struct RobustnessResult {
   double worst_mss_radius_from_K_v = -std::numeric_limits<double>::infinity();
   /// Radii the bound above computed (the other tests were proved below it).
   long long bounded_radii = 0;
+  /// With RobustnessOptions::histogram_bins > 0: the radii histogram, the
+  /// marginal MSS count for marginal_band (−1: not computed), and the MSS
+  /// radii computed (the other tests were binned by certificates).
+  RadiusHistogram histogram;
+  double marginal_band = 0.0;
+  long long marginal_mss = -1;
+  long long histogram_radii = 0;
 
   int num_points() const { return grid_K * grid_B; }
 };
@@ -150,6 +178,11 @@ std::vector<double> Linspace(double lo, double hi, int n);
 std::vector<HumanParameters> PerturbedPlant(const std::vector<HumanParameters>& nominal,
                                             const HumanRelativeStd& relative_std,
                                             std::uint64_t seed, std::uint64_t index);
+
+/// The histogram of a study's radii in `bins` bins: the study's own
+/// (RobustnessOptions::histogram_bins = bins) or that of its kept per-test
+/// radii. Throws std::invalid_argument when it has neither (bins ≥ 1).
+RadiusHistogram RadiusHistogramOf(const RobustnessResult& result, int bins);
 
 /// The largest worst MSS radius over the grid points with K_v ≥ K_v_min
 /// (−∞ when there is none; +∞ when a radius is not finite). A verdicts_only
