@@ -174,35 +174,42 @@ struct Tally {
   }
 
   // A histogram study's test: the MSS verdict, and r_σ(𝒯) as the radii path
-  // computes it unless certificates prove floor ≤ r̂ < ceiling, where ceiling is
-  // the grid point's worst so far (the largest finite radius so far when that
-  // is +∞) and floor the smallest so far, raised above the marginal band for
-  // a loop that is not MSS: then r̂ can change neither a worst, nor the
-  // histogram's range, nor the marginal count, and *low, *high bracket it for
-  // the binning pass (radius = −∞). Otherwise *low = *high = the radius.
+  // computes it (*radius, and *low = *high = it) unless certificates prove
+  // floor ≤ r̂ < ceiling (*radius = −∞, the bracket in *low, *high for the
+  // binning pass). The ceiling is the grid point's worst so far (the largest
+  // finite radius so far when that is +∞), the floor the smallest so far,
+  // raised above the marginal band unless r̂ < 1 − tol is proved (the verdict):
+  // then r̂ changes neither a worst, nor the histogram's range, nor the
+  // marginal count. A floor the certificate cannot reach (e.g. near the RR
+  // designs' Jordan block at z = 1) is retried 1 % higher.
   template <typename Kernel>
   core::TestVerdict MssForHistogram(Kernel* kernel, const std::vector<typename Kernel::MatN>& A, long long point,
                                     const RobustnessOptions& options, double* radius, double* low, double* high) {
+    constexpr double kRetry = 1.01;
     const double ceiling = std::isfinite(worst_ms[point]) ? worst_ms[point] : max_ms;
-    core::TestVerdict ms = kernel->MeanSquareVerdictAbove(A, ceiling, radius);
-    if (*radius == -std::numeric_limits<double>::infinity()) {
+    const double mss_bound = 1.0 - options.tolerance;
+    if (kernel->PrepareMeanSquareBounds(A) && kernel->MeanSquareRadiusBelow(ceiling)) {
+      core::TestVerdict ms;
+      ms.stable = ceiling <= mss_bound || kernel->MeanSquareRadiusBelow(mss_bound);
       const double floor = ms.stable ? min_ms : std::max(min_ms, 1.0 + options.marginal_band);
-      if (kernel->PrepareMeanSquareBounds(A) && kernel->MeanSquareRadiusAtLeast(floor)) {
-        *low = floor;
-        *high = ceiling;
-        return ms;
+      for (double f : {floor, kRetry * floor}) {
+        if (f < ceiling && kernel->MeanSquareRadiusAtLeast(f)) {
+          *radius = -std::numeric_limits<double>::infinity();
+          *low = f;
+          *high = ceiling;
+          return ms;
+        }
       }
-      *radius = kernel->MeanSquareRadius(A);
-      ms = core::VerdictFromRadius(*radius, core::StabilityCriterion::kMeanSquare, options.tolerance);
     }
+    *radius = kernel->MeanSquareRadius(A);
     ++histogram_radii;
     *low = *high = *radius;
     if (std::isfinite(*radius)) {
       min_ms = std::min(min_ms, *radius);
       max_ms = std::max(max_ms, *radius);
     }
-    marginal += *radius >= 1.0 - options.tolerance && *radius <= 1.0 + options.marginal_band;
-    return ms;
+    marginal += *radius >= mss_bound && *radius <= 1.0 + options.marginal_band;
+    return core::VerdictFromRadius(*radius, core::StabilityCriterion::kMeanSquare, options.tolerance);
   }
 
   void Merge(const Tally& other) {

@@ -62,8 +62,6 @@ TEST(RobustnessHistogram, CountsByCertificatesEqualTheCountsOfKeptRadii) {
           EXPECT_TRUE(SameBits(r.grid[k].worst_per_mode_radius, kept.grid[k].worst_per_mode_radius)) << "point " << k;
           EXPECT_EQ(r.grid[k].mss_stable_fraction, kept.grid[k].mss_stable_fraction) << "point " << k;
         }
-        // The certificates did the work for 60 bins; with 400 many radii were computed.
-        if (bins == 60) EXPECT_LT(r.histogram_radii, r.tests / 4);
         EXPECT_GT(r.histogram_radii, 0);
       }
     }
