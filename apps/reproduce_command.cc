@@ -35,6 +35,7 @@
 #include "commands.h"
 #include "figures.h"
 #include "gains_file.h"
+#include "mjls/core/parallel_for.h"
 #include "mjls/hri/diagnosis.h"
 #include "paper_results_file.h"
 #include "processes.h"
@@ -124,6 +125,9 @@ std::string PlantRadiiCsv(const hri::RobustnessResult& r) {
   return os.str();
 }
 
+// Bins of the radius histograms (data/*_histogram.csv).
+constexpr int kHistogramBins = 60;
+
 using Files = std::vector<std::pair<std::string, std::string>>;  // relative path, content
 
 // Every input is checked, and gnuplot located, before anything is computed.
@@ -154,12 +158,18 @@ ControllerStudies StudyStage(const hri::Scenario& sc, const std::vector<Eigen::M
   const hri::ReferenceConversion other = OtherReference(primary);
   const hri::RobustnessProblem problem = hri::StudyProblem(sc, K);
   const hri::RobustnessOptions variable = hri::StudyOptions(sc, primary, threads);
+  // The grid with the scenario's reference: its radii only as the report uses
+  // them (histogram, marginal count, worst radii), not every test's.
+  hri::RobustnessOptions binned = variable;
+  binned.keep_radii = false;
+  binned.histogram_bins = kHistogramBins;
+  binned.marginal_band = hri::DiagnosisOptions{}.marginal_band;
   ControllerStudies st;
   progress(name + ": minimal impedance, " + std::to_string(variable.plants) + " plants");
   st.minimal = hri::RunRobustnessStudy(problem, hri::RobustnessOptions::MinimalImpedance(variable));
   progress(name + ": variable impedance (" + ToString(primary) + " reference), " + std::to_string(variable.plants) +
            " plants x " + std::to_string(variable.grid_K * variable.grid_B) + " grid points");
-  st.variable = hri::RunRobustnessStudy(problem, variable);
+  st.variable = hri::RunRobustnessStudy(problem, binned);
   hri::RobustnessOptions alt = variable;
   alt.reference = other;
   alt.keep_radii = false;
@@ -213,10 +223,10 @@ Files DataFiles(const ReproduceData& data) {
       {"data/rr_variable_grid.csv", StudyGridCsv(data.rr.variable)},
       {"data/lqr_variable_" + other + "_grid.csv", StudyGridCsv(data.lqr.variable_other)},
       {"data/rr_variable_" + other + "_grid.csv", StudyGridCsv(data.rr.variable_other)},
-      {"data/lqr_variable_histogram.csv", RadiusHistogramCsv(data.lqr.variable, 60)},
-      {"data/rr_variable_histogram.csv", RadiusHistogramCsv(data.rr.variable, 60)},
-      {"data/lqr_minimal_histogram.csv", RadiusHistogramCsv(data.lqr.minimal, 60)},
-      {"data/rr_minimal_histogram.csv", RadiusHistogramCsv(data.rr.minimal, 60)},
+      {"data/lqr_variable_histogram.csv", RadiusHistogramCsv(data.lqr.variable, kHistogramBins)},
+      {"data/rr_variable_histogram.csv", RadiusHistogramCsv(data.rr.variable, kHistogramBins)},
+      {"data/lqr_minimal_histogram.csv", RadiusHistogramCsv(data.lqr.minimal, kHistogramBins)},
+      {"data/rr_minimal_histogram.csv", RadiusHistogramCsv(data.rr.minimal, kHistogramBins)},
       {"data/interaction.csv", InteractionCsv(data.interaction)},
       {"data/interaction_lqr.csv", InteractionCsv(data.interaction_lqr)},
   };
@@ -224,21 +234,26 @@ Files DataFiles(const ReproduceData& data) {
 
 // Runs gnuplot on the figure scripts in a temporary copy of the output's
 // layout (data/*.csv, figures/*.gp, run from figures/ as shipped); returns the
-// figures and appends the scripts to `files`.
-Files FigureStage(const ReproduceData& data, FigureFormat format, Files* files) {
+// figures and appends the scripts to `files`. The gnuplot processes (one
+// script each, single-threaded) run `threads` at a time; each writes its own
+// file, and the first failure in script order is reported.
+Files FigureStage(const ReproduceData& data, FigureFormat format, int threads, Files* files) {
   TempDir tmp;
   std::filesystem::create_directories(tmp.path() + "/data");
   std::filesystem::create_directories(tmp.path() + "/figures");
   for (const auto& [path, content] : *files)
     if (path.rfind("data/", 0) == 0) WriteLocal(tmp.path() + "/" + path, content);
   const std::string dir = tmp.path() + "/figures";
+  const std::vector<Figure> all = ReproduceFigures(data, format);
+  for (const Figure& f : all) WriteLocal(dir + "/" + f.name + ".gp", f.script);
+  core::ParallelFor(static_cast<int>(all.size()), threads, [&](int begin, int end, int) {
+    for (int k = begin; k < end; ++k) RunGnuplot(dir, all[k].name + ".gp");
+  });
   Files figures;
-  for (const Figure& f : ReproduceFigures(data, format)) {
-    const std::string script = f.name + ".gp", output = f.name + "." + ToString(format);
-    WriteLocal(dir + "/" + script, f.script);
-    RunGnuplot(dir, script);
+  for (const Figure& f : all) {
+    const std::string output = f.name + "." + ToString(format);
     figures.emplace_back("figures/" + output, ReadFile(dir + "/" + output));
-    files->emplace_back("figures/" + script, f.script);
+    files->emplace_back("figures/" + f.name + ".gp", f.script);
   }
   return figures;
 }
@@ -306,7 +321,7 @@ void RunReproduce(const ReproduceArgs& args) {
   FromString(args.format, &format);  // checked by the parser (IsMember)
   if (!args.no_figures) {
     progress("figures (gnuplot)");
-    pngs = FigureStage(data, format, &files);
+    pngs = FigureStage(data, format, threads, &files);
   }
   std::vector<std::string> figure_names;
   for (const auto& p : pngs) figure_names.push_back(p.first);
