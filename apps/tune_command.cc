@@ -154,7 +154,10 @@ nlohmann::json Validation(const tuning::Evaluator& ev, const tuning::Evaluation&
   hri::RobustnessOptions o = hri::StudyOptions(sc, sc.impedance.reference, ev.problem().threads);
   o.plants = plants;
   o.progress = on_plant;
-  o.keep_radii = false;
+  // Fractions and the worst radius over K_v >= kv_min only: the verdict path
+  // with the bounded worst radius (the radii path's numbers, bit for bit).
+  o.verdicts_only = true;
+  o.worst_mss_radius_K_v_min = ev.problem().kv_min;
   o.communicator = Processes();
   const hri::RobustnessResult r = hri::RunRobustnessStudy(hri::StudyProblem(sc, e.K), o);
   return {{"plants", plants}, {"seed", std::to_string(sc.robustness.seed)},

@@ -87,50 +87,121 @@ inline double FixedPointResidual(const BackwardStep& step, const std::vector<Eig
   return FixedPointResidual<Eigen::MatrixXd>(step, P);
 }
 
+// The exact divergence test of one step: empty when every P_i and K_i is
+// finite and every ||P_i||_F ≤ the bound, else the reason; *finite says
+// whether every entry was finite.
+template <typename KMatrix, typename PMatrix>
+std::string DivergenceReason(const std::vector<PMatrix>& P, const std::vector<KMatrix>& K, double bound, int step,
+                             bool* finite) {
+  *finite = true;
+  double largest = 0.0;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    *finite = *finite && P[i].allFinite() && K[i].allFinite();
+    largest = std::max(largest, DynamicView(P[i]).norm());
+  }
+  if (!*finite) return "non-finite cost matrix or gain at backward step " + std::to_string(step);
+  if (largest > bound) return "cost matrix norm exceeded the divergence bound at backward step " + std::to_string(step);
+  return "";
+}
+
+// The per-step checks of RunBackwardRecursion, decided without a square root
+// or a division where the answer is certain, and exactly as before otherwise.
+// The exact measures (norms on dynamic views, as MaxRelativeChange) cost a
+// third of a four-state LQR step in square-root and division latency; the
+// conservative tests below compare fixed-size sums of squares with margins far
+// above their rounding (a sum of squares of k terms in another order differs
+// by at most k·ε relative), so every decision, and every reported number,
+// is that of the exact measures.
+class RecursionChecks {
+ public:
+  explicit RecursionChecks(const RecursionOptions& options)
+      : safe_norm2_(Square(0.5 * options.divergence_bound)),
+        tolerance2_(Square(options.tolerance) * (1.0 + 1e-10)),
+        fast_tolerance_(options.tolerance >= 1e-140) {}
+
+  // True when every P_i and K_i is finite and every ||P_i||_F < bound/2:
+  // proved neither non-finite nor diverged (a NaN or an overflowed sum fails).
+  template <typename KMatrix, typename PMatrix>
+  bool ProvedFiniteAndBounded(const std::vector<PMatrix>& P, const std::vector<KMatrix>& K) const {
+    bool ok = true;
+    for (std::size_t i = 0; i < P.size(); ++i)
+      ok = ok && P[i].squaredNorm() < safe_norm2_ && std::isfinite(K[i].squaredNorm());
+    return ok;
+  }
+
+  // True when some mode's ||K_i − K_prev,i||_F / ||K_prev,i||_F is proved at
+  // least the tolerance: MaxRelativeChange(K, K_prev) ≥ tolerance for sure.
+  template <typename KMatrix>
+  bool ProvedAboveTolerance(const std::vector<KMatrix>& K, const std::vector<KMatrix>& K_prev) const {
+    if (!fast_tolerance_) return false;
+    for (std::size_t i = 0; i < K.size(); ++i) {
+      const double d2 = (K[i] - K_prev[i]).squaredNorm(), b2 = K_prev[i].squaredNorm();
+      // b2 ≥ 1e-280: the floor 1e-300 of MaxRelativeChange is inactive.
+      if (b2 >= 1e-280 && std::isfinite(d2) && std::isfinite(b2) && d2 >= tolerance2_ * b2) return true;
+    }
+    return false;
+  }
+
+ private:
+  static double Square(double x) { return x * x; }
+  double safe_norm2_;   // (bound/2)²; +∞ when it overflows (then any finite sum is < bound)
+  double tolerance2_;   // tolerance² with a relative margin of 1e-10
+  bool fast_tolerance_;  // tolerance² is a normal number (else always the exact change)
+};
+
 /// Runs the recursion from `terminal` and fills the RecursionResult part of
 /// *result. `step` is called as step(P_next, &K, &P) with std::vector<PMatrix>
-/// and std::vector<KMatrix>, and assigns every K[i] and P[i].
+/// and std::vector<KMatrix>, and assigns every K[i] and P[i]. The gains of
+/// the last three steps are kept (K, K_prev, K_prev2), so that the relative
+/// change of a step is computed exactly only where it decides or is reported.
 template <typename KMatrix, typename PMatrix, typename Step>
 void RunBackwardRecursion(const Step& step, std::vector<PMatrix> P, const RecursionOptions& options,
                           RecursionResult* result) {
-  std::vector<KMatrix> K_prev, K;
+  const RecursionChecks checks(options);
+  std::vector<KMatrix> K_prev2, K_prev, K;
   std::vector<PMatrix> P_new;
+  // Whether result->gain_change lags: the last step's change was proved
+  // above the tolerance but not computed (it is the change K_prev vs K_prev2).
+  bool change_pending = false;
   result->termination = Termination::kMaxIterations;
   result->sequence.clear();
   for (int k = 0; k < options.max_iterations; ++k) {
     step(P, &K, &P_new);
     result->iterations = k + 1;
-    bool finite = true;
-    double largest = 0.0;
-    for (std::size_t i = 0; i < P_new.size(); ++i) {
-      finite = finite && P_new[i].allFinite() && K[i].allFinite();
-      largest = std::max(largest, DynamicView(P_new[i]).norm());
-    }
-    if (!finite || largest > options.divergence_bound) {
-      result->termination = Termination::kDiverged;
-      result->message = !finite ? "non-finite cost matrix or gain at backward step " +
-                                      std::to_string(k + 1)
-                                : "cost matrix norm exceeded the divergence bound at backward step " +
-                                      std::to_string(k + 1);
-      // Keep the last finite iterate for diagnosis.
-      if (finite) {
-        std::swap(P, P_new);
-        std::swap(K_prev, K);
-      }
-      break;
-    }
-    if (options.keep_sequence) result->sequence.push_back(ToDynamicMatrices(K));
-    if (!K_prev.empty()) {
-      result->gain_change = MaxRelativeChange(K, K_prev);
-      if (options.tolerance > 0.0 && result->gain_change < options.tolerance) {
-        result->termination = Termination::kConverged;
-        std::swap(P, P_new);
-        std::swap(K_prev, K);
+    if (!checks.ProvedFiniteAndBounded(P_new, K)) {
+      bool finite = true;
+      std::string reason = DivergenceReason(P_new, K, options.divergence_bound, k + 1, &finite);
+      if (!reason.empty()) {
+        result->termination = Termination::kDiverged;
+        result->message = std::move(reason);
+        if (change_pending) result->gain_change = MaxRelativeChange(K_prev, K_prev2);
+        // Keep the last finite iterate for diagnosis.
+        if (finite) {
+          std::swap(P, P_new);
+          std::swap(K_prev, K);
+        }
         break;
       }
     }
-    // K and P_new are overwritten by the next step.
+    if (options.keep_sequence) result->sequence.push_back(ToDynamicMatrices(K));
+    if (!K_prev.empty()) {
+      // The change decides convergence unless it is proved above the
+      // tolerance; it is reported after the last step or a divergence.
+      const bool decides = options.tolerance > 0.0 && !checks.ProvedAboveTolerance(K, K_prev);
+      change_pending = !decides && k + 1 < options.max_iterations;
+      if (!change_pending) {
+        result->gain_change = MaxRelativeChange(K, K_prev);
+        if (decides && result->gain_change < options.tolerance) {
+          result->termination = Termination::kConverged;
+          std::swap(P, P_new);
+          std::swap(K_prev, K);
+          break;
+        }
+      }
+    }
+    // K and P_new are overwritten by the next step; K_prev2 is the gain before K_prev.
     std::swap(P, P_new);
+    std::swap(K_prev2, K_prev);
     std::swap(K_prev, K);
   }
   if (result->termination == Termination::kMaxIterations && options.tolerance == 0.0) {

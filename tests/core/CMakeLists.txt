@@ -21,3 +21,6 @@ target_include_directories(robust_step_test PRIVATE ${PROJECT_SOURCE_DIR}/core/s
 # The private Newton–Kleinman solver (core/src/newton_kleinman.h): fixed sizes against dynamic.
 mjls_add_test(NAME newton_kleinman_test SOURCES newton_kleinman_test.cc)
 target_include_directories(newton_kleinman_test PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
+# The private backward-recursion driver (core/src/recursion_driver.h) against the exact-check driver it replaced.
+mjls_add_test(NAME recursion_driver_test SOURCES recursion_driver_test.cc)
+target_include_directories(recursion_driver_test PRIVATE ${PROJECT_SOURCE_DIR}/core/src)

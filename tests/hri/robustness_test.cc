@@ -2,6 +2,7 @@
 
 #include "mjls/hri/robustness.h"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstring>
@@ -404,6 +405,27 @@ TEST(RobustnessStudy, VerdictPathsBoundedWorstRadiusIsTheRadiiPaths) {
       EXPECT_GT(r.bounded_radii, 0);
     }
   }
+  // The margin itself: 30 plants perturbed by a millionth of the paper's
+  // spreads at one grid point, so every radius lies within 1e-5 of the largest
+  // and none can be proved below W·(1 − kRadiusBoundMargin): every radius is
+  // computed, and the largest is not the first plant's. A bound without its
+  // margin (r < W is provable at these gaps) or on the wrong side skips some.
+  RobustnessOptions cluster = SmallOptions();
+  cluster.plants = 30;
+  cluster.grid_K = cluster.grid_B = 1;
+  cluster.K_v_min = 100.0;
+  cluster.B_v_min = 40.0;
+  cluster.relative_std = {0.08e-6, 0.2e-6, 0.2e-6};
+  const RobustnessResult radii = RunRobustnessStudy(Problem(), cluster);
+  const auto [lo, hi] = std::minmax_element(radii.mss_radius.begin(), radii.mss_radius.end());
+  ASSERT_LT(*hi - *lo, 1e-5 * *hi);
+  ASSERT_GT(*hi, *lo);
+  ASSERT_NE(hi, radii.mss_radius.begin());
+  cluster.verdicts_only = true;
+  cluster.worst_mss_radius_K_v_min = 0.0;
+  const RobustnessResult bounded = RunRobustnessStudy(Problem(), cluster);
+  EXPECT_EQ(bounded.bounded_radii, bounded.tests);
+  EXPECT_TRUE(SameBits(WorstMssRadius(bounded, 0.0), *hi)) << WorstMssRadius(bounded, 0.0) << " vs " << *hi;
 }
 
 // The plants split over "processes" (threads sharing a fake communicator):

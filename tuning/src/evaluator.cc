@@ -102,11 +102,13 @@ Evaluation Evaluator::Evaluate(const std::vector<double>& x) const {
   }
   const bool smooth = problem_.objective == Objective::kWorstRadius;
   options.keep_radii = smooth;
-  // Fractions need verdicts only: the eigenvalue-free path (same verdicts);
-  // the evaluation's worst_radius is then NaN (not computed).
-  options.verdicts_only =
-      problem_.objective == Objective::kStableFraction || problem_.objective == Objective::kRobustRegion;
   const double kv_min = problem_.objective == Objective::kImpedanceMargin ? 0.0 : problem_.kv_min;
+  // Only worst-radius's smooth max needs every radius. The others take the
+  // eigenvalue-free verdict path (same verdicts): the fractions leave
+  // worst_radius NaN (not computed); impedance-margin needs only the largest
+  // radius, which the bounded path gives with the radii path's bits.
+  options.verdicts_only = !smooth;
+  if (problem_.objective == Objective::kImpedanceMargin) options.worst_mss_radius_K_v_min = kv_min;
   const hri::DesignAssessment a =
       hri::AssessDesign(sc, problem_.controller, reference_f3db_, options, kv_min, problem_.force_loop);
   e.design_ok = a.design_ok;
