@@ -413,8 +413,8 @@ TEST(RobustnessStudy, VerdictPathsBoundedWorstRadiusIsTheRadiiPaths) {
   RobustnessOptions cluster = SmallOptions();
   cluster.plants = 30;
   cluster.grid_K = cluster.grid_B = 1;
-  cluster.K_v_min = 100.0;
-  cluster.B_v_min = 40.0;
+  cluster.K_v_min = cluster.K_v_max = 100.0;
+  cluster.B_v_min = cluster.B_v_max = 40.0;
   cluster.relative_std = {0.08e-6, 0.2e-6, 0.2e-6};
   const RobustnessResult radii = RunRobustnessStudy(Problem(), cluster);
   const auto [lo, hi] = std::minmax_element(radii.mss_radius.begin(), radii.mss_radius.end());
