@@ -7,7 +7,9 @@
 #
 #   bash scripts/hostile_inputs.sh [MJLS] [WORKDIR]
 #
-# MJLS defaults to build/release/apps/mjls; WORKDIR (default: a new temporary
+# MJLS defaults to build/release/apps/mjls (build/sanitize/apps/mjls: the
+# ASan + UBSan binary; the cases that need an address-space limit, `ulimit -v`,
+# then run without it or are left out, as ASan reserves terabytes); WORKDIR (default: a new temporary
 # directory, removed at the end) must be new or empty. Every case runs in its
 # own directory and is judged:
 #   PASS      the exit code expected; for a refusal (exit 2) or a numerical
@@ -25,9 +27,14 @@
 # the sanitize preset runs it on the ASan + UBSan binary.
 set -uo pipefail
 
+case "${1:-}" in
+  -h|--help)
+    sed -n '2,/^set -uo/{/^set -uo/d;s/^# \{0,1\}//;p}' "$0"
+    exit 0 ;;
+esac
 root=$(cd "$(dirname "$0")/.." && pwd)
 M=$(realpath "${1:-$root/build/release/apps/mjls}")
-if [ ! -x "$M" ]; then
+if [ ! -f "$M" ] || [ ! -x "$M" ]; then
   echo "hostile_inputs.sh: no executable mjls at $M (build it first, or give its path)" >&2
   exit 2
 fi
