@@ -145,7 +145,7 @@ AnalyzeReport RunAnalyze(const AnalyzeSettings& settings, hri::Scenario sc, cons
   const core::Block mine = Processes() == nullptr ? core::Block{0, options.plants}
                                                   : core::BlockOf(options.plants, Processes()->size(), Processes()->rank());
   progress.Phase("study of " + std::to_string(options.plants) + " plants x " +
-                     std::to_string(options.grid_K * options.grid_B) + " grid points",
+                     std::to_string(static_cast<long long>(options.grid_K) * options.grid_B) + " grid points",
                  mine.end - mine.begin, "plants");
   report.result = hri::RunRobustnessStudy(problem, options);
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -168,7 +168,7 @@ ControllerStudies StudyStage(const hri::Scenario& sc, const std::vector<Eigen::M
   progress(name + ": minimal impedance, " + std::to_string(variable.plants) + " plants");
   st.minimal = hri::RunRobustnessStudy(problem, hri::RobustnessOptions::MinimalImpedance(variable));
   progress(name + ": variable impedance (" + ToString(primary) + " reference), " + std::to_string(variable.plants) +
-           " plants x " + std::to_string(variable.grid_K * variable.grid_B) + " grid points");
+           " plants x " + std::to_string(static_cast<long long>(variable.grid_K) * variable.grid_B) + " grid points");
   st.variable = hri::RunRobustnessStudy(problem, binned);
   hri::RobustnessOptions alt = variable;
   alt.reference = other;

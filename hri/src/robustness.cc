@@ -32,6 +32,10 @@ bool RobustnessOptions::IsValid(std::string* why) const {
   };
   if (plants < 1) return fail("plants: expected an integer >= 1, got " + std::to_string(plants));
   if (grid_K < 1 || grid_B < 1) return fail("grid: expected two integers >= 1");
+  const double points = static_cast<double>(grid_K) * grid_B;
+  if (points > kMaxGridPoints)
+    return fail("grid: expected at most " + core::FormatNumber(kMaxGridPoints) + " points (grid_K x grid_B), got " +
+                core::FormatNumber(points));
   for (double v : {K_v_min, K_v_max, B_v_min, B_v_max, epsilon})
     if (!std::isfinite(v)) return fail("K_v, B_v, epsilon: expected finite numbers");
   if (K_v_min > K_v_max) return fail("K_v: expected [lo, hi] with lo <= hi");
@@ -39,7 +43,7 @@ bool RobustnessOptions::IsValid(std::string* why) const {
   std::string spread;
   if (!relative_std.IsValid(&spread)) return fail("relative_std." + spread);
   // Kept radii bound the memory; otherwise only the time is at stake.
-  const double tests = static_cast<double>(plants) * grid_K * grid_B;
+  const double tests = plants * points;
   const bool stored = (keep_radii || histogram_bins > 0) && !verdicts_only;
   const double cap = stored ? kMaxStoredTests : verdicts_only ? kMaxVerdictTests : kMaxRadiiTests;
   if (tests > cap)

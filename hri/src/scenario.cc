@@ -69,6 +69,9 @@ void ValidateRobustness(const RobustnessScenario& r) {
   RequireRange(r.K_v, "robustness.K_v");
   RequireRange(r.B_v, "robustness.B_v");
   if (r.grid[0] < 1 || r.grid[1] < 1) Fail("robustness.grid", "expected two integers >= 1");
+  if (static_cast<double>(r.grid[0]) * r.grid[1] > kMaxGridPoints)
+    Fail("robustness.grid", "expected at most " + core::FormatNumber(kMaxGridPoints) + " points (nK x nB), got " +
+                                core::FormatNumber(static_cast<double>(r.grid[0]) * r.grid[1]));
   const double tests = static_cast<double>(r.plants_per_mode) * r.grid[0] * r.grid[1];
   // The largest study any path runs (the verdict path's time bound); the
   // study itself bounds its path (RobustnessOptions::IsValid).

@@ -74,6 +74,11 @@ TEST(ReproduceCommand, BadScenariosExit2NamingTheKeyAndWriteNothing) {
       {"huge_spread", "robustness.relative_std.K_h: expected a relative standard deviation in [0, 10]",
        [](YAML::Node& r) { r["robustness"]["relative_std"]["K_h"] = 1e308; }},
       {"too_many_tests", "expected at most 1e+11",
+       [](YAML::Node& r) {
+         r["robustness"]["grid"] = YAML::Load("[1000, 1000]");
+         r["robustness"]["plants_per_mode"] = 200000;
+       }},
+      {"huge_grid", "robustness.grid: expected at most 1e+06 points (nK x nB), got 1e+10",
        [](YAML::Node& r) { r["robustness"]["grid"] = YAML::Load("[100000, 100000]"); }},
       {"infinite_weight", "lqr.R: expected a positive finite number", [](YAML::Node& r) { r["lqr"]["R"] = ".inf"; }},
   };
@@ -96,7 +101,7 @@ TEST(ReproduceCommand, BadScenariosExit2NamingTheKeyAndWriteNothing) {
   EXPECT_EQ(g.exit_code, 2) << g.output;
   EXPECT_NE(g.output.find("--grid"), std::string::npos) << g.output;
   // Overrides on the command line are bounded like the file's values.
-  const test::CommandResult big = test::RunMjls("analyze --grid 10000,10000 --plants 1000");
+  const test::CommandResult big = test::RunMjls("analyze --grid 1000,1000 --plants 100000");
   EXPECT_EQ(big.exit_code, 2) << big.output;
   EXPECT_NE(big.output.find("at most 1e+10 tests on the radii path"), std::string::npos) << big.output;
   // --out naming a file is refused before anything is computed.

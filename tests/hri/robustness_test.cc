@@ -624,6 +624,23 @@ TEST(RobustnessStudy, SizeBoundDependsOnThePath) {
   EXPECT_NE(why.find("expected at most 1e+11 tests on the verdict path"), std::string::npos) << why;
 }
 
+// A grid is bounded on its own (one summary per point), whatever the number of
+// plants; grid_K x grid_B beyond the range of int is not an overflow.
+TEST(RobustnessStudy, GridSizeIsBoundedOnItsOwn) {
+  RobustnessOptions o;
+  o.plants = 1;
+  o.verdicts_only = true;
+  o.grid_K = o.grid_B = 1000;  // 1e6 points
+  std::string why;
+  EXPECT_TRUE(o.IsValid(&why)) << why;
+  o.grid_B = 1001;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("grid: expected at most 1e+06 points (grid_K x grid_B), got 1.001e+06"), std::string::npos) << why;
+  o.grid_K = o.grid_B = 100000;  // 1e10: overflows int
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("got 1e+10"), std::string::npos) << why;
+}
+
 TEST(RobustnessStudy, RejectsInvalidInput) {
   RobustnessOptions o = SmallOptions();
   o.grid_K = 0;

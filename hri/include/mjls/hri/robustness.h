@@ -38,6 +38,9 @@ struct RobustnessProblem {
 /// path: kMaxRadiiTests on the radii path (≈ 30 µs a test), kMaxVerdictTests on
 /// the verdict path (≈ 3 µs a test).
 inline constexpr double kMaxStoredTests = 1e8;
+/// Grid points per plant: each keeps a GridPointSummary (48 bytes) and is
+/// visited for every plant, so a grid is bounded on its own (48 MB).
+inline constexpr double kMaxGridPoints = 1e6;
 inline constexpr double kMaxRadiiTests = 1e10;
 inline constexpr double kMaxVerdictTests = 1e11;
 
@@ -167,7 +170,7 @@ struct RobustnessResult {
   long long marginal_mss = -1;
   long long histogram_radii = 0;
 
-  int num_points() const { return grid_K * grid_B; }
+  long long num_points() const { return static_cast<long long>(grid_K) * grid_B; }
 };
 
 /// Inclusive linspace: n = 1 gives {lo}; n ≥ 2 gives lo + (hi − lo)·k/(n − 1).
