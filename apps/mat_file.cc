@@ -16,27 +16,16 @@
 #include <unistd.h>
 #include <vector>
 
-#include <hdf5.h>
 #include <matio.h>
 
 #include "cli_support.h"
 #include "mat_handles.h"
+#include "matio_library.h"
 
 namespace mjls::apps {
 namespace {
 
 namespace id = mjls::identification;
-
-// matio reports through a logger (stderr by default) and HDF5 prints its error
-// stack: both are silenced, the caller's message names the file and the variable.
-void SilenceLibraries() {
-  static const bool done = [] {
-    Mat_LogInitFunc("mjls", [](int, char*) {});
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-    return true;
-  }();
-  (void)done;
-}
 
 // ---------------------------------------------------------------- reading logs
 
@@ -87,7 +76,7 @@ std::vector<double> ToDoubles(const matvar_t& var, std::size_t n) {
 
 // One log variable as doubles; the checks that make it a real numeric vector.
 std::vector<double> ReadVariable(mat_t* mat, const std::string& name, const std::string& where) {
-  VarPtr var(Mat_VarRead(mat, name.c_str()));
+  VarPtr var(Matio().VarRead(mat, name.c_str()));
   if (!var) throw BadInput(where + ": cannot be read (a damaged file, or a class matio does not read)");
   if (!IsNumericClass(var->class_type) || var->isComplex)
     throw BadInput(where + ": expected a real numeric vector, got " + Describe(*var));
@@ -128,7 +117,7 @@ std::u16string Utf16(const std::string& s) {
 
 VarPtr Doubles(const std::string& name, std::size_t rows, std::size_t cols, std::vector<double> data) {
   std::size_t dims[2] = {rows, cols};
-  return VarPtr(Mat_VarCreate(name.c_str(), MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, data.data(), 0));
+  return VarPtr(Matio().VarCreate(name.c_str(), MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, data.data(), 0));
 }
 
 double NumberOf(const nlohmann::json& j) {
@@ -156,11 +145,11 @@ VarPtr StructArray(const std::string& name, const std::vector<const nlohmann::js
   for (const auto& f : fields) field_ptrs.push_back(f.c_str());
   field_ptrs.push_back(nullptr);
   const std::size_t dims[2] = {objects.size(), 1};
-  VarPtr var(Mat_VarCreateStruct2(name.c_str(), 2, dims, field_ptrs.data()));
+  VarPtr var(Matio().VarCreateStruct2(name.c_str(), 2, dims, field_ptrs.data()));
   for (std::size_t i = 0; i < objects.size(); ++i) {
     std::size_t f = 0;
     for (const auto& item : objects[i]->items()) {
-      Mat_VarSetStructFieldByName(var.get(), fields[f].c_str(), i, ToMatVar(fields[f], item.value()).release());
+      Matio().VarSetStructFieldByName(var.get(), fields[f].c_str(), i, ToMatVar(fields[f], item.value()).release());
       ++f;
     }
   }
@@ -182,7 +171,7 @@ VarPtr ArrayVar(const std::string& name, const nlohmann::json& a) {
     std::vector<std::uint8_t> data;
     for (const auto& x : a) data.push_back(x.get<bool>() ? 1 : 0);
     std::size_t dims[2] = {n, 1};
-    return VarPtr(Mat_VarCreate(name.c_str(), MAT_C_UINT8, MAT_T_UINT8, 2, dims, data.data(), MAT_F_LOGICAL));
+    return VarPtr(Matio().VarCreate(name.c_str(), MAT_C_UINT8, MAT_T_UINT8, 2, dims, data.data(), MAT_F_LOGICAL));
   }
   const std::size_t cols = a[0].is_array() ? a[0].size() : 0;
   if (cols > 0 && all([&](const nlohmann::json& row) {
@@ -205,8 +194,8 @@ VarPtr ArrayVar(const std::string& name, const nlohmann::json& a) {
     return StructArray(name, objects);
   }
   std::size_t dims[2] = {n, 1};
-  VarPtr cell(Mat_VarCreate(name.c_str(), MAT_C_CELL, MAT_T_CELL, 2, dims, nullptr, 0));
-  for (std::size_t i = 0; i < n; ++i) Mat_VarSetCell(cell.get(), static_cast<int>(i), ToMatVar("", a[i]).release());
+  VarPtr cell(Matio().VarCreate(name.c_str(), MAT_C_CELL, MAT_T_CELL, 2, dims, nullptr, 0));
+  for (std::size_t i = 0; i < n; ++i) Matio().VarSetCell(cell.get(), static_cast<int>(i), ToMatVar("", a[i]).release());
   return cell;
 }
 
@@ -216,12 +205,12 @@ VarPtr ToMatVar(const std::string& name, const nlohmann::json& j) {
   if (j.is_boolean()) {
     std::uint8_t value = j.get<bool>() ? 1 : 0;
     std::size_t dims[2] = {1, 1};
-    return VarPtr(Mat_VarCreate(name.c_str(), MAT_C_UINT8, MAT_T_UINT8, 2, dims, &value, MAT_F_LOGICAL));
+    return VarPtr(Matio().VarCreate(name.c_str(), MAT_C_UINT8, MAT_T_UINT8, 2, dims, &value, MAT_F_LOGICAL));
   }
   if (j.is_string()) {
     std::u16string text = Utf16(j.get<std::string>());
     std::size_t dims[2] = {text.empty() ? 0u : 1u, text.size()};
-    return VarPtr(Mat_VarCreate(name.c_str(), MAT_C_CHAR, MAT_T_UINT16, 2, dims, text.data(), 0));
+    return VarPtr(Matio().VarCreate(name.c_str(), MAT_C_CHAR, MAT_T_UINT16, 2, dims, text.data(), 0));
   }
   return Doubles(name, 1, 1, {NumberOf(j)});
 }
@@ -240,14 +229,13 @@ bool IsMatFile(const std::string& path) {
 }
 
 id::ExperimentLog ReadLogMat(const std::string& path, const id::LogColumnMap& map, bool mode_required) {
-  SilenceLibraries();
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw BadInput(path + ": is a directory, expected a MAT log");
   if (!std::ifstream(path, std::ios::binary)) throw BadInput(path + ": cannot open log file");
-  MatPtr mat(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
+  MatPtr mat(Matio().Open(path.c_str(), MAT_ACC_RDONLY));
   if (!mat) throw BadInput(path + ": not a MAT file matio can read (expected MATLAB v5, v7 or v7.3)");
   std::size_t count = 0;
-  char* const* dir = Mat_GetDir(mat.get(), &count);
+  char* const* dir = Matio().GetDir(mat.get(), &count);
   std::vector<std::string> names;
   for (std::size_t i = 0; dir != nullptr && i < count; ++i)
     if (dir[i] != nullptr) names.emplace_back(dir[i]);
@@ -299,7 +287,6 @@ std::string MatlabName(const std::string& key) {
 }
 
 std::string MatFileBytes(const nlohmann::json& result) {
-  SilenceLibraries();
   std::string temp = (std::filesystem::temp_directory_path() / "mjls-mat-XXXXXX").string();
   const int fd = ::mkstemp(temp.data());
   if (fd < 0) throw BadInput("cannot create a temporary file for the MAT output in " + temp);
@@ -314,16 +301,16 @@ std::string MatFileBytes(const nlohmann::json& result) {
       ReleaseTemporaryPath(slot);
     }
   } remove{temp, slot};
-  MatPtr mat(Mat_CreateVer(temp.c_str(), "MATLAB 5.0 MAT-file, written by mjls", MAT_FT_MAT5));
+  MatPtr mat(Matio().CreateVer(temp.c_str(), "MATLAB 5.0 MAT-file, written by mjls", MAT_FT_MAT5));
   if (!mat) throw BadInput("cannot write the temporary MAT file " + temp);
   const std::vector<std::string> names = FieldNames(result);
   std::size_t i = 0;
   for (const auto& item : result.items()) {
     VarPtr var = ToMatVar(names[i++], item.value());
-    if (!var || Mat_VarWrite(mat.get(), var.get(), MAT_COMPRESSION_ZLIB) != 0)
+    if (!var || Matio().VarWrite(mat.get(), var.get(), MAT_COMPRESSION_ZLIB) != 0)
       throw BadInput("cannot write variable '" + item.key() + "' to the temporary MAT file " + temp);
   }
-  if (Mat_Close(mat.release()) != 0) throw BadInput("cannot write the temporary MAT file " + temp);
+  if (Matio().Close(mat.release()) != 0) throw BadInput("cannot write the temporary MAT file " + temp);
   std::ifstream in(temp, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }

@@ -18,6 +18,9 @@ mjls_add_test(NAME identification_command_test SOURCES identify_command_test.cc
 # (.mat logs, --columns, --mat of design, analyze and identify).
 mjls_add_test(NAME mat_file_test SOURCES mat_file_test.cc LIBS mjls_apps PkgConfig::MATIO)
 mjls_add_test(NAME mat_command_test SOURCES mat_command_test.cc LIBS mjls_apps PkgConfig::MATIO CLI)
+# mjls loads matio (and HDF5's 30-odd dependencies) at the first MAT file, not at start-up.
+add_test(NAME mjls_starts_without_matio
+         COMMAND sh -c "ldd \"$1\" | grep -E 'libmatio|libhdf5' && exit 1 || exit 0" sh $<TARGET_FILE:mjls>)
 mjls_add_test(NAME identify_unlabeled_command_test SOURCES identify_unlabeled_command_test.cc
               LIBS nlohmann_json::nlohmann_json yaml-cpp CLI)
 

@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "mat_test_utils.h"
+#include "matio_library.h"
 #include "test_utils.h"
 
 namespace mjls::apps {
@@ -164,6 +165,15 @@ TEST_F(MatFile, RefusesFilesThatAreNotMatFiles) {
                       "fake.mat: not a MAT file matio can read (expected MATLAB v5, v7 or v7.3)");
   test::ExpectInvalid([&] { ReadLogFile(Path("none.mat"), {}); }, "none.mat: cannot open log file");
   test::ExpectInvalid([&] { ReadLogFile(dir_.string(), {}); }, ": is a directory");
+}
+
+// matio is loaded at first use (matio_library.h): a library that is missing,
+// or lacks a function mjls calls, is refused in one line naming it.
+TEST(MatioLibrary, AMissingLibraryOrFunctionIsRefusedByName) {
+  test::ExpectInvalid([] { LoadMatio("libmatio-mjls-missing.so.0"); },
+                      "MAT files need libmatio-mjls-missing.so.0 (Debian: libmatio11, installed by scripts/setup.sh): ");
+  test::ExpectInvalid([] { LoadMatio("libz.so.1"); }, "MAT files need libz.so.1, which lacks Mat_Open");
+  EXPECT_NE(Matio().Open, nullptr);
 }
 
 TEST(MatlabName, FollowsMakeValidName) {
