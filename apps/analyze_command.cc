@@ -66,6 +66,25 @@ void PrintSummary(const std::string& controller, const std::string& study_case, 
               << " verdicts near r = 1 decided by eigenvalues\n";
 }
 
+// The study's options, refused (RobustnessOptions::IsValid: the grid and
+// size bounds) before anything is computed, naming what the user set: --grid
+// and --plants if given, else the scenario's fields.
+hri::RobustnessOptions CheckedStudyOptions(const AnalyzeSettings& settings, const hri::Scenario& sc,
+                                           hri::ReferenceConversion reference, int threads) {
+  hri::RobustnessOptions options = hri::StudyOptions(sc, reference, threads);
+  if (settings.study_case == "minimal") options = hri::RobustnessOptions::MinimalImpedance(options);
+  options.keep_radii = settings.keep_radii;
+  options.verdicts_only = settings.fractions_only;
+  std::string why;
+  if (!options.IsValid(&why)) {
+    const std::string grid = settings.grid.empty() ? "robustness.grid" : "--grid";
+    const std::string plants = settings.plants ? "--plants" : "robustness.plants_per_mode";
+    throw BadInput(RenameField(why, {{"grid", grid}, {"plants", plants}, {"plants x grid", plants + " x " + grid}},
+                               "robustness."));
+  }
+  return options;
+}
+
 void RunAnalyzeCommand(const AnalyzeArgs& args) {
   CheckAnalyzeSettings(args.settings);
   CheckOutputPaths({{"--json", args.json}, {"--csv", args.csv}, {"--mat", args.mat}}, {args.scenario});
@@ -119,6 +138,7 @@ AnalyzeReport RunAnalyze(const AnalyzeSettings& settings, hri::Scenario sc, cons
   if (!settings.reference.empty()) FromString(settings.reference, &report.reference);
   if (!settings.grid.empty()) ParseGrid(settings.grid, sc.robustness.grid);
   if (settings.plants) sc.robustness.plants_per_mode = *settings.plants;
+  hri::RobustnessOptions options = CheckedStudyOptions(settings, sc, report.reference, threads);
 
   const auto t0 = std::chrono::steady_clock::now();
   ProgressReporter progress("mjls analyze", settings.quiet);
@@ -131,10 +151,6 @@ AnalyzeReport RunAnalyze(const AnalyzeSettings& settings, hri::Scenario sc, cons
       !given.empty() ? given : method == core::DesignMethod::kLqr ? design.lqr.K : design.rr.K;
   report.controller = given.empty() ? std::string(ToString(method)) : "gains " + DescribeGains(gains_source);
   const hri::RobustnessProblem problem = hri::StudyProblem(sc, K);
-  hri::RobustnessOptions options = hri::StudyOptions(sc, report.reference, threads);
-  if (settings.study_case == "minimal") options = hri::RobustnessOptions::MinimalImpedance(options);
-  options.keep_radii = settings.keep_radii;
-  options.verdicts_only = settings.fractions_only;
   options.communicator = Processes();
   options.progress = progress.Callback();
   if (settings.on_plant)

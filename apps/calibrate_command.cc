@@ -113,19 +113,14 @@ std::string Sci(double v, int digits = 6) {
 
 // CalibrationOptions::IsValid names the option's field; say the flag instead.
 std::string NameTheFlag(const std::string& why) {
-  static const std::pair<const char*, const char*> kFlags[] = {
-      {"free", "--free"},
-      {"bound_factor", "--bound-factor"},
-      {"min_horizon/max_horizon", "--min-horizon/--max-horizon"},
-      {"horizon", "--horizon"},
-      {"multistarts", "--multistarts"},
-      {"start_spread", "--start-spread"},
-      {"max_iterations", "--max-iterations"},
-      {"num_threads", "--threads"}};
-  const std::string field = why.substr(0, why.find(':'));
-  for (const auto& [name, flag] : kFlags)
-    if (field == name) return flag + why.substr(field.size());
-  return why;
+  return RenameField(why, {{"free", "--free"},
+                           {"bound_factor", "--bound-factor"},
+                           {"min_horizon/max_horizon", "--min-horizon/--max-horizon"},
+                           {"horizon", "--horizon"},
+                           {"multistarts", "--multistarts"},
+                           {"start_spread", "--start-spread"},
+                           {"max_iterations", "--max-iterations"},
+                           {"num_threads", "--threads"}});
 }
 
 // The flags as calibration options; throws BadInput naming the flag.

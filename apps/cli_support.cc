@@ -40,6 +40,14 @@ std::string EscapeControlCharacters(const std::string& text) {
   return out;
 }
 
+std::string RenameField(const std::string& why, const std::vector<std::pair<std::string, std::string>>& names,
+                        const std::string& otherwise) {
+  const std::string field = why.substr(0, why.find(':'));
+  for (const auto& [name, shown] : names)
+    if (field == name) return shown + why.substr(field.size());
+  return otherwise + why;
+}
+
 namespace {
 
 // Counts the nodes of `node` as a reader sees them (an alias once per use),

@@ -37,6 +37,12 @@ using BadInput = std::invalid_argument;
 /// keeps an error message on one line.
 std::string EscapeControlCharacters(const std::string& text);
 
+/// An options' IsValid message ("field: expected ...") with its field named as
+/// the user wrote it: `names` maps fields to flags or file fields; a field not
+/// listed is prefixed with `otherwise`.
+std::string RenameField(const std::string& why, const std::vector<std::pair<std::string, std::string>>& names,
+                        const std::string& otherwise = "");
+
 /// Loads a YAML file; throws BadInput("<path>: <parser message>") on failure,
 /// for a directory, for a second document (`---`) and for a document that
 /// expands (through anchors and aliases) to more than kMaxYamlNodes nodes.

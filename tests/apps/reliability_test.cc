@@ -313,6 +313,38 @@ TEST_F(Reliability, SizeLikeInputsAreCappedBeforeAllocating) {
   EXPECT_FALSE(fs::exists(Path("l.csv")));
 }
 
+// analyze's grid and study bounds (RobustnessOptions::IsValid) name what the
+// user set: the flag if given, else the scenario's field; refused before the
+// design runs, with nothing written.
+TEST_F(Reliability, AnalyzeBoundsNameTheFlagOrTheScenarioField) {
+  std::string scenario = Read(std::string(MJLS_SOURCE_DIR) + "/scenarios/srpar_paper.yaml");
+  const std::string paper = scenario;
+  scenario.replace(scenario.find("plants_per_mode: 1000 "), 22, "plants_per_mode: 200000000 ");
+  const std::string many = Quote(Write("many.yaml", scenario));
+  scenario = paper;
+  scenario.replace(scenario.find("grid: [11, 11]"), 14, "grid: [1001, 1000]");
+  const std::string wide = Write("wide.yaml", scenario);
+  const std::string radii = ": expected at most 1e+10 tests on the radii path (about four core-days; the verdict path "
+                            "allows 1e11), got ";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--grid 1001,1000", "--grid: expected at most 1e+06 points (grid_K x grid_B), got 1.001e+06"},
+      {"--grid 100000,100000 --gains paper-lqr", "--grid: expected at most 1e+06 points (grid_K x grid_B), got 1e+10"},
+      {"--scenario " + Quote(wide), wide + ": robustness.grid: expected at most 1e+06 points (nK x nB), got 1.001e+06"},
+      {"--plants 200000000", "--plants x robustness.grid" + radii + "2.42e+10"},
+      {"--plants 2000000000 --fractions-only",
+       "--plants x robustness.grid: expected at most 1e+11 tests on the verdict path (about four core-days), got 2.42e+11"},
+      {"--plants 20000 --grid 1000,1000", "--plants x --grid" + radii + "2e+10"},
+      {"--scenario " + many, "robustness.plants_per_mode x robustness.grid" + radii + "2.42e+10"},
+      {"--scenario " + many + " --grid 10,10", "robustness.plants_per_mode x --grid" + radii + "2e+10"},
+  };
+  for (const auto& [flags, text] : cases) {
+    const CommandResult r = RunMjls("analyze " + flags + " --json " + Quote(Path("a.json")));
+    EXPECT_EQ(r.exit_code, 2) << flags << ": " << r.output;
+    EXPECT_EQ(r.output, "mjls: error: " + text + "\n") << flags;
+    EXPECT_FALSE(fs::exists(Path("a.json"))) << flags;
+  }
+}
+
 TEST_F(Reliability, FileCapsAndAliasBombsExitTwo) {
   std::string problem = Read(kProblem);
   problem.replace(problem.find("horizon: 2000"), 13, "horizon: 2e9");

@@ -1,6 +1,8 @@
 # mjls::hri: the SRPAR model, the derived uncertainty, the robustness study and
 # the interaction simulation.
 mjls_add_test(NAME hri_robustness_test SOURCES robustness_test.cc LIBS mjls::hri)
+mjls_add_test(NAME hri_robustness_paths_test SOURCES robustness_paths_test.cc LIBS mjls::hri)
+mjls_add_test(NAME hri_robustness_limits_test SOURCES robustness_limits_test.cc LIBS mjls::hri)
 mjls_add_test(NAME hri_interaction_test SOURCES interaction_test.cc LIBS mjls::hri)
 mjls_add_test(NAME hri_uncertainty_bound_test SOURCES uncertainty_bound_test.cc LIBS mjls::hri)
 mjls_add_test(NAME hri_published_test SOURCES published_test.cc LIBS mjls::hri)
