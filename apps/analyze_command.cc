@@ -66,7 +66,7 @@ void PrintSummary(const std::string& controller, const std::string& study_case, 
               << " verdicts near r = 1 decided by eigenvalues\n";
 }
 
-// The study's options, refused (RobustnessOptions::IsValid: the grid and
+// The study's options, refused (RobustnessOptions::IsValidFor: the grid and
 // size bounds) before anything is computed, naming what the user set: --grid
 // and --plants if given, else the scenario's fields.
 hri::RobustnessOptions CheckedStudyOptions(const AnalyzeSettings& settings, const hri::Scenario& sc,
@@ -76,7 +76,7 @@ hri::RobustnessOptions CheckedStudyOptions(const AnalyzeSettings& settings, cons
   options.keep_radii = settings.keep_radii;
   options.verdicts_only = settings.fractions_only;
   std::string why;
-  if (!options.IsValid(&why)) {
+  if (!options.IsValidFor(static_cast<int>(sc.human_modes.size()), &why)) {
     const std::string grid = settings.grid.empty() ? "robustness.grid" : "--grid";
     const std::string plants = settings.plants ? "--plants" : "robustness.plants_per_mode";
     throw BadInput(RenameField(why, {{"grid", grid}, {"plants", plants}, {"plants x grid", plants + " x " + grid}},

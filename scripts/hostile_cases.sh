@@ -90,7 +90,7 @@ c bug6-caps "simulate --gap-duration 1e12 --gaps 2" 2 "above the cap" "" "$LIM $
 c bug6-caps "design horizon: 2e9" 2 "horizon" "" "\$M design \$IN/p_horizon.yaml"
 c bug6-caps "analyze rr.bound.samples: 2e9" 2 "rr.bound.samples" "" "$LIM \$M analyze --scenario \$IN/sc_samples.yaml --quiet"
 c bug6-caps "analyze plants_per_mode: 1e12" 2 "plants_per_mode" "" "$LIM \$M analyze --scenario \$IN/sc_plants.yaml --quiet"
-c bug6-caps "analyze --plants 2000000000" 2 "plants" "" "$LIM $AN --plants 2000000000"
+c bug6-caps "analyze --plants 2000000000" 2 "--plants: expected at most 333333333" "" "$LIM $AN --plants 2000000000"
 c bug6-caps "analyze --grid 100000,100000" 2 "--grid: expected at most 1e+06 points" "" "$LIM $AN --grid 100000,100000"
 c bug6-caps "reproduce simulation.duration: 1e9" 2 "simulation.duration" "" "$LIM \$M reproduce --scenario \$IN/sc_duration.yaml --quiet --no-figures --out out"
 c bug6-caps "analyze lqr.horizon: 2e9" 2 "horizon" "" "$LIM \$M analyze --scenario \$IN/sc_horizon.yaml --quiet"

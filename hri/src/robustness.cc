@@ -61,6 +61,15 @@ bool RobustnessOptions::IsValid(std::string* why) const {
   return true;
 }
 
+bool RobustnessOptions::IsValidFor(int modes, std::string* why) const {
+  if (!IsValid(why)) return false;
+  if (3.0 * plants * modes <= 2e9) return true;
+  if (why != nullptr)
+    *why = "plants: expected at most " + core::FormatNumber(std::floor(2e9 / (3.0 * modes))) + " plants for " +
+           std::to_string(modes) + " modes (the perturbed humans are kept), got " + std::to_string(plants);
+  return false;
+}
+
 std::vector<double> Linspace(double lo, double hi, int n) {
   if (n < 1) throw std::invalid_argument("grid: expected an integer >= 1");
   std::vector<double> v(static_cast<std::size_t>(n));
@@ -441,15 +450,10 @@ void Summarize(const RobustnessOptions& options, const Tally& total, RobustnessR
 
 RobustnessResult RunRobustnessStudy(const RobustnessProblem& problem,
                                     const RobustnessOptions& options) {
-  std::string why;
-  if (!options.IsValid(&why)) throw std::invalid_argument("robustness." + why);
-  CheckProblem(problem);
   const int s = static_cast<int>(problem.nominal.size());
-  // The perturbed humans are kept (3 numbers per mode and plant; gathered with int counts).
-  if (3.0 * options.plants * s > 2e9)
-    throw std::invalid_argument("robustness.plants: expected at most " + core::FormatNumber(std::floor(2e9 / (3.0 * s))) +
-                                " plants for " + std::to_string(s) + " modes (the perturbed humans are kept), got " +
-                                std::to_string(options.plants));
+  std::string why;
+  if (!options.IsValidFor(s, &why)) throw std::invalid_argument("robustness." + why);
+  CheckProblem(problem);
   core::Communicator* comm = options.communicator;
   const bool histogram = options.histogram_bins > 0 && !options.keep_radii && !options.verdicts_only;
   if (histogram && comm != nullptr)

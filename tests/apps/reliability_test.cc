@@ -334,6 +334,8 @@ TEST_F(Reliability, AnalyzeBoundsNameTheFlagOrTheScenarioField) {
       {"--plants 2000000000 --fractions-only",
        "--plants x robustness.grid: expected at most 1e+11 tests on the verdict path (about four core-days), got 2.42e+11"},
       {"--plants 20000 --grid 1000,1000", "--plants x --grid" + radii + "2e+10"},
+      {"--plants 400000000 --grid 1,1",
+       "--plants: expected at most 333333333 plants for 2 modes (the perturbed humans are kept), got 400000000"},
       {"--scenario " + many, "robustness.plants_per_mode x robustness.grid" + radii + "2.42e+10"},
       {"--scenario " + many + " --grid 10,10", "robustness.plants_per_mode x --grid" + radii + "2e+10"},
   };

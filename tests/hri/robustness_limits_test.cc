@@ -79,6 +79,31 @@ TEST(RobustnessStudy, GridSizeIsBoundedOnItsOwn) {
   EXPECT_NE(why.find("got 1e+10"), std::string::npos) << why;
 }
 
+// The perturbed humans a study keeps (3 numbers per mode and plant, gathered
+// with int counts) bound the plants by the number of modes: 2e9 / (3·modes).
+TEST(RobustnessStudy, KeptHumansBoundThePlantsForTheModes) {
+  RobustnessOptions o;
+  o.verdicts_only = true;
+  o.grid_K = o.grid_B = 1;
+  o.plants = 333333333;
+  std::string why;
+  EXPECT_TRUE(o.IsValidFor(2, &why)) << why;
+  o.plants = 333333334;
+  EXPECT_TRUE(o.IsValid(&why)) << why;
+  EXPECT_TRUE(o.IsValidFor(1, &why)) << why;
+  EXPECT_FALSE(o.IsValidFor(2, &why));
+  EXPECT_EQ(why, "plants: expected at most 333333333 plants for 2 modes (the perturbed humans are kept), got 333333334");
+  try {
+    (void)RunRobustnessStudy(Problem(), o);
+    ADD_FAILURE() << "not refused";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "robustness." + why);
+  }
+  o.grid_K = 0;  // IsValid's own reasons first
+  EXPECT_FALSE(o.IsValidFor(2, &why));
+  EXPECT_EQ(why, "grid: expected two integers >= 1");
+}
+
 TEST(RobustnessStudy, RejectsInvalidInput) {
   RobustnessOptions o = SmallOptions();
   o.grid_K = 0;

@@ -96,6 +96,9 @@ struct RobustnessOptions {
   static RobustnessOptions MinimalImpedance(const RobustnessOptions& base);
 
   bool IsValid(std::string* why) const;
+  /// IsValid, and the perturbed humans a study keeps (3 numbers per mode and
+  /// plant, gathered with int counts) fit for `modes` human modes.
+  bool IsValidFor(int modes, std::string* why) const;
 };
 
 /// Per grid point: the worst radii over plants and the stable fractions.
