@@ -68,9 +68,11 @@ void PrintSummary(const std::string& controller, const std::string& study_case, 
 
 // The study's options, refused (RobustnessOptions::IsValidFor: the grid and
 // size bounds) before anything is computed, naming what the user set: --grid
-// and --plants if given, else the scenario's fields.
+// and --plants if given, else the scenario's fields; a message that names one
+// starts with the scenario's file, as the scenario's own checks do.
 hri::RobustnessOptions CheckedStudyOptions(const AnalyzeSettings& settings, const hri::Scenario& sc,
-                                           hri::ReferenceConversion reference, int threads) {
+                                           const std::string& scenario_label, hri::ReferenceConversion reference,
+                                           int threads) {
   hri::RobustnessOptions options = hri::StudyOptions(sc, reference, threads);
   if (settings.study_case == "minimal") options = hri::RobustnessOptions::MinimalImpedance(options);
   options.keep_radii = settings.keep_radii;
@@ -79,8 +81,9 @@ hri::RobustnessOptions CheckedStudyOptions(const AnalyzeSettings& settings, cons
   if (!options.IsValidFor(static_cast<int>(sc.human_modes.size()), &why)) {
     const std::string grid = settings.grid.empty() ? "robustness.grid" : "--grid";
     const std::string plants = settings.plants ? "--plants" : "robustness.plants_per_mode";
-    throw BadInput(RenameField(why, {{"grid", grid}, {"plants", plants}, {"plants x grid", plants + " x " + grid}},
-                               "robustness."));
+    const std::string message =
+        RenameField(why, {{"grid", grid}, {"plants", plants}, {"plants x grid", plants + " x " + grid}}, "robustness.");
+    throw BadInput(message.rfind("robustness.", 0) == 0 ? scenario_label + ": " + message : message);
   }
   return options;
 }
@@ -138,7 +141,7 @@ AnalyzeReport RunAnalyze(const AnalyzeSettings& settings, hri::Scenario sc, cons
   if (!settings.reference.empty()) FromString(settings.reference, &report.reference);
   if (!settings.grid.empty()) ParseGrid(settings.grid, sc.robustness.grid);
   if (settings.plants) sc.robustness.plants_per_mode = *settings.plants;
-  hri::RobustnessOptions options = CheckedStudyOptions(settings, sc, report.reference, threads);
+  hri::RobustnessOptions options = CheckedStudyOptions(settings, sc, scenario_label, report.reference, threads);
 
   const auto t0 = std::chrono::steady_clock::now();
   ProgressReporter progress("mjls analyze", settings.quiet);

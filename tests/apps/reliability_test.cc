@@ -320,7 +320,7 @@ TEST_F(Reliability, AnalyzeBoundsNameTheFlagOrTheScenarioField) {
   std::string scenario = Read(std::string(MJLS_SOURCE_DIR) + "/scenarios/srpar_paper.yaml");
   const std::string paper = scenario;
   scenario.replace(scenario.find("plants_per_mode: 1000 "), 22, "plants_per_mode: 200000000 ");
-  const std::string many = Quote(Write("many.yaml", scenario));
+  const std::string many_path = Write("many.yaml", scenario), many = Quote(many_path);
   scenario = paper;
   scenario.replace(scenario.find("grid: [11, 11]"), 14, "grid: [1001, 1000]");
   const std::string wide = Write("wide.yaml", scenario);
@@ -336,8 +336,8 @@ TEST_F(Reliability, AnalyzeBoundsNameTheFlagOrTheScenarioField) {
       {"--plants 20000 --grid 1000,1000", "--plants x --grid" + radii + "2e+10"},
       {"--plants 400000000 --grid 1,1",
        "--plants: expected at most 333333333 plants for 2 modes (the perturbed humans are kept), got 400000000"},
-      {"--scenario " + many, "robustness.plants_per_mode x robustness.grid" + radii + "2.42e+10"},
-      {"--scenario " + many + " --grid 10,10", "robustness.plants_per_mode x --grid" + radii + "2e+10"},
+      {"--scenario " + many, many_path + ": robustness.plants_per_mode x robustness.grid" + radii + "2.42e+10"},
+      {"--scenario " + many + " --grid 10,10", many_path + ": robustness.plants_per_mode x --grid" + radii + "2e+10"},
   };
   for (const auto& [flags, text] : cases) {
     const CommandResult r = RunMjls("analyze " + flags + " --json " + Quote(Path("a.json")));
