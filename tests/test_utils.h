@@ -6,12 +6,14 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include <unistd.h>
 
@@ -40,6 +42,12 @@ constexpr bool kAddressSanitizer = false;
 /// AddressSanitizer (which cannot run under an address-space limit).
 inline std::string AddressSpaceLimit(long kilobytes) {
   return kAddressSanitizer ? "" : "ulimit -v " + std::to_string(kilobytes) + "; ";
+}
+
+/// Bit for bit (NaN and the sign of zero included), not numerically equal.
+inline bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+inline bool SameBits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
 }
 
 enum class Tolerance { kAbsolute, kRelative };

@@ -20,6 +20,7 @@
 #include "lqr_step.h"
 #include "mjls/core/riccati.h"
 #include "random_problems.h"
+#include "test_utils.h"
 
 namespace mjls::core::internal {
 namespace {
@@ -83,7 +84,7 @@ void ReferenceRecursion(const Step& step, std::vector<PMatrix> P, const Recursio
   std::reverse(result->sequence.begin(), result->sequence.end());
 }
 
-bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+using test::SameBits;
 
 bool SameBits(const std::vector<Eigen::MatrixXd>& a, const std::vector<Eigen::MatrixXd>& b) {
   if (a.size() != b.size()) return false;

@@ -6,13 +6,13 @@
 #include "mjls/core/spectral_radius.h"
 
 #include <cmath>
-#include <cstring>
 #include <random>
 #include <string>
 
 #include <gtest/gtest.h>
 
 #include "mjls/core/stability.h"
+#include "test_utils.h"
 
 namespace mjls::core {
 namespace {
@@ -24,7 +24,7 @@ double EigenRadius(const Eigen::Matrix<double, N, N>& A) {
   return eig.eigenvalues().cwiseAbs().maxCoeff();
 }
 
-bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+using test::SameBits;
 
 // Families where the QR iteration takes different routes: dense Gaussian,
 // nonnegative (a Perron root, as 𝒯), a Jordan block at 1 (defective: its

@@ -5,7 +5,6 @@
 // comparisons of studies. GoogleTest-based, so not in srpar_fixtures.h (which
 // the benchmarks include too).
 
-#include <cstring>
 #include <string>
 #include <vector>
 
@@ -16,6 +15,7 @@
 #include "mjls/hri/robustness.h"
 #include "mjls/hri/srpar.h"
 #include "srpar_fixtures.h"
+#include "test_utils.h"
 
 namespace mjls::test {
 
@@ -50,11 +50,6 @@ inline hri::RobustnessOptions SmallOptions() {
   return o;
 }
 
-// Bit for bit (NaN included), not numerically equal.
-inline bool SameBits(const std::vector<double>& a, const std::vector<double>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
-}
-inline bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
 // Every field of a distributed study against the one-process study, except
 // `threads` (the total over processes).

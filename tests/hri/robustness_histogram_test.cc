@@ -1,7 +1,6 @@
 // Tests of the radii histogram of mjls/hri/robustness.h (RobustnessOptions::
 // histogram_bins, RadiusHistogramOf, RadiusBin).
 
-#include <cstring>
 #include <string>
 #include <utility>
 
@@ -11,11 +10,12 @@
 #include "mjls/hri/diagnosis.h"
 #include "mjls/hri/robustness.h"
 #include "srpar_fixtures.h"
+#include "test_utils.h"
 
 namespace mjls::hri {
 namespace {
 
-bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+using test::SameBits;
 
 // The histogram of a study that bins its tests by certificates (pass 1 computes
 // an MSS radius only at a grid point's worst, the smallest radius or the
