@@ -35,7 +35,7 @@
 namespace mjls::identification::internal {
 namespace {
 
-constexpr int kLocal = kNumParams + 2;
+constexpr int kLocal = kSegmentColumns;
 
 // g_l for l = −1, 0, 1, …: φ at sample j + l after a unit u at sample j (zero
 // state before), with Catmull–Rom slopes when `cubic` (which reach one sample
@@ -66,12 +66,10 @@ std::vector<double> ImpulseResponse(double J, double C, double K, double h, int 
 Eigen::Matrix<double, Eigen::Dynamic, kLocal> LocalJacobian(const SparseJacobian& jacobian, int row0, int n,
                                                             int segment) {
   Eigen::Matrix<double, Eigen::Dynamic, kLocal> Js = Eigen::Matrix<double, Eigen::Dynamic, kLocal>::Zero(n, kLocal);
-  const int col0 = kNumParams + 2 * segment;
   for (int k = 0; k < n; ++k) {
     for (int a = jacobian.rows[row0 + k]; a < jacobian.rows[row0 + k + 1]; ++a) {
-      const int c = jacobian.cols[a];
-      const int local = c < kNumParams ? c : (c - col0 + kNumParams);
-      if (local >= 0 && local < kLocal) Js(k, local) = jacobian.values[a];
+      const int local = SegmentColumn(jacobian.cols[a], segment);
+      if (local >= 0) Js(k, local) = jacobian.values[a];
     }
   }
   return Js;
@@ -113,7 +111,7 @@ Eigen::Matrix3d FilteredNoiseCovariance(const std::vector<SegmentData>& data,
   const int p = jacobian.num_cols;
   Eigen::MatrixXd VV = Eigen::MatrixXd::Zero(p, p), VW = VV, JSJ = VV;
   double tr_GG = 0.0, tr_SGG = 0.0, Q0 = 0.0, Q1 = 0.0;
-  int row = 0, total = 0;
+  int row = 0;  // the segment's first row; at the end, the number of rows
   for (std::size_t s = 0; s < data.size(); ++s) {
     const int n = static_cast<int>(data[s].t.size());
     const Local Js = LocalJacobian(jacobian, row, n, static_cast<int>(s));
@@ -121,17 +119,9 @@ Eigen::Matrix3d FilteredNoiseCovariance(const std::vector<SegmentData>& data,
     SJ.topRows(n - 1) += 0.5 * Js.bottomRows(n - 1);
     SJ.bottomRows(n - 1) += 0.5 * Js.topRows(n - 1);
     const Local V = filter(Js, n), W = filter(SJ, n);
-    const Eigen::Matrix<double, kLocal, kLocal> vv = V.transpose() * V, vw = V.transpose() * W,
-                                                jsj = Js.transpose() * SJ;
-    const int x0 = kNumParams + 2 * static_cast<int>(s);
-    const int idx[kLocal] = {0, 1, 2, x0, x0 + 1};
-    for (int a = 0; a < kLocal; ++a) {
-      for (int b = 0; b < kLocal; ++b) {
-        VV(idx[a], idx[b]) += vv(a, b);
-        VW(idx[a], idx[b]) += vw(a, b);
-        JSJ(idx[a], idx[b]) += jsj(a, b);
-      }
-    }
+    AddSegmentBlock(V.transpose() * V, static_cast<int>(s), &VV);
+    AddSegmentBlock(V.transpose() * W, static_cast<int>(s), &VW);
+    AddSegmentBlock(Js.transpose() * SJ, static_cast<int>(s), &JSJ);
     // Column j of G holds g_{k−j} for the samples k of the segment.
     for (int j = 0; j < n; ++j) {
       const int first = std::max(0, 1 - j), end = std::min(len, n - j + 1);
@@ -143,11 +133,10 @@ Eigen::Matrix3d FilteredNoiseCovariance(const std::vector<SegmentData>& data,
       if (k + 1 < n) Q1 += residuals[row + k] * residuals[row + k + 1];
     }
     row += n;
-    total += n;
   }
   const Eigen::MatrixXd Binv = PseudoInverseNormal(normal);
   const Eigen::MatrixXd BVV = Binv * VV, BJSJ = Binv * JSJ;
-  const double A0 = tr_GG - BVV.trace(), B0 = total - std::min(p, total - 1);
+  const double A0 = tr_GG - BVV.trace(), B0 = row - std::min(p, row - 1);
   const double A1 = tr_SGG - 2.0 * (Binv * VW).trace() + (BVV * BJSJ).trace(), B1 = -BJSJ.trace();
   const double det = A0 * B1 - A1 * B0;
   double a = det != 0 ? (Q0 * B1 - Q1 * B0) / det : 0.0;

@@ -14,8 +14,7 @@
 namespace mjls::identification::internal {
 namespace {
 
-// Parameters one segment touches: θ and its own (φ₀, ω₀).
-constexpr int kLocal = kNumParams + 2;
+constexpr int kLocal = kSegmentColumns;
 using Score = Eigen::Matrix<double, kLocal, 1>;
 
 struct SegmentScores {
@@ -34,12 +33,10 @@ SegmentScores Scores(const std::vector<SegmentData>& data, const std::vector<dou
     auto& scores = out.g[s];
     scores.assign(n, Score::Zero());
     out.phi_res[s].resize(n);
-    const int col0 = kNumParams + 2 * static_cast<int>(s);
     auto add = [&](int r, int k) {
       for (int a = jacobian.rows[r]; a < jacobian.rows[r + 1]; ++a) {
-        const int c = jacobian.cols[a];
-        const int local = c < kNumParams ? c : (c - col0 + kNumParams);
-        if (local >= 0 && local < kLocal) scores[k](local) += jacobian.values[a] * residuals[r];
+        const int local = SegmentColumn(jacobian.cols[a], static_cast<int>(s));
+        if (local >= 0) scores[k](local) += jacobian.values[a] * residuals[r];
       }
     };
     for (int k = 0; k < n; ++k) {
@@ -93,18 +90,14 @@ Eigen::MatrixXd Meat(const std::vector<std::vector<Score>>& scores, int num_cols
     const int n = static_cast<int>(scores[s].size());
     const Eigen::Map<const Eigen::Matrix<double, kLocal, Eigen::Dynamic>> g(
         scores[s].data()->data(), kLocal, n);
-    Eigen::Matrix<double, kLocal, kLocal> Ms = g * g.transpose();
+    SegmentBlock Ms = g * g.transpose();
     for (int l = 1; l <= std::min(L, n - 1); ++l) {
       const double w = 1.0 - static_cast<double>(l) / (L + 1);
       const Eigen::Matrix<double, kLocal, kLocal> G =
           g.leftCols(n - l) * g.rightCols(n - l).transpose();
       Ms += w * (G + G.transpose());
     }
-    const int x0 = kNumParams + 2 * static_cast<int>(s);
-    const int idx[kLocal] = {0, 1, 2, x0, x0 + 1};
-    for (int a = 0; a < kLocal; ++a) {
-      for (int b = 0; b < kLocal; ++b) M(idx[a], idx[b]) += Ms(a, b);
-    }
+    AddSegmentBlock(Ms, static_cast<int>(s), &M);
   }
   return M;
 }
