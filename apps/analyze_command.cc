@@ -31,6 +31,7 @@ struct AnalyzeArgs {
   AnalyzeSettings settings;
   std::string json, csv, mat;
   std::string gains;  // empty: design on the scenario
+  std::string gain_convention;  // --gain-convention of the gains file
 };
 
 void ParseGrid(const std::string& text, int grid[2]) {
@@ -95,7 +96,8 @@ void RunAnalyzeCommand(const AnalyzeArgs& args) {
   // Given gains are checked before anything is computed; otherwise both designs run.
   const std::vector<Eigen::MatrixXd> given =
       args.gains.empty() ? std::vector<Eigen::MatrixXd>()
-                         : LoadGains(args.gains, static_cast<int>(sc.transition.rows()), 1, 4);
+                         : LoadGains(args.gains, static_cast<int>(sc.transition.rows()), 1, 4,
+                                     GainConventionFlag(args.gain_convention));
   const AnalyzeReport report = RunAnalyze(
       args.settings, sc, args.scenario.empty() ? "scenarios/srpar_paper.yaml (embedded)" : args.scenario, given,
       args.gains);
@@ -116,7 +118,7 @@ void RunAnalyzeCommand(const AnalyzeArgs& args) {
 
 void CheckAnalyzeSettings(const AnalyzeSettings& settings) {
   core::DesignMethod method;
-  if (!FromString(settings.controller, &method))
+  if (!settings.controller.empty() && !FromString(settings.controller, &method))
     throw BadInput("--controller: expected lqr or rr, got '" + settings.controller + "'");
   if (settings.study_case != "variable" && settings.study_case != "minimal")
     throw BadInput("--case: expected variable or minimal, got '" + settings.study_case + "'");
@@ -133,8 +135,9 @@ void CheckAnalyzeSettings(const AnalyzeSettings& settings) {
 AnalyzeReport RunAnalyze(const AnalyzeSettings& settings, hri::Scenario sc, const std::string& scenario_label,
                          const std::vector<Eigen::MatrixXd>& given, const std::string& gains_source) {
   CheckAnalyzeSettings(settings);
-  core::DesignMethod method;
-  FromString(settings.controller, &method);
+  // --controller, else the controller the scenario was tuned for, else LQR-DMJLS.
+  core::DesignMethod method = sc.controller.value_or(core::DesignMethod::kLqr);
+  if (!settings.controller.empty()) FromString(settings.controller, &method);
   const int threads = ResolveThreads(settings.threads);
   AnalyzeReport report;
   report.reference = sc.impedance.reference;
@@ -176,6 +179,7 @@ AnalyzeReport RunAnalyze(const AnalyzeSettings& settings, hri::Scenario sc, cons
   out["case"] = settings.study_case;
   out["reference"] = ToString(report.reference);
   out["gains"] = GainsJson(K);
+  out["gain_convention"] = kGainConventionText;
   if (!given.empty()) {
     out["gains_source"] = gains_source;
   } else {
@@ -197,7 +201,9 @@ void RegisterAnalyzeCommand(CLI::App& app) {
       "K_v x B_v grid, both stability criteria");
   cmd->add_option("--scenario", args->scenario, "Scenario file (default: embedded scenarios/srpar_paper.yaml)");
   CLI::Option* controller =
-      cmd->add_option("--controller", args->settings.controller, "lqr or rr: the design to study")->capture_default_str();
+      cmd->add_option("--controller", args->settings.controller,
+                      "lqr or rr: the design to study (default: the scenario's controller: key, which mjls tune "
+                      "writes; else lqr)");
   cmd->add_option("--case", args->settings.study_case, "variable (the robustness grid) or minimal (K_v = B_v = 0)")
       ->capture_default_str();
   cmd->add_option("--reference", args->settings.reference, "torque or force (default: the scenario's impedance.reference)");
@@ -216,6 +222,7 @@ void RegisterAnalyzeCommand(CLI::App& app) {
                   "file {\"gains\": [[K1, K2, K3, K_int], ...]} with one row per mode (the JSON of mjls design is "
                   "accepted as is)")
       ->excludes(controller);
+  cmd->add_option("--gain-convention", args->gain_convention, kGainConventionHelp);
   cmd->add_flag("--quiet", args->settings.quiet, "No progress on stderr, no summary on stdout (errors only)");
   cmd->callback([args] { RunAnalyzeCommand(*args); });
 }

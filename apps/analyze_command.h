@@ -19,7 +19,7 @@ namespace mjls::apps {
 /// The options of `mjls analyze` that are not files (--controller, --case,
 /// --reference, --grid, --plants, --threads, --fractions-only, --quiet).
 struct AnalyzeSettings {
-  std::string controller = "lqr";
+  std::string controller;  ///< "lqr" or "rr"; empty: the scenario's `controller:`, else lqr
   std::string study_case = "variable";
   std::string reference;      ///< empty: the scenario's impedance.reference
   std::string grid;           ///< "nK,nB"; empty: robustness.grid

@@ -51,21 +51,25 @@ std::string RenameField(const std::string& why, const std::vector<std::pair<std:
 namespace {
 
 // Counts the nodes of `node` as a reader sees them (an alias once per use),
-// stopping once past the cap: an alias bomb is refused in O(cap).
-void CountNodes(const YAML::Node& node, long long* count) {
-  if (++*count > kMaxYamlNodes) return;
+// stopping once past the node cap (an alias bomb is refused in O(cap)) or past
+// the depth cap (a self-referential alias, `a: &a [*a]`, is a cycle: without the
+// depth cap the walk recursed until the stack overflowed).
+// Returns false when nested deeper than kMaxYamlDepth.
+bool CountNodes(const YAML::Node& node, int depth, long long* count) {
+  if (depth > kMaxYamlDepth) return false;
+  if (++*count > kMaxYamlNodes) return true;
   if (node.IsSequence()) {
     for (const auto& child : node) {
-      CountNodes(child, count);
-      if (*count > kMaxYamlNodes) return;
+      if (!CountNodes(child, depth + 1, count)) return false;
+      if (*count > kMaxYamlNodes) return true;
     }
   } else if (node.IsMap()) {
     for (const auto& entry : node) {
-      CountNodes(entry.first, count);
-      CountNodes(entry.second, count);
-      if (*count > kMaxYamlNodes) return;
+      if (!CountNodes(entry.first, depth + 1, count) || !CountNodes(entry.second, depth + 1, count)) return false;
+      if (*count > kMaxYamlNodes) return true;
     }
   }
+  return true;
 }
 
 // Counts documents; ignores their content.
@@ -101,7 +105,9 @@ YAML::Node LoadYamlText(const std::string& text, const std::string& name) {
   if (documents > 1)
     throw BadInput(name + ": expected one YAML document, got more (a second '---', or text after the end of the first)");
   long long count = 0;
-  CountNodes(root, &count);
+  if (!CountNodes(root, 0, &count))
+    throw BadInput(name + ": nested deeper than " + std::to_string(kMaxYamlDepth) +
+                   " levels (or an alias that refers to itself, e.g. `a: &a [*a]`)");
   if (count > kMaxYamlNodes)
     throw BadInput(name + ": more than " + std::to_string(kMaxYamlNodes) +
                    " YAML nodes once anchors and aliases are expanded (limit of mjls)");
@@ -121,6 +127,10 @@ YAML::Node LoadYamlFile(const std::string& path) {
 
 std::string JoinKey(const std::string& where, const std::string& key) {
   return where.empty() ? key : where + "." + key;
+}
+
+std::string ItemKey(const std::string& where, std::size_t index) {
+  return where + "[" + std::to_string(index + 1) + "]";
 }
 
 YAML::Node Require(const YAML::Node& node, const std::string& where, const std::string& key) {
@@ -166,6 +176,13 @@ std::vector<std::string> SplitList(const std::string& text) {
   return out;
 }
 
+std::vector<double> ParseNumberList(const std::string& text, const std::string& where) {
+  std::vector<double> out;
+  for (const auto& item : SplitList(text)) out.push_back(ParseNumber(item, where));
+  if (out.empty()) throw BadInput(where + ": expected a comma-separated list of numbers, got '" + text + "'");
+  return out;
+}
+
 int ReadInt(const YAML::Node& node, const std::string& where) {
   const double value = ReadDouble(node, where);
   if (!std::isfinite(value) || value != std::floor(value) || std::abs(value) > 2e9)
@@ -191,7 +208,7 @@ Eigen::MatrixXd ReadMatrix(const YAML::Node& node, const std::string& where) {
   std::size_t cols = 0;
   Eigen::MatrixXd M;
   for (std::size_t r = 0; r < rows; ++r) {
-    const std::string row_where = where + "[" + std::to_string(r) + "]";
+    const std::string row_where = ItemKey(where, r);
     const YAML::Node row = node[r];
     if (!row.IsSequence() || row.size() == 0)
       throw BadInput(row_where + ": expected a row (a non-empty list of numbers)");
@@ -199,12 +216,12 @@ Eigen::MatrixXd ReadMatrix(const YAML::Node& node, const std::string& where) {
       cols = row.size();
       M.resize(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
     } else if (row.size() != cols) {
-      throw BadInput(row_where + ": expected " + std::to_string(cols) + " entries like row 0, got " +
+      throw BadInput(row_where + ": expected " + std::to_string(cols) + " entries like row 1, got " +
                      std::to_string(row.size()));
     }
     for (std::size_t c = 0; c < cols; ++c)
       M(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) =
-          ReadDouble(row[c], row_where + "[" + std::to_string(c) + "]");
+          ReadDouble(row[c], ItemKey(row_where, c));
   }
   return M;
 }
@@ -215,7 +232,7 @@ Eigen::VectorXd ReadVector(const YAML::Node& node, const std::string& where) {
     throw BadInput(where + ": expected a non-empty list of numbers");
   Eigen::VectorXd v(static_cast<Eigen::Index>(node.size()));
   for (std::size_t k = 0; k < node.size(); ++k)
-    v(static_cast<Eigen::Index>(k)) = ReadDouble(node[k], where + "[" + std::to_string(k) + "]");
+    v(static_cast<Eigen::Index>(k)) = ReadDouble(node[k], ItemKey(where, k));
   return v;
 }
 

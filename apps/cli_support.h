@@ -45,22 +45,30 @@ std::string RenameField(const std::string& why, const std::vector<std::pair<std:
 
 /// Loads a YAML file; throws BadInput("<path>: <parser message>") on failure,
 /// for a directory, for a second document (`---`) and for a document that
-/// expands (through anchors and aliases) to more than kMaxYamlNodes nodes.
+/// expands (through anchors and aliases) to more than kMaxYamlNodes nodes or
+/// nests deeper than kMaxYamlDepth levels (which a self-referential alias does).
 YAML::Node LoadYamlFile(const std::string& path);
 /// The rules of LoadYamlFile for text already read (`name` for messages).
 YAML::Node LoadYamlText(const std::string& text, const std::string& name);
 /// The size cap of a YAML document, aliases counted each time they are used.
 inline constexpr long long kMaxYamlNodes = 1000000;
+/// The nesting cap of a YAML document (no mjls file nests more than 5 levels).
+inline constexpr int kMaxYamlDepth = 64;
 
 /// Field access with errors of the form "<where>.<key>: expected ...".
 /// `where` is the dotted path of `node` in the file ("" for the root).
 std::string JoinKey(const std::string& where, const std::string& key);
+/// "<where>[<index + 1>]": list items (modes, rows, entries) are numbered from 1
+/// in every message, as modes are in every file and output.
+std::string ItemKey(const std::string& where, std::size_t index);
 YAML::Node Require(const YAML::Node& node, const std::string& where, const std::string& key);
 double ReadDouble(const YAML::Node& node, const std::string& where);  // accepts 1e10, .inf
 /// A number written as text (a flag's value): the rules of ReadDouble.
 double ParseNumber(const std::string& text, const std::string& where);
 /// A comma-separated list, items trimmed of blanks, empty items dropped.
 std::vector<std::string> SplitList(const std::string& text);
+/// A comma-separated list of numbers (ParseNumber's rules), at least one; `where` names the flag.
+std::vector<double> ParseNumberList(const std::string& text, const std::string& where);
 int ReadInt(const YAML::Node& node, const std::string& where);
 std::string ReadString(const YAML::Node& node, const std::string& where);
 /// A matrix as a list of rows (a scalar is accepted as 1×1, a flat list as one row).

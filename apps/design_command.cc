@@ -13,6 +13,7 @@
 
 #include "cli_support.h"
 #include "commands.h"
+#include "gains_file.h"
 #include "mat_file.h"
 #include "mjls/core/riccati.h"
 #include "mjls/core/robust_regulator.h"
@@ -140,6 +141,7 @@ nlohmann::json DesignJson(core::DesignMethod method, const DesignOutcome& outcom
   for (std::size_t i = 0; i < outcome.K.size(); ++i)
     modes.push_back({{"K", ToJson(outcome.K[i])}, {"P", ToJson(outcome.P[i])}, {"spectral_radius", check.radii[i]}});
   out["modes"] = modes;
+  out["gain_convention"] = kGainConventionText;
   out["mss_spectral_radius"] = check.mss_radius;
   out["mss_stable"] = check.mss_stable;
   out["stability_tolerance"] = tolerance;
@@ -156,6 +158,7 @@ std::string Summary(const std::string& source, core::DesignMethod method, const 
   out << "  termination: " << ToString(outcome.termination) << " after " << outcome.iterations
       << " iterations; " << outcome.message << "\n";
   out << "  fixed-point residual: " << Format(outcome.residual) << "\n";
+  out << "  gains with u = K x (the paper's sign; MATLAB's dlqr and python-control give -K):\n";
   for (std::size_t i = 0; i < outcome.K.size(); ++i) {
     out << "  mode " << i + 1 << ": K = ";
     for (Eigen::Index r = 0; r < outcome.K[i].rows(); ++r) out << (r ? "; " : "") << FormatRow(outcome.K[i], r);

@@ -18,7 +18,7 @@ std::vector<Eigen::MatrixXd> ReadGainNodes(const YAML::Node& root) {
     if (!gains.IsSequence() || gains.size() == 0)
       throw BadInput("gains: expected a list with one gain per mode, [[K1, K2, K3, K_int], ...]");
     for (std::size_t i = 0; i < gains.size(); ++i)
-      K.push_back(ReadMatrix(gains[i], "gains[" + std::to_string(i) + "]"));
+      K.push_back(ReadMatrix(gains[i], ItemKey("gains", i)));
     return K;
   }
   const YAML::Node modes = root["modes"];
@@ -27,7 +27,7 @@ std::vector<Eigen::MatrixXd> ReadGainNodes(const YAML::Node& root) {
                    "mjls design)");
   if (!modes.IsSequence() || modes.size() == 0) throw BadInput("modes: expected a list of modes with K");
   for (std::size_t i = 0; i < modes.size(); ++i) {
-    const std::string where = "modes[" + std::to_string(i) + "]";
+    const std::string where = ItemKey("modes", i);
     K.push_back(ReadMatrix(Require(modes[i], where, "K"), where + ".K"));
   }
   return K;
@@ -38,7 +38,7 @@ void CheckSizes(const std::vector<Eigen::MatrixXd>& K, const std::string& field,
     throw BadInput(field + ": expected " + std::to_string(modes) + " gains (one per mode), got " +
                    std::to_string(K.size()));
   for (std::size_t i = 0; i < K.size(); ++i) {
-    const std::string where = field + "[" + std::to_string(i) + "]" + (field == "modes" ? ".K" : "");
+    const std::string where = ItemKey(field, i) + (field == "modes" ? ".K" : "");
     if (K[i].rows() != inputs || K[i].cols() != states)
       throw BadInput(where + ": expected " + Size(inputs, states) + " (inputs x states), got " +
                      Size(K[i].rows(), K[i].cols()));
@@ -46,15 +46,41 @@ void CheckSizes(const std::vector<Eigen::MatrixXd>& K, const std::string& field,
   }
 }
 
+const char* Describe(GainConvention c) { return c == GainConvention::kNegated ? "u = -K x" : "u = K x"; }
+
+// The convention that holds: the file's and the flag's must agree when both are given.
+GainConvention Resolve(GainConvention file, GainConvention declared, const std::string& name) {
+  if (file != GainConvention::kUnspecified && declared != GainConvention::kUnspecified && file != declared)
+    throw BadInput("--gain-convention " + std::string(Describe(declared)) + " contradicts " + name +
+                   ", whose gains are " + Describe(file));
+  return file != GainConvention::kUnspecified ? file : declared;
+}
+
 }  // namespace
+
+GainConvention ParseGainConvention(const std::string& text, const std::string& where) {
+  std::string compact;
+  for (char c : text)
+    if (c != ' ' && c != '*' && c != '\t') compact += c;
+  if (compact == "u=Kx") return GainConvention::kPaper;
+  if (compact == "u=-Kx") return GainConvention::kNegated;
+  throw BadInput(where + ": expected u = K x (the paper's) or u = -K x (MATLAB's dlqr, python-control), got '" + text +
+                 "'");
+}
+
+GainConvention GainConventionFlag(const std::string& text) {
+  return text.empty() ? GainConvention::kUnspecified : ParseGainConvention(text, "--gain-convention");
+}
 
 std::vector<Eigen::MatrixXd> PublishedGains(core::DesignMethod table) {
   const hri::PublishedResults& paper = PaperResults();
   return hri::PublishedResults::Values(table == core::DesignMethod::kLqr ? paper.lqr_gains : paper.rr_gains);
 }
 
-std::vector<Eigen::MatrixXd> LoadGains(const std::string& source, int modes, int inputs, int states) {
+std::vector<Eigen::MatrixXd> LoadGains(const std::string& source, int modes, int inputs, int states,
+                                       GainConvention declared) {
   if (source == "paper-lqr" || source == "paper-rr") {
+    Resolve(GainConvention::kPaper, declared, "the published table " + source);
     const std::vector<Eigen::MatrixXd> K =
         PublishedGains(source == "paper-lqr" ? core::DesignMethod::kLqr : core::DesignMethod::kRobust);
     try {
@@ -64,18 +90,30 @@ std::vector<Eigen::MatrixXd> LoadGains(const std::string& source, int modes, int
     }
     return K;
   }
-  return ParseGains(LoadYamlFile(source), source, modes, inputs, states);
+  return ParseGains(LoadYamlFile(source), source, modes, inputs, states, declared);
 }
 
 std::vector<Eigen::MatrixXd> ParseGains(const YAML::Node& root, const std::string& name, int modes, int inputs,
-                                        int states) {
+                                        int states, GainConvention declared) {
+  std::vector<Eigen::MatrixXd> K;
+  GainConvention file = GainConvention::kUnspecified;
   try {
-    const std::vector<Eigen::MatrixXd> K = ReadGainNodes(root);
+    K = ReadGainNodes(root);
     CheckSizes(K, root["gains"] ? "gains" : "modes", modes, inputs, states);
-    return K;
+    for (const char* key : {"convention", "gain_convention"})
+      if (const YAML::Node c = root[key]) {
+        if (!c.IsScalar()) throw BadInput(std::string(key) + ": expected u = K x or u = -K x");
+        const GainConvention here = ParseGainConvention(c.Scalar(), key);
+        if (file != GainConvention::kUnspecified && here != file)
+          throw BadInput("convention and gain_convention: the file declares both signs");
+        file = here;
+      }
   } catch (const std::invalid_argument& e) {
     throw BadInput(name + ": " + e.what());
   }
+  if (Resolve(file, declared, name) == GainConvention::kNegated)
+    for (Eigen::MatrixXd& k : K) k = -k;
+  return K;
 }
 
 std::string DescribeGains(const std::string& source) {

@@ -29,11 +29,13 @@
 #include "processes.h"
 #include "progress.h"
 #include "scenario_file.h"
+#include "mjls/core/markov_chain.h"
 #include "mjls/hri/srpar.h"
 #include "mjls/identification/identify.h"
 #include "mjls/identification/log.h"
 #include "mjls/identification/switching.h"
 #include "mjls/identification/synthetic.h"
+#include "mjls/identification/transition_estimate.h"
 
 namespace mjls::apps {
 
@@ -76,7 +78,7 @@ std::vector<hri::HumanParameters> ReadHumanModes(const ScenarioNode& scenario) {
   }
   std::vector<hri::HumanParameters> out;
   for (std::size_t i = 0; i < modes.size(); ++i) {
-    const std::string where = "human_modes[" + std::to_string(i) + "]";
+    const std::string where = ItemKey("human_modes", i);
     hri::HumanParameters h;
     h.J_h = ReadDouble(Require(modes[i], where, "J_h"), where + ".J_h");
     h.C_h = ReadDouble(Require(modes[i], where, "C_h"), where + ".C_h");
@@ -117,6 +119,12 @@ nlohmann::json IdentificationJson(const id::IdentificationResult& result) {
     j["segments"] = m.segments;
     j["samples"] = m.samples;
     j["nrmse"] = Number(m.nrmse);
+    // The mode's outcome: what the one-line warnings say, as fields.
+    j["status"] = {{"termination", !m.converged      ? "not_converged"
+                                   : !m.covariance_ok ? "not_identifiable"
+                                                      : "converged"},
+                   {"iterations", m.iterations},
+                   {"message", m.message}};
     if (m.force_noise > 0 || m.phi_white_noise > 0)
       j["noise_model"] = {{"F_s_N", Number(m.force_noise)}, {"phi_l_rad", Number(m.phi_white_noise)}};
     modes.push_back(j);
@@ -162,11 +170,60 @@ std::string Table(const id::IdentificationResult& result, const std::string& rob
   return os.str();
 }
 
-// With `switching`, also the estimated transition (at the scenario's
-// sample_time when it has one; see ResampleTransition).
+// The chain per step estimated from the logs (labels or HMM), for --scenario-out.
+struct LogChain {
+  Eigen::MatrixXd transition;
+  double sample_time = 0.0;  ///< the logs' step
+};
+
+LogChain ChainFromLabels(const id::TransitionEstimate& e) { return {e.P, e.sample_time}; }
+
+// The transition per step and its intervals, dwell times (the keys of the unlabeled path's AddSwitchingJson).
+void AddTransitionJson(const id::TransitionEstimate& e, nlohmann::json* json) {
+  const Eigen::Index s = e.P.rows();
+  const Eigen::MatrixXd rate = (e.P - Eigen::MatrixXd::Identity(s, s)) / e.sample_time;
+  (*json)["transition"] = {{"per_sample", ToJson(e.P)},           {"sample_time_s", e.sample_time},
+                           {"rate_per_s", ToJson(rate)},           {"ci95_lower", ToJson(e.lower)},
+                           {"ci95_upper", ToJson(e.upper)},        {"counts", ToJson(e.counts)},
+                           {"estimate", "from the labels: one-step transition counts, 95 % Wilson intervals"}};
+  nlohmann::json dwell = nlohmann::json::array(), interval = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < s; ++i) {
+    dwell.push_back(Number(e.mean_dwell(i)));
+    interval.push_back({Number(e.mean_dwell_lower(i)), Number(e.mean_dwell_upper(i))});
+  }
+  (*json)["dwell_time_s"] = dwell;
+  (*json)["dwell_time_s_ci95"] = interval;
+}
+
+// The scenario with the identified human_modes and the estimated transition (at
+// the scenario's sample_time when it has one; see ResampleTransition).
+// `by_K_h`: the modes were decoded (numbered by increasing K_h), and the
+// scenario's per-mode keys are renumbered to follow them.
 std::string ScenarioWithModes(const ScenarioNode& scenario, const id::IdentificationResult& result,
-                              const id::SwitchingResult* switching = nullptr) {
+                              const LogChain& chain, bool by_K_h) {
   YAML::Node root = YAML::Clone(scenario.root);
+  std::string dropped;
+  if (by_K_h) {
+    // Decoded modes are numbered by increasing K_h; the scenario's per-mode keys
+    // follow their modes: the scenario's k-th smallest K_h is decoded mode k.
+    const YAML::Node old = root["human_modes"];
+    const std::size_t s = result.modes.size();
+    if (old && old.IsSequence() && old.size() == s) {
+      std::vector<int> order(s);
+      std::vector<double> K_h(s);
+      for (std::size_t i = 0; i < s; ++i) {
+        order[i] = static_cast<int>(i);
+        K_h[i] = ReadDouble(Require(old[i], ItemKey("human_modes", i), "K_h"), ItemKey("human_modes", i) + ".K_h");
+      }
+      std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return K_h[a] < K_h[b]; });
+      root = PermuteScenarioModes(root, order);
+    } else {
+      // Another number of modes: per-mode keys cannot be carried over.
+      std::vector<std::string> keys;
+      root = DropPerModeScenarioKeys(root, &keys);
+      for (const auto& k : keys) dropped += (dropped.empty() ? "" : ", ") + k;
+    }
+  }
   YAML::Node modes(YAML::NodeType::Sequence);
   for (const auto& m : result.modes) {
     YAML::Node h;
@@ -177,11 +234,11 @@ std::string ScenarioWithModes(const ScenarioNode& scenario, const id::Identifica
     modes.push_back(h);
   }
   root["human_modes"] = modes;
-  std::string what = "human_modes";
-  if (switching != nullptr) {
-    double sample_time = switching->sample_time;
+  std::string what;
+  {
+    double sample_time = chain.sample_time;
     if (root["sample_time"]) sample_time = ReadDouble(root["sample_time"], "sample_time");
-    const Eigen::MatrixXd P = ResampleTransition(switching->transition, switching->sample_time, sample_time);
+    const Eigen::MatrixXd P = ResampleTransition(chain.transition, chain.sample_time, sample_time);
     YAML::Node transition(YAML::NodeType::Sequence);
     for (Eigen::Index i = 0; i < P.rows(); ++i) {
       YAML::Node row(YAML::NodeType::Sequence);
@@ -191,13 +248,14 @@ std::string ScenarioWithModes(const ScenarioNode& scenario, const id::Identifica
     }
     root["transition"] = transition;
     what = "human_modes and transition (per step of " + Format(sample_time) + " s" +
-           (sample_time == switching->sample_time ? "" : ", resampled from the logs' " + Format(switching->sample_time) + " s") +
+           (sample_time == chain.sample_time ? "" : ", resampled from the logs' " + Format(chain.sample_time) + " s") +
            ")";
   }
   YAML::Emitter out;
   out.SetDoublePrecision(17);
   out << YAML::Comment(what + " identified by `mjls identify` from the logs; other keys copied from " +
-                       scenario.name);
+                       scenario.name + (by_K_h ? " (modes renumbered by increasing K_h)" : "") +
+                       (dropped.empty() ? "" : "; dropped (per mode, another number of modes): " + dropped));
   out << root;
   return std::string(out.c_str()) + "\n";
 }
@@ -337,7 +395,9 @@ IdentifyOutputs IdentifyUnlabeled(const IdentifySetup& setup, const std::vector<
   out.json = IdentificationJson(report.result.fit);
   AddSwitchingJson(report, &out.json);
   if (request.labels) out.labels = LabelsCsv(logs, report.result);
-  if (request.scenario) out.scenario = ScenarioWithModes(setup.scenario, report.result.fit, &report.result);
+  if (request.scenario)
+    out.scenario = ScenarioWithModes(setup.scenario, report.result.fit,
+                                     {report.result.transition, report.result.sample_time}, /*by_K_h=*/true);
   out.text = SwitchingText(report) + "\n" + Table(report.result.fit, setup.scenario.name, setup.options);
   out.failure = IdentificationFailure(report.result.fit);
   out.sample_labels = std::move(report.result.labels);
@@ -352,9 +412,13 @@ IdentifyOutputs RunIdentification(const IdentifySetup& setup, const std::vector<
   progress->Phase("fitting J_h, C_h, K_h per mode");
   const id::IdentificationResult result = id::Identify(logs, setup.robot, setup.options);
   progress->Finish();
+  // The chain per step from the labels, beside the per-mode fits.
+  const id::TransitionEstimate chain =
+      id::EstimateTransition(logs, static_cast<int>(result.modes.size()), setup.options.gap_factor);
   IdentifyOutputs out;
   out.json = IdentificationJson(result);
-  if (request.scenario) out.scenario = ScenarioWithModes(setup.scenario, result);
+  AddTransitionJson(chain, &out.json);
+  if (request.scenario) out.scenario = ScenarioWithModes(setup.scenario, result, ChainFromLabels(chain), /*by_K_h=*/false);
   out.text = Table(result, setup.scenario.name, setup.options);
   out.failure = IdentificationFailure(result);
   return out;
@@ -418,6 +482,8 @@ void RunIdentifyCommand(const IdentifyArgs& args) {
 struct SimulateArgs {
   std::string log, scenario;
   id::SyntheticLogOptions o;
+  std::optional<double> segment_min, segment_max;  // given: dwell segments instead of the chain per step
+  std::string mean_dwell;                          // "" or seconds, one or one per mode ("1,0.5")
   std::optional<double> sample_rate;  // unset: from the scenario's sample_time, else 500 Hz
   double encoder_counts = 0.0;
   bool quiet = false;
@@ -428,8 +494,13 @@ void RunSimulate(SimulateArgs args) {
   const ScenarioNode scenario = LoadScenarioNode(args.scenario);
   const hri::RobotParameters robot = ReadRobot(scenario);
   const std::vector<hri::HumanParameters> human = ReadHumanModes(scenario);
-  const Eigen::MatrixXd transition =
-      ReadMatrix(Require(scenario.root, "", "transition"), "transition");
+  Eigen::MatrixXd transition = ReadMatrix(Require(scenario.root, "", "transition"), "transition");
+  if (args.segment_min || args.segment_max) {
+    if (!args.mean_dwell.empty()) throw BadInput("--mean-dwell: not with --segment-min/--segment-max (segments set the dwell)");
+    args.o.switching = id::ModeSwitching::kSegments;
+    if (args.segment_min) args.o.segment_min = *args.segment_min;
+    if (args.segment_max) args.o.segment_max = *args.segment_max;
+  }
   if (args.sample_rate) {
     if (!(*args.sample_rate > 0 && std::isfinite(*args.sample_rate)))
       throw BadInput("--sample-rate: expected a finite number > 0 [Hz], got " + Format(*args.sample_rate));
@@ -443,6 +514,24 @@ void RunSimulate(SimulateArgs args) {
   if (args.encoder_counts > 0) args.o.encoder_resolution = 2.0 * M_PI / args.encoder_counts;
   std::string why;
   if (!args.o.IsValid(&why)) throw BadInput("--" + why);
+  // The log's chain: `transition` per step, with the readable dwell of
+  // --mean-dwell, else the scenario's simulation.mean_dwell (the interaction
+  // test's), converted once (core::PerStepChain). Not with dwell segments.
+  std::vector<double> dwell;
+  std::string dwell_key = "--mean-dwell";
+  const YAML::Node sim = scenario.root["simulation"];
+  if (!args.mean_dwell.empty()) {
+    dwell = ParseNumberList(args.mean_dwell, dwell_key);
+  } else if (args.o.switching == id::ModeSwitching::kPerStep && sim && sim.IsMap() && sim["mean_dwell"]) {
+    dwell_key = scenario.name + ": simulation.mean_dwell";
+    const Eigen::VectorXd d = ReadVector(sim["mean_dwell"], dwell_key);
+    dwell.assign(d.data(), d.data() + d.size());
+  }
+  if (!dwell.empty()) {
+    Eigen::VectorXd d = Eigen::VectorXd::Constant(transition.rows(), dwell.front());
+    if (dwell.size() > 1) d = Eigen::Map<const Eigen::VectorXd>(dwell.data(), static_cast<Eigen::Index>(dwell.size()));
+    transition = core::PerStepChain(transition, d, 1.0 / args.o.sample_rate, dwell_key);
+  }
   id::ExperimentLog log = id::SimulateLog(robot, human, transition, args.o);
   const std::string text = id::FormatLogCsv(log);
   WriteFileAtomically(args.log, text);
@@ -524,8 +613,14 @@ void RegisterSimulateCommand(CLI::App& app) {
   cmd->add_option("--sample-rate", args->sample_rate,
                   "[Hz] (default: 1/sample_time of the scenario, else 500)");
   cmd->add_option("--seed", o.seed, "random seed")->capture_default_str()->check(CLI::NonNegativeNumber);
-  cmd->add_option("--segment-min", o.segment_min, "shortest mode dwell [s]")->capture_default_str();
-  cmd->add_option("--segment-max", o.segment_max, "longest mode dwell [s]")->capture_default_str();
+  cmd->add_option("--mean-dwell", args->mean_dwell,
+                  "mean dwell [s], one for all modes or one per mode (1,0.5): the log's modes follow the chain per "
+                  "step with these dwells and the jumps of the scenario's transition (default: the scenario's "
+                  "simulation.mean_dwell if it has one, else the transition per sample step as it is)");
+  cmd->add_option("--segment-min", args->segment_min,
+                  "dwell segments instead of the chain per step: shortest dwell [s] (default 1 with --segment-max); "
+                  "each segment ends with a jump of the transition's embedded jump chain");
+  cmd->add_option("--segment-max", args->segment_max, "dwell segments: longest dwell [s] (default 3 with --segment-min)");
   cmd->add_option("--initial-mode", o.initial_mode, "first mode (0: random)")->capture_default_str();
   cmd->add_option("--excitation", o.excitation_phi,
                   "F_s RMS = excitation K_h / jacobian, i.e. about this many rad of phi_l")

@@ -1,5 +1,6 @@
 // The `mjls` command line: one subcommand per job (see commands.h).
 
+#include <algorithm>
 #include <exception>
 #include <filesystem>
 #include <iostream>
@@ -7,6 +8,7 @@
 #include <string>
 #include <stdexcept>
 #include <system_error>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <glog/logging.h>
@@ -36,6 +38,47 @@ void RefuseUndistributedCommands(CLI::App& app) {
 
 std::string Escape(const char* message) { return mjls::apps::EscapeControlCharacters(message); }
 
+// Levenshtein distance, for "did you mean" on a misspelt subcommand.
+std::size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// CLI11's parse errors in the project's style: "mjls design: <what> (see
+// `mjls design --help`)", naming the subcommand whose flags were wrong.
+std::string ParseErrorLine(CLI::App& app, const CLI::ParseError& e, int argc, char** argv) {
+  if (app.get_subcommands().empty() && argc > 1 && argv[1][0] != '-') {
+    // CLI11 says only "A subcommand is required" for a misspelt one: name it, and the nearest.
+    std::string nearest;
+    std::size_t best = 3;  // at most two edits away
+    for (const CLI::App* cmd : app.get_subcommands({})) {
+      const std::size_t d = EditDistance(argv[1], cmd->get_name());
+      if (d < best) best = d, nearest = cmd->get_name();
+    }
+    return "mjls: unknown subcommand '" + Escape(argv[1]) + "'" + (nearest.empty() ? "" : "; did you mean " + nearest + "?") +
+           " (see `mjls --help`)";
+  }
+  std::string where = "mjls";
+  for (const CLI::App* cmd : app.get_subcommands()) where += " " + cmd->get_name();
+  std::string what = Escape(e.what());
+  const std::string extras = "The following argument was not expected: ";
+  const std::string extras_plural = "The following arguments were not expected: ";
+  if (what.rfind(extras, 0) == 0) what = "unknown argument " + what.substr(extras.size());
+  if (what.rfind(extras_plural, 0) == 0) what = "unknown arguments " + what.substr(extras_plural.size());
+  if (what == "A subcommand is required") what = "a subcommand is required";
+  return where + ": " + what + " (see `" + where + " --help`)";
+}
+
 // Parses the command line and runs one subcommand; returns the exit code after
 // printing the one line of an error.
 int RunCommandLine(int argc, char** argv) {
@@ -62,12 +105,7 @@ int RunCommandLine(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    // CLI11 says only "A subcommand is required" for a misspelt one: name it.
-    if (app.get_subcommands().empty() && argc > 1 && argv[1][0] != '-') {
-      std::cerr << "mjls: unknown subcommand '" << Escape(argv[1]) << "' (see mjls --help)\n";
-      return mjls::apps::kExitBadInput;
-    }
-    std::cerr << "mjls: " << Escape(e.what()) << " (see mjls --help)\n";
+    std::cerr << ParseErrorLine(app, e, argc, argv) << "\n";
     return mjls::apps::kExitBadInput;
   } catch (const std::invalid_argument& e) {
     std::cerr << "mjls: error: " << Escape(e.what()) << "\n";

@@ -150,29 +150,6 @@ class Temporary {
   int slot_;
 };
 
-// Creates the missing parent directories of `target` one by one, appending
-// each one created to `created` (outermost first) so that a failure can
-// remove them again.
-void CreateParents(const fs::path& target, std::vector<fs::path>* created) {
-  std::vector<fs::path> missing;
-  std::error_code ec;
-  for (fs::path p = target.parent_path(); !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
-    missing.push_back(p);
-    if (p == p.parent_path()) break;
-  }
-  for (auto it = missing.rbegin(); it != missing.rend(); ++it) {
-    const bool made = fs::create_directory(*it, ec);
-    if (ec) CannotWrite(target.string(), "cannot create directory " + it->string() + " (" + ec.message() + ")");
-    if (made) created->push_back(*it);
-  }
-}
-
-void RemoveCreated(const std::vector<fs::path>& created) {
-  std::error_code ignored;
-  // Innermost first; a directory that holds anything else stays.
-  for (auto it = created.rbegin(); it != created.rend(); ++it) fs::remove(*it, ignored);
-}
-
 // The file a write to `path` lands in: a symlink's final target (which may not
 // exist yet), else `path` itself.
 // The links are followed one by one: weakly_canonical stops at a dangling
@@ -253,10 +230,11 @@ std::string WhyNotWritable(const fs::path& path) {
   const fs::path target = WriteTarget(path);
   if (fs::is_directory(target, ec)) return "is a directory";
   if (IsSpecialFile(target)) return ::access(target.c_str(), W_OK) == 0 ? "" : std::strerror(errno);
+  // One policy for every output: its directory must exist; mjls creates no directory
+  // (a typo in a path must not create a tree, e.g. at /).
   fs::path dir = target.parent_path();
   if (dir.empty()) dir = ".";
-  while (!fs::exists(fs::symlink_status(dir, ec)) && dir.has_parent_path() && dir != dir.parent_path())
-    dir = dir.parent_path();
+  if (!fs::exists(dir, ec)) return "directory " + dir.string() + " does not exist";
   if (!fs::is_directory(dir, ec)) return dir.string() + " is not a directory";
   // Probe by creating a file: permission bits alone do not tell (root, read-only mounts, /proc).
   const fs::path probe = dir / (".mjls-probe." + std::to_string(::getpid()));
@@ -330,7 +308,6 @@ void RejectRepeatedInputs(const std::vector<std::string>& paths, const std::stri
 }
 
 void WriteFilesAtomically(const std::vector<std::pair<std::string, std::string>>& files) {
-  std::vector<fs::path> created;
   std::vector<std::unique_ptr<Temporary>> staged;  // per file; null for a device/FIFO
   std::vector<fs::path> targets;
   std::vector<std::string> identities;
@@ -346,7 +323,6 @@ void WriteFilesAtomically(const std::vector<std::pair<std::string, std::string>>
         staged.emplace_back();
         continue;
       }
-      CreateParents(target, &created);
       staged.push_back(Stage(target, path, content));
     }
     for (std::size_t k = 0; k < files.size(); ++k) {
@@ -360,7 +336,6 @@ void WriteFilesAtomically(const std::vector<std::pair<std::string, std::string>>
     std::error_code ignored;
     for (const auto& tmp : staged)
       if (tmp) fs::remove(tmp->path(), ignored);
-    RemoveCreated(created);
     throw;
   }
   for (std::size_t k = 0; k < files.size(); ++k)
@@ -392,8 +367,6 @@ void WriteDirectoryAtomically(const std::string& dir,
   if (fs::exists(target, ec) && !fs::is_directory(target, ec)) CannotWrite(dir, "exists and is not a directory");
   fs::path parent = fs::absolute(target, ec).parent_path();
   const std::string prefix = "." + fs::absolute(target, ec).filename().string() + ".staging.";
-  std::vector<fs::path> created;
-  CreateParents(parent / "x", &created);
   // Staging directories of runs that were killed (SIGKILL) and whose process is gone.
   for (const auto& entry : fs::directory_iterator(parent, ec)) {
     const std::string name = entry.path().filename().string();
@@ -422,7 +395,6 @@ void WriteDirectoryAtomically(const std::string& dir,
     if (moved != 0) CannotWrite(dir, std::strerror(errno));
   } catch (...) {
     fs::remove_all(staging.path(), ignored);
-    RemoveCreated(created);
     throw;
   }
   fs::remove_all(staging.path(), ignored);  // the old directory, swapped out

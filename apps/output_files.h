@@ -16,7 +16,7 @@ struct OutputPath {
 };
 
 /// Run by every command before it computes anything: each requested output
-/// must be writable (its nearest existing parent a writable directory, or an
+/// must be writable (its directory exists and is writable: no directory is created; or an
 /// existing device/FIFO that is writable), not a directory, not the same file
 /// as an input or as another output (symlinks and hard links resolved).
 /// Throws BadInput("<flag>: <path>: <reason>").

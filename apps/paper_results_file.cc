@@ -19,11 +19,11 @@ std::vector<std::vector<hri::PublishedNumber>> ReadGains(const YAML::Node& node,
   if (!node.IsSequence()) throw BadInput(where + ": expected a list of per-mode gains");
   std::vector<std::vector<hri::PublishedNumber>> out;
   for (std::size_t i = 0; i < node.size(); ++i) {
-    const std::string w = where + "[" + std::to_string(i) + "]";
+    const std::string w = ItemKey(where, i);
     if (!node[i].IsSequence()) throw BadInput(w + ": expected [K1, K2, K3, K_int]");
     std::vector<hri::PublishedNumber> row;
     for (std::size_t c = 0; c < node[i].size(); ++c)
-      row.push_back(ReadPublished(node[i][c], w + "[" + std::to_string(c) + "]"));
+      row.push_back(ReadPublished(node[i][c], ItemKey(w, c)));
     out.push_back(row);
   }
   return out;
@@ -68,7 +68,7 @@ hri::PublishedResults ParsePaperResults(const YAML::Node& root) {
   p.sample_time = ReadDouble(Require(root, "", "sample_time_s"), "sample_time_s");
   const YAML::Node humans = Require(root, "", "human_modes");
   for (std::size_t i = 0; i < humans.size(); ++i) {
-    const std::string w = "human_modes[" + std::to_string(i) + "]";
+    const std::string w = ItemKey("human_modes", i);
     p.human_modes.push_back({ReadDouble(Require(humans[i], w, "J_h"), w + ".J_h"),
                              ReadDouble(Require(humans[i], w, "C_h"), w + ".C_h"),
                              ReadDouble(Require(humans[i], w, "K_h"), w + ".K_h")});

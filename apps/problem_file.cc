@@ -23,7 +23,7 @@ void CheckKeys(const YAML::Node& root) {
 
 core::MarkovChain ReadChain(const YAML::Node& root) {
   const Eigen::MatrixXd transition = ReadMatrix(Require(root, "", "transition"), "transition");
-  return WithContext("transition", [&] { return core::MarkovChain(transition); });
+  return core::MarkovChain(transition);  // its messages start with "transition: "
 }
 
 // `sample_time:` present: every mode is continuous-time (A, B), discretized by ZOH.
@@ -42,13 +42,13 @@ std::vector<YAML::Node> ModeNodes(const YAML::Node& root, int s) {
     throw BadInput("modes: expected a list of " + std::to_string(s) + " entries (one per row of transition)");
   std::vector<YAML::Node> nodes;
   for (int i = 0; i < s; ++i) {
-    RejectUnknownKeys(modes[i], "modes[" + std::to_string(i) + "]", kModeKeys);
+    RejectUnknownKeys(modes[i], ItemKey("modes", i), kModeKeys);
     nodes.push_back(modes[i]);
   }
   return nodes;
 }
 
-std::string ModeKey(int i) { return "modes[" + std::to_string(i) + "]"; }
+std::string ModeKey(int i) { return ItemKey("modes", i); }
 
 // F_i, B_i of mode i: given (discrete time), or A_i, B_i discretized with sample time T.
 core::DiscretePair ReadPlant(const YAML::Node& mode, int i, const std::optional<double>& T) {
@@ -125,7 +125,7 @@ std::vector<Eigen::MatrixXd> ReadTerminal(const YAML::Node& root, const core::Ju
   if (!node.IsSequence() || static_cast<int>(node.size()) != s)
     throw BadInput("terminal: expected a number or a list of " + std::to_string(s) + " matrices");
   std::vector<Eigen::MatrixXd> terminal;
-  for (int i = 0; i < s; ++i) terminal.push_back(ReadMatrix(node[i], "terminal[" + std::to_string(i) + "]"));
+  for (int i = 0; i < s; ++i) terminal.push_back(ReadMatrix(node[i], ItemKey("terminal", i)));
   return terminal;
 }
 

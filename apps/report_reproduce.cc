@@ -322,7 +322,11 @@ void InteractionSection(Markdown& md, const ReproduceData& d, const hri::Publish
      << "). Not in the paper, our choices (scenario `simulation:`): duration " << Format(so.duration)
      << " s, φ_d = " << Format(so.reference_amplitude) << " sin(2π·" << Format(so.reference_frequency)
      << " t) rad, τ_h = a_θ sin(2π·" << Format(so.human_frequency) << " t) N·m with a = [" << List(so.human_amplitude, 6)
-     << "], one chain transition every " << Format(so.mode_period) << " s (seed " << so.seed << "), φ_m feedback "
+     << "], modes drawn per 2 ms step from "
+     << (so.mean_dwell.empty() ? std::string("the scenario's transition as it is")
+                               : "the chain with the transition's jumps and mean dwell [" + List(so.mean_dwell, 6) +
+                                     "] s (simulation.mean_dwell)")
+     << " (seed " << so.seed << "), φ_m feedback "
      << (so.phi_m_feedback ? "on" : "off") << ". Mode occupancy: ";
   for (std::size_t i = 0; i < d.interaction.mode_occupancy.size(); ++i)
     md << (i ? ", " : "") << "mode " << i + 1 << " " << Percent(d.interaction.mode_occupancy[i]);

@@ -59,7 +59,7 @@ std::vector<hri::HumanParameters> DecodeHumans(const YAML::Node& modes) {
     throw BadInput("human_modes: expected a list of {J_h, C_h, K_h} (one per row of transition)");
   std::vector<hri::HumanParameters> out;
   for (std::size_t i = 0; i < modes.size(); ++i)
-    out.push_back(DecodeHuman(modes[i], "human_modes[" + std::to_string(i) + "]"));
+    out.push_back(DecodeHuman(modes[i], ItemKey("human_modes", i)));
   return out;
 }
 
@@ -108,7 +108,7 @@ hri::RrScenario DecodeRr(const YAML::Node& n) {
     if (!u.IsSequence()) throw BadInput("rr.uncertainty: expected `derived` or a list of per-mode {H, E_F, E_B}");
     rr.derived = false;
     for (std::size_t i = 0; i < u.size(); ++i)
-      rr.matrices.push_back(DecodeModeUncertainty(u[i], "rr.uncertainty[" + std::to_string(i) + "]"));
+      rr.matrices.push_back(DecodeModeUncertainty(u[i], ItemKey("rr.uncertainty", i)));
   }
   if (n["uncertainty_scale"]) rr.uncertainty_scale = ReadDouble(n["uncertainty_scale"], "rr.uncertainty_scale");
   if (n["bound"]) {
@@ -165,7 +165,7 @@ void DecodeSinusoid(const YAML::Node& n, const std::string& where, double* ampli
 hri::SimulationScenario DecodeSimulation(const YAML::Node& n, const hri::ImpedanceParameters& impedance,
                                          int num_modes) {
   RejectUnknownKeys(n, "simulation",
-                    {"controller", "K_v", "B_v", "duration", "seed", "initial_mode", "mode_period",
+                    {"controller", "K_v", "B_v", "duration", "seed", "initial_mode", "mean_dwell", "mode_period",
                      "reference", "human_torque", "phi_m_feedback"});
   hri::SimulationScenario sim;
   hri::InteractionOptions& o = sim.options;
@@ -181,7 +181,16 @@ hri::SimulationScenario DecodeSimulation(const YAML::Node& n, const hri::Impedan
   if (n["duration"]) o.duration = ReadDouble(n["duration"], "simulation.duration");
   if (n["seed"]) o.seed = ReadSeed(n["seed"], "simulation.seed");
   if (n["initial_mode"]) o.initial_mode = ReadInt(n["initial_mode"], "simulation.initial_mode") - 1;
-  if (n["mode_period"]) o.mode_period = ReadDouble(n["mode_period"], "simulation.mode_period");
+  if (n["mode_period"])
+    throw BadInput("simulation.mode_period: no longer read: `transition` is the chain per sample step everywhere; "
+                   "for a readable time scale give simulation.mean_dwell: [s] (one per mode, or one for all)");
+  if (const YAML::Node d = n["mean_dwell"]) {
+    const Eigen::VectorXd v = ReadVector(d, "simulation.mean_dwell");
+    if (d.IsScalar())
+      o.mean_dwell.assign(static_cast<std::size_t>(num_modes), v(0));
+    else
+      o.mean_dwell.assign(v.data(), v.data() + v.size());
+  }
   if (n["reference"])
     DecodeSinusoid(n["reference"], "simulation.reference", &o.reference_amplitude, &o.reference_frequency);
   if (n["human_torque"]) {
@@ -253,7 +262,7 @@ hri::RobotParameters LoadScenarioRobot(const std::string& path) {
 hri::Scenario ParseScenario(const YAML::Node& root) {
   RefuseProblemFile(root);
   RejectUnknownKeys(root, "", {"sample_time", "robot", "human_modes", "transition", "lqr", "rr",
-                               "impedance", "robustness", "simulation"});
+                               "impedance", "robustness", "simulation", "controller"});
   hri::Scenario sc;
   sc.sample_time = ReadDouble(Require(root, "", "sample_time"), "sample_time");
   sc.robot = ParseRobot(Require(root, "", "robot"));
@@ -264,6 +273,12 @@ hri::Scenario ParseScenario(const YAML::Node& root) {
   sc.impedance = DecodeImpedance(Require(root, "", "impedance"));
   sc.robustness = DecodeRobustness(Require(root, "", "robustness"));
   sc.simulation = DecodeSimulation(Require(root, "", "simulation"), sc.impedance, sc.num_modes());
+  if (const YAML::Node c = root["controller"]) {
+    const std::string text = ReadString(c, "controller");
+    core::DesignMethod method;
+    if (!FromString(text, &method)) throw BadInput("controller: expected lqr or rr, got " + text);
+    sc.controller = method;
+  }
   sc.Validate();
   return sc;
 }
@@ -363,7 +378,11 @@ void EmitSimulation(const hri::Scenario& sc, YAML::Emitter& out) {
   out << YAML::Key << "duration" << YAML::Value << o.duration;
   out << YAML::Key << "seed" << YAML::Value << std::to_string(o.seed);
   out << YAML::Key << "initial_mode" << YAML::Value << o.initial_mode + 1;
-  out << YAML::Key << "mode_period" << YAML::Value << o.mode_period;
+  if (!o.mean_dwell.empty()) {
+    out << YAML::Key << "mean_dwell" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (double d : o.mean_dwell) out << d;
+    out << YAML::EndSeq;
+  }
   out << YAML::Key << "reference" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "amplitude"
       << YAML::Value << o.reference_amplitude << YAML::Key << "frequency" << YAML::Value << o.reference_frequency
       << YAML::EndMap;
@@ -384,10 +403,53 @@ std::string EmitScenario(const hri::Scenario& sc, const std::string& comment) {
                                          "--scenario` reads it back."
                                        : comment);
   out << YAML::BeginMap;
+  if (sc.controller) out << YAML::Key << "controller" << YAML::Value << ToString(*sc.controller);
   out << YAML::Key << "sample_time" << YAML::Value << sc.sample_time;
   for (auto emit : {EmitPlant, EmitLqr, EmitRr, EmitImpedanceAndStudy, EmitSimulation}) emit(sc, out);
   out << YAML::EndMap;
   return ShortestDecimals(std::string(out.c_str())) + "\n";
+}
+
+YAML::Node DropPerModeScenarioKeys(const YAML::Node& root, std::vector<std::string>* dropped) {
+  YAML::Node out = YAML::Clone(root);
+  const auto drop = [&](YAML::Node parent, const char* key, const std::string& path) {
+    if (!parent || !parent.IsMap() || !parent[key]) return;
+    parent.remove(key);
+    dropped->push_back(path);
+  };
+  drop(out["rr"], "uncertainty", "rr.uncertainty");
+  if (YAML::Node sim = out["simulation"]; sim && sim.IsMap()) {
+    drop(sim, "initial_mode", "simulation.initial_mode");
+    if (sim["mean_dwell"] && sim["mean_dwell"].IsSequence()) drop(sim, "mean_dwell", "simulation.mean_dwell");
+    drop(sim["human_torque"], "amplitude", "simulation.human_torque.amplitude");
+  }
+  return out;
+}
+
+YAML::Node PermuteScenarioModes(const YAML::Node& root, const std::vector<int>& order) {
+  YAML::Node out = YAML::Clone(root);
+  const std::size_t s = order.size();
+  const auto permute_list = [&](YAML::Node list) {
+    if (!list || !list.IsSequence() || list.size() != s) return;
+    YAML::Node copy = YAML::Clone(list);
+    for (std::size_t k = 0; k < s; ++k) list[k] = copy[static_cast<std::size_t>(order[k])];
+  };
+  permute_list(out["human_modes"]);
+  if (YAML::Node t = out["transition"]; t && t.IsSequence() && t.size() == s) {
+    permute_list(t);
+    for (std::size_t k = 0; k < s; ++k) permute_list(t[k]);
+  }
+  if (YAML::Node rr = out["rr"]; rr && rr.IsMap()) permute_list(rr["uncertainty"]);
+  if (YAML::Node sim = out["simulation"]; sim && sim.IsMap()) {
+    if (YAML::Node torque = sim["human_torque"]; torque && torque.IsMap()) permute_list(torque["amplitude"]);
+    permute_list(sim["mean_dwell"]);
+    if (sim["initial_mode"]) {
+      const int old = ReadInt(sim["initial_mode"], "simulation.initial_mode") - 1;
+      for (std::size_t k = 0; k < s; ++k)
+        if (order[k] == old) sim["initial_mode"] = static_cast<int>(k) + 1;
+    }
+  }
+  return out;
 }
 
 hri::ScenarioDesign DesignOrFail(const hri::Scenario& scenario, bool with_rr) {

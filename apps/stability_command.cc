@@ -22,6 +22,7 @@ struct StabilityArgs {
   std::string problem;
   std::string gains;
   std::string json;
+  std::string gain_convention;
   double tolerance = core::kStabilityTolerance;
   bool quiet = false;
 };
@@ -38,7 +39,8 @@ StabilityCheck Check(const StabilityArgs& args) {
     throw BadInput("--stability-tolerance: expected a number in [0, 1)");
   const core::JumpLinearSystem system = LoadProblemSystem(args.problem);
   StabilityCheck c;
-  c.K = LoadGains(args.gains, system.num_modes(), system.num_inputs(), system.num_states());
+  c.K = LoadGains(args.gains, system.num_modes(), system.num_inputs(), system.num_states(),
+                  GainConventionFlag(args.gain_convention));
   c.loop = core::AssessClosedLoop(system, c.K, args.tolerance);
   for (double r : c.loop.mode_radius)
     c.mode_stable.push_back(core::Assess(r, core::StabilityCriterion::kPerMode, args.tolerance).stable);
@@ -54,6 +56,7 @@ nlohmann::json StabilityJson(const StabilityArgs& args, const StabilityCheck& c)
   nlohmann::json out;
   out["problem"] = args.problem;
   out["gains_file"] = args.gains;
+  out["gain_convention"] = kGainConventionText;
   out["stability_tolerance"] = args.tolerance;
   nlohmann::json modes = nlohmann::json::array();
   for (std::size_t i = 0; i < c.K.size(); ++i)
@@ -118,7 +121,8 @@ void RegisterStabilityCommand(CLI::App& app) {
                   "of `mjls design --json`; or paper-lqr / paper-rr: the published Tables 3 / 5 (1x4 gains, "
                   "two modes: e.g. on the problem file of `mjls export`)")
       ->required();
-  cmd->add_option("--json", args->json, "Write the verdicts and radii as JSON to this file");
+  cmd->add_option("--gain-convention", args->gain_convention, kGainConventionHelp);
+  cmd->add_option("--json", args->json, "Write the verdicts and radii as JSON to this file (gains as u = K x)");
   cmd->add_option("--stability-tolerance", args->tolerance,
                   "per-mode stable iff r_sigma(A_i) <= 1 + tolerance; mean-square stable iff r_sigma(T) < 1 - tolerance")
       ->capture_default_str();

@@ -133,6 +133,10 @@ class Progress {
 // The tuned scenario: parameters set, RR uncertainty explicit with the scale applied.
 hri::Scenario Export(const tuning::Evaluator& ev, const std::vector<double>& x) {
   hri::Scenario sc = ev.ScenarioAt(x);
+  // The tuned file says which controller it was tuned for: analyze studies it
+  // and the interaction run of reproduce uses it.
+  sc.controller = ev.problem().controller;
+  sc.simulation.controller = ev.problem().controller;
   if (ev.problem().controller == core::DesignMethod::kRobust) {
     sc.rr.matrices = hri::ResolveUncertainty(sc);
     sc.rr.derived = false;
@@ -230,7 +234,11 @@ void Report(const TuneArgs& args, const tuning::TuneResult& result, const nlohma
 
 void RunTune(const TuneArgs& args) {
   if (args.out.empty()) throw BadInput("--out: required (the tuned scenario YAML)");
-  CheckOutputPaths({{"--out", args.out}, {"--json", args.json}}, {args.scenario, args.resume, args.history});
+  // The history is an output: it is truncated when the run starts. It may be the
+  // --resume file (read in full before), never the scenario or another output.
+  std::vector<OutputPath> outputs{{"--out", args.out}, {"--json", args.json}};
+  if (args.history != args.resume) outputs.push_back({"--history", args.history});
+  CheckOutputPaths(outputs, {args.scenario, args.resume});
   g_stop.store(false);
   auto previous_int = std::signal(SIGINT, OnInterrupt);
   auto previous_term = std::signal(SIGTERM, OnInterrupt);
@@ -245,6 +253,7 @@ void RunTune(const TuneArgs& args) {
   std::signal(SIGINT, previous_int);
   std::signal(SIGTERM, previous_term);
   if (Reports()) Report(args, report.result, report.json, report.scenario_yaml, report.validate_plants);
+  if (!report.history_failure.empty()) throw BadInput(report.history_failure);
   if (!report.failure.empty()) throw NumericalFailure(report.failure);
 }
 
@@ -294,6 +303,7 @@ TuneReport RunTuning(const TuneArgs& args, const std::atomic<bool>* stop) {
   report.scenario_yaml = EmitScenario(Export(evaluator, result.best.x), TunedHeader(args, result));
   reporter.Finish();
   if (result.termination == "interrupted") report.failure = "interrupted; the best design so far was written";
+  if (history && !history->Failure().empty()) report.history_failure = history->Failure();
   return report;
 }
 

@@ -54,6 +54,8 @@ struct TuneReport {
   tuning::TuneResult result;
   int validate_plants = 0;  ///< plants per mode of the validation (0: none)
   std::string failure;
+  /// HistoryWriter::Failure() when a history row could not be written.
+  std::string history_failure;
 };
 
 /// Runs the search (writing args.history as it goes, replaying args.resume);

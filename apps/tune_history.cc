@@ -1,7 +1,9 @@
 #include "tune_history.h"
 
+#include <cerrno>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <sstream>
 #include <stdexcept>
 
@@ -66,6 +68,15 @@ HistoryWriter::HistoryWriter(const std::string& path, const tuning::Evaluator& e
     : path_(path), out_(path, std::ios::trunc) {
   if (!out_) throw BadInput("--history " + path + ": cannot open for writing");
   out_ << HistoryFingerprint(evaluator) << "\n" << HistoryHeader(evaluator) << "\n" << std::flush;
+  CheckWritten();
+  if (!failure_.empty()) throw BadInput(failure_);
+}
+
+void HistoryWriter::CheckWritten() {
+  if (out_) return;
+  const int error = errno;
+  failure_ = "--history " + path_ + ": writing failed after " + std::to_string(rows_) + " row(s) (" +
+             (error != 0 ? std::strerror(error) : "write error") + "); the history is incomplete";
 }
 
 void HistoryWriter::Append(int index, const tuning::Evaluation& e) {
@@ -81,7 +92,11 @@ void HistoryWriter::Append(int index, const tuning::Evaluation& e) {
            Number(have ? e.loops[i].f3db_hz : 0.0) + "," + Number(have ? e.loops[i].radius : 0.0);
   }
   for (double c : e.constraints) row += "," + Number(c);
+  if (!failure_.empty()) return;
+  errno = 0;
   out_ << row << "\n" << std::flush;
+  CheckWritten();
+  if (failure_.empty()) ++rows_;
 }
 
 std::vector<tuning::Evaluation> ReadHistory(const std::string& path, const tuning::Evaluator& evaluator) {

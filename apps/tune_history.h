@@ -20,15 +20,24 @@ std::string HistoryHeader(const tuning::Evaluator& evaluator);
 
 /// Appends rows as evaluations arrive (flushed each time, so a killed run
 /// keeps its history). Throws std::invalid_argument naming the path when the
-/// file cannot be opened.
+/// file cannot be opened or its header cannot be written. A row that cannot be
+/// written (a full disk) stops the writing; Failure() then says so, and the
+/// command exits non-zero after writing its other outputs.
 class HistoryWriter {
  public:
   HistoryWriter(const std::string& path, const tuning::Evaluator& evaluator);
   void Append(int index, const tuning::Evaluation& e);
+  /// "" while every row was written; otherwise "--history PATH: ..." with the
+  /// rows written and the system's reason.
+  const std::string& Failure() const { return failure_; }
 
  private:
+  void CheckWritten();
+
   std::string path_;
   std::ofstream out_;
+  int rows_ = 0;
+  std::string failure_;
 };
 
 /// Reads a history written for the same problem; throws std::invalid_argument

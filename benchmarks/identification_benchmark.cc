@@ -34,6 +34,7 @@ ExperimentLog MakeLog(double seconds) {
   Eigen::MatrixXd P(2, 2);
   P << 0.6, 0.4, 0.4, 0.6;
   SyntheticLogOptions o;
+  o.switching = ModeSwitching::kSegments;  // the dwell segments the numbers were measured with
   o.duration = seconds;
   o.seed = 42;
   o.encoder_resolution = 2.0 * M_PI / 16384;
@@ -74,6 +75,7 @@ void BM_IdentifySwitching(benchmark::State& state) {
   Eigen::MatrixXd P(2, 2);
   P << 0.0, 1.0, 1.0, 0.0;
   SyntheticLogOptions o;
+  o.switching = ModeSwitching::kSegments;  // the dwell segments the numbers were measured with
   o.duration = static_cast<double>(state.range(0));
   o.seed = 43;
   o.segment_min = 0.8;

@@ -49,18 +49,28 @@ PyObject* g_numerical_error = nullptr;
 }
 
 
-// A scenario argument: None (the embedded default), a path, or a dict.
+// A scenario argument: None (the embedded default), a path, a dict, or the
+// YAML text of a scenario (a str with a line break: what tune and identify
+// return as 'tuned_scenario' and 'scenario', never a path).
 struct ScenarioArgument {
-  std::string path;  ///< empty for None and for a dict
-  bool is_dict = false;
-  YAML::Node node;   ///< the dict's content
+  std::string path;  ///< empty for None, a dict and YAML text
+  bool is_dict = false;  ///< a dict or YAML text: `node` holds it
+  YAML::Node node;
 };
 
 ScenarioArgument ReadScenarioArgument(const py::object& scenario) {
   ScenarioArgument a;
+  if (py::isinstance<py::str>(scenario)) {
+    const std::string text = scenario.cast<std::string>();
+    if (text.find('\n') != std::string::npos) {
+      a.is_dict = true;
+      a.node = apps::LoadYamlText(text, "scenario (YAML text)");
+      return a;
+    }
+  }
   if (scenario.is_none() || AsPath(scenario, &a.path)) return a;
   if (!py::isinstance<py::dict>(scenario))
-    throw BadInput("scenario: expected None, a path or a dict in the scenario-file schema");
+    throw BadInput("scenario: expected None, a path, a dict in the scenario-file schema, or its YAML text");
   a.is_dict = true;
   a.node = ToYaml(scenario, "scenario");
   return a;
@@ -127,8 +137,8 @@ std::vector<Eigen::MatrixXd> SquareMatrices(const py::object& A) {
   const std::vector<Eigen::MatrixXd> out = ToMatrices(A, "A");
   for (std::size_t i = 0; i < out.size(); ++i)
     if (out[i].rows() != out.front().rows() || out[i].cols() != out.front().rows())
-      throw BadInput("A[" + std::to_string(i) + "]: expected " + std::to_string(out.front().rows()) + "x" +
-                     std::to_string(out.front().rows()) + " (square, as A[0]), got " + std::to_string(out[i].rows()) +
+      throw BadInput(apps::ItemKey("A", i) + ": expected " + std::to_string(out.front().rows()) + "x" +
+                     std::to_string(out.front().rows()) + " (square, as A[1]), got " + std::to_string(out[i].rows()) +
                      "x" + std::to_string(out[i].cols()));
   return out;
 }
@@ -188,12 +198,12 @@ YAML::Node GainsNode(const py::object& gains) {
   return root;
 }
 
-py::dict Analyze(const py::object& scenario, const std::string& controller, const std::string& study_case,
+py::dict Analyze(const py::object& scenario, const py::object& controller, const std::string& study_case,
                  const py::object& reference, const py::object& grid, const py::object& plants,
                  const py::object& threads, const py::object& gains, bool fractions_only, bool radii,
                  const py::object& progress) {
   apps::AnalyzeSettings settings;
-  settings.controller = controller;
+  if (!controller.is_none()) settings.controller = controller.cast<std::string>();
   settings.study_case = study_case;
   if (!reference.is_none()) settings.reference = reference.cast<std::string>();
   settings.grid = GridText(grid);
@@ -250,7 +260,7 @@ std::vector<id::ExperimentLog> ReadLogs(const py::object& logs, const std::strin
   std::vector<std::string> paths;
   std::vector<std::string> csv(items.size());
   for (std::size_t i = 0; i < items.size(); ++i) {
-    const std::string where = "logs[" + std::to_string(i) + "]";
+    const std::string where = apps::ItemKey("logs", i);
     if (AsPath(items[i], &path)) {
       paths.push_back(path);
     } else if (py::isinstance<py::dict>(items[i])) {
@@ -267,7 +277,7 @@ std::vector<id::ExperimentLog> ReadLogs(const py::object& logs, const std::strin
       out.push_back(apps::ReadLogFile(paths[p++], columns, /*mode_required=*/false));
     } else {
       std::istringstream in(csv[i]);
-      out.push_back(id::ParseLogCsv(in, "logs[" + std::to_string(i) + "]", {}, /*mode_required=*/false));
+      out.push_back(id::ParseLogCsv(in, apps::ItemKey("logs", i), {}, /*mode_required=*/false));
     }
   }
   return out;
@@ -439,7 +449,7 @@ void DefineModule(py::module_& m) {
         "r(T) of x_{k+1} = A_theta x_k, theta a Markov chain with transition matrix P: mean-square stable iff < 1.");
   m.def("mss_stable", &MssStable, arg("A"), arg("P"), py::kw_only(), arg("tol") = core::kStabilityTolerance,
         "True iff mss_radius(A, P) < 1 - tol.");
-  m.def("analyze", &Analyze, arg("scenario") = py::none(), py::kw_only(), arg("controller") = "lqr",
+  m.def("analyze", &Analyze, arg("scenario") = py::none(), py::kw_only(), arg("controller") = py::none(),
         arg("case") = "variable", arg("reference") = py::none(), arg("grid") = py::none(),
         arg("plants") = py::none(), arg("threads") = py::none(), arg("gains") = py::none(),
         arg("fractions_only") = false, arg("radii") = false, arg("progress") = py::none(),

@@ -12,4 +12,4 @@ robot:
 human_modes:                  # paper Table 1
   - {J_h: 0.08, C_h: 5.0, K_h: 200.0}   # theta = 1, active
   - {J_h: 0.02, C_h: 0.5, K_h: 20.0}    # theta = 2, passive
-transition: [[0.6, 0.4], [0.4, 0.6]]    # paper Table 2
+transition: [[0.999, 0.001], [0.001, 0.999]]   # per 2 ms step (as everywhere): mean dwell 2 s per mode

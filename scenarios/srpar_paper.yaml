@@ -69,7 +69,9 @@ simulation:                   # Section 6.1 interaction test; the paper does not
   duration: 10.0              # [s]
   seed: 7                     # mode sequence draws
   initial_mode: 1             # 1-based; start active
-  mode_period: 1.0            # [s] the chain makes one transition per mode_period (per sample is 2 ms: unreadable)
+  mean_dwell: 1.0             # [s] per mode: the run draws its modes from the chain per step with this mean dwell and
+                              # the jumps of `transition` (core::PerStepChain; the 2 ms chain itself switches every
+                              # few ms, unreadable in Fig. 5). Omit it to run on `transition` per step as it is
   reference: {amplitude: 0.2, frequency: 0.5}      # phi_d = A sin(2 pi f t) [rad, Hz], omega_d = dphi_d/dt
   human_torque: {amplitude: [2.0, 0.0], frequency: 0.3}  # tau_h = a_theta sin(2 pi f t) [N m]: active user pushes, passive foot is carried
   phi_m_feedback: true        # feed the phi_m disturbance of eq. (20) back through phi_m = rho N_p (J phi_l + F_s/K_s)

@@ -1,4 +1,5 @@
 # Tuned by `mjls tune --controller rr --objective stable-fraction --optimizer nlopt:LN_COBYLA`: stable-fraction 0 -> 0.997603 on 100 plants per mode, 200 evaluations (max_evals).
+controller: rr
 sample_time: 0.002
 robot:
   K_s: 200000
@@ -50,7 +51,7 @@ simulation:
   duration: 10
   seed: 7
   initial_mode: 1
-  mode_period: 1
+  mean_dwell: [1, 1]
   reference: {amplitude: 0.2, frequency: 0.5}
   human_torque: {amplitude: [2, 0], frequency: 0.3}
   phi_m_feedback: true

@@ -117,7 +117,9 @@ for cmd in "design \$IN/p.yaml --json nodir/a.json" "analyze --plants 2 --json n
            "stability \$IN/p.yaml --gains \$IN/gains.json --json nodir/s.json"; do
   c exit-codes "${cmd%% *} into a missing directory" 2 "nodir/" "" "\$M $cmd --quiet"
 done
-c exit-codes "reproduce --out below missing directories (made)" 0 "" "nodir nodir/*" "$REP --out nodir/sub/out"
+c exit-codes "reproduce --out below missing directories (refused, none made)" 2 "does not exist" "" "$REP --out nodir/sub/out"
+c exit-codes "design --json ./nodir/a.json (refused, none made)" 2 "directory ./nodir does not exist" "" "\$M design \$IN/p.yaml --json ./nodir/a.json"
+c exit-codes "analyze --json into a missing absolute directory" 2 "does not exist" "" "$AN --plants 2 --json \$PWD/nodir/x/a.json"
 c exit-codes "design --json is a directory" 2 "--json" "" "\$M design \$IN/p.yaml --json d" 'mkdir d'
 c exit-codes "design --json in /sys" 2 "/sys/" "" "\$M design \$IN/p.yaml --json /sys/a.json"
 c exit-codes "an unknown flag" 2 "--frobnicate" "" "\$M design \$IN/p.yaml --frobnicate"

@@ -13,6 +13,7 @@
 
 #include <Eigen/Dense>
 
+#include "mjls/core/markov_chain.h"
 #include "mjls/identification.h"
 
 namespace {
@@ -40,9 +41,13 @@ int main() {
   robot.jacobian = 0.1;
   const std::vector<hri::HumanParameters> truth = {{0.08, 5.0, 200.0},   // active
                                                    {0.02, 0.5, 20.0}};   // passive
-  Eigen::MatrixXd transition(2, 2);
-  transition << 0.6, 0.4,
-                0.4, 0.6;
+  // `transition` is the chain per sample step (2 ms here). The paper's
+  // [0.6 0.4; 0.4 0.6] per step switches every few milliseconds; a person stays
+  // in a mode for seconds: the chain with its jumps and a mean dwell of 2 s.
+  Eigen::MatrixXd jumps(2, 2);
+  jumps << 0.6, 0.4,
+           0.4, 0.6;
+  const Eigen::MatrixXd transition = mjls::core::PerStepChain(jumps, Eigen::Vector2d(2.0, 2.0), 0.002);
 
   id::SyntheticLogOptions log_options;
   log_options.duration = 30.0;                               // s

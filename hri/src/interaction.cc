@@ -25,7 +25,6 @@ double Uniform01(std::mt19937_64& g) { return static_cast<double>(g() >> 11) * 0
 bool InteractionOptions::IsValid(std::string* why) const {
   const std::pair<const char*, std::string> checks[] = {
       {"duration", internal::NotPositive(duration)},
-      {"mode_period", internal::NotPositive(mode_period)},
       {"initial_mode", initial_mode < 0 ? "expected a mode number >= 1" : ""},
       {"reference.amplitude", internal::NotFinite(reference_amplitude)},
       {"reference.frequency", internal::NotNonNegative(reference_frequency)},
@@ -37,6 +36,12 @@ bool InteractionOptions::IsValid(std::string* why) const {
   for (const auto& [key, problem] : checks) {
     if (!problem.empty()) {
       if (why != nullptr) *why = std::string(key) + ": " + problem;
+      return false;
+    }
+  }
+  for (double d : mean_dwell) {
+    if (!(d > 0.0 && std::isfinite(d))) {
+      if (why != nullptr) *why = "mean_dwell: expected finite numbers > 0 [s]";
       return false;
     }
   }
@@ -57,17 +62,16 @@ double Rms(const std::vector<double>& values) {
 }
 
 std::vector<int> MarkovModeSequence(const Eigen::MatrixXd& transition, int initial_mode, int steps,
-                                    int hold, std::uint64_t seed) {
+                                    std::uint64_t seed) {
   const core::MarkovChain chain(transition);
   if (initial_mode < 0 || initial_mode >= chain.num_modes())
     throw std::invalid_argument("initial_mode: expected a mode between 1 and " +
                                 std::to_string(chain.num_modes()));
-  if (hold < 1) throw std::invalid_argument("mode_period: expected at least one sample");
   std::mt19937_64 g(seed);
   std::vector<int> modes(static_cast<std::size_t>(std::max(steps, 0)));
   int theta = initial_mode;
   for (int k = 0; k < steps; ++k) {
-    if (k > 0 && k % hold == 0) {
+    if (k > 0) {
       const double u = Uniform01(g);
       double cumulative = 0.0;
       int next = chain.num_modes() - 1;
@@ -103,7 +107,7 @@ void CheckInputs(const RobotParameters& robot, const std::vector<HumanParameters
   for (int i = 0; i < s; ++i) {
     if (K[i].rows() != 1 || K[i].cols() != 4)
       throw std::invalid_argument("K of mode " + std::to_string(i + 1) + ": expected 1x4");
-    humans[i].Validate("human_modes[" + std::to_string(i) + "]");
+    humans[i].Validate("human_modes[" + std::to_string(i + 1) + "]");
   }
   if (!(sample_time > 0.0)) throw std::invalid_argument("sample_time: expected a positive number");
 }
@@ -164,14 +168,20 @@ InteractionResult SimulateInteraction(const RobotParameters& robot,
   const int s = chain.num_modes();
   const double Ts = sample_time;
   const int steps = static_cast<int>(std::llround(options.duration / Ts));
-  const int hold = std::max(1, static_cast<int>(std::llround(options.mode_period / Ts)));
   const double c = options.impedance.reference == ReferenceConversion::kTorque ? 1.0 : 1.0 / robot.jacobian;
   const double Kv = options.impedance.K_v, Bv = options.impedance.B_v, eps = options.impedance.epsilon;
   std::vector<ModePlant> plant;
   for (int i = 0; i < s; ++i) plant.push_back(DiscretizeMode(robot, humans[i], options.phi_m_feedback, Ts));
 
   InteractionResult out;
-  out.mode = MarkovModeSequence(transition, options.initial_mode, steps, hold, options.seed);
+  const Eigen::MatrixXd run_chain =
+      options.mean_dwell.empty()
+          ? transition
+          : core::PerStepChain(transition,
+                               Eigen::Map<const Eigen::VectorXd>(options.mean_dwell.data(),
+                                                                 static_cast<Eigen::Index>(options.mean_dwell.size())),
+                               Ts, "simulation.mean_dwell");
+  out.mode = MarkovModeSequence(run_chain, options.initial_mode, steps, options.seed);
   MetricSeries metrics;
   for (auto* v : {&out.time, &out.tau_plat, &out.tau_d, &out.tau_h, &out.phi_l, &out.phi_d, &out.omega_l,
                   &out.omega_d, &out.u, &metrics.tau_Kv, &metrics.tau_Bv, &metrics.e_phi, &metrics.e_omega,

@@ -27,7 +27,7 @@ void CheckInput(const Scenario& sc, const std::vector<double>& mu,
     throw std::invalid_argument("table5: expected one row of 4 published gains per mode (" +
                                 std::to_string(sc.num_modes()) + "), got " + std::to_string(table5.size()));
   for (std::size_t i = 0; i < table5.size(); ++i) {
-    const std::string where = "table5[" + std::to_string(i) + "]";
+    const std::string where = "table5[" + std::to_string(i + 1) + "]";
     if (table5[i].size() != 4)
       throw std::invalid_argument(where + ": expected 4 gains [K1 K2 K3 K_int], got " +
                                   std::to_string(table5[i].size()));

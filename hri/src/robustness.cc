@@ -105,7 +105,7 @@ void CheckProblem(const RobustnessProblem& p) {
   if (static_cast<int>(p.nominal.size()) != chain.num_modes())
     throw std::invalid_argument("human_modes: expected one entry per mode of the transition matrix");
   for (std::size_t i = 0; i < p.nominal.size(); ++i)
-    p.nominal[i].Validate("human_modes[" + std::to_string(i) + "]");
+    p.nominal[i].Validate("human_modes[" + std::to_string(i + 1) + "]");
   if (p.K.size() != p.nominal.size())
     throw std::invalid_argument("K: expected one gain per mode");
   for (std::size_t i = 0; i < p.K.size(); ++i)

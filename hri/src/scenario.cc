@@ -25,7 +25,8 @@ void RequireRange(const double range[2], const std::string& key) {
   RequireNonNegative(range[1], key + "[1]");
   if (range[0] > range[1]) Fail(key, "expected [lo, hi] with lo <= hi");
 }
-std::string Index(const std::string& key, int i) { return key + "[" + std::to_string(i) + "]"; }
+// List items are numbered from 1 in messages, as modes are in files.
+std::string Index(const std::string& key, int i) { return key + "[" + std::to_string(i + 1) + "]"; }
 
 void ValidateLqr(const LqrScenario& lqr) {
   if (lqr.Q_diag.size() != 4) Fail("lqr.Q_diag", "expected 4 numbers (one per state of x)");
@@ -115,6 +116,11 @@ void Scenario::Validate() const {
   RequireFinite(impedance.epsilon, "impedance.epsilon");
   ValidateRobustness(robustness);
   ValidateSimulation(simulation, sample_time, s);
+  const std::vector<double>& dwell = simulation.options.mean_dwell;
+  if (!dwell.empty())  // sizes, dwell >= sample_time, a mode to jump to
+    (void)core::PerStepChain(transition,
+                             Eigen::Map<const Eigen::VectorXd>(dwell.data(), static_cast<Eigen::Index>(dwell.size())),
+                             sample_time, "simulation.mean_dwell");
 }
 
 }  // namespace mjls::hri

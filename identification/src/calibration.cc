@@ -226,7 +226,7 @@ void CalibrationProblem::Validate() const {
   initial.Validate();
   const int s = static_cast<int>(humans.size());
   if (s < 1) throw std::invalid_argument("human_modes: expected at least one mode");
-  for (int i = 0; i < s; ++i) humans[i].Validate("human_modes[" + std::to_string(i) + "]");
+  for (int i = 0; i < s; ++i) humans[i].Validate("human_modes[" + std::to_string(i + 1) + "]");
   if (transition.rows() != s || transition.cols() != s)
     throw std::invalid_argument("transition: expected " + std::to_string(s) + "x" +
                                 std::to_string(s) + " (one row per human mode)");
@@ -240,7 +240,7 @@ void CalibrationProblem::Validate() const {
     throw std::invalid_argument("published: expected one row of 4 gains per mode (" + std::to_string(s) +
                                 "), got " + std::to_string(published.size()));
   for (int i = 0; i < s; ++i) {
-    const std::string where = "published[" + std::to_string(i) + "]";
+    const std::string where = "published[" + std::to_string(i + 1) + "]";
     if (published[i].size() != kStates)
       throw std::invalid_argument(where + ": expected 4 gains [K1 K2 K3 K_int], got " +
                                   std::to_string(published[i].size()));

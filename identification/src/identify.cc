@@ -10,7 +10,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <regex>
 #include <stdexcept>
+#include <string>
 
 #include <Eigen/Dense>
 
@@ -27,6 +29,14 @@
 
 namespace mjls::identification {
 namespace {
+
+// Ceres' message on one line, without what differs between two runs of the
+// same input (addresses such as "0x55df8c3a2b10", e.g. of a parameter block):
+// every output of mjls is byte-identical between runs.
+std::string RunIndependentMessage(std::string message) {
+  std::replace(message.begin(), message.end(), '\n', ' ');
+  return std::regex_replace(message, std::regex("0x[0-9a-fA-F]+"), "0x...");
+}
 
 using internal::kNumParams;
 using internal::OutputErrorProblem;
@@ -112,13 +122,9 @@ internal::Weights RefineOutputError(const std::vector<SegmentData>& data,
     *variance_factor = dof > 0 ? 2.0 * summary.final_cost / dof : 1.0;
   }
   est->converged = summary.converged;
-  est->message = summary.message;
+  est->message = RunIndependentMessage(summary.message);
   est->estimate = FromLog(problem->theta());
-  if (!est->converged) {
-    std::string message = summary.message;  // Ceres' may span lines; a warning is one
-    std::replace(message.begin(), message.end(), '\n', ' ');
-    warnings->push_back(tag + "output-error fit did not converge (" + message + ")");
-  }
+  if (!est->converged) warnings->push_back(tag + "output-error fit did not converge (" + est->message + ")");
   return weights;
 }
 

@@ -93,7 +93,7 @@ void ValidateInputs(const hri::RobotParameters& robot, const std::vector<hri::Hu
   for (int i = 0; i < s; ++i) {
     const auto& h = human[i];
     if (!(h.J_h > 0 && h.C_h >= 0 && h.K_h > 0 && std::isfinite(h.J_h + h.C_h + h.K_h))) {
-      throw std::invalid_argument("human_modes[" + std::to_string(i) +
+      throw std::invalid_argument("human_modes[" + std::to_string(i + 1) +
                                   "]: expected J_h > 0, C_h >= 0, K_h > 0");
     }
   }
@@ -148,7 +148,7 @@ class LogSimulator {
     const int s = static_cast<int>(human_.size());
     mode_ = o_.initial_mode > 0 ? o_.initial_mode
                                 : 1 + static_cast<int>(uniform_(modes_rng_) * s) % s;
-    switch_at_ = DrawDwell();
+    if (o_.switching == ModeSwitching::kSegments) switch_at_ = DrawDwell();
   }
 
   ExperimentLog Run() {
@@ -183,6 +183,7 @@ class LogSimulator {
   void RunThroughGap() {
     for (long j = 0; j < gap_steps_; ++j, ++step_) {
       const double t = step_ * dt_;
+      if (o_.switching == ModeSwitching::kPerStep && step_ > 0) Jump(/*embedded=*/false);
       const double u0 = robot_.jacobian * ForceTrue(t) - TorqueTrue(t);
       const double u1 = robot_.jacobian * ForceTrue(t + dt_) - TorqueTrue(t + dt_);
       const auto& h = human_[mode_ - 1];
@@ -193,14 +194,29 @@ class LogSimulator {
   }
 
   // The mode switches on the sample grid; it holds over [t_k, t_{k+1}).
+  // Per step: one draw from the row at every sample interval after the first.
   void SwitchModes(double t) {
+    if (o_.switching == ModeSwitching::kPerStep) {
+      if (step_ > 0) Jump(/*embedded=*/false);
+      return;
+    }
     while (t >= switch_at_) {
-      // A copy: a row of the column-major matrix is not contiguous.
-      const Eigen::RowVectorXd p = transition_.row(mode_ - 1);
-      std::discrete_distribution<int> next(p.data(), p.data() + p.size());
-      mode_ = 1 + next(modes_rng_);
+      Jump(/*embedded=*/true);
       switch_at_ += DrawDwell();
     }
+  }
+
+  // The next mode from the current mode's row (the embedded jump chain's row:
+  // no self-transition, renormalized; unchanged when the row has no other mode).
+  void Jump(bool embedded) {
+    // A copy: a row of the column-major matrix is not contiguous.
+    Eigen::RowVectorXd p = transition_.row(mode_ - 1);
+    if (embedded) {
+      p(mode_ - 1) = 0.0;
+      if (!(p.sum() > 0.0)) return;
+    }
+    std::discrete_distribution<int> next(p.data(), p.data() + p.size());
+    mode_ = 1 + next(modes_rng_);
   }
 
   // Sample k at time t, with the sensors' noise, quantization and spikes.

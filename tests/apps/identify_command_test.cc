@@ -39,13 +39,18 @@ TEST_F(IdentifyCommand, SimulateThenIdentifyWritesTheJsonSchemaAndAScenario) {
   EXPECT_NE(run.output.find("95% CI"), std::string::npos) << run.output;
   std::ifstream in(Path("out.json"));
   const nlohmann::json j = nlohmann::json::parse(in);
-  ASSERT_EQ(j.size(), 2u);
+  // modes, warnings, and the chain per step estimated from the labels.
+  ASSERT_EQ(j.size(), 5u) << j.dump(1).substr(0, 2000);
   ASSERT_TRUE(j.contains("warnings"));
+  ASSERT_TRUE(j.contains("dwell_time_s"));
+  ASSERT_TRUE(j.contains("dwell_time_s_ci95"));
+  ASSERT_EQ(j["transition"]["per_sample"].size(), 2u);
   ASSERT_EQ(j["modes"].size(), 2u);
   const double truth[2][3] = {{0.08, 5.0, 200.0}, {0.02, 0.5, 20.0}};
   for (int m = 0; m < 2; ++m) {
     const auto& mode = j["modes"][m];
-    EXPECT_EQ(mode.size(), 9u) << mode.dump();
+    EXPECT_EQ(mode.size(), 10u) << mode.dump();
+    EXPECT_EQ(mode["status"]["termination"], "converged") << mode.dump();
     EXPECT_EQ(mode["mode"], m + 1);
     const char* names[3] = {"J_h", "C_h", "K_h"};
     for (int a = 0; a < 3; ++a) {

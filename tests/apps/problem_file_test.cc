@@ -80,9 +80,9 @@ modes:
   - {F: [[0.8, 0.1], [0.3, 1.05]], B: [[1.0], [0.5]], R: 1}
 )";
   ExpectInvalid([&] { Parse("transition: [[0.6, 0.4], [0.3, 0.7]]\nQ: 2" + modes); },
-                "modes[0].Q: given both here and at the top level");
+                "modes[1].Q: given both here and at the top level");
   ExpectInvalid([&] { Parse("transition: [[0.6, 0.4], [0.3, 0.7]]" + modes); },
-                "modes[1].Q: missing required key (or give one Q: for all modes at the top level)");
+                "modes[2].Q: missing required key (or give one Q: for all modes at the top level)");
   ExpectInvalid([&] { Parse("transition: [[0.6, 0.4], [0.3, 0.7]]\nQ: [[1]]" + std::string(R"(
 modes:
   - {F: [[1.1, 0.2], [0.0, 0.9]], B: [[0.0], [1.0]], R: 1}
@@ -134,15 +134,15 @@ tolerance: 0
 TEST(ProblemFileTest, ContinuousTimeErrorsNameTheKey) {
   const std::string weights = "Q: 1\nR: 1\n";
   ExpectInvalid([&] { Parse("transition: [[1]]\n" + weights + "modes:\n  - {A: [[0]], B: [[1]]}\n"); },
-                "modes[0].A: a continuous-time mode needs sample_time:");
+                "modes[1].A: a continuous-time mode needs sample_time:");
   ExpectInvalid([&] { Parse("transition: [[1]]\nsample_time: 0.01\n" + weights + "modes:\n  - {F: [[1]], B: [[1]]}\n"); },
-                "modes[0].F: with sample_time the modes are continuous-time: give A and B");
+                "modes[1].F: with sample_time the modes are continuous-time: give A and B");
   ExpectInvalid([&] { Parse("transition: [[1]]\nsample_time: 0\n" + weights + "modes:\n  - {A: [[0]], B: [[1]]}\n"); },
                 "sample_time: expected a finite number > 0");
   ExpectInvalid([&] { Parse("transition: [[1]]\nsample_time: 0.01\n" + weights + "modes:\n  - {A: [[0, 1]], B: [[1]]}\n"); },
-                "modes[0]: A: expected a non-empty square matrix");
+                "modes[1]: A: expected a non-empty square matrix");
   ExpectInvalid([&] { Parse("transition: [[1]]\nsample_time: 0.01\n" + weights + "modes:\n  - {B: [[1]]}\n"); },
-                "modes[0].A: missing required key");
+                "modes[1].A: missing required key");
 }
 
 // The emitter writes what the parser reads back to the same doubles.
@@ -184,7 +184,7 @@ modes:
   - {F: [[0.5, 1], [0, 0.2]], B: [[0], [1]]}
 )"));
   EXPECT_EQ(system.num_states(), 2);
-  ExpectInvalid([&] { Parse("transition: [[1]]\nmodes:\n  - {F: [[0.5]], B: [[1]]}\n"); }, "modes[0].Q: missing");
+  ExpectInvalid([&] { Parse("transition: [[1]]\nmodes:\n  - {F: [[0.5]], B: [[1]]}\n"); }, "modes[1].Q: missing");
 }
 
 }  // namespace

@@ -375,6 +375,24 @@ TEST_F(Reliability, FileCapsAndAliasBombsExitTwo) {
   EXPECT_TRUE(Contains(a.output, "anchors and aliases")) << a.output;
 }
 
+// A self-referential alias is a cycle in yaml-cpp's node graph: the node
+// count recursed through it until the stack overflowed (exit 139). Every
+// reader goes through LoadYamlText; design and analyze stand for them.
+TEST_F(Reliability, SelfReferentialAliasExitsTwo) {
+  const std::string cycle = Write("cycle.yaml", "transition: &a [*a]\n");
+  for (const std::string command : {"design " + Quote(cycle), "analyze --fractions-only --scenario " + Quote(cycle)}) {
+    const CommandResult r = RunMjls(command);
+    EXPECT_EQ(r.exit_code, 2) << command << ": " << r.output;
+    EXPECT_TRUE(Contains(r.output, "refers to itself")) << r.output;
+  }
+  std::string deep = "x: ";
+  for (int k = 0; k < 100; ++k) deep += "[";
+  for (int k = 0; k < 100; ++k) deep += "]";
+  const CommandResult d = RunMjls("design " + Quote(Write("deep.yaml", deep + "\n")));
+  EXPECT_EQ(d.exit_code, 2) << d.output;
+  EXPECT_TRUE(Contains(d.output, "nested deeper than 64 levels")) << d.output;
+}
+
 // ---- Bug 7: silent wrong output ------------------------------------------------------
 
 TEST_F(Reliability, NonFiniteExcitationIsRefused) {
@@ -506,7 +524,7 @@ TEST_F(Reliability, InputFileMessages) {
   problem.replace(problem.find("E_B: [[1e-310]]"), 15, "E_B: [[1e400]]");
   const CommandResult big = RunMjls("design " + Quote(Write("big.yaml", problem)) + " --method rr");
   EXPECT_EQ(big.exit_code, 2) << big.output;
-  EXPECT_TRUE(Contains(big.output, "modes[0].E_B[0][0]: 1e400 is beyond the range of a double")) << big.output;
+  EXPECT_TRUE(Contains(big.output, "modes[1].E_B[1][1]: 1e400 is beyond the range of a double")) << big.output;
   // A CSV log: a UTF-8 BOM is accepted, a NUL byte refused with its line.
   ASSERT_TRUE(Simulate("a.csv"));
   const std::string log = Read(Path("a.csv"));

@@ -472,10 +472,10 @@ TEST(AnalyzeCommand, BadGainsExitTwoNamingTheFieldAndWriteNothing) {
   const std::vector<Case> cases = {
       {"no gains", "gain: [[1, 2, 3, 4], [1, 2, 3, 4]]\n", "gains: missing required key"},
       {"one mode", "gains: [[1, 2, 3, 4]]\n", "gains: expected 2 gains"},
-      {"short row", "gains: [[1, 2, 3, 4], [1, 2, 3]]\n", "gains[1]: expected 1x4"},
-      {"not a number", "gains: [[1, 2, x, 4], [1, 2, 3, 4]]\n", "gains[0][2]: expected a number"},
+      {"short row", "gains: [[1, 2, 3, 4], [1, 2, 3]]\n", "gains[2]: expected 1x4"},
+      {"not a number", "gains: [[1, 2, x, 4], [1, 2, 3, 4]]\n", "gains[1][3]: expected a number"},
       {"not a list", "gains: 3\n", "gains: expected a list"},
-      {"mode without K", "modes: [{K: [[1, 2, 3, 4]]}, {P: [[1]]}]\n", "modes[1].K: missing required key"},
+      {"mode without K", "modes: [{K: [[1, 2, 3, 4]]}, {P: [[1]]}]\n", "modes[2].K: missing required key"},
   };
   for (const Case& c : cases) {
     const std::string file = dir + "/bad.yaml";
@@ -492,7 +492,7 @@ TEST(AnalyzeCommand, BadGainsExitTwoNamingTheFieldAndWriteNothing) {
   const test::CommandResult r = test::RunMjls("analyze --plants 2 --grid 2,2 --gains '" + three_state + "' --json '" +
                                               dir + "/out.json'");
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("modes[0].K: expected 1x4"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("modes[1].K: expected 1x4"), std::string::npos) << r.output;
   EXPECT_FALSE(Exists(dir + "/out.json"));
   for (const std::string args : {"--gains '" + dir + "/missing.yaml'", std::string("--gains paper-lqr --controller rr")}) {
     const test::CommandResult m = test::RunMjls("analyze --plants 2 --grid 2,2 " + args + " --json '" + dir + "/out.json'");

@@ -94,7 +94,7 @@ TEST(ScenarioFile, ErrorsNameTheKey) {
   ExpectRejected(r, "impedance.reference: expected torque or force");
   r = Default();
   r["human_modes"][1]["J_h"] = 0.0;
-  ExpectRejected(r, "human_modes[1].J_h");
+  ExpectRejected(r, "human_modes[2].J_h");
   r = Default();
   r["robustness"]["B_v"] = YAML::Load("[20, 0]");
   ExpectRejected(r, "robustness.B_v");
@@ -150,8 +150,40 @@ TEST(PaperResultsFile, ErrorsNameTheKey) {
     (void)ParsePaperResults(root);
     ADD_FAILURE() << "accepted a non-number";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("lqr_gains[0][2]"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("lqr_gains[1][3]"), std::string::npos) << e.what();
   }
+}
+
+
+// Reordering modes moves every per-mode key with its mode (identify renumbers
+// decoded modes by K_h; the human torque used to stay with the old number).
+TEST(ScenarioModes, PermutingModesMovesEveryPerModeKeyTogether) {
+  YAML::Node sc = Default();
+  sc["transition"] = YAML::Load("[[0.9, 0.1], [0.3, 0.7]]");
+  sc["simulation"]["initial_mode"] = 1;
+  sc["simulation"]["human_torque"]["amplitude"] = YAML::Load("[2.0, 0.5]");
+  sc["rr"]["uncertainty"] = YAML::Load(
+      "[{H: [[0], [0], [0], [1]], E_F: [[1, 0, 0, 0]], E_B: [[0.1]]}, "
+      "{H: [[0], [0], [0], [2]], E_F: [[2, 0, 0, 0]], E_B: [[0.2]]}]");
+  const hri::Scenario before = ParseScenario(sc);
+  const hri::Scenario after = ParseScenario(PermuteScenarioModes(sc, {1, 0}));
+  for (int k = 0; k < 2; ++k) {
+    const int old = 1 - k;
+    EXPECT_EQ(after.human_modes[k].K_h, before.human_modes[old].K_h);
+    EXPECT_EQ(after.simulation.options.human_amplitude[k], before.simulation.options.human_amplitude[old]);
+    EXPECT_EQ(after.rr.matrices[k].E_B(0, 0), before.rr.matrices[old].E_B(0, 0));
+    for (int j = 0; j < 2; ++j) EXPECT_EQ(after.transition(k, j), before.transition(old, 1 - j));
+  }
+  EXPECT_EQ(after.simulation.options.initial_mode, 1);  // 0-based: the old mode 1 is now mode 2
+  // The identity leaves the file as it was.
+  EXPECT_EQ(EmitScenario(ParseScenario(PermuteScenarioModes(sc, {0, 1}))), EmitScenario(before));
+  // With another number of modes the per-mode keys go, and say so.
+  std::vector<std::string> dropped;
+  const YAML::Node without = DropPerModeScenarioKeys(sc, &dropped);
+  EXPECT_EQ(dropped, (std::vector<std::string>{"rr.uncertainty", "simulation.initial_mode",
+                                               "simulation.human_torque.amplitude"}));
+  EXPECT_FALSE(without["simulation"]["initial_mode"]);
+  EXPECT_TRUE(sc["simulation"]["initial_mode"]);  // the input is not changed
 }
 
 }  // namespace

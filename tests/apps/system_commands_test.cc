@@ -100,7 +100,7 @@ TEST_F(SystemCommandsTest, StabilityRefusesBadInputAndWritesNothing) {
   ExpectRefused("stability " + problem + " --gains " + Write("few.yaml", "gains: [[-0.5]]\n") + " --json " + out,
                 "few.yaml: gains: expected 2 gains (one per mode), got 1", out);
   ExpectRefused("stability " + problem + " --gains " + Write("wide.yaml", "gains: [[1, 2], [3, 4]]\n") + " --json " + out,
-                "wide.yaml: gains[0]: expected 1x1 (inputs x states), got 1x2", out);
+                "wide.yaml: gains[1]: expected 1x1 (inputs x states), got 1x2", out);
   ExpectRefused("stability " + problem + " --gains " + Path("missing.json") + " --json " + out, "cannot open file",
                 out);
   ExpectRefused("stability " + problem + " --json " + out, "--gains is required", out);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 
@@ -62,11 +63,16 @@ TEST_F(TuneCommandTest, TunedScenarioIsSelfContainedAndAnalyzeAgrees) {
   const YAML::Node tuned = YAML::LoadFile(Path("tuned.yaml"));
   ASSERT_TRUE(tuned["rr"]["uncertainty"].IsSequence());
   EXPECT_FALSE(tuned["rr"]["uncertainty_scale"]);
+  // The tuned file records its controller: analyze studies it without being told
+  // (it studied LQR-DMJLS before), and the interaction run uses it.
+  EXPECT_EQ(tuned["controller"].as<std::string>(), "rr");
+  EXPECT_EQ(tuned["simulation"]["controller"].as<std::string>(), "rr");
   // analyze on the tuned file, same plants: the same fraction as the tuner's validation.
-  const auto a = RunMjls("analyze --scenario '" + Path("tuned.yaml") + "' --controller rr --plants 6 --json '" +
+  const auto a = RunMjls("analyze --scenario '" + Path("tuned.yaml") + "' --plants 6 --json '" +
                          Path("analyze.json") + "'");
   ASSERT_EQ(a.exit_code, 0) << a.output;
   const nlohmann::json an = Json("analyze.json");
+  EXPECT_EQ(an["controller"], "rr");
   EXPECT_DOUBLE_EQ(an["study"]["mss_stable_fraction"].get<double>(),
                    j["validation"]["best"]["mss_stable_fraction"].get<double>())
       << an.dump(1).substr(0, 2000);
@@ -154,6 +160,36 @@ TEST_F(TuneCommandTest, InfeasibleStartWithNoFeasiblePointExitsThreeAndKeepsOnly
   EXPECT_FALSE(fs::exists(Path("t.yaml")));
   EXPECT_FALSE(fs::exists(Path("t.json")));
   EXPECT_TRUE(fs::exists(Path("h.csv")));
+}
+
+// --history is an output: it may not be an input (it destroyed the scenario),
+// and a history that cannot be written is an error, not a silent cut.
+TEST_F(TuneCommandTest, HistoryIsAnOutputWhoseWriteErrorsAreReported) {
+  std::ifstream original(Path("scenario.yaml"));
+  const std::string before((std::istreambuf_iterator<char>(original)), std::istreambuf_iterator<char>());
+  const auto same = RunMjls(Base() + "--max-evals 2 --out '" + Path("t.yaml") + "' --history '" +
+                            Path("scenario.yaml") + "'");
+  EXPECT_EQ(same.exit_code, 2) << same.output;
+  EXPECT_NE(same.output.find("--history"), std::string::npos) << same.output;
+  std::ifstream after(Path("scenario.yaml"));
+  EXPECT_EQ(std::string((std::istreambuf_iterator<char>(after)), std::istreambuf_iterator<char>()), before);
+  EXPECT_FALSE(fs::exists(Path("t.yaml")));
+
+  // A full device: the header cannot be written, nothing is computed.
+  const auto full = RunMjls(Base() + "--max-evals 2 --out '" + Path("t.yaml") + "' --history /dev/full");
+  EXPECT_EQ(full.exit_code, 2) << full.output;
+  EXPECT_NE(full.output.find("--history /dev/full: writing failed after 0 row(s)"), std::string::npos) << full.output;
+  EXPECT_FALSE(fs::exists(Path("t.yaml")));
+
+  // A file-size limit (8 KiB; SIGXFSZ ignored, so writes fail with EFBIG) cuts the
+  // history after a few rows: the run ends, writes its results, and exits 2.
+  const auto cut = test::RunCommand("bash -c \"trap '' XFSZ; ulimit -f 8; '" MJLS_BINARY "' " + Base() +
+                                    "--max-evals 40 --validate-plants 0 --out '" + Path("t.yaml") + "' --history '" +
+                                    Path("h.csv") + "'\"");
+  EXPECT_EQ(cut.exit_code, 2) << cut.output;
+  EXPECT_NE(cut.output.find("the history is incomplete"), std::string::npos) << cut.output;
+  EXPECT_TRUE(fs::exists(Path("t.yaml")));
+  EXPECT_LE(fs::file_size(Path("h.csv")), 8192u);
 }
 
 }  // namespace

@@ -1,5 +1,8 @@
 #include "mjls/core/markov_chain.h"
 
+#include <cmath>
+#include <string>
+
 #include <gtest/gtest.h>
 
 #include "test_utils.h"
@@ -56,6 +59,48 @@ TEST(MarkovChainTest, RejectsInvalidMatrices) {
   EXPECT_THROW(MarkovChain{almost}, std::invalid_argument);
   almost(0, 1) = 0.4 + 1e-14;
   EXPECT_NO_THROW(MarkovChain{almost});
+}
+
+}  // namespace
+}  // namespace mjls::core
+
+namespace mjls::core {
+namespace {
+
+// A mean dwell in seconds is converted once to the chain per step: the dwell
+// comes back (MeanDwell), the jumps keep the ratios of the off-diagonal
+// entries, and the diagonal of the given matrix does not matter.
+TEST(PerStepChainTest, HoldsTheDwellAndTheJumpRatios) {
+  Eigen::MatrixXd J(3, 3);
+  J << 0.6, 0.1, 0.3, 0.5, 0.0, 0.5, 0.0, 1.0, 0.0;
+  const Eigen::Vector3d dwell(1.0, 0.25, 2.0);
+  const double Ts = 0.002;
+  const Eigen::MatrixXd P = PerStepChain(J, dwell, Ts);
+  const MarkovChain chain(P);
+  EXPECT_NEAR((MeanDwell(chain, Ts) - dwell).cwiseAbs().maxCoeff(), 0.0, 1e-12);
+  EXPECT_NEAR(P(0, 0), 1.0 - Ts / 1.0, 1e-15);
+  EXPECT_NEAR(P(0, 2) / P(0, 1), 3.0, 1e-12);
+  EXPECT_NEAR(P(1, 0), P(1, 2), 1e-15);
+  EXPECT_EQ(P(2, 0), 0.0);
+  Eigen::MatrixXd other = J;
+  other(0, 0) = 0.0;
+  other.row(0) /= other.row(0).sum();
+  EXPECT_NEAR((PerStepChain(other, dwell, Ts) - P).cwiseAbs().maxCoeff(), 0.0, 1e-15);
+  EXPECT_EQ(PerStepChain(Eigen::MatrixXd::Ones(1, 1), Eigen::VectorXd::Constant(1, 3.0), Ts)(0, 0), 1.0);
+  EXPECT_TRUE(std::isinf(MeanDwell(MarkovChain(Eigen::MatrixXd::Identity(2, 2)), Ts)(1)));
+}
+
+TEST(PerStepChainTest, RefusesWhatCannotBeAChain) {
+  const Eigen::Matrix2d flip = (Eigen::Matrix2d() << 0.0, 1.0, 1.0, 0.0).finished();
+  EXPECT_THROW(PerStepChain(flip, Eigen::Vector2d(1.0, 0.001), 0.002), std::invalid_argument);  // dwell < T_s
+  EXPECT_THROW(PerStepChain(flip, Eigen::Vector3d(1.0, 1.0, 1.0), 0.002), std::invalid_argument);
+  EXPECT_THROW(PerStepChain(Eigen::Matrix2d::Identity(), Eigen::Vector2d(1.0, 1.0), 0.002), std::invalid_argument);
+  try {
+    (void)PerStepChain(flip, Eigen::Vector2d(1.0, std::nan("")), 0.002, "simulation.mean_dwell");
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("simulation.mean_dwell: mode 2"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -31,15 +31,15 @@ TEST(Rms, Eq24) {
   EXPECT_EQ(Rms({}), 0.0);
 }
 
-TEST(MarkovModeSequence, HoldsAndFollowsTheChain) {
+TEST(MarkovModeSequence, FollowsTheChainPerStep) {
   Eigen::MatrixXd flip(2, 2);
   flip << 0.0, 1.0, 1.0, 0.0;
-  const std::vector<int> f = MarkovModeSequence(flip, 1, 20, 5, 3);
-  for (int k = 0; k < 20; ++k) EXPECT_EQ(f[k], (1 + k / 5) % 2) << k;
-  const std::vector<int> stay = MarkovModeSequence(Eigen::MatrixXd::Identity(2, 2), 0, 50, 1, 3);
+  const std::vector<int> f = MarkovModeSequence(flip, 1, 20, 3);
+  for (int k = 0; k < 20; ++k) EXPECT_EQ(f[k], (1 + k) % 2) << k;
+  const std::vector<int> stay = MarkovModeSequence(Eigen::MatrixXd::Identity(2, 2), 0, 50, 3);
   for (int m : stay) EXPECT_EQ(m, 0);
   // Per-sample chain: empirical transition frequencies close to P (20000 steps).
-  const std::vector<int> s = MarkovModeSequence(Transition(), 0, 20001, 1, 11);
+  const std::vector<int> s = MarkovModeSequence(Transition(), 0, 20001, 11);
   double from0 = 0, stay0 = 0;
   for (std::size_t k = 0; k + 1 < s.size(); ++k)
     if (s[k] == 0) {
@@ -47,14 +47,14 @@ TEST(MarkovModeSequence, HoldsAndFollowsTheChain) {
       stay0 += s[k + 1] == 0;
     }
   EXPECT_NEAR(stay0 / from0, 0.6, 0.02);
-  EXPECT_EQ(MarkovModeSequence(Transition(), 0, 100, 1, 11), MarkovModeSequence(Transition(), 0, 100, 1, 11));
-  EXPECT_THROW(MarkovModeSequence(Transition(), 2, 10, 1, 1), std::invalid_argument);
+  EXPECT_EQ(MarkovModeSequence(Transition(), 0, 100, 11), MarkovModeSequence(Transition(), 0, 100, 11));
+  EXPECT_THROW(MarkovModeSequence(Transition(), 2, 10, 1), std::invalid_argument);
 }
 
 InteractionOptions Options() {
   InteractionOptions o;
   o.duration = 4.0;
-  o.mode_period = 0.5;
+  o.mean_dwell = {0.5, 0.5};
   return o;
 }
 
@@ -66,9 +66,12 @@ TEST(SimulateInteraction, ForceReferenceTracksTheImpedanceLaw) {
   ASSERT_EQ(r.time.size(), 2000u);
   EXPECT_LT(r.torque_tracking_rms, 0.25 * Rms(r.tau_d));
   EXPECT_NEAR(r.K_r, 50.0, 0.15 * 50.0);
-  // The mode sequence is held for mode_period = 250 samples.
-  for (std::size_t k = 1; k < r.mode.size(); ++k)
-    if (r.mode[k] != r.mode[k - 1]) EXPECT_EQ(k % 250, 0u) << k;
+  // The mode sequence has the mean dwell of 0.5 s (250 samples), not the
+  // 2.5 samples of the transition per step: 8 ± a few switches in 4 s.
+  int switches = 0;
+  for (std::size_t k = 1; k < r.mode.size(); ++k) switches += r.mode[k] != r.mode[k - 1];
+  EXPECT_GE(switches, 2);
+  EXPECT_LE(switches, 20);
   double occupancy = 0.0;
   for (double o : r.mode_occupancy) occupancy += o;
   EXPECT_NEAR(occupancy, 1.0, 1e-12);

@@ -125,10 +125,10 @@ TEST(MuStudyTest, RefusesBadInput) {
   ExpectInvalid([&] { (void)RunMuStudy(sc, {1e2}, table); }, "table5: expected one row of 4 published gains per mode (2), got 1");
   table = Zeros();
   table[1].pop_back();
-  ExpectInvalid([&] { (void)RunMuStudy(sc, {1e2}, table); }, "table5[1]: expected 4 gains");
+  ExpectInvalid([&] { (void)RunMuStudy(sc, {1e2}, table); }, "table5[2]: expected 4 gains");
   table = Zeros();
   table[0][2].half_unit = 0.0;
-  ExpectInvalid([&] { (void)RunMuStudy(sc, {1e2}, table); }, "table5[0]: expected finite gains with a positive half unit");
+  ExpectInvalid([&] { (void)RunMuStudy(sc, {1e2}, table); }, "table5[1]: expected finite gains with a positive half unit");
   Scenario bad = sc;
   bad.lqr.horizon = 0;
   ExpectInvalid([&] { (void)RunMuStudy(bad, {1e2}, Zeros()); }, "lqr.horizon");

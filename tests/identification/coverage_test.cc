@@ -51,7 +51,7 @@ TEST(IdentificationCoverage, NinetyFivePercentIntervalsContainTheTruthAboutNinet
   Coverage filtered, hac, white;
   std::vector<double> force_noise;
   for (int s = 0; s < kSeeds; ++s) {
-    SyntheticLogOptions o;
+    SyntheticLogOptions o = Segments();
     o.duration = 20.0;
     o.seed = 1000 + s;
     o.initial_mode = 0;
@@ -92,7 +92,7 @@ TEST(IdentificationHeldOut, AcceptanceLogsWithOtherParameters) {
       {0.06, 3.5, 150.0}, {0.03, 1.2, 45.0}, {0.012, 0.3, 12.0}};
   Eigen::MatrixXd P(3, 3);
   P << 0.5, 0.3, 0.2, 0.3, 0.4, 0.3, 0.25, 0.25, 0.5;
-  SyntheticLogOptions base;
+  SyntheticLogOptions base = Segments();
   base.duration = 45.0;
   base.sample_rate = 500.0;
   base.segment_min = 1.0;

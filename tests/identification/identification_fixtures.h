@@ -36,10 +36,19 @@ inline Eigen::MatrixXd AlwaysSwitch(int s) {
   return P;
 }
 
+// Logs of dwell segments (uniform in [segment_min, segment_max]), the
+// generator's readable time scale that the tests below were written for; the
+// per-step chain is tested in synthetic_test.
+inline SyntheticLogOptions Segments() {
+  SyntheticLogOptions o;
+  o.switching = ModeSwitching::kSegments;
+  return o;
+}
+
 // A noisy log for the unlabeled tests: dwell 0.8-3 s, a 16384-count encoder,
 // 1 N force noise, 0.5 % force spikes.
 inline SyntheticLogOptions Noisy(std::uint64_t seed, double duration) {
-  SyntheticLogOptions o;
+  SyntheticLogOptions o = Segments();
   o.duration = duration;
   o.seed = seed;
   o.segment_min = 0.8;

@@ -35,7 +35,7 @@ void ExpectRecovered(const IdentificationResult& result, const std::vector<hri::
 }
 
 SyntheticLogOptions NoisyOptions(std::uint64_t seed) {
-  SyntheticLogOptions o;
+  SyntheticLogOptions o = Segments();
   o.duration = 30.0;
   o.seed = seed;
   o.encoder_resolution = 2.0 * M_PI / 16384;  // 14-bit encoder ×4 quadrature
@@ -47,7 +47,7 @@ SyntheticLogOptions NoisyOptions(std::uint64_t seed) {
 }
 
 TEST(Identify, ExactRecoveryOnNoiseFreeLogWithTheFitsInputModel) {
-  SyntheticLogOptions o;
+  SyntheticLogOptions o = Segments();
   o.piecewise_linear_input = true;  // the truth sees exactly the fit's linear interpolation
   const ExperimentLog log = SimulateLog(kRobot, kHuman, Chain(), o);
   IdentificationOptions options;
@@ -62,7 +62,7 @@ TEST(Identify, ExactRecoveryOnNoiseFreeLogWithTheFitsInputModel) {
 }
 
 TEST(Identify, CubicInterpolationRemovesTheSamplingBiasOnAContinuousInput) {
-  SyntheticLogOptions o;  // continuous multisine up to 12 Hz, 500 Hz sampling
+  SyntheticLogOptions o = Segments();  // continuous multisine up to 12 Hz, 500 Hz sampling
   const ExperimentLog log = SimulateLog(kRobot, kHuman, Chain(), o);
   const IdentificationResult cubic = Identify({log}, kRobot);
   ExpectRecovered(cubic, kHuman, kCleanTol);
@@ -91,19 +91,25 @@ TEST(Identify, NoisyLogWithOutliersAndGapWithinAFewPercent) {
   EXPECT_LT(replaced, 100);
 }
 
+// Pooled over four logs: on a single log the unrepaired error varies by two
+// decades (0.015 to 0.15 for seeds 12-15), so one seed decides nothing.
 TEST(Identify, SpikeRepairIsWhatMakesOutliersHarmless) {
-  SyntheticLogOptions o = NoisyOptions(12);
-  o.outlier_rate = 0.02;
-  o.outlier_magnitude = 200.0;
-  const ExperimentLog log = SimulateLog(kRobot, kHuman, Chain(), o);
-  const IdentificationResult repaired = Identify({log}, kRobot);
-  IdentificationOptions raw;
-  raw.hampel_threshold = 0.0;  // no repair: spikes drive the simulation
-  const IdentificationResult unrepaired = Identify({log}, kRobot, raw);
-  const double err_repaired = RelativeError(repaired.modes[1].estimate.C_h, kHuman[1].C_h);
-  const double err_raw = RelativeError(unrepaired.modes[1].estimate.C_h, kHuman[1].C_h);
-  EXPECT_LT(err_repaired, kNoisyTol);
-  EXPECT_GT(err_raw, 2.0 * err_repaired);
+  double sum_repaired = 0.0, sum_raw = 0.0;
+  for (const std::uint64_t seed : {12, 13, 14, 15}) {
+    SyntheticLogOptions o = NoisyOptions(seed);
+    o.outlier_rate = 0.02;
+    o.outlier_magnitude = 200.0;
+    const ExperimentLog log = SimulateLog(kRobot, kHuman, Chain(), o);
+    const IdentificationResult repaired = Identify({log}, kRobot);
+    IdentificationOptions raw;
+    raw.hampel_threshold = 0.0;  // no repair: spikes drive the simulation
+    const IdentificationResult unrepaired = Identify({log}, kRobot, raw);
+    const double err_repaired = RelativeError(repaired.modes[1].estimate.C_h, kHuman[1].C_h);
+    EXPECT_LT(err_repaired, kNoisyTol) << "seed " << seed;
+    sum_repaired += err_repaired;
+    sum_raw += RelativeError(unrepaired.modes[1].estimate.C_h, kHuman[1].C_h);
+  }
+  EXPECT_GT(sum_raw, 4.0 * sum_repaired);  // measured: 11.6 times
 }
 
 TEST(Identify, RobustLossResistsEncoderGlitches) {
@@ -215,7 +221,7 @@ TEST(Identify, WarnsWhenTheDataCannotIdentifyTheParameters) {
 }
 
 TEST(ValidateLogs, RefusesLabelsOutsideTheModesAndModesWithTooLittleData) {
-  SyntheticLogOptions o;
+  SyntheticLogOptions o = Segments();
   o.duration = 6.0;
   const ExperimentLog log = SimulateLog(kRobot, kHuman, Chain(), o);
   IdentificationOptions options;
@@ -241,7 +247,7 @@ TEST(ValidateLogs, RefusesLabelsOutsideTheModesAndModesWithTooLittleData) {
 }
 
 TEST(Identify, RefusesInvalidRobotAndOptions) {
-  const ExperimentLog log = SimulateLog(kRobot, kHuman, Chain(), SyntheticLogOptions{});
+  const ExperimentLog log = SimulateLog(kRobot, kHuman, Chain(), Segments());
   EXPECT_THROW((void)Identify({log}, LoadSideRobot(0.0, 0.5, 0.1)), std::invalid_argument);
   EXPECT_THROW((void)Identify({log}, LoadSideRobot(0.05, -1.0, 0.1)), std::invalid_argument);
   EXPECT_THROW((void)Identify({log}, LoadSideRobot(0.05, 0.5, 0.0)), std::invalid_argument);
@@ -294,7 +300,7 @@ TEST(IdentificationEnums, RoundTripThroughStrings) {
 TEST(SimulateSegment, MatchesTheFitAtTheTruth) {
   // Residual check: at the true parameters and initial state, the fit's own
   // simulator reproduces a noise-free log generated with the same input model.
-  SyntheticLogOptions o;
+  SyntheticLogOptions o = Segments();
   o.piecewise_linear_input = true;
   o.initial_mode = 1;
   const ExperimentLog log = SimulateLog(kRobot, kHuman, Chain(), o);
@@ -314,7 +320,7 @@ TEST(SimulateSegment, MatchesTheFitAtTheTruth) {
 // (≈ 0.04 N, changing by ≈ 1e-3 N per sample), is far below the spikes and
 // noise used below.
 ExperimentLog GentleOneModeLog() {
-  SyntheticLogOptions o;
+  SyntheticLogOptions o = Segments();
   o.duration = 10.0;
   o.f_max = 2.0;
   o.initial_mode = 1;
@@ -387,32 +393,39 @@ TEST(SpikeRepair, TheHalfWindowSetsWhereTheNoiseLevelIsMeasured) {
 // φ_l noise it recovers that level and a small spurious F_s part (the lag-1
 // moment's sampling error), which only widens the intervals.
 TEST(FilteredNoiseCovariance, RecoversTheNoiseLevelsOfEachKind) {
-  SyntheticLogOptions force = Noisy(31, 30.0);
-  force.force_noise = 2.0;
-  force.encoder_resolution = 0.0;
-  force.outlier_rate = 0.0;
-  SyntheticLogOptions sensor = force;
-  sensor.force_noise = 0.0;
-  sensor.phi_noise = 2e-4;
-  IdentificationOptions filtered, white;
-  filtered.covariance = CovarianceModel::kFiltered;
-  white.covariance = CovarianceModel::kWhite;
-  const ExperimentLog sensor_log = SimulateLog(kRobot, kHuman, Chain(), sensor);
-  const IdentificationResult by_force = Identify({SimulateLog(kRobot, kHuman, Chain(), force)}, kRobot, filtered);
-  const IdentificationResult by_sensor = Identify({sensor_log}, kRobot, filtered);
-  const IdentificationResult by_sensor_white = Identify({sensor_log}, kRobot, white);
-  ASSERT_EQ(by_force.modes.size(), 2u);
-  for (int m = 0; m < 2; ++m) {
-    const ModeEstimate& f = by_force.modes[m];
-    const ModeEstimate& s = by_sensor.modes[m];
-    EXPECT_NEAR(f.force_noise, 2.0, 0.3) << "mode " << m + 1;  // one log: ±15 %
-    EXPECT_LT(f.phi_white_noise, 0.1 * f.sigma_phi) << "mode " << m + 1;
-    EXPECT_NEAR(s.phi_white_noise, 2e-4, 1e-5) << "mode " << m + 1;
-    EXPECT_LT(s.force_noise, 0.15 * 2.0) << "mode " << m + 1;
-    for (int a = 0; a < 3; ++a) {
-      EXPECT_GT(s.std_error[a], 0.95 * by_sensor_white.modes[m].std_error[a]) << "mode " << m + 1 << ", " << a;
+  // Two logs: one mode of one log is within ±25 % (measured over seeds 31-36:
+  // 1.82 to 2.40), the mean of the four within ±10 % (2.11).
+  double sum_force_noise = 0.0;
+  for (const std::uint64_t seed : {31, 32}) {
+    SyntheticLogOptions force = Noisy(seed, 30.0);
+    force.force_noise = 2.0;
+    force.encoder_resolution = 0.0;
+    force.outlier_rate = 0.0;
+    SyntheticLogOptions sensor = force;
+    sensor.force_noise = 0.0;
+    sensor.phi_noise = 2e-4;
+    IdentificationOptions filtered, white;
+    filtered.covariance = CovarianceModel::kFiltered;
+    white.covariance = CovarianceModel::kWhite;
+    const ExperimentLog sensor_log = SimulateLog(kRobot, kHuman, Chain(), sensor);
+    const IdentificationResult by_force = Identify({SimulateLog(kRobot, kHuman, Chain(), force)}, kRobot, filtered);
+    const IdentificationResult by_sensor = Identify({sensor_log}, kRobot, filtered);
+    const IdentificationResult by_sensor_white = Identify({sensor_log}, kRobot, white);
+    ASSERT_EQ(by_force.modes.size(), 2u);
+    for (int m = 0; m < 2; ++m) {
+      const ModeEstimate& f = by_force.modes[m];
+      const ModeEstimate& s = by_sensor.modes[m];
+      EXPECT_NEAR(f.force_noise, 2.0, 0.5) << "mode " << m + 1 << ", seed " << seed;
+      sum_force_noise += f.force_noise;
+      EXPECT_LT(f.phi_white_noise, 0.1 * f.sigma_phi) << "mode " << m + 1;
+      EXPECT_NEAR(s.phi_white_noise, 2e-4, 1e-5) << "mode " << m + 1;
+      EXPECT_LT(s.force_noise, 0.15 * 2.0) << "mode " << m + 1;
+      for (int a = 0; a < 3; ++a) {
+        EXPECT_GT(s.std_error[a], 0.95 * by_sensor_white.modes[m].std_error[a]) << "mode " << m + 1 << ", " << a;
+      }
     }
   }
+  EXPECT_NEAR(sum_force_noise / 4.0, 2.0, 0.2);
 }
 
 }  // namespace

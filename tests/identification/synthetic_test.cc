@@ -12,7 +12,7 @@ namespace {
 
 
 TEST(SimulateLog, IsDeterministicForASeedAndDiffersAcrossSeeds) {
-  SyntheticLogOptions o;
+  SyntheticLogOptions o = Segments();
   o.force_noise = 1.0;
   const ExperimentLog a = SimulateLog(kRobot, kHuman, Chain(), o);
   const ExperimentLog b = SimulateLog(kRobot, kHuman, Chain(), o);
@@ -24,7 +24,7 @@ TEST(SimulateLog, IsDeterministicForASeedAndDiffersAcrossSeeds) {
 }
 
 TEST(SimulateLog, SamplesGapsAndSegmentsAsRequested) {
-  SyntheticLogOptions o;
+  SyntheticLogOptions o = Segments();
   o.duration = 10.0;
   o.sample_rate = 500.0;
   o.gaps = 1;
@@ -54,27 +54,25 @@ TEST(SimulateLog, SamplesGapsAndSegmentsAsRequested) {
   EXPECT_GT(last_switch, 0.0);
 }
 
-TEST(SimulateLog, ModeSequenceFollowsTheRowsOfTheTransitionMatrix) {
-  // A chain that is not symmetric, one switch per second (fixed 1 s dwell):
-  // the transition frequencies between consecutive dwells, read at their
-  // midpoints, estimate P row by row (4 binomial σ; the stationary
-  // distribution is (1/6, 5/6), so about 670 and 3330 draws per row).
+TEST(SimulateLog, ModeSequenceIsTheChainPerSampleStep) {
+  // `transition` is the chain per sample step (the default, kPerStep): the
+  // transition frequencies between consecutive samples estimate P row by row
+  // (4 binomial σ; the stationary distribution is (1/6, 5/6) of 40000 samples).
   Eigen::MatrixXd P(2, 2);
-  P << 0.5, 0.5, 0.1, 0.9;
+  P << 0.95, 0.05, 0.01, 0.99;
   SyntheticLogOptions o;
-  o.duration = 4000.0;
+  o.duration = 2000.0;
   o.sample_rate = 20.0;
   o.f_max = 5.0;
   o.num_sines = 2;
   o.simulation_substeps = 1;
-  o.segment_min = o.segment_max = 1.0;
   o.initial_mode = 1;
   const ExperimentLog log = SimulateLog(kRobot, kHuman, P, o);
   int count[2][2] = {{0, 0}, {0, 0}};
-  for (std::size_t k = 10; k + 20 < log.size(); k += 20) ++count[log.mode[k] - 1][log.mode[k + 20] - 1];
+  for (std::size_t k = 0; k + 1 < log.size(); ++k) ++count[log.mode[k] - 1][log.mode[k + 1] - 1];
   for (int i = 0; i < 2; ++i) {
     const int n = count[i][0] + count[i][1];
-    ASSERT_GT(n, 300) << "row " << i + 1;
+    ASSERT_GT(n, 5000) << "row " << i + 1;
     for (int j = 0; j < 2; ++j) {
       const double p = P(i, j), sigma = std::sqrt(p * (1.0 - p) / n);
       EXPECT_NEAR(static_cast<double>(count[i][j]) / n, p, 4.0 * sigma) << "P(" << i + 1 << ", " << j + 1 << ")";
@@ -82,8 +80,32 @@ TEST(SimulateLog, ModeSequenceFollowsTheRowsOfTheTransitionMatrix) {
   }
 }
 
+TEST(SimulateLog, SegmentsJumpByTheEmbeddedJumpChain) {
+  // Fixed 1 s segments; each ends with a jump of the embedded jump chain of the
+  // per-step P: row 3 goes to 1 or 2 in the ratio 1 : 3 whatever p_33 is, and
+  // two modes always alternate. Counted at the segments' midpoints.
+  Eigen::MatrixXd P(3, 3);
+  P << 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0025, 0.0075, 0.99;
+  SyntheticLogOptions o = Segments();
+  o.duration = 3000.0;
+  o.sample_rate = 20.0;
+  o.f_max = 5.0;
+  o.num_sines = 2;
+  o.simulation_substeps = 1;
+  o.segment_min = o.segment_max = 1.0;
+  o.initial_mode = 1;
+  const std::vector<hri::HumanParameters> three = {kHuman[0], kHuman[1], kHuman[0]};
+  const ExperimentLog log = SimulateLog(kRobot, three, P, o);
+  int count[3][3] = {};
+  for (std::size_t k = 10; k + 20 < log.size(); k += 20) ++count[log.mode[k] - 1][log.mode[k + 20] - 1];
+  EXPECT_EQ(count[0][0] + count[1][1] + count[2][2], 0);  // a segment never ends in its own mode
+  const int n = count[2][0] + count[2][1];
+  ASSERT_GT(n, 700);
+  EXPECT_NEAR(static_cast<double>(count[2][0]) / n, 0.25, 4.0 * std::sqrt(0.25 * 0.75 / n));
+}
+
 TEST(SimulateLog, QuantizesNoisesAndSpikesTheSensors) {
-  SyntheticLogOptions clean;
+  SyntheticLogOptions clean = Segments();
   clean.duration = 10.0;
   SyntheticLogOptions o = clean;
   o.encoder_resolution = 1e-3;
@@ -114,7 +136,7 @@ TEST(SimulateLog, QuantizesNoisesAndSpikesTheSensors) {
 }
 
 TEST(SimulateLog, LogsOptionalColumnsOnRequest) {
-  SyntheticLogOptions o;
+  SyntheticLogOptions o = Segments();
   o.duration = 2.0;
   o.log_omega = true;
   o.log_tau_h = true;
@@ -135,7 +157,7 @@ TEST(SimulateLog, LogsOptionalColumnsOnRequest) {
 }
 
 TEST(SimulateLog, RefusesInvalidInput) {
-  SyntheticLogOptions o;
+  SyntheticLogOptions o = Segments();
   Eigen::MatrixXd bad = Chain();
   bad(0, 0) = 0.7;  // row sums to 1.1
   EXPECT_THROW((void)SimulateLog(kRobot, kHuman, bad, o), std::invalid_argument);

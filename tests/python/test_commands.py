@@ -62,7 +62,7 @@ class Analyze(unittest.TestCase):
                 with self.assertRaises(ValueError) as caught:
                     mjls.analyze(PAPER, **kwargs)
                 self.assertEqual(str(caught.exception), cli_message(stderr))
-        with self.assertRaisesRegex(ValueError, r"^gains: gains\[0\]: expected 1x4"):
+        with self.assertRaisesRegex(ValueError, r"^gains: gains\[1\]: expected 1x4"):
             mjls.analyze(PAPER, gains=[[1.0, 2.0]] * 2)
         with self.assertRaisesRegex(ValueError, "^scenario: "):
             mjls.analyze({"robot": 1})
@@ -93,9 +93,9 @@ class Identify(unittest.TestCase):
             mjls.identify(self.log, ID_SCENARIO, loss="l1")
         self.assertEqual(str(caught.exception), cli_message(stderr))
         t = np.arange(10) * 0.01
-        with self.assertRaisesRegex(ValueError, r"^logs\[0\]:1: missing required column 'F_s'"):
+        with self.assertRaisesRegex(ValueError, r"^logs\[1\]:1: missing required column 'F_s'"):
             mjls.identify({"t": t, "mode": np.ones(10), "phi_l": t}, ID_SCENARIO)
-        with self.assertRaisesRegex(ValueError, r"^logs\[0\]: column phi_l: expected 10 values \(as many as t\), got 9$"):
+        with self.assertRaisesRegex(ValueError, r"^logs\[1\]: column phi_l: expected 10 values \(as many as t\), got 9$"):
             mjls.identify({"t": t, "mode": np.ones(10), "phi_l": t[:9], "F_s": t}, ID_SCENARIO)
         with self.assertRaisesRegex(ValueError, r"^scenario: robot\.C_plat"):
             mjls.identify(self.log, {"robot": {"J_plat": 1.0}})
@@ -117,6 +117,13 @@ class Tune(unittest.TestCase):
             with open(out) as f:
                 self.assertEqual(result["tuned_scenario"], f.read())
             self.assertEqual(without(plain(result), "timing", "tuned_scenario"), without(expected, "timing"))
+            # The tuned scenario's YAML text is a scenario argument (it was taken as a path), and it
+            # records its controller, which analyze studies.
+            studied = mjls.analyze(result["tuned_scenario"], grid=(2, 2), plants=2, threads=1)
+            self.assertEqual(studied["controller"], "lqr")
+            self.assertEqual(without(plain(studied), "seconds", "arrays", "scenario"),
+                             without(plain(mjls.analyze(out, grid=(2, 2), plants=2, threads=1)), "seconds", "arrays",
+                                     "scenario"))
         with self.assertRaisesRegex(ValueError, "^--objective: expected stable-fraction"):
             mjls.tune(objective="fastest")
         with self.assertRaisesRegex(TypeError, "unexpected keyword argument 'max_eval'"):

@@ -133,7 +133,7 @@ class BadInputIsTheCliMessage(unittest.TestCase):
     def test_not_a_problem(self):
         with self.assertRaisesRegex(ValueError, "^problem: expected a path or a dict"):
             mjls.design(42)
-        with self.assertRaisesRegex(ValueError, r"^problem\.modes\[0\]\.F: expected a dict, list"):
+        with self.assertRaisesRegex(ValueError, r"^problem\.modes\[1\]\.F: expected a dict, list"):
             mjls.design({"transition": [[1.0]], "modes": [{"F": object()}]})
 
 

@@ -49,10 +49,10 @@ class MeanSquareRadius(unittest.TestCase):
         A = [np.eye(2), np.eye(2)]
         cases = [
             (lambda: mjls.mss_radius(A, np.eye(3)), r"^P: expected 2x2 \(one row and column per matrix of A\), got 3x3$"),
-            (lambda: mjls.mss_radius([np.eye(2), np.ones((2, 3))], np.eye(2)), r"^A\[1\]: expected 2x2"),
+            (lambda: mjls.mss_radius([np.eye(2), np.ones((2, 3))], np.eye(2)), r"^A\[2\]: expected 2x2"),
             (lambda: mjls.mss_radius(A, [[0.5, 0.6], [0.5, 0.5]]), r"^P: transition"),
             (lambda: mjls.mode_radii([]), r"^A: expected a non-empty list of matrices"),
-            (lambda: mjls.mode_radii([np.zeros((2, 2, 2))]), r"^A\[0\]: expected a 2-D matrix"),
+            (lambda: mjls.mode_radii([np.zeros((2, 2, 2))]), r"^A\[1\]: expected a 2-D matrix"),
             (lambda: mjls.mss_stable(A, np.eye(2) * 0.5 + 0.25, tol=1.5), r"^tol: expected a number in \[0, 1\)$"),
         ]
         for i, (call, message) in enumerate(cases):

@@ -30,7 +30,7 @@ constexpr ObjectiveName kObjectiveNames[] = {
 };
 
 std::string Where(std::size_t k, Parameter p) {
-  return "parameters[" + std::to_string(k) + "] (" + ToString(p) + ")";
+  return "parameters[" + std::to_string(k + 1) + "] (" + ToString(p) + ")";
 }
 
 }  // namespace

@@ -15,3 +15,4 @@
 #include "mjls/identification/log.h"
 #include "mjls/identification/switching.h"
 #include "mjls/identification/synthetic.h"
+#include "mjls/identification/transition_estimate.h"

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <string>
+
 #include <Eigen/Dense>
 
 namespace mjls::core {
@@ -25,5 +27,21 @@ class MarkovChain {
  private:
   Eigen::MatrixXd transition_;
 };
+
+/// The one conversion from a readable time scale to the chain per sample step
+/// (`transition` means the chain per step everywhere in mjls): the chain whose
+/// mean dwell in mode i is mean_dwell[i] seconds, p_ii = 1 − T_s / d_i, and
+/// whose jumps follow the embedded jump chain of `jumps` (row i's off-diagonal
+/// entries, renormalized; their diagonal is ignored), p_ij = (T_s / d_i) ·
+/// jumps_ij / Σ_{k≠i} jumps_ik. One mode gives [1]. Needs `jumps` row-stochastic
+/// (as MarkovChain) with some off-diagonal mass in every row when s > 1,
+/// mean_dwell of s finite entries ≥ sample_time > 0; throws
+/// std::invalid_argument naming `where` ("simulation.mean_dwell") and the mode (1-based).
+Eigen::MatrixXd PerStepChain(const Eigen::MatrixXd& jumps, const Eigen::VectorXd& mean_dwell, double sample_time,
+                             const std::string& where = "mean_dwell");
+
+/// Mean dwell time per mode of a chain per step of `sample_time`: T_s / (1 − p_ii),
+/// +∞ for a mode that never leaves. The inverse of PerStepChain's dwell.
+Eigen::VectorXd MeanDwell(const MarkovChain& chain, double sample_time);
 
 }  // namespace mjls::core

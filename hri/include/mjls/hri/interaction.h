@@ -18,9 +18,11 @@ namespace mjls::hri {
 /// defaults; the scenario's `simulation:` section sets them.
 struct InteractionOptions {
   double duration = 10.0;  ///< [s], > 0
-  /// The chain makes one transition every mode_period seconds (rounded to
-  /// samples, ≥ 1 sample); sample_time gives the per-sample chain of the model.
-  double mode_period = 1.0;
+  /// Mean dwell per mode [s] (one entry per mode, each ≥ T_s): the run's mode
+  /// sequence is the chain per step with these dwells and the transition's
+  /// jumps (core::PerStepChain), a readable time scale. Empty: the transition
+  /// per sample step as given (the model's own chain).
+  std::vector<double> mean_dwell;
   int initial_mode = 0;  ///< 0-based
   std::uint64_t seed = 7;
   /// φ_d = amplitude·sin(2π·frequency·t), ω_d = dφ_d/dt [rad, Hz].
@@ -62,10 +64,10 @@ struct InteractionResult {
   bool finite = true;
 };
 
-/// The mode sequence: θ_0 = initial_mode, one chain transition every `hold`
-/// samples, uniform draws (53-bit) from std::mt19937_64(seed).
+/// The mode sequence of a chain per sample step: θ_0 = initial_mode (0-based),
+/// one transition per step, uniform draws (53-bit) from std::mt19937_64(seed).
 std::vector<int> MarkovModeSequence(const Eigen::MatrixXd& transition, int initial_mode, int steps,
-                                    int hold, std::uint64_t seed);
+                                    std::uint64_t seed);
 
 /// Simulates the plant x_a = [Ḟ_s, F_s, φ_l] (ZOH of eq. 20 per mode, inputs ω_m and τ_h), the integrator x_int
 /// of eq. (22), u = K_θ [x_a; x_int], and r = c·τ_d (c = 1 torque, 1/𝒥 force). K: one 1×4 gain per mode (u = K

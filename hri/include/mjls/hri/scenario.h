@@ -7,6 +7,7 @@
 // writing the YAML file is the command line's job (apps/scenario_file.h).
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -73,6 +74,10 @@ struct Scenario {
   ImpedanceParameters impedance;
   RobustnessScenario robustness;
   SimulationScenario simulation;
+  /// `controller:` (optional): the controller the scenario was tuned for
+  /// (`mjls tune` writes it). `analyze` studies it unless --controller says
+  /// otherwise; absent, `analyze` studies LQR-DMJLS.
+  std::optional<core::DesignMethod> controller;
 
   int num_modes() const { return static_cast<int>(human_modes.size()); }
 

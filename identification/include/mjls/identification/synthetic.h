@@ -21,11 +21,25 @@ namespace mjls::identification {
 inline constexpr double kMaxSyntheticSamples = 1e7;
 inline constexpr int kMaxSyntheticGaps = 10000;
 
+/// How the mode sequence of a synthetic log is drawn from `transition`, the
+/// chain per sample step (as everywhere in mjls).
+enum class ModeSwitching {
+  /// One step of the chain per sample interval: geometric dwell times with mean
+  /// T_s / (1 − p_ii), the model every analysis of mjls assumes.
+  kPerStep,
+  /// Dwell segments of uniform length in [segment_min, segment_max] s, each
+  /// ended by a jump drawn from the chain's embedded jump chain (row i's
+  /// off-diagonal entries, renormalized; a mode with none stays): the chain's
+  /// jump probabilities on a chosen, readable time scale (a semi-Markov chain).
+  kSegments,
+};
+
 struct SyntheticLogOptions {
   double duration = 20.0;        ///< s of logged time (gaps excluded), > 0
   double sample_rate = 500.0;    ///< Hz, > 0
   std::uint64_t seed = 1;
-  double segment_min = 1.0;      ///< s, mode dwell time drawn uniformly in [min, max]
+  ModeSwitching switching = ModeSwitching::kPerStep;
+  double segment_min = 1.0;      ///< s, with kSegments: mode dwell time drawn uniformly in [min, max]
   double segment_max = 3.0;
   int initial_mode = 1;          ///< 1-based; 0 draws it uniformly
   double excitation_phi = 0.1;   ///< target RMS of K_h φ_l / K_h: F_s RMS = excitation_phi K_h / 𝒥
@@ -55,7 +69,7 @@ struct SyntheticLogOptions {
 
 /// Simulates a log. Only the load side of `robot` (J_plat > 0, C_plat ≥ 0, jacobian ≠ 0)
 /// is used; `human` holds one entry per mode (J_h > 0, C_h ≥ 0, K_h > 0); `transition` is
-/// s×s row-stochastic. Mode labels in the log are 1-based. Cost: O(samples ·
+/// the s×s row-stochastic chain per sample step (see ModeSwitching for how it is used). Mode labels in the log are 1-based. Cost: O(samples ·
 /// simulation_substeps). Throws std::invalid_argument naming the field for invalid inputs.
 [[nodiscard]] ExperimentLog SimulateLog(const hri::RobotParameters& robot,
                                         const std::vector<hri::HumanParameters>& human,
