@@ -1,5 +1,5 @@
 #!/bin/bash
-# The scaling table of README "Benchmarks": time per test of the verdict path
+# The scaling table of docs/performance.md ("Scaling"): time per test of the verdict path
 # vs n and s (core::AssessBatch), vs plants and grid points, 1 -> 2 threads
 # (analysis_benchmark, 5 repetitions: median, min, max), and 1 -> 2 MPI ranks
 # (`mjls analyze --fractions-only`, 5 runs each: the study's "seconds" from the

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Coverage study of the uncertainty of `mjls identify --modes 2` on logs
-without a mode column (README, "Logs without a mode column", Uncertainty).
+without a mode column (docs/identification.md, "Coverage study of the uncertainty").
 
 M independent logs are simulated from a known truth (the acceptance setup of
 scripts/identify_unlabeled_acceptance.sh: a person and robot no test uses,

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Acceptance run of `mjls identify` on logs without a mode column (README,
-# "Logs without a mode column"): simulated 30 s, 500 Hz, noisy two-mode logs of
+# Acceptance run of `mjls identify` on logs without a mode column (docs/
+# identification.md, "Acceptance"): simulated 30 s, 500 Hz, noisy two-mode logs of
 # a person no test uses (dwell 0.8-3 s, 16384-count encoder, 2 N force noise,
 # 0.5 % force outliers of up to 50 N). The mode column is cut from each log
 # before `identify --modes 2`; the simulated labels are kept only to score it.

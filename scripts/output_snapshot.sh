@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs a fixed set of mjls commands (reproduce, analyze LQR and RR, design LQR and RR,
 # calibrate, simulate, identify) with one binary into OUTDIR, so that two binaries can be
-# compared file by file: "results unchanged" in README means that
+# compared file by file: "results unchanged" in docs/ means that
 #   scripts/output_snapshot.sh OLD/mjls old && scripts/output_snapshot.sh build/release/apps/mjls new
 #   diff -r old new
 # differs only in wall-clock fields (timing.json, "seconds").

@@ -103,7 +103,7 @@ class Progress(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    # --measure: the time from SIGINT to the child's exit, per call (README "Python").
+    # --measure: the time from SIGINT to the child's exit, per call (docs/python.md).
     if sys.argv[1:] == ["--measure"]:
         for name, call in CALLS.items():
             elapsed, code, out, _, running = interrupt(call)
