@@ -9,11 +9,15 @@
 # The page is written to a temporary file beside it and renamed into place, so
 # a failure (missing binary, a help that exits non-zero) leaves the old page.
 set -euo pipefail
+if [ $# -gt 1 ]; then sed -n '2,10p' "$0" >&2; exit 2; fi
+if [ $# -eq 1 ] && [ -x "$1" ] && [ ! -d "$1" ]; then
+  mjls="$(cd "$(dirname "$1")" && pwd)/$(basename "$1")"   # before the cd below
+fi
 cd "$(dirname "$0")/.."
-mjls=${1:-build/release/apps/mjls}
+mjls=${mjls:-${1:-build/release/apps/mjls}}
 out=docs/cli.md
 
-if [ ! -x "$mjls" ]; then
+if [ ! -x "$mjls" ] || [ -d "$mjls" ]; then
   echo "gen_cli_docs: $mjls: not an executable (build it first: cmake --build --preset release)" >&2
   exit 2
 fi
