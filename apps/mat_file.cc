@@ -17,6 +17,7 @@
 #include <vector>
 
 #include <matio.h>
+#include <zlib.h>
 
 #include "cli_support.h"
 #include "mat_handles.h"
@@ -75,8 +76,13 @@ std::vector<double> ToDoubles(const matvar_t& var, std::size_t n) {
 }
 
 // One log variable as doubles; the checks that make it a real numeric vector.
+// matio hands back a variable whose compressed data ended early as if it were
+// whole (it only logs a warning): what it logged makes the read fail.
 std::vector<double> ReadVariable(mat_t* mat, const std::string& name, const std::string& where) {
+  (void)TakeMatioProblem();
   VarPtr var(Matio().VarRead(mat, name.c_str()));
+  const std::string problem = TakeMatioProblem();
+  if (!problem.empty()) throw BadInput(where + ": cannot be read, the file is damaged (" + problem + ")");
   if (!var) throw BadInput(where + ": cannot be read (a damaged file, or a class matio does not read)");
   if (!IsNumericClass(var->class_type) || var->isComplex)
     throw BadInput(where + ": expected a real numeric vector, got " + Describe(*var));
@@ -86,6 +92,62 @@ std::vector<double> ReadVariable(mat_t* mat, const std::string& name, const std:
   if (n != longest) throw BadInput(where + ": expected a row or column vector, got " + Describe(*var));
   if (var->data == nullptr) throw BadInput(where + ": cannot be read (no data)");
   return ToDoubles(*var, n);
+}
+
+// Whether the bytes of a compressed (miCOMPRESSED) variable inflate to the end
+// of their zlib stream and pass its Adler-32 check. matio stops inflating once
+// it has the bytes it expects, so flipped bytes can pass it unseen.
+bool InflatesWhole(const char* data, std::size_t size) {
+  z_stream z{};
+  if (inflateInit(&z) != Z_OK) return false;
+  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data));
+  z.avail_in = static_cast<uInt>(size);
+  unsigned char out[1 << 15];
+  int status = Z_OK;
+  while (status == Z_OK) {
+    z.next_out = out;
+    z.avail_out = sizeof out;
+    status = inflate(&z, Z_NO_FLUSH);
+  }
+  inflateEnd(&z);
+  return status == Z_STREAM_END;
+}
+
+// Why a MATLAB v5/v7 file is damaged ("" when it is not, or for a v7.3 (HDF5)
+// file, whose library checks its own sizes): each top-level element's tag gives
+// its length, and the last one of a cut file ends past the end (matio reads a
+// cut uncompressed variable without a word); a compressed variable must
+// inflate whole with a valid checksum.
+std::string V5Damage(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (bytes.size() < 128 || bytes.compare(0, 19, "MATLAB 5.0 MAT-file") != 0) return "";
+  const bool swap = bytes[126] == 'M' && bytes[127] == 'I';  // written on the other endianness
+  const auto word = [&](std::size_t at) {
+    std::uint32_t v = 0;
+    for (int k = 0; k < 4; ++k)
+      v |= static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[at + (swap ? 3 - k : k)])) << (8 * k);
+    return v;
+  };
+  std::size_t at = 128;
+  for (int element = 1; at + 8 <= bytes.size(); ++element) {
+    const std::uint32_t type = word(at);
+    if ((type >> 16) != 0) {  // small data element: the data is in the tag
+      at += 8;
+      continue;
+    }
+    const std::uint64_t end = at + 8 + static_cast<std::uint64_t>(word(at + 4));
+    if (end > bytes.size())
+      return "cut short: its variable " + std::to_string(element) + " needs " + std::to_string(end) +
+             " bytes, the file has " + std::to_string(bytes.size()) + " (an interrupted copy or download?)";
+    if (type == 15 && !InflatesWhole(bytes.data() + at + 8, word(at + 4)))
+      return "damaged: its compressed variable " + std::to_string(element) +
+             " does not inflate whole or fails its checksum";
+    at = static_cast<std::size_t>(type == 15 ? end : (end + 7) / 8 * 8);  // miCOMPRESSED is not padded
+  }
+  return at < bytes.size() ? "cut short: " + std::to_string(bytes.size() - at) + " bytes after the last variable "
+                                 "are less than a variable's tag"
+                           : "";
 }
 
 // ------------------------------------------------------------- writing results
@@ -234,6 +296,7 @@ id::ExperimentLog ReadLogMat(const std::string& path, const id::LogColumnMap& ma
   if (!std::ifstream(path, std::ios::binary)) throw BadInput(path + ": cannot open log file");
   MatPtr mat(Matio().Open(path.c_str(), MAT_ACC_RDONLY));
   if (!mat) throw BadInput(path + ": not a MAT file matio can read (expected MATLAB v5, v7 or v7.3)");
+  if (const std::string damage = V5Damage(path); !damage.empty()) throw BadInput(path + ": " + damage);
   std::size_t count = 0;
   char* const* dir = Matio().GetDir(mat.get(), &count);
   std::vector<std::string> names;

@@ -2,6 +2,9 @@
 
 #include <dlfcn.h>
 
+#include <mutex>
+#include <string>
+
 #include "cli_support.h"
 
 #ifndef MJLS_MATIO_SONAME
@@ -45,11 +48,36 @@ MatioLibrary LoadMatio(const std::string& soname) {
   return m;
 }
 
+namespace {
+
+std::mutex& ProblemMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+std::string& Problem() {
+  static std::string problem;
+  return problem;
+}
+
+}  // namespace
+
+std::string TakeMatioProblem() {
+  const std::lock_guard<std::mutex> lock(ProblemMutex());
+  std::string out;
+  out.swap(Problem());
+  return out;
+}
+
 const MatioLibrary& Matio() {
   // A failed load throws out of the initializer, so the next call tries again.
   static const MatioLibrary library = [] {
     MatioLibrary m = LoadMatio(MJLS_MATIO_SONAME);
-    m.LogInitFunc("mjls", [](int, char*) {});
+    m.LogInitFunc("mjls", [](int level, char* message) {
+      if (level > (MATIO_LOG_LEVEL_WARNING) || message == nullptr) return;  // messages and debug output
+      const std::lock_guard<std::mutex> lock(ProblemMutex());
+      if (Problem().empty()) Problem() = message;
+    });
     m.H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     return m;
   }();

@@ -37,8 +37,14 @@ MatioLibrary LoadMatio(const std::string& soname);
 
 /// The matio mjls was built against (its SONAME), loaded on the first call,
 /// with matio's logger and HDF5's error printing silenced (mjls's messages
-/// name the file and the variable). Throws as LoadMatio, on every call until
-/// it loads.
+/// name the file and the variable): matio's errors and warnings are kept for
+/// TakeMatioProblem instead. Throws as LoadMatio, on every call until it loads.
 const MatioLibrary& Matio();
+
+/// The first error or warning matio logged since the last call (e.g.
+/// "InflateData: Read beyond EOF error: ..." for a cut compressed variable),
+/// "" when none; clears it. matio returns such variables as if they were
+/// whole, so a reader checks this after every read.
+std::string TakeMatioProblem();
 
 }  // namespace mjls::apps

@@ -325,6 +325,10 @@ void WriteFilesAtomically(const std::vector<std::pair<std::string, std::string>>
       }
       staged.push_back(Stage(target, path, content));
     }
+    // Devices and FIFOs (written through, not staged) before any file is
+    // renamed into place: a device that fails (/dev/full) leaves no output.
+    for (std::size_t k = 0; k < files.size(); ++k)
+      if (!staged[k]) WriteContent(targets[k], files[k].second, std::ios::out, files[k].first);
     for (std::size_t k = 0; k < files.size(); ++k) {
       if (!staged[k]) continue;
       std::error_code ec;
@@ -338,8 +342,6 @@ void WriteFilesAtomically(const std::vector<std::pair<std::string, std::string>>
       if (tmp) fs::remove(tmp->path(), ignored);
     throw;
   }
-  for (std::size_t k = 0; k < files.size(); ++k)
-    if (IsSpecialFile(targets[k])) WriteContent(targets[k], files[k].second, std::ios::out, files[k].first);
 }
 
 void WriteFileAtomically(const std::string& path, const std::string& content) {

@@ -27,16 +27,17 @@ void CheckOutputPaths(const std::vector<OutputPath>& outputs, const std::vector<
 void RejectRepeatedInputs(const std::vector<std::string>& paths, const std::string& what);
 
 /// Writes `content` to `path` through a temporary file in the same directory
-/// and a rename, so a reader never sees a partial file. Creates missing parent
-/// directories. A symlink is written through: its final target is replaced
+/// and a rename, so a reader never sees a partial file. Creates no directory
+/// (CheckOutputPaths refuses a missing one). A symlink is written through: its final target is replaced
 /// atomically, the link stays. A device or FIFO is never renamed onto: it is
 /// opened and written directly. A path that cannot be written is the user's
 /// error: throws BadInput("cannot write <path>: <OS reason>") and leaves no
-/// temporary file and no directory it created.
+/// temporary file.
 void WriteFileAtomically(const std::string& path, const std::string& content);
 /// Every (path, content) as WriteFileAtomically, all staged (and checked)
 /// before any is renamed into place: a path that cannot be written leaves
-/// none of the files. Devices and FIFOs are written last, after the renames.
+/// none of the files. Devices and FIFOs are written after the staging and
+/// before the renames, so a device that fails (/dev/full) leaves no file either.
 void WriteFilesAtomically(const std::vector<std::pair<std::string, std::string>>& files);
 
 /// Writes `files` (paths relative to `dir`) as the whole content of `dir`:

@@ -10,7 +10,7 @@ packages=(
   libeigen3-dev libceres-dev libnlopt-dev libnlopt-cxx-dev coinor-libipopt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
-  libmatio-dev  # MATLAB .mat logs and --mat outputs (v7.3 through HDF5)
+  libmatio-dev zlib1g-dev  # MATLAB .mat logs and --mat outputs (v7.3 through HDF5); zlib checks compressed variables
   gnuplot-nox
   clang libclang-rt-14-dev  # libFuzzer and the sanitizer runtimes (clang only recommends them)
   openmpi-bin libopenmpi-dev

@@ -222,4 +222,41 @@ TEST_F(MatCommand, MatOutputsHoldTheJsonContent) {
   EXPECT_TRUE(mjls::test::MatFileMatchesJson(Path("id.mat"), Json("id.json")));
 }
 
+
+// A damaged MAT log is refused with one line (exit 2), never read as data:
+// cut to 99 % or 60 % (compressed or not), or with flipped bytes in a
+// compressed variable. matio itself returns such variables as if whole.
+TEST_F(MatCommand, DamagedMatLogsAreRefused) {
+  const id::ExperimentLog log = SimulatedLog();
+  const std::size_t n = log.size();
+  std::vector<std::int32_t> mode(log.mode.begin(), log.mode.end());
+  std::vector<MatVarPtr> v;
+  v.push_back(DoubleVar("t", n, 1, log.t));
+  v.push_back(NumericVar("mode", MAT_C_INT32, MAT_T_INT32, n, 1, mode));
+  v.push_back(DoubleVar("phi_l", n, 1, log.phi_l));
+  v.push_back(DoubleVar("F_s", n, 1, log.F_s));
+  ASSERT_TRUE(mjls::test::WriteMat(Path("plain.mat"), MAT_FT_MAT5, v));
+  ASSERT_TRUE(mjls::test::WriteMat(Path("zip.mat"), MAT_FT_MAT5, v, MAT_COMPRESSION_ZLIB));
+  const std::string common = " --scenario '" + kScenario + "' --threads 1 --quiet --json ";
+  for (const std::string name : {"plain", "zip"}) {
+    const std::string whole = Text(name + ".mat");
+    ASSERT_EQ(RunMjls("identify " + Quoted(name + ".mat") + common + Quoted("ok.json")).exit_code, 0) << name;
+    for (const int percent : {99, 60}) {
+      const std::string cut = name + std::to_string(percent) + ".mat";
+      std::ofstream(Path(cut), std::ios::binary) << whole.substr(0, whole.size() * percent / 100);
+      const auto run = RunMjls("identify " + Quoted(cut) + common + Quoted("x.json"));
+      EXPECT_EQ(run.exit_code, 2) << cut << ": " << run.output;
+      EXPECT_NE(run.output.find(cut + ": cut short"), std::string::npos) << run.output;
+      EXPECT_FALSE(fs::exists(Path("x.json"))) << cut;
+    }
+  }
+  std::string flipped = Text("zip.mat");
+  for (int k = 0; k < 16; ++k) flipped[flipped.size() / 2 + 37 * k] ^= '\xFF';
+  std::ofstream(Path("flipped.mat"), std::ios::binary) << flipped;
+  const auto run = RunMjls("identify " + Quoted("flipped.mat") + common + Quoted("x.json"));
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_NE(run.output.find("flipped.mat: damaged: its compressed variable"), std::string::npos) << run.output;
+  EXPECT_FALSE(fs::exists(Path("x.json")));
+}
+
 }  // namespace

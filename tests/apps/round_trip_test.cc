@@ -58,6 +58,16 @@ TEST_F(RoundTrip, AMissingOutputDirectoryIsRefusedInEveryPathForm) {
   EXPECT_TRUE(Empty());
 }
 
+// A device output that fails leaves no regular output behind: devices are
+// written before files are renamed into place (out.json stayed before).
+TEST_F(RoundTrip, AFailingDeviceOutputLeavesNoOtherOutput) {
+  const CommandResult r = RunMjls("analyze --quiet --plants 2 --grid 2,2 --json " + Quote(Path("out.json")) +
+                                  " --csv /dev/full");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_TRUE(Contains(r.output, "/dev/full")) << r.output;
+  EXPECT_TRUE(Empty());
+}
+
 // Gains carry their sign: MATLAB's dlqr gains (u = −K x), declared as such,
 // give the loop of the paper's u = K x gains; undeclared, they are another loop.
 TEST_F(RoundTrip, GainsDeclaredAsMatlabsGiveTheSameLoop) {

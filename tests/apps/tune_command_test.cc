@@ -192,5 +192,17 @@ TEST_F(TuneCommandTest, HistoryIsAnOutputWhoseWriteErrorsAreReported) {
   EXPECT_LE(fs::file_size(Path("h.csv")), 8192u);
 }
 
+
+// Log-scale bounds as wide as a double allows: the search starts at the
+// scenario's value (upper / lower = 1e400 overflowed, and it started at 1e-200).
+TEST_F(TuneCommandTest, VeryWideLogBoundsStartAtTheScenariosValue) {
+  const auto r = RunMjls(Base() + "--parameters Q1,R --bounds Q1=1e-200:1e200 --max-evals 3 --validate-plants 0 "
+                         "--out '" + Path("t.yaml") + "' --json '" + Path("t.json") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const double q1 = YAML::LoadFile(Path("scenario.yaml"))["lqr"]["Q_diag"][0].as<double>();
+  const double start = Json("t.json")["initial"]["parameters"]["Q1"].get<double>();
+  EXPECT_NEAR(start, q1, 1e-9 * q1);
+}
+
 }  // namespace
 }  // namespace mjls

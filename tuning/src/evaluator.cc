@@ -61,7 +61,8 @@ std::vector<double> Evaluator::ToUnit(const std::vector<double>& x) const {
   std::vector<double> u(x.size());
   for (std::size_t k = 0; k < x.size(); ++k) {
     const ParameterRange& r = problem_.parameters[k];
-    u[k] = r.log_scale ? std::log(x[k] / r.lower) / std::log(r.upper / r.lower)
+    // Log scale in differences of logs: upper / lower overflows for wide bounds (1e-200:1e200).
+    u[k] = r.log_scale ? (std::log(x[k]) - std::log(r.lower)) / (std::log(r.upper) - std::log(r.lower))
                        : (x[k] - r.lower) / (r.upper - r.lower);
   }
   return u;
@@ -72,7 +73,8 @@ std::vector<double> Evaluator::FromUnit(const std::vector<double>& u) const {
   for (std::size_t k = 0; k < u.size(); ++k) {
     const ParameterRange& r = problem_.parameters[k];
     const double t = std::clamp(u[k], 0.0, 1.0);
-    x[k] = r.log_scale ? r.lower * std::pow(r.upper / r.lower, t) : r.lower + t * (r.upper - r.lower);
+    x[k] = r.log_scale ? std::exp(std::log(r.lower) + t * (std::log(r.upper) - std::log(r.lower)))
+                       : r.lower + t * (r.upper - r.lower);
     x[k] = std::clamp(x[k], r.lower, r.upper);  // round-off at the ends
   }
   return x;

@@ -157,6 +157,10 @@ void TuningProblem::Validate() const {
                                   core::FormatNumber(r.lower) + ", " + core::FormatNumber(r.upper) + "]");
     if (r.log_scale && !(r.lower > 0.0))
       throw std::invalid_argument(Where(k, r.parameter) + ": log scale needs a positive lower bound");
+    // The optimizer works on log(x): its span must be a finite, positive number.
+    if (r.log_scale && !(std::log(r.upper) - std::log(r.lower) > 0.0))
+      throw std::invalid_argument(Where(k, r.parameter) + ": expected log(upper) > log(lower), got [" +
+                                  core::FormatNumber(r.lower) + ", " + core::FormatNumber(r.upper) + "]");
     const bool must_be_positive = r.parameter == Parameter::kR || r.parameter == Parameter::kMu ||
                                   r.parameter == Parameter::kAlpha;
     if (must_be_positive ? !(r.lower > 0.0) : r.lower < 0.0)
