@@ -20,8 +20,14 @@ fi
 printf 't,mode,phi_l,F_s\n0,1,0.1,2\n0.002,2,0.2,3\n' > "$corpus/fuzz_log_csv/small.csv"
 for target in fuzz_problem_file fuzz_scenario_file fuzz_log_csv; do
   echo "scripts/fuzz.sh: $target for $seconds s"
+  status=0
   (cd "$corpus/$target" && ASAN_OPTIONS=detect_leaks=1 "../../fuzz/$target" -max_total_time="$seconds" \
-     -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 . 2>&1 | grep -E "stat::number_of_executed_units|Done|ERROR|SUMMARY|crash-" || true)
+     -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 . > "../$target.log" 2>&1) || status=$?
+  grep -E "stat::number_of_executed_units|Done|ERROR|SUMMARY|crash-" "$corpus/$target.log" || true
+  if [ "$status" -ne 0 ]; then
+    echo "scripts/fuzz.sh: $target exited $status (log: $corpus/$target.log)" >&2
+    exit 1
+  fi
   if compgen -G "$corpus/$target/crash-*" >/dev/null || compgen -G "$corpus/$target/leak-*" >/dev/null ||
      compgen -G "$corpus/$target/timeout-*" >/dev/null || compgen -G "$corpus/$target/oom-*" >/dev/null; then
     echo "scripts/fuzz.sh: $target found a failing input in $corpus/$target" >&2

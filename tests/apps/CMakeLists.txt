@@ -21,8 +21,10 @@ mjls_add_test(NAME identification_command_test SOURCES identify_command_test.cc
 mjls_add_test(NAME mat_file_test SOURCES mat_file_test.cc LIBS mjls_apps PkgConfig::MATIO)
 mjls_add_test(NAME mat_command_test SOURCES mat_command_test.cc LIBS mjls_apps PkgConfig::MATIO CLI)
 # mjls loads matio (and HDF5's 30-odd dependencies) at the first MAT file, not at start-up.
+# ldd failing is a failure (before, no output meant no matio).
 add_test(NAME mjls_starts_without_matio
-         COMMAND sh -c "ldd \"$1\" | grep -E 'libmatio|libhdf5' && exit 1 || exit 0" sh $<TARGET_FILE:mjls>)
+         COMMAND sh -c "out=$(ldd \"$1\") || exit 1; echo \"$out\" | grep -q libc && ! echo \"$out\" | grep -qE 'libmatio|libhdf5'"
+                 sh $<TARGET_FILE:mjls>)
 mjls_add_test(NAME identify_unlabeled_command_test SOURCES identify_unlabeled_command_test.cc
               LIBS nlohmann_json::nlohmann_json yaml-cpp CLI)
 
