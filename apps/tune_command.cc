@@ -31,11 +31,11 @@ namespace {
 std::atomic<bool> g_stop{false};
 extern "C" void OnInterrupt(int) { g_stop.store(true); }
 
-std::vector<tuning::Parameter> ParseParameters(const std::string& text, core::DesignMethod controller,
+std::vector<tuning::Parameter> ParseParameters(const std::optional<std::string>& text, core::DesignMethod controller,
                                                tuning::Objective objective) {
-  if (text.empty()) return tuning::DefaultParameters(controller, objective);
+  if (!text) return tuning::DefaultParameters(controller, objective);
   std::vector<tuning::Parameter> out;
-  for (const std::string& name : SplitList(text)) {
+  for (const std::string& name : SplitList(*text)) {
     if (name == "Q_diag") {
       for (auto p : {tuning::Parameter::kQ1, tuning::Parameter::kQ2, tuning::Parameter::kQ3, tuning::Parameter::kQ4})
         out.push_back(p);
@@ -65,6 +65,10 @@ void ApplyBounds(const std::vector<std::string>& specs, std::vector<tuning::Para
     for (auto& candidate : *ranges)
       if (candidate.parameter == p) r = &candidate;
     if (r == nullptr) throw BadInput(where + ": " + name + " is not among the tuned parameters");
+    for (const std::string& earlier : specs) {
+      if (&earlier == &spec) break;
+      if (earlier.substr(0, earlier.find('=')) == name) throw BadInput(where + ": " + name + " given twice");
+    }
     r->lower = ParseNumber(spec.substr(eq + 1, colon - eq - 1), where + " (LO)");
     r->upper = ParseNumber(spec.substr(colon + 1), where + " (HI)");
     if (!(r->lower < r->upper)) throw BadInput(where + ": expected LO < HI");
@@ -83,17 +87,23 @@ tuning::TuningProblem BuildProblem(const TuneArgs& args) {
   for (tuning::Parameter p : ParseParameters(args.parameters, problem.controller, problem.objective))
     problem.parameters.push_back(tuning::DefaultRange(problem.scenario, p));
   ApplyBounds(args.bounds, &problem.parameters);
-  if (args.target_stiffness >= 0.0) {
+  if (args.target_stiffness) {
+    if (!(*args.target_stiffness >= 0.0) || !std::isfinite(*args.target_stiffness))
+      throw BadInput("--target-stiffness: expected a finite number >= 0 [N m/rad], got " +
+                     core::FormatNumber(*args.target_stiffness));
     tuning::ParameterRange* kv = nullptr;
     for (auto& r : problem.parameters)
       if (r.parameter == tuning::Parameter::kKv) kv = &r;
     if (kv == nullptr) throw BadInput("--target-stiffness: needs K_v among the tuned parameters (impedance-margin)");
-    if (!(args.target_stiffness < kv->upper))
+    if (!(*args.target_stiffness < kv->upper))
       throw BadInput("--target-stiffness: expected a value below K_v's upper bound " + core::FormatNumber(kv->upper));
-    kv->lower = std::max(kv->lower, args.target_stiffness);
+    kv->lower = std::max(kv->lower, *args.target_stiffness);
     kv->log_scale = kv->lower > 0.0;
   }
   if (args.plants < 1) throw BadInput("--plants: expected an integer >= 1");
+  if (args.validate_plants && *args.validate_plants < 0)
+    throw BadInput("--validate-plants: expected an integer >= 0 (0: no validation), got " +
+                   std::to_string(*args.validate_plants));
   problem.plants = args.plants;
   problem.kv_min = args.kv_min;
   problem.bandwidth_floor = args.bandwidth_floor;
@@ -296,8 +306,7 @@ TuneReport RunTuning(const TuneArgs& args, const std::atomic<bool>* stop) {
                            (args.history.empty() ? "" : "; history in " + args.history));
 
   reporter.Phase("validating the initial and the best design on the scenario's study");
-  report.validate_plants = args.validate_plants < 0 ? evaluator.problem().scenario.robustness.plants_per_mode
-                                                    : args.validate_plants;
+  report.validate_plants = args.validate_plants.value_or(evaluator.problem().scenario.robustness.plants_per_mode);
   report.json = ResultJson(args, evaluator, result, report.validate_plants);
   report.json["timing"] = {{"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}};
   report.scenario_yaml = EmitScenario(Export(evaluator, result.best.x), TunedHeader(args, result));

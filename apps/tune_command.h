@@ -24,7 +24,7 @@ struct TuneArgs {
   std::optional<hri::Scenario> scenario_value; ///< set: tuned instead of reading `scenario`
   std::string controller = "lqr";
   std::string objective = "stable-fraction";
-  std::string parameters;            // comma-separated; empty: the defaults
+  std::optional<std::string> parameters;  // comma-separated; unset: the defaults ("" is refused)
   std::vector<std::string> bounds;   // NAME=LO:HI
   std::string optimizer = "nlopt:LN_BOBYQA";
   int max_evals = 200;
@@ -34,11 +34,11 @@ struct TuneArgs {
   int starts = 1;
   int plants = 100;
   double kv_min = 10.0;
-  double target_stiffness = -1.0;  // impedance-margin: K_v >= this (the lower bound of K_v)
+  std::optional<double> target_stiffness;  // impedance-margin: K_v >= this (the lower bound of K_v), >= 0
   double bandwidth_floor = 0.8;
   double floor_margin = 0.005;
   int threads = 0;
-  int validate_plants = -1;  // -1: the scenario's plants_per_mode; 0: skip
+  std::optional<int> validate_plants;  // unset: the scenario's plants_per_mode; 0: skip; >= 0
   std::string out, json, history, resume;
   /// Called per plant of the validation studies; may throw to abandon them (mjls.tune on Ctrl-C). Empty: none.
   core::ProgressCallback on_validation_plant;

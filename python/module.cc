@@ -347,7 +347,6 @@ py::dict Identify(const py::object& logs, const py::object& scenario, const py::
 // --parameters as a list or a comma-separated string; --bounds as a dict
 // {name: (lo, hi)} or a list of "NAME=LO:HI".
 std::string ParametersText(const py::object& parameters) {
-  if (parameters.is_none()) return "";
   if (py::isinstance<py::str>(parameters)) return parameters.cast<std::string>();
   std::string text;
   for (const auto& p : parameters) text += (text.empty() ? "" : ",") + py::str(p).cast<std::string>();
@@ -378,7 +377,9 @@ py::dict Tune(const py::object& scenario, const py::kwargs& kwargs) {
     if (v.is_none()) continue;  // the default
     if (key == "controller") args.controller = v.cast<std::string>();
     else if (key == "objective") args.objective = v.cast<std::string>();
-    else if (key == "parameters") args.parameters = ParametersText(v);
+    else if (key == "parameters") {
+      if (!v.is_none()) args.parameters = ParametersText(v);  // None: the defaults; "" is refused as by the CLI
+    }
     else if (key == "bounds") args.bounds = BoundsText(v);
     else if (key == "optimizer") args.optimizer = v.cast<std::string>();
     else if (key == "max_evals") args.max_evals = v.cast<int>();

@@ -140,6 +140,11 @@ TEST_F(TuneCommandTest, BadInputExitsTwoWithOneLineAndWritesNothing) {
       {"--objective impedance-margin --target-stiffness 500", "below K_v's upper bound"},
       {"--resume '" + std::string(MJLS_SOURCE_DIR) + "/README.md'", "expected the header"},
       {"--kv-min 20 --resume '" + Path("p.csv") + "'", "written for another problem"},
+      // Values that used to be taken silently as "not given".
+      {"--parameters ''", "--parameters: expected at least one parameter"},
+      {"--validate-plants -1", "--validate-plants: expected an integer >= 0"},
+      {"--objective impedance-margin --target-stiffness -5", "--target-stiffness: expected a finite number >= 0"},
+      {"--bounds R=1:2 --bounds R=0.5:3", "R given twice"},
   };
   for (const Case& c : cases) {
     const auto r = RunMjls(Base() + c.args + " --out '" + Path("t.yaml") + "' --json '" + Path("t.json") + "'");
