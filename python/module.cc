@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -76,7 +77,23 @@ ScenarioArgument ReadScenarioArgument(const py::object& scenario) {
   return a;
 }
 
-int Threads(const py::object& threads) { return threads.is_none() ? 0 : threads.cast<int>(); }
+// An int argument as the CLI's flag reads it: a Python int within `lo`..INT_MAX,
+// with the CLI's message (not pybind11's "Unable to cast Python instance").
+int IntArgument(const py::object& value, const std::string& name, int lo, const std::string& expected) {
+  if (!py::isinstance<py::int_>(value) || py::isinstance<py::bool_>(value))
+    throw BadInput(name + ": expected " + expected + ", got " + py::repr(value).cast<std::string>());
+  const long long v = PyLong_AsLongLong(value.ptr());
+  if (PyErr_Occurred() != nullptr || v < lo || v > std::numeric_limits<int>::max()) {
+    PyErr_Clear();
+    throw BadInput(name + ": expected " + expected + ", got " + py::repr(value).cast<std::string>());
+  }
+  return static_cast<int>(v);
+}
+
+// None: the hardware count; otherwise >= 1, as --threads.
+int Threads(const py::object& threads) {
+  return threads.is_none() ? 0 : IntArgument(threads, "threads", 1, "an integer >= 1 (or None: the hardware count)");
+}
 
 // A long call (analyze, tune): its cancel hook `stop` (RunInterruptibly) and
 // `done` of `total` units for a progress(done, total) callback.
@@ -140,6 +157,8 @@ std::vector<Eigen::MatrixXd> SquareMatrices(const py::object& A) {
       throw BadInput(apps::ItemKey("A", i) + ": expected " + std::to_string(out.front().rows()) + "x" +
                      std::to_string(out.front().rows()) + " (square, as A[1]), got " + std::to_string(out[i].rows()) +
                      "x" + std::to_string(out[i].cols()));
+  for (std::size_t i = 0; i < out.size(); ++i)  // a NaN gave r = inf (the CLI's problem files refuse it)
+    if (!out[i].allFinite()) throw BadInput(apps::ItemKey("A", i) + ": expected finite numbers");
   return out;
 }
 
@@ -207,7 +226,7 @@ py::dict Analyze(const py::object& scenario, const py::object& controller, const
   settings.study_case = study_case;
   if (!reference.is_none()) settings.reference = reference.cast<std::string>();
   settings.grid = GridText(grid);
-  if (!plants.is_none()) settings.plants = plants.cast<int>();
+  if (!plants.is_none()) settings.plants = IntArgument(plants, "plants", 1, "an integer >= 1");
   settings.threads = Threads(threads);
   settings.fractions_only = fractions_only;
   settings.keep_radii = radii;

@@ -66,6 +66,11 @@ class Analyze(unittest.TestCase):
             mjls.analyze(PAPER, gains=[[1.0, 2.0]] * 2)
         with self.assertRaisesRegex(ValueError, "^scenario: "):
             mjls.analyze({"robot": 1})
+        # The CLI's checks, not pybind11's casts (plants=10**30 raised "Unable to cast", threads=0 ran).
+        with self.assertRaisesRegex(ValueError, r"^plants: expected an integer >= 1, got 10+$"):
+            mjls.analyze(PAPER, plants=10**30)
+        with self.assertRaisesRegex(ValueError, r"^threads: expected an integer >= 1"):
+            mjls.analyze(PAPER, threads=0)
 
 
 class Identify(unittest.TestCase):

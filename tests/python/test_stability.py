@@ -53,6 +53,7 @@ class MeanSquareRadius(unittest.TestCase):
             (lambda: mjls.mss_radius(A, [[0.5, 0.6], [0.5, 0.5]]), r"^P: transition"),
             (lambda: mjls.mode_radii([]), r"^A: expected a non-empty list of matrices"),
             (lambda: mjls.mode_radii([np.zeros((2, 2, 2))]), r"^A\[1\]: expected a 2-D matrix"),
+            (lambda: mjls.mode_radii([np.eye(2), np.array([[np.nan, 0], [0, 1]])]), r"^A\[2\]: expected finite numbers"),
             (lambda: mjls.mss_stable(A, np.eye(2) * 0.5 + 0.25, tol=1.5), r"^tol: expected a number in \[0, 1\)$"),
         ]
         for i, (call, message) in enumerate(cases):
