@@ -25,7 +25,15 @@ add_executable(fuzz_scenario_file scenario_file_fuzz.cc ${PROJECT_SOURCE_DIR}/ap
 target_include_directories(fuzz_scenario_file PRIVATE ${PROJECT_SOURCE_DIR}/apps)
 target_link_libraries(fuzz_scenario_file PRIVATE mjls_hri yaml-cpp nlohmann_json::nlohmann_json)
 
-foreach(t fuzz_log_csv fuzz_problem_file fuzz_scenario_file)
+# Gains files (apps/gains_file.cc: ParseGains with the sign conventions; the
+# published tables through paper_results_file.cc).
+add_executable(fuzz_gains_file gains_file_fuzz.cc ${PROJECT_SOURCE_DIR}/apps/gains_file.cc
+               ${PROJECT_SOURCE_DIR}/apps/paper_results_file.cc ${PROJECT_SOURCE_DIR}/apps/cli_support.cc
+               ${PROJECT_BINARY_DIR}/apps/generated/embedded_resources.cc)
+target_include_directories(fuzz_gains_file PRIVATE ${PROJECT_SOURCE_DIR}/apps)
+target_link_libraries(fuzz_gains_file PRIVATE mjls_hri yaml-cpp nlohmann_json::nlohmann_json)
+
+foreach(t fuzz_log_csv fuzz_problem_file fuzz_scenario_file fuzz_gains_file)
   target_compile_features(${t} PRIVATE cxx_std_17)
   target_compile_options(${t} PRIVATE ${MJLS_FUZZ_FLAGS})
   target_link_options(${t} PRIVATE ${MJLS_FUZZ_FLAGS})
