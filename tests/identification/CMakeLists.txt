@@ -13,3 +13,6 @@ mjls_add_test(NAME identification_switching_bootstrap_test SOURCES switching_boo
 # The private segment-wise QR of identify's covariance and rank test (identification/src/segment_qr.h).
 mjls_add_test(NAME identification_segment_qr_test SOURCES segment_qr_test.cc LIBS mjls::identification)
 target_include_directories(identification_segment_qr_test PRIVATE ${PROJECT_SOURCE_DIR}/identification/src)
+# The private load model (identification/src/load_model.h) against closed forms it shares nothing with.
+mjls_add_test(NAME identification_load_model_test SOURCES load_model_test.cc LIBS mjls::identification)
+target_include_directories(identification_load_model_test PRIVATE ${PROJECT_SOURCE_DIR}/identification/src)
