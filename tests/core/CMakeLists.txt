@@ -4,6 +4,8 @@ mjls_add_test(NAME discretization_test SOURCES discretization_test.cc)
 mjls_add_test(NAME riccati_test SOURCES riccati_test.cc)
 mjls_add_test(NAME robust_regulator_test SOURCES robust_regulator_test.cc)
 mjls_add_test(NAME stability_test SOURCES stability_test.cc)
+# MeanSquareRadius against the operator built from its definition: 3-4 modes, non-reversible chains, r near 1.
+mjls_add_test(NAME mss_radius_kronecker_test SOURCES mss_radius_kronecker_test.cc)
 mjls_add_test(NAME batch_stability_test SOURCES batch_stability_test.cc)
 mjls_add_test(NAME spectral_radius_test SOURCES spectral_radius_test.cc)
 mjls_add_test(NAME row_family_stability_test SOURCES row_family_stability_test.cc)
