@@ -200,6 +200,8 @@ bool SwitchingOptions::IsValid(std::string* why) const {
   if (!(window_seconds > 0 && std::isfinite(window_seconds))) return fail("window_seconds: expected > 0");
   if (!(outlier_probability >= 0 && outlier_probability < 0.5)) return fail("outlier_probability: expected in [0, 0.5)");
   if (!(outlier_scale > 1 && std::isfinite(outlier_scale))) return fail("outlier_scale: expected > 1");
+  if (!(min_occupancy >= 0 && std::isfinite(min_occupancy))) return fail("min_occupancy: expected >= 0");
+  if (max_reseeds < 0) return fail("max_reseeds: expected >= 0, got " + std::to_string(max_reseeds));
   return true;
 }
 

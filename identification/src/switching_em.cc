@@ -231,15 +231,109 @@ HmmModel InitialModel(const std::vector<SwitchingSequence>& seqs, const std::vec
   return model;
 }
 
+// Rows of the initial window fits: options.window_seconds at the logs' step, at least 10.
+Eigen::Index WindowRows(const std::vector<SwitchingSequence>& seqs, const SwitchingOptions& options) {
+  double h = 0.0;
+  for (const auto& seq : seqs) {
+    if (seq.rows() > 0) {
+      h = 1.0 / seq.d_v(0) / 2.0;
+      break;
+    }
+  }
+  return std::max<Eigen::Index>(10, std::llround(options.window_seconds / std::max(h, 1e-300)));
+}
+
+// Σ_k P(mode m at k) (a_k − x_k β_m)², the weighted residual sum of squares of every mode.
+Eigen::VectorXd WeightedResidual(const std::vector<SwitchingSequence>& seqs,
+                                 const std::vector<Eigen::MatrixXd>& posterior, const HmmModel& model) {
+  Eigen::VectorXd out = Eigen::VectorXd::Zero(model.modes());
+  for (std::size_t q = 0; q < seqs.size(); ++q) {
+    if (seqs[q].rows() == 0) continue;
+    for (int m = 0; m < model.modes(); ++m) {
+      const Eigen::VectorXd r = seqs[q].a - seqs[q].x * model.beta.row(m).transpose();
+      out(m) += posterior[q].col(m).dot(r.cwiseAbs2());
+    }
+  }
+  return out;
+}
+
+// Re-seeds the emptied mode `empty` by splitting `donor`: window fits over the
+// runs of samples whose most probable mode is `donor`, 2-means of their
+// standardised β (started from the halves of β₃), one M-step per half; the
+// new mode enters and leaves as the donor does. False when the donor's
+// samples do not give two non-empty clusters of windows.
+bool SplitMode(const std::vector<SwitchingSequence>& seqs, const std::vector<Eigen::MatrixXd>& posterior,
+               int donor, int empty, Eigen::Index length, const SwitchingOptions& options, HmmModel* model) {
+  std::vector<Window> windows;
+  for (std::size_t q = 0; q < seqs.size(); ++q) {
+    const auto& seq = seqs[q];
+    Eigen::Index begin = 0;
+    for (Eigen::Index r = 0; r <= seq.rows(); ++r) {
+      Eigen::Index m = -1;
+      if (r < seq.rows()) posterior[q].row(r).maxCoeff(&m);
+      if (m == donor) continue;
+      for (Eigen::Index b = begin; b + length <= r; b += length) {
+        const Eigen::Index e = r - (b + length) < length ? r : b + length;
+        const auto x = seq.x.middleRows(b, e - b);
+        Window w{q, b, e, Eigen::Vector3d::Zero()};
+        if (WeightedFit(x.transpose() * x, x.transpose() * seq.a.segment(b, e - b), &w.beta)) windows.push_back(w);
+        if (e == r) break;
+      }
+      begin = r + 1;
+    }
+  }
+  if (windows.size() < 2) return false;
+  const std::vector<Eigen::Vector3d> f = Features(windows);
+  const std::vector<int> cluster = KMeans(f, InitialCenters(f, 2, 0, options.seed));
+  std::vector<Eigen::MatrixXd> hard(seqs.size());
+  for (std::size_t q = 0; q < seqs.size(); ++q) hard[q] = Eigen::MatrixXd::Zero(seqs[q].rows(), model->modes());
+  int in_empty = 0;
+  for (std::size_t i = 0; i < windows.size(); ++i) {
+    const Window& w = windows[i];
+    hard[w.seq].block(w.begin, cluster[i] == 0 ? donor : empty, w.end - w.begin, 1).setOnes();
+    in_empty += cluster[i];
+  }
+  if (in_empty == 0 || in_empty == static_cast<int>(windows.size())) return false;
+  SwitchingOptions no_outliers = options;
+  no_outliers.outlier_probability = 0.0;
+  const Eigen::VectorXd sigma = model->sigma;
+  model->beta.row(empty) = model->beta.row(donor);
+  UpdateRegression(seqs, hard, no_outliers, model);
+  model->sigma = sigma;  // shared by every mode: the split does not change the noise
+  Eigen::MatrixXd& P = model->transition;
+  const double stay = P(donor, donor), leave = std::max(1.0 - stay, 1e-4);
+  P.col(empty) = P.col(donor);
+  P.row(empty) = P.row(donor);
+  P(empty, empty) = stay;
+  P(empty, donor) = P(donor, empty) = leave;
+  P = NormaliseTransitions(P);
+  return true;
+}
+
+// Samples (posterior mass) per mode.
+Eigen::VectorXd Occupancy(const std::vector<Eigen::MatrixXd>& posterior, int s) {
+  Eigen::VectorXd occupancy = Eigen::VectorXd::Zero(s);
+  for (const auto& p : posterior) {
+    if (p.rows() > 0) occupancy += p.colwise().sum().transpose();
+  }
+  return occupancy;
+}
+
+}  // namespace
+
 HmmFit RunEm(const std::vector<SwitchingSequence>& seqs, HmmModel model, const SwitchingOptions& options) {
-  HmmFit fit;
+  HmmFit fit, collapsed;
+  bool have_collapsed = false;
+  int reseeds = 0;
   for (const auto& seq : seqs) fit.samples += static_cast<int>(seq.rows());
   fit.posterior.resize(seqs.size());
+  const int s = model.modes();
+  const Eigen::Index length = WindowRows(seqs, options);
   double previous = -std::numeric_limits<double>::infinity();
   for (int iteration = 0;; ++iteration) {
     // E-step.
     const Eigen::VectorXd initial = StationaryDistribution(model.transition);
-    Eigen::MatrixXd counts = Eigen::MatrixXd::Zero(model.modes(), model.modes());
+    Eigen::MatrixXd counts = Eigen::MatrixXd::Zero(s, s);
     double ll = 0.0;
     for (std::size_t q = 0; q < seqs.size(); ++q) {
       if (seqs[q].rows() == 0) continue;
@@ -249,21 +343,42 @@ HmmFit RunEm(const std::vector<SwitchingSequence>& seqs, HmmModel model, const S
       fit.posterior[q] = std::move(fb.posterior);
     }
     fit.model = model;
+    fit.counts = counts;
     fit.log_likelihood = ll;
     fit.iterations = iteration;
-    if (!std::isfinite(ll) || iteration >= options.max_em_iterations ||
-        ll - previous < options.tolerance * fit.samples) {
-      break;
+    if (!std::isfinite(ll) || iteration >= options.max_em_iterations) break;
+    // An emptied mode: split the worst-fitting one (largest weighted residual) for it.
+    Eigen::Index emptied = 0;
+    if (s > 1 && reseeds < options.max_reseeds && Occupancy(fit.posterior, s).minCoeff(&emptied) < options.min_occupancy) {
+      if (!have_collapsed) {
+        collapsed = fit;
+        have_collapsed = true;
+      }
+      Eigen::VectorXd rss = WeightedResidual(seqs, fit.posterior, model);
+      rss(emptied) = -1.0;
+      Eigen::Index donor = 0;
+      rss.maxCoeff(&donor);
+      ++reseeds;
+      if (SplitMode(seqs, fit.posterior, static_cast<int>(donor), static_cast<int>(emptied), length, options, &model)) {
+        previous = -std::numeric_limits<double>::infinity();
+        continue;
+      }
     }
+    if (ll - previous < options.tolerance * fit.samples) break;
     previous = ll;
     // M-step.
     UpdateRegression(seqs, fit.posterior, options, &model);
-    if (model.modes() > 1) model.transition = NormaliseTransitions(counts);
+    if (s > 1) model.transition = NormaliseTransitions(counts);
   }
+  // A split must earn its parameters: else the data hold fewer than s modes.
+  if (have_collapsed) {
+    const double penalty = 0.5 * (HmmParameters(s) - HmmParameters(s - 1)) * std::log(std::max(fit.samples, 2));
+    const bool still_empty = Occupancy(fit.posterior, s).minCoeff() < options.min_occupancy;
+    if (still_empty || !(fit.log_likelihood > collapsed.log_likelihood + penalty)) fit = std::move(collapsed);
+  }
+  fit.reseeds = reseeds;
   return fit;
 }
-
-}  // namespace
 
 std::vector<SwitchingSequence> MakeSequences(const std::vector<ExperimentLog>& logs,
                                              const hri::RobotParameters& robot,
@@ -322,14 +437,7 @@ Eigen::MatrixXd LogEmission(const SwitchingSequence& seq, const HmmModel& model,
 
 HmmFit FitHmm(const std::vector<SwitchingSequence>& sequences, const SwitchingOptions& options,
               int modes) {
-  double h = 0.0;
-  for (const auto& seq : sequences) {
-    if (seq.rows() > 0) {
-      h = 1.0 / seq.d_v(0) / 2.0;
-      break;
-    }
-  }
-  const Eigen::Index length = std::max<Eigen::Index>(10, std::llround(options.window_seconds / std::max(h, 1e-300)));
+  const Eigen::Index length = WindowRows(sequences, options);
   const std::vector<Window> windows = WindowFits(sequences, length);
   const std::vector<Eigen::Vector3d> f = windows.empty() ? std::vector<Eigen::Vector3d>() : Features(windows);
   HmmFit best;

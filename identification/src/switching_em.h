@@ -46,12 +46,26 @@ struct HmmFit {
   int iterations = 0;
   std::vector<Eigen::MatrixXd> posterior;  ///< per sequence, rows × s
   int samples = 0;                         ///< rows scored
+  /// Σ_k P(mode i at k, mode j at k+1 | data) at the last E-step (s × s), the
+  /// expected one-step transition counts behind `model.transition`.
+  Eigen::MatrixXd counts;
+  int reseeds = 0;  ///< emptied modes re-seeded by splitting another (RunEm)
 };
 
 /// log p(a_k | mode m) + log|∂e/∂φ_{k+1}|: the density of φ_{k+1} given the
 /// past, Gaussian with an outlier component. rows × s.
 Eigen::MatrixXd LogEmission(const SwitchingSequence& seq, const HmmModel& model,
                             const SwitchingOptions& options);
+
+/// Baum–Welch EM from `start`. A mode whose posterior occupancy falls below
+/// options.min_occupancy samples is re-seeded: the mode with the largest
+/// weighted residual sum of squares is split in two by 2-means of window fits
+/// over its samples, and EM goes on. The split is kept only when it raises
+/// the log-likelihood by more than the BIC penalty of one more mode
+/// (½ (HmmParameters(s) − HmmParameters(s − 1)) ln n); else the fit from
+/// before the split is returned (the data hold fewer than s modes).
+HmmFit RunEm(const std::vector<SwitchingSequence>& sequences, HmmModel start,
+             const SwitchingOptions& options);
 
 /// EM from switching.restarts initialisations, the best log-likelihood kept.
 HmmFit FitHmm(const std::vector<SwitchingSequence>& sequences, const SwitchingOptions& options,

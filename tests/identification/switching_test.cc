@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "hmm.h"
+#include "switching_em.h"
 #include "identification_fixtures.h"
 #include "mjls/identification/synthetic.h"
 
@@ -143,6 +144,45 @@ TEST(IdentifySwitching, ForcedTwoModesOnASingleModeLogSaysSo) {
   EXPECT_NE(r.failure.find("the logs do not support 2 modes"), std::string::npos) << r.failure;
   EXPECT_NE(r.failure.find("--modes auto"), std::string::npos) << r.failure;
   EXPECT_TRUE(r.fit.modes.empty());
+}
+
+// EM started with mode 2 far from every sample (K/J a hundred times too
+// large): after the first E-step it holds no sample. Without re-seeding it
+// stays empty and every sample lands in mode 1; re-seeded by splitting mode 1
+// (2-means of its window fits), EM finds both modes.
+TEST(RunEm, AnEmptiedModeIsReseededBySplittingTheLargest) {
+  const ExperimentLog log = SimulateLog(kRobot, kHuman, AlwaysSwitch(2), Noisy(16, 20.0));
+  const std::vector<internal::SwitchingSequence> seqs = internal::MakeSequences({log}, kRobot, {});
+  Eigen::Matrix3d AtA = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d Atb = Eigen::Vector3d::Zero();
+  for (const auto& seq : seqs) {
+    AtA += seq.x.transpose() * seq.x;
+    Atb += seq.x.transpose() * seq.a;
+  }
+  const Eigen::Vector3d pooled = AtA.ldlt().solve(Atb);
+  double ss = 0.0, rows = 0.0;
+  for (const auto& seq : seqs) {
+    ss += (seq.a - seq.x * pooled).squaredNorm();
+    rows += static_cast<double>(seq.rows());
+  }
+  internal::HmmModel start;
+  start.beta.resize(2, 3);
+  start.beta.row(0) = pooled.transpose();
+  start.beta.row(1) = pooled.transpose();
+  start.beta(1, 2) *= 100.0;
+  start.sigma = Eigen::VectorXd::Constant(2, std::sqrt(ss / rows));
+  start.transition.resize(2, 2);
+  start.transition << 0.999, 0.001, 0.001, 0.999;
+  const internal::HmmFit fit = internal::RunEm(seqs, start, SwitchingOptions{});
+  Eigen::Vector2d occupancy = Eigen::Vector2d::Zero();
+  for (const auto& p : fit.posterior) occupancy += p.colwise().sum().transpose();
+  occupancy /= fit.samples;
+  EXPECT_GT(occupancy.minCoeff(), 0.3) << occupancy.transpose();
+  EXPECT_GE(fit.reseeds, 1);
+  const double k_low = std::min(fit.model.Stiffness(0), fit.model.Stiffness(1));
+  const double k_high = std::max(fit.model.Stiffness(0), fit.model.Stiffness(1));
+  EXPECT_NEAR(k_low, kHuman[1].K_h, 0.1 * kHuman[1].K_h);
+  EXPECT_NEAR(k_high, kHuman[0].K_h, 0.1 * kHuman[0].K_h);
 }
 
 // A person and robot no other test uses, on noisy 30 s logs: a single-mode

@@ -38,6 +38,10 @@ struct SwitchingOptions {
   double outlier_probability = 0.01;  ///< weight of the wide emission component, in [0, 0.5)
   double outlier_scale = 20.0;     ///< its standard deviation in units of σ_m, > 1
   std::uint64_t seed = 1;          ///< k-means seeds
+  /// A mode whose posterior holds fewer samples during EM is re-seeded by
+  /// splitting the worst-fitting mode (internal::RunEm), ≥ 0.
+  double min_occupancy = 200.0;
+  int max_reseeds = 4;             ///< re-seeds per EM run, ≥ 0
   bool IsValid(std::string* why) const;
 };
 
