@@ -409,9 +409,23 @@ IdentifyOutputs IdentifyUnlabeled(const IdentifySetup& setup, const std::vector<
 IdentifyOutputs RunIdentification(const IdentifySetup& setup, const std::vector<id::ExperimentLog>& logs,
                                   const IdentifyRequest& request, ProgressReporter* progress) {
   if (!UseLabels(setup.settings, request, logs)) return IdentifyUnlabeled(setup, logs, request, progress);
+  // Labels beyond the scenario's modes (and no --modes): the labels set the number of modes.
+  id::IdentificationOptions options = setup.options;
+  int largest = 0;
+  for (const auto& log : logs) {
+    for (int m : log.mode) largest = std::max(largest, m);
+  }
+  const bool from_labels = setup.settings.modes == 0 && largest > options.num_modes && options.num_modes > 0;
+  const int scenario_modes = options.num_modes;
+  if (from_labels) options.num_modes = 0;  // the largest label (one above kMaxModes is refused by file and line)
   progress->Phase("fitting J_h, C_h, K_h per mode");
-  const id::IdentificationResult result = id::Identify(logs, setup.robot, setup.options);
+  id::IdentificationResult result = id::Identify(logs, setup.robot, options);
   progress->Finish();
+  if (from_labels) {
+    result.warnings.push_back("the logs' labels go up to " + std::to_string(largest) + " but " + setup.scenario.name +
+                              " has " + std::to_string(scenario_modes) + " human_modes: identified " +
+                              std::to_string(largest) + " modes, as the labels say (--modes S sets the number)");
+  }
   // The chain per step from the labels, beside the per-mode fits.
   const id::TransitionEstimate chain =
       id::EstimateTransition(logs, static_cast<int>(result.modes.size()), setup.options.gap_factor);

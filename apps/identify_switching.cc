@@ -56,17 +56,32 @@ void AddSwitchingJson(const SwitchingReport& report, nlohmann::json* json) {
   const id::SwitchingResult& r = report.result;
   const Eigen::Index s = r.transition.rows();
   const Eigen::MatrixXd rate = (r.transition - Eigen::MatrixXd::Identity(s, s)) / r.sample_time;
+  const id::TransitionEstimate& c = r.chain;
   (*json)["transition"] = {{"per_sample", ToJson(r.transition)},
                            {"sample_time_s", r.sample_time},
-                           {"rate_per_s", ToJson(rate)}};
-  nlohmann::json dwell = nlohmann::json::array();
-  for (double d : r.dwell_time_s) dwell.push_back(Number(d));
+                           {"rate_per_s", ToJson(rate)},
+                           {"ci95_lower", ToJson(c.lower)},
+                           {"ci95_upper", ToJson(c.upper)},
+                           {"counts", ToJson(c.counts)},
+                           {"estimate", "from the HMM: expected one-step transition counts, 95 % Wilson intervals"}};
+  // dwell_time_s as on the labeled path: the chain's mean dwell T_s/(1 − p_ii).
+  nlohmann::json dwell = nlohmann::json::array(), interval = nlohmann::json::array(), runs = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < s; ++i) {
+    dwell.push_back(Number(c.mean_dwell(i)));
+    interval.push_back({Number(c.mean_dwell_lower(i)), Number(c.mean_dwell_upper(i))});
+  }
+  for (double d : r.dwell_time_s) runs.push_back(Number(d));
   (*json)["dwell_time_s"] = dwell;
+  (*json)["dwell_time_s_ci95"] = interval;
+  (*json)["decoded_run_s"] = runs;
   (*json)["log_likelihood"] = r.log_likelihood;
   (*json)["hmm"] = {{"parameters", r.parameters},
                     {"samples", r.samples},
                     {"em_iterations", r.em_iterations},
-                    {"ambiguous_fraction", r.ambiguous_fraction}};
+                    {"reseeds", r.reseeds},
+                    {"ambiguous_fraction", r.ambiguous_fraction},
+                    {"short_runs", r.short_runs},
+                    {"short_run_samples", r.short_run_samples}};
   if (report.output_error.empty()) {
     (*json)["uncertainty"] = {{"std", "output_error"}, {"segmentation", "taken as known"}};
   } else {
@@ -80,7 +95,9 @@ void AddSwitchingJson(const SwitchingReport& report, nlohmann::json* json) {
       table.push_back({{"modes", row.modes},
                        {"log_likelihood", row.log_likelihood},
                        {"parameters", row.parameters},
-                       {"bic", row.bic}});
+                       {"bic", row.bic},
+                       {"status", row.fitted ? "fitted" : "not_fitted"},
+                       {"reason", row.reason}});
     }
     (*json)["model_selection"] = table;
   }
@@ -102,17 +119,27 @@ std::string SwitchingText(const SwitchingReport& report) {
     os << "  ";
     for (Eigen::Index j = 0; j < s; ++j) os << " " << Format(r.transition(i, j), 8);
     os << "   mode " << i + 1 << ": leaves at " << Format((1.0 - r.transition(i, i)) / r.sample_time, 3)
-       << " /s, mean decoded dwell " << Format(r.dwell_time_s[i], 3) << " s\n";
+       << " /s, mean dwell " << Format(r.chain.mean_dwell(i), 3) << " s [" << Format(r.chain.mean_dwell_lower(i), 3)
+       << ", " << Format(r.chain.mean_dwell_upper(i), 3) << "], mean decoded run " << Format(r.dwell_time_s[i], 3)
+       << " s\n";
   }
+  if (r.short_runs > 0) {
+    os << r.short_runs << " decoded run(s) shorter than the output-error fit's minimum (" << r.short_run_samples
+       << " samples) are in the HMM, the labels and the chain but not in the J_h, C_h, K_h fit\n";
+  }
+  if (r.reseeds > 0) os << "EM re-seeded " << r.reseeds << " emptied mode(s) by splitting the worst-fitting one\n";
   if (!report.selection.empty()) {
     os << "\nmodes  log-likelihood  parameters           BIC\n";
     for (const auto& row : report.selection) {
       char line[128];
-      std::snprintf(line, sizeof line, "%5d  %14.6g  %10d  %12.8g\n", row.modes, row.log_likelihood,
+      std::snprintf(line, sizeof line, "%5d  %14.6g  %10d  %12.8g", row.modes, row.log_likelihood,
                     row.parameters, row.bic);
-      os << line;
+      os << line << (row.fitted ? "" : "  not fitted: " + row.reason) << "\n";
     }
-    os << "smallest BIC: " << s << " mode(s)" << (s == 1 ? " (the log holds a single mode)" : "") << "\n";
+    bool skipped = false;
+    for (const auto& row : report.selection) skipped = skipped || !row.fitted;
+    os << "smallest BIC: " << s << " mode(s)" << (s == 1 ? " (the log holds a single mode)" : "")
+       << (skipped ? " among the candidates that could be fitted" : "") << "\n";
   }
   if (report.bootstrap != nullptr) {
     const id::BootstrapResult& b = *report.bootstrap;

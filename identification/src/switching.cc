@@ -13,6 +13,7 @@
 #include "hmm.h"
 #include "load_model.h"
 #include "mjls/core/format.h"
+#include "mjls/identification/transition_estimate.h"
 #include "switching_em.h"
 
 namespace mjls::identification {
@@ -93,9 +94,8 @@ std::vector<double> DwellTimes(const std::vector<SampleLabels>& labels,
 }
 
 // "" when every decoded mode has enough samples in runs long enough for the
-// output-error fit, else why not.
-std::string EnoughDataFailure(const std::vector<ExperimentLog>& labeled, const IdentificationOptions& options,
-                       int s) {
+// output-error fit, else which mode falls short and by how much.
+std::string DataShortfall(const std::vector<ExperimentLog>& labeled, const IdentificationOptions& options, int s) {
   std::vector<int> samples(s + 1, 0);
   for (std::size_t i = 0; i < labeled.size(); ++i) {
     for (const Segment& seg : SplitSegments(labeled[i], static_cast<int>(i), options.gap_factor)) {
@@ -104,14 +104,16 @@ std::string EnoughDataFailure(const std::vector<ExperimentLog>& labeled, const I
   }
   for (int m = 1; m <= s; ++m) {
     if (samples[m] < options.min_mode_samples) {
-      return std::string(
-          "the logs do not support " + std::to_string(s) + " modes: decoded mode " + std::to_string(m) +
-          " (modes by increasing K_h) holds " + std::to_string(samples[m]) + " samples in runs of at least " +
-          std::to_string(options.min_segment_samples) + ", need " + std::to_string(options.min_mode_samples) +
-          "; try fewer modes or --modes auto");
+      return "decoded mode " + std::to_string(m) + " (modes by increasing K_h) holds " + std::to_string(samples[m]) +
+             " samples in runs of at least " + std::to_string(options.min_segment_samples) + ", need " +
+             std::to_string(options.min_mode_samples);
     }
   }
   return "";
+}
+
+std::string NotSupported(int s, const std::string& shortfall) {
+  return "the logs do not support " + std::to_string(s) + " modes: " + shortfall + "; try fewer modes or --modes auto";
 }
 
 // Renumbers the modes so that mode 1 has the smallest K_h of `stiffness`.
@@ -120,6 +122,43 @@ std::vector<int> OrderByStiffness(const std::vector<double>& stiffness) {
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return stiffness[a] < stiffness[b]; });
   return order;  // order[new] = old
+}
+
+// The Viterbi labels renumbered by the equation-error K (1-based), and the logs labelled with them.
+struct Decoded {
+  std::vector<SampleLabels> labels;
+  std::vector<ExperimentLog> labeled;
+  std::vector<int> order;  ///< order[new] = HMM index
+};
+
+Decoded DecodeByStiffness(const std::vector<ExperimentLog>& logs, const std::vector<SwitchingSequence>& seqs,
+                          const HmmFit& fit, const SwitchingOptions& switching) {
+  const int s = fit.model.modes();
+  Decoded d;
+  d.labels = Decode(logs, seqs, fit, switching);
+  std::vector<double> k_hmm(s);
+  for (int m = 0; m < s; ++m) k_hmm[m] = fit.model.Stiffness(m);
+  d.order = OrderByStiffness(k_hmm);
+  std::vector<int> rank(s);
+  for (int m = 0; m < s; ++m) rank[d.order[m]] = m;
+  d.labeled = logs;
+  for (std::size_t i = 0; i < logs.size(); ++i) {
+    for (int& m : d.labels[i].mode) m = rank[m] + 1;
+    d.labeled[i].mode = d.labels[i].mode;
+  }
+  return d;
+}
+
+// Decoded runs the output-error refit leaves out (shorter than min_segment_samples).
+void CountShortRuns(const std::vector<ExperimentLog>& labeled, const IdentificationOptions& options,
+                    SwitchingResult* result) {
+  for (std::size_t i = 0; i < labeled.size(); ++i) {
+    for (const Segment& seg : SplitSegments(labeled[i], static_cast<int>(i), options.gap_factor)) {
+      if (static_cast<int>(seg.size()) >= options.min_segment_samples) continue;
+      ++result->short_runs;
+      result->short_run_samples += static_cast<int>(seg.size());
+    }
+  }
 }
 
 SwitchingResult Finish(const std::vector<ExperimentLog>& logs, const hri::RobotParameters& robot,
@@ -132,25 +171,20 @@ SwitchingResult Finish(const std::vector<ExperimentLog>& logs, const hri::RobotP
   result.parameters = internal::HmmParameters(s);
   result.samples = fit.samples;
   result.em_iterations = fit.iterations;
-  std::vector<SampleLabels> labels = Decode(logs, seqs, fit, switching);
+  result.reseeds = fit.reseeds;
   // HMM order → K order of the equation-error β, so the output-error fit sees modes 1..s by K.
-  std::vector<double> k_hmm(s);
-  for (int m = 0; m < s; ++m) k_hmm[m] = fit.model.Stiffness(m);
-  std::vector<int> order = OrderByStiffness(k_hmm);
-  std::vector<int> rank(s);
-  for (int m = 0; m < s; ++m) rank[order[m]] = m;
-  std::vector<ExperimentLog> labeled = logs;
-  for (std::size_t i = 0; i < logs.size(); ++i) {
-    for (int& m : labels[i].mode) m = rank[m] + 1;
-    labeled[i].mode = labels[i].mode;
-  }
-  result.failure = EnoughDataFailure(labeled, options, s);
-  if (!result.failure.empty()) {
+  Decoded decoded = DecodeByStiffness(logs, seqs, fit, switching);
+  std::vector<SampleLabels> labels = std::move(decoded.labels);
+  const std::vector<int>& order = decoded.order;
+  const std::string shortfall = DataShortfall(decoded.labeled, options, s);
+  if (!shortfall.empty()) {
+    result.failure = NotSupported(s, shortfall);
     result.labels = std::move(labels);
     return result;
   }
+  CountShortRuns(decoded.labeled, options, &result);
   options.num_modes = s;
-  result.fit = Identify(labeled, robot, options);
+  result.fit = Identify(decoded.labeled, robot, options);
   // If the output-error K_h reorders the modes, renumber everything once more.
   std::vector<double> k_fit(s);
   for (int m = 0; m < s; ++m) k_fit[m] = result.fit.modes[m].estimate.K_h;
@@ -166,11 +200,13 @@ SwitchingResult Finish(const std::vector<ExperimentLog>& logs, const hri::RobotP
   for (auto& l : labels) {
     for (int& m : l.mode) m = rank2[m - 1] + 1;
   }
-  // Transition rows/columns: new index n ← HMM index order[second[n]].
-  result.transition.resize(s, s);
+  // The chain: new index n ← HMM index order[second[n]].
+  Eigen::MatrixXd counts(s, s);
   for (int a = 0; a < s; ++a) {
-    for (int b = 0; b < s; ++b) result.transition(a, b) = fit.model.transition(order[second[a]], order[second[b]]);
+    for (int b = 0; b < s; ++b) counts(a, b) = fit.counts(order[second[a]], order[second[b]]);
   }
+  result.chain = TransitionFromCounts(counts, result.sample_time);
+  result.transition = result.chain.P;
   result.dwell_time_s = DwellTimes(labels, seqs, s, result.sample_time);
   long ambiguous = 0, total = 0;
   for (const auto& l : labels) {
@@ -228,13 +264,25 @@ ModeSelection SelectModeCount(const std::vector<ExperimentLog>& logs, const hri:
     fits.push_back(internal::FitHmm(seqs, switching, s));
     const HmmFit& fit = fits.back();
     if (fit.samples == 0) throw std::invalid_argument("the logs hold no stretch of 3 or more samples without a gap");
-    ModeCount row{s, fit.log_likelihood, internal::HmmParameters(s), 0.0};
+    ModeCount row{s, fit.log_likelihood, internal::HmmParameters(s), 0.0, true, ""};
     row.bic = -2.0 * row.log_likelihood + row.parameters * std::log(static_cast<double>(fit.samples));
+    // A candidate whose decoded modes cannot be fitted is reported, not chosen.
+    row.reason = DataShortfall(DecodeByStiffness(logs, seqs, fit, switching).labeled, options, s);
+    row.fitted = row.reason.empty();
     selection.table.push_back(row);
   }
-  std::size_t best = 0;
-  for (std::size_t i = 1; i < selection.table.size(); ++i) {
-    if (selection.table[i].bic < selection.table[best].bic) best = i;
+  int best = -1;
+  for (std::size_t i = 0; i < selection.table.size(); ++i) {
+    if (selection.table[i].fitted && (best < 0 || selection.table[i].bic < selection.table[best].bic)) {
+      best = static_cast<int>(i);
+    }
+  }
+  if (best < 0) {
+    std::string why;
+    for (const auto& row : selection.table) why += (why.empty() ? "" : "; ") + std::to_string(row.modes) + ": " + row.reason;
+    selection.result.failure = "no number of modes from 1 to " + std::to_string(max_modes) +
+                               " could be fitted (" + why + ")";
+    return selection;
   }
   selection.best = selection.table[best].modes;
   selection.result = Finish(logs, robot, options, switching, seqs, fits[best]);

@@ -52,6 +52,14 @@ TransitionEstimate EstimateTransition(const std::vector<ExperimentLog>& logs, in
       e.counts(log.mode[k - 1] - 1, log.mode[k] - 1) += 1.0;
     }
   }
+  return TransitionFromCounts(e.counts, e.sample_time);
+}
+
+TransitionEstimate TransitionFromCounts(const Eigen::MatrixXd& counts, double sample_time) {
+  TransitionEstimate e;
+  e.sample_time = sample_time;
+  e.counts = counts;
+  const Eigen::Index s = counts.rows();
   e.P = Eigen::MatrixXd::Identity(s, s);
   e.lower = Eigen::MatrixXd::Zero(s, s);
   e.upper = Eigen::MatrixXd::Ones(s, s);

@@ -124,6 +124,33 @@ TEST(SelectModeCount, BicPicksTwoForATwoModeLog) {
   EXPECT_EQ(sel.result.fit.modes.size(), 2u);
 }
 
+// A candidate whose decoded modes hold too little data is reported and
+// skipped, not fatal: with 6000 samples needed per mode, the two modes of a
+// 10000-sample log (the smallest BIC) cannot both be fitted, one mode can.
+TEST(SelectModeCount, CandidatesThatCannotBeFittedAreReportedAndSkipped) {
+  const ExperimentLog log = SimulateLog(kRobot, kHuman, AlwaysSwitch(2), Noisy(13, 20.0));
+  IdentificationOptions options;
+  options.min_mode_samples = 6000;
+  const ModeSelection sel = SelectModeCount({log}, kRobot, options, {}, 3);
+  ASSERT_EQ(sel.table.size(), 3u);
+  EXPECT_LT(sel.table[1].bic, sel.table[0].bic);
+  EXPECT_TRUE(sel.table[0].fitted);
+  for (int s = 2; s <= 3; ++s) {
+    EXPECT_FALSE(sel.table[s - 1].fitted);
+    EXPECT_NE(sel.table[s - 1].reason.find("need 6000"), std::string::npos) << sel.table[s - 1].reason;
+  }
+  EXPECT_EQ(sel.best, 1);
+  EXPECT_TRUE(sel.result.failure.empty()) << sel.result.failure;
+  ASSERT_EQ(sel.result.fit.modes.size(), 1u);
+  // Nothing fits: the failure lists every candidate.
+  options.min_mode_samples = 20000;
+  const ModeSelection none = SelectModeCount({log}, kRobot, options, {}, 2);
+  EXPECT_EQ(none.best, 0);
+  EXPECT_NE(none.result.failure.find("no number of modes from 1 to 2 could be fitted (1: decoded mode 1"),
+            std::string::npos) << none.result.failure;
+  EXPECT_NE(none.result.failure.find("; 2: decoded mode"), std::string::npos) << none.result.failure;
+}
+
 TEST(SelectModeCount, SingleModeLogSaysSo) {
   const std::vector<hri::HumanParameters> one = {{0.04, 2.0, 80.0}};
   const ExperimentLog log = SimulateLog(kRobot, one, Eigen::MatrixXd::Ones(1, 1), Noisy(14, 20.0));

@@ -23,6 +23,7 @@
 #include "mjls/hri/srpar.h"
 #include "mjls/identification/identify.h"
 #include "mjls/identification/log.h"
+#include "mjls/identification/transition_estimate.h"
 
 namespace mjls::identification {
 
@@ -56,9 +57,19 @@ struct SwitchingResult {
   /// little data for the output-error fit): the reason; `fit` is then empty.
   std::string failure;
   IdentificationResult fit;          ///< output-error fit per decoded mode, K_h increasing
-  Eigen::MatrixXd transition;        ///< per-sample s × s, rows in the modes' order
+  Eigen::MatrixXd transition;        ///< per-sample s × s, rows in the modes' order (chain.P)
+  /// The chain from the HMM's expected one-step transition counts: 95 % Wilson
+  /// intervals and the mean dwell T_s/(1 − p_ii) per mode with its interval
+  /// (unbiased by visits too short to decode, unlike dwell_time_s).
+  TransitionEstimate chain;
   double sample_time = 0.0;          ///< s, median time step of the logs
   std::vector<double> dwell_time_s;  ///< mean length of the decoded runs per mode
+  /// Decoded runs shorter than options.min_segment_samples, which the
+  /// output-error refit leaves out (their samples still count in the HMM,
+  /// the labels, the chain and the dwell times), and their samples.
+  int short_runs = 0;
+  int short_run_samples = 0;
+  int reseeds = 0;                   ///< emptied modes re-seeded during EM (best start)
   double log_likelihood = 0.0;       ///< of the HMM at the EM optimum (density of φ_l in rad)
   int parameters = 0;                ///< free HMM parameters (BIC)
   int samples = 0;                   ///< samples the HMM scored
@@ -82,16 +93,21 @@ struct ModeCount {
   double log_likelihood = 0.0;
   int parameters = 0;
   double bic = 0.0;
+  /// False when the decoded modes do not hold enough data for the output-error
+  /// fit (`reason` says which mode and how much); such a row is not chosen.
+  bool fitted = true;
+  std::string reason;
 };
 
 struct ModeSelection {
   std::vector<ModeCount> table;  ///< S = 1..max_modes
-  int best = 0;                  ///< S of the smallest BIC
-  SwitchingResult result;        ///< the full fit at S = best
+  int best = 0;                  ///< S of the smallest BIC among the fitted rows; 0 when none
+  SwitchingResult result;        ///< the full fit at S = best (result.failure when none fits)
 };
 
 /// Fits the HMM for S = 1..max_modes (switching.num_modes ignored), picks the
-/// smallest BIC, then runs IdentifySwitching at that S.
+/// smallest BIC among the S whose decoded modes can be fitted, then the
+/// output-error fit at that S. When no S can, result.failure lists why.
 [[nodiscard]] ModeSelection SelectModeCount(const std::vector<ExperimentLog>& logs,
                                             const hri::RobotParameters& robot,
                                             const IdentificationOptions& options,

@@ -37,4 +37,9 @@ struct TransitionEstimate {
 [[nodiscard]] TransitionEstimate EstimateTransition(const std::vector<ExperimentLog>& logs, int num_modes,
                                                     double gap_factor = 1.5);
 
+/// The chain per step from (possibly expected, fractional) transition counts
+/// n_ij over steps of `sample_time` s: the estimate, intervals and mean dwell
+/// of EstimateTransition. The HMM path passes Σ_k P(i at k, j at k+1 | data).
+[[nodiscard]] TransitionEstimate TransitionFromCounts(const Eigen::MatrixXd& counts, double sample_time);
+
 }  // namespace mjls::identification
