@@ -102,7 +102,8 @@ TEST_F(IdentifyCommand, EveryMalformedLogExitsTwoNamingLineAndColumnAndWritesNot
       {"non_numeric", header + "\n" + row1 + "\n0.002,1,zero,3\n", ":3: column 'phi_l': expected a number"},
       {"non_finite", header + "\n" + row1 + "\n0.002,1,0,inf\n", ":3: column 'F_s': expected a finite number"},
       {"time_not_increasing", header + "\n" + row1 + "\n" + row1 + "\n", ":3: column 't': time 0 does not increase"},
-      {"mode_out_of_range", header + "\n" + rows + "0.004,3,0,0\n", ":4: column 'mode': label 3 outside 1..2"},
+      // (a label above the scenario's modes sets the number of modes: LabelsBeyondTheScenariosModes...)
+      {"mode_not_positive", header + "\n" + rows + "0.004,0,0,0\n", ":4: column 'mode': expected a positive integer label"},
       {"too_little_data", header + "\n" + rows, "column 'mode': too little data to identify mode 1"},
       {"empty", "", "empty log"},
   };
@@ -123,6 +124,31 @@ TEST_F(IdentifyCommand, EveryMalformedLogExitsTwoNamingLineAndColumnAndWritesNot
                            "' --scenario '" + kScenario + "' --json '" + Path("x.json") + "'");
   EXPECT_EQ(run.exit_code, 2) << run.output;
   EXPECT_FALSE(fs::exists(Path("x.json")));
+}
+
+// Labels beyond the scenario's human_modes: the labels set the number of
+// modes, and a warning says so; --modes 2 still refuses label 3 by line.
+TEST_F(IdentifyCommand, LabelsBeyondTheScenariosModesSetTheNumberOfModes) {
+  const std::string three = Write("three.yaml",
+                                  "robot: {J_plat: 0.05, C_plat: 0.5, jacobian: 0.1}\n"
+                                  "human_modes:\n  - {J_h: 0.08, C_h: 5.0, K_h: 200.0}\n"
+                                  "  - {J_h: 0.02, C_h: 0.5, K_h: 20.0}\n  - {J_h: 0.04, C_h: 2.0, K_h: 80.0}\n"
+                                  "transition: [[0.999, 0.0005, 0.0005], [0.0005, 0.999, 0.0005], "
+                                  "[0.0005, 0.0005, 0.999]]\n");
+  ASSERT_EQ(RunMjls("simulate --scenario '" + three + "' --log '" + Path("l.csv") +
+                    "' --duration 20 --mean-dwell 1 --seed 8 --initial-mode 1").exit_code, 0);
+  const auto run = RunMjls("identify '" + Path("l.csv") + "' --scenario '" + kScenario + "' --json '" +
+                           Path("l.json") + "'");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("labels go up to 3 but " + kScenario + " has 2 human_modes: identified 3 modes"),
+            std::string::npos) << run.output;
+  std::ifstream in(Path("l.json"));
+  const nlohmann::json j = nlohmann::json::parse(in);
+  ASSERT_EQ(j["modes"].size(), 3u);
+  EXPECT_NEAR(j["modes"][2]["K_h"].get<double>(), 80.0, 0.03 * 80.0);
+  const auto forced = RunMjls("identify '" + Path("l.csv") + "' --scenario '" + kScenario + "' --modes 2");
+  EXPECT_EQ(forced.exit_code, 2) << forced.output;
+  EXPECT_NE(forced.output.find("column 'mode': label 3 outside 1..2"), std::string::npos) << forced.output;
 }
 
 TEST_F(IdentifyCommand, BadScenarioAndOptionsExitTwo) {
