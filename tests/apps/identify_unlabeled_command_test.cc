@@ -91,7 +91,13 @@ TEST_F(IdentifyUnlabeled, TwoModesWriteTransitionDwellLabelsAndScenario) {
     // (1 - P_ii) / h, per second: a dwell of about 1.9 s.
     EXPECT_NEAR(-j["transition"]["rate_per_s"][i][i].get<double>(), 1.0 / 1.9, 0.6 / 1.9);
     EXPECT_GT(j["dwell_time_s"][i].get<double>(), 0.8);
+    // The chain's mean dwell h/(1 - P_ii) inside its interval; the decoded runs beside it.
+    EXPECT_NEAR(j["dwell_time_s"][i].get<double>(), 0.002 / (1.0 - P[i][i].get<double>()), 1e-9);
+    EXPECT_LT(j["dwell_time_s_ci95"][i][0].get<double>(), j["dwell_time_s"][i].get<double>());
+    EXPECT_GT(j["dwell_time_s_ci95"][i][1].get<double>(), j["dwell_time_s"][i].get<double>());
+    EXPECT_GT(j["decoded_run_s"][i].get<double>(), 0.8);
   }
+  EXPECT_EQ(j["transition"]["ci95_lower"].size(), 2u);
   EXPECT_TRUE(j["log_likelihood"].is_number());
   // Without --bootstrap the errors take the segmentation as known, and say so.
   EXPECT_EQ(j["uncertainty"]["std"], "output_error");
@@ -146,6 +152,11 @@ TEST_F(IdentifyUnlabeled, ModesAutoPicksTwoByBicAndReportsTheTable) {
   ASSERT_EQ(j["model_selection"].size(), 4u);
   EXPECT_EQ(j["modes"].size(), 2u);
   EXPECT_EQ(j["model_selection"][1]["modes"], 2);
+  EXPECT_EQ(j["model_selection"][1]["status"], "fitted");
+  for (const auto& row : j["model_selection"]) {
+    EXPECT_TRUE(row["status"] == "fitted" || row["status"] == "not_fitted") << row.dump();
+    EXPECT_EQ(row["reason"].get<std::string>().empty(), row["status"] == "fitted") << row.dump();
+  }
   for (int s = 0; s < 4; ++s) {
     if (s != 1) EXPECT_GT(j["model_selection"][s]["bic"].get<double>(), j["model_selection"][1]["bic"].get<double>());
   }

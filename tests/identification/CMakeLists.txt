@@ -13,3 +13,6 @@ mjls_add_test(NAME identification_switching_bootstrap_test SOURCES switching_boo
 # The private segment-wise QR of identify's covariance and rank test (identification/src/segment_qr.h).
 mjls_add_test(NAME identification_segment_qr_test SOURCES segment_qr_test.cc LIBS mjls::identification)
 target_include_directories(identification_segment_qr_test PRIVATE ${PROJECT_SOURCE_DIR}/identification/src)
+# Unlabeled logs with per-step Markov switching (issue 28): 2 and 3 modes, two robots, --modes auto.
+mjls_add_test(NAME identification_switching_markov_test SOURCES switching_markov_test.cc LIBS mjls::identification
+              LABELS slow)
