@@ -32,6 +32,7 @@ add_library(mjls_apps STATIC
   design_command.cc
   identification_commands.cc
   identify_switching.cc
+  simulate_command.cc
   scenario_file.cc
   paper_results_file.cc
   tune_history.cc

@@ -28,11 +28,17 @@ struct ScenarioNode {
   std::string context;  ///< prefix of the messages about its keys ("scenario" for a Python dict; "" for a file)
 };
 
+/// The scenario used without --scenario (built into the binary).
+inline constexpr char kDefaultScenarioName[] = "scenarios/srpar_paper.yaml";
+
 /// `path` empty: the built-in scenarios/srpar_paper.yaml. Throws BadInput.
 ScenarioNode LoadScenarioNode(const std::string& path);
 
 /// robot.{J_plat, C_plat, jacobian}; the other fields stay 0. Throws BadInput naming the key.
 hri::RobotParameters ReadRobot(const ScenarioNode& scenario);
+
+/// human_modes: a non-empty list of {J_h, C_h, K_h}. Throws BadInput naming the key.
+std::vector<hri::HumanParameters> ReadHumanModes(const ScenarioNode& scenario);
 
 /// --modes auto: S = 1..4 compared by BIC.
 constexpr int kAutoModes = -1;
@@ -41,7 +47,8 @@ int ParseModes(const std::string& text);
 
 /// The options of `mjls identify` that are not files.
 struct IdentifySettings {
-  /// 0: length of the scenario's human_modes, else the largest label; kAutoModes; else S.
+  /// 0: length of the scenario's human_modes (the largest label when that is larger, with a
+  /// warning), else the largest label; kAutoModes; else S.
   /// Logs without a mode column need S or kAutoModes.
   int modes = 0;
   bool ignore_mode_column = false;  ///< decode the modes from the data even when the logs have labels
