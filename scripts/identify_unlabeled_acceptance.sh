@@ -38,7 +38,8 @@ decoded = [int(r["mode"]) for r in csv.DictReader(open(f"{out}/labels_{seed}.csv
 acc = sum(a == b for a, b in zip(true_modes, decoded)) / len(true_modes)
 P = j["transition"]["per_sample"]
 print(f"seed {seed}: worst parameter error {100 * worst:.2f} %, labelled correctly {100 * acc:.2f} %, "
-      f"P12 {P[0][1]:.3g}, P21 {P[1][0]:.3g}, dwell {j['dwell_time_s'][0]:.2f} / {j['dwell_time_s'][1]:.2f} s")
+      f"P12 {P[0][1]:.3g}, P21 {P[1][0]:.3g}, decoded dwell {j['decoded_run_s'][0]:.2f} / {j['decoded_run_s'][1]:.2f} s, "
+      f"chain dwell {j['dwell_time_s'][0]:.2f} / {j['dwell_time_s'][1]:.2f} s")
 sys.exit(0 if worst <= 0.05 and acc >= 0.95 else 1)
 PY
 done
