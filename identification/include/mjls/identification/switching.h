@@ -10,8 +10,9 @@
 // e_k Gaussian with a small outlier component; Baum–Welch EM (Rabiner 1989)
 // with a weighted least-squares M-step (a Markov-switching regression,
 // Hamilton 1989) from several initialisations (k-means of windowed fits), the
-// best likelihood kept; Viterbi labels; then the output-error fit of
-// Identify() on the decoded segments. Modes are numbered by increasing K_h.
+// best likelihood kept, a mode emptied during EM re-seeded by splitting the
+// worst-fitting one; Viterbi labels; then the output-error fit of Identify()
+// on the decoded segments. Modes are numbered by increasing K_h.
 
 #include <array>
 #include <cstdint>
