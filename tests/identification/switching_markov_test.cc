@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,9 @@ struct MarkovCase {
   std::vector<double> mean_dwell;  ///< s per mode
   std::vector<std::uint64_t> seeds;  ///< one 60 s log each
 };
+
+// The case's name in test listings (instead of its bytes).
+void PrintTo(const MarkovCase& c, std::ostream* os) { *os << c.name; }
 
 // The sample log a run like `mjls simulate --mean-dwell D --encoder-counts 16384
 // --force-noise 1 --outlier-rate 0.005 --outlier-magnitude 40 --initial-mode 0` writes.
