@@ -14,7 +14,7 @@ packages=(
   gnuplot-nox
   clang libclang-rt-14-dev  # libFuzzer and the sanitizer runtimes (clang only recommends them)
   openmpi-bin libopenmpi-dev
-  python3-numpy python3-yaml
+  python3-numpy python3-yaml python3-scipy  # the Python tests; SciPy is the peer of mjls.dlqr / mjls.dare
   pybind11-dev python3-dev  # the Python module (python/, MJLS_PYTHON)
 )
 peer_packages=(octave)

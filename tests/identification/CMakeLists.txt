@@ -16,3 +16,6 @@ target_include_directories(identification_segment_qr_test PRIVATE ${PROJECT_SOUR
 # The private load model (identification/src/load_model.h) against closed forms it shares nothing with.
 mjls_add_test(NAME identification_load_model_test SOURCES load_model_test.cc LIBS mjls::identification)
 target_include_directories(identification_load_model_test PRIVATE ${PROJECT_SOURCE_DIR}/identification/src)
+# Unlabeled logs with per-step Markov switching (issue 28): 2 and 3 modes, two robots, --modes auto.
+mjls_add_test(NAME identification_switching_markov_test SOURCES switching_markov_test.cc LIBS mjls::identification
+              LABELS slow)

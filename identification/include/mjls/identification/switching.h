@@ -10,8 +10,9 @@
 // e_k Gaussian with a small outlier component; Baum–Welch EM (Rabiner 1989)
 // with a weighted least-squares M-step (a Markov-switching regression,
 // Hamilton 1989) from several initialisations (k-means of windowed fits), the
-// best likelihood kept; Viterbi labels; then the output-error fit of
-// Identify() on the decoded segments. Modes are numbered by increasing K_h.
+// best likelihood kept, a mode emptied during EM re-seeded by splitting the
+// worst-fitting one; Viterbi labels; then the output-error fit of Identify()
+// on the decoded segments. Modes are numbered by increasing K_h.
 
 #include <array>
 #include <cstdint>
@@ -23,6 +24,7 @@
 #include "mjls/hri/srpar.h"
 #include "mjls/identification/identify.h"
 #include "mjls/identification/log.h"
+#include "mjls/identification/transition_estimate.h"
 
 namespace mjls::identification {
 
@@ -38,6 +40,10 @@ struct SwitchingOptions {
   double outlier_probability = 0.01;  ///< weight of the wide emission component, in [0, 0.5)
   double outlier_scale = 20.0;     ///< its standard deviation in units of σ_m, > 1
   std::uint64_t seed = 1;          ///< k-means seeds
+  /// A mode whose posterior holds fewer samples during EM is re-seeded by
+  /// splitting the worst-fitting mode (internal::RunEm), ≥ 0.
+  double min_occupancy = 200.0;
+  int max_reseeds = 4;             ///< re-seeds per EM run, ≥ 0
   bool IsValid(std::string* why) const;
 };
 
@@ -52,9 +58,19 @@ struct SwitchingResult {
   /// little data for the output-error fit): the reason; `fit` is then empty.
   std::string failure;
   IdentificationResult fit;          ///< output-error fit per decoded mode, K_h increasing
-  Eigen::MatrixXd transition;        ///< per-sample s × s, rows in the modes' order
+  Eigen::MatrixXd transition;        ///< per-sample s × s, rows in the modes' order (chain.P)
+  /// The chain from the HMM's expected one-step transition counts: 95 % Wilson
+  /// intervals and the mean dwell T_s/(1 − p_ii) per mode with its interval
+  /// (unbiased by visits too short to decode, unlike dwell_time_s).
+  TransitionEstimate chain;
   double sample_time = 0.0;          ///< s, median time step of the logs
   std::vector<double> dwell_time_s;  ///< mean length of the decoded runs per mode
+  /// Decoded runs shorter than options.min_segment_samples, which the
+  /// output-error refit leaves out (their samples still count in the HMM,
+  /// the labels, the chain and the dwell times), and their samples.
+  int short_runs = 0;
+  int short_run_samples = 0;
+  int reseeds = 0;                   ///< emptied modes re-seeded during EM (best start)
   double log_likelihood = 0.0;       ///< of the HMM at the EM optimum (density of φ_l in rad)
   int parameters = 0;                ///< free HMM parameters (BIC)
   int samples = 0;                   ///< samples the HMM scored
@@ -78,16 +94,21 @@ struct ModeCount {
   double log_likelihood = 0.0;
   int parameters = 0;
   double bic = 0.0;
+  /// False when the decoded modes do not hold enough data for the output-error
+  /// fit (`reason` says which mode and how much); such a row is not chosen.
+  bool fitted = true;
+  std::string reason;
 };
 
 struct ModeSelection {
   std::vector<ModeCount> table;  ///< S = 1..max_modes
-  int best = 0;                  ///< S of the smallest BIC
-  SwitchingResult result;        ///< the full fit at S = best
+  int best = 0;                  ///< S of the smallest BIC among the fitted rows; 0 when none
+  SwitchingResult result;        ///< the full fit at S = best (result.failure when none fits)
 };
 
 /// Fits the HMM for S = 1..max_modes (switching.num_modes ignored), picks the
-/// smallest BIC, then runs IdentifySwitching at that S.
+/// smallest BIC among the S whose decoded modes can be fitted, then the
+/// output-error fit at that S. When no S can, result.failure lists why.
 [[nodiscard]] ModeSelection SelectModeCount(const std::vector<ExperimentLog>& logs,
                                             const hri::RobotParameters& robot,
                                             const IdentificationOptions& options,
