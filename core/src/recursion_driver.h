@@ -1,7 +1,7 @@
 #pragma once
 
 // The backward-recursion loop shared by LQR-DMJLS and RR-DMJLS: early stop on
-// the relative gain change, divergence detection, optional gain sequence and
+// the relative change of the cost P, divergence detection, optional gain sequence and
 // the final fixed-point residual. Templates on the matrix types so that the
 // fixed-size LQR step (lqr_step.h) runs without converting every step; the
 // norms are taken on dynamic views, so both give the same bits. Private to
@@ -62,25 +62,25 @@ Eigen::Map<const Eigen::MatrixXd> DynamicView(const Matrix& M) {
   return Eigen::Map<const Eigen::MatrixXd>(M.data(), M.rows(), M.cols());
 }
 
-/// max_i ||A_i − B_i||_F / max(||B_i||_F, tiny).
+/// max_i ||A_i − B_i||_F / max(||B_i||_F, floor).
 template <typename Matrix>
-double MaxRelativeChange(const std::vector<Matrix>& A, const std::vector<Matrix>& B) {
+double MaxRelativeChange(const std::vector<Matrix>& A, const std::vector<Matrix>& B, double floor = 1e-300) {
   double change = 0.0;
   for (std::size_t i = 0; i < A.size(); ++i) {
     const auto a = DynamicView(A[i]);
     const auto b = DynamicView(B[i]);
-    change = std::max(change, (a - b).norm() / std::max(b.norm(), 1e-300));
+    change = std::max(change, (a - b).norm() / std::max(b.norm(), floor));
   }
   return change;
 }
 
-/// Relative residual of P as a fixed point of `step`.
+/// Relative residual of P as a fixed point of `step`: max_i ||𝓡_i(P) − P_i||_F / max(||P_i||_F, floor).
 template <typename KMatrix, typename PMatrix, typename Step>
-double FixedPointResidual(const Step& step, const std::vector<PMatrix>& P) {
+double FixedPointResidual(const Step& step, const std::vector<PMatrix>& P, double floor = 1e-300) {
   std::vector<KMatrix> K_next;
   std::vector<PMatrix> P_next;
   step(P, &K_next, &P_next);
-  return MaxRelativeChange(P_next, P);
+  return MaxRelativeChange(P_next, P, floor);
 }
 
 inline double FixedPointResidual(const BackwardStep& step, const std::vector<Eigen::MatrixXd>& P) {
@@ -104,19 +104,30 @@ std::string DivergenceReason(const std::vector<PMatrix>& P, const std::vector<KM
   return "";
 }
 
+/// The convergence measure of one backward step (the cost, not the gain: a gain
+/// that is 0 for two steps says nothing about P):
+///   max_i ||P_i(k+1) − P_i(k)||_F / max(||P_i(k)||_F, cost_floor),
+/// P(k) the newer iterate. Equal to the fixed-point residual of P(k+1).
+template <typename PMatrix>
+double CostChange(const std::vector<PMatrix>& P_older, const std::vector<PMatrix>& P_newer,
+                  const RecursionOptions& options) {
+  return MaxRelativeChange(P_older, P_newer, options.cost_floor);
+}
+
 // The per-step checks of RunBackwardRecursion, decided without a square root
-// or a division where the answer is certain, and exactly as before otherwise.
-// The exact measures (norms on dynamic views, as MaxRelativeChange) cost a
-// third of a four-state LQR step in square-root and division latency; the
-// conservative tests below compare fixed-size sums of squares with margins far
-// above their rounding (a sum of squares of k terms in another order differs
-// by at most k·ε relative), so every decision, and every reported number,
-// is that of the exact measures.
+// or a division where the answer is certain, and exactly as the exact
+// measures otherwise. The exact measures (norms on dynamic views, as
+// MaxRelativeChange) cost a third of a four-state LQR step in square-root and
+// division latency; the conservative tests below compare fixed-size sums of
+// squares with margins far above their rounding (a sum of squares of k terms
+// in another order differs by at most k·ε relative), so every decision, and
+// every reported number, is that of the exact measures.
 class RecursionChecks {
  public:
   explicit RecursionChecks(const RecursionOptions& options)
       : safe_norm2_(Square(0.5 * options.divergence_bound)),
         tolerance2_(Square(options.tolerance) * (1.0 + 1e-10)),
+        floor2_(std::max(Square(options.cost_floor) * (1.0 + 1e-10), 1e-280)),
         fast_tolerance_(options.tolerance >= 1e-140) {}
 
   // True when every P_i and K_i is finite and every ||P_i||_F < bound/2:
@@ -129,15 +140,15 @@ class RecursionChecks {
     return ok;
   }
 
-  // True when some mode's ||K_i − K_prev,i||_F / ||K_prev,i||_F is proved at
-  // least the tolerance: MaxRelativeChange(K, K_prev) ≥ tolerance for sure.
-  template <typename KMatrix>
-  bool ProvedAboveTolerance(const std::vector<KMatrix>& K, const std::vector<KMatrix>& K_prev) const {
+  // True when some mode's ||P_i − P_new,i||_F / ||P_new,i||_F is proved at
+  // least the tolerance: CostChange(P, P_new) ≥ tolerance for sure.
+  template <typename PMatrix>
+  bool ProvedAboveTolerance(const std::vector<PMatrix>& P, const std::vector<PMatrix>& P_new) const {
     if (!fast_tolerance_) return false;
-    for (std::size_t i = 0; i < K.size(); ++i) {
-      const double d2 = (K[i] - K_prev[i]).squaredNorm(), b2 = K_prev[i].squaredNorm();
-      // b2 ≥ 1e-280: the floor 1e-300 of MaxRelativeChange is inactive.
-      if (b2 >= 1e-280 && std::isfinite(d2) && std::isfinite(b2) && d2 >= tolerance2_ * b2) return true;
+    for (std::size_t i = 0; i < P.size(); ++i) {
+      const double d2 = (P[i] - P_new[i]).squaredNorm(), b2 = P_new[i].squaredNorm();
+      // b2 ≥ floor2_: the floor of CostChange is inactive (and ||P_new,i|| ≥ 1e-140).
+      if (b2 >= floor2_ && std::isfinite(d2) && std::isfinite(b2) && d2 >= tolerance2_ * b2) return true;
     }
     return false;
   }
@@ -146,23 +157,50 @@ class RecursionChecks {
   static double Square(double x) { return x * x; }
   double safe_norm2_;   // (bound/2)²; +∞ when it overflows (then any finite sum is < bound)
   double tolerance2_;   // tolerance² with a relative margin of 1e-10
+  double floor2_;       // cost_floor² with a margin, at least 1e-280 (+∞ when it overflows: exact only)
   bool fast_tolerance_;  // tolerance² is a normal number (else always the exact change)
 };
 
+/// The message and the exact measures of the returned iterate P (gains K) of
+/// RunBackwardRecursion; P_before and K_before are the iterate one step
+/// earlier (empty K_before after one step; not meaningful when !last_finite).
+template <typename KMatrix, typename PMatrix, typename Step>
+void Summarize(const Step& step, const std::vector<PMatrix>& P, const std::vector<PMatrix>& P_before,
+               const std::vector<KMatrix>& K, const std::vector<KMatrix>& K_before, bool last_finite,
+               const RecursionOptions& options, RecursionResult* result) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const bool have_step = !K.empty() && last_finite;
+  result->cost_change = have_step ? CostChange(P_before, P, options) : inf;
+  result->gain_change = have_step && !K_before.empty() ? MaxRelativeChange(K, K_before) : (have_step ? 0.0 : inf);
+  result->K = ToDynamicMatrices(K);
+  result->P = ToDynamicMatrices(P);
+  result->residual = K.empty() ? inf : FixedPointResidual<KMatrix>(step, P, options.cost_floor);
+  if (result->termination == Termination::kMaxIterations && options.tolerance == 0.0) {
+    result->termination = Termination::kHorizonReached;
+    result->message = "finite-horizon design: all " + std::to_string(options.max_iterations) +
+                      " steps taken (tolerance 0)";
+  } else if (result->termination == Termination::kMaxIterations) {
+    result->message = "cost did not converge within " + std::to_string(options.max_iterations) +
+                      " steps (last relative change of P " + std::to_string(result->cost_change) + ")";
+  } else if (result->termination == Termination::kConverged) {
+    result->message = "cost converged after " + std::to_string(result->iterations) + " steps";
+  }
+}
+
 /// Runs the recursion from `terminal` and fills the RecursionResult part of
 /// *result. `step` is called as step(P_next, &K, &P) with std::vector<PMatrix>
-/// and std::vector<KMatrix>, and assigns every K[i] and P[i]. The gains of
-/// the last three steps are kept (K, K_prev, K_prev2), so that the relative
-/// change of a step is computed exactly only where it decides or is reported.
+/// and std::vector<KMatrix>, and assigns every K[i] and P[i]. It stops on the
+/// change of P (CostChange), never on the change of K. The exact measures of
+/// the returned iterate (cost_change, gain_change, residual) are computed once,
+/// at the end: after a step, P_new holds the previous cost and K_prev the
+/// previous gains.
 template <typename KMatrix, typename PMatrix, typename Step>
 void RunBackwardRecursion(const Step& step, std::vector<PMatrix> P, const RecursionOptions& options,
                           RecursionResult* result) {
   const RecursionChecks checks(options);
-  std::vector<KMatrix> K_prev2, K_prev, K;
+  std::vector<KMatrix> K_prev, K;
   std::vector<PMatrix> P_new;
-  // Whether result->gain_change lags: the last step's change was proved
-  // above the tolerance but not computed (it is the change K_prev vs K_prev2).
-  bool change_pending = false;
+  bool last_finite = true;  // false: the returned P, K are the last finite ones, the step after them was not
   result->termination = Termination::kMaxIterations;
   result->sequence.clear();
   for (int k = 0; k < options.max_iterations; ++k) {
@@ -174,8 +212,8 @@ void RunBackwardRecursion(const Step& step, std::vector<PMatrix> P, const Recurs
       if (!reason.empty()) {
         result->termination = Termination::kDiverged;
         result->message = std::move(reason);
-        if (change_pending) result->gain_change = MaxRelativeChange(K_prev, K_prev2);
         // Keep the last finite iterate for diagnosis.
+        last_finite = finite;
         if (finite) {
           std::swap(P, P_new);
           std::swap(K_prev, K);
@@ -184,40 +222,17 @@ void RunBackwardRecursion(const Step& step, std::vector<PMatrix> P, const Recurs
       }
     }
     if (options.keep_sequence) result->sequence.push_back(ToDynamicMatrices(K));
-    if (!K_prev.empty()) {
-      // The change decides convergence unless it is proved above the
-      // tolerance; it is reported after the last step or a divergence.
-      const bool decides = options.tolerance > 0.0 && !checks.ProvedAboveTolerance(K, K_prev);
-      change_pending = !decides && k + 1 < options.max_iterations;
-      if (!change_pending) {
-        result->gain_change = MaxRelativeChange(K, K_prev);
-        if (decides && result->gain_change < options.tolerance) {
-          result->termination = Termination::kConverged;
-          std::swap(P, P_new);
-          std::swap(K_prev, K);
-          break;
-        }
-      }
-    }
-    // K and P_new are overwritten by the next step; K_prev2 is the gain before K_prev.
+    const bool converged = options.tolerance > 0.0 && !checks.ProvedAboveTolerance(P, P_new) &&
+                           CostChange(P, P_new, options) < options.tolerance;
+    // P_new is overwritten by the next step (it then holds P(k+1)); K by the next gains.
     std::swap(P, P_new);
-    std::swap(K_prev2, K_prev);
     std::swap(K_prev, K);
+    if (converged) {
+      result->termination = Termination::kConverged;
+      break;
+    }
   }
-  if (result->termination == Termination::kMaxIterations && options.tolerance == 0.0) {
-    result->termination = Termination::kHorizonReached;
-    result->message = "finite-horizon design: all " + std::to_string(options.max_iterations) +
-                      " steps taken (tolerance 0)";
-  } else if (result->termination == Termination::kMaxIterations) {
-    result->message = "gains did not converge within " + std::to_string(options.max_iterations) +
-                      " steps (last relative change " + std::to_string(result->gain_change) + ")";
-  } else if (result->termination == Termination::kConverged) {
-    result->message = "gains converged after " + std::to_string(result->iterations) + " steps";
-  }
-  result->K = ToDynamicMatrices(K_prev);
-  result->P = ToDynamicMatrices(P);
-  result->residual = result->K.empty() ? std::numeric_limits<double>::infinity()
-                                       : FixedPointResidual<KMatrix>(step, P);
+  Summarize<KMatrix>(step, P, P_new, K_prev, K, last_finite, options, result);
   // The sequence was collected backward in time (k = N−1 first).
   std::reverse(result->sequence.begin(), result->sequence.end());
 }

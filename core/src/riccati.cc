@@ -82,6 +82,10 @@ bool RecursionOptions::IsValid(std::string* why) const {
     if (why != nullptr) *why = "tolerance: expected a finite number >= 0";
     return false;
   }
+  if (!(cost_floor > 0.0) || !std::isfinite(cost_floor)) {
+    if (why != nullptr) *why = "cost_floor: expected a finite number > 0";
+    return false;
+  }
   if (!(divergence_bound > 0.0)) {
     if (why != nullptr) *why = "divergence_bound: expected a positive number";
     return false;

@@ -2,7 +2,7 @@
 // divergence and convergence from sums of squares where the answer is certain
 // and computes the exact measures (norms on dynamic views) only where they
 // decide or are reported. These tests hold it to the driver it replaced, which
-// took every norm and finite check at every step: the same bits in every
+// takes every norm and finite check at every step: the same bits in every
 // field, on random problems, at the tolerance and horizon limits, and on
 // divergence (norm bound or non-finite) with the last change not yet computed.
 
@@ -25,15 +25,19 @@
 namespace mjls::core::internal {
 namespace {
 
-// The driver before the sum-of-squares checks (a89ca95), verbatim but for
-// names: every norm and finite check at every step.
+// The exact-check driver: every norm and finite check at every step (the
+// driver before the sum-of-squares checks, a89ca95, with the stopping rule of
+// issue 23: the change of P decides, the change of K is only reported).
 template <typename KMatrix, typename PMatrix, typename Step>
 void ReferenceRecursion(const Step& step, std::vector<PMatrix> P, const RecursionOptions& options,
                         RecursionResult* result) {
+  const double inf = std::numeric_limits<double>::infinity();
   std::vector<KMatrix> K_prev, K;
   std::vector<PMatrix> P_new;
   result->termination = Termination::kMaxIterations;
   result->sequence.clear();
+  result->cost_change = inf;
+  result->gain_change = inf;
   for (int k = 0; k < options.max_iterations; ++k) {
     step(P, &K, &P_new);
     result->iterations = k + 1;
@@ -49,38 +53,38 @@ void ReferenceRecursion(const Step& step, std::vector<PMatrix> P, const Recursio
                                 : "cost matrix norm exceeded the divergence bound at backward step " +
                                       std::to_string(k + 1);
       if (finite) {
+        result->cost_change = MaxRelativeChange(P, P_new, options.cost_floor);
+        result->gain_change = K_prev.empty() ? 0.0 : MaxRelativeChange(K, K_prev);
         std::swap(P, P_new);
         std::swap(K_prev, K);
+      } else {
+        result->cost_change = result->gain_change = inf;
       }
       break;
     }
     if (options.keep_sequence) result->sequence.push_back(ToDynamicMatrices(K));
-    if (!K_prev.empty()) {
-      result->gain_change = MaxRelativeChange(K, K_prev);
-      if (options.tolerance > 0.0 && result->gain_change < options.tolerance) {
-        result->termination = Termination::kConverged;
-        std::swap(P, P_new);
-        std::swap(K_prev, K);
-        break;
-      }
-    }
+    result->cost_change = MaxRelativeChange(P, P_new, options.cost_floor);
+    result->gain_change = K_prev.empty() ? 0.0 : MaxRelativeChange(K, K_prev);
     std::swap(P, P_new);
     std::swap(K_prev, K);
+    if (options.tolerance > 0.0 && result->cost_change < options.tolerance) {
+      result->termination = Termination::kConverged;
+      break;
+    }
   }
   if (result->termination == Termination::kMaxIterations && options.tolerance == 0.0) {
     result->termination = Termination::kHorizonReached;
     result->message = "finite-horizon design: all " + std::to_string(options.max_iterations) +
                       " steps taken (tolerance 0)";
   } else if (result->termination == Termination::kMaxIterations) {
-    result->message = "gains did not converge within " + std::to_string(options.max_iterations) +
-                      " steps (last relative change " + std::to_string(result->gain_change) + ")";
+    result->message = "cost did not converge within " + std::to_string(options.max_iterations) +
+                      " steps (last relative change of P " + std::to_string(result->cost_change) + ")";
   } else if (result->termination == Termination::kConverged) {
-    result->message = "gains converged after " + std::to_string(result->iterations) + " steps";
+    result->message = "cost converged after " + std::to_string(result->iterations) + " steps";
   }
   result->K = ToDynamicMatrices(K_prev);
   result->P = ToDynamicMatrices(P);
-  result->residual = result->K.empty() ? std::numeric_limits<double>::infinity()
-                                       : FixedPointResidual<KMatrix>(step, P);
+  result->residual = result->K.empty() ? inf : FixedPointResidual<KMatrix>(step, P, options.cost_floor);
   std::reverse(result->sequence.begin(), result->sequence.end());
 }
 
@@ -110,6 +114,8 @@ void ExpectSameAsReference(const test::RandomControlProblem& p, double terminal_
   EXPECT_EQ(fast.message, reference.message) << label;
   EXPECT_TRUE(SameBits(fast.gain_change, reference.gain_change))
       << label << ": gain change " << fast.gain_change << " vs " << reference.gain_change;
+  EXPECT_TRUE(SameBits(fast.cost_change, reference.cost_change))
+      << label << ": cost change " << fast.cost_change << " vs " << reference.cost_change;
   EXPECT_TRUE(SameBits(fast.residual, reference.residual)) << label;
   EXPECT_TRUE(SameBits(fast.K, reference.K)) << label << ": K";
   EXPECT_TRUE(SameBits(fast.P, reference.P)) << label << ": P";
@@ -134,6 +140,9 @@ void ExpectSameAsReferenceOnRandomProblems(std::uint64_t seed) {
       options.keep_sequence = true;
       ExpectSameAsReference<N, M>(p, scale, options, where + ", tolerance 1e-6, sequence");
       options.keep_sequence = false;
+      options.cost_floor = 1e3;  // an active floor (||P_i|| of order 1 from P(N) = I)
+      ExpectSameAsReference<N, M>(p, scale, options, where + ", tolerance 1e-6, floor 1e3");
+      options.cost_floor = 1e-300;
       options.tolerance = 1e-300;  // below the sums of squares' range: exact changes only
       options.max_iterations = 3000;
       ExpectSameAsReference<N, M>(p, scale, options, where + ", tolerance 1e-300");

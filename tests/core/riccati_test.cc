@@ -278,6 +278,56 @@ TEST(LqrRecursionTest, NotStabilizableIsReportedNotThrown) {
   EXPECT_GT(recursion.residual, 0.1);
 }
 
+// Zero-gain plateaus (issue 23): from P(N) = I the gains of these delay chains
+// are exactly 0 for the first backward steps, because the input reaches the
+// costed state only after a delay. The old stopping rule (relative change of K,
+// 0/0 → 0) reported "converged" after 2 steps with K = 0 and a wrong P.
+// (a) x1⁺ = 1.05 x1 + x2, x2⁺ = x3, x3⁺ = u, Q = e1e1ᵀ: open-loop unstable,
+//     controllable and detectable, so the fixed point has K ≠ 0 (K = 0 leaves
+//     the eigenvalue 1.05); K(1) = K(2) = 0 exactly.
+// (b) the 4-state shift x_i⁺ = x_{i+1}, x_4⁺ = u, Q = I, R = 1 (a small DAREX #15):
+//     K = 0 is optimal, but P = diag(1, 2, 3, 4) takes 4 steps (P(2) = diag(1, 2, 3, 3)).
+TEST(LqrRecursionTest, ZeroGainPlateauIsNotConvergence) {
+  Eigen::MatrixXd F3(3, 3), B3 = Eigen::MatrixXd::Zero(3, 1), Q3 = Eigen::MatrixXd::Zero(3, 3);
+  F3 << 1.05, 1, 0, 0, 0, 1, 0, 0, 0;
+  B3(2, 0) = 1.0;
+  Q3(0, 0) = 1.0;
+  const JumpLinearSystem delay(Chain({{1.0}}), {F3}, {B3});
+  const QuadraticWeights delay_weights({Q3}, {Scalar(1.0)});
+  const RecursionResult a = SolveLqrRecursion(delay, delay_weights, ScaledIdentityTerminal(delay, 1.0));
+  ASSERT_TRUE(a.converged()) << a.message;
+  EXPECT_GT(a.iterations, 3);
+  EXPECT_LT(a.residual, 1e-12);
+  EXPECT_GT(a.K[0].norm(), 0.1);
+  EXPECT_LT(SpectralRadius(F3 + B3 * a.K[0]), 1.0);
+  EXPECT_LT(LqrRiccatiResidual(delay, delay_weights, a.P), 1e-12);
+
+  Eigen::MatrixXd F4 = Eigen::MatrixXd::Zero(4, 4), B4 = Eigen::MatrixXd::Zero(4, 1);
+  for (int r = 0; r < 3; ++r) F4(r, r + 1) = 1.0;
+  B4(3, 0) = 1.0;
+  const JumpLinearSystem shift(Chain({{1.0}}), {F4}, {B4});
+  const QuadraticWeights shift_weights({Eigen::MatrixXd::Identity(4, 4)}, {Scalar(1.0)});
+  const RecursionResult b = SolveLqrRecursion(shift, shift_weights, ScaledIdentityTerminal(shift, 1.0));
+  ASSERT_TRUE(b.converged()) << b.message;
+  EXPECT_TRUE(CompareMatrices(b.P[0], Eigen::Vector4d(1, 2, 3, 4).asDiagonal().toDenseMatrix(), 1e-14));
+  EXPECT_EQ(b.residual, 0.0);
+  EXPECT_EQ(b.K[0].norm(), 0.0);
+}
+
+// No fixed point at all (x⁺ = x + 0·u, q = 1: P(k) = P(N) + k): the gains are
+// 0 at every step, P grows without bound, and that is not convergence.
+TEST(LqrRecursionTest, GrowingCostWithZeroGainsIsNotConvergence) {
+  const JumpLinearSystem system(Chain({{1.0}}), {Scalar(1.0)}, {Scalar(0.0)});
+  const QuadraticWeights weights({Scalar(1.0)}, {Scalar(1.0)});
+  RecursionOptions options;
+  options.max_iterations = 1000;
+  const RecursionResult result = SolveLqrRecursion(system, weights, ScaledIdentityTerminal(system, 1.0), options);
+  EXPECT_EQ(result.termination, Termination::kMaxIterations) << result.message;
+  EXPECT_EQ(result.iterations, 1000);
+  EXPECT_NEAR(result.P[0](0, 0), 1001.0, 1e-9);
+  EXPECT_NEAR(result.residual, 1.0 / 1001.0, 1e-15);
+}
+
 TEST(LqrRecursionTest, DivergenceDetected) {
   // With a tiny divergence bound the growing P trips it.
   const JumpLinearSystem system(Chain({{1.0}}), {Scalar(3.0)}, {Scalar(0.0)});

@@ -18,9 +18,13 @@ inline constexpr int kMaxRecursionSteps = 1000000;
 struct RecursionOptions {
   /// Maximum number of backward steps N, 1..kMaxRecursionSteps.
   int max_iterations = 100000;
-  /// Stop when max_i ||K_i(k) − K_i(k+1)||_F / max(||K_i(k)||_F, 1e-300) is below
-  /// this. Zero runs exactly max_iterations steps (a finite-horizon design).
+  /// Stop when the cost has converged, max_i ||P_i(k+1) − P_i(k)||_F / max(||P_i(k)||_F, cost_floor)
+  /// below this (the change of P, not of K: gains that are exactly 0 for some steps, while the cost
+  /// still grows, are not convergence). Zero runs exactly max_iterations steps (a finite horizon).
   double tolerance = 1e-13;
+  /// The absolute floor of ||P_i|| in the relative change (and in the residual), > 0: set it
+  /// to the smallest cost that matters when P may tend to 0 (e.g. Q = 0 on a stable system).
+  double cost_floor = 1e-300;
   /// Declare divergence when some ||P_i||_F exceeds this (or is not finite).
   double divergence_bound = 1e150;
   /// Keep the whole gain sequence (memory N·s·m·n doubles).
@@ -38,10 +42,14 @@ struct RecursionResult {
   std::vector<Eigen::MatrixXd> K;
   /// P_i(0), n×n per mode.
   std::vector<Eigen::MatrixXd> P;
-  /// Relative gain change of the last step (the convergence measure).
+  /// The convergence measure of the last step: max_i ||P_i(1) − P_i(0)||_F / max(||P_i(0)||_F,
+  /// cost_floor) (+∞ after a non-finite step).
+  double cost_change = 0.0;
+  /// max_i ||K_i(0) − K_i(1)||_F / max(||K_i(1)||_F, 1e-300), for information only (0 after one step,
+  /// +∞ after a non-finite step); it does not decide convergence.
   double gain_change = 0.0;
-  /// Relative residual of the fixed-point equation at the returned P:
-  /// max_i ||P_i − 𝓡_i(P)||_F / ||P_i||_F, with 𝓡 one more step of the recursion.
+  /// Relative Riccati residual of the returned P (the fixed-point equation):
+  /// max_i ||P_i − 𝓡_i(P)||_F / max(||P_i||_F, cost_floor), with 𝓡 one more step of the recursion.
   double residual = 0.0;
   /// If requested: sequence[k][i] = K_i(k), k = 0..iterations−1 in forward time.
   std::vector<std::vector<Eigen::MatrixXd>> sequence;
