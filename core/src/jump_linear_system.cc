@@ -74,11 +74,68 @@ QuadraticWeights::QuadraticWeights(std::vector<Eigen::MatrixXd> Q, std::vector<E
   }
 }
 
+QuadraticWeights QuadraticWeights::General(std::vector<Eigen::MatrixXd> Q, std::vector<Eigen::MatrixXd> R,
+                                           std::vector<Eigen::MatrixXd> S, double discount) {
+  QuadraticWeights w;
+  w.Q_ = std::move(Q);
+  w.R_ = std::move(R);
+  w.S_ = std::move(S);
+  w.discount_ = discount;
+  if (w.Q_.empty()) throw std::invalid_argument("Q: expected one matrix per mode, got none");
+  const int s = w.num_modes();
+  CheckCount(w.R_.size(), s, "R");
+  if (!w.S_.empty()) CheckCount(w.S_.size(), s, "S");
+  const Eigen::Index n = w.Q_[0].rows();
+  const Eigen::Index m = w.R_[0].rows();
+  if (n == 0) throw std::invalid_argument("Q of mode 1: expected at least one state");
+  if (m == 0) throw std::invalid_argument("R of mode 1: expected at least one input");
+  for (int i = 0; i < s; ++i) {
+    internal::CheckShapeAndFinite(w.Q_[i], OfMode("Q", i), n, n);
+    internal::CheckSymmetric(w.Q_[i], OfMode("Q", i));
+    internal::CheckShapeAndFinite(w.R_[i], OfMode("R", i), m, m);
+    internal::CheckSymmetric(w.R_[i], OfMode("R", i));
+    if (!w.S_.empty()) CheckMatrix(w.S_[i], "S", i, n, m);
+  }
+  if (!(discount > 0.0 && discount <= 1.0))
+    throw std::invalid_argument("discount: expected a number in (0, 1], got " + std::to_string(discount));
+  // A zero cross term is no cross term: the same arithmetic as the paper's weights.
+  bool all_zero = true;
+  for (const auto& Si : w.S_) all_zero = all_zero && Si.isZero(0.0);
+  if (all_zero) w.S_.clear();
+  w.standard_ = w.S_.empty() && discount == 1.0;
+  for (int i = 0; i < s && w.standard_; ++i) {
+    try {
+      internal::CheckDefinite(w.Q_[i], "Q", Definiteness::kSemidefinite);
+      internal::CheckDefinite(w.R_[i], "R", Definiteness::kDefinite);
+    } catch (const std::invalid_argument&) {
+      w.standard_ = false;
+    }
+  }
+  return w;
+}
+
+const Eigen::MatrixXd& QuadraticWeights::S(int i) const {
+  static const Eigen::MatrixXd kNone;
+  return S_.empty() ? kNone : S_.at(i);
+}
+
 void QuadraticWeights::CheckCompatible(const JumpLinearSystem& system) const {
   CheckCount(Q_.size(), system.num_modes(), "Q");
   for (int i = 0; i < num_modes(); ++i) {
     CheckMatrix(Q_[i], "Q", i, system.num_states(), system.num_states());
     CheckMatrix(R_[i], "R", i, system.num_inputs(), system.num_inputs());
+    if (!S_.empty()) CheckMatrix(S_[i], "S", i, system.num_states(), system.num_inputs());
+  }
+}
+
+void QuadraticWeights::CheckStandard(const std::string& who) const {
+  if (!S_.empty()) throw std::invalid_argument("S: " + who + " supports no cross term (S must be 0)");
+  if (discount_ != 1.0)
+    throw std::invalid_argument("discount: " + who + " supports no discount (expected 1, got " +
+                                std::to_string(discount_) + ")");
+  for (int i = 0; i < num_modes(); ++i) {
+    internal::CheckDefinite(Q_[i], OfMode("Q", i), Definiteness::kSemidefinite, who + " needs it");
+    internal::CheckDefinite(R_[i], OfMode("R", i), Definiteness::kDefinite, who + " needs it");
   }
 }
 

@@ -6,6 +6,8 @@
 // run the same algorithm; tests/core/newton_kleinman_test.cc compares them.
 // Private to mjls::core.
 
+#include <algorithm>
+#include <complex>
 #include <limits>
 #include <string>
 #include <utility>
@@ -15,8 +17,10 @@
 
 #include "lqr_step.h"
 #include "mjls/core/batch_stability.h"
+#include "mjls/core/format.h"
 #include "mjls/core/riccati.h"
 #include "mjls/core/second_moment.h"
+#include "mjls/core/stability.h"
 #include "recursion_driver.h"
 
 namespace mjls::core::internal {
@@ -52,6 +56,7 @@ class SymmetricCoupledLyapunov {
       for (int a = 0, k = 0; a < n_; ++a)
         for (int b = a; b < n_; ++b, ++k) rhs_(i * d_ + k) = W[i](a, b);
     lu_.compute(M_);
+    rcond_ = -1.0;
     rhs_ = lu_.solve(rhs_);
     X->resize(s_);
     for (int i = 0; i < s_; ++i) {
@@ -61,8 +66,15 @@ class SymmetricCoupledLyapunov {
     }
   }
 
+  // Reciprocal condition estimate of the last Solve's matrix (computed on first request).
+  double rcond() {
+    if (rcond_ < 0.0) rcond_ = lu_.rcond();
+    return rcond_;
+  }
+
  private:
   const MarkovChain& chain_;
+  double rcond_ = 0.0;
   int n_, d_, s_;
   std::vector<Eigen::Matrix<double, kDm, kDm>> K_;
   Eigen::MatrixXd M_;
@@ -84,6 +96,7 @@ class NewtonKleinman {
         step_(system, weights),
         lyapunov_(system.chain(), static_cast<int>(system.num_states())),
         kernel_(system.chain().transition(), static_cast<int>(system.num_states()), options.stability_tolerance),
+        discounted_(weights.discount() != 1.0),
         A_(static_cast<std::size_t>(system.num_modes())),
         W_(static_cast<std::size_t>(system.num_modes())) {}
 
@@ -91,29 +104,40 @@ class NewtonKleinman {
     CoupledRiccatiResult result;
     if (!WarmUp(&result)) {
       result.termination = Termination::kNotStabilizing;
-      result.message = "no mean-square stabilizing gain found by " + std::to_string(result.warmup_iterations) +
-                       " value-iteration steps: the system may not be stabilizable";
+      result.message = NotStabilizableMessage(result.warmup_iterations);
       result.mss_radius = K_.empty() ? std::numeric_limits<double>::infinity() : Radius();
       Finish(&result);
       return result;
     }
     // Newton–Kleinman: each step one coupled Lyapunov solve for the cost of
-    // the current gains, then the gains of that cost.
+    // the current gains, then the gains of that cost. It stops on the change
+    // of P (the tolerance), or when the Riccati residual relative to its terms
+    // is at rounding level and the change no longer shrinks (then no further
+    // step can improve P in double precision).
     std::vector<StateMatrix> P_new, unused;
+    double previous_change = std::numeric_limits<double>::infinity();
     for (int k = 0; k < options_.max_iterations; ++k) {
       CloseLoop();
-      for (int i = 0; i < system_.num_modes(); ++i)
-        W_[i] = step_.Q(i) + K_[i].transpose() * step_.R(i) * K_[i];
+      for (int i = 0; i < system_.num_modes(); ++i) W_[i] = step_.StageCost(i, K_[i]);
       lyapunov_.Solve(A_, W_, &P_new);
       result.iterations = k + 1;
       const double change = MaxRelativeChange(P_new, P_);
       std::swap(P_, P_new);
-      step_(P_, &K_, &unused);  // K ← −S⁻¹BᵀΨF at the new P
+      step_(P_, &K_, &unused);  // K ← −S⁻¹(BᵀΨF + Sᵀ) at the new P
       if (change < options_.tolerance) {
         result.termination = Termination::kConverged;
         break;
       }
+      if (change > 0.1 * previous_change && RelativeRiccatiResidual(step_, P_) <= options_.residual_tolerance) {
+        result.termination = Termination::kConverged;
+        break;
+      }
+      previous_change = change;
     }
+    if (result.termination == Termination::kMaxIterations &&
+        RelativeRiccatiResidual(step_, P_) <= options_.residual_tolerance)
+      result.termination = Termination::kConverged;
+    result.lyapunov_rcond = lyapunov_.rcond();
     result.mss_radius = Radius();
     result.stabilizing = result.mss_radius < 1.0 - options_.stability_tolerance;
     if (result.termination == Termination::kConverged && !result.stabilizing)
@@ -125,37 +149,92 @@ class NewtonKleinman {
   }
 
  private:
-  // Value iteration from P = Q until the gains stabilize in the mean square
-  // sense (they do for a stabilizable, detectable problem). The test is the
-  // eigenvalue-free verdict of StabilityKernel (the verdict of r_σ(𝒯) <
-  // 1 − tol exactly): every step early on, then every 10th.
+  // A mean-square stabilizing first gain by value iteration: from P = Q (the
+  // paper's weights converge from there for a stabilizable, detectable
+  // problem), else from P = c·I with c large. From P = Q the gains can stay 0
+  // for good (Q = 0 on an unstable mode the cost does not see); from above the
+  // stabilizing solution (P(N) ⪰ P⁺) value iteration converges to it whenever
+  // it exists.
   bool WarmUp(CoupledRiccatiResult* result) {
     const int s = system_.num_modes();
     P_.clear();
     for (int i = 0; i < s; ++i) P_.push_back(step_.Q(i));
+    if (Iterate(result)) {
+      result->warm_start = "Q";
+      return true;
+    }
+    double scale = 1.0;
+    for (int i = 0; i < s; ++i)
+      scale = std::max({scale, DynamicView(step_.Q(i)).norm(), DynamicView(step_.R(i)).norm()});
+    const int n = static_cast<int>(system_.num_states());
+    P_.assign(s, StateMatrix(1e8 * scale * StateMatrix::Identity(n, n)));
+    if (Iterate(result)) {
+      result->warm_start = "scaled_identity";
+      return true;
+    }
+    return false;
+  }
+
+  // Value iteration from P_ until the gains stabilize in the mean square
+  // sense, at most max_warmup_iterations steps (counted into
+  // warmup_iterations); false on a non-finite iterate or a fixed point that
+  // does not stabilize. The test is the eigenvalue-free verdict of
+  // StabilityKernel (the verdict of r_σ(𝒯) < 1 − tol exactly): every step
+  // early on, then every 10th.
+  bool Iterate(CoupledRiccatiResult* result) {
+    const int s = system_.num_modes();
     std::vector<StateMatrix> P_new;
     for (int k = 0; k < options_.max_warmup_iterations; ++k) {
       step_(P_, &K_, &P_new);
-      result->warmup_iterations = k + 1;
+      result->warmup_iterations += 1;
+      bool finite = true, fixed = true;
+      for (int i = 0; i < s; ++i) {
+        finite = finite && P_new[i].allFinite() && K_[i].allFinite();
+        fixed = fixed && P_new[i] == P_[i];
+      }
       std::swap(P_, P_new);
-      bool finite = true;
-      for (int i = 0; i < s; ++i) finite = finite && P_[i].allFinite() && K_[i].allFinite();
       if (!finite) return false;
       if (k < 50 || k % 10 == 0) {
         CloseLoop();
         if (kernel_.Decide(A_).mean_square.stable) return true;
+        if (fixed) return false;  // P stays where it is: its gains will never stabilize
       }
     }
     return false;
+  }
+
+  // Why no stabilizing gain was found, with the PBH diagnosis of the system.
+  std::string NotStabilizableMessage(int steps) const {
+    std::string message = "no mean-square stabilizing gain found by " + std::to_string(steps) +
+                          " value-iteration steps (from P = Q, then from P = c·I): ";
+    const std::vector<UncontrollableMode> modes = FindUncontrollableModes(system_);
+    if (modes.empty())
+      return message + "PBH finds no uncontrollable eigenvalue with |λ| ≥ 1 in any mode, so the jumps may make "
+                       "the system not mean-square stabilizable (or raise max_warmup_iterations)";
+    message += "not stabilizable: ";
+    for (std::size_t k = 0; k < modes.size(); ++k) {
+      const std::complex<double> l = modes[k].eigenvalue;
+      std::string value = FormatNumber(l.real(), 6);
+      if (l.imag() != 0.0) value += (l.imag() > 0 ? "+" : "-") + FormatNumber(std::abs(l.imag()), 6) + "i";
+      message += (k == 0 ? "" : ", ") + std::string("eigenvalue ") + value + " of F in mode " +
+                 std::to_string(modes[k].mode + 1);
+    }
+    return message + " (|λ| ≥ 1) cannot be moved by any input (PBH)";
   }
 
   void CloseLoop() {
     for (int i = 0; i < system_.num_modes(); ++i) A_[i] = step_.F(i) + step_.B(i) * K_[i];
   }
 
-  // r_σ(𝒯) of the current gains (eigenvalues, as core::MeanSquareRadius).
+  // r_σ(𝒯) of the current gains on the undiscounted loop F_i + B_iK_i
+  // (eigenvalues, as core::MeanSquareRadius).
   double Radius() {
-    CloseLoop();
+    if (discounted_) {
+      for (int i = 0; i < system_.num_modes(); ++i)
+        A_[i] = StateMatrix(system_.F(i)) + typename Step::InputMatrix(system_.B(i)) * K_[i];
+    } else {
+      CloseLoop();
+    }
     return kernel_.MeanSquareRadius(A_);
   }
 
@@ -163,6 +242,7 @@ class NewtonKleinman {
     result->K = ToDynamicMatrices(K_);
     result->P = ToDynamicMatrices(P_);
     result->residual = FixedPointResidual<GainMatrix>(step_, P_);
+    result->relative_residual = RelativeRiccatiResidual(step_, P_);
   }
 
   const JumpLinearSystem& system_;
@@ -170,6 +250,7 @@ class NewtonKleinman {
   const Step step_;
   SymmetricCoupledLyapunov<N> lyapunov_;
   StabilityKernel<N, Eigen::Dynamic> kernel_;
+  bool discounted_;
   std::vector<StateMatrix> A_, W_, P_;
   std::vector<GainMatrix> K_;
 };

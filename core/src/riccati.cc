@@ -69,6 +69,25 @@ HorizonGains RunLqrAtHorizons(const JumpLinearSystem& system, const QuadraticWei
   return gains;
 }
 
+// With general weights a non-finite step is R_i + βB_iᵀΨ_iB_i not positive
+// definite (singular or indefinite R, indefinite Q): name the mode, at the
+// last finite P. (The paper's weights keep it positive definite.)
+void ExplainNonFinite(const JumpLinearSystem& system, const QuadraticWeights& weights, RecursionResult* result) {
+  if (weights.is_standard() || result->termination != Termination::kDiverged ||
+      result->message.rfind("non-finite", 0) != 0 || result->P.size() != static_cast<std::size_t>(system.num_modes()))
+    return;
+  for (int i = 0; i < system.num_modes(); ++i) {
+    const Eigen::MatrixXd Psi = weights.discount() * internal::CoupledCost(system.chain(), result->P, i);
+    const Eigen::MatrixXd S = weights.R(i) + system.B(i).transpose() * Psi * system.B(i);
+    const Eigen::LLT<Eigen::MatrixXd> llt(0.5 * (S + S.transpose()));
+    if (!S.allFinite() || llt.info() != Eigen::Success || !(llt.matrixL().toDenseMatrix().diagonal().minCoeff() > 0)) {
+      result->message += ": R + BᵀΨB of mode " + std::to_string(i + 1) +
+                         " is not positive definite there (R singular or Q indefinite where the cost is unbounded)";
+      return;
+    }
+  }
+}
+
 }  // namespace
 
 bool RecursionOptions::IsValid(std::string* why) const {
@@ -102,6 +121,10 @@ bool CoupledRiccatiOptions::IsValid(std::string* why) const {
     if (why != nullptr) *why = "tolerance: expected a positive number";
     return false;
   }
+  if (!(residual_tolerance >= 0.0) || !std::isfinite(residual_tolerance)) {
+    if (why != nullptr) *why = "residual_tolerance: expected a finite number >= 0";
+    return false;
+  }
   if (!(stability_tolerance >= 0.0) || !(stability_tolerance < 1.0)) {
     if (why != nullptr) *why = "stability_tolerance: expected a number in [0, 1)";
     return false;
@@ -122,9 +145,11 @@ RecursionResult SolveLqrRecursion(const JumpLinearSystem& system, const Quadrati
   if (!options.IsValid(&why)) throw std::invalid_argument(why);
   weights.CheckCompatible(system);
   CheckTerminal(system, terminal);
-  return internal::DispatchOnSize(system.num_states(), system.num_inputs(), [&](auto N, auto M) {
+  RecursionResult result = internal::DispatchOnSize(system.num_states(), system.num_inputs(), [&](auto N, auto M) {
     return RunLqrRecursion<decltype(N)::value, decltype(M)::value>(system, weights, terminal, options);
   });
+  ExplainNonFinite(system, weights, &result);
+  return result;
 }
 
 HorizonGains SolveLqrAtHorizons(const JumpLinearSystem& system, const QuadraticWeights& weights,

@@ -60,6 +60,7 @@ RobustResult SolveRobustRecursion(const JumpLinearSystem& system, const Quadrati
     throw std::invalid_argument(
         "modes: the robust regulator needs H, E_F and E_B for every mode");
   weights.CheckCompatible(system);
+  weights.CheckStandard("the robust regulator");
   weights.CheckQPositiveDefinite();
   const int s = system.num_modes();
   internal::CheckCount(terminal.size(), s, "terminal");

@@ -126,7 +126,11 @@ TEST(NewtonKleinmanTest, MarginalModeAtOneIsNotStabilizableOnEitherPath) {
   const CoupledRiccatiResult fixed = Solve<4, 1>(p, options);
   const CoupledRiccatiResult dynamic = Solve<Eigen::Dynamic, Eigen::Dynamic>(p, options);
   EXPECT_EQ(fixed.termination, Termination::kNotStabilizing);
-  EXPECT_EQ(fixed.warmup_iterations, 200);
+  // 200 steps from P = Q, then 200 from P = c·I (the fall-back start); PBH names z = 1 in both modes.
+  EXPECT_EQ(fixed.warmup_iterations, 400);
+  EXPECT_NE(fixed.message.find("not stabilizable: eigenvalue 1 of F in mode 1, eigenvalue 1 of F in mode 2"),
+            std::string::npos) << fixed.message;
+  EXPECT_EQ(fixed.warm_start, "");
   EXPECT_FALSE(fixed.stabilizing);
   EXPECT_NEAR(fixed.mss_radius, 1.0, 1e-9);
   ExpectSameResult(fixed, dynamic, "marginal");

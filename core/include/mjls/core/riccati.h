@@ -66,8 +66,9 @@ std::vector<Eigen::MatrixXd> ScaledIdentityTerminal(const JumpLinearSystem& syst
 /// (symmetric PSD, n×n); gains with the paper's sign, u = K_i x:
 ///   Ψ_i = Σ_j p_ij P_j,  S_i = R_i + B_iᵀΨ_iB_i,  K_i = −S_i⁻¹B_iᵀΨ_iF_i,
 ///   P_i ← F_iᵀ(Ψ_i − Ψ_iB_iS_i⁻¹B_iᵀΨ_i)F_i + Q_i,
-/// the last evaluated in the Joseph form (F_i + B_iK_i)ᵀΨ_i(F_i + B_iK_i) + K_iᵀR_iK_i + Q_i.
-/// Systems with one input and two, three or four states (the SRPAR plant has four) run in fixed-size storage, with
+/// the last evaluated in the Joseph form (F_i + B_iK_i)ᵀΨ_i(F_i + B_iK_i) + K_iᵀR_iK_i + Q_i; general weights
+/// (cross term S, discount β, see LqrRiccatiResidual) add their terms, and a step where S_i is not positive
+/// definite is reported as kDiverged with a message naming "R + BᵀΨB" and the mode. Systems with one input and two, three or four states (the SRPAR plant has four) run in fixed-size storage, with
 /// the same arithmetic: the same bits as the dynamic-size path for two and four states, up to round-off for three.
 /// Cost O(N·s·(s·n² + n³ + m³)) for N steps, memory O(s·n²) (plus N·s·m·n with keep_sequence). Throws
 /// std::invalid_argument for sizes that do not fit (weights, terminal: s matrices n×n), a terminal cost that is
@@ -105,8 +106,13 @@ struct HorizonGains {
 struct CoupledRiccatiOptions {
   /// Newton (Kleinman) iterations.
   int max_iterations = 50;
-  /// Stop when the relative change of P is below this.
+  /// Stop when the relative change of P, max_i ||P_i(k+1) − P_i(k)||_F / ||P_i(k+1)||_F, is below this.
   double tolerance = 1e-12;
+  /// Also stop, converged, when the relative Riccati residual (CoupledRiccatiResult::relative_residual)
+  /// is at most this and the change of P stagnates (shrinks by less than 10× in a step, which Newton's
+  /// quadratic phase does not do): the change then stays at rounding level, 1e-11…1e-9 on
+  /// ill-conditioned problems, above `tolerance`. Also decides kConverged after max_iterations.
+  double residual_tolerance = 1e-13;
   /// Value-iteration steps allowed to find an initial mean-square stabilizing gain.
   int max_warmup_iterations = 10000;
   /// A closed loop is mean-square stable when r_σ(𝒯) < 1 − stability_tolerance (in [0, 1)).
@@ -123,7 +129,18 @@ struct CoupledRiccatiResult {
   std::vector<Eigen::MatrixXd> P;
   /// max_i ||P_i − 𝓡_i(P)||_F / ||P_i||_F.
   double residual = 0.0;
-  /// r_σ(𝒯) of the closed loop with K.
+  /// The Riccati residual relative to the size of its terms (what double precision can resolve):
+  /// max_i ||P_i − 𝓡_i(P)||_F / (||Q_i||_F + β||F_iᵀΨ_iF_i||_F + ||G_iᵀS_i⁻¹G_i||_F), with
+  /// G_i = βB_iᵀΨ_iF_i + S_iᵀ and S_i = R_i + βB_iᵀΨ_iB_i (𝓡 one LQR-DMJLS step, Ψ at P).
+  double relative_residual = 0.0;
+  /// Reciprocal condition estimate (LU, 1-norm) of the last coupled Lyapunov solve of the Newton
+  /// steps, s·n(n+1)/2 unknowns (1 = perfect, 0 = singular); 0 before any Newton step. The change of P
+  /// can resolve no better than about ε / rcond.
+  double lyapunov_rcond = 0.0;
+  /// Value iteration's start that found the first mean-square stabilizing gain: "Q" (P = Q),
+  /// "scaled_identity" (P = c·I, the fall-back), or "" when none did.
+  std::string warm_start;
+  /// r_σ(𝒯) of the closed loop x_{k+1} = (F_i + B_iK_i) x_k (undiscounted).
   double mss_radius = 0.0;
   bool stabilizing = false;
   std::string message;
@@ -133,8 +150,12 @@ struct CoupledRiccatiResult {
 
 /// Mean-square stabilizing solution of the coupled algebraic Riccati equations (gains u = K_i x)
 ///   P_i = F_iᵀ(Ψ_i − Ψ_iB_iS_i⁻¹B_iᵀΨ_i)F_i + Q_i
-/// by Newton–Kleinman: from a stabilizing K, solve the coupled Lyapunov equations P_i = A_iᵀ Ψ_i A_i + Q_i + K_iᵀR_iK_i
-/// (A_i = F_i + B_iK_i), then update K; the first K comes from value iteration (from P = Q) once mean-square stabilizing.
+/// (with a cross term and a discount: see LqrRiccatiResidual) by Newton–Kleinman: from a stabilizing K,
+/// solve the coupled Lyapunov equations P_i = A_iᵀ Ψ_i A_i + Q_i + K_iᵀR_iK_i (A_i = F_i + B_iK_i), then
+/// update K. The first K comes from value iteration once mean-square stabilizing: from P = Q, and if that
+/// fails from P = c·I, c = 1e8·max(1, ||Q_i||_F, ||R_i||_F) (which finds one whenever the problem is
+/// stabilizable, e.g. Q = 0 with an unobserved unstable mode); when neither does, the message names the
+/// eigenvalues of F_i that no input moves (PBH, FindUncontrollableModes).
 /// Quadratic near the solution; per Newton step one SolveCoupledLyapunov, O((s·n²)³) time and O((s·n²)²) memory.
 /// std::invalid_argument for weights that do not fit or invalid options; numerical failure is in termination, message.
 [[nodiscard]] CoupledRiccatiResult SolveCoupledRiccati(const JumpLinearSystem& system,
@@ -165,7 +186,10 @@ struct CoupledLyapunovResult {
                                                          const std::vector<Eigen::MatrixXd>& A,
                                                          const std::vector<Eigen::MatrixXd>& W);
 
-/// max_i ||P_i − 𝓡_i(P)||_F / ||P_i||_F after one LQR-DMJLS step 𝓡, O(s·(s·n² + n³)); std::invalid_argument for bad sizes.
+/// max_i ||P_i − 𝓡_i(P)||_F / ||P_i||_F after one LQR-DMJLS step 𝓡, O(s·(s·n² + n³)); std::invalid_argument for bad
+/// sizes. With general weights 𝓡 is the step of the cost Σ β^k (xᵀQx + 2xᵀSu + uᵀRu):
+///   Ψ_i = β Σ_j p_ij P_j,  S_i = R_i + B_iᵀΨ_iB_i,  K_i = −S_i⁻¹(B_iᵀΨ_iF_i + S_iᵀ),
+///   P_i ← (F_i + B_iK_i)ᵀΨ_i(F_i + B_iK_i) + K_iᵀR_iK_i + S_iK_i + K_iᵀS_iᵀ + Q_i.
 double LqrRiccatiResidual(const JumpLinearSystem& system, const QuadraticWeights& weights,
                           const std::vector<Eigen::MatrixXd>& P);
 
