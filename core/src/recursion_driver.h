@@ -18,6 +18,7 @@
 
 #include <Eigen/Dense>
 
+#include "mjls/core/format.h"
 #include "mjls/core/markov_chain.h"
 #include "mjls/core/riccati.h"
 
@@ -181,7 +182,7 @@ void Summarize(const Step& step, const std::vector<PMatrix>& P, const std::vecto
                       " steps taken (tolerance 0)";
   } else if (result->termination == Termination::kMaxIterations) {
     result->message = "cost did not converge within " + std::to_string(options.max_iterations) +
-                      " steps (last relative change of P " + std::to_string(result->cost_change) + ")";
+                      " steps (last relative change of P " + FormatNumber(result->cost_change, 3) + ")";
   } else if (result->termination == Termination::kConverged) {
     result->message = "cost converged after " + std::to_string(result->iterations) + " steps";
   }

@@ -78,7 +78,7 @@ void ReferenceRecursion(const Step& step, std::vector<PMatrix> P, const Recursio
                       " steps taken (tolerance 0)";
   } else if (result->termination == Termination::kMaxIterations) {
     result->message = "cost did not converge within " + std::to_string(options.max_iterations) +
-                      " steps (last relative change of P " + std::to_string(result->cost_change) + ")";
+                      " steps (last relative change of P " + FormatNumber(result->cost_change, 3) + ")";
   } else if (result->termination == Termination::kConverged) {
     result->message = "cost converged after " + std::to_string(result->iterations) + " steps";
   }
