@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "matrix_checks.h"
+#include "mjls/core/format.h"
 
 namespace mjls::core {
 namespace {
@@ -97,7 +98,7 @@ QuadraticWeights QuadraticWeights::General(std::vector<Eigen::MatrixXd> Q, std::
     if (!w.S_.empty()) CheckMatrix(w.S_[i], "S", i, n, m);
   }
   if (!(discount > 0.0 && discount <= 1.0))
-    throw std::invalid_argument("discount: expected a number in (0, 1], got " + std::to_string(discount));
+    throw std::invalid_argument("discount: expected a number in (0, 1], got " + FormatNumber(discount));
   // A zero cross term is no cross term: the same arithmetic as the paper's weights.
   bool all_zero = true;
   for (const auto& Si : w.S_) all_zero = all_zero && Si.isZero(0.0);
@@ -132,7 +133,7 @@ void QuadraticWeights::CheckStandard(const std::string& who) const {
   if (!S_.empty()) throw std::invalid_argument("S: " + who + " supports no cross term (S must be 0)");
   if (discount_ != 1.0)
     throw std::invalid_argument("discount: " + who + " supports no discount (expected 1, got " +
-                                std::to_string(discount_) + ")");
+                                FormatNumber(discount_) + ")");
   for (int i = 0; i < num_modes(); ++i) {
     internal::CheckDefinite(Q_[i], OfMode("Q", i), Definiteness::kSemidefinite, who + " needs it");
     internal::CheckDefinite(R_[i], OfMode("R", i), Definiteness::kDefinite, who + " needs it");

@@ -13,6 +13,8 @@
 #include <utility>
 #include <vector>
 
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
 #include "lqr_step.h"
@@ -97,6 +99,7 @@ class NewtonKleinman {
         lyapunov_(system.chain(), static_cast<int>(system.num_states())),
         kernel_(system.chain().transition(), static_cast<int>(system.num_states()), options.stability_tolerance),
         discounted_(weights.discount() != 1.0),
+        indefinite_(HasIndefiniteWeights(weights)),
         A_(static_cast<std::size_t>(system.num_modes())),
         W_(static_cast<std::size_t>(system.num_modes())) {}
 
@@ -193,7 +196,10 @@ class NewtonKleinman {
         fixed = fixed && P_new[i] == P_[i];
       }
       std::swap(P_, P_new);
-      if (!finite) return false;
+      if (!finite) {
+        non_finite_ = true;
+        return false;
+      }
       if (k < 50 || k % 10 == 0) {
         CloseLoop();
         if (kernel_.Decide(A_).mean_square.stable) return true;
@@ -203,10 +209,22 @@ class NewtonKleinman {
     return false;
   }
 
+  static bool HasIndefiniteWeights(const QuadraticWeights& weights) {
+    for (int i = 0; i < weights.num_modes(); ++i) {
+      if (Eigen::LLT<Eigen::MatrixXd>(weights.R(i)).info() != Eigen::Success) return true;
+      const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(weights.Q(i), Eigen::EigenvaluesOnly);
+      if (eig.eigenvalues().minCoeff() < -1e-12 * std::max(1.0, weights.Q(i).cwiseAbs().maxCoeff())) return true;
+    }
+    return false;
+  }
+
   // Why no stabilizing gain was found, with the PBH diagnosis of the system.
   std::string NotStabilizableMessage(int steps) const {
     std::string message = "no mean-square stabilizing gain found by " + std::to_string(steps) +
                           " value-iteration steps (from P = Q, then from P = c·I): ";
+    if (non_finite_ && indefinite_)
+      message += "R + BᵀΨB was not positive definite on value iteration (singular or indefinite R, or an "
+                 "indefinite Q where the cost is unbounded); ";
     const std::vector<UncontrollableMode> modes = FindUncontrollableModes(system_);
     if (modes.empty())
       return message + "PBH finds no uncontrollable eigenvalue with |λ| ≥ 1 in any mode, so the jumps may make "
@@ -251,6 +269,8 @@ class NewtonKleinman {
   SymmetricCoupledLyapunov<N> lyapunov_;
   StabilityKernel<N, Eigen::Dynamic> kernel_;
   bool discounted_;
+  bool indefinite_;  // some R_i not positive definite or Q_i not positive semidefinite
+  bool non_finite_ = false;  // a warm-up step was not finite
   std::vector<StateMatrix> A_, W_, P_;
   std::vector<GainMatrix> K_;
 };

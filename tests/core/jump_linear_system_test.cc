@@ -1,5 +1,7 @@
 #include "mjls/core/jump_linear_system.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "test_utils.h"
@@ -69,6 +71,47 @@ TEST(QuadraticWeightsTest, RefusesInvalidWeights) {
   const JumpLinearSystem system(TwoModes(), {Eigen::MatrixXd::Identity(3, 3), Eigen::MatrixXd::Identity(3, 3)},
                                 {Eigen::MatrixXd::Ones(3, 1), Eigen::MatrixXd::Ones(3, 1)});
   ExpectInvalid([&] { psd.CheckCompatible(system); }, "Q of mode 1: expected 3x3, got 2x2");
+}
+
+// The general weights (SciPy/MATLAB semantics): Q and R only symmetric, S n×m per mode, β in (0, 1];
+// every message names the field and the mode (1-based).
+TEST(QuadraticWeightsTest, GeneralWeightsValidateEachField) {
+  const Eigen::MatrixXd I2 = Eigen::MatrixXd::Identity(2, 2);
+  const Eigen::MatrixXd r = Eigen::MatrixXd::Ones(1, 1), s = Eigen::MatrixXd::Ones(2, 1);
+  const QuadraticWeights general = QuadraticWeights::General({-I2, I2}, {r, Eigen::MatrixXd::Zero(1, 1)}, {s, s}, 0.9);
+  EXPECT_FALSE(general.is_standard());
+  EXPECT_TRUE(general.has_cross_term());
+  EXPECT_EQ(general.discount(), 0.9);
+  EXPECT_TRUE(test::CompareMatrices(general.S(1), s, 0.0));
+  // S = 0 and β = 1 with a PSD Q and a PD R are the paper's weights.
+  const QuadraticWeights zero = QuadraticWeights::General({I2, I2}, {r, r}, {0 * s, 0 * s}, 1.0);
+  EXPECT_TRUE(zero.is_standard());
+  EXPECT_FALSE(zero.has_cross_term());
+  EXPECT_EQ(zero.S(0).size(), 0);
+  EXPECT_TRUE(QuadraticWeights({I2, I2}, {r, r}).is_standard());
+  Eigen::MatrixXd asym = I2;
+  asym(0, 1) = 0.5;
+  ExpectInvalid([&] { (void)QuadraticWeights::General({I2, asym}, {r, r}); }, "Q of mode 2: expected a symmetric matrix");
+  ExpectInvalid([&] { (void)QuadraticWeights::General({I2, I2}, {r, r}, {s, s.transpose()}); },
+                "S of mode 2: expected 2x1, got 1x2");
+  ExpectInvalid([&] { (void)QuadraticWeights::General({I2, I2}, {r, r}, {s}); }, "S: expected one matrix per mode (2)");
+  Eigen::MatrixXd nan_s = s;
+  nan_s(1, 0) = std::nan("");
+  ExpectInvalid([&] { (void)QuadraticWeights::General({I2, I2}, {r, r}, {s, nan_s}); },
+                "S of mode 2: expected finite entries");
+  ExpectInvalid([&] { (void)QuadraticWeights::General({I2, I2}, {r, r}, {}, 0.0); },
+                "discount: expected a number in (0, 1], got 0");
+  ExpectInvalid([&] { (void)QuadraticWeights::General({I2, I2}, {r, r}, {}, 1.5); },
+                "discount: expected a number in (0, 1], got 1.5");
+  ExpectInvalid([&] { general.CheckStandard("the robust regulator"); },
+                "S: the robust regulator supports no cross term");
+  ExpectInvalid([&] { QuadraticWeights::General({I2, I2}, {r, r}, {}, 0.5).CheckStandard("X"); },
+                "discount: X supports no discount (expected 1, got 0.5)");
+  ExpectInvalid([&] { QuadraticWeights::General({I2, I2}, {r, -r}).CheckStandard("X"); },
+                "R of mode 2: expected positive definite (X needs it)");
+  const JumpLinearSystem system(TwoModes(), {I2, I2}, {Eigen::MatrixXd::Ones(2, 2), Eigen::MatrixXd::Ones(2, 2)});
+  ExpectInvalid([&] { QuadraticWeights::General({I2, I2}, {I2, I2}, {s, s}).CheckCompatible(system); },
+                "S of mode 1: expected 2x2, got 2x1");
 }
 
 TEST(JumpLinearSystemTest, ClosedLoopIsFPlusBK) {

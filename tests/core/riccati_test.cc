@@ -328,6 +328,112 @@ TEST(LqrRecursionTest, GrowingCostWithZeroGainsIsNotConvergence) {
   EXPECT_NEAR(result.residual, 1.0 / 1001.0, 1e-15);
 }
 
+// The general weights (issue 23). Helpers: the weights of a problem with S and β attached.
+std::vector<Eigen::MatrixXd> Modes(const RandomProblem& p, bool q) {
+  std::vector<Eigen::MatrixXd> out;
+  for (int i = 0; i < p.system.num_modes(); ++i) out.push_back(q ? p.weights.Q(i) : p.weights.R(i));
+  return out;
+}
+
+// A discount β is the undiscounted cost of (√β F, √β B) (SciPy and MATLAB have no β; the
+// standard reduction): the same bits on the recursion (fixed sizes and dynamic), the same P
+// and K from Newton–Kleinman, whose mss_radius is that of the undiscounted loop F + BK.
+TEST(GeneralWeightsTest, DiscountIsTheScaledSystem) {
+  std::mt19937_64 rng(31);
+  for (int trial = 0; trial < 6; ++trial) {
+    const int n = 2 + trial % 3, m = 1 + trial / 3;  // (2..4, 1) fixed sizes, then dynamic
+    const RandomProblem p = test::RandomProblem(2, n, m, rng, {0.8, false, 0.5});  // stabilizable
+    const double beta = 0.81, root = std::sqrt(beta);
+    std::vector<Eigen::MatrixXd> F, B;
+    for (int i = 0; i < 2; ++i) {
+      F.push_back(root * p.system.F(i));
+      B.push_back(root * p.system.B(i));
+    }
+    const JumpLinearSystem scaled(p.system.chain(), F, B);
+    const QuadraticWeights discounted = QuadraticWeights::General(Modes(p, true), Modes(p, false), {}, beta);
+    const auto terminal = ScaledIdentityTerminal(p.system, 1e10);
+    const RecursionResult a = SolveLqrRecursion(p.system, discounted, terminal);
+    const RecursionResult b = SolveLqrRecursion(scaled, p.weights, terminal);
+    EXPECT_EQ(a.iterations, b.iterations);
+    for (int i = 0; i < 2; ++i) {
+      EXPECT_TRUE(CompareMatrices(a.P[i], b.P[i], 0.0)) << "trial " << trial;
+      EXPECT_TRUE(CompareMatrices(a.K[i], b.K[i], 0.0)) << "trial " << trial;
+    }
+    const CoupledRiccatiResult na = SolveCoupledRiccati(p.system, discounted);
+    const CoupledRiccatiResult nb = SolveCoupledRiccati(scaled, p.weights);
+    ASSERT_TRUE(nb.converged()) << nb.message;
+    for (int i = 0; i < 2; ++i) EXPECT_TRUE(CompareMatrices(na.P[i], nb.P[i], 0.0)) << "trial " << trial;
+    EXPECT_NEAR(na.mss_radius, MeanSquareRadius(p.system.chain(), ClosedLoop(p.system, na.K)), 1e-14);
+    EXPECT_NEAR(nb.mss_radius, MeanSquareRadius(p.system.chain(), ClosedLoop(scaled, nb.K)), 1e-14);
+  }
+}
+
+// A cross term S (MATLAB dlqr's N; cost xᵀQx + 2xᵀSu + uᵀRu) is the standard problem
+// of F̃ = F − BR⁻¹Sᵀ, Q̃ = Q − SR⁻¹Sᵀ under u = v − R⁻¹Sᵀx: K = K̃ − R⁻¹Sᵀ (u = K x), same P.
+// S small enough that Q̃ stays positive definite.
+TEST(GeneralWeightsTest, CrossTermIsTheShiftedProblem) {
+  std::mt19937_64 rng(32);
+  std::uniform_real_distribution<double> u(-0.1, 0.1);
+  for (int trial = 0; trial < 6; ++trial) {
+    const int n = 2 + trial % 3, m = 1 + trial / 3;
+    const RandomProblem p = test::RandomProblem(2, n, m, rng, {0.8, false, 0.5});
+    std::vector<Eigen::MatrixXd> S, F, Q, shift;
+    for (int i = 0; i < 2; ++i) {
+      S.push_back(Eigen::MatrixXd::NullaryExpr(n, m, [&] { return u(rng); }));
+      const Eigen::MatrixXd RinvSt = p.weights.R(i).llt().solve(S[i].transpose());
+      F.push_back(p.system.F(i) - p.system.B(i) * RinvSt);
+      Eigen::MatrixXd q = p.weights.Q(i) - S[i] * RinvSt;
+      Q.push_back(0.5 * (q + q.transpose()));
+      shift.push_back(RinvSt);
+    }
+    const QuadraticWeights cross = QuadraticWeights::General(Modes(p, true), Modes(p, false), S);
+    const JumpLinearSystem shifted(p.system.chain(), F,
+                                   {p.system.B(0), p.system.B(1)});
+    const QuadraticWeights plain(Q, Modes(p, false));
+    const CoupledRiccatiResult a = SolveCoupledRiccati(p.system, cross);
+    const CoupledRiccatiResult b = SolveCoupledRiccati(shifted, plain);
+    ASSERT_TRUE(a.converged()) << a.message;
+    ASSERT_TRUE(b.converged()) << b.message;
+    EXPECT_LE(a.relative_residual, 1e-13);
+    const RecursionResult r = SolveLqrRecursion(p.system, cross, ScaledIdentityTerminal(p.system, 1e10));
+    ASSERT_TRUE(r.converged()) << r.message;
+    for (int i = 0; i < 2; ++i) {
+      EXPECT_TRUE(CompareMatrices(a.P[i], b.P[i], kTight, Tolerance::kRelative)) << "trial " << trial;
+      EXPECT_TRUE(CompareMatrices(a.K[i], b.K[i] - shift[i], kTight, Tolerance::kRelative)) << "trial " << trial;
+      EXPECT_TRUE(CompareMatrices(r.P[i], a.P[i], kTight, Tolerance::kRelative)) << "trial " << trial;
+      EXPECT_TRUE(CompareMatrices(r.K[i], a.K[i], kTight, Tolerance::kRelative)) << "trial " << trial;
+    }
+    EXPECT_LE(LqrRiccatiResidual(p.system, cross, a.P), 1e-12);
+  }
+}
+
+// R singular where R + BᵀΨB is singular too (mode 2 has R = 0 and no input): refused there, naming
+// the mode, by the recursion (kDiverged) and by Newton–Kleinman (no gain); the robust regulator
+// refuses general weights outright.
+TEST(GeneralWeightsTest, SingularGainWeightIsReportedNamingTheMode) {
+  const JumpLinearSystem system(Chain({{0.5, 0.5}, {0.5, 0.5}}), {Scalar(0.5), Scalar(0.5)},
+                                {Scalar(1.0), Scalar(0.0)});
+  const QuadraticWeights weights = QuadraticWeights::General({Scalar(1.0), Scalar(1.0)}, {Scalar(1.0), Scalar(0.0)});
+  const RecursionResult r = SolveLqrRecursion(system, weights, ScaledIdentityTerminal(system, 1.0));
+  EXPECT_EQ(r.termination, Termination::kDiverged);
+  EXPECT_NE(r.message.find("R + BᵀΨB of mode 2 is not positive definite"), std::string::npos) << r.message;
+  const CoupledRiccatiResult n = SolveCoupledRiccati(system, weights);
+  EXPECT_EQ(n.termination, Termination::kNotStabilizing);
+  EXPECT_NE(n.message.find("R + BᵀΨB was not positive definite"), std::string::npos) << n.message;
+  // R = 0 in mode 2 with an input is fine (R + BᵀΨB > 0), as SciPy's DAREX #3.
+  const JumpLinearSystem reached(system.chain(), {Scalar(0.5), Scalar(1.5)}, {Scalar(1.0), Scalar(1.0)});
+  const CoupledRiccatiResult ok = SolveCoupledRiccati(reached, weights);
+  EXPECT_TRUE(ok.converged()) << ok.message;
+  EXPECT_LE(ok.relative_residual, 1e-14);
+  ModeUncertainty none{Eigen::MatrixXd::Zero(1, 1), Eigen::MatrixXd::Zero(1, 1), Eigen::MatrixXd::Zero(1, 1)};
+  const JumpLinearSystem uncertain(system.chain(), {Scalar(0.5), Scalar(1.5)}, {Scalar(1.0), Scalar(1.0)},
+                                   {none, none});
+  const QuadraticWeights cross = QuadraticWeights::General({Scalar(1.0), Scalar(1.0)}, {Scalar(1.0), Scalar(1.0)},
+                                                           {Scalar(0.1), Scalar(0.1)});
+  ExpectInvalid([&] { (void)SolveRobustRecursion(uncertain, cross, ScaledIdentityTerminal(uncertain, 1.0)); },
+                "S: the robust regulator supports no cross term");
+}
+
 TEST(LqrRecursionTest, DivergenceDetected) {
   // With a tiny divergence bound the growing P trips it.
   const JumpLinearSystem system(Chain({{1.0}}), {Scalar(3.0)}, {Scalar(0.0)});
