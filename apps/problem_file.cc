@@ -10,9 +10,10 @@ namespace mjls::apps {
 namespace {
 
 
-const std::vector<std::string> kTopKeys = {"transition", "modes", "Q",         "R",      "sample_time", "terminal",
-                                           "horizon",    "tolerance", "robust", "name",   "description"};
-const std::vector<std::string> kModeKeys = {"F", "A", "B", "Q", "R", "H", "E_F", "E_B"};
+const std::vector<std::string> kTopKeys = {"transition", "modes",       "Q",       "R",      "sample_time",
+                                           "terminal",   "horizon",     "tolerance", "robust", "name",
+                                           "description", "discount"};
+const std::vector<std::string> kModeKeys = {"F", "A", "B", "Q", "R", "S", "H", "E_F", "E_B"};
 
 // The mapping, its known keys, and not a scenario file.
 void CheckKeys(const YAML::Node& root) {
@@ -112,6 +113,27 @@ std::vector<Eigen::MatrixXd> ReadWeights(const YAML::Node& root, const std::stri
   return W;
 }
 
+// The general cost's extras (core::QuadraticWeights::General): `S` per mode (n×m cross term, MATLAB's N;
+// 0 where absent) and `discount` β at the top level; nullopt when the file gives neither.
+struct CostExtras {
+  std::vector<Eigen::MatrixXd> S;
+  double discount = 1.0;
+};
+
+std::optional<CostExtras> ReadCostExtras(const YAML::Node& root, int n, int m) {
+  const YAML::Node modes = root["modes"];
+  bool any = static_cast<bool>(root["discount"]);
+  for (std::size_t i = 0; i < modes.size(); ++i) any = any || modes[i]["S"];
+  if (!any) return std::nullopt;
+  CostExtras extras;
+  if (root["discount"]) extras.discount = ReadDouble(root["discount"], "discount");
+  for (std::size_t i = 0; i < modes.size(); ++i) {
+    const YAML::Node S = modes[i]["S"];
+    extras.S.push_back(S ? ReadMatrix(S, ModeKey(static_cast<int>(i)) + ".S") : Eigen::MatrixXd::Zero(n, m));
+  }
+  return extras;
+}
+
 // `terminal:` a scale of the identity (default 1) or one matrix per mode.
 std::vector<Eigen::MatrixXd> ReadTerminal(const YAML::Node& root, const core::JumpLinearSystem& system) {
   const int s = system.num_modes();
@@ -198,6 +220,7 @@ void EmitModes(const DesignProblem& p, const std::optional<Eigen::MatrixXd>& Q,
     EmitKeyMatrix(out, "B", sys.B(i));
     if (!Q) EmitKeyMatrix(out, "Q", p.weights.Q(i));
     if (!R) EmitKeyMatrix(out, "R", p.weights.R(i));
+    if (p.weights.has_cross_term()) EmitKeyMatrix(out, "S", p.weights.S(i));
     if (sys.has_uncertainty()) {
       EmitKeyMatrix(out, "H", sys.uncertainty(i).H);
       EmitKeyMatrix(out, "E_F", sys.uncertainty(i).E_F);
@@ -219,6 +242,10 @@ void EmitSettings(const DesignProblem& p, YAML::Emitter& out) {
   }
   out << YAML::Key << "horizon" << YAML::Value << p.recursion.max_iterations;
   out << YAML::Key << "tolerance" << YAML::Value << p.recursion.tolerance;
+  if (p.weights.discount() != 1.0) {
+    out << YAML::Key << "discount" << YAML::Value;
+    EmitNumber(out, p.weights.discount());
+  }
   if (!p.robust) return;
   out << YAML::Key << "robust" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "mu" << YAML::Value;
   EmitNumber(out, p.robust->mu);
@@ -263,7 +290,10 @@ DesignProblem ParseDesignProblem(const YAML::Node& root) {
   core::JumpLinearSystem system = ReadSystem(root);
   const int n = system.num_states(), m = system.num_inputs();
   const std::vector<Eigen::MatrixXd> Q = ReadWeights(root, "Q", n), R = ReadWeights(root, "R", m);
-  core::QuadraticWeights weights = WithContext("modes", [&] { return core::QuadraticWeights(Q, R); });
+  const std::optional<CostExtras> extras = ReadCostExtras(root, n, m);
+  core::QuadraticWeights weights = WithContext("modes", [&] {
+    return extras ? core::QuadraticWeights::General(Q, R, extras->S, extras->discount) : core::QuadraticWeights(Q, R);
+  });
   WithContext("modes", [&] { weights.CheckCompatible(system); });
   std::vector<Eigen::MatrixXd> terminal = ReadTerminal(root, system);
   const core::RecursionOptions recursion = ReadRecursion(root);

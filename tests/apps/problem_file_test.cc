@@ -166,6 +166,38 @@ TEST(ProblemFileTest, EmittedProblemReadsBackBitForBit) {
   EXPECT_EQ(back.robust->alpha, original.robust->alpha);
 }
 
+// The general cost (issue 23): `S` per mode (MATLAB's N, 0 where absent) and `discount` at the top
+// level give core::QuadraticWeights::General; the emitter writes them back bit for bit.
+TEST(ProblemFileTest, CrossTermAndDiscountReadAndEmit) {
+  const std::string text = R"(transition: [[0.6, 0.4], [0.3, 0.7]]
+Q: 2
+R: 0
+discount: 0.95
+modes:
+  - {F: [[1.1, 0.2], [0.0, 0.9]], B: [[0.0], [1.0]], S: [[0.1], [0.2]]}
+  - {F: [[0.8, 0.1], [0.3, 1.05]], B: [[1.0], [0.5]]}
+horizon: 400
+tolerance: 0
+)";
+  const DesignProblem p = Parse(text);
+  EXPECT_FALSE(p.weights.is_standard());
+  EXPECT_EQ(p.weights.discount(), 0.95);
+  ASSERT_TRUE(p.weights.has_cross_term());
+  EXPECT_TRUE(CompareMatrices(p.weights.S(0), (Eigen::MatrixXd(2, 1) << 0.1, 0.2).finished(), 0.0));
+  EXPECT_TRUE(CompareMatrices(p.weights.S(1), Eigen::MatrixXd::Zero(2, 1), 0.0));
+  const DesignProblem back = ParseDesignProblem(YAML::Load(EmitDesignProblem(p, {})));
+  EXPECT_EQ(back.weights.discount(), 0.95);
+  for (int i = 0; i < 2; ++i) EXPECT_TRUE(CompareMatrices(back.weights.S(i), p.weights.S(i), 0.0));
+  ExpectSameGains(p, back, 0.0);
+  // Without S and discount, R = 0 is refused as before (the paper's weights).
+  ExpectInvalid([&] { Parse(std::string(kExpanded).replace(std::string(kExpanded).find("R: [[0.5]]"), 10, "R: [[0]]")); },
+                "R of mode 1: expected positive definite");
+  ExpectInvalid([&] { Parse(std::string(text).replace(text.find("S: [[0.1], [0.2]]"), 17, "S: [[0.1, 0.2]]")); },
+                "S of mode 1: expected 2x1, got 1x2");
+  ExpectInvalid([&] { Parse(std::string(text).replace(text.find("0.95"), 4, "1.25")); },
+                "discount: expected a number in (0, 1], got 1.25");
+}
+
 // A file given to the command that does not read it says what it is.
 TEST(ProblemFileTest, FileOfTheOtherKindIsNamed) {
   const YAML::Node scenario = YAML::Load(DefaultScenarioText());
