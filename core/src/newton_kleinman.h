@@ -126,7 +126,7 @@ class NewtonKleinman {
       result.iterations = k + 1;
       const double change = MaxRelativeChange(P_new, P_);
       std::swap(P_, P_new);
-      step_(P_, &K_, &unused);  // K ← −S⁻¹(BᵀΨF + Sᵀ) at the new P
+      step_(P_, &K_, &unused);  // K ← −(R + BᵀΨB)⁻¹(BᵀΨF + Sᵀ) at the new P
       if (change < options_.tolerance) {
         result.termination = Termination::kConverged;
         break;

@@ -67,9 +67,11 @@ std::vector<Eigen::MatrixXd> ScaledIdentityTerminal(const JumpLinearSystem& syst
 ///   Ψ_i = Σ_j p_ij P_j,  S_i = R_i + B_iᵀΨ_iB_i,  K_i = −S_i⁻¹B_iᵀΨ_iF_i,
 ///   P_i ← F_iᵀ(Ψ_i − Ψ_iB_iS_i⁻¹B_iᵀΨ_i)F_i + Q_i,
 /// the last evaluated in the Joseph form (F_i + B_iK_i)ᵀΨ_i(F_i + B_iK_i) + K_iᵀR_iK_i + Q_i; general weights
-/// (cross term S, discount β, see LqrRiccatiResidual) add their terms, and a step where S_i is not positive
-/// definite is reported as kDiverged with a message naming "R + BᵀΨB" and the mode. Systems with one input and two, three or four states (the SRPAR plant has four) run in fixed-size storage, with
-/// the same arithmetic: the same bits as the dynamic-size path for two and four states, up to round-off for three.
+/// (cross term S, discount β, see LqrRiccatiResidual) add their terms, and a step where R_i + B_iᵀΨ_iB_i is not
+/// positive definite is reported as kDiverged with a message naming "R + BᵀΨB" and the mode. Stops when the cost P has
+/// converged (RecursionOptions::tolerance), never on the gains alone. Systems with one input and two, three or
+/// four states (the SRPAR plant has four) run in fixed-size storage, with the same arithmetic: the same bits
+/// as the dynamic-size path for two and four states, up to round-off for three.
 /// Cost O(N·s·(s·n² + n³ + m³)) for N steps, memory O(s·n²) (plus N·s·m·n with keep_sequence). Throws
 /// std::invalid_argument for sizes that do not fit (weights, terminal: s matrices n×n), a terminal cost that is
 /// not symmetric PSD, or invalid options; non-convergence and divergence are reported in the result.
@@ -106,7 +108,7 @@ struct HorizonGains {
 struct CoupledRiccatiOptions {
   /// Newton (Kleinman) iterations.
   int max_iterations = 50;
-  /// Stop when the relative change of P, max_i ||P_i(k+1) − P_i(k)||_F / ||P_i(k+1)||_F, is below this.
+  /// Stop when the relative change of P, max_i ||P_i(k+1) − P_i(k)||_F / ||P_i(k)||_F, is below this.
   double tolerance = 1e-12;
   /// Also stop, converged, when the relative Riccati residual (CoupledRiccatiResult::relative_residual)
   /// is at most this and the change of P stagnates (shrinks by less than 10× in a step, which Newton's
@@ -130,8 +132,8 @@ struct CoupledRiccatiResult {
   /// max_i ||P_i − 𝓡_i(P)||_F / ||P_i||_F.
   double residual = 0.0;
   /// The Riccati residual relative to the size of its terms (what double precision can resolve):
-  /// max_i ||P_i − 𝓡_i(P)||_F / (||Q_i||_F + β||F_iᵀΨ_iF_i||_F + ||G_iᵀS_i⁻¹G_i||_F), with
-  /// G_i = βB_iᵀΨ_iF_i + S_iᵀ and S_i = R_i + βB_iᵀΨ_iB_i (𝓡 one LQR-DMJLS step, Ψ at P).
+  /// max_i ||P_i − 𝓡_i(P)||_F / (||Q_i||_F + β||F_iᵀΨ_iF_i||_F + ||G_iᵀM_i⁻¹G_i||_F), with
+  /// G_i = βB_iᵀΨ_iF_i + S_iᵀ (S the cross term) and M_i = R_i + βB_iᵀΨ_iB_i (𝓡 one LQR-DMJLS step, Ψ at P).
   double relative_residual = 0.0;
   /// Reciprocal condition estimate (LU, 1-norm) of the last coupled Lyapunov solve of the Newton
   /// steps, s·n(n+1)/2 unknowns (1 = perfect, 0 = singular); 0 before any Newton step. The change of P
@@ -188,7 +190,7 @@ struct CoupledLyapunovResult {
 
 /// max_i ||P_i − 𝓡_i(P)||_F / ||P_i||_F after one LQR-DMJLS step 𝓡, O(s·(s·n² + n³)); std::invalid_argument for bad
 /// sizes. With general weights 𝓡 is the step of the cost Σ β^k (xᵀQx + 2xᵀSu + uᵀRu):
-///   Ψ_i = β Σ_j p_ij P_j,  S_i = R_i + B_iᵀΨ_iB_i,  K_i = −S_i⁻¹(B_iᵀΨ_iF_i + S_iᵀ),
+///   Ψ_i = β Σ_j p_ij P_j,  M_i = R_i + B_iᵀΨ_iB_i,  K_i = −M_i⁻¹(B_iᵀΨ_iF_i + S_iᵀ) (S the cross term),
 ///   P_i ← (F_i + B_iK_i)ᵀΨ_i(F_i + B_iK_i) + K_iᵀR_iK_i + S_iK_i + K_iᵀS_iᵀ + Q_i.
 double LqrRiccatiResidual(const JumpLinearSystem& system, const QuadraticWeights& weights,
                           const std::vector<Eigen::MatrixXd>& P);
