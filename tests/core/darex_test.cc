@@ -181,7 +181,7 @@ std::vector<DarexCase> Cases() {
   cases.push_back({"darex 13", (1.0 / 9) * Rows(3, 3, {16, 10, -2, 10, 13, -8, -2, -8, 7}), MatrixXd::Identity(3, 3),
                    1e6 * MatrixXd::Identity(3, 3), 1e6 * MatrixXd::Identity(3, 3), 2e-4, 1e-14});
   // DAREX #14: an eigenvalue 1 − 1e-8 reached through B = 1e-8: X₁₁ ≈ 3.09e7,
-  // the most ill-conditioned case (the plateau and Newton stall).
+  // the most ill-conditioned case (the Newton stall: "max_iterations after 50 Newton steps").
   cases.push_back({"darex 14", Rows(4, 4, {1 - 1e-8, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0}),
                    Rows(4, 1, {1e-8, 0, 0, 0}), Eigen::Vector4d(0, 0, 0, 1).asDiagonal().toDenseMatrix(),
                    0.25 * MatrixXd::Identity(1, 1), 1.5e-6, 3e-7});
@@ -255,7 +255,7 @@ TEST(DarexTest, RecursionConvergesToTheReferenceOrSaysItDidNot) {
 // tolerance 1.5e-10). u only adds cost, so K = 0 and X = diag(1, 2, …, 100)
 // (Σ_k (Fᵀ)^k F^k), which the recursion reaches exactly in 100 steps: its gains
 // are 0 throughout, and the old rule (relative change of K, 0/0) stopped at
-// step 2 with X = diag(1, 2, 2, …, 2).
+// step 2 with X = diag(1, 2, 3, 3, …, 3).
 TEST(DarexTest, Darex15ShiftReachesItsClosedForm) {
   const int n = 100;
   MatrixXd F = MatrixXd::Zero(n, n), B = MatrixXd::Zero(n, 1);
