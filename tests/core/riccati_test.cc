@@ -278,6 +278,162 @@ TEST(LqrRecursionTest, NotStabilizableIsReportedNotThrown) {
   EXPECT_GT(recursion.residual, 0.1);
 }
 
+// Zero-gain plateaus (issue 23): from P(N) = I the gains of these delay chains
+// are exactly 0 for the first backward steps, because the input reaches the
+// costed state only after a delay. The old stopping rule (relative change of K,
+// 0/0 → 0) reported "converged" after 2 steps with K = 0 and a wrong P.
+// (a) x1⁺ = 1.05 x1 + x2, x2⁺ = x3, x3⁺ = u, Q = e1e1ᵀ: open-loop unstable,
+//     controllable and detectable, so the fixed point has K ≠ 0 (K = 0 leaves
+//     the eigenvalue 1.05); K(1) = K(2) = 0 exactly.
+// (b) the 4-state shift x_i⁺ = x_{i+1}, x_4⁺ = u, Q = I, R = 1 (a small DAREX #15):
+//     K = 0 is optimal, but P = diag(1, 2, 3, 4) takes 4 steps (P(2) = diag(1, 2, 3, 3)).
+TEST(LqrRecursionTest, ZeroGainPlateauIsNotConvergence) {
+  Eigen::MatrixXd F3(3, 3), B3 = Eigen::MatrixXd::Zero(3, 1), Q3 = Eigen::MatrixXd::Zero(3, 3);
+  F3 << 1.05, 1, 0, 0, 0, 1, 0, 0, 0;
+  B3(2, 0) = 1.0;
+  Q3(0, 0) = 1.0;
+  const JumpLinearSystem delay(Chain({{1.0}}), {F3}, {B3});
+  const QuadraticWeights delay_weights({Q3}, {Scalar(1.0)});
+  const RecursionResult a = SolveLqrRecursion(delay, delay_weights, ScaledIdentityTerminal(delay, 1.0));
+  ASSERT_TRUE(a.converged()) << a.message;
+  EXPECT_GT(a.iterations, 3);
+  EXPECT_LT(a.residual, 1e-12);
+  EXPECT_GT(a.K[0].norm(), 0.1);
+  EXPECT_LT(SpectralRadius(F3 + B3 * a.K[0]), 1.0);
+  EXPECT_LT(LqrRiccatiResidual(delay, delay_weights, a.P), 1e-12);
+
+  Eigen::MatrixXd F4 = Eigen::MatrixXd::Zero(4, 4), B4 = Eigen::MatrixXd::Zero(4, 1);
+  for (int r = 0; r < 3; ++r) F4(r, r + 1) = 1.0;
+  B4(3, 0) = 1.0;
+  const JumpLinearSystem shift(Chain({{1.0}}), {F4}, {B4});
+  const QuadraticWeights shift_weights({Eigen::MatrixXd::Identity(4, 4)}, {Scalar(1.0)});
+  const RecursionResult b = SolveLqrRecursion(shift, shift_weights, ScaledIdentityTerminal(shift, 1.0));
+  ASSERT_TRUE(b.converged()) << b.message;
+  EXPECT_TRUE(CompareMatrices(b.P[0], Eigen::Vector4d(1, 2, 3, 4).asDiagonal().toDenseMatrix(), 1e-14));
+  EXPECT_EQ(b.residual, 0.0);
+  EXPECT_EQ(b.K[0].norm(), 0.0);
+}
+
+// No fixed point at all (x⁺ = x + 0·u, q = 1: P(k) = P(N) + k): the gains are
+// 0 at every step, P grows without bound, and that is not convergence.
+TEST(LqrRecursionTest, GrowingCostWithZeroGainsIsNotConvergence) {
+  const JumpLinearSystem system(Chain({{1.0}}), {Scalar(1.0)}, {Scalar(0.0)});
+  const QuadraticWeights weights({Scalar(1.0)}, {Scalar(1.0)});
+  RecursionOptions options;
+  options.max_iterations = 1000;
+  const RecursionResult result = SolveLqrRecursion(system, weights, ScaledIdentityTerminal(system, 1.0), options);
+  EXPECT_EQ(result.termination, Termination::kMaxIterations) << result.message;
+  EXPECT_EQ(result.iterations, 1000);
+  EXPECT_NEAR(result.P[0](0, 0), 1001.0, 1e-9);
+  EXPECT_NEAR(result.residual, 1.0 / 1001.0, 1e-15);
+}
+
+// The general weights (issue 23). Helpers: the weights of a problem with S and β attached.
+std::vector<Eigen::MatrixXd> Modes(const RandomProblem& p, bool q) {
+  std::vector<Eigen::MatrixXd> out;
+  for (int i = 0; i < p.system.num_modes(); ++i) out.push_back(q ? p.weights.Q(i) : p.weights.R(i));
+  return out;
+}
+
+// A discount β is the undiscounted cost of (√β F, √β B) (SciPy and MATLAB have no β; the
+// standard reduction): the same bits on the recursion (fixed sizes and dynamic), the same P
+// and K from Newton–Kleinman, whose mss_radius is that of the undiscounted loop F + BK.
+TEST(GeneralWeightsTest, DiscountIsTheScaledSystem) {
+  std::mt19937_64 rng(31);
+  for (int trial = 0; trial < 6; ++trial) {
+    const int n = 2 + trial % 3, m = 1 + trial / 3;  // (2..4, 1) fixed sizes, then dynamic
+    const RandomProblem p = test::RandomProblem(2, n, m, rng, {0.8, false, 0.5});  // stabilizable
+    const double beta = 0.81, root = std::sqrt(beta);
+    std::vector<Eigen::MatrixXd> F, B;
+    for (int i = 0; i < 2; ++i) {
+      F.push_back(root * p.system.F(i));
+      B.push_back(root * p.system.B(i));
+    }
+    const JumpLinearSystem scaled(p.system.chain(), F, B);
+    const QuadraticWeights discounted = QuadraticWeights::General(Modes(p, true), Modes(p, false), {}, beta);
+    const auto terminal = ScaledIdentityTerminal(p.system, 1e10);
+    const RecursionResult a = SolveLqrRecursion(p.system, discounted, terminal);
+    const RecursionResult b = SolveLqrRecursion(scaled, p.weights, terminal);
+    EXPECT_EQ(a.iterations, b.iterations);
+    for (int i = 0; i < 2; ++i) {
+      EXPECT_TRUE(CompareMatrices(a.P[i], b.P[i], 0.0)) << "trial " << trial;
+      EXPECT_TRUE(CompareMatrices(a.K[i], b.K[i], 0.0)) << "trial " << trial;
+    }
+    const CoupledRiccatiResult na = SolveCoupledRiccati(p.system, discounted);
+    const CoupledRiccatiResult nb = SolveCoupledRiccati(scaled, p.weights);
+    ASSERT_TRUE(nb.converged()) << nb.message;
+    for (int i = 0; i < 2; ++i) EXPECT_TRUE(CompareMatrices(na.P[i], nb.P[i], 0.0)) << "trial " << trial;
+    EXPECT_NEAR(na.mss_radius, MeanSquareRadius(p.system.chain(), ClosedLoop(p.system, na.K)), 1e-14);
+    EXPECT_NEAR(nb.mss_radius, MeanSquareRadius(p.system.chain(), ClosedLoop(scaled, nb.K)), 1e-14);
+  }
+}
+
+// A cross term S (MATLAB dlqr's N; cost xᵀQx + 2xᵀSu + uᵀRu) is the standard problem
+// of F̃ = F − BR⁻¹Sᵀ, Q̃ = Q − SR⁻¹Sᵀ under u = v − R⁻¹Sᵀx: K = K̃ − R⁻¹Sᵀ (u = K x), same P.
+// S small enough that Q̃ stays positive definite.
+TEST(GeneralWeightsTest, CrossTermIsTheShiftedProblem) {
+  std::mt19937_64 rng(32);
+  std::uniform_real_distribution<double> u(-0.1, 0.1);
+  for (int trial = 0; trial < 6; ++trial) {
+    const int n = 2 + trial % 3, m = 1 + trial / 3;
+    const RandomProblem p = test::RandomProblem(2, n, m, rng, {0.8, false, 0.5});
+    std::vector<Eigen::MatrixXd> S, F, Q, shift;
+    for (int i = 0; i < 2; ++i) {
+      S.push_back(Eigen::MatrixXd::NullaryExpr(n, m, [&] { return u(rng); }));
+      const Eigen::MatrixXd RinvSt = p.weights.R(i).llt().solve(S[i].transpose());
+      F.push_back(p.system.F(i) - p.system.B(i) * RinvSt);
+      Eigen::MatrixXd q = p.weights.Q(i) - S[i] * RinvSt;
+      Q.push_back(0.5 * (q + q.transpose()));
+      shift.push_back(RinvSt);
+    }
+    const QuadraticWeights cross = QuadraticWeights::General(Modes(p, true), Modes(p, false), S);
+    const JumpLinearSystem shifted(p.system.chain(), F,
+                                   {p.system.B(0), p.system.B(1)});
+    const QuadraticWeights plain(Q, Modes(p, false));
+    const CoupledRiccatiResult a = SolveCoupledRiccati(p.system, cross);
+    const CoupledRiccatiResult b = SolveCoupledRiccati(shifted, plain);
+    ASSERT_TRUE(a.converged()) << a.message;
+    ASSERT_TRUE(b.converged()) << b.message;
+    EXPECT_LE(a.relative_residual, 1e-13);
+    const RecursionResult r = SolveLqrRecursion(p.system, cross, ScaledIdentityTerminal(p.system, 1e10));
+    ASSERT_TRUE(r.converged()) << r.message;
+    for (int i = 0; i < 2; ++i) {
+      EXPECT_TRUE(CompareMatrices(a.P[i], b.P[i], kTight, Tolerance::kRelative)) << "trial " << trial;
+      EXPECT_TRUE(CompareMatrices(a.K[i], b.K[i] - shift[i], kTight, Tolerance::kRelative)) << "trial " << trial;
+      EXPECT_TRUE(CompareMatrices(r.P[i], a.P[i], kTight, Tolerance::kRelative)) << "trial " << trial;
+      EXPECT_TRUE(CompareMatrices(r.K[i], a.K[i], kTight, Tolerance::kRelative)) << "trial " << trial;
+    }
+    EXPECT_LE(LqrRiccatiResidual(p.system, cross, a.P), 1e-12);
+  }
+}
+
+// R singular where R + BᵀΨB is singular too (mode 2 has R = 0 and no input): refused there, naming
+// the mode, by the recursion (kDiverged) and by Newton–Kleinman (no gain); the robust regulator
+// refuses general weights outright.
+TEST(GeneralWeightsTest, SingularGainWeightIsReportedNamingTheMode) {
+  const JumpLinearSystem system(Chain({{0.5, 0.5}, {0.5, 0.5}}), {Scalar(0.5), Scalar(0.5)},
+                                {Scalar(1.0), Scalar(0.0)});
+  const QuadraticWeights weights = QuadraticWeights::General({Scalar(1.0), Scalar(1.0)}, {Scalar(1.0), Scalar(0.0)});
+  const RecursionResult r = SolveLqrRecursion(system, weights, ScaledIdentityTerminal(system, 1.0));
+  EXPECT_EQ(r.termination, Termination::kDiverged);
+  EXPECT_NE(r.message.find("R + BᵀΨB of mode 2 is not positive definite"), std::string::npos) << r.message;
+  const CoupledRiccatiResult n = SolveCoupledRiccati(system, weights);
+  EXPECT_EQ(n.termination, Termination::kNotStabilizing);
+  EXPECT_NE(n.message.find("R + BᵀΨB was not positive definite"), std::string::npos) << n.message;
+  // R = 0 in mode 2 with an input is fine (R + BᵀΨB > 0), as SciPy's DAREX #3.
+  const JumpLinearSystem reached(system.chain(), {Scalar(0.5), Scalar(1.5)}, {Scalar(1.0), Scalar(1.0)});
+  const CoupledRiccatiResult ok = SolveCoupledRiccati(reached, weights);
+  EXPECT_TRUE(ok.converged()) << ok.message;
+  EXPECT_LE(ok.relative_residual, 1e-14);
+  ModeUncertainty none{Eigen::MatrixXd::Zero(1, 1), Eigen::MatrixXd::Zero(1, 1), Eigen::MatrixXd::Zero(1, 1)};
+  const JumpLinearSystem uncertain(system.chain(), {Scalar(0.5), Scalar(1.5)}, {Scalar(1.0), Scalar(1.0)},
+                                   {none, none});
+  const QuadraticWeights cross = QuadraticWeights::General({Scalar(1.0), Scalar(1.0)}, {Scalar(1.0), Scalar(1.0)},
+                                                           {Scalar(0.1), Scalar(0.1)});
+  ExpectInvalid([&] { (void)SolveRobustRecursion(uncertain, cross, ScaledIdentityTerminal(uncertain, 1.0)); },
+                "S: the robust regulator supports no cross term");
+}
+
 TEST(LqrRecursionTest, DivergenceDetected) {
   // With a tiny divergence bound the growing P trips it.
   const JumpLinearSystem system(Chain({{1.0}}), {Scalar(3.0)}, {Scalar(0.0)});
