@@ -4,6 +4,7 @@
 // messages and the numbers are the CLI's.
 
 #include <atomic>
+#include <complex>
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -24,6 +25,9 @@
 #include "identify_command.h"
 #include "interrupt.h"
 #include "mat_file.h"
+#include "mjls/core/jump_linear_system.h"
+#include "mjls/core/markov_chain.h"
+#include "mjls/core/riccati.h"
 #include "mjls/core/stability.h"
 #include "mjls/identification/log.h"
 #include "problem_file.h"
@@ -120,6 +124,58 @@ struct Watch {
     };
   }
 };
+
+// A matrix as a 2-D float64 array (a copy, row-major).
+py::array_t<double> MatrixArray(const Eigen::MatrixXd& M) {
+  py::array_t<double> out({M.rows(), M.cols()});
+  auto a = out.mutable_unchecked<2>();
+  for (Eigen::Index i = 0; i < M.rows(); ++i)
+    for (Eigen::Index j = 0; j < M.cols(); ++j) a(i, j) = M(i, j);
+  return out;
+}
+
+// The steady-state LQR of one system by the library's solver (SolveCoupledRiccati on one mode),
+// in MATLAB's and python-control's terms: u = −G x, G = (R + BᵀXB)⁻¹(BᵀXA + Nᵀ) = −K of mjls.
+struct DareSolution {
+  Eigen::MatrixXd X, G;
+  Eigen::VectorXcd L;  ///< eigenvalues of A − B G
+};
+
+DareSolution SolveDare(const py::object& A, const py::object& B, const py::object& Q, const py::object& R,
+                       const py::object& N) {
+  const Eigen::MatrixXd a = ToMatrix(A, "A"), b = ToMatrix(B, "B"), q = ToMatrix(Q, "Q"), r = ToMatrix(R, "R");
+  const Eigen::Index n = a.rows(), m = b.cols();
+  const auto size = [](const Eigen::MatrixXd& M) { return std::to_string(M.rows()) + "x" + std::to_string(M.cols()); };
+  if (a.cols() != n) throw BadInput("A: expected a square matrix, got " + size(a));
+  if (b.rows() != n) throw BadInput("B: expected " + std::to_string(n) + " rows (as A), got " + size(b));
+  std::vector<Eigen::MatrixXd> S;
+  if (!N.is_none()) S.push_back(ToMatrix(N, "N"));
+  const core::JumpLinearSystem system(core::MarkovChain(Eigen::MatrixXd::Ones(1, 1)), {a}, {b});
+  const core::QuadraticWeights weights = apps::WithContext("weights", [&] {
+    return core::QuadraticWeights::General({q}, {r}, S);
+  });
+  weights.CheckCompatible(system);
+  core::CoupledRiccatiResult result;
+  {
+    py::gil_scoped_release release;
+    result = core::SolveCoupledRiccati(system, weights);
+  }
+  if (!result.converged() || !result.stabilizing)
+    RaiseNumericalError("no stabilizing solution of the DARE: " + result.message,
+                        {{"termination", core::ToString(result.termination)},
+                         {"message", result.message},
+                         {"relative_residual", result.relative_residual}});
+  DareSolution d{result.P[0], -result.K[0], {}};
+  d.L = Eigen::EigenSolver<Eigen::MatrixXd>(a - b * d.G, false).eigenvalues();
+  return d;
+}
+
+py::array_t<std::complex<double>> ComplexArray(const Eigen::VectorXcd& v) {
+  py::array_t<std::complex<double>> out(v.size());
+  auto a = out.mutable_unchecked<1>();
+  for (Eigen::Index i = 0; i < v.size(); ++i) a(i) = v(i);
+  return out;
+}
 
 py::dict Design(const py::object& problem, const std::string& method, bool steady_state, double tolerance) {
   const apps::DesignSettings settings{method, steady_state, tolerance};
@@ -459,6 +515,26 @@ void DefineModule(py::module_& m) {
   });
 
   using py::arg;
+  m.def(
+      "dlqr",
+      [](const py::object& A, const py::object& B, const py::object& Q, const py::object& R, const py::object& N) {
+        const DareSolution d = SolveDare(A, B, Q, R, N);
+        return py::make_tuple(MatrixArray(d.G), MatrixArray(d.X), ComplexArray(d.L));
+      },
+      arg("A"), arg("B"), arg("Q"), arg("R"), arg("N") = py::none(),
+      "K, S, E = dlqr(A, B, Q, R, N=None): MATLAB's and python-control's dlqr, u = -K x (mjls's own gains\n"
+      "are u = K x: this K is -K of mjls.design). S solves the DARE, E = eig(A - B K); cost sum x'Qx + u'Ru + 2x'Nu.\n"
+      "Solved by Newton-Kleinman (core::SolveCoupledRiccati on one mode). Raises mjls.NumericalError without a\n"
+      "stabilizing solution.");
+  m.def(
+      "dare",
+      [](const py::object& A, const py::object& B, const py::object& Q, const py::object& R, const py::object& S) {
+        const DareSolution d = SolveDare(A, B, Q, R, S);
+        return py::make_tuple(MatrixArray(d.X), ComplexArray(d.L), MatrixArray(d.G));
+      },
+      arg("A"), arg("B"), arg("Q"), arg("R"), arg("S") = py::none(),
+      "X, L, G = dare(A, B, Q, R, S=None): python-control's dare. X = A'XA - (A'XB + S)(B'XB + R)^-1(B'XA + S') + Q\n"
+      "(scipy.linalg.solve_discrete_are's X), G = (B'XB + R)^-1(B'XA + S'), L = eig(A - B G); u = -G x.");
   m.def("design", &Design, arg("problem"), py::kw_only(), arg("method") = "lqr", arg("steady_state") = false,
         arg("stability_tolerance") = core::kStabilityTolerance,
         "LQR-DMJLS (method='lqr') or RR-DMJLS ('rr') gains of a problem (a path, or a dict in the problem-file\n"

@@ -6,8 +6,12 @@ The functions of the ``mjls`` command line, with Python arguments and results:
   RR-DMJLS gains of a problem (path or dict in the problem-file schema);
 - ``mode_radii(A)``, ``mss_radius(A, P)``, ``mss_stable(A, P, tol=1e-9)``:
   per-mode spectral radii and mean-square stability of x_{k+1} = A_theta x_k;
-- ``analyze(scenario=None, controller="lqr", case="variable", ...)``: the
-  robustness study of the paper's Section 6;
+- ``dlqr(A, B, Q, R, N=None)`` -> ``K, S, E`` and ``dare(A, B, Q, R, S=None)`` ->
+  ``X, L, G``: one system's steady-state LQR with MATLAB's and python-control's
+  semantics, **u = -K x** (mjls's own gains, e.g. of ``design``, are u = K x);
+- ``analyze(scenario=None, controller=None, case="variable", ...)``: the
+  robustness study of the paper's Section 6 (``controller`` None: the
+  scenario's ``controller:``, else LQR; ``scenario`` also as YAML text);
 - ``identify(logs, scenario=None, modes=None|S|"auto", **options)``: human ankle
   J_h, C_h, K_h per mode; logs without a mode column need ``modes`` (HMM) and
   give ``labels`` (the decoded mode of every sample) too;
@@ -20,6 +24,7 @@ dict the CLI writes before it exits 3). Ctrl-C during ``analyze`` or ``tune``
 raises ``KeyboardInterrupt``.
 """
 
-from ._mjls import NumericalError, analyze, design, identify, mode_radii, mss_radius, mss_stable, tune
+from ._mjls import NumericalError, analyze, dare, design, dlqr, identify, mode_radii, mss_radius, mss_stable, tune
 
-__all__ = ["NumericalError", "analyze", "design", "identify", "mode_radii", "mss_radius", "mss_stable", "tune"]
+__all__ = ["NumericalError", "analyze", "dare", "design", "dlqr", "identify", "mode_radii", "mss_radius", "mss_stable",
+           "tune"]
