@@ -73,6 +73,11 @@ DesignOutcome SolveSteadyState(const DesignProblem& problem, double stability_to
   DesignOutcome outcome{r.termination, r.iterations, r.K, r.P, r.residual, 0.0, r.message, {}, {}};
   outcome.extra["solver"] = "newton_kleinman";
   outcome.extra["warmup_iterations"] = r.warmup_iterations;
+  // What double precision can resolve: the residual relative to the equation's terms, and the
+  // conditioning of the last Newton step's Lyapunov solve (docs/numerics.md).
+  outcome.extra["relative_residual"] = r.relative_residual;
+  outcome.extra["lyapunov_rcond"] = r.lyapunov_rcond;
+  outcome.extra["warm_start"] = r.warm_start;
   return outcome;
 }
 
@@ -81,6 +86,7 @@ DesignOutcome SolveLqr(const DesignProblem& problem) {
       core::SolveLqrRecursion(problem.system, problem.weights, problem.terminal, problem.recursion);
   DesignOutcome outcome{r.termination, r.iterations, r.K, r.P, r.residual, r.gain_change, r.message, {}, {}};
   outcome.extra["solver"] = "backward_recursion";
+  outcome.extra["cost_change"] = r.cost_change;  // the stopping measure (gain_change is for information)
   return outcome;
 }
 
@@ -157,7 +163,11 @@ std::string Summary(const std::string& source, core::DesignMethod method, const 
       << outcome.extra["solver"].get<std::string>() << ")\n";
   out << "  termination: " << ToString(outcome.termination) << " after " << outcome.iterations
       << " iterations; " << outcome.message << "\n";
-  out << "  fixed-point residual: " << Format(outcome.residual) << "\n";
+  out << "  fixed-point residual: " << Format(outcome.residual);
+  if (outcome.extra.contains("relative_residual"))
+    out << "; relative to the equation's terms " << Format(outcome.extra["relative_residual"].get<double>())
+        << ", Lyapunov rcond " << Format(outcome.extra["lyapunov_rcond"].get<double>());
+  out << "\n";
   out << "  gains with u = K x (the paper's sign; MATLAB's dlqr and python-control give -K):\n";
   for (std::size_t i = 0; i < outcome.K.size(); ++i) {
     out << "  mode " << i + 1 << ": K = ";
