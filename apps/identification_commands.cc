@@ -196,12 +196,13 @@ std::string ScenarioWithModes(const ScenarioNode& scenario, const id::Identifica
                               const LogChain& chain, bool by_K_h) {
   YAML::Node root = YAML::Clone(scenario.root);
   std::string dropped;
-  if (by_K_h) {
+  const YAML::Node old = root["human_modes"];
+  const std::size_t s = result.modes.size();
+  const bool same_count = old && old.IsSequence() && old.size() == s;
+  if (by_K_h || !same_count) {
     // Decoded modes are numbered by increasing K_h; the scenario's per-mode keys
     // follow their modes: the scenario's k-th smallest K_h is decoded mode k.
-    const YAML::Node old = root["human_modes"];
-    const std::size_t s = result.modes.size();
-    if (old && old.IsSequence() && old.size() == s) {
+    if (same_count) {
       std::vector<int> order(s);
       std::vector<double> K_h(s);
       for (std::size_t i = 0; i < s; ++i) {
@@ -211,7 +212,7 @@ std::string ScenarioWithModes(const ScenarioNode& scenario, const id::Identifica
       std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return K_h[a] < K_h[b]; });
       root = PermuteScenarioModes(root, order);
     } else {
-      // Another number of modes: per-mode keys cannot be carried over.
+      // Another number of modes (decoded, or set by the labels): per-mode keys cannot be carried over.
       std::vector<std::string> keys;
       root = DropPerModeScenarioKeys(root, &keys);
       for (const auto& k : keys) dropped += (dropped.empty() ? "" : ", ") + k;
