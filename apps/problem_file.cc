@@ -52,8 +52,17 @@ std::vector<YAML::Node> ModeNodes(const YAML::Node& root, int s) {
 std::string ModeKey(int i) { return ItemKey("modes", i); }
 
 // F_i, B_i of mode i: given (discrete time), or A_i, B_i discretized with sample time T.
-core::DiscretePair ReadPlant(const YAML::Node& mode, int i, const std::optional<double>& T) {
+// `without_input`: every mode of the file gives no B (a plain stability question,
+// x_{k+1} = F_i x_k): B_i is an n×1 zero column, so the system has one input no
+// gain can use.
+core::DiscretePair ReadPlant(const YAML::Node& mode, int i, const std::optional<double>& T, bool without_input) {
   const std::string where = ModeKey(i);
+  if (without_input) {
+    const Eigen::MatrixXd M = ReadMatrix(Require(mode, where, T ? "A" : "F"), where + (T ? ".A" : ".F"));
+    const Eigen::MatrixXd zero = Eigen::MatrixXd::Zero(M.rows(), 1);
+    if (!T) return {M, zero};
+    return WithContext(where, [&] { return core::ZeroOrderHold(M, zero, *T); });
+  }
   if (T && mode["F"])
     throw BadInput(where + ".F: with sample_time the modes are continuous-time: give A and B (dx/dt = A x + B u), "
                            "not F");
@@ -66,14 +75,17 @@ core::DiscretePair ReadPlant(const YAML::Node& mode, int i, const std::optional<
   return WithContext(where, [&] { return core::ZeroOrderHold(A, B, *T); });
 }
 
-core::JumpLinearSystem ReadSystem(const YAML::Node& root) {
+core::JumpLinearSystem ReadSystem(const YAML::Node& root, bool* without_input = nullptr) {
   core::MarkovChain chain = ReadChain(root);
   const std::optional<double> T = ReadSampleTime(root);
   const std::vector<YAML::Node> modes = ModeNodes(root, chain.num_modes());
+  bool no_B = without_input != nullptr;
+  for (const YAML::Node& mode : modes) no_B = no_B && mode.IsMap() && !mode["B"];
+  if (without_input != nullptr) *without_input = no_B;
   std::vector<Eigen::MatrixXd> F, B;
   std::vector<core::ModeUncertainty> uncertainty;
   for (int i = 0; i < chain.num_modes(); ++i) {
-    const core::DiscretePair plant = ReadPlant(modes[i], i, T);
+    const core::DiscretePair plant = ReadPlant(modes[i], i, T, no_B);
     F.push_back(plant.F);
     B.push_back(plant.G);
     const std::string where = ModeKey(i);
@@ -306,14 +318,14 @@ DesignProblem LoadDesignProblem(const std::string& path) {
   return WithContext(path, [&] { return ParseDesignProblem(root); });
 }
 
-core::JumpLinearSystem ParseProblemSystem(const YAML::Node& root) {
+core::JumpLinearSystem ParseProblemSystem(const YAML::Node& root, bool* without_input) {
   CheckKeys(root);
-  return ReadSystem(root);
+  return ReadSystem(root, without_input);
 }
 
-core::JumpLinearSystem LoadProblemSystem(const std::string& path) {
+core::JumpLinearSystem LoadProblemSystem(const std::string& path, bool* without_input) {
   const YAML::Node root = LoadYamlFile(path);
-  return WithContext(path, [&] { return ParseProblemSystem(root); });
+  return WithContext(path, [&] { return ParseProblemSystem(root, without_input); });
 }
 
 }  // namespace mjls::apps

@@ -49,8 +49,11 @@ DesignProblem LoadDesignProblem(const std::string& path);
 /// The system alone (transition; each mode's F and B, or A and B with
 /// sample_time; H, E_F, E_B if given): what `mjls stability` reads. The design
 /// keys (Q, R, terminal, horizon, tolerance, robust) may be absent and are not read.
-core::JumpLinearSystem ParseProblemSystem(const YAML::Node& root);
-core::JumpLinearSystem LoadProblemSystem(const std::string& path);
+/// With `without_input` (not null), modes may all give no B (only F, or A with
+/// sample_time): a plain stability question x_{k+1} = F_i x_k, read as one input
+/// with B_i = 0, and *without_input says so.
+core::JumpLinearSystem ParseProblemSystem(const YAML::Node& root, bool* without_input = nullptr);
+core::JumpLinearSystem LoadProblemSystem(const std::string& path, bool* without_input = nullptr);
 
 /// The problem as a problem file that ParseDesignProblem reads back to the same
 /// doubles (shortest exact decimals): Q and R written once at the top level

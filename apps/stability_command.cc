@@ -1,6 +1,7 @@
-// `mjls stability PROBLEM.yaml --gains G.json [--json OUT.json] [--stability-tolerance 1e-9]`:
-// the closed loop x_{k+1} = (F_i + B_i K_i) x_k of given gains on any DMJLS,
-// judged by both criteria, with the eigenvalues no gain can move (PBH).
+// `mjls stability PROBLEM.yaml [--gains G.json] [--json OUT.json] [--stability-tolerance 1e-9]`:
+// the closed loop x_{k+1} = (F_i + B_i K_i) x_k of given gains on any DMJLS
+// (without gains, or for modes without B, x_{k+1} = F_i x_k), judged by both
+// criteria, with the eigenvalues no gain can move (PBH).
 
 #include <complex>
 #include <iostream>
@@ -29,6 +30,8 @@ struct StabilityArgs {
 
 // What the command found: the gains and their closed loop.
 struct StabilityCheck {
+  /// "closed" (given gains), "open" (no --gains: K = 0) or "no input" (the modes give no B).
+  std::string loop_kind;
   std::vector<Eigen::MatrixXd> K;
   core::ClosedLoopStability loop;
   std::vector<bool> mode_stable;  ///< r_σ(F_i + B_i K_i) ≤ 1 + tolerance
@@ -37,11 +40,22 @@ struct StabilityCheck {
 StabilityCheck Check(const StabilityArgs& args) {
   if (!(args.tolerance >= 0.0) || !(args.tolerance < 1.0))
     throw BadInput("--stability-tolerance: expected a number in [0, 1)");
-  const core::JumpLinearSystem system = LoadProblemSystem(args.problem);
+  bool without_input = false;
+  const core::JumpLinearSystem system = LoadProblemSystem(args.problem, &without_input);
   StabilityCheck c;
-  c.K = LoadGains(args.gains, system.num_modes(), system.num_inputs(), system.num_states(),
-                  GainConventionFlag(args.gain_convention));
+  if (without_input && !args.gains.empty())
+    throw BadInput("--gains: the modes of " + args.problem + " give no B: there is no input to apply gains to");
+  if (args.gains.empty()) {
+    // x_{k+1} = F_i x_k: the loop with K = 0.
+    c.loop_kind = without_input ? "no input" : "open";
+    c.K.assign(system.num_modes(), Eigen::MatrixXd::Zero(system.num_inputs(), system.num_states()));
+  } else {
+    c.loop_kind = "closed";
+    c.K = LoadGains(args.gains, system.num_modes(), system.num_inputs(), system.num_states(),
+                    GainConventionFlag(args.gain_convention));
+  }
   c.loop = core::AssessClosedLoop(system, c.K, args.tolerance);
+  if (without_input) c.loop.uncontrollable.clear();  // no input: nothing to move, nothing to list
   for (double r : c.loop.mode_radius)
     c.mode_stable.push_back(core::Assess(r, core::StabilityCriterion::kPerMode, args.tolerance).stable);
   return c;
@@ -55,12 +69,18 @@ nlohmann::json VerdictJson(const core::StabilityVerdict& v, const std::string& r
 nlohmann::json StabilityJson(const StabilityArgs& args, const StabilityCheck& c) {
   nlohmann::json out;
   out["problem"] = args.problem;
-  out["gains_file"] = args.gains;
+  out["gains_file"] = args.gains.empty() ? nlohmann::json(nullptr) : nlohmann::json(args.gains);
   out["gain_convention"] = kGainConventionText;
+  out["loop"] = c.loop_kind == "closed"  ? "x_{k+1} = (F_i + B_i K_i) x_k"
+                : c.loop_kind == "open" ? "x_{k+1} = F_i x_k (no --gains: K_i = 0)"
+                                        : "x_{k+1} = F_i x_k (the modes give no B)";
   out["stability_tolerance"] = args.tolerance;
   nlohmann::json modes = nlohmann::json::array();
   for (std::size_t i = 0; i < c.K.size(); ++i)
-    modes.push_back({{"K", ToJson(c.K[i])}, {"spectral_radius", c.loop.mode_radius[i]}, {"stable", c.mode_stable[i]}});
+    modes.push_back(c.loop_kind == "closed"
+                        ? nlohmann::json{{"K", ToJson(c.K[i])}, {"spectral_radius", c.loop.mode_radius[i]},
+                                         {"stable", c.mode_stable[i]}}
+                        : nlohmann::json{{"spectral_radius", c.loop.mode_radius[i]}, {"stable", c.mode_stable[i]}});
   out["modes"] = modes;
   out["per_mode"] = VerdictJson(c.loop.per_mode, "max_i r_sigma(F_i + B_i K_i) <= 1 + tolerance (paper eq. 19)");
   out["mean_square"] = VerdictJson(c.loop.mean_square, "r_sigma(T) < 1 - tolerance (Costa et al. 2005)");
@@ -80,12 +100,15 @@ void PrintSummary(const StabilityArgs& args, const StabilityCheck& c) {
   const auto count = [](std::size_t k, const std::string& what) {
     return std::to_string(k) + " " + what + (k == 1 ? "" : "s");
   };
+  const bool closed = c.loop_kind == "closed";
   std::cout << "mjls stability: " << args.problem << " (" << count(c.K.size(), "mode") << ", "
-            << count(c.K[0].cols(), "state") << ", " << count(c.K[0].rows(), "input") << "), gains from "
-            << DescribeGains(args.gains) << "\n";
+            << count(c.K[0].cols(), "state") << ", "
+            << (c.loop_kind == "no input" ? std::string("no input") : count(c.K[0].rows(), "input")) << "), "
+            << (closed ? "gains from " + DescribeGains(args.gains) : "open loop x_{k+1} = F_i x_k (no gains)")
+            << "\n";
   for (std::size_t i = 0; i < c.K.size(); ++i)
-    std::cout << "  mode " << i + 1 << ": r_sigma(F+BK) = " << Format(c.loop.mode_radius[i], 10) << "  "
-              << Verdict(c.mode_stable[i]) << "\n";
+    std::cout << "  mode " << i + 1 << (closed ? ": r_sigma(F+BK) = " : ": r_sigma(F) = ")
+              << Format(c.loop.mode_radius[i], 10) << "  " << Verdict(c.mode_stable[i]) << "\n";
   std::cout << "  per-mode (paper eq. 19, max_i r_sigma <= 1 + " << Format(args.tolerance)
             << "): " << Verdict(c.loop.per_mode.stable) << ", max radius " << Format(c.loop.per_mode.radius, 10)
             << "\n";
@@ -114,13 +137,14 @@ void RegisterStabilityCommand(CLI::App& app) {
       "Stability of given gains u = K_i x on any DMJLS (a problem file): per-mode and mean-square verdicts and "
       "radii, and the eigenvalues no gain can move (PBH). Exits 0 whatever the verdict");
   cmd->add_option("problem", args->problem,
-                  "Problem file (the format of `mjls design`; Q, R and the design keys are not needed)")
+                  "Problem file (the format of `mjls design`; Q, R and the design keys are not needed; B may be "
+                  "absent in every mode for a plain stability question)")
       ->required();
   cmd->add_option("--gains", args->gains,
                   "Gains file: {gains: [K_1, ..., K_s]} (YAML or JSON; each K_i a row, or m rows), or the JSON "
                   "of `mjls design --json`; or paper-lqr / paper-rr: the published Tables 3 / 5 (1x4 gains, "
-                  "two modes: e.g. on the problem file of `mjls export`)")
-      ->required();
+                  "two modes: e.g. on the problem file of `mjls export`). Without --gains: the open loop "
+                  "x_{k+1} = F_i x_k (also for modes that give only F, or A with sample_time, and no B)");
   cmd->add_option("--gain-convention", args->gain_convention, kGainConventionHelp);
   cmd->add_option("--json", args->json, "Write the verdicts and radii as JSON to this file (gains as u = K x)");
   cmd->add_option("--stability-tolerance", args->tolerance,

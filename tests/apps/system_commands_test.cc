@@ -3,6 +3,7 @@
 // exported problem designed bit for bit like `mjls reproduce`, and refused input.
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -45,6 +46,38 @@ modes:
   - {F: [[2.0]], B: [[1.0]]}
   - {F: [[0.5]], B: [[2.0]]}
 )";
+
+// A plain stability question (issue 23): modes that give only F (or A with
+// sample_time), no B and no gains: x_{k+1} = F_i x_k. Diagonal modes decouple the
+// second moments per coordinate: coordinate 1 has the 2×2 operator
+// [[p11 a1², p21 a2²], [p12 a1², p22 a2²]] with a = (1.2, 0.1), whose radius is
+// the closed form below; per-mode unstable (1.2), mean-square stable.
+TEST_F(SystemCommandsTest, StabilityOfModesWithoutInputOrGains) {
+  const std::string problem = Write("plain.yaml", R"(transition: [[0.2, 0.8], [0.9, 0.1]]
+modes:
+  - F: [[1.2, 0], [0, 0.1]]
+  - F: [[0.1, 0], [0, 0.2]]
+)");
+  const auto r = RunMjls("stability " + problem + " --json " + Path("plain.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("no input), open loop x_{k+1} = F_i x_k (no gains)"), std::string::npos) << r.output;
+  const nlohmann::json j = Read("plain.json");
+  const double t11 = 0.2 * 1.44, t12 = 0.9 * 0.01, t21 = 0.8 * 1.44, t22 = 0.1 * 0.01;
+  const double tr = t11 + t22, det = t11 * t22 - t12 * t21;
+  const double expected = (tr + std::sqrt(tr * tr - 4 * det)) / 2;  // ≈ 0.3205
+  EXPECT_NEAR(j["mean_square"]["radius"].get<double>(), expected, 1e-14);
+  EXPECT_EQ(j["mean_square"]["stable"], true);
+  EXPECT_EQ(j["per_mode"]["stable"], false);
+  EXPECT_DOUBLE_EQ(j["modes"][0]["spectral_radius"].get<double>(), 1.2);
+  EXPECT_FALSE(j["modes"][0].contains("K"));
+  EXPECT_TRUE(j["gains_file"].is_null());
+  EXPECT_TRUE(j["uncontrollable"].empty());
+  // Gains for a system without input are refused; a system with B and no gains is its open loop.
+  ExpectRefused("stability " + problem + " --gains paper-lqr --json " + Path("x.json"), "give no B", Path("x.json"));
+  const auto open = RunMjls("stability " + Write("p.yaml", kScalar) + " --json " + Path("open.json"));
+  ASSERT_EQ(open.exit_code, 0) << open.output;
+  EXPECT_DOUBLE_EQ(Read("open.json")["modes"][0]["spectral_radius"].get<double>(), 2.0);
+}
 
 TEST_F(SystemCommandsTest, StabilityGivesBothVerdictsInClosedForm) {
   const std::string problem = Write("p.yaml", kScalar);
@@ -103,7 +136,14 @@ TEST_F(SystemCommandsTest, StabilityRefusesBadInputAndWritesNothing) {
                 "wide.yaml: gains[1]: expected 1x1 (inputs x states), got 1x2", out);
   ExpectRefused("stability " + problem + " --gains " + Path("missing.json") + " --json " + out, "cannot open file",
                 out);
-  ExpectRefused("stability " + problem + " --json " + out, "--gains is required", out);
+  // Without --gains the open loop is judged (StabilityOfModesWithoutInputOrGains); B in some modes only is refused.
+  ExpectRefused("stability " + Write("mixed.yaml", "transition: [[1]]\nmodes:\n  - {F: [[0.5]]}\n") + " --gains " +
+                    good + " --json " + out,
+                "give no B", out);
+  ExpectRefused("stability " +
+                    Write("half.yaml", "transition: [[0.5, 0.5], [0.5, 0.5]]\nmodes:\n  - {F: [[0.5]]}\n  - {F: [[0.5]], B: [[1]]}\n") +
+                    " --json " + out,
+                "modes[1].B: missing required key", out);
   ExpectRefused("stability " + problem + " --gains " + good + " --stability-tolerance -1 --json " + out,
                 "--stability-tolerance: expected a number in [0, 1)", out);
   ExpectRefused("stability " + Write("bad.yaml", "transition: [[1]]\nmodes:\n  - {F: [[1, 2]], B: [[1]]}\n") +
