@@ -4,7 +4,7 @@
 # one `mjls tune` run (100 plants per mode, 200 evaluations, seed 1) and its
 # validation on the scenario's own study (robustness.plants_per_mode plants).
 #
-#   bash benchmarks/tuning_table.sh [build/release/apps/mjls]   (about 15 min on 2 cores)
+#   bash benchmarks/tuning_table.sh [build/release/apps/mjls]   (about 75 s for all nine runs on 2 cores; machine-dependent)
 #
 # Also copies the best stable-fraction designs to scenarios/srpar_tuned_lqr.yaml
 # and scenarios/srpar_tuned_rr.yaml.

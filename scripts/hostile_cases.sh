@@ -121,6 +121,11 @@ c exit-codes "reproduce --out below missing directories (refused, none made)" 2 
 c exit-codes "design --json ./nodir/a.json (refused, none made)" 2 "directory ./nodir does not exist" "" "\$M design \$IN/p.yaml --json ./nodir/a.json"
 c exit-codes "analyze --json into a missing absolute directory" 2 "does not exist" "" "$AN --plants 2 --json \$PWD/nodir/x/a.json"
 c exit-codes "design --json is a directory" 2 "--json" "" "\$M design \$IN/p.yaml --json d" 'mkdir d'
+c exit-codes "analyze --json ok --csv /dev/full (device first: no out.json)" 2 "/dev/full" "" \
+  "$AN --plants 2 --grid 2,2 --json out.json --csv /dev/full"
+c exit-codes "a self-referential YAML alias" 2 "refers to itself" "" "\$M design a.yaml" "printf 'transition: &a [*a]\\n' > a.yaml"
+c same-path "tune --history = --scenario" 2 "--history" "" \
+  "\$M tune --scenario s.yaml --plants 2 --max-evals 1 --out t.yaml --history s.yaml --quiet" 'cp $IN/small.yaml s.yaml'
 c exit-codes "design --json in /sys" 2 "/sys/" "" "\$M design \$IN/p.yaml --json /sys/a.json"
 c exit-codes "an unknown flag" 2 "--frobnicate" "" "\$M design \$IN/p.yaml --frobnicate"
 c exit-codes "an unknown subcommand" 2 "frobnicate" "" "\$M frobnicate"
