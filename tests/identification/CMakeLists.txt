@@ -19,3 +19,7 @@ target_include_directories(identification_load_model_test PRIVATE ${PROJECT_SOUR
 # Unlabeled logs with per-step Markov switching (issue 28): 2 and 3 modes, two robots, --modes auto.
 mjls_add_test(NAME identification_switching_markov_test SOURCES switching_markov_test.cc LIBS mjls::identification
               LABELS slow)
+# The output-error cost's Jacobian (Jets) against central differences of the simulation (issue 29).
+mjls_add_test(NAME identification_output_error_jacobian_test SOURCES output_error_jacobian_test.cc
+              LIBS mjls::identification)
+target_include_directories(identification_output_error_jacobian_test PRIVATE ${PROJECT_SOURCE_DIR}/identification/src)
