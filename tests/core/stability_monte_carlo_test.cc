@@ -1,9 +1,15 @@
 // Monte Carlo check of the mean-square radius: the growth rate of E||x_k||²
-// along simulated trajectories approaches r_σ(𝒯). Slow (label `slow`).
+// along simulated trajectories approaches r_σ(𝒯), for a stable (r = 0.8) and an
+// unstable (r = 1.1) loop, with a window that excludes 𝒯's next eigenvalue.
+// Slow (label `slow`).
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <random>
+#include <vector>
 
+#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
 #include "mjls/core/stability.h"
@@ -48,15 +54,29 @@ TEST(StabilityMonteCarloTest, GrowthRateMatchesMeanSquareRadius) {
   P << 0.7, 0.3, 0.4, 0.6;
   const MarkovChain chain(P);
   Eigen::MatrixXd A1(2, 2), A2(2, 2);
-  A1 << 0.9, 0.4, -0.2, 0.6;
-  A2 << 0.3, -0.8, 0.7, 0.95;
+  // Chosen so that 𝒯's next eigenvalue is well below r_σ (0.43 r_σ); with the
+  // previous pair it was 0.98 r_σ, inside the window (issue 29).
+  A1 << 0.9, 0.5, 0.0, 0.3;
+  A2 << 0.2, 0.0, 0.6, 0.8;
+  const double base = MeanSquareRadius(chain, {A1, A2});
   std::mt19937_64 rng(12345);
-  // Scale the pair to a stable and an unstable case.
-  for (double scale : {0.9, 1.15}) {
+  // A stable and an unstable case: r_σ(𝒯) scales with the square of a common factor.
+  for (const double target : {0.8, 1.1}) {
+    const double scale = std::sqrt(target / base);
     const std::vector<Eigen::MatrixXd> A = {scale * A1, scale * A2};
     const double radius = MeanSquareRadius(chain, A);
+    ASSERT_NEAR(radius, target, 1e-12);
+    // The window must tell r_σ from the next eigenvalue of 𝒯, or a solver that
+    // returned that one would pass.
+    Eigen::VectorXd moduli = Eigen::EigenSolver<Eigen::MatrixXd>(SecondMomentOperator(chain, A), false)
+                                 .eigenvalues()
+                                 .cwiseAbs();
+    std::sort(moduli.data(), moduli.data() + moduli.size(), std::greater<double>());
+    const double second = moduli(1) < moduli(0) * (1 - 1e-9) ? moduli(1) : moduli(2);  // a pair counts once
+    ASSERT_LT(second, 0.9 * radius) << "target " << target;
     const double growth = MonteCarloGrowth(chain, A, 200000, 20, 40, rng);
-    EXPECT_NEAR(growth, radius, 0.02 * radius) << "scale " << scale;
+    EXPECT_NEAR(growth, radius, 0.02 * radius) << "target " << target;
+    EXPECT_EQ(growth < 1.0, target < 1.0) << "target " << target;  // the verdict the simulation shows
   }
 }
 
