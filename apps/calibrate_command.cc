@@ -408,7 +408,7 @@ void RegisterCalibrateCommand(CLI::App& app) {
   cmd->add_option("--start-spread", args->start_spread,
                   "random starts are log-uniform in start/s .. start*s")
       ->capture_default_str();
-  cmd->add_option("--seed", args->seed, "seed of the random starts")->capture_default_str()->check(CLI::NonNegativeNumber);
+  cmd->add_option("--seed", args->seed, "seed of the random starts")->capture_default_str()->check(kSeed);
   cmd->add_option("--threads", args->threads, "starts solved in parallel (default: the hardware count)")->check(kAtLeastOne);
   cmd->add_option("--max-iterations", args->max_iterations, "Ceres iterations per start")->capture_default_str();
   cmd->add_option("--mu-sweep", args->mu_sweep,

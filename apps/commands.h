@@ -34,4 +34,14 @@ inline const CLI::Validator kAtLeastOne(
     },
     "INT>=1");
 
+/// A seed: an integer >= 0 (CLI::NonNegativeNumber's message printed a 309-digit bound).
+inline const CLI::Validator kSeed(
+    [](std::string& value) -> std::string {
+      const bool digits = !value.empty() && value.find_first_not_of("0123456789") == std::string::npos;
+      if (digits && value.size() <= 19) return "";  // within a 64-bit unsigned integer
+      if (digits && value.size() == 20 && value <= "18446744073709551615") return "";
+      return "expected an integer from 0 to 18446744073709551615, got " + value;
+    },
+    "UINT64");
+
 }  // namespace mjls::apps

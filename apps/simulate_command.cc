@@ -113,7 +113,7 @@ void RegisterSimulateCommand(CLI::App& app) {
   cmd->add_option("--duration", o.duration, "logged time [s] (gaps excluded)")->capture_default_str();
   cmd->add_option("--sample-rate", args->sample_rate,
                   "[Hz] (default: 1/sample_time of the scenario, else 500)");
-  cmd->add_option("--seed", o.seed, "random seed")->capture_default_str()->check(CLI::NonNegativeNumber);
+  cmd->add_option("--seed", o.seed, "random seed")->capture_default_str()->check(kSeed);
   cmd->add_option("--mean-dwell", args->mean_dwell,
                   "mean dwell [s], one for all modes or one per mode (1,0.5): the log's modes follow the chain per "
                   "step with these dwells and the jumps of the scenario's transition (default: the scenario's "

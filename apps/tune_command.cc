@@ -341,7 +341,7 @@ void RegisterTuneCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--max-evals", args->max_evals, "evaluation budget (one study each)")->capture_default_str();
   cmd->add_option("--max-seconds", args->max_seconds, "wall-clock budget (0: none)")->capture_default_str();
-  cmd->add_option("--seed", args->seed, "random starts and NLopt's stochastic algorithms")->capture_default_str()->check(CLI::NonNegativeNumber);
+  cmd->add_option("--seed", args->seed, "random starts and NLopt's stochastic algorithms")->capture_default_str()->check(kSeed);
   cmd->add_option("--starts", args->starts, "local optimizers: the start, then random points (budget shared)")
       ->capture_default_str();
   cmd->add_option("--plants", args->plants, "perturbed plants per mode of the tuning study (drawn once)")

@@ -311,6 +311,9 @@ TEST_F(Reliability, SizeLikeInputsAreCappedBeforeAllocating) {
     EXPECT_EQ(Lines(r.output), 1) << r.output;
   }
   EXPECT_FALSE(fs::exists(Path("l.csv")));
+  // A seed's bound in digits a reader can check (CLI11's check printed a 309-digit one).
+  const CommandResult seed = RunMjls(sim + "--seed -1");
+  EXPECT_TRUE(Contains(seed.output, "--seed: expected an integer from 0 to 18446744073709551615, got -1")) << seed.output;
 }
 
 // analyze's grid and study bounds (RobustnessOptions::IsValid) name what the
