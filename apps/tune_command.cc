@@ -3,6 +3,7 @@
 
 #include "tune_command.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -53,6 +54,7 @@ std::vector<tuning::Parameter> ParseParameters(const std::optional<std::string>&
 
 // NAME=LO:HI overrides the default range of a listed parameter.
 void ApplyBounds(const std::vector<std::string>& specs, std::vector<tuning::ParameterRange>* ranges) {
+  std::vector<tuning::Parameter> given;
   for (const std::string& spec : specs) {
     const std::string where = "--bounds " + spec;
     const auto eq = spec.find('='), colon = spec.find(':');
@@ -65,10 +67,8 @@ void ApplyBounds(const std::vector<std::string>& specs, std::vector<tuning::Para
     for (auto& candidate : *ranges)
       if (candidate.parameter == p) r = &candidate;
     if (r == nullptr) throw BadInput(where + ": " + name + " is not among the tuned parameters");
-    for (const std::string& earlier : specs) {
-      if (&earlier == &spec) break;
-      if (earlier.substr(0, earlier.find('=')) == name) throw BadInput(where + ": " + name + " given twice");
-    }
+    if (std::find(given.begin(), given.end(), p) != given.end()) throw BadInput(where + ": " + name + " given twice");
+    given.push_back(p);
     r->lower = ParseNumber(spec.substr(eq + 1, colon - eq - 1), where + " (LO)");
     r->upper = ParseNumber(spec.substr(colon + 1), where + " (HI)");
     if (!(r->lower < r->upper)) throw BadInput(where + ": expected LO < HI");

@@ -154,8 +154,7 @@ DareSolution SolveDare(const py::object& A, const py::object& B, const py::objec
   const core::QuadraticWeights weights = apps::WithContext("weights", [&] {
     return core::QuadraticWeights::General({q}, {r}, S);
   });
-  weights.CheckCompatible(system);
-  core::CoupledRiccatiResult result;
+  core::CoupledRiccatiResult result;  // SolveCoupledRiccati checks that the weights fit the system
   {
     py::gil_scoped_release release;
     result = core::SolveCoupledRiccati(system, weights);

@@ -32,4 +32,7 @@ inline void RequireFinite(double v, const std::string& key) { Require(NotFinite(
 inline void RequirePositive(double v, const std::string& key) { Require(NotPositive(v), key); }
 inline void RequireNonNegative(double v, const std::string& key) { Require(NotNonNegative(v), key); }
 
+/// "<key>[<i + 1>]": list items (modes, rows) are numbered from 1 in every message, as modes are in files.
+inline std::string ItemKey(const std::string& key, int i) { return key + "[" + std::to_string(i + 1) + "]"; }
+
 }  // namespace mjls::hri::internal

@@ -61,6 +61,14 @@ double Rms(const std::vector<double>& values) {
   return std::sqrt(sum / static_cast<double>(values.size()));
 }
 
+Eigen::MatrixXd InteractionChain(const Eigen::MatrixXd& transition, const InteractionOptions& options,
+                                 double sample_time) {
+  if (options.mean_dwell.empty()) return transition;
+  const Eigen::Map<const Eigen::VectorXd> dwell(options.mean_dwell.data(),
+                                                static_cast<Eigen::Index>(options.mean_dwell.size()));
+  return core::PerStepChain(transition, dwell, sample_time, "simulation.mean_dwell");
+}
+
 std::vector<int> MarkovModeSequence(const Eigen::MatrixXd& transition, int initial_mode, int steps,
                                     std::uint64_t seed) {
   const core::MarkovChain chain(transition);
@@ -107,7 +115,7 @@ void CheckInputs(const RobotParameters& robot, const std::vector<HumanParameters
   for (int i = 0; i < s; ++i) {
     if (K[i].rows() != 1 || K[i].cols() != 4)
       throw std::invalid_argument("K of mode " + std::to_string(i + 1) + ": expected 1x4");
-    humans[i].Validate("human_modes[" + std::to_string(i + 1) + "]");
+    humans[i].Validate(internal::ItemKey("human_modes", static_cast<int>(i)));
   }
   if (!(sample_time > 0.0)) throw std::invalid_argument("sample_time: expected a positive number");
 }
@@ -174,14 +182,7 @@ InteractionResult SimulateInteraction(const RobotParameters& robot,
   for (int i = 0; i < s; ++i) plant.push_back(DiscretizeMode(robot, humans[i], options.phi_m_feedback, Ts));
 
   InteractionResult out;
-  const Eigen::MatrixXd run_chain =
-      options.mean_dwell.empty()
-          ? transition
-          : core::PerStepChain(transition,
-                               Eigen::Map<const Eigen::VectorXd>(options.mean_dwell.data(),
-                                                                 static_cast<Eigen::Index>(options.mean_dwell.size())),
-                               Ts, "simulation.mean_dwell");
-  out.mode = MarkovModeSequence(run_chain, options.initial_mode, steps, options.seed);
+  out.mode = MarkovModeSequence(InteractionChain(transition, options, Ts), options.initial_mode, steps, options.seed);
   MetricSeries metrics;
   for (auto* v : {&out.time, &out.tau_plat, &out.tau_d, &out.tau_h, &out.phi_l, &out.phi_d, &out.omega_l,
                   &out.omega_d, &out.u, &metrics.tau_Kv, &metrics.tau_Bv, &metrics.e_phi, &metrics.e_omega,

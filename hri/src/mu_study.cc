@@ -12,6 +12,7 @@
 #include "mjls/core/stability.h"
 #include "mjls/hri/design.h"
 #include "mjls/hri/srpar.h"
+#include "checks.h"
 
 namespace mjls::hri {
 namespace {
@@ -27,7 +28,7 @@ void CheckInput(const Scenario& sc, const std::vector<double>& mu,
     throw std::invalid_argument("table5: expected one row of 4 published gains per mode (" +
                                 std::to_string(sc.num_modes()) + "), got " + std::to_string(table5.size()));
   for (std::size_t i = 0; i < table5.size(); ++i) {
-    const std::string where = "table5[" + std::to_string(i + 1) + "]";
+    const std::string where = internal::ItemKey("table5", static_cast<int>(i));
     if (table5[i].size() != 4)
       throw std::invalid_argument(where + ": expected 4 gains [K1 K2 K3 K_int], got " +
                                   std::to_string(table5[i].size()));

@@ -12,6 +12,7 @@
 #include "mjls/core/format.h"
 #include "mjls/core/parallel_for.h"
 #include "mjls/core/row_family_stability.h"
+#include "checks.h"
 #include "radius_bins.h"
 #include "robustness_tally.h"
 
@@ -105,7 +106,7 @@ void CheckProblem(const RobustnessProblem& p) {
   if (static_cast<int>(p.nominal.size()) != chain.num_modes())
     throw std::invalid_argument("human_modes: expected one entry per mode of the transition matrix");
   for (std::size_t i = 0; i < p.nominal.size(); ++i)
-    p.nominal[i].Validate("human_modes[" + std::to_string(i + 1) + "]");
+    p.nominal[i].Validate(internal::ItemKey("human_modes", static_cast<int>(i)));
   if (p.K.size() != p.nominal.size())
     throw std::invalid_argument("K: expected one gain per mode");
   for (std::size_t i = 0; i < p.K.size(); ++i)

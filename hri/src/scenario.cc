@@ -25,14 +25,12 @@ void RequireRange(const double range[2], const std::string& key) {
   RequireNonNegative(range[1], key + "[1]");
   if (range[0] > range[1]) Fail(key, "expected [lo, hi] with lo <= hi");
 }
-// List items are numbered from 1 in messages, as modes are in files.
-std::string Index(const std::string& key, int i) { return key + "[" + std::to_string(i + 1) + "]"; }
 
 void ValidateLqr(const LqrScenario& lqr) {
   if (lqr.Q_diag.size() != 4) Fail("lqr.Q_diag", "expected 4 numbers (one per state of x)");
   for (int k = 0; k < 4; ++k)
     if (!(lqr.Q_diag(k) >= 0.0) || !std::isfinite(lqr.Q_diag(k)))
-      Fail(Index("lqr.Q_diag", k), "expected a number >= 0");
+      Fail(internal::ItemKey("lqr.Q_diag", k), "expected a number >= 0");
   RequirePositive(lqr.R, "lqr.R");
   RequirePositive(lqr.terminal, "lqr.terminal");
   if (lqr.horizon < 1 || lqr.horizon > core::kMaxRecursionSteps)
@@ -52,7 +50,7 @@ void ValidateRr(const RrScenario& rr, int s) {
   if (static_cast<int>(rr.matrices.size()) != s)
     Fail("rr.uncertainty", "expected `derived` or a list of " + std::to_string(s) + " per-mode {H, E_F, E_B}");
   for (int i = 0; i < s; ++i) {
-    const std::string w = Index("rr.uncertainty", i);
+    const std::string w = internal::ItemKey("rr.uncertainty", i);
     const core::ModeUncertainty& m = rr.matrices[i];
     if (m.H.rows() != 4) Fail(w + ".H", "expected 4 rows (n x q)");
     if (m.E_F.cols() != 4) Fail(w + ".E_F", "expected 4 columns (l x n)");
@@ -108,7 +106,7 @@ void Scenario::Validate() const {
   if (num_modes() != s)
     Fail("human_modes", "expected a list of " + std::to_string(s) +
                             " {J_h, C_h, K_h} (one per row of transition)");
-  for (int i = 0; i < s; ++i) human_modes[i].Validate(Index("human_modes", i));
+  for (int i = 0; i < s; ++i) human_modes[i].Validate(internal::ItemKey("human_modes", i));
   ValidateLqr(lqr);
   ValidateRr(rr, s);
   RequireNonNegative(impedance.K_v, "impedance.K_v");
@@ -116,11 +114,7 @@ void Scenario::Validate() const {
   RequireFinite(impedance.epsilon, "impedance.epsilon");
   ValidateRobustness(robustness);
   ValidateSimulation(simulation, sample_time, s);
-  const std::vector<double>& dwell = simulation.options.mean_dwell;
-  if (!dwell.empty())  // sizes, dwell >= sample_time, a mode to jump to
-    (void)core::PerStepChain(transition,
-                             Eigen::Map<const Eigen::VectorXd>(dwell.data(), static_cast<Eigen::Index>(dwell.size())),
-                             sample_time, "simulation.mean_dwell");
+  (void)InteractionChain(transition, simulation.options, sample_time);  // mean_dwell: sizes, >= sample_time, a jump
 }
 
 }  // namespace mjls::hri

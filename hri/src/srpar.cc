@@ -159,7 +159,7 @@ core::JumpLinearSystem BuildSrparJumpSystem(const RobotParameters& robot,
                                 std::to_string(humans.size()));
   std::vector<Eigen::MatrixXd> F, B;
   for (std::size_t i = 0; i < humans.size(); ++i) {
-    humans[i].Validate("human_modes[" + std::to_string(i + 1) + "]");
+    humans[i].Validate(internal::ItemKey("human_modes", static_cast<int>(i)));
     const SrparDiscrete p = BuildSrparDiscrete(robot, humans[i], sample_time);
     F.push_back(p.F);
     B.push_back(p.B);

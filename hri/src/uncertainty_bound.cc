@@ -32,6 +32,8 @@
 #include <Eigen/QR>
 #include <Eigen/SVD>
 
+#include "checks.h"
+
 namespace mjls::hri {
 namespace {
 
@@ -86,7 +88,7 @@ std::vector<ModeUncertaintyReport> DeriveSrparUncertaintyReport(
   robot.Validate();
   if (nominal.empty()) throw std::invalid_argument("human_modes: expected at least one mode");
   for (std::size_t i = 0; i < nominal.size(); ++i)
-    nominal[i].Validate("human_modes[" + std::to_string(i + 1) + "]");
+    nominal[i].Validate(internal::ItemKey("human_modes", static_cast<int>(i)));
   if (!relative_std.IsValid(&why)) throw std::invalid_argument("robustness.relative_std." + why);
   if (!(sample_time > 0.0) || !std::isfinite(sample_time))
     throw std::invalid_argument("sample_time: expected a positive finite number");

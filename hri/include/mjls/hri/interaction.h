@@ -64,6 +64,13 @@ struct InteractionResult {
   bool finite = true;
 };
 
+/// The chain per step the interaction run draws its modes from: `transition`
+/// itself, or with options.mean_dwell the chain of core::PerStepChain (its
+/// jumps, those dwells). Throws std::invalid_argument naming
+/// simulation.mean_dwell and the mode when that chain does not exist.
+Eigen::MatrixXd InteractionChain(const Eigen::MatrixXd& transition, const InteractionOptions& options,
+                                 double sample_time);
+
 /// The mode sequence of a chain per sample step: θ_0 = initial_mode (0-based),
 /// one transition per step, uniform draws (53-bit) from std::mt19937_64(seed).
 std::vector<int> MarkovModeSequence(const Eigen::MatrixXd& transition, int initial_mode, int steps,
