@@ -10,9 +10,8 @@
 #include <Eigen/Dense>
 #include <yaml-cpp/yaml.h>
 
+#include "mjls/core/design.h"
 #include "mjls/core/jump_linear_system.h"
-#include "mjls/core/riccati.h"
-#include "mjls/core/robust_regulator.h"
 
 namespace mjls::apps {
 
@@ -29,16 +28,8 @@ auto WithContext(const std::string& where, Fn&& fn) -> decltype(fn()) {
   }
 }
 
-/// A validated design problem: the system, its weights and terminal P_i(N),
-/// the recursion's options and (with `robust:`) the RR-DMJLS options.
-struct DesignProblem {
-  core::JumpLinearSystem system;
-  core::QuadraticWeights weights;
-  std::vector<Eigen::MatrixXd> terminal;
-  core::RecursionOptions recursion;
-  /// Present when the file has a `robust:` section.
-  std::optional<core::RobustOptions> robust;
-};
+/// A validated design problem (core::Design's input).
+using DesignProblem = core::DesignProblem;
 
 /// Parses and validates a problem; throws std::invalid_argument naming the key
 /// (e.g. "modes[1].B: expected 3x1, got 2x1"). A scenario file is refused as

@@ -20,14 +20,6 @@ std::string Format(double value, int digits) {
   return core::FormatNumber(value, digits);
 }
 
-std::string DescribeUncontrollable(const core::UncontrollableMode& u) {
-  const std::complex<double> z = u.eigenvalue;
-  std::string text = Format(z.real(), 12);
-  if (z.imag() != 0.0) text += (z.imag() > 0 ? "+" : "-") + Format(std::abs(z.imag()), 12) + "i";
-  return "mode " + std::to_string(u.mode + 1) + ": eigenvalue " + text + " (|z| = " + Format(std::abs(z)) +
-         ") is uncontrollable (PBH); no gain can move it";
-}
-
 std::string Percent(double fraction, int digits) { return Format(100.0 * fraction, digits) + " %"; }
 
 namespace {

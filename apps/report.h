@@ -32,9 +32,6 @@ std::string InteractionCsv(const hri::InteractionResult& result);
 /// The apps' number formatter: core::FormatNumber(value, digits) (%.{digits}g;
 /// digits = 0: the shortest exact decimal), with every NaN printed "nan".
 std::string Format(double value, int digits = 6);
-/// "mode 2: eigenvalue 1 (|z| = 1) is uncontrollable (PBH); no gain can move it"
-/// (modes 1-based; a complex eigenvalue as re±imi).
-std::string DescribeUncontrollable(const core::UncontrollableMode& mode);
 /// A fraction in [0, 1] as a percentage: Format(100 · fraction, digits) + " %".
 std::string Percent(double fraction, int digits = 5);
 

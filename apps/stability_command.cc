@@ -116,7 +116,7 @@ void PrintSummary(const StabilityArgs& args, const StabilityCheck& c) {
             << "): " << Verdict(c.loop.mean_square.stable) << ", r_sigma(T) = " << Format(c.loop.mean_square.radius, 10)
             << "\n";
   for (const auto& u : c.loop.uncontrollable)
-    std::cout << "  structural: " << DescribeUncontrollable(u) << " (r_sigma(F+BK) >= |z| for every gain)\n";
+    std::cout << "  structural: " << core::Describe(u) << " (r_sigma(F+BK) >= |z| for every gain)\n";
 }
 
 // The JSON is written before the summary is printed, so that an unwritable

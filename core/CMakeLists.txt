@@ -8,6 +8,7 @@ add_library(mjls_core
   src/format.cc
   src/parallel_for.cc
   src/riccati.cc
+  src/design.cc
   src/newton_kleinman.cc
   src/robust_regulator.cc
   src/stability.cc

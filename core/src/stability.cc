@@ -8,6 +8,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 
+#include "mjls/core/format.h"
 #include "mjls/core/second_moment.h"
 #include "mjls/core/spectral_radius.h"
 
@@ -112,6 +113,14 @@ StabilityVerdict Assess(const MarkovChain& chain, const std::vector<Eigen::Matri
     radius = MeanSquareRadius(chain, A);
   }
   return Assess(radius, criterion, tolerance);
+}
+
+std::string Describe(const UncontrollableMode& u) {
+  const std::complex<double> z = u.eigenvalue;
+  std::string text = FormatNumber(z.real(), 12);
+  if (z.imag() != 0.0) text += (z.imag() > 0 ? "+" : "-") + FormatNumber(std::abs(z.imag()), 12) + "i";
+  return "mode " + std::to_string(u.mode + 1) + ": eigenvalue " + text + " (|z| = " + FormatNumber(std::abs(z), 6) +
+         ") is uncontrollable (PBH); no gain can move it";
 }
 
 std::vector<UncontrollableMode> FindUncontrollableModes(const JumpLinearSystem& system,

@@ -30,6 +30,11 @@ bool FromString(const std::string& name, Termination* termination) {
   return false;
 }
 
+std::string Outcome::BriefReport() const {
+  std::string text = std::string(ToString(termination)) + " after " + std::to_string(iterations) + " iterations";
+  return message.empty() ? text : text + ": " + message;
+}
+
 const char* ToString(DesignMethod method) {
   return method == DesignMethod::kLqr ? "lqr" : "rr";
 }

@@ -25,6 +25,7 @@
 #include "mjls/core/batch_stability.h"
 #include "mjls/core/jury_stability.h"
 #include "mjls/core/row_family_stability.h"
+#include "mjls/core/design.h"
 #include "mjls/core/discretization.h"
 #include "mjls/core/distribution.h"
 #include "mjls/core/format.h"

@@ -60,6 +60,10 @@ struct UncontrollableMode {
   double rank_margin = 0.0;
 };
 
+/// "mode 2: eigenvalue 1 (|z| = 1) is uncontrollable (PBH); no gain can move it" (modes from 1;
+/// a complex eigenvalue as re±imi).
+std::string Describe(const UncontrollableMode& mode);
+
 /// PBH test on every eigenvalue with |λ| ≥ min_magnitude (default 1 − 1e-9: marginal and unstable
 /// ones). rank_tolerance is relative to the largest singular value. Cost per mode: an eigen-solve
 /// of F_i and one SVD of the n×(n+m) PBH matrix per eigenvalue tested, O(n³(n+m)) at most.

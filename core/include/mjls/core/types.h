@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace mjls::core {
 
@@ -16,6 +17,18 @@ enum class Termination {
 const char* ToString(Termination termination);
 /// Returns false (and leaves *termination unchanged) for an unknown name.
 bool FromString(const std::string& name, Termination* termination);
+
+/// How a computation ended: every result of the libraries carries one (and every JSON of the
+/// command-line tool writes it). No addresses or other run-dependent text in any field.
+struct Outcome {
+  Termination termination = Termination::kMaxIterations;
+  int iterations = 0;
+  std::string message;
+  std::vector<std::string> warnings;
+
+  /// One line: "<termination> after <iterations> iterations: <message>".
+  std::string BriefReport() const;
+};
 
 /// Which design a controller comes from (the CLI's --method).
 enum class DesignMethod { kLqr, kRobust };
