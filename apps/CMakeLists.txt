@@ -25,7 +25,6 @@ message(STATUS "matio ${MATIO_VERSION} (${MJLS_MATIO_SONAME}, loaded at first us
 add_library(mjls_apps STATIC
   cli_support.cc
   output_files.cc
-  problem_file.cc
   gains_file.cc
   stability_command.cc
   export_command.cc
@@ -54,7 +53,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/scenario_embed.cmake)
 target_include_directories(mjls_apps PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # zlib: the Adler-32 check of a MAT file's compressed variables (matio stops inflating early).
 find_package(ZLIB REQUIRED)
-target_link_libraries(mjls_apps PUBLIC mjls::hri mjls::identification mjls::tuning yaml-cpp
+target_link_libraries(mjls_apps PUBLIC mjls::io mjls::hri mjls::identification mjls::tuning yaml-cpp
                       nlohmann_json::nlohmann_json CLI11::CLI11 PRIVATE ${CMAKE_DL_LIBS} ZLIB::ZLIB)
 # matio's and HDF5's headers only: the library is loaded at run time (matio_library.h).
 target_include_directories(mjls_apps PRIVATE ${MATIO_INCLUDE_DIRS})

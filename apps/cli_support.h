@@ -1,7 +1,7 @@
 #pragma once
 
-// Shared by every `mjls` subcommand: exit codes, atomic output, and reading
-// YAML fields with errors that name the field.
+// Shared by every `mjls` subcommand: exit codes, atomic output, and the field
+// readers of mjls::io.
 
 #include <functional>
 #include <stdexcept>
@@ -13,6 +13,8 @@
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include "mjls/io/json.h"
+#include "mjls/io/yaml_fields.h"
 #include "output_files.h"
 
 namespace mjls::apps {
@@ -33,63 +35,34 @@ class NumericalFailure : public std::runtime_error {
 /// at call sites in the apps.
 using BadInput = std::invalid_argument;
 
-/// `text` with control characters written as \n, \t, \xHH: an echoed value
-/// keeps an error message on one line.
-std::string EscapeControlCharacters(const std::string& text);
-
 /// An options' IsValid message ("field: expected ...") with its field named as
 /// the user wrote it: `names` maps fields to flags or file fields; a field not
 /// listed is prefixed with `otherwise`.
 std::string RenameField(const std::string& why, const std::vector<std::pair<std::string, std::string>>& names,
                         const std::string& otherwise = "");
 
-/// Loads a YAML file; throws BadInput("<path>: <parser message>") on failure,
-/// for a directory, for a second document (`---`) and for a document that
-/// expands (through anchors and aliases) to more than kMaxYamlNodes nodes or
-/// nests deeper than kMaxYamlDepth levels (which a self-referential alias does).
-YAML::Node LoadYamlFile(const std::string& path);
-/// The rules of LoadYamlFile for text already read (`name` for messages).
-YAML::Node LoadYamlText(const std::string& text, const std::string& name);
-/// The size cap of a YAML document, aliases counted each time they are used.
-inline constexpr long long kMaxYamlNodes = 1000000;
-/// The nesting cap of a YAML document (no mjls file nests more than 5 levels).
-inline constexpr int kMaxYamlDepth = 64;
-
-/// Field access with errors of the form "<where>.<key>: expected ...".
-/// `where` is the dotted path of `node` in the file ("" for the root).
-std::string JoinKey(const std::string& where, const std::string& key);
-/// "<where>[<index + 1>]": list items (modes, rows, entries) are numbered from 1
-/// in every message, as modes are in every file and output.
-std::string ItemKey(const std::string& where, std::size_t index);
-YAML::Node Require(const YAML::Node& node, const std::string& where, const std::string& key);
-double ReadDouble(const YAML::Node& node, const std::string& where);  // accepts 1e10, .inf
-/// A number written as text (a flag's value): the rules of ReadDouble.
-double ParseNumber(const std::string& text, const std::string& where);
-/// A comma-separated list, items trimmed of blanks, empty items dropped.
-std::vector<std::string> SplitList(const std::string& text);
-/// A comma-separated list of numbers (ParseNumber's rules), at least one; `where` names the flag.
-std::vector<double> ParseNumberList(const std::string& text, const std::string& where);
-int ReadInt(const YAML::Node& node, const std::string& where);
-std::string ReadString(const YAML::Node& node, const std::string& where);
-/// A matrix as a list of rows (a scalar is accepted as 1×1, a flat list as one row).
-Eigen::MatrixXd ReadMatrix(const YAML::Node& node, const std::string& where);
-/// A list of numbers.
-Eigen::VectorXd ReadVector(const YAML::Node& node, const std::string& where);
-/// Throws BadInput naming every key of `node` not in `allowed` (catches typos).
-void RejectUnknownKeys(const YAML::Node& node, const std::string& where,
-                       const std::vector<std::string>& allowed);
-
-/// Writes a matrix to YAML flow style (list of rows) with full precision.
-void EmitMatrix(YAML::Emitter& out, const Eigen::MatrixXd& M);
-
-/// Emitted YAML with every floating-point literal rewritten in its shortest
-/// exact form (core::FormatNumber): 0.1, not 0.10000000000000001 (the same double).
-std::string ShortestDecimals(const std::string& yaml);
-
-/// JSON conversions (matrices as lists of rows).
-nlohmann::json ToJson(const Eigen::MatrixXd& M);
-nlohmann::json ToJson(const Eigen::VectorXd& v);
-/// Serializes with non-finite numbers written as null (JSON has no inf/NaN).
-std::string DumpJson(const nlohmann::json& j);
+// The file formats live in mjls::io; the commands read fields with its functions.
+using io::DumpJson;
+using io::EmitMatrix;
+using io::EscapeControlCharacters;
+using io::ItemKey;
+using io::JoinKey;
+using io::LoadYamlFile;
+using io::LoadYamlText;
+using io::ParseNumber;
+using io::ParseNumberList;
+using io::ReadDouble;
+using io::ReadInt;
+using io::ReadMatrix;
+using io::ReadString;
+using io::ReadVector;
+using io::RejectUnknownKeys;
+using io::Require;
+using io::ShortestDecimals;
+using io::SplitList;
+using io::ToJson;
+using io::WithContext;
+using io::kMaxYamlDepth;
+using io::kMaxYamlNodes;
 
 }  // namespace mjls::apps

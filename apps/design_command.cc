@@ -16,7 +16,7 @@
 #include "gains_file.h"
 #include "mat_file.h"
 #include "mjls/core/design.h"
-#include "problem_file.h"
+#include "mjls/io/problem_file.h"
 #include "report.h"
 
 namespace mjls::apps {
@@ -33,48 +33,6 @@ std::string FormatRow(const Eigen::MatrixXd& M, Eigen::Index r) {
   std::string row = "[";
   for (Eigen::Index c = 0; c < M.cols(); ++c) row += (c ? ", " : "") + Format(M(r, c));
   return row + "]";
-}
-
-nlohmann::json DesignJson(const core::DesignResult& result) {
-  const core::Outcome& outcome = result.outcome;
-  const core::ClosedLoopStability& loop = result.closed_loop;
-  nlohmann::json out;
-  out["method"] = ToString(result.method);
-  out["solver"] = ToString(result.solver);
-  out["converged"] = result.succeeded();
-  out["iterations"] = outcome.iterations;
-  out["termination"] = ToString(outcome.termination);
-  out["message"] = outcome.message;
-  out["residual"] = result.residual;
-  out["gain_change"] = result.gain_change;
-  nlohmann::json modes = nlohmann::json::array();
-  for (std::size_t i = 0; i < result.K.size(); ++i)
-    modes.push_back({{"K", ToJson(result.K[i])}, {"P", ToJson(result.P[i])}, {"spectral_radius", loop.mode_radius[i]}});
-  out["modes"] = modes;
-  out["gain_convention"] = kGainConventionText;
-  out["mss_spectral_radius"] = loop.mean_square.radius;
-  out["mss_stable"] = loop.mean_square.stable;
-  out["stability_tolerance"] = result.stability_tolerance;
-  out["warnings"] = outcome.warnings;
-  if (result.cost_change) out["cost_change"] = *result.cost_change;  // the stopping measure
-  if (const auto& nk = result.steady_state) {
-    out["warmup_iterations"] = nk->warmup_iterations;
-    // What double precision can resolve (docs/numerics.md).
-    out["relative_residual"] = nk->relative_residual;
-    out["lyapunov_rcond"] = nk->lyapunov_rcond;
-    out["warm_start"] = nk->warm_start;
-  }
-  if (const auto& rr = result.robust) {
-    out["mu"] = rr->mu;  // .inf is written as null
-    out["mu_is_infinite"] = std::isinf(rr->mu);
-    out["alpha"] = rr->alpha;
-    out["lambda"] = rr->lambda;
-    out["min_rcond"] = rr->min_rcond;
-    nlohmann::json L = nlohmann::json::array();
-    for (const auto& Li : rr->L) L.push_back(ToJson(Li));
-    out["L"] = L;
-  }
-  return out;
 }
 
 std::string Summary(const std::string& source, const core::DesignResult& result) {
@@ -107,7 +65,7 @@ std::string Summary(const std::string& source, const core::DesignResult& result)
 void RunDesignCommand(const DesignArgs& args) {
   CheckDesignSettings(args.settings);
   CheckOutputPaths({{"--json", args.json}, {"--mat", args.mat}}, {args.problem});
-  const DesignReport report = RunDesign(LoadDesignProblem(args.problem), args.problem, args.settings);
+  const DesignReport report = RunDesign(io::LoadDesignProblem(args.problem), args.problem, args.settings);
   std::vector<std::pair<std::string, std::string>> files;
   if (!args.json.empty()) files.emplace_back(args.json, DumpJson(report.json));
   if (!args.mat.empty()) files.emplace_back(args.mat, MatFileBytes(report.json));
@@ -118,25 +76,23 @@ void RunDesignCommand(const DesignArgs& args) {
 
 }  // namespace
 
-core::DesignMethod CheckDesignSettings(const DesignSettings& settings) {
-  core::DesignMethod method;
-  if (!FromString(settings.method, &method))
-    throw BadInput("--method: expected lqr or rr, got '" + settings.method + "'");
-  if (settings.steady_state && method != core::DesignMethod::kLqr)
-    throw BadInput("--steady-state: available with --method lqr only");
-  if (!(settings.stability_tolerance >= 0.0) || !(settings.stability_tolerance < 1.0))
-    throw BadInput("--stability-tolerance: expected a number in [0, 1)");
-  return method;
-}
-
-DesignReport RunDesign(const DesignProblem& problem, const std::string& source, const DesignSettings& settings) {
+core::DesignOptions CheckDesignSettings(const DesignSettings& settings) {
   core::DesignOptions options;
-  options.method = CheckDesignSettings(settings);
+  if (!FromString(settings.method, &options.method))
+    throw BadInput("--method: expected lqr or rr, got '" + EscapeControlCharacters(settings.method) + "'");
   options.steady_state = settings.steady_state;
   options.stability_tolerance = settings.stability_tolerance;
+  std::string why;
+  if (!options.IsValid(&why))
+    throw BadInput(RenameField(why, {{"steady_state", "--steady-state"}, {"stability_tolerance", "--stability-tolerance"}}));
+  return options;
+}
+
+DesignReport RunDesign(const core::DesignProblem& problem, const std::string& source, const DesignSettings& settings) {
+  const core::DesignOptions options = CheckDesignSettings(settings);
   const core::DesignResult result = WithContext(source, [&] { return core::Design(problem, options); });
   DesignReport report;
-  report.json = DesignJson(result);
+  report.json = io::ToJson(result);
   report.summary = Summary(source, result);
   if (!result.succeeded()) report.failure = result.outcome.message;
   return report;

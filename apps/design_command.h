@@ -7,9 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "mjls/core/stability.h"
-#include "mjls/core/types.h"
-#include "problem_file.h"
+#include "mjls/core/design.h"
+#include "mjls/io/problem_file.h"
 
 namespace mjls::apps {
 
@@ -20,8 +19,9 @@ struct DesignSettings {
   double stability_tolerance = core::kStabilityTolerance;
 };
 
-/// The method; throws BadInput naming the flag ("--method: expected lqr or rr, got 'x'").
-core::DesignMethod CheckDesignSettings(const DesignSettings& settings);
+/// The settings as core::Design's options; throws BadInput naming the flag
+/// ("--method: expected lqr or rr, got 'x'").
+core::DesignOptions CheckDesignSettings(const DesignSettings& settings);
 
 /// A finished design: the JSON of `mjls design --json`, the summary the
 /// command prints, and why it failed ("" when the gains converged and
@@ -35,6 +35,6 @@ struct DesignReport {
 /// Designs the gains of `problem`; `source` (the file, or what stands for it)
 /// names it in the summary and in errors. Throws BadInput for bad settings or a
 /// problem without what the method needs (rr: robust:, H, E_F, E_B).
-DesignReport RunDesign(const DesignProblem& problem, const std::string& source, const DesignSettings& settings);
+DesignReport RunDesign(const core::DesignProblem& problem, const std::string& source, const DesignSettings& settings);
 
 }  // namespace mjls::apps

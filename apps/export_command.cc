@@ -10,7 +10,7 @@
 #include "cli_support.h"
 #include "commands.h"
 #include "mjls/hri/design.h"
-#include "problem_file.h"
+#include "mjls/io/problem_file.h"
 #include "report.h"
 #include "scenario_file.h"
 
@@ -53,9 +53,9 @@ void RunExport(const ExportArgs& args) {
   CheckOutputPaths({{"--problem", args.problem}}, {args.scenario});
   const hri::Scenario sc = LoadScenario(args.scenario);
   const hri::DesignInputs in = hri::ScenarioDesignInputs(sc, true);
-  const DesignProblem problem{in.system, in.weights, in.terminal, in.robust.recursion, in.robust};
+  const core::DesignProblem problem{in.system, in.weights, in.terminal, in.robust.recursion, in.robust};
   const std::string name = ScenarioName(args.scenario);
-  WriteFileAtomically(args.problem, EmitDesignProblem(problem, Header(sc, name)));
+  WriteFileAtomically(args.problem, io::EmitDesignProblem(problem, Header(sc, name)));
   if (args.quiet) return;
   std::cout << "mjls export: wrote " << args.problem << " (" << in.system.num_modes() << " modes, "
             << in.system.num_states() << " states, " << in.system.num_inputs() << " input) from " << name

@@ -10,6 +10,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "mjls/core/types.h"
+#include "mjls/io/json.h"
 
 namespace mjls::apps {
 
@@ -17,8 +18,8 @@ namespace mjls::apps {
 /// python-control and Drake write u = −K x (their K is −K of mjls). Every gain
 /// mjls prints or writes is u = K x and says so (kGainConventionText).
 enum class GainConvention { kUnspecified, kPaper, kNegated };
-/// What every output writes as "gain_convention".
-inline constexpr char kGainConventionText[] = "u = K x";
+/// What every output writes as "gain_convention" ("u = K x").
+using io::kGainConventionText;
 /// "u = K x" / "u=Kx" → kPaper, "u = -K x" / "u=-Kx" → kNegated (spaces and '*' ignored);
 /// throws BadInput("<where>: expected u = K x (the paper's) or u = -K x (MATLAB's dlqr), got '...'").
 GainConvention ParseGainConvention(const std::string& text, const std::string& where);

@@ -24,7 +24,7 @@
 #include "commands.h"
 #include "identify_switching.h"
 #include "mat_file.h"
-#include "problem_file.h"
+#include "mjls/io/problem_file.h"
 #include "processes.h"
 #include "progress.h"
 #include "scenario_file.h"

@@ -15,7 +15,7 @@
 #include "commands.h"
 #include "identify_command.h"
 #include "output_files.h"
-#include "problem_file.h"
+#include "mjls/io/problem_file.h"
 #include "scenario_file.h"
 #include "mjls/core/format.h"
 #include "mjls/core/markov_chain.h"

@@ -13,7 +13,7 @@
 #include "commands.h"
 #include "gains_file.h"
 #include "mjls/core/stability.h"
-#include "problem_file.h"
+#include "mjls/io/problem_file.h"
 #include "report.h"
 
 namespace mjls::apps {
@@ -41,7 +41,7 @@ StabilityCheck Check(const StabilityArgs& args) {
   if (!(args.tolerance >= 0.0) || !(args.tolerance < 1.0))
     throw BadInput("--stability-tolerance: expected a number in [0, 1)");
   bool without_input = false;
-  const core::JumpLinearSystem system = LoadProblemSystem(args.problem, &without_input);
+  const core::JumpLinearSystem system = io::LoadProblemSystem(args.problem, &without_input);
   StabilityCheck c;
   if (without_input && !args.gains.empty())
     throw BadInput("--gains: the modes of " + args.problem + " give no B: there is no input to apply gains to");

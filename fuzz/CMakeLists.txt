@@ -6,21 +6,24 @@ endif()
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 set(MJLS_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all)
+# mjls::io's readers, compiled with the fuzzing flags into each target that reads YAML.
+set(MJLS_FUZZ_IO_SOURCES ${PROJECT_SOURCE_DIR}/io/src/yaml_fields.cc ${PROJECT_SOURCE_DIR}/io/src/json.cc
+    ${PROJECT_SOURCE_DIR}/apps/cli_support.cc)
 
 # CSV experiment logs (identification::ParseLogCsv).
 add_executable(fuzz_log_csv log_csv_fuzz.cc ${PROJECT_SOURCE_DIR}/identification/src/log.cc)
 target_include_directories(fuzz_log_csv PRIVATE ${PROJECT_SOURCE_DIR}/identification/include)
 
-# YAML loading with its caps and the design problem file (apps/problem_file.cc).
-add_executable(fuzz_problem_file problem_file_fuzz.cc ${PROJECT_SOURCE_DIR}/apps/problem_file.cc
-               ${PROJECT_SOURCE_DIR}/apps/cli_support.cc)
+# YAML loading with its caps and the design problem file (io/src/problem_file.cc).
+add_executable(fuzz_problem_file problem_file_fuzz.cc ${PROJECT_SOURCE_DIR}/io/src/problem_file.cc
+               ${MJLS_FUZZ_IO_SOURCES})
 target_include_directories(fuzz_problem_file PRIVATE ${PROJECT_SOURCE_DIR}/apps)
 target_link_libraries(fuzz_problem_file PRIVATE mjls_core yaml-cpp nlohmann_json::nlohmann_json)
 
 # Scenario files (apps/scenario_file.cc: ParseScenario with hri's validation,
 # ParseRobot, EmitScenario's round trip).
 add_executable(fuzz_scenario_file scenario_file_fuzz.cc ${PROJECT_SOURCE_DIR}/apps/scenario_file.cc
-               ${PROJECT_SOURCE_DIR}/apps/cli_support.cc
+               ${MJLS_FUZZ_IO_SOURCES}
                ${PROJECT_BINARY_DIR}/apps/generated/embedded_resources.cc)  # apps/scenario_embed.cmake
 target_include_directories(fuzz_scenario_file PRIVATE ${PROJECT_SOURCE_DIR}/apps)
 target_link_libraries(fuzz_scenario_file PRIVATE mjls_hri yaml-cpp nlohmann_json::nlohmann_json)
@@ -28,12 +31,13 @@ target_link_libraries(fuzz_scenario_file PRIVATE mjls_hri yaml-cpp nlohmann_json
 # Gains files (apps/gains_file.cc: ParseGains with the sign conventions; the
 # published tables through paper_results_file.cc).
 add_executable(fuzz_gains_file gains_file_fuzz.cc ${PROJECT_SOURCE_DIR}/apps/gains_file.cc
-               ${PROJECT_SOURCE_DIR}/apps/paper_results_file.cc ${PROJECT_SOURCE_DIR}/apps/cli_support.cc
+               ${PROJECT_SOURCE_DIR}/apps/paper_results_file.cc ${MJLS_FUZZ_IO_SOURCES}
                ${PROJECT_BINARY_DIR}/apps/generated/embedded_resources.cc)
 target_include_directories(fuzz_gains_file PRIVATE ${PROJECT_SOURCE_DIR}/apps)
 target_link_libraries(fuzz_gains_file PRIVATE mjls_hri yaml-cpp nlohmann_json::nlohmann_json)
 
 foreach(t fuzz_log_csv fuzz_problem_file fuzz_scenario_file fuzz_gains_file)
+  target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/io/include)
   target_compile_features(${t} PRIVATE cxx_std_17)
   target_compile_options(${t} PRIVATE ${MJLS_FUZZ_FLAGS})
   target_link_options(${t} PRIVATE ${MJLS_FUZZ_FLAGS})

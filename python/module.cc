@@ -20,17 +20,19 @@
 #include "analyze_command.h"
 #include "cli_support.h"
 #include "convert.h"
-#include "design_command.h"
 #include "gains_file.h"
 #include "identify_command.h"
 #include "interrupt.h"
 #include "mat_file.h"
+#include "mjls/core/design.h"
 #include "mjls/core/jump_linear_system.h"
 #include "mjls/core/markov_chain.h"
 #include "mjls/core/riccati.h"
 #include "mjls/core/stability.h"
 #include "mjls/identification/log.h"
-#include "problem_file.h"
+#include "mjls/io/json.h"
+#include "mjls/io/problem_file.h"
+#include "mjls/io/yaml_fields.h"
 #include "progress.h"
 #include "scenario_file.h"
 #include "tune_command.h"
@@ -144,7 +146,7 @@ struct DareSolution {
 DareSolution SolveDare(const py::object& A, const py::object& B, const py::object& Q, const py::object& R,
                        const py::object& N) {
   const Eigen::MatrixXd a = ToMatrix(A, "A"), b = ToMatrix(B, "B"), q = ToMatrix(Q, "Q"), r = ToMatrix(R, "R");
-  const Eigen::Index n = a.rows(), m = b.cols();
+  const Eigen::Index n = a.rows();
   const auto size = [](const Eigen::MatrixXd& M) { return std::to_string(M.rows()) + "x" + std::to_string(M.cols()); };
   if (a.cols() != n) throw BadInput("A: expected a square matrix, got " + size(a));
   if (b.rows() != n) throw BadInput("B: expected " + std::to_string(n) + " rows (as A), got " + size(b));
@@ -176,23 +178,31 @@ py::array_t<std::complex<double>> ComplexArray(const Eigen::VectorXcd& v) {
   return out;
 }
 
+// core::Design on the problem, encoded by io::ToJson: the bytes of `mjls design --json`.
 py::dict Design(const py::object& problem, const std::string& method, bool steady_state, double tolerance) {
-  const apps::DesignSettings settings{method, steady_state, tolerance};
-  apps::CheckDesignSettings(settings);
+  core::DesignOptions options;
+  if (!core::FromString(method, &options.method))
+    throw BadInput("method: expected lqr or rr, got '" + io::EscapeControlCharacters(method) + "'");
+  options.steady_state = steady_state;
+  options.stability_tolerance = tolerance;
+  std::string why;
+  if (!options.IsValid(&why)) throw BadInput(why);
   std::string path;
   const bool from_file = AsPath(problem, &path);
   if (!from_file && !py::isinstance<py::dict>(problem))
     throw BadInput("problem: expected a path or a dict in the problem-file schema");
   const YAML::Node node = from_file ? YAML::Node() : ToYaml(problem, "problem");
-  apps::DesignReport report;
+  core::DesignResult result;
   {
     py::gil_scoped_release release;
-    const apps::DesignProblem p = from_file ? apps::LoadDesignProblem(path)
-                                            : apps::WithContext("problem", [&] { return apps::ParseDesignProblem(node); });
-    report = apps::RunDesign(p, from_file ? path : "problem", settings);
+    const std::string source = from_file ? path : "problem";
+    const core::DesignProblem p = from_file ? io::LoadDesignProblem(path)
+                                            : io::WithContext(source, [&] { return io::ParseDesignProblem(node); });
+    result = io::WithContext(source, [&] { return core::Design(p, options); });
   }
-  if (!report.failure.empty()) RaiseNumericalError(report.failure, report.json);
-  return FromJson(report.json);
+  const nlohmann::json json = io::ToJson(result);
+  if (!result.succeeded()) RaiseNumericalError(result.outcome.message, json);
+  return FromJson(json);
 }
 
 // A, and the chain P checked against it.

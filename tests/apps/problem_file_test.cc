@@ -3,7 +3,7 @@
 // against their expanded equivalents, the emitter's round trip, and the
 // messages for a file of the wrong kind.
 
-#include "problem_file.h"
+#include "mjls/io/problem_file.h"
 
 #include <cmath>
 #include <cstdio>
@@ -21,15 +21,15 @@ namespace {
 using test::CompareMatrices;
 using test::ExpectInvalid;
 
-DesignProblem Parse(const std::string& text) { return ParseDesignProblem(YAML::Load(text)); }
+core::DesignProblem Parse(const std::string& text) { return io::ParseDesignProblem(YAML::Load(text)); }
 
-std::vector<Eigen::MatrixXd> LqrGains(const DesignProblem& p) {
+std::vector<Eigen::MatrixXd> LqrGains(const core::DesignProblem& p) {
   const core::RecursionResult r = core::SolveLqrRecursion(p.system, p.weights, p.terminal, p.recursion);
   EXPECT_TRUE(r.termination == core::Termination::kHorizonReached || r.converged()) << r.message;
   return r.K;
 }
 
-void ExpectSameGains(const DesignProblem& a, const DesignProblem& b, double tol) {
+void ExpectSameGains(const core::DesignProblem& a, const core::DesignProblem& b, double tol) {
   const auto Ka = LqrGains(a), Kb = LqrGains(b);
   ASSERT_EQ(Ka.size(), Kb.size());
   for (std::size_t i = 0; i < Ka.size(); ++i) EXPECT_TRUE(CompareMatrices(Ka[i], Kb[i], tol)) << "mode " << i + 1;
@@ -46,8 +46,8 @@ tolerance: 0
 // `Q: 2` at the top level is 2·I for every mode; `R: 0.5` likewise: the same
 // matrices, so the same bits.
 TEST(ProblemFileTest, SharedScalarWeightsEqualThePerModeLists) {
-  const DesignProblem expanded = Parse(kExpanded);
-  const DesignProblem shared = Parse(R"(transition: [[0.6, 0.4], [0.3, 0.7]]
+  const core::DesignProblem expanded = Parse(kExpanded);
+  const core::DesignProblem shared = Parse(R"(transition: [[0.6, 0.4], [0.3, 0.7]]
 Q: 2
 R: 0.5
 modes:
@@ -62,7 +62,7 @@ tolerance: 0
   }
   ExpectSameGains(shared, expanded, 0.0);
   // A shared matrix and a per-mode scalar are the same again.
-  const DesignProblem mixed = Parse(R"(transition: [[0.6, 0.4], [0.3, 0.7]]
+  const core::DesignProblem mixed = Parse(R"(transition: [[0.6, 0.4], [0.3, 0.7]]
 Q: [[2, 0], [0, 2]]
 modes:
   - {F: [[1.1, 0.2], [0.0, 0.9]], B: [[0.0], [1.0]], R: 0.5}
@@ -108,7 +108,7 @@ std::string Full(double v) {
 // G = [1 − cos T; sin T].
 TEST(ProblemFileTest, ContinuousTimeModesEqualTheirZeroOrderHold) {
   const double T = 0.1;
-  const DesignProblem continuous = Parse(R"(transition: [[0.6, 0.4], [0.3, 0.7]]
+  const core::DesignProblem continuous = Parse(R"(transition: [[0.6, 0.4], [0.3, 0.7]]
 sample_time: 0.1
 Q: 1
 R: 0.5
@@ -119,7 +119,7 @@ horizon: 400
 tolerance: 0
 )");
   const double c = std::cos(T), s = std::sin(T);
-  const DesignProblem discrete = Parse("transition: [[0.6, 0.4], [0.3, 0.7]]\nQ: 1\nR: 0.5\nmodes:\n"
+  const core::DesignProblem discrete = Parse("transition: [[0.6, 0.4], [0.3, 0.7]]\nQ: 1\nR: 0.5\nmodes:\n"
                                        "  - {F: [[1, " + Full(T) + "], [0, 1]], B: [[" + Full(T * T / 2) + "], [" +
                                        Full(T) + "]]}\n  - {F: [[" + Full(c) + ", " + Full(s) + "], [" + Full(-s) +
                                        ", " + Full(c) + "]], B: [[" + Full(1 - c) + "], [" + Full(s) +
@@ -147,11 +147,11 @@ TEST(ProblemFileTest, ContinuousTimeErrorsNameTheKey) {
 
 // The emitter writes what the parser reads back to the same doubles.
 TEST(ProblemFileTest, EmittedProblemReadsBackBitForBit) {
-  const DesignProblem original = LoadDesignProblem(MJLS_SOURCE_DIR "/examples/two_mode_rr.yaml");
-  const std::string text = EmitDesignProblem(original, {"a comment", ""});
+  const core::DesignProblem original = io::LoadDesignProblem(MJLS_SOURCE_DIR "/examples/two_mode_rr.yaml");
+  const std::string text = io::EmitDesignProblem(original, {"a comment", ""});
   EXPECT_EQ(text.rfind("# a comment\n#\n", 0), 0u) << text;
   EXPECT_NE(text.find("\nQ: "), std::string::npos) << text;  // one shared Q
-  const DesignProblem back = ParseDesignProblem(YAML::Load(text));
+  const core::DesignProblem back = io::ParseDesignProblem(YAML::Load(text));
   for (int i = 0; i < 2; ++i) {
     EXPECT_TRUE(CompareMatrices(back.system.F(i), original.system.F(i), 0.0));
     EXPECT_TRUE(CompareMatrices(back.system.B(i), original.system.B(i), 0.0));
@@ -179,13 +179,13 @@ modes:
 horizon: 400
 tolerance: 0
 )";
-  const DesignProblem p = Parse(text);
+  const core::DesignProblem p = Parse(text);
   EXPECT_FALSE(p.weights.is_standard());
   EXPECT_EQ(p.weights.discount(), 0.95);
   ASSERT_TRUE(p.weights.has_cross_term());
   EXPECT_TRUE(CompareMatrices(p.weights.S(0), (Eigen::MatrixXd(2, 1) << 0.1, 0.2).finished(), 0.0));
   EXPECT_TRUE(CompareMatrices(p.weights.S(1), Eigen::MatrixXd::Zero(2, 1), 0.0));
-  const DesignProblem back = ParseDesignProblem(YAML::Load(EmitDesignProblem(p, {})));
+  const core::DesignProblem back = io::ParseDesignProblem(YAML::Load(io::EmitDesignProblem(p, {})));
   EXPECT_EQ(back.weights.discount(), 0.95);
   for (int i = 0; i < 2; ++i) EXPECT_TRUE(CompareMatrices(back.weights.S(i), p.weights.S(i), 0.0));
   ExpectSameGains(p, back, 0.0);
@@ -201,8 +201,8 @@ tolerance: 0
 // A file given to the command that does not read it says what it is.
 TEST(ProblemFileTest, FileOfTheOtherKindIsNamed) {
   const YAML::Node scenario = YAML::Load(DefaultScenarioText());
-  ExpectInvalid([&] { ParseDesignProblem(scenario); }, "this is a scenario file");
-  ExpectInvalid([&] { ParseProblemSystem(scenario); }, "mjls export --scenario FILE --problem OUT.yaml");
+  ExpectInvalid([&] { io::ParseDesignProblem(scenario); }, "this is a scenario file");
+  ExpectInvalid([&] { io::ParseProblemSystem(scenario); }, "mjls export --scenario FILE --problem OUT.yaml");
   const YAML::Node problem = YAML::LoadFile(MJLS_SOURCE_DIR "/examples/two_mode_rr.yaml");
   ExpectInvalid([&] { ParseScenario(problem); }, "this is a design problem file (transition:, modes:)");
   // A typo in a real problem file is still an unknown key.
@@ -211,7 +211,7 @@ TEST(ProblemFileTest, FileOfTheOtherKindIsNamed) {
 
 // stability reads the system alone: no Q, R, horizon needed.
 TEST(ProblemFileTest, SystemAloneNeedsNoWeights) {
-  const core::JumpLinearSystem system = ParseProblemSystem(YAML::Load(R"(transition: [[1]]
+  const core::JumpLinearSystem system = io::ParseProblemSystem(YAML::Load(R"(transition: [[1]]
 modes:
   - {F: [[0.5, 1], [0, 0.2]], B: [[0], [1]]}
 )"));

@@ -2,6 +2,7 @@ mjls_add_test(NAME markov_chain_test SOURCES markov_chain_test.cc)
 mjls_add_test(NAME jump_linear_system_test SOURCES jump_linear_system_test.cc)
 mjls_add_test(NAME discretization_test SOURCES discretization_test.cc)
 mjls_add_test(NAME riccati_test SOURCES riccati_test.cc)
+mjls_add_test(NAME design_test SOURCES design_test.cc)
 mjls_add_test(NAME robust_regulator_test SOURCES robust_regulator_test.cc)
 mjls_add_test(NAME stability_test SOURCES stability_test.cc)
 # MeanSquareRadius against the operator built from its definition: 3-4 modes, non-reversible chains, r near 1.

@@ -120,6 +120,7 @@ class BadInputIsTheCliMessage(unittest.TestCase):
             self.assertEqual(str(from_dict.exception), "problem: " + message[len(path) + 2:])
 
     def test_flags(self):
+        # The same message, naming the argument as each interface spells it.
         path = source("examples", "two_mode_rr.yaml")
         for flags, kwargs in ((["--method", "xx"], {"method": "xx"}),
                               (["--steady-state", "--method", "rr"], {"steady_state": True, "method": "rr"})):
@@ -128,7 +129,8 @@ class BadInputIsTheCliMessage(unittest.TestCase):
                 self.assertEqual(code, 2)
                 with self.assertRaises(ValueError) as caught:
                     mjls.design(path, **kwargs)
-                self.assertEqual(str(caught.exception), cli_message(stderr))
+                self.assertEqual(str(caught.exception),
+                                 cli_message(stderr).replace("--steady-state", "steady_state").replace("--method", "method"))
 
     def test_not_a_problem(self):
         with self.assertRaisesRegex(ValueError, "^problem: expected a path or a dict"):

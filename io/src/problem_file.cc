@@ -1,12 +1,14 @@
-#include "problem_file.h"
+#include "mjls/io/problem_file.h"
 
 #include <cmath>
 #include <stdexcept>
 
-#include "cli_support.h"
+#include "mjls/io/yaml_fields.h"
 #include "mjls/core/discretization.h"
 
-namespace mjls::apps {
+namespace mjls::io {
+
+using BadInput = std::invalid_argument;
 namespace {
 
 
@@ -222,7 +224,7 @@ void EmitKeyMatrix(YAML::Emitter& out, const std::string& key, const Eigen::Matr
   EmitMatrix(out, M);
 }
 
-void EmitModes(const DesignProblem& p, const std::optional<Eigen::MatrixXd>& Q,
+void EmitModes(const core::DesignProblem& p, const std::optional<Eigen::MatrixXd>& Q,
                const std::optional<Eigen::MatrixXd>& R, YAML::Emitter& out) {
   const core::JumpLinearSystem& sys = p.system;
   out << YAML::Key << "modes" << YAML::Value << YAML::BeginSeq;
@@ -243,7 +245,7 @@ void EmitModes(const DesignProblem& p, const std::optional<Eigen::MatrixXd>& Q,
   out << YAML::EndSeq;
 }
 
-void EmitSettings(const DesignProblem& p, YAML::Emitter& out) {
+void EmitSettings(const core::DesignProblem& p, YAML::Emitter& out) {
   out << YAML::Key << "terminal" << YAML::Value;
   if (const std::optional<double> c = IdentityScale(p.terminal)) {
     out << *c;
@@ -269,7 +271,7 @@ void EmitSettings(const DesignProblem& p, YAML::Emitter& out) {
 
 }  // namespace
 
-std::string EmitDesignProblem(const DesignProblem& p, const std::vector<std::string>& comment) {
+std::string EmitDesignProblem(const core::DesignProblem& p, const std::vector<std::string>& comment) {
   std::vector<Eigen::MatrixXd> Q, R;
   for (int i = 0; i < p.weights.num_modes(); ++i) {
     Q.push_back(p.weights.Q(i));
@@ -297,7 +299,7 @@ void RefuseScenarioFile(const YAML::Node& root) {
       "`mjls export --scenario FILE --problem OUT.yaml` writes the scenario's one");
 }
 
-DesignProblem ParseDesignProblem(const YAML::Node& root) {
+core::DesignProblem ParseDesignProblem(const YAML::Node& root) {
   CheckKeys(root);
   core::JumpLinearSystem system = ReadSystem(root);
   const int n = system.num_states(), m = system.num_inputs();
@@ -310,10 +312,10 @@ DesignProblem ParseDesignProblem(const YAML::Node& root) {
   std::vector<Eigen::MatrixXd> terminal = ReadTerminal(root, system);
   const core::RecursionOptions recursion = ReadRecursion(root);
   std::optional<core::RobustOptions> robust = ReadRobust(root, recursion);
-  return DesignProblem{std::move(system), std::move(weights), std::move(terminal), recursion, robust};
+  return core::DesignProblem{std::move(system), std::move(weights), std::move(terminal), recursion, robust};
 }
 
-DesignProblem LoadDesignProblem(const std::string& path) {
+core::DesignProblem LoadDesignProblem(const std::string& path) {
   const YAML::Node root = LoadYamlFile(path);
   return WithContext(path, [&] { return ParseDesignProblem(root); });
 }
@@ -328,4 +330,4 @@ core::JumpLinearSystem LoadProblemSystem(const std::string& path, bool* without_
   return WithContext(path, [&] { return ParseProblemSystem(root, without_input); });
 }
 
-}  // namespace mjls::apps
+}  // namespace mjls::io

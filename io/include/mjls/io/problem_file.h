@@ -1,9 +1,8 @@
 #pragma once
 
-// The design problem file of `mjls design` (schema in README.md).
+// The design problem file of `mjls design` and `mjls stability` (schema in docs/cli.md).
 
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -13,29 +12,13 @@
 #include "mjls/core/design.h"
 #include "mjls/core/jump_linear_system.h"
 
-namespace mjls::apps {
-
-/// Re-throws a validation error (std::invalid_argument, i.e. BadInput) with
-/// `where: ` in front: the file's key path, the file name, or (in the Python
-/// module) the argument's name, so that "B of mode 2: expected 3x1" reads
-/// "modes: B of mode 2: expected 3x1".
-template <typename Fn>
-auto WithContext(const std::string& where, Fn&& fn) -> decltype(fn()) {
-  try {
-    return fn();
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(where + ": " + e.what());
-  }
-}
-
-/// A validated design problem (core::Design's input).
-using DesignProblem = core::DesignProblem;
+namespace mjls::io {
 
 /// Parses and validates a problem; throws std::invalid_argument naming the key
 /// (e.g. "modes[1].B: expected 3x1, got 2x1"). A scenario file is refused as
 /// such (RefuseScenarioFile).
-DesignProblem ParseDesignProblem(const YAML::Node& root);
-DesignProblem LoadDesignProblem(const std::string& path);
+core::DesignProblem ParseDesignProblem(const YAML::Node& root);
+core::DesignProblem LoadDesignProblem(const std::string& path);
 
 /// The system alone (transition; each mode's F and B, or A and B with
 /// sample_time; H, E_F, E_B if given): what `mjls stability` reads. The design
@@ -50,10 +33,10 @@ core::JumpLinearSystem LoadProblemSystem(const std::string& path, bool* without_
 /// doubles (shortest exact decimals): Q and R written once at the top level
 /// when every mode has the same, terminal as a number when every P_i(N) is the
 /// same multiple of I. `comment` (lines without "# ") heads the file.
-std::string EmitDesignProblem(const DesignProblem& problem, const std::vector<std::string>& comment);
+std::string EmitDesignProblem(const core::DesignProblem& problem, const std::vector<std::string>& comment);
 
-/// Throws BadInput saying which commands read it if `root` is a scenario file
+/// Throws std::invalid_argument saying which commands read it if `root` is a scenario file
 /// (robot: or human_modes:, no modes:).
 void RefuseScenarioFile(const YAML::Node& root);
 
-}  // namespace mjls::apps
+}  // namespace mjls::io

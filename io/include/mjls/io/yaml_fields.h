@@ -1,0 +1,77 @@
+#pragma once
+
+// Reading YAML files and fields with errors that name the field ("modes[2].B:
+// expected 4x1, got 3x1"), the rules every mjls file follows: one document,
+// bounded size and depth, numbers as YAML writes them (1e10, .inf), list items
+// numbered from 1. Bad input is std::invalid_argument with a one-line message.
+
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <yaml-cpp/yaml.h>
+
+namespace mjls::io {
+
+/// Re-throws a validation error (std::invalid_argument) with `where: ` in front:
+/// the file's key path, the file name, or (in the Python module) the argument's
+/// name, so that "B of mode 2: expected 3x1" reads "modes: B of mode 2: expected 3x1".
+template <typename Fn>
+auto WithContext(const std::string& where, Fn&& fn) -> decltype(fn()) {
+  try {
+    return fn();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(where + ": " + e.what());
+  }
+}
+
+/// `text` with control characters written as \n, \t, \xHH: an echoed value
+/// keeps an error message on one line.
+std::string EscapeControlCharacters(const std::string& text);
+
+/// Loads a YAML file; throws std::invalid_argument("<path>: <parser message>") on
+/// failure, for a directory, for a second document (`---`) and for a document that
+/// expands (through anchors and aliases) to more than kMaxYamlNodes nodes or
+/// nests deeper than kMaxYamlDepth levels (which a self-referential alias does).
+YAML::Node LoadYamlFile(const std::string& path);
+/// The rules of LoadYamlFile for text already read (`name` for messages).
+YAML::Node LoadYamlText(const std::string& text, const std::string& name);
+/// The size cap of a YAML document, aliases counted each time they are used.
+inline constexpr long long kMaxYamlNodes = 1000000;
+/// The nesting cap of a YAML document (no mjls file nests more than 5 levels).
+inline constexpr int kMaxYamlDepth = 64;
+
+/// Field access with errors of the form "<where>.<key>: expected ...".
+/// `where` is the dotted path of `node` in the file ("" for the root).
+std::string JoinKey(const std::string& where, const std::string& key);
+/// "<where>[<index + 1>]": list items (modes, rows, entries) are numbered from 1
+/// in every message, as modes are in every file and output.
+std::string ItemKey(const std::string& where, std::size_t index);
+YAML::Node Require(const YAML::Node& node, const std::string& where, const std::string& key);
+double ReadDouble(const YAML::Node& node, const std::string& where);  // accepts 1e10, .inf
+/// A number written as text (a flag's value): the rules of ReadDouble.
+double ParseNumber(const std::string& text, const std::string& where);
+/// A comma-separated list, items trimmed of blanks, empty items dropped.
+std::vector<std::string> SplitList(const std::string& text);
+/// A comma-separated list of numbers (ParseNumber's rules), at least one; `where` names the flag.
+std::vector<double> ParseNumberList(const std::string& text, const std::string& where);
+int ReadInt(const YAML::Node& node, const std::string& where);
+std::string ReadString(const YAML::Node& node, const std::string& where);
+/// A matrix as a list of rows (a scalar is accepted as 1×1, a flat list as one row).
+Eigen::MatrixXd ReadMatrix(const YAML::Node& node, const std::string& where);
+/// A list of numbers.
+Eigen::VectorXd ReadVector(const YAML::Node& node, const std::string& where);
+/// Throws std::invalid_argument naming every key of `node` not in `allowed` (catches typos).
+void RejectUnknownKeys(const YAML::Node& node, const std::string& where,
+                       const std::vector<std::string>& allowed);
+
+/// Writes a matrix to YAML flow style (list of rows) with full precision.
+void EmitMatrix(YAML::Emitter& out, const Eigen::MatrixXd& M);
+
+/// Emitted YAML with every floating-point literal rewritten in its shortest
+/// exact form (core::FormatNumber): 0.1, not 0.10000000000000001 (the same double).
+std::string ShortestDecimals(const std::string& yaml);
+
+}  // namespace mjls::io

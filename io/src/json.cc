@@ -1,0 +1,69 @@
+#include "mjls/io/json.h"
+
+#include <cmath>
+
+namespace mjls::io {
+
+nlohmann::json ToJson(const Eigen::MatrixXd& M) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (Eigen::Index r = 0; r < M.rows(); ++r) {
+    nlohmann::json row = nlohmann::json::array();
+    for (Eigen::Index c = 0; c < M.cols(); ++c) row.push_back(M(r, c));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+nlohmann::json ToJson(const Eigen::VectorXd& v) {
+  nlohmann::json list = nlohmann::json::array();
+  for (Eigen::Index k = 0; k < v.size(); ++k) list.push_back(v(k));
+  return list;
+}
+
+nlohmann::json ToJson(const core::DesignResult& result) {
+  const core::Outcome& outcome = result.outcome;
+  const core::ClosedLoopStability& loop = result.closed_loop;
+  nlohmann::json out;
+  out["method"] = ToString(result.method);
+  out["solver"] = ToString(result.solver);
+  out["converged"] = result.succeeded();
+  out["iterations"] = outcome.iterations;
+  out["termination"] = ToString(outcome.termination);
+  out["message"] = outcome.message;
+  out["warnings"] = outcome.warnings;
+  out["residual"] = result.residual;
+  out["gain_change"] = result.gain_change;
+  nlohmann::json modes = nlohmann::json::array();
+  for (std::size_t i = 0; i < result.K.size(); ++i)
+    modes.push_back({{"K", ToJson(result.K[i])}, {"P", ToJson(result.P[i])}, {"spectral_radius", loop.mode_radius[i]}});
+  out["modes"] = modes;
+  out["gain_convention"] = kGainConventionText;
+  out["mss_spectral_radius"] = loop.mean_square.radius;
+  out["mss_stable"] = loop.mean_square.stable;
+  out["stability_tolerance"] = result.stability_tolerance;
+  if (result.cost_change) out["cost_change"] = *result.cost_change;  // the recursion's stopping measure
+  if (const auto& nk = result.steady_state) {
+    out["warmup_iterations"] = nk->warmup_iterations;
+    out["relative_residual"] = nk->relative_residual;  // what double precision can resolve (docs/numerics.md)
+    out["lyapunov_rcond"] = nk->lyapunov_rcond;
+    out["warm_start"] = nk->warm_start;
+  }
+  if (const auto& rr = result.robust) {
+    out["mu"] = rr->mu;  // .inf is written as null
+    out["mu_is_infinite"] = std::isinf(rr->mu);
+    out["alpha"] = rr->alpha;
+    out["lambda"] = rr->lambda;
+    out["min_rcond"] = rr->min_rcond;
+    nlohmann::json L = nlohmann::json::array();
+    for (const auto& Li : rr->L) L.push_back(ToJson(Li));
+    out["L"] = L;
+  }
+  return out;
+}
+
+std::string DumpJson(const nlohmann::json& j) {
+  // nlohmann writes non-finite doubles as null already; indent for humans.
+  return j.dump(2) + "\n";
+}
+
+}  // namespace mjls::io
