@@ -52,6 +52,11 @@ set_tests_properties(published_gains_numpy_peer PROPERTIES LABELS slow TIMEOUT 3
 mjls_add_test(NAME problem_file_test SOURCES problem_file_test.cc LIBS mjls_apps)
 mjls_add_test(NAME system_commands_test SOURCES system_commands_test.cc LIBS mjls_apps CLI)
 
+# Byte-identical reruns of every output (wall-clock fields aside): reproduce, analyze, design,
+# calibrate, simulate, identify, stability, export.
+add_test(NAME rerun_identity COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/rerun_identity.sh $<TARGET_FILE:mjls>
+                                     ${CMAKE_CURRENT_BINARY_DIR}/rerun_identity)
+set_tests_properties(rerun_identity PROPERTIES LABELS slow TIMEOUT 600)
 # The hostile-input campaign (scripts/hostile_inputs.sh): the built `mjls`,
 # end to end, on one case per class of issue 11 (exit code, one-line message,
 # no partial output); fails unless every case passes. About 180 runs of mjls:
