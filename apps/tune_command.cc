@@ -195,7 +195,8 @@ nlohmann::json ResultJson(const TuneArgs& args, const tuning::Evaluator& ev, con
   j["best"] = {{"value", b.value}, {"parameters", Parameters(ev, b.x)}};
   j["evaluations"] = r.evaluations;
   j["replayed"] = r.replayed;
-  j["termination"] = r.termination;
+  j["termination"] = ToString(r.outcome.termination);
+  j["message"] = r.outcome.message;
   j["bandwidth"] = nlohmann::json::array();
   for (std::size_t i = 0; i < b.loops.size(); ++i)
     j["bandwidth"].push_back({{"mode", i + 1}, {"dc_gain", b.loops[i].dc_gain}, {"dc_tracking", b.loops[i].dc_tracking},
@@ -216,7 +217,7 @@ std::string TunedHeader(const TuneArgs& args, const tuning::TuneResult& r) {
   return "Tuned by `mjls tune --controller " + args.controller + " --objective " + args.objective + " --optimizer " +
          args.optimizer + "`: " + args.objective + " " + core::FormatNumber(r.initial.value, 6) + " -> " +
          core::FormatNumber(r.best.value, 6) + " on " + std::to_string(args.plants) + " plants per mode, " +
-         std::to_string(r.evaluations) + " evaluations (" + r.termination + ").";
+         std::to_string(r.evaluations) + " evaluations (" + ToString(r.outcome.termination) + ").";
 }
 
 // Rank 0's part, after the last collective: the files (both or neither:
@@ -230,7 +231,7 @@ void Report(const TuneArgs& args, const tuning::TuneResult& result, const nlohma
 
   std::cout << "mjls tune: " << args.controller << ", " << args.objective << " " << core::FormatNumber(result.initial.value, 6)
             << " -> " << core::FormatNumber(result.best.value, 6) << " (" << result.evaluations << " evaluations, "
-            << result.termination << ")\n";
+            << ToString(result.outcome.termination) << ")\n";
   for (std::size_t i = 0; i < result.best.loops.size(); ++i)
     std::cout << "  mode " << i + 1 << ": DC gain " << core::FormatNumber(result.best.loops[i].dc_gain, 4)
               << ", bandwidth " << core::FormatNumber(result.best.loops[i].f3db_hz, 4) << " Hz (ratio "
@@ -301,7 +302,7 @@ TuneReport RunTuning(const TuneArgs& args, const std::atomic<bool>* stop) {
   const tuning::TuneResult& result = report.result;
   if (!result.found_feasible)
     throw NumericalFailure("no design holding the performance floor in " + std::to_string(result.evaluations) +
-                           " evaluations (" + result.termination + "); the start violates it by " +
+                           " evaluations (" + ToString(result.outcome.termination) + "); the start violates it by " +
                            core::FormatNumber(result.initial.violation, 4) +
                            (args.history.empty() ? "" : "; history in " + args.history));
 
@@ -311,7 +312,7 @@ TuneReport RunTuning(const TuneArgs& args, const std::atomic<bool>* stop) {
   report.json["timing"] = {{"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}};
   report.scenario_yaml = EmitScenario(Export(evaluator, result.best.x), TunedHeader(args, result));
   reporter.Finish();
-  if (result.termination == "interrupted") report.failure = "interrupted; the best design so far was written";
+  if (result.outcome.termination == core::Termination::kInterrupted) report.failure = "interrupted; the best design so far was written";
   if (history && !history->Failure().empty()) report.history_failure = history->Failure();
   return report;
 }

@@ -14,6 +14,12 @@ const char* ToString(Termination termination) {
       return "not_stabilizing";
     case Termination::kHorizonReached:
       return "horizon_reached";
+    case Termination::kInterrupted:
+      return "interrupted";
+    case Termination::kTimeLimit:
+      return "time_limit";
+    case Termination::kNumericalFailure:
+      return "numerical_failure";
   }
   return "unknown";
 }
@@ -21,7 +27,8 @@ const char* ToString(Termination termination) {
 bool FromString(const std::string& name, Termination* termination) {
   for (Termination t : {Termination::kConverged, Termination::kMaxIterations,
                         Termination::kDiverged, Termination::kNotStabilizing,
-                        Termination::kHorizonReached}) {
+                        Termination::kHorizonReached, Termination::kInterrupted, Termination::kTimeLimit,
+                        Termination::kNumericalFailure}) {
     if (name == ToString(t)) {
       *termination = t;
       return true;

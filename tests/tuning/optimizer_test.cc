@@ -156,7 +156,7 @@ TEST(Tune, ResumeEndsWhereAnUninterruptedRunEnds) {
   ASSERT_EQ(again.size(), all.size());
   for (std::size_t k = 0; k < all.size(); ++k) EXPECT_EQ(again[k].x, all[k].x) << "evaluation " << k + 1;
   EXPECT_EQ(r.best.x, uninterrupted.best.x);
-  EXPECT_EQ(r.termination, uninterrupted.termination);
+  EXPECT_EQ(r.outcome.termination, uninterrupted.outcome.termination);
   // Only the evaluations after the replayed ones were computed (plus the final re-evaluations).
   EXPECT_LE(problem.calls - calls_before, static_cast<int>(all.size()) - 15 + 2);
 }
@@ -171,7 +171,7 @@ TEST(Tune, StopFlagKeepsTheBestSoFar) {
     if (h.index == 7) stop.store(true);
   };
   const TuneResult r = Tune(problem, o);
-  EXPECT_EQ(r.termination, "interrupted");
+  EXPECT_EQ(r.outcome.termination, core::Termination::kInterrupted);
   EXPECT_EQ(r.evaluations, 7);
   EXPECT_TRUE(r.found_feasible);
 }
@@ -193,7 +193,7 @@ TEST(Tune, AStopOnOneProcessStopsEveryProcessAtTheSameEvaluation) {
     results[comm.rank()] = Tune(problem, o);
   });
   for (const TuneResult& r : results) {
-    EXPECT_EQ(r.termination, "interrupted");
+    EXPECT_EQ(r.outcome.termination, core::Termination::kInterrupted);
     EXPECT_EQ(r.evaluations, 7);
   }
 }

@@ -66,6 +66,35 @@ double Run::Score(const Evaluation& e, bool penalized, bool smooth) const {
 
 }  // namespace internal
 
+namespace {
+
+// The optimizers' stop reasons ("converged", "max_evals", "max_seconds", "interrupted",
+// "failure: <why>") as the Outcome every result of mjls carries.
+core::Outcome StopOutcome(const std::string& reason, int evaluations) {
+  core::Outcome outcome;
+  outcome.iterations = evaluations;
+  const std::string failure = "failure: ";
+  if (reason == "converged") {
+    outcome.termination = core::Termination::kConverged;
+    outcome.message = "the optimizer's stopping test holds";
+  } else if (reason == "max_evals") {
+    outcome.termination = core::Termination::kMaxIterations;
+    outcome.message = "max_evals evaluations spent";
+  } else if (reason == "max_seconds") {
+    outcome.termination = core::Termination::kTimeLimit;
+    outcome.message = "max_seconds reached";
+  } else if (reason == "interrupted") {
+    outcome.termination = core::Termination::kInterrupted;
+    outcome.message = "interrupted";
+  } else {
+    outcome.termination = core::Termination::kNumericalFailure;
+    outcome.message = reason.rfind(failure, 0) == 0 ? reason.substr(failure.size()) : reason;
+  }
+  return outcome;
+}
+
+}  // namespace
+
 std::vector<std::string> KnownOptimizers() {
   return {"nlopt:LN_BOBYQA", "nlopt:LN_COBYLA", "nlopt:LN_NELDERMEAD", "nlopt:LN_SBPLX",
           "nlopt:GN_DIRECT_L", "nlopt:GN_CRS2_LM", "nlopt:GN_ISRES", "nlopt:GN_MLSL_LDS", "ipopt"};
@@ -106,8 +135,8 @@ TuneResult Tune(const SearchProblem& problem, const TuneOptions& options) {
   if (!run.ShouldStop())
     termination = ipopt ? internal::RunIpopt(start, &run)
                         : internal::RunNlopt(options.optimizer.substr(6), start, &run, options);
-  result.termination = run.stop_reason().empty() ? termination : run.stop_reason();
   result.evaluations = run.evaluations();
+  result.outcome = StopOutcome(run.stop_reason().empty() ? termination : run.stop_reason(), result.evaluations);
   result.replayed = run.replayed();
   if (run.best() != nullptr) {
     result.found_feasible = true;

@@ -8,10 +8,13 @@ namespace mjls::core {
 /// How an iterative solver stopped.
 enum class Termination {
   kConverged,      ///< relative change below the tolerance
-  kMaxIterations,  ///< iteration budget exhausted before convergence
+  kMaxIterations,  ///< iteration (or evaluation) budget exhausted before convergence
   kDiverged,       ///< non-finite or exploding iterate
   kNotStabilizing, ///< converged, but the solution does not stabilize the system
   kHorizonReached, ///< finite-horizon run (tolerance 0) completed all N steps
+  kInterrupted,    ///< stopped on request (a signal, a stop flag)
+  kTimeLimit,      ///< the wall-clock budget ran out
+  kNumericalFailure, ///< the algorithm failed (the message says why)
 };
 
 const char* ToString(Termination termination);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "mjls/core/distribution.h"
+#include "mjls/core/types.h"
 #include "mjls/tuning/evaluator.h"
 
 namespace mjls::tuning {
@@ -58,8 +59,10 @@ struct TuneResult {
   bool found_feasible = false;
   int evaluations = 0;
   int replayed = 0;
-  /// "max_evals", "max_seconds", "interrupted", "converged", or "failure: <reason>".
-  std::string termination;
+  /// How the run ended, iterations = evaluations: kConverged (the optimizer's own test),
+  /// kMaxIterations (max_evals), kTimeLimit (max_seconds), kInterrupted (`stop`), or
+  /// kNumericalFailure with the optimizer's reason in the message.
+  core::Outcome outcome;
 };
 
 /// Runs the optimizer from problem.StartUnit(). Throws std::invalid_argument for invalid options or an
