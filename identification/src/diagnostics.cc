@@ -41,6 +41,7 @@ void ReportUncertainty(const Eigen::Matrix3d& cov_log, double poorly_identified_
   for (int a = 0; a < kNumParams; ++a) {
     for (int b = 0; b < kNumParams; ++b) {
       est->covariance[a][b] = cov_log(a, b) * value[a] * value[b];
+      est->log_covariance[a][b] = cov_log(a, b);
     }
     const double s_log = std::sqrt(std::max(0.0, cov_log(a, a)));
     est->std_error[a] = value[a] * s_log;

@@ -164,6 +164,8 @@ void EstimateCovariance(const std::vector<SegmentData>& data, const hri::RobotPa
                         ModeEstimate* est, std::vector<std::string>* warnings) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   for (auto& row : est->covariance) row.fill(nan);
+  for (auto& row : est->log_covariance) row.fill(nan);
+  est->covariance_model = options.covariance;
   est->std_error.fill(nan);
   for (auto& ci : est->ci95) ci = {nan, nan};
   // Below kRankDeficientRcond the normal matrix is numerically singular.
@@ -176,14 +178,15 @@ void EstimateCovariance(const std::vector<SegmentData>& data, const hri::RobotPa
     return;
   }
   Eigen::Matrix3d cov_log = inverse_normal * variance_factor;
-  if (options.covariance == CovarianceModel::kFiltered && !omega_rows) {
-    // φ residuals only: with ω rows the HAC sandwich below stands in.
+  if (options.covariance == CovarianceModel::kFiltered) {
     const hri::HumanParameters& h = est->estimate;
     internal::FilteredNoiseLevels levels;
     cov_log = internal::FilteredNoiseCovariance(data, residuals, jacobian, normal, robot.J_plat + h.J_h,
-                                                robot.C_plat + h.C_h, h.K_h, options.substeps, &levels);
+                                                robot.C_plat + h.C_h, h.K_h, options.substeps, omega_rows,
+                                                omega_rows ? est->sigma_phi / est->sigma_omega : 1.0, &levels);
     est->force_noise = std::sqrt(levels.input_var) * est->sigma_phi / std::abs(robot.jacobian);
     est->phi_white_noise = std::sqrt(levels.output_var) * est->sigma_phi;
+    est->omega_white_noise = std::sqrt(levels.omega_var) * est->sigma_omega;
   } else if (options.covariance != CovarianceModel::kWhite) {
     cov_log = internal::HacCovariance(data, residuals, jacobian, normal, omega_rows,
                                       options.max_hac_lag_seconds, &est->hac_bandwidth);

@@ -23,3 +23,7 @@ mjls_add_test(NAME identification_switching_markov_test SOURCES switching_markov
 mjls_add_test(NAME identification_output_error_jacobian_test SOURCES output_error_jacobian_test.cc
               LIBS mjls::identification)
 target_include_directories(identification_output_error_jacobian_test PRIVATE ${PROJECT_SOURCE_DIR}/identification/src)
+# Coverage of identify's intervals on logs of an independent simulator with the noise structures of
+# real logs (issue 27); the one-structure-at-a-time diagnosis is a disabled test of the same binary.
+mjls_add_test(NAME identification_independent_coverage_test SOURCES independent_coverage_test.cc
+              LIBS mjls::identification LABELS slow)

@@ -33,10 +33,10 @@ bool FromString(const std::string& name, InputInterpolation* interpolation);
 /// J̃ one segment at a time); the Newey–West sandwich that allows for residuals
 /// coloured by force-sensor noise passing through the dynamics (kHac, which
 /// underestimates the spread of the estimates by 10–25 % on logs of a few
-/// segments per mode); or the sandwich of the noise model itself (kFiltered):
-/// white noise on the input filtered by the fitted dynamics plus white φ_l
-/// noise, both levels estimated from the residuals. kFiltered needs φ-only
-/// residuals: with ω_l fitted, kHac is used instead.
+/// segments per mode); or the sandwich of the noise model itself (kFiltered,
+/// the default): white noise on the input filtered by the fitted dynamics into
+/// φ_l and ω_l, plus white noise on each logged output, the levels estimated
+/// from the residuals.
 enum class CovarianceModel { kWhite, kHac, kFiltered };
 const char* ToString(CovarianceModel model);  // "white", "hac", "filtered"
 bool FromString(const std::string& name, CovarianceModel* model);
@@ -81,7 +81,7 @@ struct IdentificationOptions {
   double ill_conditioned_rcond = 1e-4;
   /// Warn when a parameter's relative standard error exceeds this.
   double poorly_identified_rel_std = 0.5;
-  CovarianceModel covariance = CovarianceModel::kHac;
+  CovarianceModel covariance = CovarianceModel::kFiltered;
   /// Longest autocorrelation lag (s) considered for the HAC bandwidth.
   double max_hac_lag_seconds = 1.0;
   int num_threads = 1;
@@ -97,6 +97,10 @@ struct ModeEstimate {
   std::array<double, 3> std_error{};   ///< (J_h, C_h, K_h); NaN when not available
   std::array<std::array<double, 2>, 3> ci95{};  ///< [lo, hi], from the log-parameter interval
   std::array<std::array<double, 3>, 3> covariance{};  ///< of (J_h, C_h, K_h), delta method
+  /// Of (log J_h, log C_h, log K_h): the fit's own, from which the others follow.
+  std::array<std::array<double, 3>, 3> log_covariance{};
+  /// The model the covariance came from (NaN fields when !covariance_ok).
+  CovarianceModel covariance_model = CovarianceModel::kHac;
   int segments = 0;
   int samples = 0;
   double nrmse = 0.0;        ///< RMS(φ_sim − φ_meas) / std(φ_meas)
@@ -110,6 +114,7 @@ struct ModeEstimate {
   /// and white φ_l noise (rad) that together explain the residuals.
   double force_noise = 0.0;
   double phi_white_noise = 0.0;
+  double omega_white_noise = 0.0;  ///< white ω_l noise (rad/s) of kFiltered, 0 unless ω_l was fitted
   bool covariance_ok = false;
   bool converged = false;
   int iterations = 0;
