@@ -109,6 +109,16 @@ nlohmann::json IdentificationJson(const id::IdentificationResult& result) {
     }
     j["std"] = std_error;
     j["ci95"] = ci;
+    // Which model each interval came from, and the full covariance of log θ (the personalize step's input).
+    nlohmann::json model, log_cov = nlohmann::json::array();
+    for (int a = 0; a < 3; ++a) {
+      model[names[a]] = m.covariance_model;
+      nlohmann::json row = nlohmann::json::array();
+      for (int b = 0; b < 3; ++b) row.push_back(Number(m.log_covariance[a][b]));
+      log_cov.push_back(row);
+    }
+    j["covariance_model"] = model;
+    j["log_covariance"] = {{"parameters", {"log J_h", "log C_h", "log K_h"}}, {"matrix", log_cov}};
     j["segments"] = m.segments;
     j["samples"] = m.samples;
     j["nrmse"] = Number(m.nrmse);
@@ -118,8 +128,10 @@ nlohmann::json IdentificationJson(const id::IdentificationResult& result) {
                                                       : "converged"},
                    {"iterations", m.iterations},
                    {"message", m.message}};
-    if (m.force_noise > 0 || m.phi_white_noise > 0)
+    if (m.force_noise > 0 || m.phi_white_noise > 0 || m.omega_white_noise > 0) {
       j["noise_model"] = {{"F_s_N", Number(m.force_noise)}, {"phi_l_rad", Number(m.phi_white_noise)}};
+      if (m.sigma_omega > 0) j["noise_model"]["omega_l_rad_s"] = Number(m.omega_white_noise);
+    }
     modes.push_back(j);
   }
   return {{"modes", modes}, {"warnings", result.warnings}};
@@ -140,8 +152,11 @@ std::string Table(const id::IdentificationResult& result, const std::string& rob
        << " samples, NRMSE " << Format(m.nrmse, 3) << ", sigma_phi " << Format(m.sigma_phi, 3)
        << " rad";
     if (m.sigma_omega > 0) os << ", sigma_omega " << Format(m.sigma_omega, 3) << " rad/s";
-    if (m.force_noise > 0 || m.phi_white_noise > 0)
-      os << "; noise model: F_s " << Format(m.force_noise, 3) << " N, phi_l " << Format(m.phi_white_noise, 3) << " rad (white)";
+    if (m.force_noise > 0 || m.phi_white_noise > 0 || m.omega_white_noise > 0) {
+      os << "; noise model: F_s " << Format(m.force_noise, 3) << " N, phi_l " << Format(m.phi_white_noise, 3) << " rad";
+      if (m.sigma_omega > 0) os << ", omega_l " << Format(m.omega_white_noise, 3) << " rad/s";
+      os << " (white)";
+    }
     os << (m.converged ? "" : " (NOT CONVERGED)") << "\n";
     char line[256];
     std::snprintf(line, sizeof line, "  %-4s %-10s %14s %12s   %-29s %12s\n", "", "unit",
@@ -523,9 +538,9 @@ void RegisterIdentifyCommand(CLI::App& app) {
   cmd->add_option("--seed", args->settings.seed, "random seed of --bootstrap")->capture_default_str();
   cmd->add_option("--loss", args->settings.loss, "robust loss: huber, cauchy or none")->capture_default_str();
   cmd->add_option("--covariance", args->settings.covariance,
-                  "standard errors: hac (Newey-West; ~85-92 % coverage of its 95 % intervals on short logs), "
-                  "filtered (white F_s noise through the fitted dynamics plus white phi_l noise; hac when omega_l "
-                  "is logged) or white")
+                  "standard errors: filtered (white F_s noise through the fitted dynamics into phi_l and omega_l, "
+                  "plus white noise on each; 95 % of its 95 % intervals hold the truth), hac (Newey-West; ~92 %) "
+                  "or white")
       ->capture_default_str();
   cmd->add_option("--interpolation", args->settings.interpolation,
                   "input interpolation between samples: cubic or linear")->capture_default_str();

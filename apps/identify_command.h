@@ -54,7 +54,7 @@ struct IdentifySettings {
   bool ignore_mode_column = false;  ///< decode the modes from the data even when the logs have labels
   int bootstrap = 0;                ///< without labels: replicates of the parametric bootstrap (0: none)
   std::uint64_t seed = 1;           ///< of the bootstrap
-  std::string loss = "huber", covariance = "hac", interpolation = "cubic";
+  std::string loss = "huber", covariance = "filtered", interpolation = "cubic";
   double gap_factor = 3.0;
   int substeps = 2, threads = 0;
 };

@@ -40,8 +40,8 @@ void ReportUncertainty(const Eigen::Matrix3d& cov_log, double poorly_identified_
   const double value[kNumParams] = {est->estimate.J_h, est->estimate.C_h, est->estimate.K_h};
   for (int a = 0; a < kNumParams; ++a) {
     for (int b = 0; b < kNumParams; ++b) {
-      est->covariance[a][b] = cov_log(a, b) * value[a] * value[b];
-      est->log_covariance[a][b] = cov_log(a, b);
+      est->covariance[a][b] = 0.5 * (cov_log(a, b) + cov_log(b, a)) * value[a] * value[b];
+      est->log_covariance[a][b] = 0.5 * (cov_log(a, b) + cov_log(b, a));  // exactly symmetric
     }
     const double s_log = std::sqrt(std::max(0.0, cov_log(a, a)));
     est->std_error[a] = value[a] * s_log;

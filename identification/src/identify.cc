@@ -165,7 +165,7 @@ void EstimateCovariance(const std::vector<SegmentData>& data, const hri::RobotPa
   const double nan = std::numeric_limits<double>::quiet_NaN();
   for (auto& row : est->covariance) row.fill(nan);
   for (auto& row : est->log_covariance) row.fill(nan);
-  est->covariance_model = options.covariance;
+  est->covariance_model = ToString(options.covariance);
   est->std_error.fill(nan);
   for (auto& ci : est->ci95) ci = {nan, nan};
   // Below kRankDeficientRcond the normal matrix is numerically singular.

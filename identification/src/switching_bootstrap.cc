@@ -130,6 +130,7 @@ void Summarise(const std::vector<std::vector<std::array<double, 3>>>& draws, con
   out->std_error.assign(s, {nan, nan, nan});
   out->ci95.assign(s, {{{nan, nan}, {nan, nan}, {nan, nan}}});
   out->covariance.assign(s, {{{nan, nan, nan}, {nan, nan, nan}, {nan, nan, nan}}});
+  out->log_covariance = out->covariance;
   if (out->replicates < 2) return;
   for (std::size_t m = 0; m < s; ++m) {
     const std::size_t n = draws[m].size();
@@ -143,15 +144,17 @@ void Summarise(const std::vector<std::vector<std::array<double, 3>>>& draws, con
       }
     }
     for (int a = 0; a < 3; ++a) {
-      double ss_log = 0.0;
-      for (const auto& d : draws[m]) ss_log += (std::log(d[a]) - mean_log[a]) * (std::log(d[a]) - mean_log[a]);
       for (int b = 0; b < 3; ++b) {
-        double ss = 0.0;
-        for (const auto& d : draws[m]) ss += (d[a] - mean[a]) * (d[b] - mean[b]);
+        double ss = 0.0, ss_log = 0.0;
+        for (const auto& d : draws[m]) {
+          ss += (d[a] - mean[a]) * (d[b] - mean[b]);
+          ss_log += (std::log(d[a]) - mean_log[a]) * (std::log(d[b]) - mean_log[b]);
+        }
         out->covariance[m][a][b] = ss / (n - 1);
+        out->log_covariance[m][a][b] = ss_log / (n - 1);
       }
       out->std_error[m][a] = std::sqrt(out->covariance[m][a][a]);
-      const double s_log = std::sqrt(ss_log / (n - 1));
+      const double s_log = std::sqrt(out->log_covariance[m][a][a]);
       out->ci95[m][a] = {estimate[a] * std::exp(-kZ95 * s_log), estimate[a] * std::exp(kZ95 * s_log)};
     }
   }
@@ -224,6 +227,8 @@ void UseBootstrapUncertainty(const BootstrapResult& bootstrap, SwitchingResult* 
     est.std_error = bootstrap.std_error[m];
     est.ci95 = bootstrap.ci95[m];
     est.covariance = bootstrap.covariance[m];
+    est.log_covariance = bootstrap.log_covariance[m];
+    est.covariance_model = "bootstrap";
   }
 }
 

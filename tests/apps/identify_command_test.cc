@@ -49,7 +49,13 @@ TEST_F(IdentifyCommand, SimulateThenIdentifyWritesTheJsonSchemaAndAScenario) {
   const double truth[2][3] = {{0.08, 5.0, 200.0}, {0.02, 0.5, 20.0}};
   for (int m = 0; m < 2; ++m) {
     const auto& mode = j["modes"][m];
-    EXPECT_EQ(mode.size(), 10u) << mode.dump();
+    // The ten fields of before, the covariance model of each interval, the covariance of log θ and
+    // the default (filtered) covariance's noise levels.
+    EXPECT_EQ(mode.size(), 13u) << mode.dump();
+    ASSERT_TRUE(mode.contains("noise_model")) << mode.dump();
+    EXPECT_NEAR(mode["noise_model"]["F_s_N"].get<double>(), 1.0, 0.3) << mode.dump();
+    const auto& log_cov = mode["log_covariance"]["matrix"];
+    ASSERT_EQ(log_cov.size(), 3u) << mode.dump();
     EXPECT_EQ(mode["status"]["termination"], "converged") << mode.dump();
     EXPECT_EQ(mode["mode"], m + 1);
     const char* names[3] = {"J_h", "C_h", "K_h"};
@@ -58,6 +64,11 @@ TEST_F(IdentifyCommand, SimulateThenIdentifyWritesTheJsonSchemaAndAScenario) {
       EXPECT_GT(mode["std"][names[a]].get<double>(), 0.0);
       ASSERT_EQ(mode["ci95"][names[a]].size(), 2u);
       EXPECT_LT(mode["ci95"][names[a]][0].get<double>(), mode[names[a]].get<double>());
+      EXPECT_EQ(mode["covariance_model"][names[a]], "filtered") << mode.dump();
+      // The interval's s_log is the square root of the matrix's diagonal entry.
+      const double s_log = mode["std"][names[a]].get<double>() / mode[names[a]].get<double>();
+      EXPECT_NEAR(log_cov[a][a].get<double>(), s_log * s_log, 1e-9 * s_log * s_log) << mode.dump();
+      for (int b = 0; b < 3; ++b) EXPECT_EQ(log_cov[a][b], log_cov[b][a]) << mode.dump();
     }
     EXPECT_GT(mode["segments"].get<int>(), 1);
     EXPECT_GT(mode["samples"].get<int>(), 1000);

@@ -28,6 +28,7 @@
 
 #include "independent_log_simulator.h"
 #include "mjls/identification/identify.h"
+#include "mjls/identification/switching.h"
 
 namespace mjls::identification {
 namespace {
@@ -86,9 +87,11 @@ Study Score(const IdentificationResult& r, const std::vector<hri::HumanParameter
 }
 
 // Identifies `logs` independent logs (seeds first_seed, …) of `spec` once per
-// covariance model, logs spread over the machine's threads.
+// covariance model, logs spread over the machine's threads; `unlabeled`: the
+// mode column is dropped and the modes decoded (IdentifySwitching, 2 modes,
+// numbered by increasing K_h, as the truth is then sorted).
 std::vector<Study> RunStudy(IndependentLogSpec spec, const std::vector<CovarianceModel>& models, int logs,
-                            std::uint64_t first_seed) {
+                            std::uint64_t first_seed, bool unlabeled = false) {
   std::vector<Study> out(models.size());
   std::mutex mutex;
   int next = 0;
@@ -102,15 +105,24 @@ std::vector<Study> RunStudy(IndependentLogSpec spec, const std::vector<Covarianc
       }
       IndependentLogSpec s = spec;
       s.seed = first_seed + i;
-      const testing::IndependentLog log = SimulateIndependentLog(s);
+      testing::IndependentLog log = SimulateIndependentLog(s);
       hri::RobotParameters robot;
       robot.J_plat = s.J_plat;
       robot.C_plat = s.C_plat;
       robot.jacobian = s.jacobian;
+      if (unlabeled) {
+        std::fill(log.log.mode.begin(), log.log.mode.end(), 1);
+        log.log.has_mode = false;
+        std::sort(log.truth.begin(), log.truth.end(),
+                  [](const hri::HumanParameters& a, const hri::HumanParameters& b) { return a.K_h < b.K_h; });
+      }
       for (std::size_t c = 0; c < models.size(); ++c) {
         IdentificationOptions o;
         o.covariance = models[c];
-        const Study st = Score(Identify({log.log}, robot, o), log.truth);
+        SwitchingOptions sw;
+        sw.num_modes = static_cast<int>(s.modes.size());
+        const Study st = unlabeled ? Score(IdentifySwitching({log.log}, robot, o, sw).fit, log.truth)
+                                   : Score(Identify({log.log}, robot, o), log.truth);
         std::lock_guard<std::mutex> lock(mutex);
         out[c].Add(st);
       }
@@ -152,6 +164,22 @@ TEST(IndependentCoverage, DefaultIntervalsCoverNinetyFivePercentOnLogsWithEveryN
   const std::vector<Study> st = RunStudy(IssueLogs(), {defaults.covariance}, kLogs, 2700);
   std::printf("| log | covariance | 95 %% intervals holding the truth | RMS z | max |z| | joint regions |\n");
   Print("every structure", defaults.covariance, st[0]);
+  EXPECT_EQ(st[0].failed, 0);
+  EXPECT_EQ(st[0].total, kLogs * 6);
+  EXPECT_NEAR(st[0].Coverage(), 0.95, 0.03);
+  EXPECT_GE(st[0].RmsZ(), 0.9);
+  EXPECT_LE(st[0].RmsZ(), 1.15);
+  EXPECT_NEAR(st[0].JointCoverage(), 0.95, 0.05);
+}
+
+// The same on unlabeled logs: modes decoded by the HMM, intervals of the
+// output-error refit on the decoded segments (segmentation taken as known).
+TEST(IndependentCoverage, DefaultIntervalsCoverNinetyFivePercentOnUnlabeledLogs) {
+  constexpr int kLogs = 60;
+  const IdentificationOptions defaults;
+  const std::vector<Study> st = RunStudy(IssueLogs(), {defaults.covariance}, kLogs, 2700, true);
+  std::printf("| log | covariance | 95 %% intervals holding the truth | RMS z | max |z| | joint regions |\n");
+  Print("every structure, unlabeled", defaults.covariance, st[0]);
   EXPECT_EQ(st[0].failed, 0);
   EXPECT_EQ(st[0].total, kLogs * 6);
   EXPECT_NEAR(st[0].Coverage(), 0.95, 0.03);

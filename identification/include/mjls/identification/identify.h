@@ -99,8 +99,9 @@ struct ModeEstimate {
   std::array<std::array<double, 3>, 3> covariance{};  ///< of (J_h, C_h, K_h), delta method
   /// Of (log J_h, log C_h, log K_h): the fit's own, from which the others follow.
   std::array<std::array<double, 3>, 3> log_covariance{};
-  /// The model the covariance came from (NaN fields when !covariance_ok).
-  CovarianceModel covariance_model = CovarianceModel::kHac;
+  /// What the std_error, ci95 and covariances came from: ToString(CovarianceModel)
+  /// of the model used ("filtered", "hac", "white"), or "bootstrap" (UseBootstrapUncertainty).
+  std::string covariance_model;
   int segments = 0;
   int samples = 0;
   double nrmse = 0.0;        ///< RMS(φ_sim − φ_meas) / std(φ_meas)

@@ -130,6 +130,7 @@ struct BootstrapResult {
   std::vector<std::array<double, 3>> std_error;
   std::vector<std::array<std::array<double, 2>, 3>> ci95;
   std::vector<std::array<std::array<double, 3>, 3>> covariance;  ///< of (J_h, C_h, K_h) per mode
+  std::vector<std::array<std::array<double, 3>, 3>> log_covariance;  ///< of (log J_h, log C_h, log K_h) per mode
   std::vector<double> label_accuracy;  ///< per replicate, fraction of samples decoded right
 };
 
@@ -140,8 +141,8 @@ struct BootstrapResult {
                                                  const SwitchingResult& fit, int replicates,
                                                  std::uint64_t seed);
 
-/// Puts the bootstrap's standard deviations, 95 % intervals and covariance
-/// (over the replicates) in place of the output-error ones of fit->fit, which
+/// Puts the bootstrap's standard deviations, 95 % intervals and covariances
+/// (over the replicates; covariance_model "bootstrap") in place of the output-error ones of fit->fit, which
 /// take the decoded segmentation as known. Throws std::invalid_argument when
 /// the mode counts differ.
 void UseBootstrapUncertainty(const BootstrapResult& bootstrap, SwitchingResult* fit);
