@@ -539,8 +539,8 @@ void RegisterIdentifyCommand(CLI::App& app) {
   cmd->add_option("--loss", args->settings.loss, "robust loss: huber, cauchy or none")->capture_default_str();
   cmd->add_option("--covariance", args->settings.covariance,
                   "standard errors: filtered (white F_s noise through the fitted dynamics into phi_l and omega_l, "
-                  "plus white noise on each; 95 % of its 95 % intervals hold the truth), hac (Newey-West; ~92 %) "
-                  "or white")
+                  "plus white noise on each; calibrated), hac (Newey-West; short by ~15 %) or white (far too short); "
+                  "coverage measured in docs/identification.md")
       ->capture_default_str();
   cmd->add_option("--interpolation", args->settings.interpolation,
                   "input interpolation between samples: cubic or linear")->capture_default_str();

@@ -210,6 +210,12 @@ TEST(IndependentCoverage, DISABLED_NoiseStructuresOneAtATime) {
   }
   {
     IndependentLogSpec s = base;
+    s.log_omega = true;
+    s.omega_noise = 0.002;
+    cases.push_back({"+ ω_l logged, 0.002 rad/s noise", s});
+  }
+  {
+    IndependentLogSpec s = base;
     s.outlier_rate = 0.005;
     cases.push_back({"+ 0.5 % F_s outliers of ±40 N", s});
   }
