@@ -23,8 +23,9 @@
 // underestimated σ_w by 5–10 % on 1–3 s segments.) Lag 1 separates the white
 // parts: the filtered noise is smooth from sample to sample, e is not; the
 // φ–ω product sees only the filtered part. Without ω rows two moments give
-// (a, b_φ) exactly; with them five moments, each scaled by its channels'
-// Σ r², give (a, b_φ, b_ω) by non-negative least squares. Without this, ω rows
+// (a, b_φ) exactly; with them five moments (lag 1 as its difference from lag
+// 0, each equation relative to its own value), give (a, b_φ, b_ω) by
+// non-negative least squares. Without this, ω rows
 // fell back to the Newey–West sandwich, whose intervals held the truth 80 %
 // of the time on such logs (issue 27; docs/identification.md).
 // Unlike a Newey–West estimate this uses the structure of the residuals
@@ -230,20 +231,31 @@ Eigen::Matrix3d FilteredNoiseCovariance(const std::vector<SegmentData>& data,
   }
   const Eigen::MatrixXd Binv = PseudoInverseNormal(normal);
   const Eigen::MatrixXd BVV = Binv * VV;
-  // E Q_m = A(m, 0) a + Σ_c A(m, 1 + c) b_c, each row scaled by its channels' Σ r².
+  // E Q_m = A(m, 0) a + Σ_c A(m, 1 + c) b_c.
   Eigen::MatrixXd A(num_moments, 1 + channels);
   Eigen::VectorXd q(num_moments);
   for (int m = 0; m < num_moments; ++m) {
-    const Moment& mo = kMoments[m];
     const Eigen::MatrixXd BJSJ = Binv * JSJ[m];
     A(m, 0) = trGSG[m] - 2.0 * (Binv * VW[m]).trace() + (BVV * BJSJ).trace();
     for (int c = 0; c < channels; ++c) {
       A(m, 1 + c) = trSD[c][m] - 2.0 * (Binv * JcSJ[c][m]).trace() + (Binv * JcJc[c] * BJSJ).trace();
     }
-    const double scale = std::sqrt(sum_sq[mo.c1] * sum_sq[mo.c2]);
+    q(m) = Q[m];
+  }
+  // Lag 0 and lag 1 of a channel are nearly equal where its filtered part dominates: their
+  // difference Σ r_k² − Σ r_k r_{k+1} (½ Σ (r_{k+1} − r_k)² but for the ends) is the white part's
+  // measure. Each equation then in relative terms (the φ·ω product by its channels' Σ r²), so
+  // that no channel's scale decides; without ω rows the two equations are solved exactly.
+  for (int c = 0; c < channels; ++c) {
+    A.row(2 * c + 1) = A.row(2 * c) - A.row(2 * c + 1);
+    q(2 * c + 1) = q(2 * c) - q(2 * c + 1);
+  }
+  for (int m = 0; m < num_moments; ++m) {
+    const Moment& mo = kMoments[m];
+    const double scale = mo.c1 == mo.c2 ? std::abs(q(m)) : std::sqrt(sum_sq[mo.c1] * sum_sq[mo.c2]);
     const double w = scale > 0 ? 1.0 / scale : 1.0;
     A.row(m) *= w;
-    q(m) = Q[m] * w;
+    q(m) *= w;
   }
   const Eigen::VectorXd x = NonNegativeLevels(A, q);
   levels->input_var = x(0);

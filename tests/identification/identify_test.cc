@@ -428,5 +428,31 @@ TEST(FilteredNoiseCovariance, RecoversTheNoiseLevelsOfEachKind) {
   EXPECT_NEAR(sum_force_noise / 4.0, 2.0, 0.2);
 }
 
+// With ω_l logged (issue 27) the model has both channels: F_s noise through the φ and ω responses
+// plus white noise on each. On a log with 2 N F_s noise, 0.02 rad/s ω_l noise and a 16384-count
+// encoder it recovers each level, and it is the model the intervals say they used. (Before, ω rows
+// fell back to the HAC sandwich: no levels, covariance_model "hac".)
+TEST(FilteredNoiseCovariance, WithOmegaLoggedRecoversTheNoiseLevelsOfEachChannel) {
+  SyntheticLogOptions o = Noisy(41, 30.0);
+  o.force_noise = 2.0;
+  o.outlier_rate = 0.0;
+  o.log_omega = true;
+  o.omega_noise = 0.02;
+  const IdentificationResult r = Identify({SimulateLog(kRobot, kHuman, Chain(), o)}, kRobot);
+  ASSERT_EQ(r.modes.size(), 2u);
+  const double quantisation = 2.0 * M_PI / 16384 / std::sqrt(12.0);
+  for (const ModeEstimate& m : r.modes) {
+    EXPECT_EQ(m.covariance_model, "filtered") << "mode " << m.mode;
+    EXPECT_NEAR(m.force_noise, 2.0, 0.5) << "mode " << m.mode;
+    EXPECT_NEAR(m.omega_white_noise, 0.02, 0.002) << "mode " << m.mode;
+    EXPECT_NEAR(m.phi_white_noise, quantisation, 0.3 * quantisation) << "mode " << m.mode;
+    const double value[3] = {m.estimate.J_h, m.estimate.C_h, m.estimate.K_h};
+    for (int a = 0; a < 3; ++a) {
+      const double s_log = m.std_error[a] / value[a];
+      EXPECT_NEAR(m.log_covariance[a][a], s_log * s_log, 1e-9 * s_log * s_log) << "mode " << m.mode;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace mjls::identification

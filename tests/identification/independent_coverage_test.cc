@@ -229,6 +229,12 @@ TEST(IndependentCoverage, DISABLED_NoiseStructuresOneAtATime) {
     s.tau_amplitude = 1.5;
     cases.push_back({"+ voluntary torque 1.5 N·m (logged)", s});
   }
+  {
+    IndependentLogSpec s = base;  // the case where a lag-1 moment misreads white noise as filtered
+    s.force_noise = 0.2;
+    s.phi_noise = 3e-4;
+    cases.push_back({"φ noise dominates: 0.2 N, 3e-4 rad white φ noise", s});
+  }
   cases.push_back({"every structure", IssueLogs()});
   const std::vector<CovarianceModel> models = {CovarianceModel::kFiltered, CovarianceModel::kHac,
                                                CovarianceModel::kWhite};
