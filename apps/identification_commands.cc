@@ -94,6 +94,24 @@ nlohmann::json Number(double v) {
 
 }  // namespace
 
+void AddUncertaintyJson(const id::ModeEstimate& m, nlohmann::json* json) {
+  const char* names[3] = {"J_h", "C_h", "K_h"};
+  nlohmann::json std_error, ci, model, log_cov = nlohmann::json::array();
+  for (int a = 0; a < 3; ++a) {
+    std_error[names[a]] = Number(m.std_error[a]);
+    ci[names[a]] = nlohmann::json::array({Number(m.ci95[a][0]), Number(m.ci95[a][1])});
+    model[names[a]] = m.covariance_model;  // which model each interval came from
+    nlohmann::json row = nlohmann::json::array();
+    for (int b = 0; b < 3; ++b) row.push_back(Number(m.log_covariance[a][b]));
+    log_cov.push_back(row);
+  }
+  (*json)["std"] = std_error;
+  (*json)["ci95"] = ci;
+  (*json)["covariance_model"] = model;
+  // The full covariance of log θ, from which the intervals come (the personalize step's input).
+  (*json)["log_covariance"] = {{"parameters", {"log J_h", "log C_h", "log K_h"}}, {"matrix", log_cov}};
+}
+
 nlohmann::json IdentificationJson(const id::IdentificationResult& result) {
   nlohmann::json modes = nlohmann::json::array();
   const char* names[3] = {"J_h", "C_h", "K_h"};
@@ -101,24 +119,8 @@ nlohmann::json IdentificationJson(const id::IdentificationResult& result) {
     nlohmann::json j;
     j["mode"] = m.mode;
     const double value[3] = {m.estimate.J_h, m.estimate.C_h, m.estimate.K_h};
-    nlohmann::json std_error, ci;
-    for (int a = 0; a < 3; ++a) {
-      j[names[a]] = Number(value[a]);
-      std_error[names[a]] = Number(m.std_error[a]);
-      ci[names[a]] = nlohmann::json::array({Number(m.ci95[a][0]), Number(m.ci95[a][1])});
-    }
-    j["std"] = std_error;
-    j["ci95"] = ci;
-    // Which model each interval came from, and the full covariance of log θ (the personalize step's input).
-    nlohmann::json model, log_cov = nlohmann::json::array();
-    for (int a = 0; a < 3; ++a) {
-      model[names[a]] = m.covariance_model;
-      nlohmann::json row = nlohmann::json::array();
-      for (int b = 0; b < 3; ++b) row.push_back(Number(m.log_covariance[a][b]));
-      log_cov.push_back(row);
-    }
-    j["covariance_model"] = model;
-    j["log_covariance"] = {{"parameters", {"log J_h", "log C_h", "log K_h"}}, {"matrix", log_cov}};
+    for (int a = 0; a < 3; ++a) j[names[a]] = Number(value[a]);
+    AddUncertaintyJson(m, &j);
     j["segments"] = m.segments;
     j["samples"] = m.samples;
     j["nrmse"] = Number(m.nrmse);

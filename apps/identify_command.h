@@ -69,6 +69,9 @@ identification::IdentificationOptions IdentificationOptionsFor(const IdentifySet
 /// The JSON of `mjls identify --json`: per mode the estimates, std, ci95,
 /// segments, samples and nrmse (null when not finite), and the warnings.
 nlohmann::json IdentificationJson(const identification::IdentificationResult& result);
+/// A mode's uncertainty fields of that JSON: "std", "ci95", "covariance_model" (per parameter)
+/// and "log_covariance" (3×3, of log J_h, log C_h, log K_h), added to *json.
+void AddUncertaintyJson(const identification::ModeEstimate& mode, nlohmann::json* json);
 
 /// Why the result holds no usable estimate ("" when every mode has one); the command then exits 3.
 std::string IdentificationFailure(const identification::IdentificationResult& result);

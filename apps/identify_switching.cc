@@ -7,6 +7,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "cli_support.h"
+#include "identify_command.h"
 
 namespace mjls::apps {
 namespace {
@@ -27,12 +28,9 @@ constexpr const char* kNames[3] = {"J_h", "C_h", "K_h"};
 nlohmann::json ErrorsJson(const std::vector<id::ModeEstimate>& modes) {
   nlohmann::json out = nlohmann::json::array();
   for (const auto& m : modes) {
-    nlohmann::json std_error, ci;
-    for (int a = 0; a < 3; ++a) {
-      std_error[kNames[a]] = Number(m.std_error[a]);
-      ci[kNames[a]] = nlohmann::json::array({Number(m.ci95[a][0]), Number(m.ci95[a][1])});
-    }
-    out.push_back({{"mode", m.mode}, {"std", std_error}, {"ci95", ci}});
+    nlohmann::json j = {{"mode", m.mode}};
+    AddUncertaintyJson(m, &j);
+    out.push_back(j);
   }
   return out;
 }

@@ -184,7 +184,15 @@ TEST_F(IdentifyUnlabeled, BootstrapGivesStandardErrorsWithTheSegmentation) {
       EXPECT_NE(se, output_error[m]["std"][p].get<double>()) << p;
       EXPECT_GT(output_error[m]["std"][p].get<double>(), 0.0) << p;
       EXPECT_LE(j["modes"][m]["ci95"][p][0].get<double>(), j["modes"][m]["ci95"][p][1].get<double>()) << p;
+      // Each interval names its model; the log-space covariance is the bootstrap's too.
+      EXPECT_EQ(j["modes"][m]["covariance_model"][p], "bootstrap") << p;
+      EXPECT_EQ(output_error[m]["covariance_model"][p], "filtered") << p;
     }
+    const auto& log_cov = j["modes"][m]["log_covariance"]["matrix"];
+    const double s_log = j["modes"][m]["std"]["K_h"].get<double>() / j["modes"][m]["K_h"].get<double>();
+    EXPECT_GT(log_cov[2][2].get<double>(), 0.25 * s_log * s_log);
+    EXPECT_LT(log_cov[2][2].get<double>(), 4.0 * s_log * s_log);
+    EXPECT_NE(log_cov[2][2].get<double>(), output_error[m]["log_covariance"]["matrix"][2][2].get<double>());
   }
 }
 
