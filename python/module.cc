@@ -554,7 +554,7 @@ void DefineModule(py::module_& m) {
         "plants done about every 50 ms (and at the end); an exception it raises abandons the study.");
   m.def("identify", &Identify, arg("logs"), arg("scenario") = py::none(), py::kw_only(), arg("modes") = py::none(),
         arg("ignore_mode_column") = false, arg("bootstrap") = 0, arg("seed") = 1, arg("scenario_out") = false,
-        arg("loss") = "huber", arg("covariance") = "hac", arg("interpolation") = "cubic", arg("gap_factor") = 3.0,
+        arg("loss") = "huber", arg("covariance") = apps::IdentifySettings{}.covariance, arg("interpolation") = "cubic", arg("gap_factor") = 3.0,
         arg("substeps") = 2, arg("threads") = py::none(), arg("columns") = "",
         "Human ankle J_h, C_h, K_h per mode from logs (CSV/.mat paths or dicts of columns t, [mode,] phi_l,\n"
         "F_s [, omega_l, tau_h]); the dict of `mjls identify --json`. Logs without a mode column (or with\n"
