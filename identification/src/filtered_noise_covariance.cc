@@ -167,13 +167,15 @@ Eigen::Matrix3d FilteredNoiseCovariance(const std::vector<SegmentData>& data,
       prefix[m][i + 1] = prefix[m][i] + (i + mo.lag < len ? g[mo.c1][i] * g[mo.c2][i + mo.lag] : 0.0);
     }
   }
-  // X ↦ Gᵀ X on a segment of n samples and `rows` = n · (its channels) rows:
+  // X ↦ Gᵀ X on a segment of n samples, X with n · (its channels) rows:
   // (GᵀX)(j, :) = Σ_c Σ_i g_c(i) X(c n + j + i − 1, :).
   auto filter = [&](const Local& X, int n, int seg_channels) {
     Local Y = Local::Zero(n, kLocal);
     for (int c = 0; c < seg_channels; ++c) {
       for (int j = 0; j < n; ++j) {
-        for (int i = std::max(0, 1 - j); i < len && j + i - 1 < n; ++i) Y.row(j) += g[c][i] * X.row(c * n + j + i - 1);
+        for (int i = std::max(0, 1 - j); i < len && j + i - 1 < n; ++i) {
+          Y.row(j) += g[c][i] * X.row(c * n + j + i - 1);
+        }
       }
     }
     return Y;
@@ -183,7 +185,9 @@ Eigen::Matrix3d FilteredNoiseCovariance(const std::vector<SegmentData>& data,
     Local X = Local::Zero(n * seg_channels, kLocal);
     for (int c = 0; c < seg_channels; ++c) {
       for (int j = 0; j < n; ++j) {
-        for (int i = std::max(0, 1 - j); i < len && j + i - 1 < n; ++i) X.row(c * n + j + i - 1) += g[c][i] * Y.row(j);
+        for (int i = std::max(0, 1 - j); i < len && j + i - 1 < n; ++i) {
+          X.row(c * n + j + i - 1) += g[c][i] * Y.row(j);
+        }
       }
     }
     return X;

@@ -130,7 +130,8 @@ struct BootstrapResult {
   std::vector<std::array<double, 3>> std_error;
   std::vector<std::array<std::array<double, 2>, 3>> ci95;
   std::vector<std::array<std::array<double, 3>, 3>> covariance;  ///< of (J_h, C_h, K_h) per mode
-  std::vector<std::array<std::array<double, 3>, 3>> log_covariance;  ///< of (log J_h, log C_h, log K_h) per mode
+  /// Of (log J_h, log C_h, log K_h) per mode.
+  std::vector<std::array<std::array<double, 3>, 3>> log_covariance;
   std::vector<double> label_accuracy;  ///< per replicate, fraction of samples decoded right
 };
 
