@@ -94,6 +94,24 @@ nlohmann::json Number(double v) {
 
 }  // namespace
 
+void AddUncertaintyJson(const id::ModeEstimate& m, nlohmann::json* json) {
+  const char* names[3] = {"J_h", "C_h", "K_h"};
+  nlohmann::json std_error, ci, model, log_cov = nlohmann::json::array();
+  for (int a = 0; a < 3; ++a) {
+    std_error[names[a]] = Number(m.std_error[a]);
+    ci[names[a]] = nlohmann::json::array({Number(m.ci95[a][0]), Number(m.ci95[a][1])});
+    model[names[a]] = m.covariance_model;  // which model each interval came from
+    nlohmann::json row = nlohmann::json::array();
+    for (int b = 0; b < 3; ++b) row.push_back(Number(m.log_covariance[a][b]));
+    log_cov.push_back(row);
+  }
+  (*json)["std"] = std_error;
+  (*json)["ci95"] = ci;
+  (*json)["covariance_model"] = model;
+  // The full covariance of log θ, from which the intervals come (the personalize step's input).
+  (*json)["log_covariance"] = {{"parameters", {"log J_h", "log C_h", "log K_h"}}, {"matrix", log_cov}};
+}
+
 nlohmann::json IdentificationJson(const id::IdentificationResult& result) {
   nlohmann::json modes = nlohmann::json::array();
   const char* names[3] = {"J_h", "C_h", "K_h"};
@@ -101,14 +119,8 @@ nlohmann::json IdentificationJson(const id::IdentificationResult& result) {
     nlohmann::json j;
     j["mode"] = m.mode;
     const double value[3] = {m.estimate.J_h, m.estimate.C_h, m.estimate.K_h};
-    nlohmann::json std_error, ci;
-    for (int a = 0; a < 3; ++a) {
-      j[names[a]] = Number(value[a]);
-      std_error[names[a]] = Number(m.std_error[a]);
-      ci[names[a]] = nlohmann::json::array({Number(m.ci95[a][0]), Number(m.ci95[a][1])});
-    }
-    j["std"] = std_error;
-    j["ci95"] = ci;
+    for (int a = 0; a < 3; ++a) j[names[a]] = Number(value[a]);
+    AddUncertaintyJson(m, &j);
     j["segments"] = m.segments;
     j["samples"] = m.samples;
     j["nrmse"] = Number(m.nrmse);
@@ -118,8 +130,10 @@ nlohmann::json IdentificationJson(const id::IdentificationResult& result) {
                                                       : "converged"},
                    {"iterations", m.iterations},
                    {"message", m.message}};
-    if (m.force_noise > 0 || m.phi_white_noise > 0)
+    if (m.force_noise > 0 || m.phi_white_noise > 0 || m.omega_white_noise > 0) {
       j["noise_model"] = {{"F_s_N", Number(m.force_noise)}, {"phi_l_rad", Number(m.phi_white_noise)}};
+      if (m.sigma_omega > 0) j["noise_model"]["omega_l_rad_s"] = Number(m.omega_white_noise);
+    }
     modes.push_back(j);
   }
   return {{"modes", modes}, {"warnings", result.warnings}};
@@ -140,8 +154,11 @@ std::string Table(const id::IdentificationResult& result, const std::string& rob
        << " samples, NRMSE " << Format(m.nrmse, 3) << ", sigma_phi " << Format(m.sigma_phi, 3)
        << " rad";
     if (m.sigma_omega > 0) os << ", sigma_omega " << Format(m.sigma_omega, 3) << " rad/s";
-    if (m.force_noise > 0 || m.phi_white_noise > 0)
-      os << "; noise model: F_s " << Format(m.force_noise, 3) << " N, phi_l " << Format(m.phi_white_noise, 3) << " rad (white)";
+    if (m.force_noise > 0 || m.phi_white_noise > 0 || m.omega_white_noise > 0) {
+      os << "; noise model: F_s " << Format(m.force_noise, 3) << " N, phi_l " << Format(m.phi_white_noise, 3) << " rad";
+      if (m.sigma_omega > 0) os << ", omega_l " << Format(m.omega_white_noise, 3) << " rad/s";
+      os << " (white)";
+    }
     os << (m.converged ? "" : " (NOT CONVERGED)") << "\n";
     char line[256];
     std::snprintf(line, sizeof line, "  %-4s %-10s %14s %12s   %-29s %12s\n", "", "unit",
@@ -523,9 +540,9 @@ void RegisterIdentifyCommand(CLI::App& app) {
   cmd->add_option("--seed", args->settings.seed, "random seed of --bootstrap")->capture_default_str();
   cmd->add_option("--loss", args->settings.loss, "robust loss: huber, cauchy or none")->capture_default_str();
   cmd->add_option("--covariance", args->settings.covariance,
-                  "standard errors: hac (Newey-West; ~85-92 % coverage of its 95 % intervals on short logs), "
-                  "filtered (white F_s noise through the fitted dynamics plus white phi_l noise; hac when omega_l "
-                  "is logged) or white")
+                  "standard errors: filtered (white F_s noise through the fitted dynamics into phi_l and omega_l, "
+                  "plus white noise on each; calibrated), hac (Newey-West; short by ~15 %) or white (far too short); "
+                  "coverage measured in docs/identification.md")
       ->capture_default_str();
   cmd->add_option("--interpolation", args->settings.interpolation,
                   "input interpolation between samples: cubic or linear")->capture_default_str();
