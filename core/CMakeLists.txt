@@ -21,6 +21,13 @@ target_include_directories(mjls_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(mjls_core PUBLIC Eigen3::Eigen Threads::Threads)
+# The batched-verdict kernels (templates: StabilityKernel, RowFamilyKernel, the Jury test,
+# SpectralRadiusSolver) are mjls's own, not its API: core/internal is never installed
+# (Ceres' internal/ceres). mjls_core_internal hands them to hri, the tests and the benchmarks.
+target_include_directories(mjls_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/internal)
+add_library(mjls_core_internal INTERFACE)
+target_include_directories(mjls_core_internal INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/internal>)
+target_link_libraries(mjls_core_internal INTERFACE mjls_core)
 target_compile_options(mjls_core PRIVATE -Wall -Wextra)
 
 install(TARGETS mjls_core EXPORT mjlsTargets

@@ -22,7 +22,7 @@ target_compile_features(mjls_hri PUBLIC cxx_std_17)
 target_include_directories(mjls_hri PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(mjls_hri PUBLIC mjls::core)
+target_link_libraries(mjls_hri PUBLIC mjls::core PRIVATE $<BUILD_INTERFACE:mjls_core_internal>)
 target_compile_options(mjls_hri PRIVATE -Wall -Wextra)
 
 install(TARGETS mjls_hri EXPORT mjlsTargets

@@ -1,11 +1,12 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Shared test helpers (CompareMatrices and friends). Links only mjls::core, so
-# that tests/core depends on nothing above it.
+# Shared test helpers (CompareMatrices and friends). Links only mjls::core (with
+# its non-installed kernels, which the tests check), so that tests/core depends
+# on nothing above it.
 add_library(mjls_test_utils INTERFACE)
 target_include_directories(mjls_test_utils INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(mjls_test_utils INTERFACE mjls::core GTest::gtest GTest::gtest_main)
+target_link_libraries(mjls_test_utils INTERFACE mjls::core mjls_core_internal GTest::gtest GTest::gtest_main)
 
 # mjls_add_test(NAME name SOURCES a.cc... [LIBS libs...] [LABELS labels...] [CLI])
 # One executable per test file; CTest runs each GoogleTest case separately.

@@ -1,7 +1,8 @@
 # cmake -DBUILD_DIR=... -DSOURCE_DIR=... -DWORK_DIR=... [-DCXX_COMPILER=...]
 #       [-DCXX_LAUNCHER=...] -P install_examples.cmake
 # Installs BUILD_DIR into WORK_DIR/prefix, checks that every public header is
-# installed and reachable from its library's umbrella header, then builds and
+# installed and reachable from its library's umbrella header and that none
+# declares an internal namespace, then builds and
 # runs examples/cpp against that prefix. Fails on the first step that fails.
 cmake_minimum_required(VERSION 3.16)
 
@@ -46,6 +47,16 @@ foreach(lib core hri identification tuning)
   endforeach()
 endforeach()
 message(STATUS "umbrella headers: ok")
+
+# The installed headers are the API: no kernel namespace (core/internal is not installed).
+file(GLOB_RECURSE installed_headers "${prefix}/include/mjls/*.h")
+foreach(header ${installed_headers})
+  file(STRINGS "${header}" internal_lines REGEX "namespace [a-z:]*internal")
+  if(internal_lines)
+    message(FATAL_ERROR "install_examples: ${header} declares an internal namespace: ${internal_lines}")
+  endif()
+endforeach()
+message(STATUS "no internal namespace installed: ok")
 
 set(configure_args -S "${SOURCE_DIR}/examples/cpp" -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${prefix}
   -DCMAKE_FIND_PACKAGE_NO_PACKAGE_REGISTRY=ON)

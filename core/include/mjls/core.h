@@ -20,11 +20,8 @@
 //   std::invalid_argument. Enums have ToString/FromString; FromString returns
 //   false for an unknown name and leaves its output unchanged.
 // - Thread safety: free functions and const members may be called
-//   concurrently; StabilityKernel and SpectralRadiusSolver hold a workspace
-//   (one per thread).
-#include "mjls/core/batch_stability.h"
-#include "mjls/core/jury_stability.h"
-#include "mjls/core/row_family_stability.h"
+//   concurrently. The batched-verdict kernels behind hri's studies
+//   (StabilityKernel, SpectralRadiusSolver) live in core/internal and are not installed.
 #include "mjls/core/design.h"
 #include "mjls/core/discretization.h"
 #include "mjls/core/distribution.h"
@@ -36,6 +33,5 @@
 #include "mjls/core/riccati.h"
 #include "mjls/core/robust_regulator.h"
 #include "mjls/core/second_moment.h"
-#include "mjls/core/spectral_radius.h"
 #include "mjls/core/stability.h"
 #include "mjls/core/types.h"
