@@ -157,13 +157,14 @@ void Print(const std::string& name, CovarianceModel model, const Study& st) {
   std::fflush(stdout);
 }
 
-// The calibrated default on ≥ 40 logs with every structure.
-TEST(IndependentCoverage, DefaultIntervalsCoverNinetyFivePercentOnLogsWithEveryNoiseStructure) {
+// The calibrated default on ≥ 40 logs with every structure: 95 % ± 3 % of the intervals and
+// 95 % ± 5 % of the joint (per-mode, 3-parameter) regions hold the truth, RMS z in 0.9–1.15.
+void ExpectCalibrated(bool unlabeled) {
   constexpr int kLogs = 60;
   const IdentificationOptions defaults;
-  const std::vector<Study> st = RunStudy(IssueLogs(), {defaults.covariance}, kLogs, 2700);
+  const std::vector<Study> st = RunStudy(IssueLogs(), {defaults.covariance}, kLogs, 2700, unlabeled);
   std::printf("| log | covariance | 95 %% intervals holding the truth | RMS z | max |z| | joint regions |\n");
-  Print("every structure", defaults.covariance, st[0]);
+  Print(unlabeled ? "every structure, unlabeled" : "every structure", defaults.covariance, st[0]);
   EXPECT_EQ(st[0].failed, 0);
   EXPECT_EQ(st[0].total, kLogs * 6);
   EXPECT_NEAR(st[0].Coverage(), 0.95, 0.03);
@@ -172,21 +173,13 @@ TEST(IndependentCoverage, DefaultIntervalsCoverNinetyFivePercentOnLogsWithEveryN
   EXPECT_NEAR(st[0].JointCoverage(), 0.95, 0.05);
 }
 
+TEST(IndependentCoverage, DefaultIntervalsCoverNinetyFivePercentOnLogsWithEveryNoiseStructure) {
+  ExpectCalibrated(false);
+}
+
 // The same on unlabeled logs: modes decoded by the HMM, intervals of the
 // output-error refit on the decoded segments (segmentation taken as known).
-TEST(IndependentCoverage, DefaultIntervalsCoverNinetyFivePercentOnUnlabeledLogs) {
-  constexpr int kLogs = 60;
-  const IdentificationOptions defaults;
-  const std::vector<Study> st = RunStudy(IssueLogs(), {defaults.covariance}, kLogs, 2700, true);
-  std::printf("| log | covariance | 95 %% intervals holding the truth | RMS z | max |z| | joint regions |\n");
-  Print("every structure, unlabeled", defaults.covariance, st[0]);
-  EXPECT_EQ(st[0].failed, 0);
-  EXPECT_EQ(st[0].total, kLogs * 6);
-  EXPECT_NEAR(st[0].Coverage(), 0.95, 0.03);
-  EXPECT_GE(st[0].RmsZ(), 0.9);
-  EXPECT_LE(st[0].RmsZ(), 1.15);
-  EXPECT_NEAR(st[0].JointCoverage(), 0.95, 0.05);
-}
+TEST(IndependentCoverage, DefaultIntervalsCoverNinetyFivePercentOnUnlabeledLogs) { ExpectCalibrated(true); }
 
 // One structure at a time (the diagnosis of issue 27); prints a Markdown table.
 TEST(IndependentCoverage, DISABLED_NoiseStructuresOneAtATime) {
