@@ -37,8 +37,8 @@ void AssessRange(const MarkovChain& chain, const std::vector<std::vector<Eigen::
       const double rp = kernel.PerModeRadius(A), rm = kernel.MeanSquareRadius(A);
       out->per_mode_radius[b] = std::isnan(rp) ? std::numeric_limits<double>::infinity() : rp;
       out->mss_radius[b] = std::isnan(rm) ? std::numeric_limits<double>::infinity() : rm;
-      pm = VerdictFromRadius(rp, StabilityCriterion::kPerMode, options.tolerance);
-      ms = VerdictFromRadius(rm, StabilityCriterion::kMeanSquare, options.tolerance);
+      pm = kernel.PerModeVerdictOfRadius(A, rp);
+      ms = kernel.MeanSquareVerdictOfRadius(A, rm);
     } else {
       const typename Kernel::Verdicts v = kernel.Decide(A);
       pm = v.per_mode;
@@ -46,6 +46,8 @@ void AssessRange(const MarkovChain& chain, const std::vector<std::vector<Eigen::
     }
     out->per_mode_stable[b] = pm.stable;
     out->mss_stable[b] = ms.stable;
+    out->per_mode_verdict[b] = pm.verdict;
+    out->mss_verdict[b] = ms.verdict;
     *non_finite += !pm.finite || !ms.finite;
   }
   *fallbacks += kernel.fallbacks();
@@ -64,6 +66,8 @@ BatchStabilityResult AssessBatch(const MarkovChain& chain,
   const int count = static_cast<int>(loops.size());
   result.per_mode_stable.assign(loops.size(), 0);
   result.mss_stable.assign(loops.size(), 0);
+  result.per_mode_verdict.assign(loops.size(), Verdict::kUnstable);
+  result.mss_verdict.assign(loops.size(), Verdict::kUnstable);
   if (options.radii) {
     result.per_mode_radius.assign(loops.size(), 0.0);
     result.mss_radius.assign(loops.size(), 0.0);

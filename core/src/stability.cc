@@ -29,6 +29,17 @@ void CheckModes(const MarkovChain& chain, const std::vector<Eigen::MatrixXd>& A)
 
 }  // namespace
 
+// AssessMatrix of 𝒯 on symmetric tuples: its radius is MeanSquareRadius's, bit for bit.
+StabilityVerdict AssessMeanSquare(const MarkovChain& chain, const std::vector<Eigen::MatrixXd>& A,
+                                  double tolerance) {
+  CheckModes(chain, A);
+  for (const auto& Ai : A)
+    if (!Ai.allFinite()) return Assess(std::numeric_limits<double>::infinity(), StabilityCriterion::kMeanSquare, tolerance);
+  Eigen::MatrixXd T;
+  SymmetricSecondMomentOperator(chain.transition(), A, &T);
+  return AssessMatrix(T, StabilityCriterion::kMeanSquare, tolerance);
+}
+
 double SpectralRadius(const Eigen::MatrixXd& A) {
   if (A.size() == 0) return 0.0;
   if (!A.allFinite()) return std::numeric_limits<double>::infinity();
@@ -89,29 +100,215 @@ bool FromString(const std::string& name, StabilityCriterion* criterion) {
   return false;
 }
 
-StabilityVerdict Assess(double radius, StabilityCriterion criterion, double tolerance) {
+const char* ToString(Verdict verdict) {
+  switch (verdict) {
+    case Verdict::kStable: return "stable";
+    case Verdict::kUnstable: return "unstable";
+    case Verdict::kUndecided: return "undecided";
+  }
+  return "undecided";
+}
+
+bool FromString(const std::string& name, Verdict* verdict) {
+  for (Verdict v : {Verdict::kStable, Verdict::kUnstable, Verdict::kUndecided}) {
+    if (name == ToString(v)) {
+      *verdict = v;
+      return true;
+    }
+  }
+  return false;
+}
+
+namespace {
+
+void CheckTolerance(double tolerance) {
   if (!(tolerance >= 0.0)) throw std::invalid_argument("tolerance: expected a number >= 0");
+}
+
+void SetVerdict(Verdict verdict, StabilityVerdict* v) {
+  v->verdict = verdict;
+  v->stable = verdict == Verdict::kStable;
+}
+
+// The eigenvalues of A and their first-order error bounds δ_k = κ_k·n·ε·‖A‖_F (LAPACK's
+// EERRBD = ε‖A‖/RCONDE, with n for the backward error of the QR iteration and of forming A).
+// κ_k = ‖x_k‖‖y_k‖/|y_kᴴx_k| with y_kᴴ the rows of V⁻¹ (so y_kᴴx_k = 1); a V that cannot be
+// inverted (a defective A) gives δ = +∞.
+struct EigenvalueBounds {
+  Eigen::VectorXcd lambda;
+  Eigen::VectorXd delta;
+};
+
+bool ComputeEigenvalueBounds(const Eigen::MatrixXd& A, EigenvalueBounds* out) {
+  const Eigen::Index n = A.rows();
+  Eigen::EigenSolver<Eigen::MatrixXd> eig(A, true);
+  if (eig.info() != Eigen::Success) return false;
+  out->lambda = eig.eigenvalues();
+  const Eigen::MatrixXcd V = eig.eigenvectors();
+  const Eigen::MatrixXcd V_inv = V.fullPivLu().inverse();
+  const double backward = static_cast<double>(n) * std::numeric_limits<double>::epsilon() * A.norm();
+  out->delta.resize(n);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const double kappa = V.col(k).norm() * V_inv.row(k).norm();
+    out->delta(k) = std::isfinite(kappa) ? kappa * backward : std::numeric_limits<double>::infinity();
+  }
+  return out->lambda.allFinite();
+}
+
+// The largest shift of max_k |λ_k| (over k ≠ skip) under |λ_k| ± δ_k, around `radius`;
+// *upper and *lower (if given) the bracket max_k(|λ_k| ± δ_k).
+double RadiusBound(const EigenvalueBounds& e, double radius, Eigen::Index skip = -1, double* upper = nullptr,
+                   double* lower = nullptr) {
+  double hi = 0.0, lo = 0.0;
+  for (Eigen::Index k = 0; k < e.lambda.size(); ++k) {
+    if (k == skip) continue;
+    const double m = std::abs(e.lambda(k));
+    hi = std::max(hi, m + e.delta(k));
+    lo = std::max(lo, m - e.delta(k));
+  }
+  if (upper != nullptr) *upper = hi;
+  if (lower != nullptr) *lower = lo;
+  return std::max({hi - radius, radius - lo, 0.0});
+}
+
+// Rank of M: singular values above `threshold`.
+Eigen::Index NumericalRank(const Eigen::MatrixXd& M, double threshold) {
+  const Eigen::VectorXd sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(M).singularValues();
+  return (sigma.array() > threshold).count();
+}
+
+}  // namespace
+
+double SpectralRadiusErrorBound(const Eigen::MatrixXd& A) {
+  if (A.size() == 0) return 0.0;
+  if (!A.allFinite()) return std::numeric_limits<double>::infinity();
+  EigenvalueBounds e;
+  if (!ComputeEigenvalueBounds(A, &e)) return std::numeric_limits<double>::infinity();
+  return RadiusBound(e, SpectralRadius(A));
+}
+
+bool HasJordanBlockAtOne(const Eigen::MatrixXd& A) {
+  const Eigen::Index n = A.rows();
+  if (n == 0 || A.cols() != n || !A.allFinite()) return false;
+  const double eps = std::numeric_limits<double>::epsilon();
+  const Eigen::MatrixXd M = A - Eigen::MatrixXd::Identity(n, n);
+  const double threshold = 16.0 * n * eps * std::max(1.0, A.norm());
+  const Eigen::Index rank = NumericalRank(M, threshold);
+  if (rank == n) return false;  // 1 is not an eigenvalue
+  // x_k grows like k iff a Jordan chain (A − I)²u = 0 ≠ (A − I)u exists: rank drops again.
+  return NumericalRank(M * M, threshold * std::max(1.0, M.norm())) < rank;
+}
+
+StabilityVerdict AssessMatrix(const Eigen::MatrixXd& A, StabilityCriterion criterion, double tolerance,
+                              bool structural_unit) {
+  CheckTolerance(tolerance);
+  StabilityVerdict v;
+  v.criterion = criterion;
+  v.tolerance = tolerance;
+  if (A.size() == 0) {
+    SetVerdict(Verdict::kStable, &v);
+    return v;
+  }
+  v.radius = SpectralRadius(A);  // +∞ if not finite, NaN if the eigen-solve fails
+  EigenvalueBounds e;
+  if (!std::isfinite(v.radius) || !ComputeEigenvalueBounds(A, &e)) {
+    v.radius_bound = std::numeric_limits<double>::infinity();
+    SetVerdict(std::isfinite(v.radius) ? Verdict::kUndecided : Verdict::kUnstable, &v);
+    return v;
+  }
+  v.radius_bound = RadiusBound(e, v.radius);
+  const double band = tolerance + v.radius_bound;
+  if (v.radius < 1.0 - band) {
+    SetVerdict(Verdict::kStable, &v);
+    return v;
+  }
+  if (v.radius > 1.0 + band) {
+    SetVerdict(Verdict::kUnstable, &v);
+    return v;
+  }
+  // Within the band: only structure decides.
+  if (HasJordanBlockAtOne(A)) {
+    v.jordan_at_one = true;
+    SetVerdict(Verdict::kUnstable, &v);
+    return v;
+  }
+  SetVerdict(Verdict::kUndecided, &v);
+  if (!structural_unit) return v;
+  // The eigenvalue the model fixes at 1 is the computed one nearest 1; the others decide.
+  Eigen::Index unit = 0;
+  for (Eigen::Index k = 1; k < e.lambda.size(); ++k)
+    if (std::abs(e.lambda(k) - 1.0) < std::abs(e.lambda(unit) - 1.0)) unit = k;
+  if (!(std::abs(e.lambda(unit) - 1.0) <= band)) return v;  // no eigenvalue near 1: not that structure
+  double upper = 0.0, lower = 0.0;
+  RadiusBound(e, v.radius, unit, &upper, &lower);
+  if (upper < 1.0 - tolerance) {
+    v.structural = true;
+    SetVerdict(Verdict::kStable, &v);
+  } else if (lower > 1.0 + tolerance) {
+    SetVerdict(Verdict::kUnstable, &v);
+  }
+  return v;
+}
+
+StabilityVerdict CombinePerMode(const std::vector<StabilityVerdict>& modes, double tolerance) {
+  CheckTolerance(tolerance);
+  StabilityVerdict v;
+  v.criterion = StabilityCriterion::kPerMode;
+  v.tolerance = tolerance;
+  double upper = 0.0, lower = 0.0;
+  bool unstable = false, undecided = false, structural = false, jordan = false;
+  for (const StabilityVerdict& m : modes) {
+    // NaN (a failed eigen-solve) must not pass: std::max(x, NaN) would drop it.
+    v.radius = std::isnan(m.radius) || std::isnan(v.radius) ? std::numeric_limits<double>::quiet_NaN()
+                                                            : std::max(v.radius, m.radius);
+    upper = std::max(upper, m.radius + m.radius_bound);
+    lower = std::max(lower, m.radius - m.radius_bound);
+    unstable = unstable || m.verdict == Verdict::kUnstable;
+    undecided = undecided || m.verdict == Verdict::kUndecided;
+    structural = structural || m.structural;
+    jordan = jordan || m.jordan_at_one;
+  }
+  v.radius_bound = std::isfinite(v.radius) ? std::max({upper - v.radius, v.radius - lower, 0.0})
+                                           : std::numeric_limits<double>::infinity();
+  if (unstable) {
+    v.jordan_at_one = jordan;
+    SetVerdict(Verdict::kUnstable, &v);
+  } else if (undecided) {
+    SetVerdict(Verdict::kUndecided, &v);
+  } else {
+    v.structural = structural;
+    SetVerdict(Verdict::kStable, &v);
+  }
+  return v;
+}
+
+StabilityVerdict Assess(double radius, StabilityCriterion criterion, double tolerance, double radius_bound) {
+  CheckTolerance(tolerance);
+  if (!(radius_bound >= 0.0)) throw std::invalid_argument("radius_bound: expected a number >= 0");
   StabilityVerdict verdict;
   verdict.criterion = criterion;
   verdict.tolerance = tolerance;
   verdict.radius = radius;
-  // The paper's per-mode test is "≤ 1" (its model has a structural eigenvalue
-  // at exactly 1); mean-square stability needs a strict margin below 1.
-  verdict.stable = criterion == StabilityCriterion::kPerMode ? radius <= 1.0 + tolerance
-                                                             : radius < 1.0 - tolerance;
+  verdict.radius_bound = radius_bound;
+  const double band = tolerance + radius_bound;
+  // NaN and +∞ (a failed eigen-solve, a non-finite loop) are unstable.
+  SetVerdict(radius < 1.0 - band ? Verdict::kStable
+             : radius > 1.0 + band || !std::isfinite(radius) ? Verdict::kUnstable
+                                                             : Verdict::kUndecided,
+             &verdict);
   return verdict;
 }
 
 StabilityVerdict Assess(const MarkovChain& chain, const std::vector<Eigen::MatrixXd>& A,
                         StabilityCriterion criterion, double tolerance) {
-  double radius = 0.0;
+  CheckTolerance(tolerance);
+  CheckModes(chain, A);
   if (criterion == StabilityCriterion::kPerMode) {
-    CheckModes(chain, A);
-    for (double r : ModeSpectralRadii(A)) radius = std::max(radius, r);
-  } else {
-    radius = MeanSquareRadius(chain, A);
+    std::vector<StabilityVerdict> modes;
+    for (const auto& Ai : A) modes.push_back(AssessMatrix(Ai, criterion, tolerance));
+    return CombinePerMode(modes, tolerance);
   }
-  return Assess(radius, criterion, tolerance);
+  return AssessMeanSquare(chain, A, tolerance);
 }
 
 std::vector<UncontrollableMode> FindUncontrollableModes(const JumpLinearSystem& system,
@@ -144,18 +341,24 @@ std::vector<UncontrollableMode> FindUncontrollableModes(const JumpLinearSystem& 
   return found;
 }
 
+bool IsStructuralUnit(const UncontrollableMode& mode) {
+  return std::abs(mode.eigenvalue.imag()) <= 1e-9 && std::abs(mode.eigenvalue.real() - 1.0) <= 1e-9;
+}
+
 ClosedLoopStability AssessClosedLoop(const JumpLinearSystem& system, const std::vector<Eigen::MatrixXd>& K,
                                      double tolerance) {
+  CheckTolerance(tolerance);
   const std::vector<Eigen::MatrixXd> A = ClosedLoop(system, K);
   ClosedLoopStability result;
-  result.mode_radius = ModeSpectralRadii(A);
-  double worst = 0.0;
-  // A NaN radius (a failed eigensolver) must not pass as stable; std::max(x, NaN)
-  // would drop it, std::max(NaN, x) keeps it.
-  for (double r : result.mode_radius) worst = std::isnan(r) ? r : std::max(worst, r);
-  result.per_mode = Assess(worst, StabilityCriterion::kPerMode, tolerance);
-  result.mean_square = Assess(MeanSquareRadius(system.chain(), A), StabilityCriterion::kMeanSquare, tolerance);
   result.uncontrollable = FindUncontrollableModes(system);
+  for (int i = 0; i < system.num_modes(); ++i) {
+    bool structural = false;
+    for (const UncontrollableMode& u : result.uncontrollable) structural = structural || (u.mode == i && IsStructuralUnit(u));
+    result.mode_verdict.push_back(AssessMatrix(A[i], StabilityCriterion::kPerMode, tolerance, structural));
+    result.mode_radius.push_back(result.mode_verdict.back().radius);
+  }
+  result.per_mode = CombinePerMode(result.mode_verdict, tolerance);
+  result.mean_square = AssessMeanSquare(system.chain(), A, tolerance);
   return result;
 }
 

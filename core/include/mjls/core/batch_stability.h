@@ -1,8 +1,9 @@
 #pragma once
 
 // Stability of many closed-loop tuples (A_1, …, A_s) of one Markov chain: the
-// hot path of robustness studies and tuning. Two paths, with the verdict
-// semantics of core::Assess exactly:
+// hot path of robustness studies and tuning. Two paths, with the three-valued
+// verdicts of core::AssessMatrix (stable, unstable, undecided within
+// tolerance + the radius's error bound of 1; docs/numerics.md):
 //
 // - Verdicts (stable or not) without eigenvalues. 𝒯 is a positive operator on
 //   symmetric tuples, so r_σ(𝒯) < ρ iff X − 𝒯X/ρ = I has a positive-definite
@@ -12,8 +13,12 @@
 //   LyapunovDecision for why that is exact), and otherwise (near r_σ = ρ,
 //   where the system is ill-conditioned) the kernel refuses and falls back to
 //   the eigenvalue path. The per-mode criterion is the one-mode case:
-//   r_σ(A_i) ≤ 1 + tol iff r_σ(A_i ⊗ A_i) < (1 + tol)². All of it on the
+//   r_σ(A_i) < 1 ∓ tol iff r_σ(A_i ⊗ A_i) < (1 ∓ tol)². All of it on the
 //   loop balanced by a common diagonal similarity (exact powers of 2).
+//   Certificates decide stable (r < 1 − tol proved) and unstable (r ≥ 1 + tol
+//   proved); what they leave, the eigenvalues decide with their error bounds
+//   (core::AssessMatrix: undecided in the band, Jordan blocks at 1, and the
+//   modes the caller marks as having a structural z = 1).
 // - Radii: r_σ(A_i) by a fixed-size eigen-solve, r_σ(𝒯) by the eigenvalues of
 //   𝒯 on symmetric tuples (as core::MeanSquareRadius), in fixed-size storage
 //   (SpectralRadiusSolver: eigenvalues only, bit for bit EigenSolver's).
@@ -23,6 +28,7 @@
 // kernel for small sizes and to the dynamic one otherwise.
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <type_traits>
 #include <utility>
@@ -156,22 +162,40 @@ void BalancingScales(const std::vector<MatN>& A, MatN* sum, VecN* scale) {
 
 /// The outcome of one test under one criterion.
 struct TestVerdict {
-  bool stable = false;
+  bool stable = false;  ///< verdict == Verdict::kStable
+  Verdict verdict = Verdict::kUnstable;
+  /// Per mode: stable (marginal) because of a structural z = 1 only (StabilityVerdict::structural).
+  bool structural = false;
   /// False when the loop (or a radius) is not finite: counted unstable.
   bool finite = true;
   /// True when the eigenvalue path decided (the verdict path refused).
   bool by_eigenvalues = false;
 };
 
-/// The verdict of an already computed radius (NaN or +∞, e.g. a failed
-/// eigen-solve or a non-finite loop: unstable and not finite).
-inline TestVerdict VerdictFromRadius(double radius, StabilityCriterion criterion,
-                                     double tolerance = kStabilityTolerance) {
+/// The test verdict of a core verdict.
+inline TestVerdict ToTestVerdict(const StabilityVerdict& s) {
   TestVerdict v;
-  v.finite = std::isfinite(radius);
-  v.stable = Assess(radius, criterion, tolerance).stable;  // false for NaN and +∞
+  v.verdict = s.verdict;
+  v.stable = s.stable;
+  v.structural = s.structural;
+  v.finite = std::isfinite(s.radius);
   return v;
 }
+
+/// The verdict of an already computed radius without its bound (NaN or +∞, e.g. a failed
+/// eigen-solve or a non-finite loop: unstable and not finite): core::Assess(radius).
+inline TestVerdict VerdictFromRadius(double radius, StabilityCriterion criterion,
+                                     double tolerance = kStabilityTolerance) {
+  return ToTestVerdict(Assess(radius, criterion, tolerance));
+}
+
+/// Radii farther than tolerance + kBoundScreen from 1 are judged without computing their
+/// error bound (an eigen-solve with eigenvectors): the bound exceeds 1e-3 only for an
+/// eigenvalue of condition ≳ 1e10 (a nearly defective one), not met on these models.
+inline constexpr double kBoundScreen = 1e-3;
+
+/// Whether mode i is marked in a structural mask (bit i; modes ≥ 64 never are).
+inline bool StructuralMode(std::uint64_t mask, int i) { return i < 64 && ((mask >> i) & 1u) != 0; }
 
 /// Per test of a fixed (n, s): verdicts and radii, reusing its workspace.
 /// Not thread-safe: one kernel per thread.
@@ -205,13 +229,15 @@ class StabilityKernel {
 
   /// Both verdicts of one test.
   struct Verdicts {
-    TestVerdict per_mode;     ///< max_i r_σ(A_i) ≤ 1 + tolerance (the paper's eq. 19)
-    TestVerdict mean_square;  ///< r_σ(𝒯) < 1 − tolerance
+    TestVerdict per_mode;     ///< max_i r_σ(A_i) against 1 (the paper's eq. 19)
+    TestVerdict mean_square;  ///< r_σ(𝒯) against 1
   };
 
   /// Both verdicts of the loop `A` (s matrices), sharing the balancing and
-  /// the per-mode blocks A_i ⊗ A_i of 𝒯.
-  Verdicts Decide(const std::vector<MatN>& A) {
+  /// the per-mode blocks A_i ⊗ A_i of 𝒯. `structural`: bit i set when A_i has
+  /// an eigenvalue at exactly 1 that the model fixes (core::AssessMatrix's
+  /// structural_unit): such a mode is judged by its eigenvalues.
+  Verdicts Decide(const std::vector<MatN>& A, std::uint64_t structural = 0) {
     Verdicts v;
     if (!AllFinite(A)) {
       v.per_mode.finite = v.mean_square.finite = false;
@@ -219,14 +245,29 @@ class StabilityKernel {
     }
     Balance(A);
     for (int i = 0; i < s_; ++i) SymmetricKronecker(balanced_[i], &K_[i]);
-    v.per_mode = PerModeVerdict(A);
+    v.per_mode = PerModeVerdict(A, structural);
     v.mean_square = MeanSquareVerdict(A);
     return v;
   }
 
   /// One verdict of the loop `A` (as Decide, for one criterion).
-  TestVerdict DecidePerMode(const std::vector<MatN>& A) { return DecideOne(A, true); }
-  TestVerdict DecideMeanSquare(const std::vector<MatN>& A) { return DecideOne(A, false); }
+  TestVerdict DecidePerMode(const std::vector<MatN>& A, std::uint64_t structural = 0) {
+    return DecideOne(A, true, structural);
+  }
+  TestVerdict DecideMeanSquare(const std::vector<MatN>& A) { return DecideOne(A, false, 0); }
+
+  /// The verdicts of already computed radii of `A` (the radii path): a radius
+  /// within tolerance + kBoundScreen of 1 (or any structural mode) is judged by
+  /// core::AssessMatrix with its error bound, the others by the radius alone.
+  TestVerdict PerModeVerdictOfRadius(const std::vector<MatN>& A, double radius, std::uint64_t structural = 0) {
+    if (!NearOne(radius) && structural == 0) return VerdictFromRadius(radius, StabilityCriterion::kPerMode, tolerance_);
+    return PerModeByEigenvalues(A, structural);
+  }
+  TestVerdict MeanSquareVerdictOfRadius(const std::vector<MatN>& A, double radius) {
+    if (!NearOne(radius)) return VerdictFromRadius(radius, StabilityCriterion::kMeanSquare, tolerance_);
+    BuildOperator(A);
+    return ToTestVerdict(AssessMatrix(Eigen::MatrixXd(T_), StabilityCriterion::kMeanSquare, tolerance_));
+  }
 
   /// max_i r_σ(A_i); +∞ for a non-finite loop, NaN if an eigen-solve fails.
   double PerModeRadius(const std::vector<MatN>& A) {
@@ -271,7 +312,7 @@ class StabilityKernel {
     for (int i = 0; i < s_; ++i) SymmetricKronecker(balanced_[i], &K_[i]);
     AssembleSecondMomentOperator(transition_, K_.data(), &T_);
     const double rho = 1.0 - tolerance_;
-    const int decision = DecideOrProveUnstable(T_, rho, s_, &lu_, &rhs_, &x_, &tx_);
+    const int decision = DecideBand(T_, rho, 1.0 + tolerance_, s_, &lu_, &rhs_, &x_, &tx_);
     const double bound = floor * (1.0 - kRadiusBoundMargin);
     const bool below =
         decision != kUndecided &&
@@ -279,12 +320,10 @@ class StabilityKernel {
          (bound > 0.0 && std::isfinite(bound) && LyapunovDecision(T_, bound, s_, &lu_, &rhs_, &x_, &tx_) == kStable));
     if (below) {
       *radius = -std::numeric_limits<double>::infinity();
-      TestVerdict v;
-      v.stable = decision == kStable;
-      return v;
+      return Decided(decision);
     }
     *radius = MeanSquareRadius(A);
-    return VerdictFromRadius(*radius, StabilityCriterion::kMeanSquare, tolerance_);
+    return MeanSquareVerdictOfRadius(A, *radius);
   }
 
   /// Whether r_σ(𝒯) < rho is proved (rho > 0) by the Lyapunov certificate of
@@ -324,7 +363,7 @@ class StabilityKernel {
 
   /// The second shift of the verdict path: a loop left undecided at ρ is
   /// proved unstable when r_σ ≥ kUnstableShift·ρ can be shown (see
-  /// DecideOrProveUnstable).
+  /// DecideBand).
   static constexpr double kUnstableShift = 1.0625;
 
   /// Verdicts the verdict path refused (decided by eigenvalues) so far.
@@ -332,7 +371,7 @@ class StabilityKernel {
 
  private:
   enum { kStable = 0, kUnstable = 1, kUndecided = 2 };
-  TestVerdict DecideOne(const std::vector<MatN>& A, bool per_mode) {
+  TestVerdict DecideOne(const std::vector<MatN>& A, bool per_mode, std::uint64_t structural) {
     if (!AllFinite(A)) {
       TestVerdict v;
       v.finite = false;
@@ -340,18 +379,30 @@ class StabilityKernel {
     }
     Balance(A);
     for (int i = 0; i < s_; ++i) SymmetricKronecker(balanced_[i], &K_[i]);
-    return per_mode ? PerModeVerdict(A) : MeanSquareVerdict(A);
+    return per_mode ? PerModeVerdict(A, structural) : MeanSquareVerdict(A);
+  }
+  bool NearOne(double radius) const { return std::abs(radius - 1.0) <= tolerance_ + kBoundScreen; }
+  static TestVerdict Decided(int decision) {
+    TestVerdict v;
+    v.stable = decision == kStable;
+    v.verdict = v.stable ? Verdict::kStable : Verdict::kUnstable;
+    return v;
+  }
+  // Every mode by core::AssessMatrix (A_i's own eigenvalues and bounds), combined.
+  TestVerdict PerModeByEigenvalues(const std::vector<MatN>& A, std::uint64_t structural) {
+    std::vector<StabilityVerdict> modes;
+    modes.reserve(static_cast<std::size_t>(s_));
+    for (int i = 0; i < s_; ++i)
+      modes.push_back(AssessMatrix(Eigen::MatrixXd(A[i]), StabilityCriterion::kPerMode, tolerance_,
+                                   StructuralMode(structural, i)));
+    TestVerdict v = ToTestVerdict(CombinePerMode(modes, tolerance_));
+    v.by_eigenvalues = true;
+    return v;
   }
   static bool AllFinite(const std::vector<MatN>& A) {
     for (const MatN& a : A)
       if (!a.allFinite()) return false;
     return true;
-  }
-  TestVerdict FromRadius(double radius, StabilityCriterion criterion) {
-    ++fallbacks_;
-    TestVerdict v = VerdictFromRadius(radius, criterion, tolerance_);
-    v.by_eigenvalues = true;
-    return v;
   }
 
   // Decides r_σ(T) < rho for a positive operator T on `modes` symmetric
@@ -427,41 +478,48 @@ class StabilityKernel {
   // near ρ besides the dominant one (e.g. the RR designs' double eigenvalue at
   // z = 1 next to an unstable mode), where I − T/ρ is nearly singular but
   // I − T/ρ₂ is not. Anything else stays undecided.
+  // Three values from certificates: kStable if r_σ(T) < lo is proved,
+  // kUnstable if r_σ(T) ≥ hi is proved (at hi, or at kUnstableShift·hi when
+  // the system at lo is ill-conditioned), kUndecided otherwise (the band
+  // [lo, hi), or conditioning): the eigenvalues decide those.
   template <typename MatT, typename Lu, typename Vec>
-  int DecideOrProveUnstable(const MatT& T, double rho, int modes, Lu* lu, Vec* rhs, Vec* x, Vec* tx) {
-    const int decision = LyapunovDecision(T, rho, modes, lu, rhs, x, tx);
-    if (decision != kUndecided) return decision;
-    return LyapunovDecision(T, kUnstableShift * rho, modes, lu, rhs, x, tx) == kUnstable ? kUnstable
-                                                                                        : kUndecided;
+  int DecideBand(const MatT& T, double lo, double hi, int modes, Lu* lu, Vec* rhs, Vec* x, Vec* tx) {
+    const int decision = LyapunovDecision(T, lo, modes, lu, rhs, x, tx);
+    if (decision == kStable) return kStable;
+    const double at = decision == kUnstable ? hi : kUnstableShift * hi;
+    return LyapunovDecision(T, at, modes, lu, rhs, x, tx) == kUnstable ? kUnstable : kUndecided;
   }
 
   // The per-mode verdict from the blocks K_ of the balanced loop: unstable as
-  // soon as one mode is proved unstable (max_i r_σ(A_i) > 1 + tol whatever the
-  // other modes), stable when every mode is proved stable, else the eigenvalues.
-  TestVerdict PerModeVerdict(const std::vector<MatN>& A) {
-    const double scale = (1.0 + tolerance_) * (1.0 + tolerance_);
+  // soon as one mode is proved unstable (max_i r_σ(A_i) ≥ 1 + tol whatever the
+  // other modes), stable when every mode is proved stable (r_σ(A_i) < 1 − tol),
+  // else (a mode in the band, or marked structural) the eigenvalues.
+  TestVerdict PerModeVerdict(const std::vector<MatN>& A, std::uint64_t structural) {
+    const double lo = (1.0 - tolerance_) * (1.0 - tolerance_), hi = (1.0 + tolerance_) * (1.0 + tolerance_);
     bool undecided = false;
     for (int i = 0; i < s_; ++i) {
-      const int decision = DecideOrProveUnstable(K_[i], scale, /*modes=*/1, &lu_m_, &rhs_m_, &x_m_, &tx_m_);
-      if (decision == kUnstable) return TestVerdict{};
+      if (StructuralMode(structural, i)) {
+        undecided = true;
+        continue;
+      }
+      const int decision = DecideBand(K_[i], lo, hi, /*modes=*/1, &lu_m_, &rhs_m_, &x_m_, &tx_m_);
+      if (decision == kUnstable) return Decided(kUnstable);
       undecided = undecided || decision == kUndecided;
     }
-    if (undecided) return FromRadius(PerModeRadius(A), StabilityCriterion::kPerMode);
-    TestVerdict v;
-    v.stable = true;
-    return v;
+    if (!undecided) return Decided(kStable);
+    ++fallbacks_;
+    return PerModeByEigenvalues(A, structural);
   }
 
   // The mean-square verdict from the blocks K_ of the balanced loop.
   TestVerdict MeanSquareVerdict(const std::vector<MatN>& A) {
     AssembleSecondMomentOperator(transition_, K_.data(), &T_);
-    const int decision = DecideOrProveUnstable(T_, 1.0 - tolerance_, s_, &lu_, &rhs_, &x_, &tx_);
-    if (decision == kUndecided) {
-      BuildOperator(A);  // the eigenvalue path exactly as core::MeanSquareRadius
-      return FromRadius(EigenMeanSquareRadius(), StabilityCriterion::kMeanSquare);
-    }
-    TestVerdict v;
-    v.stable = decision == kStable;
+    const int decision = DecideBand(T_, 1.0 - tolerance_, 1.0 + tolerance_, s_, &lu_, &rhs_, &x_, &tx_);
+    if (decision != kUndecided) return Decided(decision);
+    ++fallbacks_;
+    BuildOperator(A);  // the eigenvalue path exactly as core::MeanSquareRadius
+    TestVerdict v = ToTestVerdict(AssessMatrix(Eigen::MatrixXd(T_), StabilityCriterion::kMeanSquare, tolerance_));
+    v.by_eigenvalues = true;
     return v;
   }
 
@@ -479,6 +537,7 @@ class StabilityKernel {
 
   // r_σ(T_) from all eigenvalues of T_ (as core::MeanSquareRadius).
   double EigenMeanSquareRadius() { return radius_d_.Compute(T_); }
+
 
   using VecD = Eigen::Matrix<double, kD, 1>;
   using VecDm = Eigen::Matrix<double, kDm, 1>;
@@ -516,7 +575,8 @@ struct BatchStabilityOptions {
 
 /// Per tuple b: verdicts, and radii when asked (+∞ for a non-finite loop).
 struct BatchStabilityResult {
-  std::vector<char> per_mode_stable, mss_stable;
+  std::vector<char> per_mode_stable, mss_stable;  ///< verdict == kStable
+  std::vector<Verdict> per_mode_verdict, mss_verdict;
   std::vector<double> per_mode_radius, mss_radius;  ///< empty unless options.radii
   long long fallbacks = 0;  ///< verdicts decided by eigenvalues (verdict path only)
   long long non_finite = 0;

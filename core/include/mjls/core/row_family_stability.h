@@ -225,7 +225,8 @@ class RowFamilyKernel {
 
   /// Both verdicts of the loop `A`. A loop whose first N − 1 rows equal the
   /// previous loop's is of its family: only its last rows of 𝒯 are formed.
-  Verdicts Decide(const std::vector<MatN>& A) {
+  /// `structural` as StabilityKernel::Decide's.
+  Verdicts Decide(const std::vector<MatN>& A, std::uint64_t structural = 0) {
     for (const MatN& a : A)
       if (!a.allFinite()) return base_.Decide(A);  // not finite: unstable, as StabilityKernel
     if (SameFamily(A))
@@ -233,15 +234,19 @@ class RowFamilyKernel {
     else
       StartFamily(A);
     Verdicts v;
-    v.per_mode = PerMode(A);
-    const double rho = 1.0 - tolerance_;
-    int decision = MeanSquare(0, rho);
-    if (decision == kUndecided && MeanSquare(1, Base::kUnstableShift * rho) == kUnstable) decision = kUnstable;
+    v.per_mode = PerMode(A, structural);
+    // Stable if r_σ < 1 − tol is proved; unstable if r_σ ≥ 1 + tol is (at 1 + tol after an
+    // instability proof at 1 − tol, at kUnstableShift·(1 + tol) after an ill-conditioned one).
+    int decision = MeanSquare(0, 1.0 - tolerance_);
+    if (decision == kUnstable)
+      decision = MeanSquare(2, 1.0 + tolerance_) == kUnstable ? kUnstable : kUndecided;
+    else if (decision == kUndecided)
+      decision = MeanSquare(1, Base::kUnstableShift * (1.0 + tolerance_)) == kUnstable ? kUnstable : kUndecided;
     if (decision == kUndecided) {
       ++handed_over_;
       v.mean_square = base_.DecideMeanSquare(A);
     } else {
-      v.mean_square.stable = decision == kStable;
+      v.mean_square = Decided(decision);
     }
     return v;
   }
@@ -257,6 +262,13 @@ class RowFamilyKernel {
     kUnstable = internal::kPosterioriUnstable,
     kUndecided = internal::kPosterioriUndecided
   };
+
+  static TestVerdict Decided(int decision) {
+    TestVerdict v;
+    v.stable = decision == kStable;
+    v.verdict = v.stable ? Verdict::kStable : Verdict::kUnstable;
+    return v;
+  }
 
   bool SameFamily(const std::vector<MatN>& A) const {
     if (!ready_) return false;
@@ -275,7 +287,10 @@ class RowFamilyKernel {
     }
     AssembleSecondMomentOperator(transition_, K_, &T_);
     if constexpr (N == 4)
-      for (int i = 0; i < S; ++i) jury_[i].Prepare(balanced_[i], 1.0 + tolerance_);
+      for (int i = 0; i < S; ++i) {
+        jury_[i][0].Prepare(balanced_[i], 1.0 - tolerance_);
+        jury_[i][1].Prepare(balanced_[i], 1.0 + tolerance_);
+      }
     for (int i = 0; i < S; ++i)
       for (int v = 0; v < N; ++v)
         for (int c = 0; c < kDm; ++c) rows_m_[i][v * kDm + c] = K_[i](rest_m_[v], c);
@@ -305,35 +320,38 @@ class RowFamilyKernel {
   using ReducedMs = internal::ReducedSystem<kD, S * kFm>;
   using ReducedPm = internal::ReducedSystem<kDm, kFm>;
 
-  // Per mode: the Jury test of its characteristic polynomial (N = 4), else
-  // (or when it cannot decide) the reduced Lyapunov system at ρ = (1 + tol)².
-  TestVerdict PerMode(const std::vector<MatN>& A) {
-    const double rho = (1.0 + tolerance_) * (1.0 + tolerance_);
+  // Per mode: the Jury test of its characteristic polynomial at radii 1 ∓ tol
+  // (N = 4), else (or when it cannot decide) the reduced Lyapunov system at
+  // ρ = (1 ∓ tol)²; a mode marked structural, or in the band, is handed over.
+  TestVerdict PerMode(const std::vector<MatN>& A, std::uint64_t structural) {
+    const double lo = (1.0 - tolerance_) * (1.0 - tolerance_), hi = (1.0 + tolerance_) * (1.0 + tolerance_);
     bool undecided = false;
     for (int i = 0; i < S; ++i) {
+      if (StructuralMode(structural, i)) {
+        undecided = true;
+        continue;
+      }
       if constexpr (N == 4) {
         double last[N];
         for (int k = 0; k < N; ++k) last[k] = balanced_[i](N - 1, k);
-        const int jury = jury_[i].Decide(last);
-        if (jury == internal::kJuryUnstable) return TestVerdict{};
-        if (jury == internal::kJuryStable) continue;
+        if (jury_[i][0].Decide(last) == internal::kJuryStable) continue;
+        if (jury_[i][1].Decide(last) == internal::kJuryUnstable) return Decided(kUnstable);
       }
       const double* K = K_[i].data();
-      bool* prepared = &prepared_[2 + 2 * i];
-      int decision = Reduced(K, rows_m_[i], rho, 1, &pm_[i][0], prepared, fixed_m_, rest_m_);
-      if (decision == kUndecided &&
-          Reduced(K, rows_m_[i], Base::kUnstableShift * rho, 1, &pm_[i][1], prepared + 1, fixed_m_, rest_m_) == kUnstable)
-        decision = kUnstable;
-      if (decision == kUnstable) return TestVerdict{};
-      undecided = undecided || decision == kUndecided;
+      bool* prepared = &prepared_[3 + 3 * i];
+      int decision = Reduced(K, rows_m_[i], lo, 1, &pm_[i][0], prepared, fixed_m_, rest_m_);
+      if (decision == kStable) continue;
+      const int slot = decision == kUnstable ? 1 : 2;
+      const double at = decision == kUnstable ? hi : Base::kUnstableShift * hi;
+      if (Reduced(K, rows_m_[i], at, 1, &pm_[i][slot], prepared + slot, fixed_m_, rest_m_) == kUnstable)
+        return Decided(kUnstable);
+      undecided = true;
     }
     if (undecided) {
       ++handed_over_;
-      return base_.DecidePerMode(A);
+      return base_.DecidePerMode(A, structural);
     }
-    TestVerdict v;
-    v.stable = true;
-    return v;
+    return Decided(kStable);
   }
 
   // r_σ(T) < ρ decided from the reduced solve, or kUndecided.
@@ -457,7 +475,8 @@ class RowFamilyKernel {
     return true;
   }
 
-  // r_σ(𝒯) < ρ decided from the Schur rows of shift `k` (0: ρ, 1: the second shift), or kUndecided.
+  // r_σ(𝒯) < ρ decided from the Schur rows of shift `k` (0: 1 − tol, 1: the
+  // unstable shift, 2: 1 + tol), or kUndecided.
   int MeanSquare(int k, double rho) {
     if (!prepared_[k]) {
       ms_[k].Prepare(T_.data(), rho, fixed_, identity_);
@@ -491,16 +510,16 @@ class RowFamilyKernel {
   double tolerance_;
   bool ready_ = false;  // a family has started
   Eigen::Matrix<double, N - 1, N> top_[S];  // its first rows (unbalanced)
-  bool prepared_[2 + 2 * S] = {};  // mean square at both shifts, then per mode and shift
+  bool prepared_[3 + 3 * S] = {};  // mean square at its three shifts, then per mode and shift
   MatN sum_, balanced_[S];
   Eigen::Matrix<double, N, 1> scale_;
   Eigen::Matrix<double, kDm, kDm> K_[S];
   Eigen::Matrix<double, kD, kD> T_;
   double rows_m_[S][N * kDm];  // the rows (r, N − 1) of each K_i, row-major
-  ReducedMs ms_[2];
-  SchurRows schur_[2];
-  ReducedPm pm_[S][2];
-  internal::JuryFamily4 jury_[S];  // per mode, N = 4 only
+  ReducedMs ms_[3];
+  SchurRows schur_[3];
+  ReducedPm pm_[S][3];
+  internal::JuryFamily4 jury_[S][2];  // per mode at 1 − tol and 1 + tol, N = 4 only
   int fixed_m_[kFm], rest_m_[kDm - kFm], fixed_[S * kFm], rest_[S * (kDm - kFm)];
   double identity_[kD];
   long long handed_over_ = 0;
