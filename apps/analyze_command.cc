@@ -56,10 +56,17 @@ void PrintSummary(const std::string& controller, const std::string& study_case, 
   auto worst = [&](double radius) {
     return result.radii ? ", worst radius " + Format(radius, 10) : std::string();
   };
-  std::cout << "  stable (per-mode, max r(A_i) <= 1 + " << Format(result.tolerance)
-            << "): " << Percent(result.per_mode_stable_fraction, 6) << worst(result.worst_per_mode_radius) << "\n";
-  std::cout << "  stable (mean-square, r(T) < 1 - " << Format(result.tolerance)
-            << "): " << Percent(result.mss_stable_fraction, 6) << worst(result.worst_mss_radius) << "\n";
+  const hri::VerdictCounts& pm = result.per_mode_verdicts;
+  const hri::VerdictCounts& ms = result.mss_verdicts;
+  std::cout << "  stable (per-mode, max r(A_i) < 1 - (" << Format(result.tolerance)
+            << " + bound), or marginal at a structural z = 1): " << Percent(result.per_mode_stable_fraction, 6)
+            << worst(result.worst_per_mode_radius) << "\n";
+  std::cout << "    " << pm.stable << " stable, " << pm.structural << " marginal (structural z = 1), " << pm.unstable
+            << " unstable, " << pm.undecided << " undecided\n";
+  std::cout << "  stable (mean-square, r(T) < 1 - (" << Format(result.tolerance)
+            << " + bound), r(T) on the |lambda|^2 scale): " << Percent(result.mss_stable_fraction, 6)
+            << worst(result.worst_mss_radius) << "\n";
+  std::cout << "    " << ms.stable << " stable, " << ms.unstable << " unstable, " << ms.undecided << " undecided\n";
   std::cout << "  per-mode stable but not MSS: " << result.per_mode_only
             << " tests; MSS but not per-mode stable: " << result.mss_only << " tests\n";
   if (!result.radii)

@@ -34,6 +34,53 @@ namespace {
 std::string Full(double v) { return Format(v, 17); }
 }  // namespace
 
+nlohmann::json VerdictCountsJson(const hri::RobustnessResult& r) {
+  const hri::VerdictCounts& p = r.per_mode_verdicts;
+  const hri::VerdictCounts& m = r.mss_verdicts;
+  return {{"per_mode",
+           {{"stable", p.stable}, {"marginal_structural", p.structural}, {"unstable", p.unstable},
+            {"undecided", p.undecided}}},
+          {"mean_square", {{"stable", m.stable}, {"unstable", m.unstable}, {"undecided", m.undecided}}}};
+}
+
+std::string DescribeVerdictCounts(const hri::RobustnessResult& r) {
+  const hri::VerdictCounts& p = r.per_mode_verdicts;
+  const hri::VerdictCounts& m = r.mss_verdicts;
+  return "per-mode " + std::to_string(p.stable) + " stable + " + std::to_string(p.structural) +
+         " marginal (structural z = 1), " + std::to_string(p.unstable) + " unstable, " + std::to_string(p.undecided) +
+         " undecided; mean-square " + std::to_string(m.stable) + " stable, " + std::to_string(m.unstable) +
+         " unstable, " + std::to_string(m.undecided) + " undecided";
+}
+
+std::string DescribeVerdict(const core::StabilityVerdict& v) {
+  if (v.verdict == core::Verdict::kUndecided)
+    return "undecided (radius " + Format(v.radius, 17) + " within " + Format(v.tolerance + v.radius_bound, 3) +
+           " of 1: tolerance " + Format(v.tolerance) + " + error bound " + Format(v.radius_bound, 3) + ")";
+  std::string text = v.structural ? "marginal (structural z = 1), stable under <= 1"
+                     : v.verdict == core::Verdict::kStable ? "stable"
+                                                          : "NOT stable (unstable)";
+  if (v.jordan_at_one) text += ": a Jordan block at z = 1";
+  return text;
+}
+
+std::string FormatRadius(const core::StabilityVerdict& v) {
+  // Enough digits to show the radius's side of 1 (up to 17), and its error bound.
+  int digits = 10;
+  const double distance = std::abs(v.radius - 1.0);
+  while (digits < 17 && std::isfinite(v.radius) && distance > 0.0 && distance < std::pow(10.0, 2 - digits)) ++digits;
+  return Format(v.radius, digits) + " +/- " + Format(v.radius_bound, 2);
+}
+
+nlohmann::json VerdictJson(const core::StabilityVerdict& v, const std::string& rule) {
+  return {{"radius", v.radius},
+          {"radius_bound", v.radius_bound},
+          {"verdict", core::ToString(v.verdict)},
+          {"stable", v.stable},
+          {"marginal_structural", v.structural},
+          {"jordan_block_at_one", v.jordan_at_one},
+          {"rule", rule}};
+}
+
 nlohmann::json StudyJson(const hri::RobustnessResult& r, bool with_grid) {
   nlohmann::json j;
   j["plants"] = r.plants;
@@ -45,6 +92,7 @@ nlohmann::json StudyJson(const hri::RobustnessResult& r, bool with_grid) {
   j["mss_stable_fraction"] = r.mss_stable_fraction;
   j["per_mode_only"] = r.per_mode_only;
   j["mss_only"] = r.mss_only;
+  j["verdicts"] = VerdictCountsJson(r);
   if (r.radii) {
     j["worst_per_mode_radius"] = r.worst_per_mode_radius;
     j["worst_mss_radius"] = r.worst_mss_radius;
@@ -56,8 +104,7 @@ nlohmann::json StudyJson(const hri::RobustnessResult& r, bool with_grid) {
   }
   j["non_finite"] = r.non_finite;
   j["tolerance"] = r.tolerance;
-  j["criteria"] = {{"per_mode", "max_i r_sigma(A_i) <= 1 + tolerance (paper eq. 19)"},
-                   {"mean_square", "r_sigma(T) < 1 - tolerance (Costa et al. 2005)"}};
+  j["criteria"] = {{"per_mode", kPerModeRule}, {"mean_square", kMeanSquareRule}};
   if (with_grid) {
     nlohmann::json g = nlohmann::json::array();
     for (const auto& p : r.grid) {

@@ -18,6 +18,27 @@ namespace mjls::apps {
 /// Summary of a study (fractions under both criteria, worst radii, counts);
 /// with_grid adds the per-grid-point worst radii and fractions.
 nlohmann::json StudyJson(const hri::RobustnessResult& result, bool with_grid);
+/// The study's tests by three-valued verdict: {per_mode: {stable, marginal_structural, unstable,
+/// undecided}, mean_square: {stable, unstable, undecided}}.
+nlohmann::json VerdictCountsJson(const hri::RobustnessResult& result);
+/// The same counts as one line of text.
+std::string DescribeVerdictCounts(const hri::RobustnessResult& result);
+/// The verdict rules, as printed in JSON (`criteria`, `rule`).
+inline constexpr const char* kPerModeRule =
+    "max_i r_sigma(A_i): stable < 1 - (tolerance + bound) or marginal at a structural z = 1, unstable > 1 + "
+    "(tolerance + bound) or a Jordan block at 1, else undecided (paper eq. 19)";
+inline constexpr const char* kMeanSquareRule =
+    "r_sigma(T) (|lambda|^2 scale): stable < 1 - (tolerance + bound), unstable > 1 + (tolerance + bound) or a "
+    "Jordan block at 1, else undecided (Costa et al. 2005)";
+/// A verdict as JSON: radius, radius_bound, verdict ("stable", "unstable", "undecided"), stable,
+/// marginal_structural, jordan_block_at_one, rule.
+nlohmann::json VerdictJson(const core::StabilityVerdict& verdict, const std::string& rule);
+/// "stable", "marginal (structural z = 1), stable under <= 1", "NOT stable (unstable)[: a Jordan
+/// block at z = 1]" or "undecided (radius R within W of 1: tolerance T + error bound B)".
+std::string DescribeVerdict(const core::StabilityVerdict& verdict);
+/// The radius with enough digits to show its side of 1, and its error bound: "0.9999999999 +/- 2.2e-16".
+std::string FormatRadius(const core::StabilityVerdict& verdict);
+
 /// One row per grid point: K_v,B_v,worst_per_mode_radius,worst_mss_radius,
 /// per_mode_stable_fraction,mss_stable_fraction (full precision).
 std::string StudyGridCsv(const hri::RobustnessResult& result);

@@ -24,7 +24,9 @@ void ScoreboardSection(Markdown& md, const ReproduceData& d, const hri::Publishe
      << paper.plants_per_mode
      << " plants per mode), **not reproducible from the text** (it differs and depends on an input the paper does "
         "not give; the missing inputs are named) or **differs**. Fractions are per-mode, as the paper's eq. (19); "
-        "the rows \"… gains on our robot\" test the same claims with the paper's own gains (section 4).\n\n"
+        "the rows \"… gains on our robot\" test the same claims with the paper's own gains (section 4). "
+        "**(S)** marks a fraction that rests on structural tests: per-mode radius 1 up to rounding by the "
+        "structural z = 1 at K_v = 0 (marginal, stable under the paper's <= 1 only; how many in \"why\").\n\n"
      << "| published number | source | paper | ours | verdict | why |\n|---|---|---:|---:|---|---|\n";
   for (const ScoreRow& r : rows)
     md << "| " << r.number << " | " << r.source << " | " << r.paper << " | " << r.ours << " | **" << ToString(r.verdict)
@@ -437,7 +439,7 @@ nlohmann::json ScoreboardJson(const ReproduceData& d, const hri::PublishedResult
   nlohmann::json rows = nlohmann::json::array();
   for (const ScoreRow& r : Scoreboard(d, paper))
     rows.push_back({{"number", r.number}, {"source", r.source}, {"paper", r.paper}, {"ours", r.ours},
-                    {"verdict", ToString(r.verdict)}, {"detail", r.detail}});
+                    {"verdict", ToString(r.verdict)}, {"detail", r.detail}, {"structural", r.structural}});
   return rows;
 }
 

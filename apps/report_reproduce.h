@@ -67,6 +67,9 @@ struct ScoreRow {
   ScoreVerdict verdict = ScoreVerdict::kReproduced;
   /// Why: "within rounding", the measured difference, the missing inputs.
   std::string detail;
+  /// A per-mode fraction that counts tests marginal at a structural z = 1 (radius 1 up to
+  /// rounding, stable under the paper's "≤ 1" only): how many, in `detail`; "ours" ends with " (S)".
+  bool structural = false;
 };
 
 /// Every published number of `paper` (Tables 3 and 5, the four fractions, K_r,

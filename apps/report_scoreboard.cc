@@ -70,9 +70,19 @@ void FractionRow(const std::string& number, const hri::PublishedNumber& publishe
   const std::string difference = "ours − paper = " + Format(100.0 * c.difference, 3) + " pp";
   const std::string sampling = Format(d.diagnosis_options.sampling_sigmas) + " standard errors: " +
                                Format(100.0 * d.diagnosis_options.sampling_sigmas * c.standard_error, 2) + " pp";
-  const ScoreRow row{number, "Section 6", Printed(published, true), Percent(c.ours, 4), ScoreVerdict::kReproduced,
-                     difference + ", within rounding and sampling error (" + sampling + ")"};
-  rows->push_back(c.agrees ? row : Differing(row, difference + " (" + sampling + ")", missing));
+  ScoreRow row{number, "Section 6", Printed(published, true), Percent(c.ours, 4), ScoreVerdict::kReproduced,
+               difference + ", within rounding and sampling error (" + sampling + ")"};
+  if (!c.agrees) row = Differing(row, difference + " (" + sampling + ")", missing);
+  const hri::VerdictCounts& v = ours.per_mode_verdicts;
+  if (v.structural > 0) {
+    row.structural = true;
+    row.ours += " (S)";
+    row.detail += "; (S): " + std::to_string(v.structural) + " of its " + std::to_string(v.stable + v.structural) +
+                  " per-mode stable tests are marginal (structural z = 1: radius 1 up to rounding, stable under "
+                  "the paper's <= 1 only)";
+  }
+  if (v.undecided > 0) row.detail += "; " + std::to_string(v.undecided) + " tests undecided in double precision";
+  rows->push_back(row);
 }
 
 void MetricRow(const std::string& number, const hri::PublishedNumber& published, double ours,
@@ -91,23 +101,23 @@ void MetricRow(const std::string& number, const hri::PublishedNumber& published,
 }
 
 // "mode 2 r_σ = 1.19" for every mode of `loop` that is not per-mode stable.
-std::string UnstableModes(const hri::NominalClosedLoop& loop, double tolerance) {
+// "mode 2 r_σ = 1.19 (unstable)" for every mode of `loop` that is not per-mode stable.
+std::string UnstableModes(const hri::NominalClosedLoop& loop) {
   std::string text;
-  for (std::size_t i = 0; i < loop.mode_radius.size(); ++i)
-    if (!core::Assess(loop.mode_radius[i], core::StabilityCriterion::kPerMode, tolerance).stable)
+  for (std::size_t i = 0; i < loop.mode_verdict.size(); ++i)
+    if (!loop.mode_verdict[i].stable)
       text += (text.empty() ? "" : ", ") + std::string("mode ") + std::to_string(i + 1) + " r_σ(F_" +
               std::to_string(i + 1) + " + B_" + std::to_string(i + 1) + "K_" + std::to_string(i + 1) +
-              ") = " + Format(loop.mode_radius[i], 4);
+              ") = " + Format(loop.mode_radius[i], 4) + " (" + core::ToString(loop.mode_verdict[i].verdict) + ")";
   return text;
 }
 
-void NominalWarning(const std::string& name, const hri::NominalClosedLoop& loop, double tolerance,
-                    std::vector<std::string>* warnings) {
+void NominalWarning(const std::string& name, const hri::NominalClosedLoop& loop, std::vector<std::string>* warnings) {
   if (loop.mode_radius.empty()) return;
-  const std::string modes = UnstableModes(loop, tolerance);
+  const std::string modes = UnstableModes(loop);
   if (!modes.empty()) {
-    warnings->push_back(name + " does not stabilize its own nominal plant: " + modes + " > 1 + tol");
-  } else if (!core::Assess(loop.mss_radius, core::StabilityCriterion::kMeanSquare, tolerance).stable) {
+    warnings->push_back(name + " does not stabilize its own nominal plant: " + modes);
+  } else if (!loop.mean_square.stable) {
     warnings->push_back(name + " is not mean-square stable on its own nominal plant: r_σ(𝒯) = " +
                         Format(loop.mss_radius, 6));
   }
@@ -178,10 +188,9 @@ std::string ScoreboardSummary(const std::vector<ScoreRow>& rows) {
 
 std::vector<std::string> ReproduceWarnings(const ReproduceData& d) {
   const hri::Scenario& sc = *d.scenario;
-  const double tol = sc.robustness.tolerance;
   std::vector<std::string> warnings;
-  NominalWarning("LQR-DMJLS (our design)", d.nominal.lqr, tol, &warnings);
-  NominalWarning("RR-DMJLS (our design)", d.nominal.rr, tol, &warnings);
+  NominalWarning("LQR-DMJLS (our design)", d.nominal.lqr, &warnings);
+  NominalWarning("RR-DMJLS (our design)", d.nominal.rr, &warnings);
   const std::string primary = ToString(sc.impedance.reference);
   const std::string other = ToString(OtherReference(sc.impedance.reference));
   const std::string controller = sc.simulation.controller == core::DesignMethod::kRobust ? "RR-DMJLS" : "LQR-DMJLS";

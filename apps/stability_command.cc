@@ -34,7 +34,6 @@ struct StabilityCheck {
   std::string loop_kind;
   std::vector<Eigen::MatrixXd> K;
   core::ClosedLoopStability loop;
-  std::vector<bool> mode_stable;  ///< r_σ(F_i + B_i K_i) ≤ 1 + tolerance
 };
 
 StabilityCheck Check(const StabilityArgs& args) {
@@ -56,13 +55,15 @@ StabilityCheck Check(const StabilityArgs& args) {
   }
   c.loop = core::AssessClosedLoop(system, c.K, args.tolerance);
   if (without_input) c.loop.uncontrollable.clear();  // no input: nothing to move, nothing to list
-  for (double r : c.loop.mode_radius)
-    c.mode_stable.push_back(core::Assess(r, core::StabilityCriterion::kPerMode, args.tolerance).stable);
   return c;
 }
 
-nlohmann::json VerdictJson(const core::StabilityVerdict& v, const std::string& rule) {
-  return {{"radius", v.radius}, {"stable", v.stable}, {"rule", rule}};
+nlohmann::json ModeJson(const core::StabilityVerdict& v) {
+  return {{"spectral_radius", v.radius},
+          {"radius_bound", v.radius_bound},
+          {"verdict", core::ToString(v.verdict)},
+          {"stable", v.stable},
+          {"marginal_structural", v.structural}};
 }
 
 // Schema: README.md, `mjls stability`.
@@ -76,14 +77,14 @@ nlohmann::json StabilityJson(const StabilityArgs& args, const StabilityCheck& c)
                                         : "x_{k+1} = F_i x_k (the modes give no B)";
   out["stability_tolerance"] = args.tolerance;
   nlohmann::json modes = nlohmann::json::array();
-  for (std::size_t i = 0; i < c.K.size(); ++i)
-    modes.push_back(c.loop_kind == "closed"
-                        ? nlohmann::json{{"K", ToJson(c.K[i])}, {"spectral_radius", c.loop.mode_radius[i]},
-                                         {"stable", c.mode_stable[i]}}
-                        : nlohmann::json{{"spectral_radius", c.loop.mode_radius[i]}, {"stable", c.mode_stable[i]}});
+  for (std::size_t i = 0; i < c.K.size(); ++i) {
+    nlohmann::json mode = ModeJson(c.loop.mode_verdict[i]);
+    if (c.loop_kind == "closed") mode["K"] = ToJson(c.K[i]);
+    modes.push_back(mode);
+  }
   out["modes"] = modes;
-  out["per_mode"] = VerdictJson(c.loop.per_mode, "max_i r_sigma(F_i + B_i K_i) <= 1 + tolerance (paper eq. 19)");
-  out["mean_square"] = VerdictJson(c.loop.mean_square, "r_sigma(T) < 1 - tolerance (Costa et al. 2005)");
+  out["per_mode"] = VerdictJson(c.loop.per_mode, kPerModeRule);
+  out["mean_square"] = VerdictJson(c.loop.mean_square, kMeanSquareRule);
   nlohmann::json fixed = nlohmann::json::array();
   for (const auto& u : c.loop.uncontrollable)
     fixed.push_back({{"mode", u.mode + 1},
@@ -93,8 +94,6 @@ nlohmann::json StabilityJson(const StabilityArgs& args, const StabilityCheck& c)
   out["uncontrollable"] = fixed;
   return out;
 }
-
-std::string Verdict(bool stable) { return stable ? "stable" : "NOT stable"; }
 
 void PrintSummary(const StabilityArgs& args, const StabilityCheck& c) {
   const auto count = [](std::size_t k, const std::string& what) {
@@ -108,13 +107,13 @@ void PrintSummary(const StabilityArgs& args, const StabilityCheck& c) {
             << "\n";
   for (std::size_t i = 0; i < c.K.size(); ++i)
     std::cout << "  mode " << i + 1 << (closed ? ": r_sigma(F+BK) = " : ": r_sigma(F) = ")
-              << Format(c.loop.mode_radius[i], 10) << "  " << Verdict(c.mode_stable[i]) << "\n";
-  std::cout << "  per-mode (paper eq. 19, max_i r_sigma <= 1 + " << Format(args.tolerance)
-            << "): " << Verdict(c.loop.per_mode.stable) << ", max radius " << Format(c.loop.per_mode.radius, 10)
+              << FormatRadius(c.loop.mode_verdict[i]) << "  " << DescribeVerdict(c.loop.mode_verdict[i]) << "\n";
+  std::cout << "  per-mode (paper eq. 19, max_i r_sigma against 1 +/- (" << Format(args.tolerance)
+            << " + bound)): " << DescribeVerdict(c.loop.per_mode) << ", max radius " << FormatRadius(c.loop.per_mode)
             << "\n";
-  std::cout << "  mean-square (r_sigma(T) < 1 - " << Format(args.tolerance)
-            << "): " << Verdict(c.loop.mean_square.stable) << ", r_sigma(T) = " << Format(c.loop.mean_square.radius, 10)
-            << "\n";
+  std::cout << "  mean-square (r_sigma(T) against 1 +/- (" << Format(args.tolerance)
+            << " + bound), |lambda|^2 scale): " << DescribeVerdict(c.loop.mean_square)
+            << ", r_sigma(T) = " << FormatRadius(c.loop.mean_square) << "\n";
   for (const auto& u : c.loop.uncontrollable)
     std::cout << "  structural: " << DescribeUncontrollable(u) << " (r_sigma(F+BK) >= |z| for every gain)\n";
 }
@@ -148,7 +147,8 @@ void RegisterStabilityCommand(CLI::App& app) {
   cmd->add_option("--gain-convention", args->gain_convention, kGainConventionHelp);
   cmd->add_option("--json", args->json, "Write the verdicts and radii as JSON to this file (gains as u = K x)");
   cmd->add_option("--stability-tolerance", args->tolerance,
-                  "per-mode stable iff r_sigma(A_i) <= 1 + tolerance; mean-square stable iff r_sigma(T) < 1 - tolerance")
+                  "each radius is stable below 1 - (tolerance + its error bound), unstable above 1 + (tolerance + "
+                  "bound), undecided between (per mode: marginal at a structural z = 1)")
       ->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "No summary on stdout (errors only)");
   cmd->callback([args] { RunStability(*args); });

@@ -32,6 +32,7 @@
 #include "mjls/identification/log.h"
 #include "problem_file.h"
 #include "progress.h"
+#include "report.h"
 #include "scenario_file.h"
 #include "tune_command.h"
 
@@ -230,6 +231,28 @@ bool MssStable(const py::object& A, const py::object& P, double tol) {
   const core::MarkovChain chain = Chain(matrices, P);
   py::gil_scoped_release release;
   return core::Assess(chain, matrices, core::StabilityCriterion::kMeanSquare, tol).stable;
+}
+
+// Both criteria's three-valued verdicts of x_{k+1} = A_theta x_k (no structural knowledge: no B).
+py::object Stability(const py::object& A, const py::object& P, double tol) {
+  if (!(tol >= 0.0 && tol < 1.0)) throw BadInput("tol: expected a number in [0, 1)");
+  const std::vector<Eigen::MatrixXd> matrices = SquareMatrices(A);
+  const core::MarkovChain chain = Chain(matrices, P);
+  nlohmann::json out;
+  {
+    py::gil_scoped_release release;
+    nlohmann::json modes = nlohmann::json::array();
+    std::vector<core::StabilityVerdict> verdicts;
+    for (const auto& Ai : matrices) {
+      verdicts.push_back(core::AssessMatrix(Ai, core::StabilityCriterion::kPerMode, tol));
+      modes.push_back(apps::VerdictJson(verdicts.back(), apps::kPerModeRule));
+    }
+    out["tolerance"] = tol;
+    out["modes"] = modes;
+    out["per_mode"] = apps::VerdictJson(core::CombinePerMode(verdicts, tol), apps::kPerModeRule);
+    out["mean_square"] = apps::VerdictJson(core::AssessMeanSquare(chain, matrices, tol), apps::kMeanSquareRule);
+  }
+  return FromJson(out);
 }
 
 std::string GridText(const py::object& grid) {
@@ -543,7 +566,12 @@ void DefineModule(py::module_& m) {
   m.def("mss_radius", &MssRadius, arg("A"), arg("P"),
         "r(T) of x_{k+1} = A_theta x_k, theta a Markov chain with transition matrix P: mean-square stable iff < 1.");
   m.def("mss_stable", &MssStable, arg("A"), arg("P"), py::kw_only(), arg("tol") = core::kStabilityTolerance,
-        "True iff mss_radius(A, P) < 1 - tol.");
+        "True iff mss_radius(A, P) is decided stable: below 1 - (tol + its error bound).");
+  m.def("stability", &Stability, arg("A"), arg("P"), py::kw_only(), arg("tol") = core::kStabilityTolerance,
+        "Three-valued verdicts of x_{k+1} = A_theta x_k: {'modes': [...], 'per_mode': {...}, 'mean_square': {...}},\n"
+        "each {'radius', 'radius_bound', 'verdict': 'stable'|'unstable'|'undecided', 'stable', 'marginal_structural',\n"
+        "'jordan_block_at_one', 'rule'}; undecided when the radius is within tol + radius_bound of 1. r(T) is on the\n"
+        "|lambda|^2 scale.");
   m.def("analyze", &Analyze, arg("scenario") = py::none(), py::kw_only(), arg("controller") = py::none(),
         arg("case") = "variable", arg("reference") = py::none(), arg("grid") = py::none(),
         arg("plants") = py::none(), arg("threads") = py::none(), arg("gains") = py::none(),

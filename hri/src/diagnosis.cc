@@ -17,10 +17,12 @@ constexpr int kStates = 4;
 
 bool InRange(double value, double lo, double hi) { return std::isfinite(value) && value >= lo && value <= hi; }
 
-NominalClosedLoop ClosedLoopOf(const core::JumpLinearSystem& nominal, const std::vector<Eigen::MatrixXd>& K) {
+NominalClosedLoop ClosedLoopOf(const core::JumpLinearSystem& nominal, const std::vector<Eigen::MatrixXd>& K,
+                               double tolerance) {
   if (K.empty()) return {};
-  const core::ClosedLoopStability loop = core::AssessClosedLoop(nominal, K);
-  return NominalClosedLoop{loop.mode_radius, loop.mean_square.radius};
+  const core::ClosedLoopStability loop = core::AssessClosedLoop(nominal, K, tolerance);
+  return NominalClosedLoop{loop.mode_radius, loop.mean_square.radius, loop.mode_verdict, loop.per_mode,
+                           loop.mean_square};
 }
 
 void CheckGains(const std::vector<Eigen::MatrixXd>& lqr, const std::vector<Eigen::MatrixXd>& rr) {
@@ -63,8 +65,8 @@ NominalAnalysis AnalyzeNominal(const Scenario& scenario, const ScenarioDesign& d
   const core::JumpLinearSystem nominal = NominalSystem(scenario, false);
   NominalAnalysis analysis;
   analysis.uncontrollable = core::FindUncontrollableModes(nominal);
-  analysis.lqr = ClosedLoopOf(nominal, design.lqr.K);
-  analysis.rr = ClosedLoopOf(nominal, design.rr.K);
+  analysis.lqr = ClosedLoopOf(nominal, design.lqr.K, scenario.robustness.tolerance);
+  analysis.rr = ClosedLoopOf(nominal, design.rr.K, scenario.robustness.tolerance);
   return analysis;
 }
 
@@ -89,11 +91,8 @@ DesignDiagnosis DiagnoseDesign(const ScenarioDesign& design, const NominalAnalys
     d.rr_without_integral_action = d.rr_without_integral_action && ours < options.integral_ratio * reference;
   }
   d.uncertainty_spares_phi_l_and_x_int = SparesLoadAngleAndIntegral(design.uncertainty, options.zero_column);
-  const auto& radius = nominal.rr.mode_radius;
-  d.rr_unstable_on_nominal =
-      !radius.empty() &&
-      !core::Assess(*std::max_element(radius.begin(), radius.end()), core::StabilityCriterion::kPerMode, tolerance)
-           .stable;
+  // Not decided stable (unstable, or undecided in double precision) under the paper's criterion.
+  d.rr_unstable_on_nominal = !nominal.rr.mode_radius.empty() && !nominal.rr.per_mode.stable;
   return d;
 }
 

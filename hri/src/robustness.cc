@@ -129,11 +129,40 @@ struct Worker {
   std::vector<double>* plant_ms;
   BinRecord* record;                     // per test, disjoint indices (a histogram study)
 
-  // A plant's loops: A = A₁ − B_v·Gw − K_v·Gp per mode (see Run).
+  // A plant's loops: A = A₁ − B_v·Gw − K_v·Gp per mode (see Run), and its
+  // structural z = 1 per mode: `unit` when a vector v has (A₁ − I)v = 0 and
+  // Gw v = 0 to rounding (so A v = v for every B_v; in the SRPAR model v spans
+  // ker(F − I) ∩ ker K = span{e3, e4} ∩ ker K: the unit eigenvalue of F has two
+  // eigenvectors and one input, PBH), `fixed_by_K_v` when also Gp v = 0 (then
+  // for every K_v; otherwise at K_v = 0 only).
   template <typename MatN>
   struct PlantLoops {
     std::vector<MatN> A1, Gw, Gp;
+    std::vector<char> unit, fixed_by_K_v;
+
+    // Bit i: mode i has the structural z = 1 at this K_v.
+    std::uint64_t StructuralMask(double kv) const {
+      std::uint64_t mask = 0;
+      for (std::size_t i = 0; i < unit.size() && i < 64; ++i)
+        if (unit[i] && (kv == 0.0 || fixed_by_K_v[i])) mask |= std::uint64_t{1} << i;
+      return mask;
+    }
   };
+
+  // Whether (A₁ − I)v = 0 and Gw v = 0 have a solution v ≠ 0 to rounding, and whether Gp v = 0 then.
+  template <typename MatN>
+  static void StructuralUnit(const MatN& A1, const MatN& Gw, const MatN& Gp, char* unit, char* fixed_by_K_v) {
+    const Eigen::Index n = A1.rows();
+    Eigen::MatrixXd M(2 * n, n);
+    M.topRows(n) = A1 - MatN::Identity(n, n);
+    M.bottomRows(n) = Gw;
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(M, Eigen::ComputeFullV);
+    const double eps = std::numeric_limits<double>::epsilon();
+    const double threshold = 16.0 * n * eps * std::max(1.0, M.norm() + 1.0);
+    *unit = svd.singularValues()(n - 1) <= threshold;
+    const Eigen::VectorXd v = svd.matrixV().col(n - 1);
+    *fixed_by_K_v = *unit && (Gp * v).norm() <= 16.0 * n * eps * std::max(1.0, Gp.norm());
+  }
 
   // The perturbed humans of plant p (stored in *humans) and its loops.
   template <typename MatN>
@@ -145,6 +174,8 @@ struct Worker {
     loops->A1.resize(s);
     loops->Gw.resize(s);
     loops->Gp.resize(s);
+    loops->unit.assign(s, 0);
+    loops->fixed_by_K_v.assign(s, 0);
     for (int i = 0; i < s; ++i) {
       (*humans)[static_cast<std::size_t>(p) * s + i] = h[i];
       const SrparDiscrete plant = BuildSrparDiscrete(problem->robot, h[i], problem->sample_time);
@@ -153,6 +184,7 @@ struct Worker {
       loops->A1[i] = plant.F + plant.B * K;
       loops->Gw[i] = c * plant.B_r * z.row(0);
       loops->Gp[i] = c * plant.B_r * z.row(1);
+      StructuralUnit(loops->A1[i], loops->Gw[i], loops->Gp[i], &loops->unit[i], &loops->fixed_by_K_v[i]);
     }
   }
 
@@ -186,11 +218,11 @@ struct Worker {
           const double kv = (*K_v)[iK], bv = (*B_v)[iB];
           for (int i = 0; i < s; ++i) A[i] = A1[i] - bv * Gw[i] - kv * Gp[i];
           const long long point = iK * nB + iB;
+          const std::uint64_t structural = loops.StructuralMask(kv);
           std::pair<bool, bool> stable;
           if (verdicts) {
-            const typename Kernel::Verdicts v = verdict_kernel.Decide(A);
-            stable = tally->AddVerdicts(point, v.per_mode.stable, v.mean_square.stable,
-                                        v.per_mode.finite && v.mean_square.finite);
+            const typename Kernel::Verdicts v = verdict_kernel.Decide(A, structural);
+            stable = tally->AddVerdicts(point, v.per_mode, v.mean_square);
             if (kv >= options->worst_mss_radius_K_v_min)
               tally->BoundWorstMss(&kernel, A, v.mean_square, options->tolerance);
           } else if (histogram) {
@@ -204,17 +236,18 @@ struct Worker {
               tally->min_pm = std::min(tally->min_pm, worst);
               tally->max_pm = std::max(tally->max_pm, worst);
             }
-            stable = tally->AddBounded(point, worst, rm, ms, options->tolerance);
+            stable = tally->Add(point, worst, rm, kernel.PerModeVerdictOfRadius(A, worst, structural), ms);
           } else if (!keep) {
             // Only the grid point's worst radii: r_σ(𝒯) where it may raise the worst so far.
             const double worst = kernel.PerModeRadius(A);
             double rm;
             const core::TestVerdict ms = kernel.MeanSquareVerdictAbove(A, tally->worst_ms[point], &rm);
-            stable = tally->AddBounded(point, worst, rm, ms, options->tolerance);
+            stable = tally->Add(point, worst, rm, kernel.PerModeVerdictOfRadius(A, worst, structural), ms);
           } else {
             const double worst = kernel.PerModeRadius(A);
             const double rm = kernel.MeanSquareRadius(A);
-            stable = tally->Add(point, worst, rm, options->tolerance);
+            stable = tally->Add(point, worst, rm, kernel.PerModeVerdictOfRadius(A, worst, structural),
+                                kernel.MeanSquareVerdictOfRadius(A, rm));
             const long long t = static_cast<long long>(p) * points + point;
             (*per_mode)[t] = worst;
             (*mss)[t] = rm;
@@ -313,6 +346,8 @@ void AllReduce(core::Communicator* comm, Tally* t, int* threads) {
   std::vector<long long> counts(t->grid_pm);
   counts.insert(counts.end(), t->grid_ms.begin(), t->grid_ms.end());
   counts.insert(counts.end(), {t->per_mode_only, t->mss_only, t->non_finite, t->fallbacks, *threads, t->bounded_radii});
+  for (VerdictCounts* c : {&t->pm_counts, &t->ms_counts})
+    counts.insert(counts.end(), {c->stable, c->structural, c->unstable, c->undecided});
   comm->AllReduceSum(&counts);
   std::copy(counts.begin(), counts.begin() + points, t->grid_pm.begin());
   std::copy(counts.begin() + points, counts.begin() + 2 * points, t->grid_ms.begin());
@@ -322,6 +357,13 @@ void AllReduce(core::Communicator* comm, Tally* t, int* threads) {
   t->fallbacks = counts[2 * points + 3];
   *threads = static_cast<int>(counts[2 * points + 4]);
   t->bounded_radii = counts[2 * points + 5];
+  std::size_t k = 2 * points + 6;
+  for (VerdictCounts* c : {&t->pm_counts, &t->ms_counts}) {
+    c->stable = counts[k++];
+    c->structural = counts[k++];
+    c->unstable = counts[k++];
+    c->undecided = counts[k++];
+  }
   // Worst radii are finite or +∞ (Tally::Worse maps NaN to +∞), never NaN.
   std::vector<double> worst(t->worst_pm);
   worst.insert(worst.end(), t->worst_ms.begin(), t->worst_ms.end());
@@ -436,6 +478,8 @@ void Summarize(const RobustnessOptions& options, const Tally& total, RobustnessR
   result->mss_only = total.mss_only;
   result->non_finite = total.non_finite;
   result->fallbacks = total.fallbacks;
+  result->per_mode_verdicts = total.pm_counts;
+  result->mss_verdicts = total.ms_counts;
   if (!result->radii && options.worst_mss_radius_K_v_min < std::numeric_limits<double>::infinity()) {
     result->worst_mss_radius_K_v_min = options.worst_mss_radius_K_v_min;
     result->worst_mss_radius_from_K_v = total.worst_bounded;

@@ -19,6 +19,7 @@ struct Tally {
   std::vector<long long> grid_pm, grid_ms;   // stable counts per grid point
   std::vector<double> worst_pm, worst_ms;    // worst radius per grid point
   long long per_mode_only = 0, mss_only = 0, non_finite = 0, fallbacks = 0;
+  VerdictCounts pm_counts, ms_counts;  // three-valued verdicts (and structural ones) per criterion
   // The verdict path's bounded largest MSS radius (RobustnessOptions::worst_mss_radius_K_v_min).
   double worst_bounded = -std::numeric_limits<double>::infinity();
   long long bounded_radii = 0;
@@ -37,33 +38,34 @@ struct Tally {
     return std::max(current, r);
   }
 
-  // Returns {per-mode stable, mean-square stable}.
-  std::pair<bool, bool> Add(long long point, double rp, double rm, double tolerance) {
-    const core::TestVerdict pm = core::VerdictFromRadius(rp, core::StabilityCriterion::kPerMode, tolerance);
-    const core::TestVerdict ms = core::VerdictFromRadius(rm, core::StabilityCriterion::kMeanSquare, tolerance);
-    AddVerdicts(point, pm.stable, ms.stable, pm.finite && ms.finite);
-    worst_pm[point] = Worse(worst_pm[point], rp);
-    worst_ms[point] = Worse(worst_ms[point], rm);
-    return {pm.stable, ms.stable};
-  }
-
-  // As Add, with the mean-square verdict given and rm = −∞ for a radius
+  // A test of the radii paths: its verdicts and radii, rm = −∞ for a radius
   // proved below the worst so far (StabilityKernel::MeanSquareVerdictAbove).
-  std::pair<bool, bool> AddBounded(long long point, double rp, double rm, const core::TestVerdict& ms,
-                                   double tolerance) {
-    const core::TestVerdict pm = core::VerdictFromRadius(rp, core::StabilityCriterion::kPerMode, tolerance);
-    AddVerdicts(point, pm.stable, ms.stable, pm.finite && ms.finite);
+  // Returns {per-mode stable, mean-square stable}.
+  std::pair<bool, bool> Add(long long point, double rp, double rm, const core::TestVerdict& pm,
+                            const core::TestVerdict& ms) {
+    AddVerdicts(point, pm, ms);
     worst_pm[point] = Worse(worst_pm[point], rp);
     if (rm != -std::numeric_limits<double>::infinity()) worst_ms[point] = Worse(worst_ms[point], rm);
     return {pm.stable, ms.stable};
   }
 
-  std::pair<bool, bool> AddVerdicts(long long point, bool sp, bool sm, bool finite) {
-    non_finite += !finite;
+  static void Count(const core::TestVerdict& v, VerdictCounts* counts) {
+    switch (v.verdict) {
+      case core::Verdict::kStable: ++(v.structural ? counts->structural : counts->stable); break;
+      case core::Verdict::kUnstable: ++counts->unstable; break;
+      case core::Verdict::kUndecided: ++counts->undecided; break;
+    }
+  }
+
+  std::pair<bool, bool> AddVerdicts(long long point, const core::TestVerdict& pm, const core::TestVerdict& ms) {
+    const bool sp = pm.stable, sm = ms.stable;
+    non_finite += !(pm.finite && ms.finite);
     grid_pm[point] += sp;
     grid_ms[point] += sm;
     per_mode_only += sp && !sm;
     mss_only += sm && !sp;
+    Count(pm, &pm_counts);
+    Count(ms, &ms_counts);
     return {sp, sm};
   }
 
@@ -104,9 +106,12 @@ struct Tally {
     const double ceiling = std::isfinite(worst_ms[point]) ? worst_ms[point] : max_ms;
     const double mss_bound = 1.0 - options.tolerance;
     if (kernel->PrepareMeanSquareBounds(A) && kernel->MeanSquareRadiusBelow(ceiling)) {
+      // Proved below 1 − tol (stable), or (the floor) at least 1 + max(band, tol): unstable.
       core::TestVerdict ms;
       ms.stable = ceiling <= mss_bound || kernel->MeanSquareRadiusBelow(mss_bound);
-      const double floor = ms.stable ? min_ms : std::max(min_ms, 1.0 + options.marginal_band);
+      ms.verdict = ms.stable ? core::Verdict::kStable : core::Verdict::kUnstable;
+      const double floor =
+          ms.stable ? min_ms : std::max(min_ms, 1.0 + std::max(options.marginal_band, options.tolerance));
       for (double f : {floor, kRetry * floor}) {
         if (f < ceiling && kernel->MeanSquareRadiusAtLeast(f)) {
           *radius = -std::numeric_limits<double>::infinity();
@@ -124,7 +129,7 @@ struct Tally {
       max_ms = std::max(max_ms, *radius);
     }
     marginal += *radius >= mss_bound && *radius <= 1.0 + options.marginal_band;
-    return core::VerdictFromRadius(*radius, core::StabilityCriterion::kMeanSquare, options.tolerance);
+    return kernel->MeanSquareVerdictOfRadius(A, *radius);
   }
 
   void Merge(const Tally& other) {
@@ -138,6 +143,8 @@ struct Tally {
     mss_only += other.mss_only;
     non_finite += other.non_finite;
     fallbacks += other.fallbacks;
+    pm_counts += other.pm_counts;
+    ms_counts += other.ms_counts;
     worst_bounded = std::max(worst_bounded, other.worst_bounded);  // −∞, finite or +∞: never NaN
     bounded_radii += other.bounded_radii;
     min_pm = std::min(min_pm, other.min_pm);

@@ -6,6 +6,8 @@ The functions of the ``mjls`` command line, with Python arguments and results:
   RR-DMJLS gains of a problem (path or dict in the problem-file schema);
 - ``mode_radii(A)``, ``mss_radius(A, P)``, ``mss_stable(A, P, tol=1e-9)``:
   per-mode spectral radii and mean-square stability of x_{k+1} = A_theta x_k;
+- ``stability(A, P, tol=1e-9)``: both criteria's three-valued verdicts (stable,
+  unstable, undecided within tol + the radius's error bound of 1), with radii and bounds;
 - ``dlqr(A, B, Q, R, N=None)`` -> ``K, S, E`` and ``dare(A, B, Q, R, S=None)`` ->
   ``X, L, G``: one system's steady-state LQR with MATLAB's and python-control's
   semantics, **u = -K x** (mjls's own gains, e.g. of ``design``, are u = K x);
@@ -24,7 +26,8 @@ dict the CLI writes before it exits 3). Ctrl-C during ``analyze`` or ``tune``
 raises ``KeyboardInterrupt``.
 """
 
-from ._mjls import NumericalError, analyze, dare, design, dlqr, identify, mode_radii, mss_radius, mss_stable, tune
+from ._mjls import (NumericalError, analyze, dare, design, dlqr, identify, mode_radii, mss_radius, mss_stable,
+                   stability, tune)
 
 __all__ = ["NumericalError", "analyze", "dare", "design", "dlqr", "identify", "mode_radii", "mss_radius", "mss_stable",
-           "tune"]
+           "stability", "tune"]

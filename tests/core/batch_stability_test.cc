@@ -28,14 +28,14 @@ void Scale(std::vector<Eigen::MatrixXd>* A, double factor) {
   for (auto& a : *A) a *= factor;
 }
 
-// The eigenvalue path's verdicts (core::Assess on the radii).
-bool EigenPerMode(const std::vector<Eigen::MatrixXd>& A) {
-  double r = 0.0;
-  for (const auto& a : A) r = std::max(r, SpectralRadius(a));
-  return Assess(r, StabilityCriterion::kPerMode).stable;
+// The eigenvalue path's three-valued verdicts (core::AssessMatrix on each mode, on 𝒯).
+Verdict EigenPerMode(const std::vector<Eigen::MatrixXd>& A) {
+  std::vector<StabilityVerdict> modes;
+  for (const auto& a : A) modes.push_back(AssessMatrix(a, StabilityCriterion::kPerMode));
+  return CombinePerMode(modes, kStabilityTolerance).verdict;
 }
-bool EigenMeanSquare(const MarkovChain& chain, const std::vector<Eigen::MatrixXd>& A) {
-  return Assess(MeanSquareRadius(chain, A), StabilityCriterion::kMeanSquare).stable;
+Verdict EigenMeanSquare(const MarkovChain& chain, const std::vector<Eigen::MatrixXd>& A) {
+  return AssessMeanSquare(chain, A).verdict;
 }
 
 // Loops scaled so that r_σ(𝒯) (or max r_σ(A_i)) sits at `target` (𝒯 scales
@@ -78,8 +78,8 @@ TEST(BatchStabilityTest, VerdictPathAgreesWithEigenvalues) {
         const Case c = Sweep(n, s, 150, per_mode, 1000 * n + 10 * s + per_mode);
         const BatchStabilityResult r = AssessBatch(c.chain, c.loops);
         for (std::size_t b = 0; b < c.loops.size(); ++b) {
-          ASSERT_EQ(r.per_mode_stable[b] != 0, EigenPerMode(c.loops[b])) << "n=" << n << " s=" << s << " b=" << b;
-          ASSERT_EQ(r.mss_stable[b] != 0, EigenMeanSquare(c.chain, c.loops[b]))
+          ASSERT_EQ(r.per_mode_verdict[b], EigenPerMode(c.loops[b])) << "n=" << n << " s=" << s << " b=" << b;
+          ASSERT_EQ(r.mss_verdict[b], EigenMeanSquare(c.chain, c.loops[b]))
               << "n=" << n << " s=" << s << " b=" << b;
         }
         tests += static_cast<long long>(c.loops.size());
@@ -103,8 +103,8 @@ TEST(BatchStabilityTest, VerdictPathAgreesNearTheInstabilityProofsShift) {
         const Case c = Sweep(n, s, 150, per_mode, 7000 * n + 10 * s + per_mode, kShift);
         const BatchStabilityResult r = AssessBatch(c.chain, c.loops);
         for (std::size_t b = 0; b < c.loops.size(); ++b) {
-          ASSERT_EQ(r.per_mode_stable[b] != 0, EigenPerMode(c.loops[b])) << "n=" << n << " s=" << s << " b=" << b;
-          ASSERT_EQ(r.mss_stable[b] != 0, EigenMeanSquare(c.chain, c.loops[b]))
+          ASSERT_EQ(r.per_mode_verdict[b], EigenPerMode(c.loops[b])) << "n=" << n << " s=" << s << " b=" << b;
+          ASSERT_EQ(r.mss_verdict[b], EigenMeanSquare(c.chain, c.loops[b]))
               << "n=" << n << " s=" << s << " b=" << b;
         }
       }
@@ -143,8 +143,8 @@ TEST(BatchStabilityTest, UnstableLoopsBesideAJordanBlockAtOneAreProvedWithoutEig
       const BatchStabilityResult r = AssessBatch(chain, loops);
       long long clear_unstable = 0;
       for (std::size_t b = 0; b < loops.size(); ++b) {
-        ASSERT_EQ(r.per_mode_stable[b] != 0, EigenPerMode(loops[b])) << "n=" << n << " s=" << s << " b=" << b;
-        ASSERT_EQ(r.mss_stable[b] != 0, EigenMeanSquare(chain, loops[b])) << "n=" << n << " s=" << s << " b=" << b;
+        ASSERT_EQ(r.per_mode_verdict[b], EigenPerMode(loops[b])) << "n=" << n << " s=" << s << " b=" << b;
+        ASSERT_EQ(r.mss_verdict[b], EigenMeanSquare(chain, loops[b])) << "n=" << n << " s=" << s << " b=" << b;
         clear_unstable += MeanSquareRadius(chain, loops[b]) > 1.1;
       }
       // Unstable beyond the shift: proved without eigenvalues. Before the
@@ -173,11 +173,10 @@ TEST(BatchStabilityTest, RadiiMatchCore) {
 }
 
 // The structurally marginal case of the paper's model: an eigenvalue at
-// exactly 1 is per-mode stable ("≤ 1 + tol"), which the Lyapunov certificate
-// proves without eigenvalues, and mean-square unstable ("< 1 − tol"), which
-// the forward error bound cannot (r_σ(𝒯) = 1 is 1e-9 from ρ): the eigenvalues
-// decide that one.
-TEST(BatchStabilityTest, MarginalModeIsCertifiedPerModeStable) {
+// exactly 1 is per-mode undecided unless the caller marks it structural (then
+// marginal: stable, structural), and mean-square undecided (r_σ(𝒯) = 1 is
+// within the band); the certificates refuse all of it, the eigenvalues decide.
+TEST(BatchStabilityTest, MarginalModeIsStableOnlyWhenStructural) {
   const MarkovChain chain(Eigen::MatrixXd::Constant(2, 2, 0.5));
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(3, 3);
   A(0, 0) = 1.0;
@@ -187,11 +186,14 @@ TEST(BatchStabilityTest, MarginalModeIsCertifiedPerModeStable) {
   const std::vector<Eigen::Matrix3d> loop = {A, A};
   const TestVerdict pm = kernel.Decide(loop).per_mode;
   const TestVerdict ms = kernel.Decide(loop).mean_square;
-  EXPECT_TRUE(pm.stable);
-  EXPECT_FALSE(pm.by_eigenvalues);
-  EXPECT_FALSE(ms.stable);
+  EXPECT_EQ(pm.verdict, Verdict::kUndecided);
+  EXPECT_TRUE(pm.by_eigenvalues);
+  EXPECT_EQ(ms.verdict, Verdict::kUndecided);
   EXPECT_TRUE(ms.by_eigenvalues);
-  EXPECT_EQ(kernel.fallbacks(), 2);  // two calls, the mean-square criterion
+  const TestVerdict marked = kernel.Decide(loop, 0b11).per_mode;
+  EXPECT_EQ(marked.verdict, Verdict::kStable);
+  EXPECT_TRUE(marked.structural);
+  EXPECT_EQ(kernel.fallbacks(), 6);  // three calls, both criteria
 }
 
 // MeanSquareRadiusProvedBelow is a proof: never true at ρ ≤ r_σ(𝒯) (the
@@ -269,6 +271,43 @@ TEST(BatchStabilityTest, FixedSizeKernelDoesNotAllocate) {
     Eigen::internal::set_is_malloc_allowed(true);
   }
   EXPECT_TRUE(std::isfinite(sink));
+}
+
+// Three values on the verdict and the radii path alike: radius 1 ± 1e-14 in
+// mode 1 is undecided per mode (the certificates at 1 ∓ tol refuse it, the
+// eigenvalues place it in the band); marked structural it is marginal
+// (stable, structural) since mode 1's other eigenvalue is 0.3; a Jordan block
+// at 1 is unstable under both criteria.
+TEST(BatchStabilityTest, ThreeValuedVerdictsOnBothPaths) {
+  const MarkovChain chain(Eigen::MatrixXd::Constant(2, 2, 0.5));
+  StabilityKernel<2, 2> kernel(chain.transition(), 2);
+  const auto diag = [](double a, double b) { return Eigen::Vector2d(a, b).asDiagonal().toDenseMatrix(); };
+  for (double r : {1.0 - 1e-14, 1.0, 1.0 + 1e-14}) {
+    const std::vector<Eigen::Matrix2d> A = {diag(r, 0.3), diag(0.2, 0.1)};
+    const StabilityKernel<2, 2>::Verdicts v = kernel.Decide(A);
+    EXPECT_EQ(v.per_mode.verdict, Verdict::kUndecided) << r - 1.0;
+    EXPECT_FALSE(v.per_mode.stable);
+    EXPECT_EQ(v.mean_square.verdict, Verdict::kStable);  // E x₁² ≈ (r² + 0.04)/2
+    const TestVerdict radii = kernel.PerModeVerdictOfRadius(A, kernel.PerModeRadius(A));
+    EXPECT_EQ(radii.verdict, Verdict::kUndecided) << r - 1.0;
+    const StabilityKernel<2, 2>::Verdicts s = kernel.Decide(A, /*structural=*/0b01);
+    EXPECT_EQ(s.per_mode.verdict, Verdict::kStable) << r - 1.0;
+    EXPECT_TRUE(s.per_mode.structural);
+    EXPECT_TRUE(kernel.PerModeVerdictOfRadius(A, kernel.PerModeRadius(A), 0b01).structural);
+    // Marking the wrong mode decides nothing.
+    EXPECT_EQ(kernel.Decide(A, 0b10).per_mode.verdict, Verdict::kUndecided);
+  }
+  Eigen::Matrix2d J;
+  J << 1.0, 1.0, 0.0, 1.0;
+  const std::vector<Eigen::Matrix2d> jordan = {J, J};
+  const StabilityKernel<2, 2>::Verdicts v = kernel.Decide(jordan, 0b11);
+  EXPECT_EQ(v.per_mode.verdict, Verdict::kUnstable);
+  EXPECT_EQ(v.mean_square.verdict, Verdict::kUnstable);
+  EXPECT_EQ(kernel.MeanSquareVerdictOfRadius(jordan, kernel.MeanSquareRadius(jordan)).verdict, Verdict::kUnstable);
+  // Far from 1 nothing changes: 0.5 stable, 2 unstable, by certificates.
+  const std::vector<Eigen::Matrix2d> far = {diag(0.5, 0.1), diag(2.0, 0.1)};
+  EXPECT_EQ(kernel.Decide(far).per_mode.verdict, Verdict::kUnstable);
+  EXPECT_FALSE(kernel.Decide(far).per_mode.by_eigenvalues);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "mjls/core/stability.h"
 
 #include <cmath>
+#include <limits>
 
 #include <gtest/gtest.h>
 
@@ -77,14 +78,98 @@ TEST(StabilityTest, OneModeIsSquaredSpectralRadius) {
   EXPECT_NEAR(MeanSquareRadius(one, A), r * r, 1e-14);
 }
 
-// The tolerance decides marginal cases explicitly, never round-off.
+// The tolerance is the band's floor: within tolerance + bound of 1 a radius is
+// undecided under either criterion, never decided by round-off.
 TEST(StabilityTest, ToleranceIsExplicit) {
-  EXPECT_TRUE(Assess(1.0 + 1e-12, StabilityCriterion::kPerMode).stable);
-  EXPECT_FALSE(Assess(1.0 + 1e-6, StabilityCriterion::kPerMode).stable);
-  EXPECT_FALSE(Assess(1.0 - 1e-12, StabilityCriterion::kMeanSquare).stable);
+  EXPECT_EQ(Assess(1.0 + 1e-12, StabilityCriterion::kPerMode).verdict, Verdict::kUndecided);
+  EXPECT_FALSE(Assess(1.0 + 1e-12, StabilityCriterion::kPerMode).stable);
+  EXPECT_EQ(Assess(1.0 + 1e-6, StabilityCriterion::kPerMode).verdict, Verdict::kUnstable);
+  EXPECT_EQ(Assess(1.0 - 1e-12, StabilityCriterion::kMeanSquare).verdict, Verdict::kUndecided);
   EXPECT_TRUE(Assess(1.0 - 1e-6, StabilityCriterion::kMeanSquare).stable);
   EXPECT_TRUE(Assess(1.0 - 1e-6, StabilityCriterion::kMeanSquare, 0.0).stable);
+  // The bound widens the band: 1 − 1e-6 with a bound of 2e-6 is undecided.
+  EXPECT_EQ(Assess(1.0 - 1e-6, StabilityCriterion::kMeanSquare, 1e-9, 2e-6).verdict, Verdict::kUndecided);
+  EXPECT_EQ(Assess(std::nan(""), StabilityCriterion::kMeanSquare).verdict, Verdict::kUnstable);
   EXPECT_THROW(Assess(0.5, StabilityCriterion::kMeanSquare, -1.0), std::invalid_argument);
+  EXPECT_THROW(Assess(0.5, StabilityCriterion::kMeanSquare, 1e-9, -1.0), std::invalid_argument);
+}
+
+TEST(StabilityTest, VerdictNamesRoundTrip) {
+  for (Verdict v : {Verdict::kStable, Verdict::kUnstable, Verdict::kUndecided}) {
+    Verdict parsed = Verdict::kStable;
+    ASSERT_TRUE(FromString(ToString(v), &parsed));
+    EXPECT_EQ(parsed, v);
+  }
+  Verdict parsed;
+  EXPECT_FALSE(FromString("marginal", &parsed));
+}
+
+// A loop whose radius is 1 ± 1e-14 is undecided at the default tolerance; at
+// tolerance 0 its bound (≈ 2ε‖A‖_F for this normal matrix) decides it.
+TEST(StabilityTest, RadiusWithinRoundingOfOneIsUndecided) {
+  const MarkovChain one(Eigen::MatrixXd::Ones(1, 1));
+  for (double r : {1.0 - 1e-14, 1.0 + 1e-14}) {
+    const std::vector<Eigen::MatrixXd> A = {M2(r, 0.0, 0.0, 0.5)};
+    for (StabilityCriterion c : {StabilityCriterion::kPerMode, StabilityCriterion::kMeanSquare}) {
+      const StabilityVerdict v = Assess(one, A, c);
+      EXPECT_EQ(v.verdict, Verdict::kUndecided) << ToString(c) << " r = 1 + " << r - 1.0;
+      EXPECT_FALSE(v.stable);
+      EXPECT_LT(v.radius_bound, 1e-15);
+      const StabilityVerdict exact = Assess(one, A, c, 0.0);
+      EXPECT_EQ(exact.verdict, r < 1.0 ? Verdict::kStable : Verdict::kUnstable) << ToString(c);
+    }
+  }
+  // 1 − ε/2, the largest double below 1: within its own bound, undecided even at tolerance 0.
+  const StabilityVerdict last = AssessMatrix(M2(1.0 - 1.1102230246251565e-16, 0.0, 0.0, 0.5),
+                                             StabilityCriterion::kPerMode, 0.0);
+  EXPECT_LT(last.radius, 1.0);
+  EXPECT_EQ(last.verdict, Verdict::kUndecided);
+}
+
+// Closed form: for A = [a c; 0 d] the eigenvalue a has condition number
+// κ = √(1 + (c/(a − d))²) (its eigenvectors (1, 0) and (1, −c/(a − d))ᵀ-left), so the
+// bound is κ·n·ε·‖A‖_F with n = 2; and a = 1 − 1e-10 is stable at tolerance 0
+// while that bound is below 1e-10 (c = 0, 3) and undecided above (c = 1e3: 9e-10; 1e7: 0.9).
+TEST(StabilityTest, ErrorBoundIsTheEigenvalueConditionClosedForm) {
+  const double a = 1.0 - 1e-10, d = 0.5;
+  for (double c : {0.0, 3.0, 1e3, 1e7}) {
+    const Eigen::MatrixXd A = M2(a, c, 0.0, d);
+    const double kappa = std::sqrt(1.0 + (c / (a - d)) * (c / (a - d)));
+    const double expected = kappa * 2.0 * std::numeric_limits<double>::epsilon() * A.norm();
+    // κ from the computed V⁻¹: relative error ≈ ε·cond(V) ≈ ε·2κ.
+    // The bound is a difference of radii near 1: quantized to an ulp of 1 (2.2e-16).
+    EXPECT_NEAR(SpectralRadiusErrorBound(A), expected, 1e-6 * expected + 2.3e-16) << "c = " << c;
+    const StabilityVerdict v = AssessMatrix(A, StabilityCriterion::kPerMode, 0.0);
+    EXPECT_NEAR(v.radius, a, 4e-16);  // triangular: the diagonal, up to the solver's scaling
+    EXPECT_EQ(v.verdict, expected < 1e-10 ? Verdict::kStable : Verdict::kUndecided) << "c = " << c;
+  }
+  EXPECT_EQ(SpectralRadiusErrorBound(Eigen::MatrixXd()), 0.0);
+  EXPECT_TRUE(std::isinf(SpectralRadiusErrorBound(M2(1.0, std::nan(""), 0.0, 1.0))));
+}
+
+// x_{k+1} = J x_k with a Jordan block at 1 grows like k: unstable, not "≤ 1",
+// under both criteria; a semisimple double 1 (the identity) is undecided, and
+// a nearly double pair 1, 1 − 1e-8 (the degenerate RR design's) is no Jordan block.
+TEST(StabilityTest, JordanBlockAtOneIsUnstable) {
+  const MarkovChain one(Eigen::MatrixXd::Ones(1, 1));
+  const Eigen::MatrixXd J = M2(1.0, 1.0, 0.0, 1.0);
+  EXPECT_TRUE(HasJordanBlockAtOne(J));
+  for (StabilityCriterion c : {StabilityCriterion::kPerMode, StabilityCriterion::kMeanSquare}) {
+    const StabilityVerdict v = Assess(one, {J}, c);
+    EXPECT_EQ(v.verdict, Verdict::kUnstable) << ToString(c);
+    EXPECT_TRUE(v.jordan_at_one) << ToString(c);
+  }
+  EXPECT_FALSE(HasJordanBlockAtOne(Eigen::MatrixXd::Identity(2, 2)));
+  EXPECT_EQ(Assess(one, {Eigen::MatrixXd::Identity(2, 2)}, StabilityCriterion::kPerMode).verdict,
+            Verdict::kUndecided);
+  EXPECT_FALSE(HasJordanBlockAtOne(M2(1.0, 1.0, 0.0, 1.0 - 1e-8)));
+  EXPECT_FALSE(HasJordanBlockAtOne(M2(0.5, 1.0, 0.0, 0.3)));
+  // A Jordan block on a structural z = 1 (nothing moves either 1) is unstable too.
+  const JumpLinearSystem frozen(one, {J}, {Eigen::MatrixXd::Zero(2, 1)});
+  const ClosedLoopStability loop = AssessClosedLoop(frozen, {Eigen::MatrixXd::Zero(1, 2)});
+  EXPECT_EQ(loop.per_mode.verdict, Verdict::kUnstable);
+  EXPECT_TRUE(loop.per_mode.jordan_at_one);
+  EXPECT_FALSE(loop.per_mode.structural);
 }
 
 TEST(StabilityTest, CriterionNamesRoundTrip) {
@@ -162,9 +247,26 @@ TEST(StabilityTest, AssessClosedLoopGivesBothCriteriaAndTheFixedModes) {
   const ClosedLoopStability m = AssessClosedLoop(marginal, {K}, 1e-9);
   ASSERT_EQ(m.uncontrollable.size(), 1u);
   EXPECT_NEAR(m.mode_radius[0], 1.0, 1e-12);
-  EXPECT_TRUE(m.per_mode.stable);       // ≤ 1 + tol: the paper's test passes
-  EXPECT_FALSE(m.mean_square.stable);   // < 1 − tol: not mean-square stable
+  // The paper's "≤ 1" holds, by structure only: marginal (structural z = 1).
+  EXPECT_TRUE(m.per_mode.stable);
+  EXPECT_EQ(m.per_mode.verdict, Verdict::kStable);
+  EXPECT_TRUE(m.per_mode.structural);
+  ASSERT_EQ(m.mode_verdict.size(), 1u);
+  EXPECT_TRUE(m.mode_verdict[0].structural);
+  // Mean square: r_σ(𝒯) = 1 up to rounding and no structure to decide it.
+  EXPECT_FALSE(m.mean_square.stable);
+  EXPECT_EQ(m.mean_square.verdict, Verdict::kUndecided);
   EXPECT_NEAR(m.mean_square.radius, 1.0, 1e-12);
+  // The same matrix without the plant's structure: undecided, not stable.
+  const StabilityVerdict bare = Assess(one, {marginal.F(0) + marginal.B(0) * K}, StabilityCriterion::kPerMode);
+  EXPECT_EQ(bare.verdict, Verdict::kUndecided);
+  EXPECT_FALSE(bare.structural);
+  // The other eigenvalue outside the circle: unstable despite the structural 1.
+  Eigen::MatrixXd L(1, 2);
+  L << 1.0, 0.0;  // x₁: 0.5 + 1 = 1.5
+  const ClosedLoopStability u = AssessClosedLoop(marginal, {L});
+  EXPECT_EQ(u.per_mode.verdict, Verdict::kUnstable);
+  EXPECT_FALSE(u.per_mode.structural);
 
   EXPECT_THROW(static_cast<void>(AssessClosedLoop(marginal, {K, K})), std::invalid_argument);
   EXPECT_THROW(static_cast<void>(AssessClosedLoop(marginal, {K.transpose()})), std::invalid_argument);

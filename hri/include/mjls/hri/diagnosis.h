@@ -44,6 +44,9 @@ struct DiagnosisOptions {
 struct NominalClosedLoop {
   std::vector<double> mode_radius;  ///< r_σ(F_i + B_i K_i), one per mode; empty without gains
   double mss_radius = 0.0;          ///< r_σ(𝒯) of the same loop
+  /// core::AssessClosedLoop's three-valued verdicts of the same loop (with the plant's structural z = 1).
+  std::vector<core::StabilityVerdict> mode_verdict;
+  core::StabilityVerdict per_mode, mean_square;
 };
 
 /// Structural facts of a scenario's nominal plant (eqs. 20–22) and of both designs on it.

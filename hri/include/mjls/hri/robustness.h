@@ -57,7 +57,10 @@ struct RobustnessOptions {
   ReferenceConversion reference = ReferenceConversion::kForce;
   /// Plant p draws from PlantStream(seed, p): results do not depend on threads.
   std::uint64_t seed = 1;
-  /// Per-mode stable iff max_i r_σ(A_i) ≤ 1 + tolerance; MSS iff r_σ(𝒯) < 1 − tolerance.
+  /// Each criterion: stable iff its radius < 1 − (tolerance + bound), unstable iff > 1 +
+  /// (tolerance + bound), else undecided; per mode, a radius 1 by a structural z = 1 (K_v = 0 in
+  /// the SRPAR model: a vector v with (A₁ − I)v = 0 and G_ω v = 0, so A v = v for every B_v) is
+  /// stable and counted "structural" when the other eigenvalues are inside (core::AssessMatrix).
   double tolerance = core::kStabilityTolerance;
   /// Worker threads (≥ 1), per process.
   int threads = 1;
@@ -123,15 +126,30 @@ struct RadiusHistogram {
 /// The bin of a finite radius x ≥ lo: min(bins − 1, ⌊(x − lo)/(hi − lo)·bins⌋) (at least 0).
 int RadiusBin(double x, double lo, double hi, int bins);
 
+/// Tests by three-valued verdict under one criterion (core::Verdict). `stable` and `structural`
+/// are disjoint: `structural` counts the tests stable only because of a structural z = 1
+/// ("marginal (structural z = 1)": the per-mode radius is 1 up to rounding, the other
+/// eigenvalues are inside), per mode only; the paper's "≤ 1" holds for stable + structural.
+struct VerdictCounts {
+  long long stable = 0, structural = 0, unstable = 0, undecided = 0;
+  VerdictCounts& operator+=(const VerdictCounts& o) {
+    stable += o.stable, structural += o.structural, unstable += o.unstable, undecided += o.undecided;
+    return *this;
+  }
+};
+
 /// Result of a study. Test t = plant · num_points + point, point = iK · grid_B + iB.
 struct RobustnessResult {
   int plants = 0;
   int grid_K = 0, grid_B = 0;
   long long tests = 0;
   std::vector<double> K_v_values, B_v_values;
-  /// Fractions of tests stable under each criterion (the paper's 100 % / 49.16 %).
+  /// Fractions of tests stable under each criterion (the paper's 100 % / 49.16 %); per mode,
+  /// the structural (marginal) tests included.
   double per_mode_stable_fraction = 0.0;
   double mss_stable_fraction = 0.0;
+  /// The tests by verdict: stable, marginal (structural z = 1, per mode), unstable, undecided.
+  VerdictCounts per_mode_verdicts, mss_verdicts;
   /// Tests stable under one criterion and not the other.
   long long per_mode_only = 0;  ///< per-mode stable, not mean-square stable
   long long mss_only = 0;       ///< mean-square stable, not per-mode stable
