@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 #include <tuple>
+#include <utility>
 
 #include "cli_support.h"
 #include "report.h"
@@ -226,7 +227,15 @@ void CriteriaCounts(Markdown& md, const ReproduceData& d) {
   md << "\nTests per-mode stable but not MSS / MSS but not per-mode stable: LQR variable " << d.lqr.variable.per_mode_only
      << " / " << d.lqr.variable.mss_only << "; RR variable " << d.rr.variable.per_mode_only << " / "
      << d.rr.variable.mss_only << "; LQR minimal " << d.lqr.minimal.per_mode_only << " / " << d.lqr.minimal.mss_only
-     << "; RR minimal " << d.rr.minimal.per_mode_only << " / " << d.rr.minimal.mss_only << ".\n\n";
+     << "; RR minimal " << d.rr.minimal.per_mode_only << " / " << d.rr.minimal.mss_only << ".\n";
+  // The three-valued verdicts (docs/numerics.md): how many per-mode stable tests are marginal at
+  // the structural z = 1 (K_v = 0), and how many double precision cannot decide.
+  md << "\nVerdicts (stable / marginal, structural z = 1 / unstable / undecided in double precision):\n\n";
+  const std::pair<const char*, const hri::RobustnessResult*> studies[] = {
+      {"LQR minimal", &d.lqr.minimal}, {"LQR variable", &d.lqr.variable},
+      {"RR minimal", &d.rr.minimal}, {"RR variable", &d.rr.variable}};
+  for (const auto& [name, r] : studies) md << "- " << name << ": " << DescribeVerdictCounts(*r) << ".\n";
+  md << "\n";
 }
 
 // Where instability sits on the grid (the paper: "instability occurs for big values of B_v").

@@ -131,28 +131,62 @@ void SetVerdict(Verdict verdict, StabilityVerdict* v) {
 }
 
 // The eigenvalues of A and their first-order error bounds δ_k = κ_k·n·ε·‖A‖_F (LAPACK's
-// EERRBD = ε‖A‖/RCONDE, with n for the backward error of the QR iteration and of forming A).
-// κ_k = ‖x_k‖‖y_k‖/|y_kᴴx_k| with y_kᴴ the rows of V⁻¹ (so y_kᴴx_k = 1); a V that cannot be
-// inverted (a defective A) gives δ = +∞.
+// EERRBD = ε‖A‖/RCONDE, with n for the backward error of the QR iteration and of forming A),
+// κ_k = 1/|y_kᴴx_k| for unit right and left eigenvectors, for the eigenvalues with |λ_k| ≥ r/2
+// (r the largest modulus); the smaller ones (δ_k = 0) are taken to move by less than r/2. The
+// vectors come from inverse iteration on A − λ_k I, one per eigenvalue, so a defective
+// eigenvalue elsewhere in the spectrum (κ = ∞) does not spoil the others' bounds.
 struct EigenvalueBounds {
   Eigen::VectorXcd lambda;
   Eigen::VectorXd delta;
 };
 
+// 1/|yᴴx| for unit vectors from inverse iteration on A − μI, μ = λ + h: h is a few ulps
+// off the real axis (the computed λ is within κε‖A‖ of an eigenvalue, so a real shift of that
+// size can land on one and make A − μI singular in floating point), larger on a retry.
+double InverseIterationCondition(const Eigen::MatrixXd& A, std::complex<double> mu) {
+  const Eigen::Index n = A.rows();
+  Eigen::MatrixXcd M = A.cast<std::complex<double>>();
+  M.diagonal().array() -= mu;
+  const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(M);
+  Eigen::VectorXcd x(n), y(n);
+  for (Eigen::Index k = 0; k < n; ++k) x(k) = y(k) = std::complex<double>(1.0 + 0.37 * k, 0.61 - 0.23 * k);
+  for (int iteration = 0; iteration < 3; ++iteration) {
+    x = lu.solve(x);
+    y = lu.adjoint().solve(y);
+    const double nx = x.norm(), ny = y.norm();
+    if (!(nx > 0.0) || !(ny > 0.0) || !std::isfinite(nx) || !std::isfinite(ny)) return std::nan("");
+    x /= nx;
+    y /= ny;
+  }
+  const double s = std::abs(y.dot(x));
+  return s > 0.0 ? 1.0 / s : std::numeric_limits<double>::infinity();
+}
+
+double EigenvalueCondition(const Eigen::MatrixXd& A, std::complex<double> lambda) {
+  const double h = 8.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(lambda));
+  for (double scale : {1.0, 1e3, 1e6}) {
+    const double kappa = InverseIterationCondition(A, lambda + std::complex<double>(0.6, 0.8) * (scale * h));
+    if (!std::isnan(kappa)) return kappa;
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
 bool ComputeEigenvalueBounds(const Eigen::MatrixXd& A, EigenvalueBounds* out) {
   const Eigen::Index n = A.rows();
-  Eigen::EigenSolver<Eigen::MatrixXd> eig(A, true);
+  Eigen::EigenSolver<Eigen::MatrixXd> eig(A, false);
   if (eig.info() != Eigen::Success) return false;
   out->lambda = eig.eigenvalues();
-  const Eigen::MatrixXcd V = eig.eigenvectors();
-  const Eigen::MatrixXcd V_inv = V.fullPivLu().inverse();
+  if (!out->lambda.allFinite()) return false;
+  const double r = out->lambda.cwiseAbs().maxCoeff();
   const double backward = static_cast<double>(n) * std::numeric_limits<double>::epsilon() * A.norm();
-  out->delta.resize(n);
+  out->delta.setZero(n);
   for (Eigen::Index k = 0; k < n; ++k) {
-    const double kappa = V.col(k).norm() * V_inv.row(k).norm();
+    if (std::abs(out->lambda(k)) < 0.5 * r) continue;
+    const double kappa = n == 1 ? 1.0 : EigenvalueCondition(A, out->lambda(k));
     out->delta(k) = std::isfinite(kappa) ? kappa * backward : std::numeric_limits<double>::infinity();
   }
-  return out->lambda.allFinite();
+  return true;
 }
 
 // The largest shift of max_k |λ_k| (over k ≠ skip) under |λ_k| ± δ_k, around `radius`;

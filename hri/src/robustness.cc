@@ -209,7 +209,7 @@ struct Worker {
     // with z_ω, z_φ the rows of C2 + D2 K. A₁ and the two rank-one terms are
     // computed once per plant; a grid point only combines them.
     PlantLoops<MatN> loops;
-    const auto& [A1, Gw, Gp] = loops;
+    const std::vector<MatN>&A1 = loops.A1, &Gw = loops.Gw, &Gp = loops.Gp;
     for (int p = begin; p < end; ++p) {
       BuildPlant(p, &loops);
       long long stable_pm = 0, stable_ms = 0;

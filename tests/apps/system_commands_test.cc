@@ -84,14 +84,21 @@ TEST_F(SystemCommandsTest, StabilityGivesBothVerdictsInClosedForm) {
   const std::string gains = Write("g.yaml", "gains: [[-0.5], [-0.2]]\n");
   const auto r = RunMjls("stability " + problem + " --gains " + gains + " --json " + Path("out.json"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("per-mode (paper eq. 19, max_i r_sigma <= 1 + 1e-09): NOT stable"), std::string::npos)
+  EXPECT_NE(r.output.find("per-mode (paper eq. 19, max_i r_sigma against 1 +/- (1e-09 + bound)): NOT stable "
+                          "(unstable), max radius 1.5 +/- "),
+            std::string::npos)
       << r.output;
-  EXPECT_NE(r.output.find("mean-square (r_sigma(T) < 1 - 1e-09): stable"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("mean-square (r_sigma(T) against 1 +/- (1e-09 + bound), |lambda|^2 scale): stable"),
+            std::string::npos)
+      << r.output;
   const nlohmann::json j = Read("out.json");
   EXPECT_DOUBLE_EQ(j["modes"][0]["spectral_radius"].get<double>(), 1.5);
   EXPECT_EQ(j["modes"][0]["stable"], false);
+  EXPECT_EQ(j["modes"][0]["verdict"], "unstable");
   EXPECT_EQ(j["modes"][1]["stable"], true);
   EXPECT_EQ(j["per_mode"]["stable"], false);
+  EXPECT_EQ(j["per_mode"]["verdict"], "unstable");
+  EXPECT_LT(j["per_mode"]["radius_bound"].get<double>(), 1e-15);  // scalar modes: ≈ ε|a|
   EXPECT_NEAR(j["mean_square"]["radius"].get<double>(), 0.2 * 2.25 + 0.8 * 0.01, 1e-14);
   EXPECT_EQ(j["mean_square"]["stable"], true);
   EXPECT_TRUE(j["uncontrollable"].empty());
@@ -109,8 +116,18 @@ TEST_F(SystemCommandsTest, StabilityListsTheModesNoGainMoves) {
   ASSERT_EQ(j["uncontrollable"].size(), 1u);
   EXPECT_EQ(j["uncontrollable"][0]["mode"], 1);
   EXPECT_NEAR(j["uncontrollable"][0]["eigenvalue"][0].get<double>(), 1.0, 1e-12);
-  EXPECT_EQ(j["per_mode"]["stable"], true);      // ≤ 1 + tol
-  EXPECT_EQ(j["mean_square"]["stable"], false);  // < 1 − tol
+  // Per mode: marginal (structural z = 1), stable under the paper's "≤ 1"; mean square: undecided.
+  EXPECT_EQ(j["per_mode"]["stable"], true);
+  EXPECT_EQ(j["per_mode"]["verdict"], "stable");
+  EXPECT_EQ(j["per_mode"]["marginal_structural"], true);
+  EXPECT_EQ(j["modes"][0]["marginal_structural"], true);
+  EXPECT_EQ(j["mean_square"]["stable"], false);
+  EXPECT_EQ(j["mean_square"]["verdict"], "undecided");
+  EXPECT_NE(r.output.find("marginal (structural z = 1), stable under <= 1"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("mean-square (r_sigma(T) against 1 +/- (1e-09 + bound), |lambda|^2 scale): undecided "
+                          "(radius "),
+            std::string::npos)
+      << r.output;
 }
 
 // The JSON of `mjls design` is a gains file: stability finds the radii design reported.

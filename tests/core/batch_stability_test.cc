@@ -80,7 +80,8 @@ TEST(BatchStabilityTest, VerdictPathAgreesWithEigenvalues) {
         for (std::size_t b = 0; b < c.loops.size(); ++b) {
           ASSERT_EQ(r.per_mode_verdict[b], EigenPerMode(c.loops[b])) << "n=" << n << " s=" << s << " b=" << b;
           ASSERT_EQ(r.mss_verdict[b], EigenMeanSquare(c.chain, c.loops[b]))
-              << "n=" << n << " s=" << s << " b=" << b;
+              << "n=" << n << " s=" << s << " b=" << b << " r - 1 = " << AssessMeanSquare(c.chain, c.loops[b]).radius - 1
+              << " bound " << AssessMeanSquare(c.chain, c.loops[b]).radius_bound;
         }
         tests += static_cast<long long>(c.loops.size());
         fallbacks += r.fallbacks;
@@ -255,13 +256,17 @@ TEST(BatchStabilityTest, RejectsInconsistentSizes) {
 }
 
 // The fixed-size kernel (n = 4, s = 2) allocates nothing per test, on either
-// path (Eigen aborts on a heap allocation while malloc is disallowed).
+// path (Eigen aborts on a heap allocation while malloc is disallowed), outside
+// the undecided band (whose fallback, core::AssessMatrix, allocates): the
+// loops Sweep places near the boundary (every third) are left out.
 TEST(BatchStabilityTest, FixedSizeKernelDoesNotAllocate) {
   const Case c = Sweep(4, 2, 30, false, 11);
   StabilityKernel<4, 2> kernel(c.chain.transition(), 4);
   std::vector<Eigen::Matrix4d> A(2);
   double sink = 0.0;
-  for (const auto& loop : c.loops) {
+  for (std::size_t k = 1; k < c.loops.size(); ++k) {
+    if (k % 3 == 0) continue;
+    const auto& loop = c.loops[k];
     A[0] = loop[0];
     A[1] = loop[1];
     Eigen::internal::set_is_malloc_allowed(false);

@@ -105,13 +105,17 @@ Counts CheckFamilies(int families, bool per_mode, double shift, std::uint64_t se
       if (alpha < 0.0) continue;
       const std::vector<Eigen::MatrixXd> A = f.At(alpha);
       std::vector<Eigen::Matrix<double, N, N>> fixed(A.begin(), A.end());
-      Eigen::internal::set_is_malloc_allowed(false);
+      // No allocation per test, except in the undecided band's eigenvalue fallback (core::AssessMatrix).
+      const bool near = std::abs(target - boundary) <= 1.1e-6;
+      Eigen::internal::set_is_malloc_allowed(near);
       const auto v = kernel.Decide(fixed);
       Eigen::internal::set_is_malloc_allowed(true);
-      const bool pm = Assess(Radius(chain, A, true), StabilityCriterion::kPerMode).stable;
-      const bool ms = Assess(Radius(chain, A, false), StabilityCriterion::kMeanSquare).stable;
-      EXPECT_EQ(v.per_mode.stable, pm) << "N=" << N << " S=" << S << " family " << k << " target " << target;
-      EXPECT_EQ(v.mean_square.stable, ms) << "N=" << N << " S=" << S << " family " << k << " target " << target;
+      std::vector<StabilityVerdict> modes;
+      for (const auto& a : A) modes.push_back(AssessMatrix(a, StabilityCriterion::kPerMode));
+      const Verdict pm = CombinePerMode(modes, kStabilityTolerance).verdict;
+      const Verdict ms = AssessMeanSquare(chain, A).verdict;
+      EXPECT_EQ(v.per_mode.verdict, pm) << "N=" << N << " S=" << S << " family " << k << " target " << target;
+      EXPECT_EQ(v.mean_square.verdict, ms) << "N=" << N << " S=" << S << " family " << k << " target " << target;
       ++counts.tests;
       counts.near += std::abs(target - boundary) <= 1.1e-6;
     }

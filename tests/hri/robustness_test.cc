@@ -143,7 +143,7 @@ TEST(RobustnessStudy, FractionsMatchDirectLoop) {
   const core::MarkovChain chain(problem.transition);
   const std::vector<double> Kv = Linspace(options.K_v_min, options.K_v_max, options.grid_K);
   const std::vector<double> Bv = Linspace(options.B_v_min, options.B_v_max, options.grid_B);
-  int stable_pm = 0, stable_ms = 0, tests = 0;
+  int stable_pm = 0, stable_ms = 0, tests = 0, structural = 0;
   double worst_pm = 0.0;
   ASSERT_EQ(result.plant_per_mode_stable_fraction.size(), static_cast<std::size_t>(options.plants));
   ASSERT_EQ(result.plant_mss_stable_fraction.size(), static_cast<std::size_t>(options.plants));
@@ -157,14 +157,27 @@ TEST(RobustnessStudy, FractionsMatchDirectLoop) {
           A.push_back(ImpedanceClosedLoop(BuildSrparDiscrete(problem.robot, humans[i], problem.sample_time),
                                           problem.K[i], {Kv[iK], Bv[iB], options.epsilon, options.reference},
                                           problem.robot.jacobian));
-        const core::StabilityVerdict pm = core::Assess(chain, A, core::StabilityCriterion::kPerMode, options.tolerance);
+        // Per mode with the structure the study uses: at K_v = 0, v = K4 e3 − K3 e4 (φ_l and x_int
+        // with K v = 0) is an eigenvector at 1 of every A_i, checked here.
+        std::vector<core::StabilityVerdict> modes;
+        for (int i = 0; i < 2; ++i) {
+          Eigen::Vector4d v(0.0, 0.0, problem.K[i](0, 3), -problem.K[i](0, 2));
+          v.normalize();
+          const bool structural = Kv[iK] == 0.0;
+          if (structural) EXPECT_LT((A[i] * v - v).norm(), 1e-12);
+          modes.push_back(core::AssessMatrix(A[i], core::StabilityCriterion::kPerMode, options.tolerance, structural));
+        }
+        const core::StabilityVerdict pm = core::CombinePerMode(modes, options.tolerance);
         const double full = Eigen::EigenSolver<Eigen::MatrixXd>(core::SecondMomentOperator(chain, A), false)
                                 .eigenvalues()
                                 .cwiseAbs()
                                 .maxCoeff();
-        const core::StabilityVerdict ms = core::Assess(full, core::StabilityCriterion::kMeanSquare, options.tolerance);
+        const core::StabilityVerdict ms = core::Assess(full, core::StabilityCriterion::kMeanSquare, options.tolerance,
+                                                       core::AssessMeanSquare(chain, A).radius_bound);
         stable_pm += pm.stable;
         stable_ms += ms.stable;
+        structural += pm.structural;
+        EXPECT_TRUE(!pm.structural || Kv[iK] == 0.0);
         worst_pm = std::max(worst_pm, pm.radius);
         const long long t = static_cast<long long>(p) * 12 + iK * 4 + iB;
         EXPECT_NEAR(result.per_mode_radius[t], pm.radius, 1e-9 * pm.radius);
@@ -179,6 +192,14 @@ TEST(RobustnessStudy, FractionsMatchDirectLoop) {
   ASSERT_EQ(result.tests, tests);
   EXPECT_DOUBLE_EQ(result.per_mode_stable_fraction, static_cast<double>(stable_pm) / tests);
   EXPECT_DOUBLE_EQ(result.mss_stable_fraction, static_cast<double>(stable_ms) / tests);
+  // The K_v = 0 column (4 of 12 grid points) rests on the structural z = 1 where its other
+  // eigenvalues are inside (B_v = 20 moves some outside).
+  EXPECT_EQ(result.per_mode_verdicts.structural, structural);
+  EXPECT_GT(structural, options.plants);
+  EXPECT_EQ(result.per_mode_verdicts.stable + result.per_mode_verdicts.structural, stable_pm);
+  EXPECT_EQ(result.mss_verdicts.stable, stable_ms);
+  const VerdictCounts& c = result.per_mode_verdicts;
+  EXPECT_EQ(c.stable + c.structural + c.unstable + c.undecided, tests);
   EXPECT_NEAR(result.worst_per_mode_radius, worst_pm, 1e-9 * worst_pm);
   // The grid spans stable and unstable loops (B_v up to 20 destabilizes).
   EXPECT_GT(stable_pm, 0);
@@ -296,13 +317,25 @@ TEST(RobustnessStudy, ModesPerturbedIndependentlyWithRequestedSpread) {
 
 TEST(RobustnessStudy, MinimalImpedanceIsMarginalUnderThePaperCriterion) {
   RobustnessOptions options = RobustnessOptions::MinimalImpedance(SmallOptions());
-  const RobustnessResult r = RunRobustnessStudy(Problem(), options);
-  EXPECT_EQ(r.tests, 12);
-  EXPECT_NEAR(r.worst_per_mode_radius, 1.0, 1e-9);
-  EXPECT_EQ(r.per_mode_stable_fraction, 1.0);  // "≤ 1 + tol" accepts the structural 1
-  // Every test sits on the structural eigenvalue 1 (round-off only): the
-  // verdict is decided by the explicit tolerance, never by round-off.
-  for (double radius : r.per_mode_radius) EXPECT_NEAR(radius, 1.0, 1e-9);
+  // Every path of the study: kept radii, worst radii only, a histogram, the verdict path.
+  for (int path = 0; path < 4; ++path) {
+    options.keep_radii = path == 0;
+    options.histogram_bins = path == 2 ? 8 : 0;
+    options.verdicts_only = path == 3;
+    const RobustnessResult r = RunRobustnessStudy(Problem(), options);
+    EXPECT_EQ(r.tests, 12);
+    if (path != 3) EXPECT_NEAR(r.worst_per_mode_radius, 1.0, 1e-9);
+    // "≤ 1" holds, by the structural z = 1 only: every test is marginal (structural z = 1).
+    EXPECT_EQ(r.per_mode_stable_fraction, 1.0) << "path " << path;
+    EXPECT_EQ(r.per_mode_verdicts.structural, 12) << "path " << path;
+    EXPECT_EQ(r.per_mode_verdicts.stable, 0) << "path " << path;
+    EXPECT_EQ(r.per_mode_verdicts.undecided, 0) << "path " << path;
+    const VerdictCounts& m = r.mss_verdicts;
+    EXPECT_EQ(m.stable + m.unstable + m.undecided, 12) << "path " << path;
+    EXPECT_EQ(m.structural, 0) << "path " << path;  // the mean-square radius is never structural
+    // Every test sits on the structural eigenvalue 1 (round-off only).
+    for (double radius : r.per_mode_radius) EXPECT_NEAR(radius, 1.0, 1e-9);
+  }
 }
 
 }  // namespace

@@ -34,6 +34,16 @@ class Analyze(unittest.TestCase):
                 self.assertEqual(arrays["mss_stable_fraction"].ravel().tolist(),
                                  [p["mss_stable_fraction"] for p in expected["study"]["grid_points"]])
                 self.assertEqual([arrays["K_v"][0], arrays["K_v"][-1]], expected["study"]["K_v"])
+                # Three-valued counts: the K_v = 0 column (4 of 12 points, or all of the minimal case)
+                # rests on the structural z = 1; every test is counted once per criterion.
+                verdicts = result["study"]["verdicts"]
+                tests = result["study"]["tests"]
+                self.assertEqual(sum(verdicts["per_mode"].values()), tests)
+                self.assertEqual(sum(verdicts["mean_square"].values()), tests)
+                if not extra:  # the scenario's LQR design: its K_v = 0 loops are marginal
+                    self.assertGreater(verdicts["per_mode"]["marginal_structural"], 0)
+                self.assertLessEqual(verdicts["per_mode"]["marginal_structural"],
+                                     tests if kwargs.get("case") == "minimal" else tests // 3)
 
     def test_radii_on_request_and_given_gains(self):
         design = mjls.design(os.path.join(self.tmp, "p.yaml"))

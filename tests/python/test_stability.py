@@ -1,4 +1,4 @@
-"""mjls.mode_radii, mss_radius, mss_stable against an independent NumPy computation."""
+"""mjls.mode_radii, mss_radius, mss_stable, stability against an independent NumPy computation."""
 
 import unittest
 
@@ -60,6 +60,37 @@ class MeanSquareRadius(unittest.TestCase):
             with self.subTest(case=i):
                 with self.assertRaisesRegex(ValueError, message):
                     call()
+
+
+class ThreeValuedVerdicts(unittest.TestCase):
+    def test_radius_within_rounding_of_one_is_undecided(self):
+        P = np.ones((1, 1))
+        for r in (1 - 1e-14, 1 + 1e-14):
+            with self.subTest(r=r):
+                result = mjls.stability([np.diag([r, 0.5])], P)
+                for criterion in ("per_mode", "mean_square"):
+                    self.assertEqual(result[criterion]["verdict"], "undecided")
+                    self.assertFalse(result[criterion]["stable"])
+                    self.assertLess(result[criterion]["radius_bound"], 1e-15)
+                exact = mjls.stability([np.diag([r, 0.5])], P, tol=0.0)
+                self.assertEqual(exact["per_mode"]["verdict"], "stable" if r < 1 else "unstable")
+                self.assertEqual(exact["modes"][0]["verdict"], exact["per_mode"]["verdict"])
+
+    def test_bound_is_the_eigenvalue_condition_closed_form(self):
+        # A = [a c; 0 d]: kappa(a) = sqrt(1 + (c / (a - d))^2), bound = kappa * 2 eps ||A||_F.
+        a, c, d = 0.9, 50.0, 0.5
+        A = np.array([[a, c], [0.0, d]])
+        expected = np.sqrt(1 + (c / (a - d)) ** 2) * 2 * np.finfo(float).eps * np.linalg.norm(A)
+        bound = mjls.stability([A], np.ones((1, 1)))["per_mode"]["radius_bound"]
+        self.assertAlmostEqual(bound / expected, 1.0, delta=1e-3)
+
+    def test_jordan_block_at_one_is_unstable(self):
+        J = np.array([[1.0, 1.0], [0.0, 1.0]])
+        result = mjls.stability([J, J], np.full((2, 2), 0.5))
+        for criterion in ("per_mode", "mean_square"):
+            self.assertEqual(result[criterion]["verdict"], "unstable")
+            self.assertTrue(result[criterion]["jordan_block_at_one"])
+        self.assertEqual(mjls.stability([np.eye(2)], np.ones((1, 1)))["per_mode"]["verdict"], "undecided")
 
 
 if __name__ == "__main__":

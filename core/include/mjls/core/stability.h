@@ -67,9 +67,10 @@ struct StabilityVerdict {
 inline constexpr double kStabilityTolerance = 1e-9;
 
 /// First-order error bound of the computed SpectralRadius(A) (LAPACK's dgeevx bound, Anderson
-/// et al., LAPACK Users' Guide §4.8): per eigenvalue λ_k, δ_k = κ_k·n·ε·‖A‖_F with κ_k =
-/// ‖x_k‖‖y_k‖/|y_kᴴx_k| (right, left eigenvectors); the bound is the largest shift of
-/// max_k |λ_k| under |λ_k| ± δ_k. +∞ for a defective or non-finite A (κ = ∞). O(n³). Never throws.
+/// et al., LAPACK Users' Guide §4.8): per eigenvalue λ_k with |λ_k| ≥ r/2, δ_k = κ_k·n·ε·‖A‖_F with
+/// κ_k = ‖x_k‖‖y_k‖/|y_kᴴx_k| (right, left eigenvectors, by inverse iteration); the bound is the
+/// largest shift of max_k |λ_k| under |λ_k| ± δ_k. Large (≈ 1/√ε relative or +∞) for a defective
+/// dominant eigenvalue, +∞ for a non-finite A. O(n³) per eigenvalue near r. Never throws.
 double SpectralRadiusErrorBound(const Eigen::MatrixXd& A);
 
 /// Whether A has a defective eigenvalue at exactly 1 up to rounding: rank((A − I)²) <
