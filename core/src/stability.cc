@@ -243,13 +243,15 @@ StabilityVerdict AssessMatrix(const Eigen::MatrixXd& A, StabilityCriterion crite
     SetVerdict(Verdict::kStable, &v);
     return v;
   }
-  v.radius = SpectralRadius(A);  // +∞ if not finite, NaN if the eigen-solve fails
   EigenvalueBounds e;
-  if (!std::isfinite(v.radius) || !ComputeEigenvalueBounds(A, &e)) {
+  if (!A.allFinite() || !ComputeEigenvalueBounds(A, &e)) {
+    v.radius = SpectralRadius(A);  // +∞ if not finite, NaN if the eigen-solve fails
     v.radius_bound = std::numeric_limits<double>::infinity();
-    SetVerdict(std::isfinite(v.radius) ? Verdict::kUndecided : Verdict::kUnstable, &v);
+    SetVerdict(Verdict::kUnstable, &v);
     return v;
   }
+  // EigenSolver(A, false)'s max |λ|: SpectralRadius(A) bit for bit (spectral_radius.h).
+  v.radius = e.lambda.cwiseAbs().maxCoeff();
   v.radius_bound = RadiusBound(e, v.radius);
   const double band = tolerance + v.radius_bound;
   if (v.radius < 1.0 - band) {
@@ -260,27 +262,32 @@ StabilityVerdict AssessMatrix(const Eigen::MatrixXd& A, StabilityCriterion crite
     SetVerdict(Verdict::kUnstable, &v);
     return v;
   }
-  // Within the band: only structure decides.
+  // Within the band: only structure decides. With a structural z = 1 (the computed eigenvalue
+  // nearest 1), the others: all inside → marginal (and the 1 is simple, so no Jordan block).
+  if (structural_unit) {
+    Eigen::Index unit = 0;
+    for (Eigen::Index k = 1; k < e.lambda.size(); ++k)
+      if (std::abs(e.lambda(k) - 1.0) < std::abs(e.lambda(unit) - 1.0)) unit = k;
+    if (std::abs(e.lambda(unit) - 1.0) <= band) {  // else not that structure: judged without it
+      double upper = 0.0, lower = 0.0;
+      RadiusBound(e, v.radius, unit, &upper, &lower);
+      if (upper < 1.0 - tolerance) {
+        v.structural = true;
+        SetVerdict(Verdict::kStable, &v);
+        return v;
+      }
+      if (lower > 1.0 + tolerance) {
+        SetVerdict(Verdict::kUnstable, &v);
+        return v;
+      }
+    }
+  }
   if (HasJordanBlockAtOne(A)) {
     v.jordan_at_one = true;
     SetVerdict(Verdict::kUnstable, &v);
     return v;
   }
   SetVerdict(Verdict::kUndecided, &v);
-  if (!structural_unit) return v;
-  // The eigenvalue the model fixes at 1 is the computed one nearest 1; the others decide.
-  Eigen::Index unit = 0;
-  for (Eigen::Index k = 1; k < e.lambda.size(); ++k)
-    if (std::abs(e.lambda(k) - 1.0) < std::abs(e.lambda(unit) - 1.0)) unit = k;
-  if (!(std::abs(e.lambda(unit) - 1.0) <= band)) return v;  // no eigenvalue near 1: not that structure
-  double upper = 0.0, lower = 0.0;
-  RadiusBound(e, v.radius, unit, &upper, &lower);
-  if (upper < 1.0 - tolerance) {
-    v.structural = true;
-    SetVerdict(Verdict::kStable, &v);
-  } else if (lower > 1.0 + tolerance) {
-    SetVerdict(Verdict::kUnstable, &v);
-  }
   return v;
 }
 

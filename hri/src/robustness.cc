@@ -139,6 +139,13 @@ struct Worker {
   struct PlantLoops {
     std::vector<MatN> A1, Gw, Gp;
     std::vector<char> unit, fixed_by_K_v;
+    std::vector<Eigen::Matrix<double, MatN::RowsAtCompileTime, 1>> v;  // the unit eigenvector, where `unit`
+
+    // A with each structural mode's unit eigenvalue deflated (A_i − v_i v_iᵀ: 1 becomes 0).
+    void Deflate(const std::vector<MatN>& A, std::uint64_t mask, std::vector<MatN>* deflated) const {
+      for (std::size_t i = 0; i < A.size(); ++i)
+        (*deflated)[i] = core::StructuralMode(mask, static_cast<int>(i)) ? MatN(A[i] - v[i] * v[i].transpose()) : A[i];
+    }
 
     // Bit i: mode i has the structural z = 1 at this K_v.
     std::uint64_t StructuralMask(double kv) const {
@@ -150,8 +157,9 @@ struct Worker {
   };
 
   // Whether (A₁ − I)v = 0 and Gw v = 0 have a solution v ≠ 0 to rounding, and whether Gp v = 0 then.
-  template <typename MatN>
-  static void StructuralUnit(const MatN& A1, const MatN& Gw, const MatN& Gp, char* unit, char* fixed_by_K_v) {
+  template <typename MatN, typename VecN>
+  static void StructuralUnit(const MatN& A1, const MatN& Gw, const MatN& Gp, char* unit, char* fixed_by_K_v,
+                             VecN* unit_vector) {
     const Eigen::Index n = A1.rows();
     Eigen::MatrixXd M(2 * n, n);
     M.topRows(n) = A1 - MatN::Identity(n, n);
@@ -162,6 +170,7 @@ struct Worker {
     *unit = svd.singularValues()(n - 1) <= threshold;
     const Eigen::VectorXd v = svd.matrixV().col(n - 1);
     *fixed_by_K_v = *unit && (Gp * v).norm() <= 16.0 * n * eps * std::max(1.0, Gp.norm());
+    *unit_vector = v;
   }
 
   // The perturbed humans of plant p (stored in *humans) and its loops.
@@ -176,6 +185,7 @@ struct Worker {
     loops->Gp.resize(s);
     loops->unit.assign(s, 0);
     loops->fixed_by_K_v.assign(s, 0);
+    loops->v.resize(s);
     for (int i = 0; i < s; ++i) {
       (*humans)[static_cast<std::size_t>(p) * s + i] = h[i];
       const SrparDiscrete plant = BuildSrparDiscrete(problem->robot, h[i], problem->sample_time);
@@ -184,7 +194,8 @@ struct Worker {
       loops->A1[i] = plant.F + plant.B * K;
       loops->Gw[i] = c * plant.B_r * z.row(0);
       loops->Gp[i] = c * plant.B_r * z.row(1);
-      StructuralUnit(loops->A1[i], loops->Gw[i], loops->Gp[i], &loops->unit[i], &loops->fixed_by_K_v[i]);
+      StructuralUnit(loops->A1[i], loops->Gw[i], loops->Gp[i], &loops->unit[i], &loops->fixed_by_K_v[i],
+                     &loops->v[i]);
     }
   }
 
@@ -204,7 +215,7 @@ struct Worker {
     using VerdictKernel = std::conditional_t<Kernel::kFixed, core::RowFamilyKernel<N, S>, Kernel>;
     VerdictKernel verdict_kernel(problem->transition, 4, options->tolerance);
     const bool histogram = !keep && !verdicts && options->histogram_bins > 0;
-    std::vector<MatN> A(s);
+    std::vector<MatN> A(s), deflated(s);
     // Per mode: A = F + B K + c B_r [−B_v −K_v](C2 + D2 K) = A₁ − c B_r (B_v z_ω + K_v z_φ),
     // with z_ω, z_φ the rows of C2 + D2 K. A₁ and the two rank-one terms are
     // computed once per plant; a grid point only combines them.
@@ -219,9 +230,11 @@ struct Worker {
           for (int i = 0; i < s; ++i) A[i] = A1[i] - bv * Gw[i] - kv * Gp[i];
           const long long point = iK * nB + iB;
           const std::uint64_t structural = loops.StructuralMask(kv);
+          if (structural != 0) loops.Deflate(A, structural, &deflated);
+          const std::vector<MatN>* unit = structural != 0 ? &deflated : nullptr;
           std::pair<bool, bool> stable;
           if (verdicts) {
-            const typename Kernel::Verdicts v = verdict_kernel.Decide(A, structural);
+            const typename Kernel::Verdicts v = verdict_kernel.Decide(A, structural, unit);
             stable = tally->AddVerdicts(point, v.per_mode, v.mean_square);
             if (kv >= options->worst_mss_radius_K_v_min)
               tally->BoundWorstMss(&kernel, A, v.mean_square, options->tolerance);
@@ -236,18 +249,18 @@ struct Worker {
               tally->min_pm = std::min(tally->min_pm, worst);
               tally->max_pm = std::max(tally->max_pm, worst);
             }
-            stable = tally->Add(point, worst, rm, kernel.PerModeVerdictOfRadius(A, worst, structural), ms);
+            stable = tally->Add(point, worst, rm, kernel.PerModeVerdictOfRadius(A, worst, structural, unit), ms);
           } else if (!keep) {
             // Only the grid point's worst radii: r_σ(𝒯) where it may raise the worst so far.
             const double worst = kernel.PerModeRadius(A);
             double rm;
             const core::TestVerdict ms = kernel.MeanSquareVerdictAbove(A, tally->worst_ms[point], &rm);
-            stable = tally->Add(point, worst, rm, kernel.PerModeVerdictOfRadius(A, worst, structural), ms);
+            stable = tally->Add(point, worst, rm, kernel.PerModeVerdictOfRadius(A, worst, structural, unit), ms);
           } else {
             const double worst = kernel.PerModeRadius(A);
             const double rm = kernel.MeanSquareRadius(A);
-            stable = tally->Add(point, worst, rm, kernel.PerModeVerdictOfRadius(A, worst, structural),
-                                kernel.MeanSquareVerdictOfRadius(A, rm));
+            const core::TestVerdict pm = kernel.PerModeVerdictOfRadius(A, worst, structural, unit);
+            stable = tally->Add(point, worst, rm, pm, kernel.MeanSquareVerdictOfRadius(A, rm));
             const long long t = static_cast<long long>(p) * points + point;
             (*per_mode)[t] = worst;
             (*mss)[t] = rm;

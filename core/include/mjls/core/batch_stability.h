@@ -237,7 +237,9 @@ class StabilityKernel {
   /// the per-mode blocks A_i ⊗ A_i of 𝒯. `structural`: bit i set when A_i has
   /// an eigenvalue at exactly 1 that the model fixes (core::AssessMatrix's
   /// structural_unit): such a mode is judged by its eigenvalues.
-  Verdicts Decide(const std::vector<MatN>& A, std::uint64_t structural = 0) {
+  /// With `deflated`, the per-mode verdict of a loop with structural modes is DecidePerModeDeflated's.
+  Verdicts Decide(const std::vector<MatN>& A, std::uint64_t structural = 0,
+                  const std::vector<MatN>* deflated = nullptr) {
     Verdicts v;
     if (!AllFinite(A)) {
       v.per_mode.finite = v.mean_square.finite = false;
@@ -245,8 +247,9 @@ class StabilityKernel {
     }
     Balance(A);
     for (int i = 0; i < s_; ++i) SymmetricKronecker(balanced_[i], &K_[i]);
-    v.per_mode = PerModeVerdict(A, structural);
     v.mean_square = MeanSquareVerdict(A);
+    v.per_mode = structural != 0 && deflated != nullptr ? DecidePerModeDeflated(A, *deflated, structural)
+                                                        : PerModeVerdict(A, structural);
     return v;
   }
 
@@ -257,16 +260,46 @@ class StabilityKernel {
   TestVerdict DecideMeanSquare(const std::vector<MatN>& A) { return DecideOne(A, false, 0); }
 
   /// The verdicts of already computed radii of `A` (the radii path): a radius
-  /// within tolerance + kBoundScreen of 1 (or any structural mode) is judged by
-  /// core::AssessMatrix with its error bound, the others by the radius alone.
-  TestVerdict PerModeVerdictOfRadius(const std::vector<MatN>& A, double radius, std::uint64_t structural = 0) {
+  /// within tolerance + kBoundScreen of 1 (or any structural mode) is judged as
+  /// Decide judges it (certificates, then core::AssessMatrix with the error
+  /// bound), the others by the radius alone.
+  /// `deflated` (optional, with `structural`): the loops with each structural mode's unit
+  /// eigenvalue deflated, A_i − v_i v_iᵀ for the unit eigenvector v_i (A_i v_i = v_i, Wielandt:
+  /// the eigenvalue 1 becomes 0, the others stay), as DecidePerModeDeflated.
+  TestVerdict PerModeVerdictOfRadius(const std::vector<MatN>& A, double radius, std::uint64_t structural = 0,
+                                     const std::vector<MatN>* deflated = nullptr) {
     if (!NearOne(radius) && structural == 0) return VerdictFromRadius(radius, StabilityCriterion::kPerMode, tolerance_);
-    return PerModeByEigenvalues(A, structural);
+    if (structural != 0 && deflated != nullptr) return DecidePerModeDeflated(A, *deflated, structural);
+    return DecideOne(A, true, structural);
+  }
+
+  /// The per-mode verdict of a loop whose `structural` modes have a known unit eigenvector
+  /// (`deflated` as above): every deflated mode certified below 1 − tol (the other eigenvalues
+  /// inside, so the 1 is simple) → stable, structural; one certified ≥ 1 + tol → unstable; else
+  /// the eigenvalues of A (core::AssessMatrix with structural_unit), as without `deflated`.
+  TestVerdict DecidePerModeDeflated(const std::vector<MatN>& A, const std::vector<MatN>& deflated,
+                                    std::uint64_t structural) {
+    if (!AllFinite(A) || !AllFinite(deflated)) return DecideOne(A, true, structural);
+    Balance(deflated);
+    for (int i = 0; i < s_; ++i) SymmetricKronecker(balanced_[i], &K_[i]);
+    const double lo = (1.0 - tolerance_) * (1.0 - tolerance_), hi = (1.0 + tolerance_) * (1.0 + tolerance_);
+    bool undecided = false;
+    for (int i = 0; i < s_; ++i) {
+      const int decision = DecideBand(K_[i], lo, hi, /*modes=*/1, &lu_m_, &rhs_m_, &x_m_, &tx_m_);
+      if (decision == kUnstable) return Decided(kUnstable);
+      undecided = undecided || decision == kUndecided;
+    }
+    if (undecided) {
+      ++fallbacks_;
+      return PerModeByEigenvalues(A, structural);
+    }
+    TestVerdict v = Decided(kStable);
+    v.structural = true;
+    return v;
   }
   TestVerdict MeanSquareVerdictOfRadius(const std::vector<MatN>& A, double radius) {
     if (!NearOne(radius)) return VerdictFromRadius(radius, StabilityCriterion::kMeanSquare, tolerance_);
-    BuildOperator(A);
-    return ToTestVerdict(AssessMatrix(Eigen::MatrixXd(T_), StabilityCriterion::kMeanSquare, tolerance_));
+    return DecideOne(A, false, 0);
   }
 
   /// max_i r_σ(A_i); +∞ for a non-finite loop, NaN if an eigen-solve fails.

@@ -225,8 +225,10 @@ class RowFamilyKernel {
 
   /// Both verdicts of the loop `A`. A loop whose first N − 1 rows equal the
   /// previous loop's is of its family: only its last rows of 𝒯 are formed.
-  /// `structural` as StabilityKernel::Decide's.
-  Verdicts Decide(const std::vector<MatN>& A, std::uint64_t structural = 0) {
+  /// `structural` as StabilityKernel::Decide's; with `deflated`, the per-mode verdict of a
+  /// loop with structural modes is StabilityKernel::DecidePerModeDeflated's.
+  Verdicts Decide(const std::vector<MatN>& A, std::uint64_t structural = 0,
+                  const std::vector<MatN>* deflated = nullptr) {
     for (const MatN& a : A)
       if (!a.allFinite()) return base_.Decide(A);  // not finite: unstable, as StabilityKernel
     if (SameFamily(A))
@@ -234,7 +236,12 @@ class RowFamilyKernel {
     else
       StartFamily(A);
     Verdicts v;
-    v.per_mode = PerMode(A, structural);
+    if (structural != 0 && deflated != nullptr) {
+      ++handed_over_;
+      v.per_mode = base_.DecidePerModeDeflated(A, *deflated, structural);
+    } else {
+      v.per_mode = PerMode(A, structural);
+    }
     // Stable if r_σ < 1 − tol is proved; unstable if r_σ ≥ 1 + tol is (at 1 + tol after an
     // instability proof at 1 − tol, at kUnstableShift·(1 + tol) after an ill-conditioned one).
     int decision = MeanSquare(0, 1.0 - tolerance_);
