@@ -202,7 +202,10 @@ class NewtonKleinman {
       }
       if (k < 50 || k % 10 == 0) {
         CloseLoop();
-        if (kernel_.Decide(A_).mean_square.stable) return true;
+        // A start for Newton's iteration (which reports its own verdict): decided stable, or
+        // undecided in double precision with its computed radius below 1.
+        const TestVerdict ms = kernel_.Decide(A_).mean_square;
+        if (ms.stable || (ms.verdict == Verdict::kUndecided && kernel_.MeanSquareRadius(A_) < 1.0)) return true;
         if (fixed) return false;  // P stays where it is: its gains will never stabilize
       }
     }

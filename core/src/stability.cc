@@ -8,6 +8,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 
+#include "mjls/core/batch_stability.h"  // internal::BalancingScales
 #include "mjls/core/second_moment.h"
 #include "mjls/core/spectral_radius.h"
 
@@ -172,8 +173,16 @@ double EigenvalueCondition(const Eigen::MatrixXd& A, std::complex<double> lambda
   return std::numeric_limits<double>::infinity();
 }
 
-bool ComputeEigenvalueBounds(const Eigen::MatrixXd& A, EigenvalueBounds* out) {
-  const Eigen::Index n = A.rows();
+// On the balanced D⁻¹AD (exact powers of 2, internal::BalancingScales; LAPACK's dgeevx balances
+// too): the bounds of physical models with states of very different scales are otherwise the
+// unbalanced norm's, orders of magnitude too wide. The eigenvalues are the balanced matrix's:
+// RadiusBound around the radius of A itself then also covers the difference of the two solves.
+bool ComputeEigenvalueBounds(const Eigen::MatrixXd& A_in, EigenvalueBounds* out) {
+  const Eigen::Index n = A_in.rows();
+  Eigen::MatrixXd sum;
+  Eigen::VectorXd scale;
+  internal::BalancingScales(std::vector<Eigen::MatrixXd>{A_in}, &sum, &scale);
+  const Eigen::MatrixXd A = scale.asDiagonal().inverse() * A_in * scale.asDiagonal();
   Eigen::EigenSolver<Eigen::MatrixXd> eig(A, false);
   if (eig.info() != Eigen::Success) return false;
   out->lambda = eig.eigenvalues();
@@ -225,6 +234,13 @@ bool HasJordanBlockAtOne(const Eigen::MatrixXd& A) {
   const Eigen::Index n = A.rows();
   if (n == 0 || A.cols() != n || !A.allFinite()) return false;
   const double eps = std::numeric_limits<double>::epsilon();
+  // A Jordan block of size m at 1 shows as m computed eigenvalues within (ε‖A‖)^(1/m) of 1: at
+  // least two within 10·√(nε‖A‖_F) first (the rank test alone reads a large, well-separated A
+  // with A − I nearly singular in norm, e.g. a nilpotent one of norm 1e12, as defective).
+  const double cluster = 10.0 * std::sqrt(n * eps * std::max(1.0, A.norm()));
+  const Eigen::EigenSolver<Eigen::MatrixXd> eig(A, false);
+  if (eig.info() != Eigen::Success) return false;
+  if (((eig.eigenvalues().array() - 1.0).abs() <= cluster).count() < 2) return false;
   const Eigen::MatrixXd M = A - Eigen::MatrixXd::Identity(n, n);
   const double threshold = 16.0 * n * eps * std::max(1.0, A.norm());
   const Eigen::Index rank = NumericalRank(M, threshold);
@@ -250,8 +266,7 @@ StabilityVerdict AssessMatrix(const Eigen::MatrixXd& A, StabilityCriterion crite
     SetVerdict(Verdict::kUnstable, &v);
     return v;
   }
-  // EigenSolver(A, false)'s max |λ|: SpectralRadius(A) bit for bit (spectral_radius.h).
-  v.radius = e.lambda.cwiseAbs().maxCoeff();
+  v.radius = SpectralRadius(A);
   v.radius_bound = RadiusBound(e, v.radius);
   const double band = tolerance + v.radius_bound;
   if (v.radius < 1.0 - band) {

@@ -74,7 +74,7 @@ Counts Check(int families, const std::vector<double>& offsets, double gamma, std
       const Eigen::Matrix4d A = f.At(alpha);
       const double last[4] = {A(3, 0), A(3, 1), A(3, 2), A(3, 3)};
       const int decision = jury.Decide(last, gamma);
-      const bool stable = Assess(SpectralRadius(A), StabilityCriterion::kPerMode).stable;
+      const bool stable = SpectralRadius(A) < R;  // the Jury test places r_σ against R itself
       ++c.tests;
       const bool far = std::abs(offset) >= 1e-3;
       c.far += far;

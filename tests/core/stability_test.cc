@@ -164,6 +164,9 @@ TEST(StabilityTest, JordanBlockAtOneIsUnstable) {
             Verdict::kUndecided);
   EXPECT_FALSE(HasJordanBlockAtOne(M2(1.0, 1.0, 0.0, 1.0 - 1e-8)));
   EXPECT_FALSE(HasJordanBlockAtOne(M2(0.5, 1.0, 0.0, 0.3)));
+  // DAREX #12's loop: nilpotent, ‖A‖ = 1e6, A − I nearly singular in norm; no eigenvalue near 1.
+  EXPECT_FALSE(HasJordanBlockAtOne(M2(0.0, 1e6, 0.0, 0.0)));
+  EXPECT_NE(Assess(one, {M2(0.0, 1e6, 0.0, 0.0)}, StabilityCriterion::kMeanSquare).verdict, Verdict::kUnstable);
   // A Jordan block on a structural z = 1 (nothing moves either 1) is unstable too.
   const JumpLinearSystem frozen(one, {J}, {Eigen::MatrixXd::Zero(2, 1)});
   const ClosedLoopStability loop = AssessClosedLoop(frozen, {Eigen::MatrixXd::Zero(1, 2)});

@@ -73,8 +73,9 @@ inline constexpr double kStabilityTolerance = 1e-9;
 /// dominant eigenvalue, +∞ for a non-finite A. O(n³) per eigenvalue near r. Never throws.
 double SpectralRadiusErrorBound(const Eigen::MatrixXd& A);
 
-/// Whether A has a defective eigenvalue at exactly 1 up to rounding: rank((A − I)²) <
-/// rank(A − I) < n, ranks with the threshold 16·n·ε·max(1, ‖A‖_F) on the singular values.
+/// Whether A has a defective eigenvalue at exactly 1 up to rounding: two computed eigenvalues
+/// within 10·√(nε‖A‖_F) of 1 and rank((A − I)²) < rank(A − I) < n, ranks with the threshold
+/// 16·n·ε·max(1, ‖A‖_F) on the singular values.
 bool HasJordanBlockAtOne(const Eigen::MatrixXd& A);
 
 /// The verdict of one square matrix's spectral radius against 1 (criterion is recorded only):
