@@ -203,9 +203,12 @@ class NewtonKleinman {
       if (k < 50 || k % 10 == 0) {
         CloseLoop();
         // A start for Newton's iteration (which reports its own verdict): decided stable, or
-        // undecided in double precision with its computed radius below 1.
+        // undecided (a first-order bound that says nothing, e.g. DAREX #12's nilpotent loop of
+        // norm 1e12) with its computed radius below 1 − tolerance, the two-valued rule.
         const TestVerdict ms = kernel_.Decide(A_).mean_square;
-        if (ms.stable || (ms.verdict == Verdict::kUndecided && kernel_.MeanSquareRadius(A_) < 1.0)) return true;
+        if (ms.stable || (ms.verdict == Verdict::kUndecided &&
+                          kernel_.MeanSquareRadius(A_) < 1.0 - options_.stability_tolerance))
+          return true;
         if (fixed) return false;  // P stays where it is: its gains will never stabilize
       }
     }
