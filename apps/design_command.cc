@@ -54,8 +54,12 @@ std::string Summary(const std::string& source, const core::DesignResult& result)
     for (Eigen::Index r = 0; r < result.K[i].rows(); ++r) out << (r ? "; " : "") << FormatRow(result.K[i], r);
     out << "   r_sigma(F+BK) = " << Format(loop.mode_radius[i]) << "\n";
   }
-  out << "  mean-square radius r_sigma(T) = " << Format(loop.mean_square.radius, 10)
-      << (loop.mean_square.stable ? "  (mean-square stable)" : "  (NOT mean-square stable)") << "\n";
+  const core::StabilityVerdict& ms = loop.mean_square;
+  out << "  mean-square radius r_sigma(T) = " << FormatRadius(ms) << "  ("
+      << (ms.verdict == core::Verdict::kUndecided ? DescribeVerdict(ms)
+          : ms.stable                              ? "mean-square stable"
+                                                   : "NOT mean-square stable")
+      << ")\n";
   for (const auto& w : outcome.warnings) out << "  warning: " << w << "\n";
   return out.str();
 }

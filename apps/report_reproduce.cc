@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 #include <tuple>
+#include <utility>
 
 #include "cli_support.h"
 #include "report.h"
@@ -24,7 +25,9 @@ void ScoreboardSection(Markdown& md, const ReproduceData& d, const hri::Publishe
      << paper.plants_per_mode
      << " plants per mode), **not reproducible from the text** (it differs and depends on an input the paper does "
         "not give; the missing inputs are named) or **differs**. Fractions are per-mode, as the paper's eq. (19); "
-        "the rows \"… gains on our robot\" test the same claims with the paper's own gains (section 4).\n\n"
+        "the rows \"… gains on our robot\" test the same claims with the paper's own gains (section 4). "
+        "**(S)** marks a fraction that rests on structural tests: per-mode radius 1 up to rounding by the "
+        "structural z = 1 at K_v = 0 (marginal, stable under the paper's <= 1 only; how many in \"why\").\n\n"
      << "| published number | source | paper | ours | verdict | why |\n|---|---|---:|---:|---|---|\n";
   for (const ScoreRow& r : rows)
     md << "| " << r.number << " | " << r.source << " | " << r.paper << " | " << r.ours << " | **" << ToString(r.verdict)
@@ -224,7 +227,15 @@ void CriteriaCounts(Markdown& md, const ReproduceData& d) {
   md << "\nTests per-mode stable but not MSS / MSS but not per-mode stable: LQR variable " << d.lqr.variable.per_mode_only
      << " / " << d.lqr.variable.mss_only << "; RR variable " << d.rr.variable.per_mode_only << " / "
      << d.rr.variable.mss_only << "; LQR minimal " << d.lqr.minimal.per_mode_only << " / " << d.lqr.minimal.mss_only
-     << "; RR minimal " << d.rr.minimal.per_mode_only << " / " << d.rr.minimal.mss_only << ".\n\n";
+     << "; RR minimal " << d.rr.minimal.per_mode_only << " / " << d.rr.minimal.mss_only << ".\n";
+  // The three-valued verdicts (docs/numerics.md): how many per-mode stable tests are marginal at
+  // the structural z = 1 (K_v = 0), and how many double precision cannot decide.
+  md << "\nVerdicts (stable / marginal, structural z = 1 / unstable / undecided in double precision):\n\n";
+  const std::pair<const char*, const hri::RobustnessResult*> studies[] = {
+      {"LQR minimal", &d.lqr.minimal}, {"LQR variable", &d.lqr.variable},
+      {"RR minimal", &d.rr.minimal}, {"RR variable", &d.rr.variable}};
+  for (const auto& [name, r] : studies) md << "- " << name << ": " << DescribeVerdictCounts(*r) << ".\n";
+  md << "\n";
 }
 
 // Where instability sits on the grid (the paper: "instability occurs for big values of B_v").
@@ -437,7 +448,7 @@ nlohmann::json ScoreboardJson(const ReproduceData& d, const hri::PublishedResult
   nlohmann::json rows = nlohmann::json::array();
   for (const ScoreRow& r : Scoreboard(d, paper))
     rows.push_back({{"number", r.number}, {"source", r.source}, {"paper", r.paper}, {"ours", r.ours},
-                    {"verdict", ToString(r.verdict)}, {"detail", r.detail}});
+                    {"verdict", ToString(r.verdict)}, {"detail", r.detail}, {"structural", r.structural}});
   return rows;
 }
 

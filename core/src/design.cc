@@ -75,9 +75,15 @@ void CheckClosedLoop(const JumpLinearSystem& system, double tolerance, DesignRes
   for (const auto& u : uncontrollable) outcome.warnings.push_back(Describe(u));
   if (Finished(outcome.termination) && !result->closed_loop.mean_square.stable) {
     outcome.termination = Termination::kNotStabilizing;
-    outcome.message = "the gains do not stabilize the closed loop in the mean square sense (r_sigma(T) = " +
-                      FormatNumber(result->closed_loop.mean_square.radius, 12) + ", required < 1 - " +
-                      FormatNumber(tolerance, 6) + ")";
+    const StabilityVerdict& ms = result->closed_loop.mean_square;
+    outcome.message =
+        ms.verdict == Verdict::kUndecided
+            ? "double precision cannot decide whether the gains stabilize the closed loop in the mean square sense "
+              "(r_sigma(T) = " + FormatNumber(ms.radius, 17) + ", within tolerance " + FormatNumber(tolerance, 6) +
+                  " + error bound " + FormatNumber(ms.radius_bound, 3) + " of 1)"
+            : "the gains do not stabilize the closed loop in the mean square sense (r_sigma(T) = " +
+                  FormatNumber(ms.radius, 12) + ", required < 1 - " + FormatNumber(tolerance + ms.radius_bound, 6) +
+                  ")";
   }
 }
 

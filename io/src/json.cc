@@ -35,11 +35,16 @@ nlohmann::json ToJson(const core::DesignResult& result) {
   out["gain_change"] = result.gain_change;
   nlohmann::json modes = nlohmann::json::array();
   for (std::size_t i = 0; i < result.K.size(); ++i)
-    modes.push_back({{"K", ToJson(result.K[i])}, {"P", ToJson(result.P[i])}, {"spectral_radius", loop.mode_radius[i]}});
+    modes.push_back({{"K", ToJson(result.K[i])},
+                     {"P", ToJson(result.P[i])},
+                     {"spectral_radius", loop.mode_radius[i]},
+                     {"verdict", ToString(loop.mode_verdict[i].verdict)}});
   out["modes"] = modes;
   out["gain_convention"] = kGainConventionText;
   out["mss_spectral_radius"] = loop.mean_square.radius;
   out["mss_stable"] = loop.mean_square.stable;
+  out["mss_radius_bound"] = loop.mean_square.radius_bound;
+  out["mss_verdict"] = ToString(loop.mean_square.verdict);  // stable, unstable or undecided
   out["stability_tolerance"] = result.stability_tolerance;
   if (result.cost_change) out["cost_change"] = *result.cost_change;  // the recursion's stopping measure
   if (const auto& nk = result.steady_state) {

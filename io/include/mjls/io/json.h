@@ -20,8 +20,8 @@ nlohmann::json ToJson(const Eigen::MatrixXd& M);
 nlohmann::json ToJson(const Eigen::VectorXd& v);
 
 /// A design: method, solver, the outcome (termination, iterations, message, warnings; `converged`
-/// is DesignResult::succeeded), the residuals, per mode K (u = K x), P and r_σ(F_i + B_iK_i), the
-/// mean-square radius and verdict, and what the solver adds (cost_change; Newton–Kleinman's
+/// is DesignResult::succeeded), the residuals, per mode K (u = K x), P, r_σ(F_i + B_iK_i) and its
+/// verdict, the mean-square radius with its error bound and three-valued verdict, and what the solver adds (cost_change; Newton–Kleinman's
 /// relative_residual, lyapunov_rcond, warm_start, warmup_iterations; RR's mu, alpha, lambda,
 /// min_rcond, L). The schema of `mjls design --json` (docs/cli.md).
 nlohmann::json ToJson(const core::DesignResult& result);
