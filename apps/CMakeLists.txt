@@ -18,7 +18,7 @@ string(REGEX MATCH "SONAME +([^ \n]+)" _matio_soname "${_matio_headers}")
 if(NOT CMAKE_MATCH_1)
   message(FATAL_ERROR "cannot read the SONAME of ${MJLS_MATIO_LIBRARY} (objdump -p)")
 endif()
-set(MJLS_MATIO_SONAME ${CMAKE_MATCH_1})
+set(MJLS_MATIO_SONAME ${CMAKE_MATCH_1} CACHE INTERNAL "the SONAME of matio (apps/matio_library.cc, fuzz/)")
 message(STATUS "matio ${MATIO_VERSION} (${MJLS_MATIO_SONAME}, loaded at first use): .mat logs (v5, v7.3) and --mat outputs")
 
 # Command implementations live in one static library so that tests can link them.

@@ -94,10 +94,11 @@ std::vector<double> ReadVariable(mat_t* mat, const std::string& name, const std:
   return ToDoubles(*var, n);
 }
 
-// Whether the bytes of a compressed (miCOMPRESSED) variable inflate to the end
-// of their zlib stream and pass its Adler-32 check. matio stops inflating once
-// it has the bytes it expects, so flipped bytes can pass it unseen.
-bool InflatesWhole(const char* data, std::size_t size) {
+// The bytes a compressed (miCOMPRESSED) variable inflates to, or false when it
+// does not inflate to the end of its zlib stream with a valid Adler-32
+// checksum. matio stops inflating once it has the bytes it expects, so flipped
+// bytes can pass it unseen.
+bool InflateWhole(const char* data, std::size_t size, std::string* inflated) {
   z_stream z{};
   if (inflateInit(&z) != Z_OK) return false;
   z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data));
@@ -108,41 +109,112 @@ bool InflatesWhole(const char* data, std::size_t size) {
     z.next_out = out;
     z.avail_out = sizeof out;
     status = inflate(&z, Z_NO_FLUSH);
+    inflated->append(reinterpret_cast<const char*>(out), sizeof out - z.avail_out);
   }
   inflateEnd(&z);
   return status == Z_STREAM_END;
+}
+
+// A v5 file's bytes with the file's byte order.
+struct V5Bytes {
+  const std::string& bytes;
+  bool swap;
+  std::uint32_t Word(std::size_t at) const {
+    std::uint32_t v = 0;
+    for (int k = 0; k < 4; ++k)
+      v |= static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[at + (swap ? 3 - k : k)])) << (8 * k);
+    return v;
+  }
+};
+
+// Bytes per element of a v5 data type (miINT8 .. miUINT64), 0 for others.
+std::uint64_t V5TypeSize(std::uint32_t type) {
+  switch (type) {
+    case 1: case 2: return 1;            // miINT8, miUINT8
+    case 3: case 4: return 2;            // miINT16, miUINT16
+    case 5: case 6: case 7: return 4;    // miINT32, miUINT32, miSINGLE
+    case 9: case 12: case 13: return 8;  // miDOUBLE, miINT64, miUINT64
+    default: return 0;
+  }
+}
+
+// Why the data elements in [at, end) of a variable (miMATRIX) are damaged, ""
+// when they are not: each element must end inside the variable (matio
+// allocates what a tag claims: a 687-byte file whose data claimed 3.4 GB took
+// 29 s and 1.9 GB before being refused), and a numeric array's real and
+// imaginary parts must hold exactly the elements its dimensions say. Cells and
+// structs hold variables of their own, checked to `depth` levels.
+std::string MatrixDamage(const V5Bytes& b, std::size_t at, std::size_t end, int depth) {
+  if (depth > 16) return "nested deeper than 16 levels";
+  int index = 0;
+  std::uint32_t array_class = 0;
+  std::uint64_t count = 0;  // elements by the dimensions
+  for (; at + 8 <= end; ++index) {
+    const std::uint32_t tag = b.Word(at);
+    const bool small = (tag >> 16) != 0;  // small data element: the data is in the tag
+    const std::uint32_t type = small ? tag & 0xFFFF : tag;
+    const std::uint64_t length = small ? tag >> 16 : b.Word(at + 4);
+    const std::uint64_t data = small ? at + 4 : at + 8;
+    if ((small && length > 4) || data + length > end)
+      return "an element claims " + std::to_string(length) + " bytes, its variable holds " +
+             std::to_string(end - data);
+    const bool in_variable = depth > 0;  // depth 0: the elements a compressed variable inflates to
+    if (in_variable && index == 0 && length >= 4) array_class = b.Word(data) & 0xFF;  // array flags
+    if (in_variable && index == 1 && type == 5) {                                     // dimensions (miINT32)
+      count = 1;
+      for (std::uint64_t k = 0; k + 4 <= length; k += 4)
+        count = std::min<std::uint64_t>(count * b.Word(data + k), std::uint64_t{1} << 62);
+    }
+    const bool numeric = in_variable && array_class >= 6 && array_class <= 15;  // mxDOUBLE_CLASS .. mxUINT64_CLASS
+    if (numeric && index >= 3 && V5TypeSize(type) != 0 && count * V5TypeSize(type) != length)
+      return "its dimensions give " + std::to_string(count) + " elements, its data holds " +
+             std::to_string(length / V5TypeSize(type));
+    if (type == 14 && !small) {  // a variable inside a cell or struct
+      const std::string inner = MatrixDamage(b, data, data + length, depth + 1);
+      if (!inner.empty()) return inner;
+    }
+    at = small ? at + 8 : static_cast<std::size_t>((data + length + 7) / 8 * 8);
+  }
+  return "";
 }
 
 // Why a MATLAB v5/v7 file is damaged ("" when it is not, or for a v7.3 (HDF5)
 // file, whose library checks its own sizes): each top-level element's tag gives
 // its length, and the last one of a cut file ends past the end (matio reads a
 // cut uncompressed variable without a word); a compressed variable must
-// inflate whole with a valid checksum.
+// inflate whole with a valid checksum; inside each variable, MatrixDamage.
 std::string V5Damage(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (bytes.size() < 128 || bytes.compare(0, 19, "MATLAB 5.0 MAT-file") != 0) return "";
-  const bool swap = bytes[126] == 'M' && bytes[127] == 'I';  // written on the other endianness
-  const auto word = [&](std::size_t at) {
-    std::uint32_t v = 0;
-    for (int k = 0; k < 4; ++k)
-      v |= static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[at + (swap ? 3 - k : k)])) << (8 * k);
-    return v;
-  };
+  // A v5 file by what matio reads (the byte-order mark "IM" or "MI"; version 0x0200 is v7.3, HDF5),
+  // not by its descriptive text, which matio ignores.
+  if (bytes.size() < 128) return "";
+  const std::string mark = bytes.substr(126, 2), version = bytes.substr(124, 2);
+  if ((mark != "IM" && mark != "MI") || version == std::string("\0\2", 2) || version == std::string("\2\0", 2))
+    return "";
+  const V5Bytes file{bytes, bytes[126] == 'M' && bytes[127] == 'I'};  // swapped: the other endianness
   std::size_t at = 128;
   for (int element = 1; at + 8 <= bytes.size(); ++element) {
-    const std::uint32_t type = word(at);
+    const std::uint32_t type = file.Word(at);
     if ((type >> 16) != 0) {  // small data element: the data is in the tag
       at += 8;
       continue;
     }
-    const std::uint64_t end = at + 8 + static_cast<std::uint64_t>(word(at + 4));
+    const std::uint64_t end = at + 8 + static_cast<std::uint64_t>(file.Word(at + 4));
     if (end > bytes.size())
       return "cut short: its variable " + std::to_string(element) + " needs " + std::to_string(end) +
              " bytes, the file has " + std::to_string(bytes.size()) + " (an interrupted copy or download?)";
-    if (type == 15 && !InflatesWhole(bytes.data() + at + 8, word(at + 4)))
-      return "damaged: its compressed variable " + std::to_string(element) +
-             " does not inflate whole or fails its checksum";
+    std::string inner;
+    if (type == 15) {
+      std::string inflated;
+      if (!InflateWhole(bytes.data() + at + 8, file.Word(at + 4), &inflated))
+        return "damaged: its compressed variable " + std::to_string(element) +
+               " does not inflate whole or fails its checksum";
+      inner = MatrixDamage(V5Bytes{inflated, file.swap}, 0, inflated.size(), 0);
+    } else if (type == 14) {
+      inner = MatrixDamage(file, at + 8, static_cast<std::size_t>(end), 1);
+    }
+    if (!inner.empty()) return "damaged: in its variable " + std::to_string(element) + ", " + inner;
     at = static_cast<std::size_t>(type == 15 ? end : (end + 7) / 8 * 8);  // miCOMPRESSED is not padded
   }
   return at < bytes.size() ? "cut short: " + std::to_string(bytes.size() - at) + " bytes after the last variable "

@@ -1,6 +1,8 @@
 #include "tune_history.h"
 
 #include <cerrno>
+#include <cmath>
+#include <cstdlib>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -79,7 +81,7 @@ void HistoryWriter::CheckWritten() {
              (error != 0 ? std::strerror(error) : "write error") + "); the history is incomplete";
 }
 
-void HistoryWriter::Append(int index, const tuning::Evaluation& e) {
+std::string HistoryRow(int index, const tuning::Evaluation& e) {
   std::string row = std::to_string(index);
   for (double v : e.x) row += "," + Number(v);
   row += "," + Number(e.value) + "," + Number(e.smooth_value) + "," + (e.feasible ? "1" : "0") + "," +
@@ -92,6 +94,11 @@ void HistoryWriter::Append(int index, const tuning::Evaluation& e) {
            Number(have ? e.loops[i].f3db_hz : 0.0) + "," + Number(have ? e.loops[i].radius : 0.0);
   }
   for (double c : e.constraints) row += "," + Number(c);
+  return row;
+}
+
+void HistoryWriter::Append(int index, const tuning::Evaluation& e) {
+  const std::string row = HistoryRow(index, e);
   if (!failure_.empty()) return;
   errno = 0;
   out_ << row << "\n" << std::flush;
@@ -102,6 +109,11 @@ void HistoryWriter::Append(int index, const tuning::Evaluation& e) {
 std::vector<tuning::Evaluation> ReadHistory(const std::string& path, const tuning::Evaluator& evaluator) {
   std::ifstream in(path);
   if (!in) throw BadInput("--resume " + path + ": cannot open file");
+  return ParseHistory(in, path, evaluator);
+}
+
+std::vector<tuning::Evaluation> ParseHistory(std::istream& in, const std::string& path,
+                                             const tuning::Evaluator& evaluator) {
   std::string line;
   if (!std::getline(in, line) || line.rfind("# mjls tune history:", 0) != 0)
     throw BadInput("--resume " + path + ": line 1: expected the header of a `mjls tune --history` file");
@@ -125,14 +137,14 @@ std::vector<tuning::Evaluation> ReadHistory(const std::string& path, const tunin
       throw BadInput(where + ": expected " + std::to_string(columns) + " columns, got " + std::to_string(cells.size()));
     std::size_t c = 1;
     auto next = [&]() {
-      std::size_t used = 0;
-      double v = 0.0;
-      try {
-        v = std::stod(cells[c], &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || used != cells[c].size())
+      // strtod, not stod: a subnormal (4.9406564584124654e-324, which Number writes) reads back;
+      // stod refused it as out of range, so a history holding one could not be resumed.
+      const char* begin = cells[c].c_str();
+      char* end = nullptr;
+      errno = 0;
+      const double v = std::strtod(begin, &end);
+      const std::size_t used = static_cast<std::size_t>(end - begin);
+      if (used == 0 || used != cells[c].size() || (errno == ERANGE && std::isinf(v)))
         throw BadInput(where + ": column " + std::to_string(c + 1) + ": expected a number, got '" + cells[c] + "'");
       ++c;
       return v;

@@ -18,6 +18,10 @@ std::string HistoryFingerprint(const tuning::Evaluator& evaluator);
 /// The column header for this problem's parameters and modes.
 std::string HistoryHeader(const tuning::Evaluator& evaluator);
 
+/// One row of the history: the evaluation's index, then every value with 17
+/// significant digits (ParseHistory reads it back to the same doubles).
+std::string HistoryRow(int index, const tuning::Evaluation& e);
+
 /// Appends rows as evaluations arrive (flushed each time, so a killed run
 /// keeps its history). Throws std::invalid_argument naming the path when the
 /// file cannot be opened or its header cannot be written. A row that cannot be
@@ -43,5 +47,8 @@ class HistoryWriter {
 /// Reads a history written for the same problem; throws std::invalid_argument
 /// naming the path and line when the header or a row does not match.
 std::vector<tuning::Evaluation> ReadHistory(const std::string& path, const tuning::Evaluator& evaluator);
+/// ReadHistory on an open stream; `path` names it in messages (fuzz/tune_history_fuzz.cc).
+std::vector<tuning::Evaluation> ParseHistory(std::istream& in, const std::string& path,
+                                             const tuning::Evaluator& evaluator);
 
 }  // namespace mjls::apps

@@ -36,7 +36,28 @@ add_executable(fuzz_gains_file gains_file_fuzz.cc ${PROJECT_SOURCE_DIR}/apps/gai
 target_include_directories(fuzz_gains_file PRIVATE ${PROJECT_SOURCE_DIR}/apps)
 target_link_libraries(fuzz_gains_file PRIVATE mjls_hri yaml-cpp nlohmann_json::nlohmann_json)
 
-foreach(t fuzz_log_csv fuzz_problem_file fuzz_scenario_file fuzz_gains_file)
+# Tune histories (apps/tune_history.cc: ParseHistory, HistoryRow) of one tuning
+# problem; of mjls::tuning only the problem and its evaluator (no NLopt, no Ipopt).
+add_executable(fuzz_tune_history tune_history_fuzz.cc ${PROJECT_SOURCE_DIR}/apps/tune_history.cc
+               ${PROJECT_SOURCE_DIR}/apps/scenario_file.cc ${PROJECT_SOURCE_DIR}/tuning/src/problem.cc
+               ${PROJECT_SOURCE_DIR}/tuning/src/evaluator.cc ${MJLS_FUZZ_IO_SOURCES}
+               ${PROJECT_BINARY_DIR}/apps/generated/embedded_resources.cc)
+target_include_directories(fuzz_tune_history PRIVATE ${PROJECT_SOURCE_DIR}/apps ${PROJECT_SOURCE_DIR}/tuning/include)
+target_link_libraries(fuzz_tune_history PRIVATE mjls_hri yaml-cpp nlohmann_json::nlohmann_json)
+
+# MAT logs (apps/mat_file.cc: ReadLogMat with V5Damage; matio loaded at run time
+# by apps/matio_library.cc, as in mjls; MATIO_* and MJLS_MATIO_SONAME come from apps/).
+find_package(ZLIB REQUIRED)
+add_executable(fuzz_mat_log mat_log_fuzz.cc ${PROJECT_SOURCE_DIR}/apps/mat_file.cc
+               ${PROJECT_SOURCE_DIR}/apps/matio_library.cc ${PROJECT_SOURCE_DIR}/apps/output_files.cc
+               ${PROJECT_SOURCE_DIR}/identification/src/log.cc ${MJLS_FUZZ_IO_SOURCES})
+target_include_directories(fuzz_mat_log PRIVATE ${PROJECT_SOURCE_DIR}/apps
+                           ${PROJECT_SOURCE_DIR}/identification/include ${MATIO_INCLUDE_DIRS})
+target_link_libraries(fuzz_mat_log PRIVATE mjls_core yaml-cpp nlohmann_json::nlohmann_json ZLIB::ZLIB
+                      ${CMAKE_DL_LIBS})
+target_compile_definitions(fuzz_mat_log PRIVATE "MJLS_MATIO_SONAME=\"${MJLS_MATIO_SONAME}\"")
+
+foreach(t fuzz_log_csv fuzz_problem_file fuzz_scenario_file fuzz_gains_file fuzz_tune_history fuzz_mat_log)
   target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/io/include)
   target_compile_features(${t} PRIVATE cxx_std_17)
   target_compile_options(${t} PRIVATE ${MJLS_FUZZ_FLAGS})

@@ -505,7 +505,7 @@ TEST_F(Reliability, InputFileMessages) {
   const CommandResult two = RunMjls("design " + Quote(Write("two.yaml", Read(kProblem) + "---\na: 1\n")));
   EXPECT_EQ(two.exit_code, 2) << two.output;
   EXPECT_TRUE(Contains(two.output, "one YAML document")) << two.output;
-  // The fuzzer's finding (fuzz/findings/problem_file_timeout.yaml): yaml-cpp's
+  // The fuzzer's finding (fuzz/findings/fuzz_problem_file/problem_file_timeout.yaml): yaml-cpp's
   // LoadAll never returned on this text; `timeout` turns a hang into exit 124.
   const CommandResult flow =
       RunCommand("timeout 20 '" + std::string(MJLS_BINARY) + "' design " + Quote(Write("flow.yaml", ", [1]]\na: 1\n")));
