@@ -31,6 +31,14 @@ class NumericalFailure : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A resource or helper program that failed (e.g. gnuplot exiting non-zero on
+/// a figure script): main() exits with kExitNumericalFailure and prints
+/// "mjls: resource failure: <message>" (one line; not a bug of mjls).
+class ResourceFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// Bad user input is std::invalid_argument (exit 2); this alias reads better
 /// at call sites in the apps.
 using BadInput = std::invalid_argument;

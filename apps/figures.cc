@@ -10,6 +10,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "cli_support.h"
 #include "mjls/hri/diagnosis.h"
 #include "report.h"
 
@@ -285,10 +286,10 @@ struct ChildResult {
 
 // Runs args[0] (looked up on PATH) with the arguments as given, no shell, in
 // `dir`, stdin from /dev/null, stdout and stderr captured. Throws
-// std::runtime_error when it cannot be started.
+// ResourceFailure when it cannot be started.
 ChildResult RunProgram(const std::vector<std::string>& args, const std::string& dir) {
   int fds[2];
-  if (pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+  if (pipe2(fds, O_CLOEXEC) != 0) throw ResourceFailure(std::string("pipe: ") + std::strerror(errno));
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
@@ -304,7 +305,7 @@ ChildResult RunProgram(const std::vector<std::string>& args, const std::string& 
   ::close(fds[1]);
   if (rc != 0) {
     ::close(fds[0]);
-    throw std::runtime_error("cannot run " + args[0] + ": " + std::strerror(rc));
+    throw ResourceFailure("cannot run " + args[0] + ": " + std::strerror(rc));
   }
   ChildResult result;
   char buffer[4096];
@@ -333,7 +334,16 @@ bool GnuplotAvailable() {
 
 void RunGnuplot(const std::string& dir, const std::string& script) {
   const ChildResult r = RunProgram({"gnuplot", script}, dir);
-  if (!ExitedZero(r.status)) throw std::runtime_error("gnuplot failed on " + script + ": " + r.output);
+  if (ExitedZero(r.status)) return;
+  // One line: how gnuplot ended and the first line it printed (its error names the script's line).
+  const std::string how = WIFEXITED(r.status)   ? "exit status " + std::to_string(WEXITSTATUS(r.status))
+                          : WIFSIGNALED(r.status) ? "signal " + std::to_string(WTERMSIG(r.status))
+                                                  : "status " + std::to_string(r.status);
+  std::string first;
+  std::istringstream lines(r.output);
+  while (first.empty() && std::getline(lines, first)) first.erase(0, first.find_first_not_of(" \t\r"));
+  throw ResourceFailure("gnuplot failed on figures/" + script + " (" + how + (first.empty() ? "" : ": " + first) +
+                        "); check the gnuplot installation, or pass --no-figures");
 }
 
 }  // namespace mjls::apps

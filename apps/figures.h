@@ -33,8 +33,9 @@ std::vector<Figure> ReproduceFigures(const ReproduceData& data, FigureFormat for
 bool GnuplotAvailable();
 /// Runs `gnuplot script` with working directory `dir`, without a shell (the
 /// arguments are passed as they are: no quoting, no expansion) and with stdin
-/// from /dev/null. Throws std::runtime_error with gnuplot's output when it
-/// cannot be started or exits non-zero.
+/// from /dev/null. Throws ResourceFailure (exit 3, one line: the script, how
+/// gnuplot ended and its first line of output) when it cannot be started or
+/// exits non-zero.
 void RunGnuplot(const std::string& dir, const std::string& script);
 
 }  // namespace mjls::apps

@@ -113,6 +113,9 @@ int RunCommandLine(int argc, char** argv) {
   } catch (const mjls::apps::NumericalFailure& e) {
     std::cerr << "mjls: numerical failure: " << Escape(e.what()) << "\n";
     return mjls::apps::kExitNumericalFailure;
+  } catch (const mjls::apps::ResourceFailure& e) {
+    std::cerr << "mjls: resource failure: " << Escape(e.what()) << "\n";
+    return mjls::apps::kExitNumericalFailure;
   } catch (const YAML::Exception& e) {
     std::cerr << "mjls: error: " << Escape(e.what()) << "\n";
     return mjls::apps::kExitBadInput;

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <climits>
 #include <csignal>
+#include <cstdint>
 #include <ctime>
 #include <cstdio>
 #include <cstdlib>
@@ -196,12 +197,30 @@ void WriteContent(const fs::path& file, const std::string& content, std::ios::op
   if (!out) CannotWrite(name, std::generic_category().message(errno));
 }
 
+}  // namespace
+
+fs::path SiblingName(const fs::path& target, const std::string& prefix, const std::string& suffix) {
+  const std::string name = target.filename().string();
+  std::string sibling = prefix + name + suffix;
+  if (sibling.size() > NAME_MAX) {
+    // FNV-1a of the whole name keeps two long names with a common start apart.
+    std::uint64_t h = 1469598103934665603ull;
+    for (unsigned char c : name) h = (h ^ c) * 1099511628211ull;
+    char tag[24];
+    std::snprintf(tag, sizeof tag, "~%016llx", static_cast<unsigned long long>(h));
+    sibling = prefix + name.substr(0, NAME_MAX - prefix.size() - suffix.size() - std::strlen(tag)) + tag + suffix;
+  }
+  return target.parent_path() / sibling;
+}
+
+namespace {
+
 // Writes `content` to a new temporary file beside `target` (registered for
 // removal on a signal) and returns it.
 std::unique_ptr<Temporary> Stage(const fs::path& target, const std::string& name, const std::string& content) {
   std::error_code ec;
   if (fs::is_directory(target, ec)) CannotWrite(name, "is a directory");
-  auto tmp = std::make_unique<Temporary>(target.string() + ".tmp." + std::to_string(::getpid()), false);
+  auto tmp = std::make_unique<Temporary>(SiblingName(target, "", ".tmp." + std::to_string(::getpid())), false);
   try {
     WriteContent(tmp->path(), content, std::ios::trunc, name);
     tmp->Created();
@@ -367,17 +386,21 @@ void WriteDirectoryAtomically(const std::string& dir,
   std::error_code ec;
   const fs::path target = WriteTarget(fs::path(dir).lexically_normal());
   if (fs::exists(target, ec) && !fs::is_directory(target, ec)) CannotWrite(dir, "exists and is not a directory");
-  fs::path parent = fs::absolute(target, ec).parent_path();
-  const std::string prefix = "." + fs::absolute(target, ec).filename().string() + ".staging.";
+  const fs::path absolute = fs::absolute(target, ec);
+  const fs::path parent = absolute.parent_path();
+  const auto staging_name = [&](const std::string& pid) { return SiblingName(absolute, ".", ".staging." + pid); };
   // Staging directories of runs that were killed (SIGKILL) and whose process is gone.
   for (const auto& entry : fs::directory_iterator(parent, ec)) {
     const std::string name = entry.path().filename().string();
-    if (name.rfind(prefix, 0) != 0) continue;
-    const long pid = std::atol(name.c_str() + prefix.size());
+    const std::size_t at = name.rfind(".staging.");
+    if (at == std::string::npos) continue;
+    const std::string pid_text = name.substr(at + 9);
+    if (staging_name(pid_text).filename() != name) continue;  // another directory's staging, or not one
+    const long pid = std::atol(pid_text.c_str());
     if (pid > 0 && pid != ::getpid() && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH)
       fs::remove_all(entry.path(), ec);
   }
-  Temporary staging(parent / (prefix + std::to_string(::getpid())), true);
+  Temporary staging(staging_name(std::to_string(::getpid())), true);
   std::error_code ignored;
   try {
     fs::remove_all(staging.path(), ignored);

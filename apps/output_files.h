@@ -2,6 +2,7 @@
 // (one file, a set, or a whole directory), and temporaries removed on a signal.
 #pragma once
 
+#include <filesystem>
 #include <string>
 #include <utility>
 #include <vector>
@@ -55,6 +56,13 @@ void WriteDirectoryAtomically(const std::string& dir,
 /// empty or holds `marker` (a file an earlier run wrote: a directory of other
 /// files is not replaced). Throws BadInput("<flag>: <dir>: <reason>").
 void CheckOutputDirectory(const std::string& flag, const std::string& dir, const std::string& marker);
+
+/// A name beside `target` for its temporary file or staging directory: prefix
+/// + target's file name + suffix, at most NAME_MAX (255) bytes; a longer one
+/// keeps the start of the file name and a hash of the whole ("~" and 16 hex
+/// digits), so that a valid output name of 250–255 bytes can be staged.
+std::filesystem::path SiblingName(const std::filesystem::path& target, const std::string& prefix,
+                                  const std::string& suffix);
 
 /// Temporary files and directories removed if the process gets SIGINT, SIGTERM
 /// or SIGHUP (main() installs the handler, which then re-raises the signal).

@@ -210,3 +210,29 @@ c messages "control characters in a CSV header" 2 "missing required column 'F_s'
 c messages "control characters in a flag value" 2 "\\n" "" "\$M design \$IN/p.yaml --method \"\$(printf 'rr\\nx\\033')\""
 c messages "a bad --columns map" 2 "--columns" "" "$ID \$IN/log.csv --columns t"
 c messages "a bad --loss" 2 "--loss" "" "$ID \$IN/log.csv --loss square"
+
+# ---- issue 26, degraded items and fuzz findings
+long=$(printf 'a%.0s' $(seq 250))
+c issue26 "design --json a 255-byte file name (temporary fits NAME_MAX)" 0 "" "$long.json" \
+  "\$M design \$IN/p.yaml --quiet --json $long.json"
+c issue26 "analyze --json/--csv 253/254-byte names with one start" 0 "" "${long:1}.csv ${long:1}.json" \
+  "$AN --plants 2 --grid 2,2 --json ${long:1}.json --csv ${long:1}.csv"
+mkdir -p "$IN/badgnuplot"  # answers --version, fails on every script
+printf '#!/bin/sh\n[ "$1" = --version ] && { echo "gnuplot 5.4"; exit 0; }\necho "line 3: broken" >&2\nexit 1\n' \
+  > "$IN/badgnuplot/gnuplot"
+chmod +x "$IN/badgnuplot/gnuplot"
+c issue26 "reproduce with a gnuplot that fails: exit 3, one line, no out" 3 "gnuplot failed on figures/" "" \
+  "PATH=\"\$IN/badgnuplot:\$PATH\" \$M reproduce --scenario \$IN/small.yaml --quiet --threads 1 --out out"
+printf 't,phi_l,F_s\n0,0.1,2\n0.002,0.2,3\n0.004,0.15,2.5\n0.006,0.1,2\n' > "$IN/four.csv"
+c issue26 "identify --modes auto on 4 samples: exit 2, one line" 2 "too little data: 4 samples" "" \
+  "$ID \$IN/four.csv --modes auto --json o.json"
+c issue26 "identify --modes 2 on 4 samples: exit 2" 2 "2 mode(s) need at least 400" "" \
+  "$ID \$IN/four.csv --modes 2 --json o.json"
+# fuzz_mat_log's finding: an element inside a variable claims 3.4 GB (29 s, 1.9 GB before).
+cp "$root/fuzz/findings/fuzz_mat_log/mat_log_timeout_nested_length.mat" "$IN/nested_length.mat"
+c issue26 "a MAT log whose data element claims 3.4 GB (fuzz finding)" 2 "an element claims 3388997760 bytes" "" \
+  "ulimit -v 1000000; $ID \$IN/nested_length.mat --json o.json"
+# fuzz_tune_history's finding: a subnormal value, written by tune, was refused by --resume.
+c issue26 "tune --resume a history holding a subnormal value" 0 "" "y.yaml" \
+  "\$M tune --scenario \$IN/small.yaml --quiet --plants 2 --max-evals 2 --validate-plants 0 --resume h.csv --out y.yaml" \
+  "\$M tune --scenario \$IN/small.yaml --quiet --plants 2 --max-evals 2 --validate-plants 0 --history h0.csv --out x.yaml && awk -F, 'BEGIN { OFS = \",\" } NR == 3 { \$NF = \"4.9406564584124654e-324\" } { print }' h0.csv > h.csv && rm -f x.yaml"

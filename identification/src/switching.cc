@@ -23,15 +23,27 @@ using internal::HmmFit;
 using internal::SwitchingSequence;
 
 void Validate(const std::vector<ExperimentLog>& logs, const hri::RobotParameters& robot,
-              const IdentificationOptions& options, const SwitchingOptions& switching) {
+              const IdentificationOptions& options, const SwitchingOptions& switching, int min_modes) {
   internal::ValidateLoadSide(robot);
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument("identification options: " + why);
   if (!switching.IsValid(&why)) throw std::invalid_argument("switching options: " + why);
   if (logs.empty()) throw std::invalid_argument("no log given");
+  std::size_t samples = 0;
+  std::string files;
   for (const auto& log : logs) {
     if (log.size() == 0) throw std::invalid_argument(log.source + ": empty log");
+    samples += log.size();
+    files += (files.empty() ? "" : ", ") + log.source;
   }
+  // Each mode's fit needs min_mode_samples samples: fewer in all the logs can
+  // never be identified, whatever the decoding (bad input, not a failed fit).
+  const std::size_t needed = static_cast<std::size_t>(min_modes) * options.min_mode_samples;
+  if (samples < needed)
+    throw std::invalid_argument(files + ": too little data: " + std::to_string(samples) + " samples; " +
+                                std::to_string(min_modes) + " mode(s) need at least " +
+                                std::to_string(needed) + " (" + std::to_string(options.min_mode_samples) +
+                                " per mode)");
 }
 
 double MedianStep(const std::vector<ExperimentLog>& logs) {
@@ -243,7 +255,7 @@ bool SwitchingOptions::IsValid(std::string* why) const {
 
 SwitchingResult IdentifySwitching(const std::vector<ExperimentLog>& logs, const hri::RobotParameters& robot,
                                   const IdentificationOptions& options, const SwitchingOptions& switching) {
-  Validate(logs, robot, options, switching);
+  Validate(logs, robot, options, switching, switching.num_modes);
   const std::vector<SwitchingSequence> seqs = internal::MakeSequences(logs, robot, options);
   const HmmFit fit = internal::FitHmm(seqs, switching, switching.num_modes);
   if (fit.samples == 0) throw std::invalid_argument("the logs hold no stretch of 3 or more samples without a gap");
@@ -253,7 +265,7 @@ SwitchingResult IdentifySwitching(const std::vector<ExperimentLog>& logs, const 
 ModeSelection SelectModeCount(const std::vector<ExperimentLog>& logs, const hri::RobotParameters& robot,
                               const IdentificationOptions& options, const SwitchingOptions& switching,
                               int max_modes) {
-  Validate(logs, robot, options, switching);
+  Validate(logs, robot, options, switching, 1);
   if (max_modes < 1 || max_modes > kMaxSwitchingModes) {
     throw std::invalid_argument("max_modes: expected 1.." + std::to_string(kMaxSwitchingModes));
   }

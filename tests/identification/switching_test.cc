@@ -142,8 +142,18 @@ TEST(SelectModeCount, CandidatesThatCannotBeFittedAreReportedAndSkipped) {
   EXPECT_EQ(sel.best, 1);
   EXPECT_TRUE(sel.result.failure.empty()) << sel.result.failure;
   ASSERT_EQ(sel.result.fit.modes.size(), 1u);
-  // Nothing fits: the failure lists every candidate.
+  // Fewer samples in all than one mode needs: bad input, before any fit.
   options.min_mode_samples = 20000;
+  try {
+    (void)SelectModeCount({log}, kRobot, options, {}, 2);
+    ADD_FAILURE() << "20000 samples per mode from a 10000-sample log were not refused";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("samples; 1 mode(s) need at least 20000 (20000 per mode)"),
+              std::string::npos) << e.what();
+  }
+  // Nothing fits (every run shorter than a segment must be): the failure lists every candidate.
+  options.min_mode_samples = 6000;
+  options.min_segment_samples = 10001;
   const ModeSelection none = SelectModeCount({log}, kRobot, options, {}, 2);
   EXPECT_EQ(none.best, 0);
   EXPECT_NE(none.result.failure.find("no number of modes from 1 to 2 could be fitted (1: decoded mode 1"),
