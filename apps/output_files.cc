@@ -155,7 +155,18 @@ class Temporary {
 // exist yet), else `path` itself.
 // The links are followed one by one: weakly_canonical stops at a dangling
 // link, and renaming onto it would replace the link by a file.
+// An existing file that is neither regular nor a directory: a device, a FIFO,
+// a socket. Written directly, never renamed onto.
+bool IsSpecialFile(const fs::path& target) {
+  std::error_code ec;
+  const fs::file_status st = fs::status(target, ec);
+  return !ec && fs::exists(st) && !fs::is_regular_file(st) && !fs::is_directory(st);
+}
+
 fs::path WriteTarget(const fs::path& path) {
+  // A device or FIFO is written through the name given: /dev/stdout onto a pipe is a link to
+  // /proc/PID/fd/1, whose target "pipe:[N]" is no path, but the kernel opens it.
+  if (IsSpecialFile(path)) return path;
   std::error_code ec;
   fs::path target = path;
   for (int hops = 0; fs::is_symlink(fs::symlink_status(target, ec)); ++hops) {
@@ -168,14 +179,6 @@ fs::path WriteTarget(const fs::path& path) {
   const fs::path resolved = fs::weakly_canonical(target, ec);
   if (ec) CannotWrite(path.string(), "cannot resolve the symlink (" + ec.message() + ")");
   return resolved;
-}
-
-// An existing file that is neither regular nor a directory: a device, a FIFO,
-// a socket. Written directly, never renamed onto.
-bool IsSpecialFile(const fs::path& target) {
-  std::error_code ec;
-  const fs::file_status st = fs::status(target, ec);
-  return !ec && fs::exists(st) && !fs::is_regular_file(st) && !fs::is_directory(st);
 }
 
 // Slows every file written (milliseconds from MJLS_TEST_WRITE_DELAY_MS): the

@@ -236,3 +236,5 @@ c issue26 "a MAT log whose data element claims 3.4 GB (fuzz finding)" 2 "an elem
 c issue26 "tune --resume a history holding a subnormal value" 0 "" "y.yaml" \
   "\$M tune --scenario \$IN/small.yaml --quiet --plants 2 --max-evals 2 --validate-plants 0 --resume h.csv --out y.yaml" \
   "\$M tune --scenario \$IN/small.yaml --quiet --plants 2 --max-evals 2 --validate-plants 0 --history h0.csv --out x.yaml && awk -F, 'BEGIN { OFS = \",\" } NR == 3 { \$NF = \"4.9406564584124654e-324\" } { print }' h0.csv > h.csv && rm -f x.yaml"
+c issue26 "design --json /dev/stdout with stdout a pipe" 0 '"mss_spectral_radius"' "" \
+  "\$M design \$IN/p.yaml --quiet --json /dev/stdout | cat; exit \${PIPESTATUS[0]}"
