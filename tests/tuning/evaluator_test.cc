@@ -3,7 +3,9 @@
 
 #include "mjls/tuning/evaluator.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include <gtest/gtest.h>
@@ -212,16 +214,28 @@ TEST(Evaluator, RefusesBadProblems) {
 }
 
 // The optimizer on the real problem: a few BOBYQA steps never return a design
-// below the floor and do not make the start worse.
-TEST(Evaluator, TuningKeepsTheFloorAndImproves) {
-  const Evaluator ev(Problem(Objective::kStableFraction));
+// below the floor or outside the bounds, and the design returned is the best of
+// the evaluations the run made, reproducible from its parameters. ("Best ≥
+// initial" alone would hold by construction: the best starts as the start.)
+// The worst radius (minimized) moves with every parameter, so the start is not the best.
+TEST(Evaluator, TuningKeepsTheFloorAndReturnsTheBestEvaluation) {
+  const Evaluator ev(Problem(Objective::kWorstRadius));
   TuneOptions o;
   o.max_evals = 15;
+  double best_seen = std::numeric_limits<double>::infinity();
+  int seen = 0;
+  o.on_evaluation = [&](const HistoryEntry& h, bool) {
+    ++seen;
+    if (h.evaluation.feasible) best_seen = std::min(best_seen, h.evaluation.value);
+  };
   const TuneResult r = Tune(ev, o);
   ASSERT_TRUE(r.found_feasible);
+  EXPECT_EQ(seen, r.evaluations);
   EXPECT_TRUE(r.best.feasible);
   for (double ratio : r.best.bandwidth_ratio) EXPECT_GE(ratio, 0.8);
-  EXPECT_GE(r.best.value, r.initial.value);
+  EXPECT_EQ(r.best.value, best_seen);
+  EXPECT_LT(r.best.value, r.initial.value);
+  EXPECT_EQ(ev.Evaluate(r.best.x).value, r.best.value);
   for (std::size_t k = 0; k < r.best.x.size(); ++k) {
     EXPECT_GE(r.best.x[k], ev.problem().parameters[k].lower);
     EXPECT_LE(r.best.x[k], ev.problem().parameters[k].upper);
