@@ -8,7 +8,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 
-#include "mjls/core/batch_stability.h"  // internal::BalancingScales
+#include "mjls/core/dense_kernels.h"  // internal::BalancingScales
 #include "mjls/core/format.h"
 #include "mjls/core/second_moment.h"
 #include "mjls/core/spectral_radius.h"
