@@ -63,16 +63,6 @@ std::string FormatRadius(const core::StabilityVerdict& v) {
   return Format(v.radius, digits) + " +/- " + Format(v.radius_bound, 2);
 }
 
-nlohmann::json VerdictJson(const core::StabilityVerdict& v, const std::string& rule) {
-  return {{"radius", v.radius},
-          {"radius_bound", v.radius_bound},
-          {"verdict", core::ToString(v.verdict)},
-          {"stable", v.stable},
-          {"marginal_structural", v.structural},
-          {"jordan_block_at_one", v.jordan_at_one},
-          {"rule", rule}};
-}
-
 nlohmann::json StudyJson(const hri::RobustnessResult& r, bool with_grid) {
   nlohmann::json j;
   j["plants"] = r.plants;

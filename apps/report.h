@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "mjls/core/stability.h"
+#include "mjls/io/json.h"
 #include "mjls/hri/interaction.h"
 #include "mjls/hri/robustness.h"
 
@@ -23,16 +24,10 @@ nlohmann::json StudyJson(const hri::RobustnessResult& result, bool with_grid);
 nlohmann::json VerdictCountsJson(const hri::RobustnessResult& result);
 /// The same counts as one line of text.
 std::string DescribeVerdictCounts(const hri::RobustnessResult& result);
-/// The verdict rules, as printed in JSON (`criteria`, `rule`).
-inline constexpr const char* kPerModeRule =
-    "max_i r_sigma(A_i): stable < 1 - (tolerance + bound) or marginal at a structural z = 1, unstable > 1 + "
-    "(tolerance + bound) or a Jordan block at 1, else undecided (paper eq. 19)";
-inline constexpr const char* kMeanSquareRule =
-    "r_sigma(T) (|lambda|^2 scale): stable < 1 - (tolerance + bound), unstable > 1 + (tolerance + bound) or a "
-    "Jordan block at 1, else undecided (Costa et al. 2005)";
-/// A verdict as JSON: radius, radius_bound, verdict ("stable", "unstable", "undecided"), stable,
-/// marginal_structural, jordan_block_at_one, rule.
-nlohmann::json VerdictJson(const core::StabilityVerdict& verdict, const std::string& rule);
+// The verdict rules and VerdictJson are mjls::io's (json.h).
+using io::kMeanSquareRule;
+using io::kPerModeRule;
+using io::VerdictJson;
 /// "stable", "marginal (structural z = 1), stable under <= 1", "NOT stable (unstable)[: a Jordan
 /// block at z = 1]" or "undecided (radius R within W of 1: tolerance T + error bound B)".
 std::string DescribeVerdict(const core::StabilityVerdict& verdict);

@@ -2,7 +2,7 @@
 # assembled in <build>/python/mjls so that PYTHONPATH=<build>/python imports it.
 # glog: the module silences it as main.cc does (Ceres logs through it).
 find_package(glog REQUIRED CONFIG)
-pybind11_add_module(mjls_python MODULE module.cc convert.cc interrupt.cc)
+pybind11_add_module(mjls_python MODULE module.cc core_functions.cc convert.cc interrupt.cc)
 set_target_properties(mjls_python PROPERTIES OUTPUT_NAME _mjls LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/mjls)
 target_link_libraries(mjls_python PRIVATE mjls_apps glog::glog)
 target_compile_options(mjls_python PRIVATE -Wall -Wextra)

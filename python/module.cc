@@ -19,6 +19,7 @@
 
 #include "analyze_command.h"
 #include "cli_support.h"
+#include "bindings.h"
 #include "convert.h"
 #include "gains_file.h"
 #include "identify_command.h"
@@ -47,14 +48,6 @@ using apps::BadInput;
 // The class of mjls.NumericalError (set at import).
 PyObject* g_numerical_error = nullptr;
 
-// Raises mjls.NumericalError(message) with the command's result (what the
-// CLI writes before it exits 3) as its `result` attribute.
-[[noreturn]] void RaiseNumericalError(const std::string& message, const nlohmann::json& result) {
-  py::object error = py::reinterpret_borrow<py::object>(g_numerical_error)(message);
-  error.attr("result") = FromJson(result);
-  PyErr_SetObject(g_numerical_error, error.ptr());
-  throw py::error_already_set();
-}
 
 
 // A scenario argument: None (the embedded default), a path, a dict, or the
@@ -127,143 +120,6 @@ struct Watch {
     };
   }
 };
-
-// A matrix as a 2-D float64 array (a copy, row-major).
-py::array_t<double> MatrixArray(const Eigen::MatrixXd& M) {
-  py::array_t<double> out({M.rows(), M.cols()});
-  auto a = out.mutable_unchecked<2>();
-  for (Eigen::Index i = 0; i < M.rows(); ++i)
-    for (Eigen::Index j = 0; j < M.cols(); ++j) a(i, j) = M(i, j);
-  return out;
-}
-
-// The steady-state LQR of one system by the library's solver (SolveCoupledRiccati on one mode),
-// in MATLAB's and python-control's terms: u = −G x, G = (R + BᵀXB)⁻¹(BᵀXA + Nᵀ) = −K of mjls.
-struct DareSolution {
-  Eigen::MatrixXd X, G;
-  Eigen::VectorXcd L;  ///< eigenvalues of A − B G
-};
-
-DareSolution SolveDare(const py::object& A, const py::object& B, const py::object& Q, const py::object& R,
-                       const py::object& N) {
-  const Eigen::MatrixXd a = ToMatrix(A, "A"), b = ToMatrix(B, "B"), q = ToMatrix(Q, "Q"), r = ToMatrix(R, "R");
-  const Eigen::Index n = a.rows();
-  const auto size = [](const Eigen::MatrixXd& M) { return std::to_string(M.rows()) + "x" + std::to_string(M.cols()); };
-  if (a.cols() != n) throw BadInput("A: expected a square matrix, got " + size(a));
-  if (b.rows() != n) throw BadInput("B: expected " + std::to_string(n) + " rows (as A), got " + size(b));
-  std::vector<Eigen::MatrixXd> S;
-  if (!N.is_none()) S.push_back(ToMatrix(N, "N"));
-  const core::JumpLinearSystem system(core::MarkovChain(Eigen::MatrixXd::Ones(1, 1)), {a}, {b});
-  const core::QuadraticWeights weights = apps::WithContext("weights", [&] {
-    return core::QuadraticWeights::General({q}, {r}, S);
-  });
-  core::CoupledRiccatiResult result;  // SolveCoupledRiccati checks that the weights fit the system
-  {
-    py::gil_scoped_release release;
-    result = core::SolveCoupledRiccati(system, weights);
-  }
-  if (!result.converged() || !result.stabilizing)
-    RaiseNumericalError("no stabilizing solution of the DARE: " + result.message,
-                        {{"termination", core::ToString(result.termination)},
-                         {"message", result.message},
-                         {"relative_residual", result.relative_residual}});
-  DareSolution d{result.P[0], -result.K[0], {}};
-  d.L = Eigen::EigenSolver<Eigen::MatrixXd>(a - b * d.G, false).eigenvalues();
-  return d;
-}
-
-py::array_t<std::complex<double>> ComplexArray(const Eigen::VectorXcd& v) {
-  py::array_t<std::complex<double>> out(v.size());
-  auto a = out.mutable_unchecked<1>();
-  for (Eigen::Index i = 0; i < v.size(); ++i) a(i) = v(i);
-  return out;
-}
-
-// core::Design on the problem, encoded by io::ToJson: the bytes of `mjls design --json`.
-py::dict Design(const py::object& problem, const std::string& method, bool steady_state, double tolerance) {
-  core::DesignOptions options;
-  if (!core::FromString(method, &options.method))
-    throw BadInput("method: expected lqr or rr, got '" + io::EscapeControlCharacters(method) + "'");
-  options.steady_state = steady_state;
-  options.stability_tolerance = tolerance;
-  std::string why;
-  if (!options.IsValid(&why)) throw BadInput(why);
-  std::string path;
-  const bool from_file = AsPath(problem, &path);
-  if (!from_file && !py::isinstance<py::dict>(problem))
-    throw BadInput("problem: expected a path or a dict in the problem-file schema");
-  const YAML::Node node = from_file ? YAML::Node() : ToYaml(problem, "problem");
-  core::DesignResult result;
-  {
-    py::gil_scoped_release release;
-    const std::string source = from_file ? path : "problem";
-    const core::DesignProblem p = from_file ? io::LoadDesignProblem(path)
-                                            : io::WithContext(source, [&] { return io::ParseDesignProblem(node); });
-    result = io::WithContext(source, [&] { return core::Design(p, options); });
-  }
-  const nlohmann::json json = io::ToJson(result);
-  if (!result.succeeded()) RaiseNumericalError(result.outcome.message, json);
-  return FromJson(json);
-}
-
-// A, and the chain P checked against it.
-core::MarkovChain Chain(const std::vector<Eigen::MatrixXd>& A, const py::object& P) {
-  const Eigen::MatrixXd transition = ToMatrix(P, "P");
-  if (transition.rows() != static_cast<Eigen::Index>(A.size()) || transition.cols() != transition.rows())
-    throw BadInput("P: expected " + std::to_string(A.size()) + "x" + std::to_string(A.size()) +
-                   " (one row and column per matrix of A), got " + std::to_string(transition.rows()) + "x" +
-                   std::to_string(transition.cols()));
-  return apps::WithContext("P", [&] { return core::MarkovChain(transition); });
-}
-
-std::vector<Eigen::MatrixXd> SquareMatrices(const py::object& A) {
-  const std::vector<Eigen::MatrixXd> out = ToMatrices(A, "A");
-  for (std::size_t i = 0; i < out.size(); ++i)
-    if (out[i].rows() != out.front().rows() || out[i].cols() != out.front().rows())
-      throw BadInput(apps::ItemKey("A", i) + ": expected " + std::to_string(out.front().rows()) + "x" +
-                     std::to_string(out.front().rows()) + " (square, as A[1]), got " + std::to_string(out[i].rows()) +
-                     "x" + std::to_string(out[i].cols()));
-  for (std::size_t i = 0; i < out.size(); ++i)  // a NaN gave r = inf (the CLI's problem files refuse it)
-    if (!out[i].allFinite()) throw BadInput(apps::ItemKey("A", i) + ": expected finite numbers");
-  return out;
-}
-
-double MssRadius(const py::object& A, const py::object& P) {
-  const std::vector<Eigen::MatrixXd> matrices = SquareMatrices(A);
-  const core::MarkovChain chain = Chain(matrices, P);
-  py::gil_scoped_release release;
-  return core::MeanSquareRadius(chain, matrices);
-}
-
-bool MssStable(const py::object& A, const py::object& P, double tol) {
-  if (!(tol >= 0.0 && tol < 1.0)) throw BadInput("tol: expected a number in [0, 1)");
-  const std::vector<Eigen::MatrixXd> matrices = SquareMatrices(A);
-  const core::MarkovChain chain = Chain(matrices, P);
-  py::gil_scoped_release release;
-  return core::Assess(chain, matrices, core::StabilityCriterion::kMeanSquare, tol).stable;
-}
-
-// Both criteria's three-valued verdicts of x_{k+1} = A_theta x_k (no structural knowledge: no B).
-py::object Stability(const py::object& A, const py::object& P, double tol) {
-  if (!(tol >= 0.0 && tol < 1.0)) throw BadInput("tol: expected a number in [0, 1)");
-  const std::vector<Eigen::MatrixXd> matrices = SquareMatrices(A);
-  const core::MarkovChain chain = Chain(matrices, P);
-  nlohmann::json out;
-  {
-    py::gil_scoped_release release;
-    nlohmann::json modes = nlohmann::json::array();
-    std::vector<core::StabilityVerdict> verdicts;
-    for (const auto& Ai : matrices) {
-      verdicts.push_back(core::AssessMatrix(Ai, core::StabilityCriterion::kPerMode, tol));
-      modes.push_back(apps::VerdictJson(verdicts.back(), apps::kPerModeRule));
-    }
-    out["tolerance"] = tol;
-    out["modes"] = modes;
-    out["per_mode"] = apps::VerdictJson(core::CombinePerMode(verdicts, tol), apps::kPerModeRule);
-    out["mean_square"] = apps::VerdictJson(core::AssessMeanSquare(chain, matrices, tol), apps::kMeanSquareRule);
-  }
-  return FromJson(out);
-}
 
 std::string GridText(const py::object& grid) {
   if (grid.is_none()) return "";
@@ -527,6 +383,15 @@ py::dict Tune(const py::object& scenario, const py::kwargs& kwargs) {
 
 }  // namespace
 
+// Raises mjls.NumericalError(message) with the command's result (what the
+// CLI writes before it exits 3) as its `result` attribute.
+[[noreturn]] void RaiseNumericalError(const std::string& message, const nlohmann::json& result) {
+  py::object error = py::reinterpret_borrow<py::object>(g_numerical_error)(message);
+  error.attr("result") = FromJson(result);
+  PyErr_SetObject(g_numerical_error, error.ptr());
+  throw py::error_already_set();
+}
+
 void DefineModule(py::module_& m) {
   m.doc() = "mjls: Markov jump linear systems for human-robot interaction (the functions of the mjls CLI)";
   // Ceres (identify) logs through glog; its outcomes are in the results (as in the CLI).
@@ -547,41 +412,7 @@ void DefineModule(py::module_& m) {
   });
 
   using py::arg;
-  m.def(
-      "dlqr",
-      [](const py::object& A, const py::object& B, const py::object& Q, const py::object& R, const py::object& N) {
-        const DareSolution d = SolveDare(A, B, Q, R, N);
-        return py::make_tuple(MatrixArray(d.G), MatrixArray(d.X), ComplexArray(d.L));
-      },
-      arg("A"), arg("B"), arg("Q"), arg("R"), arg("N") = py::none(),
-      "K, S, E = dlqr(A, B, Q, R, N=None): MATLAB's and python-control's dlqr, u = -K x (mjls's own gains\n"
-      "are u = K x: this K is -K of mjls.design). S solves the DARE, E = eig(A - B K); cost sum x'Qx + u'Ru + 2x'Nu.\n"
-      "Solved by Newton-Kleinman (core::SolveCoupledRiccati on one mode). Raises mjls.NumericalError without a\n"
-      "stabilizing solution.");
-  m.def(
-      "dare",
-      [](const py::object& A, const py::object& B, const py::object& Q, const py::object& R, const py::object& S) {
-        const DareSolution d = SolveDare(A, B, Q, R, S);
-        return py::make_tuple(MatrixArray(d.X), ComplexArray(d.L), MatrixArray(d.G));
-      },
-      arg("A"), arg("B"), arg("Q"), arg("R"), arg("S") = py::none(),
-      "X, L, G = dare(A, B, Q, R, S=None): python-control's dare. X = A'XA - (A'XB + S)(B'XB + R)^-1(B'XA + S') + Q\n"
-      "(scipy.linalg.solve_discrete_are's X), G = (B'XB + R)^-1(B'XA + S'), L = eig(A - B G); u = -G x.");
-  m.def("design", &Design, arg("problem"), py::kw_only(), arg("method") = "lqr", arg("steady_state") = false,
-        arg("stability_tolerance") = core::kStabilityTolerance,
-        "LQR-DMJLS (method='lqr') or RR-DMJLS ('rr') gains of a problem (a path, or a dict in the problem-file\n"
-        "schema); the dict of `mjls design --json` (modes[i]['K'], ['P'] as arrays, u = K x).");
-  m.def("mode_radii", [](const py::object& A) { return ToArray(core::ModeSpectralRadii(SquareMatrices(A))); },
-        arg("A"), "The spectral radius r(A_i) of each square matrix of the list A, as an array.");
-  m.def("mss_radius", &MssRadius, arg("A"), arg("P"),
-        "r(T) of x_{k+1} = A_theta x_k, theta a Markov chain with transition matrix P: mean-square stable iff < 1.");
-  m.def("mss_stable", &MssStable, arg("A"), arg("P"), py::kw_only(), arg("tol") = core::kStabilityTolerance,
-        "True iff mss_radius(A, P) is decided stable: below 1 - (tol + its error bound).");
-  m.def("stability", &Stability, arg("A"), arg("P"), py::kw_only(), arg("tol") = core::kStabilityTolerance,
-        "Three-valued verdicts of x_{k+1} = A_theta x_k: {'modes': [...], 'per_mode': {...}, 'mean_square': {...}},\n"
-        "each {'radius', 'radius_bound', 'verdict': 'stable'|'unstable'|'undecided', 'stable', 'marginal_structural',\n"
-        "'jordan_block_at_one', 'rule'}; undecided when the radius is within tol + radius_bound of 1. r(T) is on the\n"
-        "|lambda|^2 scale.");
+  DefineCoreFunctions(m);
   m.def("analyze", &Analyze, arg("scenario") = py::none(), py::kw_only(), arg("controller") = py::none(),
         arg("case") = "variable", arg("reference") = py::none(), arg("grid") = py::none(),
         arg("plants") = py::none(), arg("threads") = py::none(), arg("gains") = py::none(),

@@ -20,6 +20,16 @@ nlohmann::json ToJson(const Eigen::VectorXd& v) {
   return list;
 }
 
+nlohmann::json VerdictJson(const core::StabilityVerdict& v, const std::string& rule) {
+  return {{"radius", v.radius},
+          {"radius_bound", v.radius_bound},
+          {"verdict", core::ToString(v.verdict)},
+          {"stable", v.stable},
+          {"marginal_structural", v.structural},
+          {"jordan_block_at_one", v.jordan_at_one},
+          {"rule", rule}};
+}
+
 nlohmann::json ToJson(const core::DesignResult& result) {
   const core::Outcome& outcome = result.outcome;
   const core::ClosedLoopStability& loop = result.closed_loop;

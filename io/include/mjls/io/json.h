@@ -19,6 +19,17 @@ inline constexpr char kGainConventionText[] = "u = K x";
 nlohmann::json ToJson(const Eigen::MatrixXd& M);
 nlohmann::json ToJson(const Eigen::VectorXd& v);
 
+/// The verdict rules, as printed in JSON (`criteria`, `rule`).
+inline constexpr const char* kPerModeRule =
+    "max_i r_sigma(A_i): stable < 1 - (tolerance + bound) or marginal at a structural z = 1, unstable > 1 + "
+    "(tolerance + bound) or a Jordan block at 1, else undecided (paper eq. 19)";
+inline constexpr const char* kMeanSquareRule =
+    "r_sigma(T) (|lambda|^2 scale): stable < 1 - (tolerance + bound), unstable > 1 + (tolerance + bound) or a "
+    "Jordan block at 1, else undecided (Costa et al. 2005)";
+/// A verdict as JSON: radius, radius_bound, verdict ("stable", "unstable", "undecided"), stable,
+/// marginal_structural, jordan_block_at_one, rule.
+nlohmann::json VerdictJson(const core::StabilityVerdict& verdict, const std::string& rule);
+
 /// A design: method, solver, the outcome (termination, iterations, message, warnings; `converged`
 /// is DesignResult::succeeded), the residuals, per mode K (u = K x), P, r_σ(F_i + B_iK_i) and its
 /// verdict, the mean-square radius with its error bound and three-valued verdict, and what the solver adds (cost_change; Newton–Kleinman's
