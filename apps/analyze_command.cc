@@ -16,12 +16,10 @@
 
 #include "cli_support.h"
 #include "commands.h"
-#include "mat_file.h"
-#include "gains_file.h"
+#include "file_formats.h"
 #include "processes.h"
 #include "progress.h"
 #include "report.h"
-#include "scenario_file.h"
 
 namespace mjls::apps {
 namespace {

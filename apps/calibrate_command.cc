@@ -24,9 +24,8 @@
 #include "mjls/hri/mu_study.h"
 #include "mjls/hri/srpar.h"
 #include "mjls/identification/calibration.h"
-#include "paper_results_file.h"
+#include "file_formats.h"
 #include "progress.h"
-#include "scenario_file.h"
 
 namespace mjls::apps {
 namespace {

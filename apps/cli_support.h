@@ -39,9 +39,8 @@ class ResourceFailure : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Bad user input is std::invalid_argument (exit 2); this alias reads better
-/// at call sites in the apps.
-using BadInput = std::invalid_argument;
+/// Bad user input is std::invalid_argument (exit 2), as mjls::io throws it.
+using io::BadInput;
 
 /// An options' IsValid message ("field: expected ...") with its field named as
 /// the user wrote it: `names` maps fields to flags or file fields; a field not

@@ -13,8 +13,7 @@
 
 #include "cli_support.h"
 #include "commands.h"
-#include "gains_file.h"
-#include "mat_file.h"
+#include "file_formats.h"
 #include "mjls/core/design.h"
 #include "mjls/io/problem_file.h"
 #include "report.h"

@@ -12,7 +12,7 @@
 #include "mjls/hri/design.h"
 #include "mjls/io/problem_file.h"
 #include "report.h"
-#include "scenario_file.h"
+#include "file_formats.h"
 
 namespace mjls::apps {
 namespace {

@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <memory>
 #include <system_error>
 #include <thread>
@@ -24,6 +25,7 @@
 #include <unistd.h>
 
 #include "cli_support.h"
+#include "mjls/io/mat_file.h"
 
 namespace mjls::apps {
 
@@ -426,6 +428,26 @@ void WriteDirectoryAtomically(const std::string& dir,
     throw;
   }
   fs::remove_all(staging.path(), ignored);  // the old directory, swapped out
+}
+
+std::string MatFileBytes(const nlohmann::json& result) {
+  std::string temp = (std::filesystem::temp_directory_path() / "mjls-mat-XXXXXX").string();
+  const int fd = ::mkstemp(temp.data());
+  if (fd < 0) throw BadInput("cannot create a temporary file for the MAT output in " + temp);
+  ::close(fd);
+  const int slot = RegisterTemporaryPath(temp, false);
+  TemporaryPathCreated(slot);  // mkstemp made it
+  struct Remove {
+    std::string path;
+    int slot;
+    ~Remove() {
+      std::remove(path.c_str());
+      ReleaseTemporaryPath(slot);
+    }
+  } remove{temp, slot};
+  io::WriteMatFile(result, temp);
+  std::ifstream in(temp, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
 }  // namespace mjls::apps

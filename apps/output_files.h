@@ -7,6 +7,8 @@
 #include <utility>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 namespace mjls::apps {
 
 /// One output file of a command: the flag that names it and its path ("" when
@@ -76,5 +78,11 @@ int RegisterTemporaryPath(const std::string& path, bool tree);
 void TemporaryPathCreated(int slot);
 /// Unregisters the slot (the path itself is left as it is).
 void ReleaseTemporaryPath(int slot);
+
+/// The bytes of io::WriteMatFile(result, ...): written to a temporary file
+/// (removed on a signal, like every temporary of the command) and read back,
+/// so that a MAT output is staged with the others (WriteFilesAtomically).
+/// Throws BadInput when the temporary file cannot be written.
+std::string MatFileBytes(const nlohmann::json& result);
 
 }  // namespace mjls::apps

@@ -34,14 +34,12 @@
 #include "cli_support.h"
 #include "commands.h"
 #include "figures.h"
-#include "gains_file.h"
+#include "file_formats.h"
 #include "mjls/core/parallel_for.h"
 #include "mjls/hri/diagnosis.h"
-#include "paper_results_file.h"
 #include "processes.h"
 #include "report.h"
 #include "report_reproduce.h"
-#include "scenario_file.h"
 
 namespace mjls::apps {
 namespace {

@@ -16,7 +16,7 @@
 #include "identify_command.h"
 #include "output_files.h"
 #include "mjls/io/problem_file.h"
-#include "scenario_file.h"
+#include "file_formats.h"
 #include "mjls/core/format.h"
 #include "mjls/core/markov_chain.h"
 #include "mjls/hri/srpar.h"

@@ -11,7 +11,7 @@
 
 #include "cli_support.h"
 #include "commands.h"
-#include "gains_file.h"
+#include "file_formats.h"
 #include "mjls/core/stability.h"
 #include "mjls/io/problem_file.h"
 #include "report.h"

@@ -23,7 +23,7 @@
 #include "progress.h"
 #include "mjls/core/format.h"
 #include "mjls/tuning.h"
-#include "scenario_file.h"
+#include "file_formats.h"
 #include "tune_history.h"
 
 namespace mjls::apps {

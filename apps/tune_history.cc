@@ -10,7 +10,7 @@
 #include <stdexcept>
 
 #include "cli_support.h"
-#include "scenario_file.h"
+#include "file_formats.h"
 
 namespace mjls::apps {
 namespace {

@@ -6,7 +6,7 @@
 
 #include "cli_support.h"
 #include "report.h"
-#include "scenario_file.h"
+#include "file_formats.h"
 
 namespace mjls::apps {
 namespace {

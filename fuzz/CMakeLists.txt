@@ -20,38 +20,38 @@ add_executable(fuzz_problem_file problem_file_fuzz.cc ${PROJECT_SOURCE_DIR}/io/s
 target_include_directories(fuzz_problem_file PRIVATE ${PROJECT_SOURCE_DIR}/apps)
 target_link_libraries(fuzz_problem_file PRIVATE mjls_core yaml-cpp nlohmann_json::nlohmann_json)
 
-# Scenario files (apps/scenario_file.cc: ParseScenario with hri's validation,
+# Scenario files (io/src/scenario_file.cc: ParseScenario with hri's validation,
 # ParseRobot, EmitScenario's round trip).
-add_executable(fuzz_scenario_file scenario_file_fuzz.cc ${PROJECT_SOURCE_DIR}/apps/scenario_file.cc
+add_executable(fuzz_scenario_file scenario_file_fuzz.cc ${PROJECT_SOURCE_DIR}/io/src/scenario_file.cc
                ${MJLS_FUZZ_IO_SOURCES}
-               ${PROJECT_BINARY_DIR}/apps/generated/embedded_resources.cc)  # apps/scenario_embed.cmake
+               ${PROJECT_BINARY_DIR}/io/generated/embedded_resources.cc)  # io/embedded_resources.cmake
 target_include_directories(fuzz_scenario_file PRIVATE ${PROJECT_SOURCE_DIR}/apps)
 target_link_libraries(fuzz_scenario_file PRIVATE mjls_hri yaml-cpp nlohmann_json::nlohmann_json)
 
-# Gains files (apps/gains_file.cc: ParseGains with the sign conventions; the
+# Gains files (io/src/gains_file.cc: ParseGains with the sign conventions; the
 # published tables through paper_results_file.cc).
-add_executable(fuzz_gains_file gains_file_fuzz.cc ${PROJECT_SOURCE_DIR}/apps/gains_file.cc
-               ${PROJECT_SOURCE_DIR}/apps/paper_results_file.cc ${MJLS_FUZZ_IO_SOURCES}
-               ${PROJECT_BINARY_DIR}/apps/generated/embedded_resources.cc)
+add_executable(fuzz_gains_file gains_file_fuzz.cc ${PROJECT_SOURCE_DIR}/io/src/gains_file.cc
+               ${PROJECT_SOURCE_DIR}/io/src/paper_results_file.cc ${MJLS_FUZZ_IO_SOURCES}
+               ${PROJECT_BINARY_DIR}/io/generated/embedded_resources.cc)
 target_include_directories(fuzz_gains_file PRIVATE ${PROJECT_SOURCE_DIR}/apps)
 target_link_libraries(fuzz_gains_file PRIVATE mjls_hri yaml-cpp nlohmann_json::nlohmann_json)
 
 # Tune histories (apps/tune_history.cc: ParseHistory, HistoryRow) of one tuning
 # problem; of mjls::tuning only the problem and its evaluator (no NLopt, no Ipopt).
 add_executable(fuzz_tune_history tune_history_fuzz.cc ${PROJECT_SOURCE_DIR}/apps/tune_history.cc
-               ${PROJECT_SOURCE_DIR}/apps/scenario_file.cc ${PROJECT_SOURCE_DIR}/tuning/src/problem.cc
+               ${PROJECT_SOURCE_DIR}/io/src/scenario_file.cc ${PROJECT_SOURCE_DIR}/tuning/src/problem.cc
                ${PROJECT_SOURCE_DIR}/tuning/src/evaluator.cc ${MJLS_FUZZ_IO_SOURCES}
-               ${PROJECT_BINARY_DIR}/apps/generated/embedded_resources.cc)
+               ${PROJECT_BINARY_DIR}/io/generated/embedded_resources.cc)
 target_include_directories(fuzz_tune_history PRIVATE ${PROJECT_SOURCE_DIR}/apps ${PROJECT_SOURCE_DIR}/tuning/include)
 target_link_libraries(fuzz_tune_history PRIVATE mjls_hri yaml-cpp nlohmann_json::nlohmann_json)
 
-# MAT logs (apps/mat_file.cc: ReadLogMat with V5Damage; matio loaded at run time
-# by apps/matio_library.cc, as in mjls; MATIO_* and MJLS_MATIO_SONAME come from apps/).
+# MAT logs (io/src/mat_file.cc: ReadLogMat with V5Damage; matio loaded at run time
+# by io/src/matio_library.cc, as in mjls; MATIO_* and MJLS_MATIO_SONAME come from io/).
 find_package(ZLIB REQUIRED)
-add_executable(fuzz_mat_log mat_log_fuzz.cc ${PROJECT_SOURCE_DIR}/apps/mat_file.cc
-               ${PROJECT_SOURCE_DIR}/apps/matio_library.cc ${PROJECT_SOURCE_DIR}/apps/output_files.cc
+add_executable(fuzz_mat_log mat_log_fuzz.cc ${PROJECT_SOURCE_DIR}/io/src/mat_file.cc
+               ${PROJECT_SOURCE_DIR}/io/src/matio_library.cc
                ${PROJECT_SOURCE_DIR}/identification/src/log.cc ${MJLS_FUZZ_IO_SOURCES})
-target_include_directories(fuzz_mat_log PRIVATE ${PROJECT_SOURCE_DIR}/apps
+target_include_directories(fuzz_mat_log PRIVATE ${PROJECT_SOURCE_DIR}/apps ${PROJECT_SOURCE_DIR}/io/src
                            ${PROJECT_SOURCE_DIR}/identification/include ${MATIO_INCLUDE_DIRS})
 target_link_libraries(fuzz_mat_log PRIVATE mjls_core yaml-cpp nlohmann_json::nlohmann_json ZLIB::ZLIB
                       ${CMAKE_DL_LIBS})

@@ -11,7 +11,7 @@
 #include <string>
 
 #include "cli_support.h"
-#include "gains_file.h"
+#include "file_formats.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using mjls::apps::GainConvention;

@@ -20,7 +20,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "mat_file.h"
+#include "file_formats.h"
 
 namespace {
 

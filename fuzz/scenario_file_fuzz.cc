@@ -12,7 +12,7 @@
 #include <string>
 
 #include "cli_support.h"
-#include "scenario_file.h"
+#include "file_formats.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   YAML::Node root;

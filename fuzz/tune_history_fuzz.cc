@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "cli_support.h"
-#include "scenario_file.h"
+#include "file_formats.h"
 #include "tune_history.h"
 
 namespace {

@@ -21,10 +21,9 @@
 #include "cli_support.h"
 #include "bindings.h"
 #include "convert.h"
-#include "gains_file.h"
+#include "file_formats.h"
 #include "identify_command.h"
 #include "interrupt.h"
-#include "mat_file.h"
 #include "mjls/core/design.h"
 #include "mjls/core/jump_linear_system.h"
 #include "mjls/core/markov_chain.h"
@@ -36,7 +35,6 @@
 #include "mjls/io/yaml_fields.h"
 #include "progress.h"
 #include "report.h"
-#include "scenario_file.h"
 #include "tune_command.h"
 
 namespace mjls::python {

@@ -19,7 +19,10 @@ mjls_add_test(NAME identification_command_test SOURCES identify_command_test.cc
 # MATLAB files: the reader and writer (mat_file_test), and through the binary
 # (.mat logs, --columns, --mat of design, analyze and identify).
 mjls_add_test(NAME mat_file_test SOURCES mat_file_test.cc LIBS mjls_apps PkgConfig::MATIO)
+# mat_file_test uses matio through io's private handles (io/src/matio_library.h).
+target_include_directories(mat_file_test PRIVATE ${PROJECT_SOURCE_DIR}/io/src)
 mjls_add_test(NAME mat_command_test SOURCES mat_command_test.cc LIBS mjls_apps PkgConfig::MATIO CLI)
+target_include_directories(mat_command_test PRIVATE ${PROJECT_SOURCE_DIR}/io/src)
 # mjls loads matio (and HDF5's 30-odd dependencies) at the first MAT file, not at start-up.
 # ldd failing is a failure (before, no output meant no matio).
 add_test(NAME mjls_starts_without_matio

@@ -1,7 +1,8 @@
-// apps/mat_file.h: logs read from MAT files (v5, v7.3) through the CSV
-// validation, and results written as MATLAB variables by the documented rules.
+// io/include/mjls/io/mat_file.h: logs read from MAT files (v5, v7.3) through
+// the CSV validation, and results written as MATLAB variables by the
+// documented rules (through apps::MatFileBytes, the CLI's staging).
 
-#include "mat_file.h"
+#include "mjls/io/mat_file.h"
 
 #include <cmath>
 #include <cstdint>
@@ -20,9 +21,10 @@
 
 #include "mat_test_utils.h"
 #include "matio_library.h"
+#include "output_files.h"
 #include "test_utils.h"
 
-namespace mjls::apps {
+namespace mjls::io {
 namespace {
 
 namespace fs = std::filesystem;
@@ -208,7 +210,7 @@ TEST_F(MatFile, ResultsBecomeMatlabVariablesByTheDocumentedRules) {
                       {"nested", {{"inner", {{"deep", "yes"}}}, {"case", 3}}},
                       {"1st", 1}};
   const std::string path = Path("out.mat");
-  std::ofstream(path, std::ios::binary) << MatFileBytes(j);
+  std::ofstream(path, std::ios::binary) << apps::MatFileBytes(j);
   test::MatFilePtr mat(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
   ASSERT_TRUE(mat);
   EXPECT_EQ(Mat_GetVersion(mat.get()), MAT_FT_MAT5);
@@ -259,4 +261,4 @@ TEST_F(MatFile, ResultsBecomeMatlabVariablesByTheDocumentedRules) {
 }
 
 }  // namespace
-}  // namespace mjls::apps
+}  // namespace mjls::io

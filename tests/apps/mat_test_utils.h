@@ -2,7 +2,7 @@
 
 // MAT files in tests: writing variables with matio, and checking that a MAT
 // file written by `--mat` holds what the JSON holds, by the documented rules
-// of apps/mat_file.h (an independent reading of that list, not the writer).
+// of io/include/mjls/io/mat_file.h (an independent reading of that list, not the writer).
 
 #include <cmath>
 #include <cstdint>
@@ -14,13 +14,13 @@
 #include <matio.h>
 #include <nlohmann/json.hpp>
 
-#include "mat_file.h"
+#include "file_formats.h"
 #include "mat_handles.h"
 
 namespace mjls::test {
 
-using MatFilePtr = apps::MatPtr;
-using MatVarPtr = apps::VarPtr;
+using MatFilePtr = io::MatPtr;
+using MatVarPtr = io::VarPtr;
 
 /// A numeric variable of `rows`×`cols` elements of type T (matio copies the data).
 template <typename T>
@@ -83,7 +83,7 @@ inline bool IsNum(const nlohmann::json& x) { return x.is_number() || x.is_null()
 }  // namespace internal
 
 /// Fails (naming `where`) unless `v` is `j` converted by the rules of
-/// apps/mat_file.h (MatFileBytes).
+/// io/include/mjls/io/mat_file.h (MatFileBytes).
 inline ::testing::AssertionResult MatMatchesJson(const matvar_t* v, const nlohmann::json& j, const std::string& where) {
   using internal::At;
   using internal::Dims;
@@ -109,7 +109,7 @@ inline ::testing::AssertionResult MatMatchesJson(const matvar_t* v, const nlohma
     for (std::size_t i = 0; i < n; ++i) {
       const nlohmann::json& o = single ? j : j[i];
       for (const auto& item : o.items()) {
-        const std::string field = apps::MatlabName(item.key());
+        const std::string field = io::MatlabName(item.key());
         const matvar_t* f = Mat_VarGetStructFieldByName(const_cast<matvar_t*>(v), field.c_str(), i);
         auto r = MatMatchesJson(f, item.value(), where + "(" + std::to_string(i + 1) + ")." + field);
         if (!r) return r;
@@ -176,7 +176,7 @@ inline ::testing::AssertionResult MatFileMatchesJson(const std::string& path, co
   if (count != j.size())
     return ::testing::AssertionFailure() << path << ": " << count << " variables, the JSON has " << j.size() << " keys";
   for (const auto& item : j.items()) {
-    const std::string name = apps::MatlabName(item.key());
+    const std::string name = io::MatlabName(item.key());
     MatVarPtr v(Mat_VarRead(mat.get(), name.c_str()));
     auto r = MatMatchesJson(v.get(), item.value(), name);
     if (!r) return r;

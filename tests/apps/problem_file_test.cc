@@ -12,7 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "mjls/core/riccati.h"
-#include "scenario_file.h"
+#include "file_formats.h"
 #include "test_utils.h"
 
 namespace mjls::apps {

@@ -24,7 +24,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "output_files.h"
-#include "scenario_file.h"
+#include "file_formats.h"
 #include "test_utils.h"
 
 namespace mjls::apps {

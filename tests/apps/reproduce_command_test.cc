@@ -14,11 +14,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include "mjls/hri/diagnosis.h"
-#include "gains_file.h"
-#include "paper_results_file.h"
+#include "file_formats.h"
 #include "figures.h"
 #include "report.h"
-#include "scenario_file.h"
 #include "test_utils.h"
 
 namespace mjls::apps {

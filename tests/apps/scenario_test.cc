@@ -1,8 +1,7 @@
-// Tests of apps/scenario_file.h and apps/paper_results_file.h: the embedded default, validation errors naming
+// Tests of io/include/mjls/io/scenario_file.h and io/include/mjls/io/paper_results_file.h: the embedded default, validation errors naming
 // the key, and the effective-scenario round trip.
 
-#include "scenario_file.h"
-#include "paper_results_file.h"
+#include "file_formats.h"
 
 #include <gtest/gtest.h>
 

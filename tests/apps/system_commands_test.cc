@@ -13,7 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "mjls/hri/design.h"
-#include "scenario_file.h"
+#include "file_formats.h"
 #include "test_utils.h"
 
 namespace mjls {

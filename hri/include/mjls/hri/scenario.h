@@ -4,7 +4,7 @@
 // design the paper's controllers and study them. Plain structs with the
 // defaults of scenarios/srpar_paper.yaml's comments, and one validation whose
 // errors name the scenario file's keys ("robustness.grid: ..."). Reading and
-// writing the YAML file is the command line's job (apps/scenario_file.h).
+// writing the YAML file is mjls::io's job (io/include/mjls/io/scenario_file.h).
 
 #include <cstdint>
 #include <optional>

@@ -15,6 +15,10 @@
 
 namespace mjls::io {
 
+/// Bad user input: every reader of mjls::io throws it with a one-line message
+/// naming the field ("modes[2].B: expected 4x1, got 3x1"); the CLI exits 2 on it.
+using BadInput = std::invalid_argument;
+
 /// Re-throws a validation error (std::invalid_argument) with `where: ` in front:
 /// the file's key path, the file name, or (in the Python module) the argument's
 /// name, so that "B of mode 2: expected 3x1" reads "modes: B of mode 2: expected 3x1".

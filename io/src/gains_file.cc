@@ -1,10 +1,10 @@
-#include "gains_file.h"
+#include "mjls/io/gains_file.h"
 
-#include "cli_support.h"
+#include "mjls/io/yaml_fields.h"
 #include "mjls/hri/published.h"
-#include "paper_results_file.h"
+#include "mjls/io/paper_results_file.h"
 
-namespace mjls::apps {
+namespace mjls::io {
 namespace {
 
 std::string Size(Eigen::Index rows, Eigen::Index cols) { return std::to_string(rows) + "x" + std::to_string(cols); }
@@ -122,4 +122,4 @@ std::string DescribeGains(const std::string& source) {
   return source;
 }
 
-}  // namespace mjls::apps
+}  // namespace mjls::io

@@ -1,4 +1,4 @@
-#include "mat_file.h"
+#include "mjls/io/mat_file.h"
 
 #include <algorithm>
 #include <cctype>
@@ -19,11 +19,11 @@
 #include <matio.h>
 #include <zlib.h>
 
-#include "cli_support.h"
+#include "mjls/io/yaml_fields.h"
 #include "mat_handles.h"
 #include "matio_library.h"
 
-namespace mjls::apps {
+namespace mjls::io {
 namespace {
 
 namespace id = mjls::identification;
@@ -421,33 +421,17 @@ std::string MatlabName(const std::string& key) {
   return name.substr(0, 63);
 }
 
-std::string MatFileBytes(const nlohmann::json& result) {
-  std::string temp = (std::filesystem::temp_directory_path() / "mjls-mat-XXXXXX").string();
-  const int fd = ::mkstemp(temp.data());
-  if (fd < 0) throw BadInput("cannot create a temporary file for the MAT output in " + temp);
-  ::close(fd);
-  const int slot = RegisterTemporaryPath(temp, false);
-  TemporaryPathCreated(slot);  // mkstemp made it
-  struct Remove {
-    std::string path;
-    int slot;
-    ~Remove() {
-      std::remove(path.c_str());
-      ReleaseTemporaryPath(slot);
-    }
-  } remove{temp, slot};
-  MatPtr mat(Matio().CreateVer(temp.c_str(), "MATLAB 5.0 MAT-file, written by mjls", MAT_FT_MAT5));
-  if (!mat) throw BadInput("cannot write the temporary MAT file " + temp);
+void WriteMatFile(const nlohmann::json& result, const std::string& path) {
+  MatPtr mat(Matio().CreateVer(path.c_str(), "MATLAB 5.0 MAT-file, written by mjls", MAT_FT_MAT5));
+  if (!mat) throw BadInput("cannot write the MAT file " + path);
   const std::vector<std::string> names = FieldNames(result);
   std::size_t i = 0;
   for (const auto& item : result.items()) {
     VarPtr var = ToMatVar(names[i++], item.value());
     if (!var || Matio().VarWrite(mat.get(), var.get(), MAT_COMPRESSION_ZLIB) != 0)
-      throw BadInput("cannot write variable '" + item.key() + "' to the temporary MAT file " + temp);
+      throw BadInput("cannot write variable '" + item.key() + "' to the MAT file " + path);
   }
-  if (Matio().Close(mat.release()) != 0) throw BadInput("cannot write the temporary MAT file " + temp);
-  std::ifstream in(temp, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  if (Matio().Close(mat.release()) != 0) throw BadInput("cannot write the MAT file " + path);
 }
 
-}  // namespace mjls::apps
+}  // namespace mjls::io

@@ -1,6 +1,6 @@
 #pragma once
 
-// Owning handles for matio's file and variable pointers (apps/mat_file.cc and
+// Owning handles for matio's file and variable pointers (io/src/mat_file.cc and
 // the MAT tests), freed through the loaded matio (matio_library.h). Kept out of
 // mat_file.h so that its users need no matio header.
 
@@ -10,7 +10,7 @@
 
 #include "matio_library.h"
 
-namespace mjls::apps {
+namespace mjls::io {
 
 struct MatCloser {
   void operator()(mat_t* mat) const { Matio().Close(mat); }
@@ -21,4 +21,4 @@ struct VarFreer {
 using MatPtr = std::unique_ptr<mat_t, MatCloser>;
 using VarPtr = std::unique_ptr<matvar_t, VarFreer>;
 
-}  // namespace mjls::apps
+}  // namespace mjls::io

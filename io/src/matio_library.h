@@ -13,7 +13,7 @@
 #include <hdf5.h>
 #include <matio.h>
 
-namespace mjls::apps {
+namespace mjls::io {
 
 struct MatioLibrary {
   decltype(&::Mat_Open) Open;
@@ -47,4 +47,4 @@ const MatioLibrary& Matio();
 /// whole, so a reader checks this after every read.
 std::string TakeMatioProblem();
 
-}  // namespace mjls::apps
+}  // namespace mjls::io

@@ -12,7 +12,7 @@
 #include "mjls/hri/design.h"
 #include "mjls/hri/scenario.h"
 
-namespace mjls::apps {
+namespace mjls::io {
 
 /// The embedded default scenario (scenarios/srpar_paper.yaml at build time).
 const std::string& DefaultScenarioText();
@@ -54,7 +54,4 @@ hri::RobotParameters ParseRobot(const YAML::Node& robot, const std::string& wher
 /// Reads only `robot:` from a scenario file ("" = the embedded default).
 hri::RobotParameters LoadScenarioRobot(const std::string& path);
 
-/// hri::DesignControllers, with a diverged recursion turned into NumericalFailure (exit 3).
-hri::ScenarioDesign DesignOrFail(const hri::Scenario& scenario, bool with_rr = true);
-
-}  // namespace mjls::apps
+}  // namespace mjls::io

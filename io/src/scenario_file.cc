@@ -1,11 +1,11 @@
-#include "scenario_file.h"
+#include "mjls/io/scenario_file.h"
 
 #include <cmath>
 #include <stdexcept>
 
-#include "cli_support.h"
+#include "mjls/io/yaml_fields.h"
 
-namespace mjls::apps {
+namespace mjls::io {
 namespace {
 
 // Decoders: one per struct of hri/scenario.h. They read types (a number, an
@@ -452,13 +452,4 @@ YAML::Node PermuteScenarioModes(const YAML::Node& root, const std::vector<int>& 
   return out;
 }
 
-hri::ScenarioDesign DesignOrFail(const hri::Scenario& scenario, bool with_rr) {
-  hri::ScenarioDesign d = hri::DesignControllers(scenario, with_rr);
-  if (d.lqr.termination == core::Termination::kDiverged)
-    throw NumericalFailure("LQR-DMJLS recursion diverged: " + d.lqr.message);
-  if (with_rr && d.rr.termination == core::Termination::kDiverged)
-    throw NumericalFailure("RR-DMJLS recursion diverged: " + d.rr.message);
-  return d;
-}
-
-}  // namespace mjls::apps
+}  // namespace mjls::io

@@ -7,11 +7,11 @@
 
 #include "mjls/hri/published.h"
 
-namespace mjls::apps {
+namespace mjls::io {
 
 /// Throws std::invalid_argument naming the key.
 hri::PublishedResults ParsePaperResults(const YAML::Node& root);
 /// The embedded file, parsed once.
 const hri::PublishedResults& PaperResults();
 
-}  // namespace mjls::apps
+}  // namespace mjls::io

@@ -12,14 +12,12 @@
 #include "mjls/core/types.h"
 #include "mjls/io/json.h"
 
-namespace mjls::apps {
+namespace mjls::io {
 
 /// The sign of a gain file. mjls and the paper write u = K x; MATLAB's dlqr,
 /// python-control and Drake write u = −K x (their K is −K of mjls). Every gain
 /// mjls prints or writes is u = K x and says so (kGainConventionText).
 enum class GainConvention { kUnspecified, kPaper, kNegated };
-/// What every output writes as "gain_convention" ("u = K x").
-using io::kGainConventionText;
 /// "u = K x" / "u=Kx" → kPaper, "u = -K x" / "u=-Kx" → kNegated (spaces and '*' ignored);
 /// throws BadInput("<where>: expected u = K x (the paper's) or u = -K x (MATLAB's dlqr), got '...'").
 GainConvention ParseGainConvention(const std::string& text, const std::string& where);
@@ -54,4 +52,4 @@ std::vector<Eigen::MatrixXd> ParseGains(const YAML::Node& root, const std::strin
 /// The `source` of LoadGains as a reader sees it ("Table 3 (paper-lqr)", or the path).
 std::string DescribeGains(const std::string& source);
 
-}  // namespace mjls::apps
+}  // namespace mjls::io

@@ -5,13 +5,13 @@
 #include <mutex>
 #include <string>
 
-#include "cli_support.h"
+#include "mjls/io/yaml_fields.h"
 
 #ifndef MJLS_MATIO_SONAME
 #error "MJLS_MATIO_SONAME (the SONAME of the matio library, e.g. libmatio.so.11) is set by apps/CMakeLists.txt"
 #endif
 
-namespace mjls::apps {
+namespace mjls::io {
 
 namespace {
 
@@ -84,4 +84,4 @@ const MatioLibrary& Matio() {
   return library;
 }
 
-}  // namespace mjls::apps
+}  // namespace mjls::io

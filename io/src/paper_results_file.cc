@@ -1,9 +1,9 @@
-#include "paper_results_file.h"
+#include "mjls/io/paper_results_file.h"
 
-#include "cli_support.h"
-#include "scenario_file.h"
+#include "mjls/io/yaml_fields.h"
+#include "mjls/io/scenario_file.h"
 
-namespace mjls::apps {
+namespace mjls::io {
 namespace {
 
 hri::PublishedNumber ReadPublished(const YAML::Node& node, const std::string& where) {
@@ -98,4 +98,4 @@ const hri::PublishedResults& PaperResults() {
   return results;
 }
 
-}  // namespace mjls::apps
+}  // namespace mjls::io

@@ -9,7 +9,7 @@
 
 #include "mjls/identification/log.h"
 
-namespace mjls::apps {
+namespace mjls::io {
 
 /// True when `path` ends in ".mat" (any case) or starts with a MAT file's
 /// header ("MATLAB 5.0 MAT-file" or "MATLAB 7.3 MAT-file").
@@ -31,7 +31,7 @@ identification::ExperimentLog ReadLogMat(const std::string& path, const identifi
 identification::ExperimentLog ReadLogFile(const std::string& path, const identification::LogColumnMap& map,
                                           bool mode_required = true);
 
-/// The bytes of a MAT file (v5, compressed) holding each key of the JSON
+/// Writes `path` as a MAT file (v5, compressed) holding each key of the JSON
 /// object `result` as one variable, converted as MATLAB's jsondecode does:
 ///   object -> 1×1 struct; number -> double; null (a non-finite number in the
 ///   JSON) -> NaN, while a non-finite double keeps its value (Inf); true/false
@@ -43,10 +43,11 @@ identification::ExperimentLog ReadLogFile(const std::string& path, const identif
 /// Keys that are not MATLAB identifiers are made valid as
 /// matlab.lang.makeValidName does: invalid characters -> '_', an 'x' before a
 /// leading non-letter, a keyword `case` -> `xCase`; at most 63 characters.
-/// Throws BadInput when the temporary file it builds the bytes in cannot be written.
-std::string MatFileBytes(const nlohmann::json& result);
+/// Throws BadInput when the file cannot be written (matio writes only to a path:
+/// the CLI writes a temporary file and renames it, apps::MatFileBytes).
+void WriteMatFile(const nlohmann::json& result, const std::string& path);
 
-/// `key` as a valid MATLAB identifier (the rule of MatFileBytes).
+/// `key` as a valid MATLAB identifier (the rule of WriteMatFile).
 std::string MatlabName(const std::string& key);
 
-}  // namespace mjls::apps
+}  // namespace mjls::io
