@@ -37,47 +37,6 @@ namespace mjls::apps {
 
 namespace id = mjls::identification;
 
-ScenarioNode LoadScenarioNode(const std::string& path) {
-  if (!path.empty()) return {LoadYamlFile(path), path, ""};
-  try {
-    return {YAML::Load(DefaultScenarioText()), std::string(kDefaultScenarioName) + " (built in)", ""};
-  } catch (const YAML::Exception& e) {
-    throw BadInput(std::string(kDefaultScenarioName) + " (built in): not valid YAML (" + e.msg + ")");
-  }
-}
-
-// Only the load side robot.{J_plat, C_plat, jacobian} is needed (and validated
-// by identification); other keys are tolerated, the other fields stay 0.
-// (scenario_file.h's ParseRobot wants all ten keys, which a log-only scenario
-// such as scenarios/identification_example.yaml need not have.)
-hri::RobotParameters ReadRobot(const ScenarioNode& scenario) {
-  if (!scenario.context.empty())  // the same, its messages prefixed with the context
-    return WithContext(scenario.context, [&] { return ReadRobot({scenario.root, scenario.name, ""}); });
-  const YAML::Node robot = Require(scenario.root, "", "robot");
-  hri::RobotParameters r;
-  r.J_plat = ReadDouble(Require(robot, "robot", "J_plat"), "robot.J_plat");
-  r.C_plat = ReadDouble(Require(robot, "robot", "C_plat"), "robot.C_plat");
-  r.jacobian = ReadDouble(Require(robot, "robot", "jacobian"), "robot.jacobian");
-  return r;
-}
-
-std::vector<hri::HumanParameters> ReadHumanModes(const ScenarioNode& scenario) {
-  const YAML::Node modes = Require(scenario.root, "", "human_modes");
-  if (!modes.IsSequence() || modes.size() == 0) {
-    throw BadInput(scenario.name + ": human_modes: expected a non-empty list of {J_h, C_h, K_h}");
-  }
-  std::vector<hri::HumanParameters> out;
-  for (std::size_t i = 0; i < modes.size(); ++i) {
-    const std::string where = ItemKey("human_modes", i);
-    hri::HumanParameters h;
-    h.J_h = ReadDouble(Require(modes[i], where, "J_h"), where + ".J_h");
-    h.C_h = ReadDouble(Require(modes[i], where, "C_h"), where + ".C_h");
-    h.K_h = ReadDouble(Require(modes[i], where, "K_h"), where + ".K_h");
-    out.push_back(h);
-  }
-  return out;
-}
-
 namespace {
 
 std::string Format(double v, int precision = 6) {
@@ -86,59 +45,6 @@ std::string Format(double v, int precision = 6) {
   std::snprintf(buffer, sizeof buffer, "%.*g", precision, v);
   return buffer;
 }
-
-nlohmann::json Number(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
-
-}  // namespace
-
-void AddUncertaintyJson(const id::ModeEstimate& m, nlohmann::json* json) {
-  const char* names[3] = {"J_h", "C_h", "K_h"};
-  nlohmann::json std_error, ci, model, log_cov = nlohmann::json::array();
-  for (int a = 0; a < 3; ++a) {
-    std_error[names[a]] = Number(m.std_error[a]);
-    ci[names[a]] = nlohmann::json::array({Number(m.ci95[a][0]), Number(m.ci95[a][1])});
-    model[names[a]] = m.covariance_model;  // which model each interval came from
-    nlohmann::json row = nlohmann::json::array();
-    for (int b = 0; b < 3; ++b) row.push_back(Number(m.log_covariance[a][b]));
-    log_cov.push_back(row);
-  }
-  (*json)["std"] = std_error;
-  (*json)["ci95"] = ci;
-  (*json)["covariance_model"] = model;
-  // The full covariance of log θ, from which the intervals come (the personalize step's input).
-  (*json)["log_covariance"] = {{"parameters", {"log J_h", "log C_h", "log K_h"}}, {"matrix", log_cov}};
-}
-
-nlohmann::json IdentificationJson(const id::IdentificationResult& result) {
-  nlohmann::json modes = nlohmann::json::array();
-  const char* names[3] = {"J_h", "C_h", "K_h"};
-  for (const auto& m : result.modes) {
-    nlohmann::json j;
-    j["mode"] = m.mode;
-    const double value[3] = {m.estimate.J_h, m.estimate.C_h, m.estimate.K_h};
-    for (int a = 0; a < 3; ++a) j[names[a]] = Number(value[a]);
-    AddUncertaintyJson(m, &j);
-    j["segments"] = m.segments;
-    j["samples"] = m.samples;
-    j["nrmse"] = Number(m.nrmse);
-    // The mode's outcome: what the one-line warnings say, as fields.
-    j["status"] = {{"termination", !m.converged      ? "not_converged"
-                                   : !m.covariance_ok ? "not_identifiable"
-                                                      : "converged"},
-                   {"iterations", m.iterations},
-                   {"message", m.message}};
-    if (m.force_noise > 0 || m.phi_white_noise > 0 || m.omega_white_noise > 0) {
-      j["noise_model"] = {{"F_s_N", Number(m.force_noise)}, {"phi_l_rad", Number(m.phi_white_noise)}};
-      if (m.sigma_omega > 0) j["noise_model"]["omega_l_rad_s"] = Number(m.omega_white_noise);
-    }
-    modes.push_back(j);
-  }
-  return {{"modes", modes}, {"warnings", result.warnings}};
-}
-
-namespace {
 
 std::string Table(const id::IdentificationResult& result, const std::string& robot_source,
                   const id::IdentificationOptions& options) {
@@ -177,97 +83,6 @@ std::string Table(const id::IdentificationResult& result, const std::string& rob
   if (result.warnings.empty()) os << "no warnings\n";
   for (const auto& w : result.warnings) os << "warning: " << w << "\n";
   return os.str();
-}
-
-// The chain per step estimated from the logs (labels or HMM), for --scenario-out.
-struct LogChain {
-  Eigen::MatrixXd transition;
-  double sample_time = 0.0;  ///< the logs' step
-};
-
-LogChain ChainFromLabels(const id::TransitionEstimate& e) { return {e.P, e.sample_time}; }
-
-// The transition per step and its intervals, dwell times (the keys of the unlabeled path's AddSwitchingJson).
-void AddTransitionJson(const id::TransitionEstimate& e, nlohmann::json* json) {
-  const Eigen::Index s = e.P.rows();
-  const Eigen::MatrixXd rate = (e.P - Eigen::MatrixXd::Identity(s, s)) / e.sample_time;
-  (*json)["transition"] = {{"per_sample", ToJson(e.P)},           {"sample_time_s", e.sample_time},
-                           {"rate_per_s", ToJson(rate)},           {"ci95_lower", ToJson(e.lower)},
-                           {"ci95_upper", ToJson(e.upper)},        {"counts", ToJson(e.counts)},
-                           {"estimate", "from the labels: one-step transition counts, 95 % Wilson intervals"}};
-  nlohmann::json dwell = nlohmann::json::array(), interval = nlohmann::json::array();
-  for (Eigen::Index i = 0; i < s; ++i) {
-    dwell.push_back(Number(e.mean_dwell(i)));
-    interval.push_back({Number(e.mean_dwell_lower(i)), Number(e.mean_dwell_upper(i))});
-  }
-  (*json)["dwell_time_s"] = dwell;
-  (*json)["dwell_time_s_ci95"] = interval;
-}
-
-// The scenario with the identified human_modes and the estimated transition (at
-// the scenario's sample_time when it has one; see ResampleTransition).
-// `by_K_h`: the modes were decoded (numbered by increasing K_h), and the
-// scenario's per-mode keys are renumbered to follow them.
-std::string ScenarioWithModes(const ScenarioNode& scenario, const id::IdentificationResult& result,
-                              const LogChain& chain, bool by_K_h) {
-  YAML::Node root = YAML::Clone(scenario.root);
-  std::string dropped;
-  const YAML::Node old = root["human_modes"];
-  const std::size_t s = result.modes.size();
-  const bool same_count = old && old.IsSequence() && old.size() == s;
-  if (by_K_h || !same_count) {
-    // Decoded modes are numbered by increasing K_h; the scenario's per-mode keys
-    // follow their modes: the scenario's k-th smallest K_h is decoded mode k.
-    if (same_count) {
-      std::vector<int> order(s);
-      std::vector<double> K_h(s);
-      for (std::size_t i = 0; i < s; ++i) {
-        order[i] = static_cast<int>(i);
-        K_h[i] = ReadDouble(Require(old[i], ItemKey("human_modes", i), "K_h"), ItemKey("human_modes", i) + ".K_h");
-      }
-      std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return K_h[a] < K_h[b]; });
-      root = PermuteScenarioModes(root, order);
-    } else {
-      // Another number of modes (decoded, or set by the labels): per-mode keys cannot be carried over.
-      std::vector<std::string> keys;
-      root = DropPerModeScenarioKeys(root, &keys);
-      for (const auto& k : keys) dropped += (dropped.empty() ? "" : ", ") + k;
-    }
-  }
-  YAML::Node modes(YAML::NodeType::Sequence);
-  for (const auto& m : result.modes) {
-    YAML::Node h;
-    h["J_h"] = m.estimate.J_h;
-    h["C_h"] = m.estimate.C_h;
-    h["K_h"] = m.estimate.K_h;
-    h.SetStyle(YAML::EmitterStyle::Flow);
-    modes.push_back(h);
-  }
-  root["human_modes"] = modes;
-  std::string what;
-  {
-    double sample_time = chain.sample_time;
-    if (root["sample_time"]) sample_time = ReadDouble(root["sample_time"], "sample_time");
-    const Eigen::MatrixXd P = ResampleTransition(chain.transition, chain.sample_time, sample_time);
-    YAML::Node transition(YAML::NodeType::Sequence);
-    for (Eigen::Index i = 0; i < P.rows(); ++i) {
-      YAML::Node row(YAML::NodeType::Sequence);
-      for (Eigen::Index j = 0; j < P.cols(); ++j) row.push_back(P(i, j));
-      row.SetStyle(YAML::EmitterStyle::Flow);
-      transition.push_back(row);
-    }
-    root["transition"] = transition;
-    what = "human_modes and transition (per step of " + Format(sample_time) + " s" +
-           (sample_time == chain.sample_time ? "" : ", resampled from the logs' " + Format(chain.sample_time) + " s") +
-           ")";
-  }
-  YAML::Emitter out;
-  out.SetDoublePrecision(17);
-  out << YAML::Comment(what + " identified by `mjls identify` from the logs; other keys copied from " +
-                       scenario.name + (by_K_h ? " (modes renumbered by increasing K_h)" : "") +
-                       (dropped.empty() ? "" : "; dropped (per mode, another number of modes): " + dropped));
-  out << root;
-  return std::string(out.c_str()) + "\n";
 }
 
 // Why the result holds no usable estimate ("" when every mode has one): a
@@ -402,12 +217,12 @@ IdentifyOutputs IdentifyUnlabeled(const IdentifySetup& setup, const std::vector<
   UseBootstrapErrors(&report);
   for (auto& w : id::DistinguishabilityWarnings(report.result, report.bootstrap)) report.result.fit.warnings.push_back(w);
   IdentifyOutputs out;
-  out.json = IdentificationJson(report.result.fit);
-  AddSwitchingJson(report, &out.json);
-  if (request.labels) out.labels = LabelsCsv(logs, report.result);
+  out.json = io::IdentificationJson(report.result.fit);
+  io::AddSwitchingJson(report, &out.json);
+  if (request.labels) out.labels = io::LabelsCsv(logs, report.result);
   if (request.scenario)
-    out.scenario = ScenarioWithModes(setup.scenario, report.result.fit,
-                                     {report.result.transition, report.result.sample_time}, /*by_K_h=*/true);
+    out.scenario = io::ScenarioWithModes(setup.scenario, report.result.fit, report.result.transition,
+                                         report.result.sample_time, /*by_K_h=*/true);
   out.text = SwitchingText(report) + "\n" + Table(report.result.fit, setup.scenario.name, setup.options);
   out.failure = IdentificationFailure(report.result.fit);
   out.sample_labels = std::move(report.result.labels);
@@ -440,9 +255,10 @@ IdentifyOutputs RunIdentification(const IdentifySetup& setup, const std::vector<
   const id::TransitionEstimate chain =
       id::EstimateTransition(logs, static_cast<int>(result.modes.size()), setup.options.gap_factor);
   IdentifyOutputs out;
-  out.json = IdentificationJson(result);
-  AddTransitionJson(chain, &out.json);
-  if (request.scenario) out.scenario = ScenarioWithModes(setup.scenario, result, ChainFromLabels(chain), /*by_K_h=*/false);
+  out.json = io::IdentificationJson(result);
+  io::AddTransitionJson(chain, &out.json);
+  if (request.scenario)
+    out.scenario = io::ScenarioWithModes(setup.scenario, result, chain.P, chain.sample_time, /*by_K_h=*/false);
   out.text = Table(result, setup.scenario.name, setup.options);
   out.failure = IdentificationFailure(result);
   return out;

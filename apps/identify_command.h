@@ -15,30 +15,17 @@
 #include "mjls/identification/identify.h"
 #include "mjls/identification/log.h"
 #include "mjls/identification/switching.h"
+#include "mjls/io/identification_files.h"
 
 namespace mjls::apps {
 
 class ProgressReporter;
 
-/// A scenario read as YAML only: identify needs robot.{J_plat, C_plat,
-/// jacobian} and (for the default number of modes) human_modes.
-struct ScenarioNode {
-  YAML::Node root;
-  std::string name;     ///< file name, or the embedded default's name
-  std::string context;  ///< prefix of the messages about its keys ("scenario" for a Python dict; "" for a file)
-};
-
-/// The scenario used without --scenario (built into the binary).
-inline constexpr char kDefaultScenarioName[] = "scenarios/srpar_paper.yaml";
-
-/// `path` empty: the built-in scenarios/srpar_paper.yaml. Throws BadInput.
-ScenarioNode LoadScenarioNode(const std::string& path);
-
-/// robot.{J_plat, C_plat, jacobian}; the other fields stay 0. Throws BadInput naming the key.
-hri::RobotParameters ReadRobot(const ScenarioNode& scenario);
-
-/// human_modes: a non-empty list of {J_h, C_h, K_h}. Throws BadInput naming the key.
-std::vector<hri::HumanParameters> ReadHumanModes(const ScenarioNode& scenario);
+using io::LoadScenarioNode;
+using io::ReadHumanModes;
+using io::ReadRobot;
+using io::ScenarioNode;
+using io::kDefaultScenarioName;
 
 /// --modes auto: S = 1..4 compared by BIC.
 constexpr int kAutoModes = -1;
@@ -65,13 +52,6 @@ identification::IdentificationOptions CheckIdentifySettings(const IdentifySettin
 /// IdentificationOptions::IsValid (BadInput).
 identification::IdentificationOptions IdentificationOptionsFor(const IdentifySettings& settings,
                                                                const ScenarioNode& scenario);
-
-/// The JSON of `mjls identify --json`: per mode the estimates, std, ci95,
-/// segments, samples and nrmse (null when not finite), and the warnings.
-nlohmann::json IdentificationJson(const identification::IdentificationResult& result);
-/// A mode's uncertainty fields of that JSON: "std", "ci95", "covariance_model" (per parameter)
-/// and "log_covariance" (3×3, of log J_h, log C_h, log K_h), added to *json.
-void AddUncertaintyJson(const identification::ModeEstimate& mode, nlohmann::json* json);
 
 /// Why the result holds no usable estimate ("" when every mode has one); the command then exits 3.
 std::string IdentificationFailure(const identification::IdentificationResult& result);

@@ -33,6 +33,7 @@ add_library(mjls_io STATIC
   src/gains_file.cc
   src/paper_results_file.cc
   src/mat_file.cc
+  src/identification_files.cc
   src/matio_library.cc
 )
 add_library(mjls::io ALIAS mjls_io)
