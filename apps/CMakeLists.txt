@@ -11,7 +11,6 @@ add_library(mjls_apps STATIC
   export_command.cc
   design_command.cc
   identification_commands.cc
-  identify_switching.cc
   simulate_command.cc
   tune_history.cc
   tuned_designs.cc

@@ -9,11 +9,13 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <limits>
 #include <memory>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -22,7 +24,6 @@
 
 #include "cli_support.h"
 #include "commands.h"
-#include "identify_switching.h"
 #include "file_formats.h"
 #include "mjls/io/problem_file.h"
 #include "processes.h"
@@ -30,6 +31,7 @@
 #include "mjls/hri/srpar.h"
 #include "mjls/identification/identify.h"
 #include "mjls/identification/log.h"
+#include "mjls/identification/session.h"
 #include "mjls/identification/switching.h"
 #include "mjls/identification/transition_estimate.h"
 
@@ -38,6 +40,8 @@ namespace mjls::apps {
 namespace id = mjls::identification;
 
 namespace {
+
+constexpr const char* kNames[3] = {"J_h", "C_h", "K_h"};
 
 std::string Format(double v, int precision = 6) {
   if (!std::isfinite(v)) return "n/a";
@@ -52,7 +56,6 @@ std::string Table(const id::IdentificationResult& result, const std::string& rob
   os << "robot constants from " << robot_source << "; loss " << id::ToString(options.loss)
      << ", covariance " << id::ToString(options.covariance) << ", input interpolation "
      << id::ToString(options.interpolation) << "\n";
-  const char* names[3] = {"J_h", "C_h", "K_h"};
   const char* units[3] = {"kg m^2", "N m s/rad", "N m/rad"};
   for (const auto& m : result.modes) {
     os << "\nmode " << m.mode << ": " << m.segments << " segment(s), " << m.samples
@@ -73,7 +76,7 @@ std::string Table(const id::IdentificationResult& result, const std::string& rob
     const double start[3] = {m.initial.J_h, m.initial.C_h, m.initial.K_h};
     for (int a = 0; a < 3; ++a) {
       const std::string ci = "[" + Format(m.ci95[a][0]) + ", " + Format(m.ci95[a][1]) + "]";
-      std::snprintf(line, sizeof line, "  %-4s %-10s %14s %12s   %-29s %12s\n", names[a],
+      std::snprintf(line, sizeof line, "  %-4s %-10s %14s %12s   %-29s %12s\n", kNames[a],
                     units[a], Format(value[a], 7).c_str(), Format(m.std_error[a], 3).c_str(),
                     ci.c_str(), Format(start[a], 5).c_str());
       os << line;
@@ -85,24 +88,63 @@ std::string Table(const id::IdentificationResult& result, const std::string& rob
   return os.str();
 }
 
-// Why the result holds no usable estimate ("" when every mode has one): a
-// non-finite estimate, a fit that did not converge, or a covariance that
-// shows a parameter not identifiable from the data (zero or constant input,
-// pure noise, values out of range).
-}  // namespace
-
-std::string IdentificationFailure(const id::IdentificationResult& result) {
-  for (const auto& m : result.modes) {
-    const std::string mode = "mode " + std::to_string(m.mode) + ": ";
-    if (!std::isfinite(m.estimate.J_h) || !std::isfinite(m.estimate.C_h) || !std::isfinite(m.estimate.K_h))
-      return mode + "the fit gave non-finite estimates";
-    if (!m.converged) return mode + "the fit did not converge; no estimates (see the warnings)";
-    if (!m.covariance_ok)
-      return mode + "J_h, C_h, K_h are not identifiable from these data (rank-deficient covariance: is the "
-                    "input F_s exciting, the log not pure noise?)";
+// The text after the per-mode table of decoded modes: chain, dwell times, BIC table, bootstrap.
+std::string SwitchingText(const id::SessionResult& report) {
+  const id::SwitchingResult& r = report.switching;
+  std::ostringstream os;
+  const Eigen::Index s = r.transition.rows();
+  os << "modes decoded from the data (HMM, " << r.samples << " samples, log-likelihood "
+     << Format(r.log_likelihood, 10) << ", " << r.em_iterations << " EM iterations); modes by increasing K_h\n";
+  os << "transition per sample (h = " << Format(r.sample_time) << " s):\n";
+  for (Eigen::Index i = 0; i < s; ++i) {
+    os << "  ";
+    for (Eigen::Index j = 0; j < s; ++j) os << " " << Format(r.transition(i, j), 8);
+    os << "   mode " << i + 1 << ": leaves at " << Format((1.0 - r.transition(i, i)) / r.sample_time, 3)
+       << " /s, mean dwell " << Format(r.chain.mean_dwell(i), 3) << " s [" << Format(r.chain.mean_dwell_lower(i), 3)
+       << ", " << Format(r.chain.mean_dwell_upper(i), 3) << "], mean decoded run " << Format(r.dwell_time_s[i], 3)
+       << " s\n";
   }
-  return "";
+  if (r.short_runs > 0) {
+    os << r.short_runs << " decoded run(s) shorter than the output-error fit's minimum (" << r.short_run_samples
+       << " samples) are in the HMM, the labels and the chain but not in the J_h, C_h, K_h fit\n";
+  }
+  if (r.reseeds > 0) os << "EM re-seeded " << r.reseeds << " emptied mode(s) by splitting the worst-fitting one\n";
+  if (!report.selection.empty()) {
+    os << "\nmodes  log-likelihood  parameters           BIC\n";
+    for (const auto& row : report.selection) {
+      char line[128];
+      std::snprintf(line, sizeof line, "%5d  %14.6g  %10d  %12.8g", row.modes, row.log_likelihood,
+                    row.parameters, row.bic);
+      os << line << (row.fitted ? "" : "  not fitted: " + row.reason) << "\n";
+    }
+    bool skipped = false;
+    for (const auto& row : report.selection) skipped = skipped || !row.fitted;
+    os << "smallest BIC: " << s << " mode(s)" << (s == 1 ? " (the log holds a single mode)" : "")
+       << (skipped ? " among the candidates that could be fitted" : "") << "\n";
+  }
+  if (report.bootstrap) {
+    const id::BootstrapResult& b = *report.bootstrap;
+    os << "\nparametric bootstrap (" << b.replicates << " replicates, " << b.failed
+       << " failed; segmentation re-estimated in each)";
+    if (report.output_error.empty()) {
+      os << ": too few replicates; the std errors and 95% CIs below are the output-error fit's\n";
+      return os.str();
+    }
+    os << ": the std errors and 95% CIs of the table below are its;\n"
+       << "the output-error fit's (segmentation taken as known) were:\n";
+    for (const auto& m : report.output_error) {
+      os << "  mode " << m.mode << ":";
+      for (int a = 0; a < 3; ++a) {
+        os << " " << kNames[a] << " std " << Format(m.std_error[a], 3) << " [" << Format(m.ci95[a][0], 5) << ", "
+           << Format(m.ci95[a][1], 5) << "]" << (a < 2 ? "," : "");
+      }
+      os << "\n";
+    }
+  }
+  return os.str();
 }
+
+}  // namespace
 
 id::IdentificationOptions CheckIdentifySettings(const IdentifySettings& settings) {
   id::IdentificationOptions options;
@@ -118,20 +160,6 @@ id::IdentificationOptions CheckIdentifySettings(const IdentifySettings& settings
   options.gap_factor = settings.gap_factor;
   options.substeps = settings.substeps;
   options.num_threads = ResolveThreads(settings.threads);
-  if (settings.bootstrap != 0 && (settings.bootstrap < 2 || settings.bootstrap > 10000)) {
-    throw BadInput("--bootstrap: expected 0 (none) or 2..10000 replicates, got " + std::to_string(settings.bootstrap));
-  }
-  return options;
-}
-
-id::IdentificationOptions IdentificationOptionsFor(const IdentifySettings& settings, const ScenarioNode& scenario) {
-  id::IdentificationOptions options = CheckIdentifySettings(settings);
-  options.num_modes = std::max(settings.modes, 0);
-  if (options.num_modes == 0 && scenario.root["human_modes"] && scenario.root["human_modes"].IsSequence()) {
-    options.num_modes = static_cast<int>(scenario.root["human_modes"].size());
-  }
-  std::string why;
-  if (!options.IsValid(&why)) throw BadInput(why);
   return options;
 }
 
@@ -148,119 +176,59 @@ int ParseModes(const std::string& text) {
   return static_cast<int>(v);
 }
 
+// The session's messages name its options; the command's, its flags.
+std::string FlagNames(std::string message) {
+  const std::pair<const char*, const char*> names[] = {{"ignore_mode_column", "--ignore-mode-column"},
+                                                       {"modes S", "--modes S"},
+                                                       {"modes auto", "--modes auto"}};
+  for (const auto& [option, flag] : names) {
+    for (auto at = message.find(option); at != std::string::npos; at = message.find(option, at + std::strlen(flag)))
+      message.replace(at, std::strlen(option), flag);
+  }
+  for (const char* prefix : {"modes: ", "bootstrap: "})
+    if (message.rfind(prefix, 0) == 0) message = "--" + message;
+  return message;
+}
+
 IdentifySetup SetUpIdentify(const IdentifySettings& settings, ScenarioNode scenario) {
-  CheckIdentifySettings(settings);
+  id::SessionOptions options;
+  options.fit = CheckIdentifySettings(settings);
+  options.modes = settings.modes;
+  if (scenario.root["human_modes"] && scenario.root["human_modes"].IsSequence())
+    options.expected_modes = static_cast<int>(scenario.root["human_modes"].size());
+  options.expected_source = scenario.name;
+  options.ignore_mode_column = settings.ignore_mode_column;
+  options.bootstrap = settings.bootstrap;
+  options.seed = settings.seed;
+  std::string why;
+  if (!options.IsValid(&why)) throw BadInput(FlagNames(why));
   const hri::RobotParameters robot = ReadRobot(scenario);
-  const id::IdentificationOptions options = IdentificationOptionsFor(settings, scenario);
-  return {std::move(scenario), robot, options, settings};
+  return {std::move(scenario), robot, options};
 }
-
-namespace {
-
-// Decides between the labeled path (every log has a mode column and it is
-// used) and the unlabeled one; refuses what cannot be meant.
-bool UseLabels(const IdentifySettings& settings, const IdentifyRequest& request,
-               const std::vector<id::ExperimentLog>& logs) {
-  const int modes = settings.modes;
-  const id::ExperimentLog* with = nullptr;
-  const id::ExperimentLog* without = nullptr;
-  for (const auto& log : logs) (log.has_mode ? with : without) = &log;
-  if (!settings.ignore_mode_column && without == nullptr) {
-    if (modes == kAutoModes)
-      throw BadInput("--modes auto: the logs have a mode column; add --ignore-mode-column to identify the modes from the data");
-    if (settings.bootstrap > 0) throw BadInput("--bootstrap: only for logs without a mode column (or with --ignore-mode-column)");
-    if (request.labels)
-      throw BadInput("--labels-out: only for logs without a mode column (or with --ignore-mode-column)");
-    return true;
-  }
-  if (!settings.ignore_mode_column && with != nullptr) {
-    throw BadInput(without->source + ": no 'mode' column, but " + with->source +
-                   " has one: give --ignore-mode-column to identify all logs without labels");
-  }
-  if (modes == 0) {
-    throw BadInput((without != nullptr ? without->source + (without->rows_are_lines ? ": no 'mode' column" : ": no 'mode' variable")
-                                       : std::string("--ignore-mode-column")) +
-                   ": give --modes S (the number of modes) or --modes auto to identify the modes from the data");
-  }
-  if (modes > id::kMaxSwitchingModes) {
-    throw BadInput("--modes: at most " + std::to_string(id::kMaxSwitchingModes) + " modes without a mode column, got " +
-                   std::to_string(modes));
-  }
-  return false;
-}
-
-IdentifyOutputs IdentifyUnlabeled(const IdentifySetup& setup, const std::vector<id::ExperimentLog>& logs,
-                                  const IdentifyRequest& request, ProgressReporter* progress) {
-  const int modes = setup.settings.modes;
-  id::SwitchingOptions switching;
-  switching.num_modes = modes == kAutoModes ? 1 : modes;
-  SwitchingReport report;
-  id::BootstrapResult bootstrap;
-  if (modes == kAutoModes) {
-    progress->Phase("HMM for 1..4 modes, BIC, then J_h, C_h, K_h per mode");
-    id::ModeSelection selection = id::SelectModeCount(logs, setup.robot, setup.options, switching, 4);
-    report.result = std::move(selection.result);
-    report.selection = selection.table;
-  } else {
-    progress->Phase("HMM for " + std::to_string(modes) + " modes, then J_h, C_h, K_h per mode");
-    report.result = id::IdentifySwitching(logs, setup.robot, setup.options, switching);
-  }
-  if (!report.result.failure.empty()) throw NumericalFailure(report.result.failure);
-  const int replicates = setup.settings.bootstrap;
-  if (replicates > 0) {
-    progress->Phase("parametric bootstrap, " + std::to_string(replicates) + " simulated logs");
-    bootstrap = id::BootstrapSwitching(logs, setup.robot, setup.options, switching, report.result, replicates,
-                                       setup.settings.seed);
-    report.bootstrap = &bootstrap;
-  }
-  progress->Finish();
-  UseBootstrapErrors(&report);
-  for (auto& w : id::DistinguishabilityWarnings(report.result, report.bootstrap)) report.result.fit.warnings.push_back(w);
-  IdentifyOutputs out;
-  out.json = io::IdentificationJson(report.result.fit);
-  io::AddSwitchingJson(report, &out.json);
-  if (request.labels) out.labels = io::LabelsCsv(logs, report.result);
-  if (request.scenario)
-    out.scenario = io::ScenarioWithModes(setup.scenario, report.result.fit, report.result.transition,
-                                         report.result.sample_time, /*by_K_h=*/true);
-  out.text = SwitchingText(report) + "\n" + Table(report.result.fit, setup.scenario.name, setup.options);
-  out.failure = IdentificationFailure(report.result.fit);
-  out.sample_labels = std::move(report.result.labels);
-  return out;
-}
-
-}  // namespace
 
 IdentifyOutputs RunIdentification(const IdentifySetup& setup, const std::vector<id::ExperimentLog>& logs,
                                   const IdentifyRequest& request, ProgressReporter* progress) {
-  if (!UseLabels(setup.settings, request, logs)) return IdentifyUnlabeled(setup, logs, request, progress);
-  // Labels beyond the scenario's modes (and no --modes): the labels set the number of modes.
-  id::IdentificationOptions options = setup.options;
-  int largest = 0;
-  for (const auto& log : logs) {
-    for (int m : log.mode) largest = std::max(largest, m);
+  const bool labeled = !setup.options.ignore_mode_column &&
+                       std::all_of(logs.begin(), logs.end(), [](const id::ExperimentLog& log) { return log.has_mode; });
+  if (request.labels && labeled)
+    throw BadInput("--labels-out: only for logs without a mode column (or with --ignore-mode-column)");
+  id::SessionOptions options = setup.options;
+  options.stage = [progress](const std::string& stage) { progress->Phase(stage); };
+  id::SessionResult r;
+  try {
+    r = id::IdentifySession(logs, setup.robot, options);
+  } catch (const std::invalid_argument& e) {
+    throw BadInput(FlagNames(e.what()));
   }
-  const bool from_labels = setup.settings.modes == 0 && largest > options.num_modes && options.num_modes > 0;
-  const int scenario_modes = options.num_modes;
-  if (from_labels) options.num_modes = 0;  // the largest label (one above kMaxModes is refused by file and line)
-  progress->Phase("fitting J_h, C_h, K_h per mode");
-  id::IdentificationResult result = id::Identify(logs, setup.robot, options);
+  if (!r.switching.failure.empty()) throw NumericalFailure(r.switching.failure);
   progress->Finish();
-  if (from_labels) {
-    result.warnings.push_back("the logs' labels go up to " + std::to_string(largest) + " but " + setup.scenario.name +
-                              " has " + std::to_string(scenario_modes) + " human_modes: identified " +
-                              std::to_string(largest) + " modes, as the labels say (--modes S sets the number)");
-  }
-  // The chain per step from the labels, beside the per-mode fits.
-  const id::TransitionEstimate chain =
-      id::EstimateTransition(logs, static_cast<int>(result.modes.size()), setup.options.gap_factor);
   IdentifyOutputs out;
-  out.json = io::IdentificationJson(result);
-  io::AddTransitionJson(chain, &out.json);
-  if (request.scenario)
-    out.scenario = io::ScenarioWithModes(setup.scenario, result, chain.P, chain.sample_time, /*by_K_h=*/false);
-  out.text = Table(result, setup.scenario.name, setup.options);
-  out.failure = IdentificationFailure(result);
+  out.json = io::SessionJson(r);
+  if (request.labels) out.labels = io::LabelsCsv(logs, r.switching);
+  if (request.scenario) out.scenario = io::ScenarioWithModes(setup.scenario, r);
+  out.text = (r.labeled ? std::string() : SwitchingText(r) + "\n") + Table(r.fit, setup.scenario.name, options.fit);
+  out.failure = r.failure;
+  out.sample_labels = std::move(r.switching.labels);
   return out;
 }
 

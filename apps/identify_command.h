@@ -14,6 +14,7 @@
 #include "mjls/hri/srpar.h"
 #include "mjls/identification/identify.h"
 #include "mjls/identification/log.h"
+#include "mjls/identification/session.h"
 #include "mjls/identification/switching.h"
 #include "mjls/io/identification_files.h"
 
@@ -28,7 +29,7 @@ using io::ScenarioNode;
 using io::kDefaultScenarioName;
 
 /// --modes auto: S = 1..4 compared by BIC.
-constexpr int kAutoModes = -1;
+constexpr int kAutoModes = identification::kChooseModes;
 /// --modes as given: "" is 0 (not given), "auto" kAutoModes, else S >= 1. Throws BadInput naming --modes.
 int ParseModes(const std::string& text);
 
@@ -46,23 +47,16 @@ struct IdentifySettings {
   int substeps = 2, threads = 0;
 };
 
-/// The flags alone (--loss, --covariance, --interpolation, --threads, --bootstrap); throws BadInput naming the flag.
+/// The fit's flags alone (--loss, --covariance, --interpolation, --threads); throws BadInput naming the flag.
 identification::IdentificationOptions CheckIdentifySettings(const IdentifySettings& settings);
-/// CheckIdentifySettings, with the number of modes and the checks of
-/// IdentificationOptions::IsValid (BadInput).
-identification::IdentificationOptions IdentificationOptionsFor(const IdentifySettings& settings,
-                                                               const ScenarioNode& scenario);
 
-/// Why the result holds no usable estimate ("" when every mode has one); the command then exits 3.
-std::string IdentificationFailure(const identification::IdentificationResult& result);
-
-/// Everything checked before a log is read (BadInput otherwise): the scenario,
-/// its robot and the fit's options.
+/// Everything checked before a log is read (BadInput otherwise, naming the
+/// flag): the scenario, its robot and the session's options
+/// (identification::SessionOptions::IsValid).
 struct IdentifySetup {
   ScenarioNode scenario;
   hri::RobotParameters robot;
-  identification::IdentificationOptions options;
-  IdentifySettings settings;
+  identification::SessionOptions options;
 };
 IdentifySetup SetUpIdentify(const IdentifySettings& settings, ScenarioNode scenario);
 
@@ -83,8 +77,8 @@ struct IdentifyOutputs {
   std::string failure;  ///< "" when every mode has usable estimates (else the command exits 3)
 };
 
-/// The per-mode fit when every log has a mode column (and !ignore_mode_column),
-/// else the HMM of identification/switching.h. Throws BadInput for logs and
+/// identification::IdentifySession and what the command writes of it (the
+/// encoders of mjls::io). Throws BadInput, naming the flags, for logs and
 /// settings that do not go together (e.g. some logs labeled, some not), and
 /// NumericalFailure when the logs do not support the modes asked for; a failed
 /// fit is reported in `failure`, with the JSON.

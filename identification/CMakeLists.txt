@@ -19,6 +19,7 @@ add_library(mjls_identification
   src/switching.cc
   src/switching_bootstrap.cc
   src/transition_estimate.cc
+  src/session.cc
 )
 add_library(mjls::identification ALIAS mjls_identification)
 set_target_properties(mjls_identification PROPERTIES EXPORT_NAME identification)

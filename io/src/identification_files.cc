@@ -101,6 +101,8 @@ void AddUncertaintyJson(const id::ModeEstimate& m, nlohmann::json* json) {
   (*json)["log_covariance"] = {{"parameters", {"log J_h", "log C_h", "log K_h"}}, {"matrix", log_cov}};
 }
 
+namespace {
+
 nlohmann::json IdentificationJson(const id::IdentificationResult& result) {
   nlohmann::json modes = nlohmann::json::array();
   const char* names[3] = {"J_h", "C_h", "K_h"};
@@ -149,7 +151,7 @@ void AddTransitionJson(const id::TransitionEstimate& e, nlohmann::json* json) {
 // the scenario's sample_time when it has one; see ResampleTransition).
 // `by_K_h`: the modes were decoded (numbered by increasing K_h), and the
 // scenario's per-mode keys are renumbered to follow them.
-std::string ScenarioWithModes(const ScenarioNode& scenario, const id::IdentificationResult& result,
+std::string ScenarioWithChain(const ScenarioNode& scenario, const id::IdentificationResult& result,
                               const Eigen::MatrixXd& transition, double logs_sample_time, bool by_K_h) {
   YAML::Node root = YAML::Clone(scenario.root);
   std::string dropped;
@@ -211,8 +213,8 @@ std::string ScenarioWithModes(const ScenarioNode& scenario, const id::Identifica
   return std::string(out.c_str()) + "\n";
 }
 
-void AddSwitchingJson(const SwitchingReport& report, nlohmann::json* json) {
-  const id::SwitchingResult& r = report.result;
+void AddSwitchingJson(const id::SessionResult& report, nlohmann::json* json) {
+  const id::SwitchingResult& r = report.switching;
   const Eigen::Index s = r.transition.rows();
   const Eigen::MatrixXd rate = (r.transition - Eigen::MatrixXd::Identity(s, s)) / r.sample_time;
   const id::TransitionEstimate& c = r.chain;
@@ -260,11 +262,28 @@ void AddSwitchingJson(const SwitchingReport& report, nlohmann::json* json) {
     }
     (*json)["model_selection"] = table;
   }
-  if (report.bootstrap != nullptr) {
+  if (report.bootstrap) {
     const id::BootstrapResult& b = *report.bootstrap;
     (*json)["bootstrap"] = {
         {"replicates", b.replicates}, {"failed", b.failed}, {"label_accuracy", b.label_accuracy}};
   }
+}
+
+}  // namespace
+
+nlohmann::json SessionJson(const id::SessionResult& result) {
+  nlohmann::json json = IdentificationJson(result.fit);
+  if (result.labeled)
+    AddTransitionJson(result.chain, &json);
+  else
+    AddSwitchingJson(result, &json);
+  return json;
+}
+
+std::string ScenarioWithModes(const ScenarioNode& scenario, const id::SessionResult& result) {
+  return result.labeled ? ScenarioWithChain(scenario, result.fit, result.chain.P, result.chain.sample_time, false)
+                        : ScenarioWithChain(scenario, result.fit, result.switching.transition,
+                                            result.switching.sample_time, true);
 }
 
 std::string LabelsCsv(const std::vector<id::ExperimentLog>& logs, const id::SwitchingResult& result) {

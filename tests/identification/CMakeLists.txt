@@ -27,3 +27,5 @@ target_include_directories(identification_output_error_jacobian_test PRIVATE ${P
 # real logs (issue 27); the one-structure-at-a-time diagnosis is a disabled test of the same binary.
 mjls_add_test(NAME identification_independent_coverage_test SOURCES independent_coverage_test.cc
               LIBS mjls::identification LABELS slow)
+# The one entry point of identify (labels, HMM, bootstrap policy) against its parts.
+mjls_add_test(NAME identification_session_test SOURCES session_test.cc LIBS mjls::identification)

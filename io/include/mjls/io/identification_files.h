@@ -16,8 +16,8 @@
 #include "mjls/hri/srpar.h"
 #include "mjls/identification/identify.h"
 #include "mjls/identification/log.h"
+#include "mjls/identification/session.h"
 #include "mjls/identification/switching.h"
-#include "mjls/identification/transition_estimate.h"
 
 namespace mjls::io {
 
@@ -41,31 +41,17 @@ hri::RobotParameters ReadRobot(const ScenarioNode& scenario);
 /// human_modes: a non-empty list of {J_h, C_h, K_h}. Throws BadInput naming the key.
 std::vector<hri::HumanParameters> ReadHumanModes(const ScenarioNode& scenario);
 
-/// Per mode the estimates, std, ci95, segments, samples, nrmse (null when not
-/// finite) and status; and the warnings.
-nlohmann::json IdentificationJson(const identification::IdentificationResult& result);
+/// The JSON of an identification (`mjls identify --json`, mjls.identify): per
+/// mode the estimates, std, ci95, covariance_model, log_covariance, segments,
+/// samples, nrmse (null when not finite) and status; the warnings; the chain per
+/// step ("transition": per sample, rate, 95 % intervals, counts; "dwell_time_s"
+/// and its interval); decoded: "decoded_run_s", "log_likelihood", "hmm",
+/// "uncertainty" (what the per-mode std and ci95 are) and, when present,
+/// "model_selection" and "bootstrap".
+nlohmann::json SessionJson(const identification::SessionResult& result);
 /// A mode's uncertainty fields of that JSON: "std", "ci95", "covariance_model" (per parameter)
 /// and "log_covariance" (3×3, of log J_h, log C_h, log K_h), added to *json.
 void AddUncertaintyJson(const identification::ModeEstimate& mode, nlohmann::json* json);
-
-/// The chain per step estimated from labeled logs: "transition" (per sample,
-/// rate, 95 % intervals, counts), "dwell_time_s" and "dwell_time_s_ci95", added to *json.
-void AddTransitionJson(const identification::TransitionEstimate& chain, nlohmann::json* json);
-
-/// What an identification of logs without a mode column produced beyond the per-mode fit.
-struct SwitchingReport {
-  identification::SwitchingResult result;
-  std::vector<identification::ModeCount> selection;            ///< empty unless the number of modes was chosen
-  const identification::BootstrapResult* bootstrap = nullptr;  ///< null without a bootstrap
-  /// The output-error (segmentation taken as known) estimates whose errors
-  /// the bootstrap's replaced; empty otherwise.
-  std::vector<identification::ModeEstimate> output_error;
-};
-
-/// "transition", "dwell_time_s", "log_likelihood", "hmm", "uncertainty" (what
-/// the per-mode std and ci95 are) and, when present, "model_selection" and
-/// "bootstrap", added to *json.
-void AddSwitchingJson(const SwitchingReport& report, nlohmann::json* json);
 
 /// `t,mode,probability` per sample (a leading `log` column, 1-based, when
 /// there are several logs).
@@ -77,14 +63,12 @@ std::string LabelsCsv(const std::vector<identification::ExperimentLog>& logs,
 /// continuous-time generator (P − I)/h sampled at the new step.
 Eigen::MatrixXd ResampleTransition(const Eigen::MatrixXd& P, double h, double sample_time);
 
-/// `scenario` with the identified human_modes and the chain `transition`
-/// (per step of the logs, `logs_sample_time`), written at the scenario's
-/// sample_time when it has one (ResampleTransition), as YAML with a first-line
-/// comment saying what was identified. `by_K_h`: the modes were decoded
-/// (numbered by increasing K_h) and the scenario's per-mode keys are renumbered
-/// to follow them (PermuteScenarioModes); with another number of modes they
-/// are dropped and the comment lists them.
-std::string ScenarioWithModes(const ScenarioNode& scenario, const identification::IdentificationResult& result,
-                              const Eigen::MatrixXd& transition, double logs_sample_time, bool by_K_h);
+/// `scenario` with the identified human_modes and the chain per step, written
+/// at the scenario's sample_time when it has one (ResampleTransition), as YAML
+/// with a first-line comment saying what was identified. Decoded modes are
+/// numbered by increasing K_h, and the scenario's per-mode keys are renumbered to
+/// follow them (PermuteScenarioModes); with another number of modes they are
+/// dropped and the comment lists them.
+std::string ScenarioWithModes(const ScenarioNode& scenario, const identification::SessionResult& result);
 
 }  // namespace mjls::io
