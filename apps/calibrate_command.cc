@@ -153,8 +153,11 @@ id::CalibrationProblem ProblemFromScenario(const hri::Scenario& sc) {
   p.humans = sc.human_modes;
   p.transition = sc.transition;
   p.sample_time = sc.sample_time;
-  p.Q_diag = sc.lqr.Q_diag;
-  p.R = sc.lqr.R;
+  // Table 3 was designed with one Q and R for both modes.
+  if (sc.lqr.Q_diag.size() != 1 || sc.lqr.R.size() != 1)
+    throw BadInput("lqr: calibration against Table 3 needs one Q_diag and one R for every mode, as Table 2 has");
+  p.Q_diag = sc.lqr.Q_diag[0];
+  p.R = sc.lqr.R[0];
   p.terminal = sc.lqr.terminal;
   if (p.humans.size() != p.published.size())
     throw BadInput("human_modes: calibration against Table 3 needs exactly " +

@@ -89,9 +89,15 @@ void InputsSection(Markdown& md, const hri::Scenario& sc, const hri::PublishedRe
     for (Eigen::Index j = 0; j < std::min(paper.transition.cols(), sc.transition.cols()); ++j)
       InputRow(md, "p_" + std::to_string(i + 1) + std::to_string(j + 1), "Table 2", paper.transition(i, j),
                sc.transition(i, j));
-  for (Eigen::Index k = 0; k < std::min(paper.Q_diag.size(), sc.lqr.Q_diag.size()); ++k)
-    InputRow(md, "Q_" + std::to_string(k + 1) + std::to_string(k + 1), "Table 2", paper.Q_diag(k), sc.lqr.Q_diag(k));
-  InputRow(md, "R", "Table 2", paper.R, sc.lqr.R);
+  // Table 2 has one Q and R for both modes; a scenario's per-mode weights get a row per mode.
+  for (std::size_t i = 0; i < sc.lqr.Q_diag.size(); ++i) {
+    const std::string mode = sc.lqr.Q_diag.size() == 1 ? "" : " (mode " + std::to_string(i + 1) + ")";
+    for (Eigen::Index k = 0; k < std::min(paper.Q_diag.size(), sc.lqr.Q_diag[i].size()); ++k)
+      InputRow(md, "Q_" + std::to_string(k + 1) + std::to_string(k + 1) + mode, "Table 2", paper.Q_diag(k),
+               sc.lqr.Q_diag[i](k));
+  }
+  for (std::size_t i = 0; i < sc.lqr.R.size(); ++i)
+    InputRow(md, sc.lqr.R.size() == 1 ? "R" : "R (mode " + std::to_string(i + 1) + ")", "Table 2", paper.R, sc.lqr.R[i]);
   InputRow(md, "P_i(N) / I", "Table 2", paper.terminal, sc.lqr.terminal);
   md << "| plants per mode | Section 6 | " << paper.plants_per_mode << " | " << sc.robustness.plants_per_mode
      << " | " << Same(sc.robustness.plants_per_mode, paper.plants_per_mode) << " |\n";

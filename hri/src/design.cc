@@ -21,10 +21,13 @@ core::JumpLinearSystem NominalSystem(const Scenario& sc, bool with_uncertainty) 
 }
 
 core::QuadraticWeights Weights(const Scenario& sc) {
-  const Eigen::MatrixXd Q = sc.lqr.Q_diag.asDiagonal();
-  const Eigen::MatrixXd R = Eigen::MatrixXd::Constant(1, 1, sc.lqr.R);
   const std::size_t s = sc.human_modes.size();
-  return core::QuadraticWeights(std::vector<Eigen::MatrixXd>(s, Q), std::vector<Eigen::MatrixXd>(s, R));
+  std::vector<Eigen::MatrixXd> Q, R;
+  for (std::size_t i = 0; i < s; ++i) {
+    Q.push_back(sc.lqr.ModeQDiag(i).asDiagonal());
+    R.push_back(Eigen::MatrixXd::Constant(1, 1, sc.lqr.ModeR(i)));
+  }
+  return core::QuadraticWeights(std::move(Q), std::move(R));
 }
 
 DesignInputs ScenarioDesignInputs(const Scenario& sc, bool with_uncertainty) {

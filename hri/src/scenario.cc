@@ -26,12 +26,23 @@ void RequireRange(const double range[2], const std::string& key) {
   if (range[0] > range[1]) Fail(key, "expected [lo, hi] with lo <= hi");
 }
 
-void ValidateLqr(const LqrScenario& lqr) {
-  if (lqr.Q_diag.size() != 4) Fail("lqr.Q_diag", "expected 4 numbers (one per state of x)");
-  for (int k = 0; k < 4; ++k)
-    if (!(lqr.Q_diag(k) >= 0.0) || !std::isfinite(lqr.Q_diag(k)))
-      Fail(internal::ItemKey("lqr.Q_diag", k), "expected a number >= 0");
-  RequirePositive(lqr.R, "lqr.R");
+void ValidateLqr(const LqrScenario& lqr, std::size_t s) {
+  const std::string modes = std::to_string(s) + " mode" + (s == 1 ? "" : "s");
+  if (lqr.Q_diag.size() != 1 && lqr.Q_diag.size() != s)
+    Fail("lqr.Q_diag", "expected 4 numbers for every mode, or one such list per mode (" + modes + "), got " +
+                           std::to_string(lqr.Q_diag.size()) + " lists");
+  for (std::size_t i = 0; i < lqr.Q_diag.size(); ++i) {
+    const std::string key = lqr.Q_diag.size() == 1 ? "lqr.Q_diag" : internal::ItemKey("lqr.Q_diag", static_cast<int>(i));
+    const Eigen::VectorXd& q = lqr.Q_diag[i];
+    if (q.size() != 4) Fail(key, "expected 4 numbers (one per state of x)");
+    for (int k = 0; k < 4; ++k)
+      if (!(q(k) >= 0.0) || !std::isfinite(q(k))) Fail(internal::ItemKey(key, k), "expected a number >= 0");
+  }
+  if (lqr.R.size() != 1 && lqr.R.size() != s)
+    Fail("lqr.R", "expected a number for every mode, or one per mode (" + modes + "), got " +
+                      std::to_string(lqr.R.size()));
+  for (std::size_t i = 0; i < lqr.R.size(); ++i)
+    RequirePositive(lqr.R[i], lqr.R.size() == 1 ? std::string("lqr.R") : internal::ItemKey("lqr.R", static_cast<int>(i)));
   RequirePositive(lqr.terminal, "lqr.terminal");
   if (lqr.horizon < 1 || lqr.horizon > core::kMaxRecursionSteps)
     Fail("lqr.horizon", "expected an integer in 1.." + std::to_string(core::kMaxRecursionSteps));
@@ -107,7 +118,7 @@ void Scenario::Validate() const {
     Fail("human_modes", "expected a list of " + std::to_string(s) +
                             " {J_h, C_h, K_h} (one per row of transition)");
   for (int i = 0; i < s; ++i) human_modes[i].Validate(internal::ItemKey("human_modes", i));
-  ValidateLqr(lqr);
+  ValidateLqr(lqr, static_cast<std::size_t>(s));
   ValidateRr(rr, s);
   RequireNonNegative(impedance.K_v, "impedance.K_v");
   RequireNonNegative(impedance.B_v, "impedance.B_v");

@@ -63,11 +63,27 @@ std::vector<hri::HumanParameters> DecodeHumans(const YAML::Node& modes) {
   return out;
 }
 
+// `lqr.Q_diag` in its per-mode form, a list of lists (not one list for every mode).
+bool PerModeQDiag(const YAML::Node& q) { return q && q.IsSequence() && q.size() > 0 && q[0].IsSequence(); }
+
 hri::LqrScenario DecodeLqr(const YAML::Node& n) {
   RejectUnknownKeys(n, "lqr", {"Q_diag", "R", "terminal", "horizon"});
   hri::LqrScenario lqr;
-  lqr.Q_diag = ReadVector(Require(n, "lqr", "Q_diag"), "lqr.Q_diag");
-  lqr.R = ReadDouble(Require(n, "lqr", "R"), "lqr.R");
+  // One list (every mode's weights) or a list of per-mode lists; one R or one per mode.
+  const YAML::Node q = Require(n, "lqr", "Q_diag");
+  lqr.Q_diag.clear();
+  if (PerModeQDiag(q)) {
+    for (std::size_t i = 0; i < q.size(); ++i) lqr.Q_diag.push_back(ReadVector(q[i], ItemKey("lqr.Q_diag", i)));
+  } else {
+    lqr.Q_diag.push_back(ReadVector(q, "lqr.Q_diag"));
+  }
+  const YAML::Node r = Require(n, "lqr", "R");
+  lqr.R.clear();
+  if (r.IsSequence()) {
+    for (std::size_t i = 0; i < r.size(); ++i) lqr.R.push_back(ReadDouble(r[i], ItemKey("lqr.R", i)));
+  } else {
+    lqr.R.push_back(ReadDouble(r, "lqr.R"));
+  }
   lqr.terminal = ReadDouble(Require(n, "lqr", "terminal"), "lqr.terminal");
   lqr.horizon = ReadInt(Require(n, "lqr", "horizon"), "lqr.horizon");
   return lqr;
@@ -311,10 +327,28 @@ void EmitPlant(const hri::Scenario& sc, YAML::Emitter& out) {
 
 void EmitLqr(const hri::Scenario& sc, YAML::Emitter& out) {
   out << YAML::Key << "lqr" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "Q_diag" << YAML::Value << YAML::Flow << YAML::BeginSeq;
-  for (int k = 0; k < sc.lqr.Q_diag.size(); ++k) out << sc.lqr.Q_diag(k);
-  out << YAML::EndSeq;
-  out << YAML::Key << "R" << YAML::Value << sc.lqr.R << YAML::Key << "terminal" << YAML::Value << sc.lqr.terminal
+  const auto emit_q = [&](const Eigen::VectorXd& q) {
+    out << YAML::Flow << YAML::BeginSeq;
+    for (int k = 0; k < q.size(); ++k) out << q(k);
+    out << YAML::EndSeq;
+  };
+  out << YAML::Key << "Q_diag" << YAML::Value;
+  if (sc.lqr.Q_diag.size() == 1) {
+    emit_q(sc.lqr.Q_diag[0]);
+  } else {
+    out << YAML::BeginSeq;
+    for (const auto& q : sc.lqr.Q_diag) emit_q(q);
+    out << YAML::EndSeq;
+  }
+  out << YAML::Key << "R" << YAML::Value;
+  if (sc.lqr.R.size() == 1) {
+    out << sc.lqr.R[0];
+  } else {
+    out << YAML::Flow << YAML::BeginSeq;
+    for (double r : sc.lqr.R) out << r;
+    out << YAML::EndSeq;
+  }
+  out << YAML::Key << "terminal" << YAML::Value << sc.lqr.terminal
       << YAML::Key << "horizon" << YAML::Value << sc.lqr.horizon << YAML::EndMap;
 }
 
@@ -418,6 +452,15 @@ YAML::Node DropPerModeScenarioKeys(const YAML::Node& root, std::vector<std::stri
     dropped->push_back(path);
   };
   drop(out["rr"], "uncertainty", "rr.uncertainty");
+  // Required keys: the per-mode weights become mode 1's for every mode.
+  if (YAML::Node lqr = out["lqr"]; lqr && lqr.IsMap()) {
+    for (const char* key : {"Q_diag", "R"}) {
+      YAML::Node w = lqr[key];
+      if (!(std::string(key) == "R" ? w.IsSequence() : PerModeQDiag(w)) || w.size() == 0) continue;
+      lqr[key] = YAML::Clone(w[0]);
+      dropped->push_back("lqr." + std::string(key) + " (mode 1's kept for every mode)");
+    }
+  }
   if (YAML::Node sim = out["simulation"]; sim && sim.IsMap()) {
     drop(sim, "initial_mode", "simulation.initial_mode");
     if (sim["mean_dwell"] && sim["mean_dwell"].IsSequence()) drop(sim, "mean_dwell", "simulation.mean_dwell");
@@ -440,6 +483,10 @@ YAML::Node PermuteScenarioModes(const YAML::Node& root, const std::vector<int>& 
     for (std::size_t k = 0; k < s; ++k) permute_list(t[k]);
   }
   if (YAML::Node rr = out["rr"]; rr && rr.IsMap()) permute_list(rr["uncertainty"]);
+  if (YAML::Node lqr = out["lqr"]; lqr && lqr.IsMap()) {
+    if (PerModeQDiag(lqr["Q_diag"])) permute_list(lqr["Q_diag"]);  // not a shared [q1, q2, q3, q4]
+    permute_list(lqr["R"]);
+  }
   if (YAML::Node sim = out["simulation"]; sim && sim.IsMap()) {
     if (YAML::Node torque = sim["human_torque"]; torque && torque.IsMap()) permute_list(torque["amplitude"]);
     permute_list(sim["mean_dwell"]);

@@ -29,7 +29,8 @@ TEST(ScenarioFile, EmbeddedDefaultHasThePaperInputs) {
   EXPECT_EQ(sc.human_modes[0].K_h, 200.0);
   EXPECT_EQ(sc.human_modes[1].J_h, 0.02);
   EXPECT_EQ(sc.transition(0, 1), 0.4);
-  EXPECT_EQ(sc.lqr.Q_diag(3), 1e7);
+  ASSERT_EQ(sc.lqr.Q_diag.size(), 1u);
+  EXPECT_EQ(sc.lqr.Q_diag[0](3), 1e7);
   EXPECT_EQ(sc.robustness.plants_per_mode, 1000);
   EXPECT_EQ(sc.robustness.relative_std.J_h, 0.08);
   EXPECT_EQ(sc.impedance.epsilon, 0.03);
@@ -164,6 +165,8 @@ TEST(ScenarioModes, PermutingModesMovesEveryPerModeKeyTogether) {
   sc["rr"]["uncertainty"] = YAML::Load(
       "[{H: [[0], [0], [0], [1]], E_F: [[1, 0, 0, 0]], E_B: [[0.1]]}, "
       "{H: [[0], [0], [0], [2]], E_F: [[2, 0, 0, 0]], E_B: [[0.2]]}]");
+  sc["lqr"]["Q_diag"] = YAML::Load("[[1, 250, 1, 1e7], [2, 500, 3, 2e7]]");
+  sc["lqr"]["R"] = YAML::Load("[0.5, 0.25]");
   const hri::Scenario before = ParseScenario(sc);
   const hri::Scenario after = ParseScenario(PermuteScenarioModes(sc, {1, 0}));
   for (int k = 0; k < 2; ++k) {
@@ -171,6 +174,8 @@ TEST(ScenarioModes, PermutingModesMovesEveryPerModeKeyTogether) {
     EXPECT_EQ(after.human_modes[k].K_h, before.human_modes[old].K_h);
     EXPECT_EQ(after.simulation.options.human_amplitude[k], before.simulation.options.human_amplitude[old]);
     EXPECT_EQ(after.rr.matrices[k].E_B(0, 0), before.rr.matrices[old].E_B(0, 0));
+    EXPECT_EQ(after.lqr.Q_diag[k], before.lqr.Q_diag[old]);
+    EXPECT_EQ(after.lqr.R[k], before.lqr.R[old]);
     for (int j = 0; j < 2; ++j) EXPECT_EQ(after.transition(k, j), before.transition(old, 1 - j));
   }
   EXPECT_EQ(after.simulation.options.initial_mode, 1);  // 0-based: the old mode 1 is now mode 2
@@ -179,10 +184,58 @@ TEST(ScenarioModes, PermutingModesMovesEveryPerModeKeyTogether) {
   // With another number of modes the per-mode keys go, and say so.
   std::vector<std::string> dropped;
   const YAML::Node without = DropPerModeScenarioKeys(sc, &dropped);
-  EXPECT_EQ(dropped, (std::vector<std::string>{"rr.uncertainty", "simulation.initial_mode",
+  EXPECT_EQ(dropped, (std::vector<std::string>{"rr.uncertainty", "lqr.Q_diag (mode 1's kept for every mode)",
+                                               "lqr.R (mode 1's kept for every mode)", "simulation.initial_mode",
                                                "simulation.human_torque.amplitude"}));
   EXPECT_FALSE(without["simulation"]["initial_mode"]);
+  EXPECT_EQ(without["lqr"]["Q_diag"].size(), 4u);
+  EXPECT_EQ(without["lqr"]["R"].as<double>(), 0.5);
   EXPECT_TRUE(sc["simulation"]["initial_mode"]);  // the input is not changed
+  // Four modes: one Q_diag for every mode has four entries too, and stays as it is.
+  const YAML::Node four = YAML::Load("{human_modes: [{K_h: 1}, {K_h: 2}, {K_h: 3}, {K_h: 4}], "
+                                     "lqr: {Q_diag: [1, 2, 3, 4], R: [1, 2, 3, 4]}}");
+  const YAML::Node reversed = PermuteScenarioModes(four, {3, 2, 1, 0});
+  EXPECT_EQ(reversed["lqr"]["Q_diag"][0].as<double>(), 1.0);
+  EXPECT_EQ(reversed["lqr"]["R"][0].as<double>(), 4.0);
+}
+
+// lqr.Q_diag and lqr.R per mode (MJLS weights Q_i, R_i): read, validated against the modes, written back in the
+// form they were given, and designed with (hri::Weights).
+TEST(ScenarioFile, WeightsPerModeAreReadWrittenAndDesignedWith) {
+  YAML::Node root = Default();
+  root["lqr"]["Q_diag"] = YAML::Load("[[1, 250, 1, 1e7], [1, 250, 1, 1e5]]");
+  root["lqr"]["R"] = YAML::Load("[0.5, 2]");
+  const hri::Scenario sc = ParseScenario(root);
+  ASSERT_EQ(sc.lqr.Q_diag.size(), 2u);
+  EXPECT_EQ(sc.lqr.ModeQDiag(1)(3), 1e5);
+  EXPECT_EQ(sc.lqr.ModeR(1), 2.0);
+  const std::string text = EmitScenario(sc);
+  EXPECT_NE(text.find("Q_diag:\n    - [1, 250, 1, 10000000]\n    - [1, 250, 1, 100000]"), std::string::npos) << text;
+  EXPECT_EQ(EmitScenario(ParseScenario(YAML::Load(text))), text);
+  const core::QuadraticWeights w = hri::Weights(sc);
+  EXPECT_EQ(w.Q(1)(3, 3), 1e5);
+  EXPECT_EQ(w.Q(0)(3, 3), 1e7);
+  EXPECT_EQ(w.R(1)(0, 0), 2.0);
+  // Mode 2's own weights change mode 2's gain; the same weights in both forms give the same gains.
+  const hri::Scenario shared = LoadScenario("");
+  hri::Scenario same = shared;
+  same.lqr.Q_diag = {shared.lqr.Q_diag[0], shared.lqr.Q_diag[0]};
+  same.lqr.R = {shared.lqr.R[0], shared.lqr.R[0]};
+  const auto gains = [](const hri::Scenario& s) { return hri::DesignControllers(s, false).lqr.K; };
+  EXPECT_EQ(gains(same), gains(shared));
+  EXPECT_NE(gains(sc)[1], gains(shared)[1]);
+
+  root["lqr"]["Q_diag"] = YAML::Load("[[1, 250, 1, 1e7], [1, 250, 1, 1e5], [1, 1, 1, 1]]");
+  ExpectRejected(root, "lqr.Q_diag: expected 4 numbers for every mode, or one such list per mode (2 modes), got 3");
+  root["lqr"]["Q_diag"] = YAML::Load("[[1, 250, 1, 1e7], [1, 250, -1, 1e5]]");
+  ExpectRejected(root, "lqr.Q_diag[2][3]: expected a number >= 0");
+  root["lqr"]["Q_diag"] = YAML::Load("[1, 250, 1, 1e7]");
+  root["lqr"]["R"] = YAML::Load("[0.5, 0]");
+  ExpectRejected(root, "lqr.R[2]: expected a positive");
+  root["lqr"]["R"] = YAML::Load("[0.5, 1, 2]");
+  ExpectRejected(root, "lqr.R: expected a number for every mode, or one per mode (2 modes), got 3");
+  root["lqr"]["R"] = YAML::Load("[0.5]");  // a list of one: that R in every mode
+  EXPECT_EQ(ParseScenario(root).lqr.ModeR(1), 0.5);
 }
 
 }  // namespace

@@ -50,8 +50,8 @@ inline hri::Scenario PaperScenario() {
   sc.robot = EstimatedRobot();
   sc.human_modes = PaperHumans();
   sc.transition = PaperTransition();
-  sc.lqr.Q_diag = Eigen::Vector4d(1.0, 250.0, 1.0, 10.0e6);
-  sc.lqr.R = 0.5;
+  sc.lqr.Q_diag = {Eigen::Vector4d(1.0, 250.0, 1.0, 10.0e6)};
+  sc.lqr.R = {0.5};
   sc.lqr.terminal = 1e10;
   sc.lqr.horizon = 2500;
   sc.rr.mu = 1e12;

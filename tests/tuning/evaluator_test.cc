@@ -63,6 +63,27 @@ std::vector<std::vector<double>> DirectRadii(const hri::Scenario& sc, const std:
   return radii;
 }
 
+// A weight the search moves is one value in every mode: Set sets every mode, Get refuses per-mode values.
+TEST(Parameters, WeightsMoveInEveryModeAndRefusePerModeValues) {
+  hri::Scenario sc = SmallScenario();
+  sc.lqr.Q_diag = {sc.lqr.Q_diag[0], sc.lqr.Q_diag[0]};
+  sc.lqr.R = {0.5, 0.5};
+  Set(Parameter::kQ2, 7.0, &sc);
+  Set(Parameter::kR, 3.0, &sc);
+  EXPECT_EQ(sc.lqr.ModeQDiag(0)(1), 7.0);
+  EXPECT_EQ(sc.lqr.ModeQDiag(1)(1), 7.0);
+  EXPECT_EQ(Get(sc, Parameter::kQ2), 7.0);
+  EXPECT_EQ(sc.lqr.ModeR(1), 3.0);
+  sc.lqr.Q_diag[1](3) = 1e5;
+  EXPECT_EQ(Get(sc, Parameter::kQ1), sc.lqr.Q_diag[0](0));  // Q1 is still shared
+  try {
+    (void)Get(sc, Parameter::kQ4);
+    ADD_FAILURE() << "per-mode Q4 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("Q4: lqr.Q_diag[4] differs between modes", 0), 0u) << e.what();
+  }
+}
+
 TEST(Evaluator, ObjectivesMatchADirectComputation) {
   for (Objective objective : {Objective::kStableFraction, Objective::kWorstRadius, Objective::kRobustRegion}) {
     const Evaluator ev(Problem(objective));
@@ -205,7 +226,7 @@ TEST(Evaluator, RefusesBadProblems) {
   p.kv_min = 500.0;  // beyond the grid
   EXPECT_THROW(Evaluator{p}, std::invalid_argument);
   hri::Scenario sc = SmallScenario();
-  sc.lqr.Q_diag(2) = 0.0;
+  sc.lqr.Q_diag[0](2) = 0.0;
   EXPECT_THROW(DefaultRange(sc, Parameter::kQ3), std::invalid_argument);  // no default bounds around 0
   Parameter q;
   EXPECT_FALSE(FromString("Q5", &q));

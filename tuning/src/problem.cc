@@ -69,13 +69,34 @@ bool FromString(const std::string& name, Objective* objective) {
 
 bool Maximized(Objective objective) { return objective != Objective::kWorstRadius; }
 
+namespace {
+
+// A weight the search moves in every mode at once: the scenario must give it one value.
+double SharedWeight(const std::vector<double>& per_mode, Parameter p, const std::string& key) {
+  for (double v : per_mode) {
+    if (v != per_mode.front())
+      throw std::invalid_argument(std::string(ToString(p)) + ": " + key +
+                                  " differs between modes; tuning moves a weight in every mode at once, so it needs "
+                                  "one value for all modes");
+  }
+  return per_mode.front();
+}
+
+double SharedQ(const hri::Scenario& sc, int k, Parameter p) {
+  std::vector<double> values;
+  for (const auto& q : sc.lqr.Q_diag) values.push_back(q(k));
+  return SharedWeight(values, p, "lqr.Q_diag[" + std::to_string(k + 1) + "]");
+}
+
+}  // namespace
+
 double Get(const hri::Scenario& sc, Parameter p) {
   switch (p) {
-    case Parameter::kQ1: return sc.lqr.Q_diag(0);
-    case Parameter::kQ2: return sc.lqr.Q_diag(1);
-    case Parameter::kQ3: return sc.lqr.Q_diag(2);
-    case Parameter::kQ4: return sc.lqr.Q_diag(3);
-    case Parameter::kR: return sc.lqr.R;
+    case Parameter::kQ1: return SharedQ(sc, 0, p);
+    case Parameter::kQ2: return SharedQ(sc, 1, p);
+    case Parameter::kQ3: return SharedQ(sc, 2, p);
+    case Parameter::kQ4: return SharedQ(sc, 3, p);
+    case Parameter::kR: return SharedWeight(sc.lqr.R, p, "lqr.R");
     case Parameter::kMu: return sc.rr.mu;
     case Parameter::kAlpha: return sc.rr.alpha;
     case Parameter::kUncertaintyScale: return sc.rr.uncertainty_scale;
@@ -87,11 +108,11 @@ double Get(const hri::Scenario& sc, Parameter p) {
 
 void Set(Parameter p, double v, hri::Scenario* sc) {
   switch (p) {
-    case Parameter::kQ1: sc->lqr.Q_diag(0) = v; break;
-    case Parameter::kQ2: sc->lqr.Q_diag(1) = v; break;
-    case Parameter::kQ3: sc->lqr.Q_diag(2) = v; break;
-    case Parameter::kQ4: sc->lqr.Q_diag(3) = v; break;
-    case Parameter::kR: sc->lqr.R = v; break;
+    case Parameter::kQ1: for (auto& q : sc->lqr.Q_diag) q(0) = v; break;
+    case Parameter::kQ2: for (auto& q : sc->lqr.Q_diag) q(1) = v; break;
+    case Parameter::kQ3: for (auto& q : sc->lqr.Q_diag) q(2) = v; break;
+    case Parameter::kQ4: for (auto& q : sc->lqr.Q_diag) q(3) = v; break;
+    case Parameter::kR: for (auto& r : sc->lqr.R) r = v; break;
     case Parameter::kMu: sc->rr.mu = v; break;
     case Parameter::kAlpha: sc->rr.alpha = v; break;
     case Parameter::kUncertaintyScale: sc->rr.uncertainty_scale = v; break;

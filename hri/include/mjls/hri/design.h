@@ -23,12 +23,12 @@ std::vector<core::ModeUncertainty> ResolveUncertainty(const Scenario& scenario);
 /// The nominal DMJLS of the scenario, with the resolved RR uncertainty if asked.
 core::JumpLinearSystem NominalSystem(const Scenario& scenario, bool with_uncertainty);
 
-/// Q = diag(lqr.Q_diag), R = lqr.R in every mode.
+/// Q_i = diag(lqr.Q_diag of mode i), R_i = lqr.R of mode i (LqrScenario::ModeQDiag, ModeR).
 core::QuadraticWeights Weights(const Scenario& scenario);
 
 /// The design problem of a scenario, as DesignControllers solves it (and
 /// `mjls export` writes it): the nominal DMJLS (with the resolved RR
-/// uncertainty if asked), Q = diag(lqr.Q_diag) and R = lqr.R in every mode,
+/// uncertainty if asked), Q_i = diag(lqr.Q_diag) and R_i = lqr.R per mode (Weights),
 /// P_i(N) = lqr.terminal · I, exactly lqr.horizon backward steps (recursion
 /// tolerance 0: a finite-horizon design, as the paper's P_i(N)), and rr.mu, rr.alpha.
 struct DesignInputs {

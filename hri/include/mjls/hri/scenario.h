@@ -23,10 +23,17 @@ namespace mjls::hri {
 
 /// `lqr:` — LQR-DMJLS weights (paper Table 2) and the finite horizon.
 struct LqrScenario {
-  Eigen::VectorXd Q_diag;  ///< 4 entries ≥ 0
-  double R = 0.5;          ///< > 0
+  /// Q_i = diag(Q_diag[i]) in mode i (4 entries ≥ 0 each): one entry for every mode (the file's
+  /// `Q_diag: [q1, q2, q3, q4]`) or one per mode (`Q_diag: [[...], [...]]`), as MJLS theory allows.
+  std::vector<Eigen::VectorXd> Q_diag;
+  /// R_i = R[i] > 0: one entry for every mode (`R: 0.5`, or a list of one) or one per mode (`R: [0.5, 1]`).
+  std::vector<double> R = {0.5};
   double terminal = 1e10;  ///< P_i(N) = terminal · I, > 0
   int horizon = 2500;      ///< N ≥ 1 backward steps (finite horizon, tolerance 0)
+
+  /// The weights of mode i (0-based), whichever form they were given in.
+  const Eigen::VectorXd& ModeQDiag(std::size_t i) const { return Q_diag.size() == 1 ? Q_diag[0] : Q_diag.at(i); }
+  double ModeR(std::size_t i) const { return R.size() == 1 ? R[0] : R.at(i); }
 };
 
 /// `rr:` — RR-DMJLS penalty and uncertainty.

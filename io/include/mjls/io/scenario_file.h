@@ -41,12 +41,14 @@ std::string EmitScenario(const hri::Scenario& scenario, const std::string& comme
 /// Renumbers the modes of a scenario file's content (a whole scenario or a
 /// partial one, as identify reads): mode k + 1 of the result is mode
 /// order[k] + 1 of `root`, for every per-mode key present together —
-/// human_modes, transition (rows and columns), rr.uncertainty (a list),
+/// human_modes, transition (rows and columns), rr.uncertainty (a list), lqr.Q_diag and lqr.R in their
+/// per-mode forms (a list of lists, a list),
 /// simulation.initial_mode, simulation.mean_dwell and simulation.human_torque.amplitude. `order` must
 /// be a permutation of 0..s−1 for the s modes of human_modes.
 YAML::Node PermuteScenarioModes(const YAML::Node& root, const std::vector<int>& order);
 /// `root` without the per-mode keys of PermuteScenarioModes other than
-/// human_modes and transition (what cannot be kept when the number of modes
+/// human_modes and transition (per-mode weights, which are required, become
+/// mode 1's for every mode) (what cannot be kept when the number of modes
 /// changes); `dropped` gets the dotted paths of those that were present.
 YAML::Node DropPerModeScenarioKeys(const YAML::Node& root, std::vector<std::string>* dropped);
 

@@ -18,8 +18,8 @@ namespace mjls::tuning {
 
 /// A scalar of the scenario a tuner may move.
 enum class Parameter {
-  kQ1, kQ2, kQ3, kQ4,  ///< lqr.Q_diag[0..3] (LQR and RR weights)
-  kR,                  ///< lqr.R
+  kQ1, kQ2, kQ3, kQ4,  ///< lqr.Q_diag[1..4] (LQR and RR weights), in every mode at once
+  kR,                  ///< lqr.R, in every mode at once
   kMu,                 ///< rr.mu
   kAlpha,              ///< rr.alpha
   kUncertaintyScale,   ///< rr.uncertainty_scale (multiplies H_i; 0 = no robust penalty)
@@ -29,6 +29,8 @@ enum class Parameter {
 const char* ToString(Parameter parameter);  // "Q1".."Q4", "R", "mu", "alpha", "uncertainty_scale", "K_v", "B_v"
 bool FromString(const std::string& name, Parameter* parameter);
 /// Natural units (K_v N·m/rad, B_v N·m·s/rad); Set does not validate (hri::Scenario::Validate does).
+/// A weight (Q1..Q4, R) is one value for every mode: Get throws std::invalid_argument("Q1: lqr.Q_diag[1]
+/// differs between modes; ...") for a scenario with per-mode weights, Set sets it in every mode.
 double Get(const hri::Scenario& scenario, Parameter parameter);
 void Set(Parameter parameter, double value, hri::Scenario* scenario);
 
