@@ -5,6 +5,8 @@
 # no file formats.
 add_library(mjls_hri
   src/srpar.cc
+  src/human_distribution.cc
+  src/certificate.cc
   src/uncertainty_bound.cc
   src/robustness.cc
   src/robustness_histogram.cc

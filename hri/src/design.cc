@@ -4,12 +4,22 @@
 
 namespace mjls::hri {
 
+HumanSampler ScenarioHumanSampler(const Scenario& sc) {
+  return HumanSampler(sc.human_modes, sc.robustness.relative_std, sc.robustness.human_distribution);
+}
+
 std::vector<core::ModeUncertainty> ResolveUncertainty(const Scenario& sc) {
   // sc.rr.bound: the documented defaults unless `rr.bound:` overrides them.
-  std::vector<core::ModeUncertainty> u =
-      sc.rr.derived ? DeriveSrparUncertainty(sc.robot, sc.human_modes, sc.robustness.relative_std,
-                                             sc.sample_time, sc.rr.bound)
-                    : sc.rr.matrices;
+  std::vector<core::ModeUncertainty> u;
+  if (sc.rr.derived && sc.robustness.human_distribution.empty()) {
+    u = DeriveSrparUncertainty(sc.robot, sc.human_modes, sc.robustness.relative_std, sc.sample_time, sc.rr.bound);
+  } else if (sc.rr.derived) {  // the person's distribution: the same draws the study makes
+    for (auto& r : DeriveSrparUncertaintyReport(sc.robot, sc.human_modes, ScenarioHumanSampler(sc),
+                                                sc.sample_time, sc.rr.bound))
+      u.push_back(std::move(r.uncertainty));
+  } else {
+    u = sc.rr.matrices;
+  }
   if (sc.rr.uncertainty_scale != 1.0)  // 1: bit-identical to the unscaled matrices
     for (core::ModeUncertainty& m : u) m.H *= sc.rr.uncertainty_scale;
   return u;
@@ -57,6 +67,7 @@ RobustnessOptions StudyOptions(const Scenario& sc, ReferenceConversion reference
   RobustnessOptions o;
   o.plants = sc.robustness.plants_per_mode;
   o.relative_std = sc.robustness.relative_std;
+  o.human_distribution = sc.robustness.human_distribution;
   o.K_v_min = sc.robustness.K_v[0];
   o.K_v_max = sc.robustness.K_v[1];
   o.B_v_min = sc.robustness.B_v[0];

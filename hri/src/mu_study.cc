@@ -126,8 +126,11 @@ MuStudyResult RunMuStudy(const Scenario& sc, const std::vector<double>& mu,
   CheckInput(sc, mu, table5);
   MuStudyResult result;
   // The scenario's `rr.bound:` options (or their defaults), as `reproduce` uses them.
-  result.uncertainty = DeriveSrparUncertaintyReport(sc.robot, sc.human_modes, sc.robustness.relative_std,
-                                                    sc.sample_time, sc.rr.bound);
+  result.uncertainty = sc.robustness.human_distribution.empty()
+                           ? DeriveSrparUncertaintyReport(sc.robot, sc.human_modes, sc.robustness.relative_std,
+                                                          sc.sample_time, sc.rr.bound)
+                           : DeriveSrparUncertaintyReport(sc.robot, sc.human_modes, ScenarioHumanSampler(sc),
+                                                          sc.sample_time, sc.rr.bound);
   const StudySetup setup = MakeSetup(sc, result.uncertainty);
   for (double m : mu) result.rows.push_back(StudyOneMu(sc, setup, m, table5));
   return result;

@@ -64,6 +64,15 @@ bool RobustnessOptions::IsValid(std::string* why) const {
 
 bool RobustnessOptions::IsValidFor(int modes, std::string* why) const {
   if (!IsValid(why)) return false;
+  if (!human_distribution.empty()) {
+    try {
+      human_distribution.Validate(modes);
+    } catch (const std::invalid_argument& e) {
+      const std::string message = e.what(), prefix = "robustness.";
+      if (why != nullptr) *why = message.rfind(prefix, 0) == 0 ? message.substr(prefix.size()) : message;
+      return false;
+    }
+  }
   if (3.0 * plants * modes <= 2e9) return true;
   if (why != nullptr)
     *why = "plants: expected at most " + core::FormatNumber(std::floor(2e9 / (3.0 * modes))) + " plants for " +
@@ -86,13 +95,7 @@ std::vector<double> Linspace(double lo, double hi, int n) {
 std::vector<HumanParameters> PerturbedPlant(const std::vector<HumanParameters>& nominal,
                                             const HumanRelativeStd& relative_std,
                                             std::uint64_t seed, std::uint64_t index) {
-  std::mt19937_64 stream = PlantStream(seed, index);
-  std::vector<HumanParameters> humans;
-  humans.reserve(nominal.size());
-  // Modes drawn one after the other from the plant's own stream: independent
-  // perturbations of each mode (eq. 23), reproducible from (seed, index).
-  for (const auto& h : nominal) humans.push_back(PerturbHuman(h, relative_std, stream));
-  return humans;
+  return PerturbedPlant(HumanSampler(nominal, relative_std), seed, index);
 }
 
 namespace {
@@ -120,6 +123,7 @@ void CheckProblem(const RobustnessProblem& p) {
 struct Worker {
   const RobustnessProblem* problem;
   const RobustnessOptions* options;
+  const HumanSampler* sampler;
   const std::vector<double>* K_v;
   const std::vector<double>* B_v;
   std::vector<HumanParameters>* humans;  // written at disjoint indices
@@ -178,8 +182,7 @@ struct Worker {
   void BuildPlant(int p, PlantLoops<MatN>* loops) const {
     const int s = static_cast<int>(problem->nominal.size());
     const double c = options->reference == ReferenceConversion::kTorque ? 1.0 : 1.0 / problem->robot.jacobian;
-    const std::vector<HumanParameters> h =
-        PerturbedPlant(problem->nominal, options->relative_std, options->seed, static_cast<std::uint64_t>(p));
+    const std::vector<HumanParameters> h = PerturbedPlant(*sampler, options->seed, static_cast<std::uint64_t>(p));
     loops->A1.resize(s);
     loops->Gw.resize(s);
     loops->Gp.resize(s);
@@ -489,6 +492,9 @@ void Summarize(const RobustnessOptions& options, const Tally& total, RobustnessR
   }
   result->per_mode_only = total.per_mode_only;
   result->mss_only = total.mss_only;
+  // A plant fails when one of its grid points is not MSS-stable: stable_ms / points < 1 exactly.
+  result->mss_failed_plants = std::count_if(result->plant_mss_stable_fraction.begin(),
+                                            result->plant_mss_stable_fraction.end(), [](double f) { return f < 1.0; });
   result->non_finite = total.non_finite;
   result->fallbacks = total.fallbacks;
   result->per_mode_verdicts = total.pm_counts;
@@ -551,7 +557,8 @@ RobustnessResult RunRobustnessStudy(const RobustnessProblem& problem,
   // study on every process, so that none is left waiting in a collective.
   const int max_chunks = std::max(1, std::min(options.threads, count));
   std::vector<Tally> tallies(static_cast<std::size_t>(max_chunks), Tally(points));
-  Worker worker{&problem, &options, &result.K_v_values, &result.B_v_values,
+  const HumanSampler sampler(problem.nominal, options.relative_std, options.human_distribution);
+  Worker worker{&problem, &options, &sampler, &result.K_v_values, &result.B_v_values,
                 &result.humans, &result.per_mode_radius, &result.mss_radius,
                 &result.plant_per_mode_stable_fraction, &result.plant_mss_stable_fraction, &record};
   std::exception_ptr error;

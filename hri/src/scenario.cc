@@ -61,10 +61,11 @@ void ValidateRr(const RrScenario& rr, int s) {
   }
 }
 
-void ValidateRobustness(const RobustnessScenario& r) {
+void ValidateRobustness(const RobustnessScenario& r, int s) {
   if (r.plants_per_mode < 1) Fail("robustness.plants_per_mode", "expected an integer >= 1");
   std::string why;
   if (!r.relative_std.IsValid(&why)) throw std::invalid_argument("robustness.relative_std." + why);
+  if (!r.human_distribution.empty()) r.human_distribution.Validate(s);
   RequireRange(r.K_v, "robustness.K_v");
   RequireRange(r.B_v, "robustness.B_v");
   if (r.grid[0] < 1 || r.grid[1] < 1) Fail("robustness.grid", "expected two integers >= 1");
@@ -112,7 +113,7 @@ void Scenario::Validate() const {
   RequireNonNegative(impedance.K_v, "impedance.K_v");
   RequireNonNegative(impedance.B_v, "impedance.B_v");
   RequireFinite(impedance.epsilon, "impedance.epsilon");
-  ValidateRobustness(robustness);
+  ValidateRobustness(robustness, s);
   ValidateSimulation(simulation, sample_time, s);
   (void)InteractionChain(transition, simulation.options, sample_time);  // mean_dwell: sizes, >= sample_time, a jump
 }

@@ -83,6 +83,7 @@ std::vector<ModeUncertaintyReport> DeriveSrparUncertaintyReport(
     const RobotParameters& robot, const std::vector<HumanParameters>& nominal,
     const HumanRelativeStd& relative_std, double sample_time,
     const UncertaintyBoundOptions& options) {
+  // The checks in the order of the sampler overload, relative_std last (its messages unchanged).
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument(why);
   robot.Validate();
@@ -90,6 +91,22 @@ std::vector<ModeUncertaintyReport> DeriveSrparUncertaintyReport(
   for (std::size_t i = 0; i < nominal.size(); ++i)
     nominal[i].Validate(internal::ItemKey("human_modes", static_cast<int>(i)));
   if (!relative_std.IsValid(&why)) throw std::invalid_argument("robustness.relative_std." + why);
+  return DeriveSrparUncertaintyReport(robot, nominal, HumanSampler(nominal, relative_std), sample_time, options);
+}
+
+std::vector<ModeUncertaintyReport> DeriveSrparUncertaintyReport(
+    const RobotParameters& robot, const std::vector<HumanParameters>& nominal, const HumanSampler& sampler,
+    double sample_time, const UncertaintyBoundOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw std::invalid_argument(why);
+  robot.Validate();
+  if (nominal.empty()) throw std::invalid_argument("human_modes: expected at least one mode");
+  for (std::size_t i = 0; i < nominal.size(); ++i)
+    nominal[i].Validate(internal::ItemKey("human_modes", static_cast<int>(i)));
+  if (sampler.num_modes() != static_cast<int>(nominal.size()))
+    throw std::invalid_argument("robustness.human_distribution: expected one entry per mode (" +
+                                std::to_string(nominal.size()) + " modes), got " +
+                                std::to_string(sampler.num_modes()));
   if (!(sample_time > 0.0) || !std::isfinite(sample_time))
     throw std::invalid_argument("sample_time: expected a positive finite number");
 
@@ -103,10 +120,9 @@ std::vector<ModeUncertaintyReport> DeriveSrparUncertaintyReport(
   // Deviations, plant by plant (both modes of plant j from stream j).
   std::vector<std::vector<Eigen::MatrixXd>> D(s, std::vector<Eigen::MatrixXd>(S));
   for (int j = 0; j < S; ++j) {
-    std::mt19937_64 stream = PlantStream(options.seed, static_cast<std::uint64_t>(j));
+    const std::vector<HumanParameters> humans = PerturbedPlant(sampler, options.seed, static_cast<std::uint64_t>(j));
     for (int i = 0; i < s; ++i) {
-      const HumanParameters h = PerturbHuman(nominal[i], relative_std, stream);
-      const SrparDiscrete p = BuildSrparDiscrete(robot, h, sample_time);
+      const SrparDiscrete p = BuildSrparDiscrete(robot, humans[i], sample_time);
       Eigen::MatrixXd Dj(n, n + m);
       Dj << p.F - nominal_plants[i].F, p.B - nominal_plants[i].B;
       D[i][j] = Dj.topRows(kUncertainRows);

@@ -29,3 +29,4 @@ mjls_add_test(NAME recursion_driver_test SOURCES recursion_driver_test.cc)
 target_include_directories(recursion_driver_test PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 # The DAREX peer suite (SciPy's solve_discrete_are cases) against a long-double reference.
 mjls_add_test(NAME darex_test SOURCES darex_test.cc)
+mjls_add_test(NAME statistics_test SOURCES statistics_test.cc)

@@ -16,6 +16,10 @@
 
 namespace mjls::hri {
 
+/// The sampler of the scenario's perturbed humans: robustness.human_distribution when given,
+/// else robustness.relative_std around human_modes (what the study, tuning and certify draw).
+HumanSampler ScenarioHumanSampler(const Scenario& scenario);
+
 /// rr.uncertainty resolved: the explicit matrices, or DeriveSrparUncertainty, with every H_i
 /// multiplied by rr.uncertainty_scale. Throws std::invalid_argument for an invalid scenario.
 std::vector<core::ModeUncertainty> ResolveUncertainty(const Scenario& scenario);

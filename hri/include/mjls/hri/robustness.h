@@ -16,6 +16,7 @@
 #include "mjls/core/progress.h"
 #include "mjls/core/markov_chain.h"
 #include "mjls/core/stability.h"
+#include "mjls/hri/human_distribution.h"
 #include "mjls/hri/srpar.h"
 
 namespace mjls::hri {
@@ -49,6 +50,9 @@ struct RobustnessOptions {
   /// Perturbed plants; each plant perturbs every mode independently (eq. 23).
   int plants = 1000;
   HumanRelativeStd relative_std;
+  /// A person's plant distribution (robustness.human_distribution): when not empty, the
+  /// humans are drawn from it (HumanSampler) and relative_std is not used.
+  HumanDistribution human_distribution;
   /// Inclusive linspace grids; n = 1 uses the lower end only.
   double K_v_min = 0.0, K_v_max = 100.0;
   double B_v_min = 0.0, B_v_max = 20.0;
@@ -168,6 +172,9 @@ struct RobustnessResult {
   /// fraction is that of the mean of f_p (hri::StableFractionStandardError).
   std::vector<double> plant_per_mode_stable_fraction;
   std::vector<double> plant_mss_stable_fraction;
+  /// Plants not mean-square stable (verdict unstable or undecided) at one grid point or more:
+  /// those with plant_mss_stable_fraction < 1 (the failures of a certificate, hri::Certify).
+  long long mss_failed_plants = 0;
   /// The perturbed humans, plants × modes (plant-major).
   std::vector<HumanParameters> humans;
   double tolerance = core::kStabilityTolerance;
@@ -198,7 +205,7 @@ struct RobustnessResult {
 std::vector<double> Linspace(double lo, double hi, int n);
 
 /// The perturbed humans of plant `index` (one per nominal mode, drawn in mode
-/// order from PlantStream(seed, index)).
+/// order from PlantStream(seed, index)): PerturbedPlant(HumanSampler(nominal, relative_std), ...).
 std::vector<HumanParameters> PerturbedPlant(const std::vector<HumanParameters>& nominal,
                                             const HumanRelativeStd& relative_std,
                                             std::uint64_t seed, std::uint64_t index);

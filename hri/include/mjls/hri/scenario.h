@@ -15,6 +15,7 @@
 #include "mjls/core/jump_linear_system.h"
 #include "mjls/core/stability.h"
 #include "mjls/core/types.h"
+#include "mjls/hri/human_distribution.h"
 #include "mjls/hri/interaction.h"
 #include "mjls/hri/srpar.h"
 #include "mjls/hri/uncertainty_bound.h"
@@ -48,7 +49,11 @@ struct RrScenario {
 /// `robustness:` — the Section 6 study.
 struct RobustnessScenario {
   int plants_per_mode = 1000;
+  /// The simple form (paper eq. 23); not used when human_distribution is given (a file
+  /// gives one or the other, never both).
   HumanRelativeStd relative_std;
+  /// `human_distribution:` with `session_relative_std:` and `inflation:` (empty: absent).
+  HumanDistribution human_distribution;
   double K_v[2] = {0.0, 100.0};
   double B_v[2] = {0.0, 20.0};
   int grid[2] = {11, 11};

@@ -27,6 +27,7 @@
 #include <Eigen/Dense>
 
 #include "mjls/core/jump_linear_system.h"
+#include "mjls/hri/human_distribution.h"
 #include "mjls/hri/srpar.h"
 
 namespace mjls::hri {
@@ -71,6 +72,12 @@ std::vector<ModeUncertaintyReport> DeriveSrparUncertaintyReport(
     const RobotParameters& robot, const std::vector<HumanParameters>& nominal,
     const HumanRelativeStd& relative_std, double sample_time,
     const UncertaintyBoundOptions& options = {});
+
+/// The same, with the perturbed humans drawn by `sampler` (PlantStream(seed, j), one
+/// sampler.Draw per sample j: a person's distribution, or relative_std as above).
+std::vector<ModeUncertaintyReport> DeriveSrparUncertaintyReport(
+    const RobotParameters& robot, const std::vector<HumanParameters>& nominal, const HumanSampler& sampler,
+    double sample_time, const UncertaintyBoundOptions& options = {});
 
 /// H_i (4×q), E_F,i (l×4), E_B,i (l×1) per mode from the spread of eq. (23), by the method above; T_s [s] > 0.
 /// Per mode `samples` 5×5 matrix exponentials and two SVDs of the stacked deviations. std::invalid_argument for bad input.

@@ -1,0 +1,59 @@
+#pragma once
+
+// A certificate for one person (the scenario approach of Calafiore & Campi with
+// an exact Clopper–Pearson bound): N plants drawn afresh from the person's
+// distribution (HumanSampler), the designed gains' impedance loop on every point
+// of a K_v × B_v grid; a plant fails when its mean-square verdict is not
+// `stable` at one grid point or more (undecided counts as failure). With k
+// failures, with confidence 1 − β the probability that a plant drawn from the
+// distribution fails somewhere on the grid is at most
+//   ε = Beta⁻¹(1 − β; k + 1, N − k)   (k = 0: 1 − β^{1/N}; k = N: 1).
+// Equations: docs/certify.md.
+
+#include <cstdint>
+#include <string>
+
+#include "mjls/core/types.h"
+#include "mjls/hri/robustness.h"
+
+namespace mjls::hri {
+
+/// The stream seed of a certificate with seed S: SplitMix64(S ⊕ 0x6365727469667921) ("certify!"),
+/// so that a certificate's plants PlantStream(CertificateStreamSeed(S), p) are not those of the
+/// study, the tuning or the RR derivation seeded with the same S (which use PlantStream(S, p)).
+std::uint64_t CertificateStreamSeed(std::uint64_t seed);
+
+struct CertifyOptions {
+  /// The study: plants (N), the grid (the impedance region), reference, tolerance, the
+  /// distribution (human_distribution, else relative_std), threads, progress. Its seed is the
+  /// certificate's seed S (the plants use CertificateStreamSeed(S)); verdicts_only, keep_radii and
+  /// histogram_bins are set by Certify (the eigenvalue-free verdict path, nothing kept per test).
+  RobustnessOptions study;
+  /// 1 − β, in (0, 1).
+  double confidence = 0.99;
+
+  bool IsValid(std::string* why) const;
+};
+
+struct CertifyResult {
+  long long plants = 0;    ///< N
+  long long failures = 0;  ///< k: plants not MSS-stable at some grid point
+  double confidence = 0.0;
+  double violation_bound = 1.0;  ///< ε (ClopperPearsonUpper)
+  std::uint64_t seed = 0, stream_seed = 0;
+  /// The study on the certificate's plants (verdict counts, per-plant fractions, humans).
+  RobustnessResult study;
+  /// kConverged once every plant is decided (iterations = N); warnings, e.g. the generic
+  /// relative_std spread rather than a person's distribution.
+  core::Outcome outcome;
+
+  /// The certificate in plain words (one paragraph, the region and 1 − ε).
+  std::string Statement() const;
+};
+
+/// Runs the study on the certificate's plants and bounds the violation probability.
+/// Throws std::invalid_argument for invalid options or problem (as RunRobustnessStudy, and
+/// "confidence: expected a number in (0, 1)").
+[[nodiscard]] CertifyResult Certify(const RobustnessProblem& problem, const CertifyOptions& options);
+
+}  // namespace mjls::hri

@@ -1,0 +1,71 @@
+#include "mjls/hri/certificate.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "mjls/core/format.h"
+#include "mjls/core/statistics.h"
+
+namespace mjls::hri {
+
+std::uint64_t CertificateStreamSeed(std::uint64_t seed) {
+  // SplitMix64 (Steele, Lea & Flood 2014) of the salted seed: a bijection of the 64-bit seeds.
+  std::uint64_t z = (seed ^ 0x6365727469667921ULL) + 0x9e3779b97f4a7c15ULL;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+bool CertifyOptions::IsValid(std::string* why) const {
+  if (!(confidence > 0.0 && confidence < 1.0)) {
+    if (why != nullptr) *why = "confidence: expected a number in (0, 1), got " + core::FormatNumber(confidence);
+    return false;
+  }
+  return study.IsValid(why);
+}
+
+std::string CertifyResult::Statement() const {
+  const std::string K = "[" + core::FormatNumber(study.K_v_values.front()) + ", " +
+                        core::FormatNumber(study.K_v_values.back()) + "]";
+  const std::string B = "[" + core::FormatNumber(study.B_v_values.front()) + ", " +
+                        core::FormatNumber(study.B_v_values.back()) + "]";
+  return "With confidence " + core::FormatNumber(100.0 * confidence, 6) +
+         " %, a plant drawn from this person's distribution is mean-square stable at every point of K_v in " + K +
+         " x B_v in " + B + " (a " + std::to_string(study.grid_K) + " x " + std::to_string(study.grid_B) +
+         " grid) with probability at least 1 - eps = " + core::FormatNumber(1.0 - violation_bound, 6) +
+         " (eps = " + core::FormatNumber(violation_bound, 6) + ": exact Clopper-Pearson bound from " +
+         std::to_string(failures) + " failing plants of " + std::to_string(plants) +
+         " drawn afresh; a plant fails when one grid point is not proved MSS-stable, undecided included).";
+}
+
+CertifyResult Certify(const RobustnessProblem& problem, const CertifyOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw std::invalid_argument(why.rfind("confidence", 0) == 0 ? why : "robustness." + why);
+  RobustnessOptions study = options.study;
+  study.seed = CertificateStreamSeed(options.study.seed);
+  study.verdicts_only = true;  // the eigenvalue-free verdicts; the radii path's verdicts are the same
+  study.keep_radii = false;
+  study.histogram_bins = 0;
+  CertifyResult r;
+  r.study = RunRobustnessStudy(problem, study);
+  r.plants = r.study.plants;
+  r.failures = r.study.mss_failed_plants;
+  r.confidence = options.confidence;
+  r.violation_bound = core::ClopperPearsonUpper(r.failures, r.plants, options.confidence);
+  r.seed = options.study.seed;
+  r.stream_seed = study.seed;
+  r.outcome.termination = core::Termination::kConverged;
+  r.outcome.iterations = static_cast<int>(r.plants);
+  r.outcome.message = std::to_string(r.failures) + " of " + std::to_string(r.plants) +
+                      " plants not MSS-stable somewhere on the grid; violation bound " +
+                      core::FormatNumber(r.violation_bound, 6) + " at confidence " +
+                      core::FormatNumber(options.confidence);
+  if (options.study.human_distribution.empty())
+    r.outcome.warnings.push_back(
+        "no robustness.human_distribution: the plants are the generic relative_std spread around human_modes, "
+        "not one person's distribution");
+  if (r.failures == r.plants) r.outcome.warnings.push_back("every plant failed: the bound is 1 (nothing certified)");
+  return r;
+}
+
+}  // namespace mjls::hri
