@@ -28,6 +28,7 @@ add_library(mjls_apps STATIC
   gains_file.cc
   stability_command.cc
   export_command.cc
+  certify_command.cc
   design_command.cc
   identification_commands.cc
   identify_switching.cc

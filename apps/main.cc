@@ -94,6 +94,7 @@ int RunCommandLine(int argc, char** argv) {
   mjls::apps::RegisterTuneCommand(app);
   mjls::apps::RegisterStabilityCommand(app);
   mjls::apps::RegisterExportCommand(app);
+  mjls::apps::RegisterCertifyCommand(app);
   RefuseUndistributedCommands(app);
 
   try {

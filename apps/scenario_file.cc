@@ -130,12 +130,51 @@ hri::ImpedanceParameters DecodeImpedance(const YAML::Node& n) {
   return imp;
 }
 
+// `human_distribution:` (a list, one {mean, log_covariance} per mode) with its optional
+// siblings `session_relative_std:` and `inflation:`; Validate checks the values.
+hri::HumanDistribution DecodeHumanDistribution(const YAML::Node& n) {
+  const std::string key = "robustness.human_distribution";
+  const YAML::Node list = n["human_distribution"];
+  if (!list.IsSequence() || list.size() == 0)
+    throw BadInput(key + ": expected a list of {mean: {J_h, C_h, K_h}, log_covariance: [[3x3]]}, one per mode");
+  hri::HumanDistribution d;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string where = ItemKey(key, i);
+    if (!list[i].IsMap()) throw BadInput(where + ": expected {mean: {J_h, C_h, K_h}, log_covariance: [[3x3]]}");
+    RejectUnknownKeys(list[i], where, {"mean", "log_covariance"});
+    hri::HumanLogNormal mode;
+    mode.mean = DecodeHuman(Require(list[i], where, "mean"), where + ".mean");
+    const Eigen::MatrixXd S = ReadMatrix(Require(list[i], where, "log_covariance"), where + ".log_covariance");
+    if (S.rows() != 3 || S.cols() != 3)
+      throw BadInput(where + ".log_covariance: expected a 3x3 matrix (rows and columns J_h, C_h, K_h), got " +
+                     std::to_string(S.rows()) + "x" + std::to_string(S.cols()));
+    mode.log_covariance = S;
+    d.modes.push_back(mode);
+  }
+  if (n["session_relative_std"])
+    d.session_relative_std = DecodeRelativeStd(n["session_relative_std"], "robustness.session_relative_std");
+  if (n["inflation"]) d.inflation = ReadDouble(n["inflation"], "robustness.inflation");
+  return d;
+}
+
 hri::RobustnessScenario DecodeRobustness(const YAML::Node& n) {
   RejectUnknownKeys(n, "robustness",
-                    {"plants_per_mode", "relative_std", "K_v", "B_v", "grid", "seed", "tolerance"});
+                    {"plants_per_mode", "relative_std", "human_distribution", "session_relative_std", "inflation",
+                     "K_v", "B_v", "grid", "seed", "tolerance"});
   hri::RobustnessScenario r;
   r.plants_per_mode = ReadInt(Require(n, "robustness", "plants_per_mode"), "robustness.plants_per_mode");
-  r.relative_std = DecodeRelativeStd(Require(n, "robustness", "relative_std"), "robustness.relative_std");
+  // Strict: one spread or the other (human_distribution replaces relative_std).
+  if (n["human_distribution"]) {
+    if (n["relative_std"])
+      throw BadInput("robustness: expected relative_std or human_distribution, not both (human_distribution "
+                     "replaces relative_std)");
+    r.human_distribution = DecodeHumanDistribution(n);
+  } else {
+    for (const char* sibling : {"session_relative_std", "inflation"})
+      if (n[sibling])
+        throw BadInput(std::string("robustness.") + sibling + ": only with robustness.human_distribution");
+    r.relative_std = DecodeRelativeStd(Require(n, "robustness", "relative_std"), "robustness.relative_std");
+  }
   ReadPair(Require(n, "robustness", "K_v"), "robustness.K_v", r.K_v);
   ReadPair(Require(n, "robustness", "B_v"), "robustness.B_v", r.B_v);
   const YAML::Node g = Require(n, "robustness", "grid");
@@ -359,9 +398,27 @@ void EmitImpedanceAndStudy(const hri::Scenario& sc, YAML::Emitter& out) {
   const hri::RobustnessScenario& rb = sc.robustness;
   out << YAML::Key << "robustness" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "plants_per_mode" << YAML::Value << rb.plants_per_mode;
-  out << YAML::Key << "relative_std" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "J_h"
-      << YAML::Value << rb.relative_std.J_h << YAML::Key << "C_h" << YAML::Value << rb.relative_std.C_h
-      << YAML::Key << "K_h" << YAML::Value << rb.relative_std.K_h << YAML::EndMap;
+  const auto emit_spread = [&out](const char* key, const hri::HumanRelativeStd& r) {
+    out << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "J_h" << YAML::Value
+        << r.J_h << YAML::Key << "C_h" << YAML::Value << r.C_h << YAML::Key << "K_h" << YAML::Value << r.K_h
+        << YAML::EndMap;
+  };
+  if (rb.human_distribution.empty()) {
+    emit_spread("relative_std", rb.relative_std);
+  } else {
+    const hri::HumanDistribution& d = rb.human_distribution;
+    out << YAML::Key << "human_distribution" << YAML::Value << YAML::BeginSeq;
+    for (const hri::HumanLogNormal& m : d.modes) {
+      out << YAML::BeginMap << YAML::Key << "mean" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key
+          << "J_h" << YAML::Value << m.mean.J_h << YAML::Key << "C_h" << YAML::Value << m.mean.C_h << YAML::Key
+          << "K_h" << YAML::Value << m.mean.K_h << YAML::EndMap << YAML::Key << "log_covariance" << YAML::Value;
+      EmitMatrix(out, m.log_covariance);
+      out << YAML::EndMap;
+    }
+    out << YAML::EndSeq;
+    emit_spread("session_relative_std", d.session_relative_std);
+    out << YAML::Key << "inflation" << YAML::Value << d.inflation;
+  }
   out << YAML::Key << "K_v" << YAML::Value << YAML::Flow << YAML::BeginSeq << rb.K_v[0] << rb.K_v[1] << YAML::EndSeq;
   out << YAML::Key << "B_v" << YAML::Value << YAML::Flow << YAML::BeginSeq << rb.B_v[0] << rb.B_v[1] << YAML::EndSeq;
   out << YAML::Key << "grid" << YAML::Value << YAML::Flow << YAML::BeginSeq << rb.grid[0] << rb.grid[1] << YAML::EndSeq;

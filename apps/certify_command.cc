@@ -1,0 +1,251 @@
+// `mjls certify [SCENARIO] [--controller lqr|rr] [--plants N] [--confidence 0.99] [--seed S]
+//   [--K-v lo:hi] [--B-v lo:hi] [--grid nK,nB] [--threads T] [--json certificate.json] [--quiet]`:
+//   a certificate for the scenario's person (hri::Certify): the gains designed on the nominal
+//   plant, N plants drawn afresh from robustness.human_distribution (or relative_std), every
+//   point of the impedance region's grid; the exact Clopper–Pearson bound on the probability
+//   that a plant is not mean-square stable somewhere on the region. docs/certify.md.
+
+#include <chrono>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "mjls/hri/certificate.h"
+#include "mjls/hri/design.h"
+#include "cli_support.h"
+#include "commands.h"
+#include "gains_file.h"
+#include "output_files.h"
+#include "processes.h"
+#include "progress.h"
+#include "report.h"
+#include "scenario_file.h"
+
+namespace mjls::apps {
+namespace {
+
+constexpr int kDefaultPlants = 10000;
+
+struct CertifyArgs {
+  std::string scenario;  // empty: the embedded default
+  std::string controller;
+  std::optional<int> plants;
+  double confidence = 0.99;
+  std::optional<std::uint64_t> seed;
+  std::string K_v, B_v, grid;
+  int threads = 0;
+  std::string json;
+  bool quiet = false;
+};
+
+// "lo:hi" with 0 <= lo <= hi (finite).
+void ParseRange(const std::string& text, const std::string& flag, double range[2]) {
+  const std::string error = flag + ": expected lo:hi with 0 <= lo <= hi, got '" + text + "'";
+  const auto colon = text.find(':');
+  if (colon == std::string::npos) throw BadInput(error);
+  double v[2];
+  try {
+    v[0] = ParseNumber(text.substr(0, colon), flag);
+    v[1] = ParseNumber(text.substr(colon + 1), flag);
+  } catch (const std::invalid_argument&) {
+    throw BadInput(error);
+  }
+  if (!(v[0] >= 0.0) || !(v[0] <= v[1]) || !std::isfinite(v[1])) throw BadInput(error);
+  range[0] = v[0];
+  range[1] = v[1];
+}
+
+// "nK,nB", two integers >= 1.
+void ParseGrid(const std::string& text, int grid[2]) {
+  const std::string error = "--grid: expected two integers >= 1 as nK,nB, got '" + text + "'";
+  const auto comma = text.find(',');
+  if (comma == std::string::npos) throw BadInput(error);
+  for (int k = 0; k < 2; ++k) {
+    const std::string part = k == 0 ? text.substr(0, comma) : text.substr(comma + 1);
+    if (part.empty() || part.find_first_not_of("0123456789") != std::string::npos || part.size() > 6)
+      throw BadInput(error);
+    grid[k] = std::stoi(part);
+    if (grid[k] < 1) throw BadInput(error);
+  }
+}
+
+// The flags' values over the scenario's: controller, region, plants, seed. Every check runs
+// before any computation.
+hri::CertifyOptions CheckedOptions(const CertifyArgs& args, hri::Scenario* sc, const std::string& label,
+                                   core::DesignMethod* method) {
+  *method = sc->controller.value_or(core::DesignMethod::kLqr);
+  if (!args.controller.empty() && !FromString(args.controller, method))
+    throw BadInput("--controller: expected lqr or rr, got '" + args.controller + "'");
+  if (!(args.confidence > 0.0 && args.confidence < 1.0))
+    throw BadInput("--confidence: expected a number in (0, 1) (e.g. 0.99), got " + Format(args.confidence));
+  if (args.plants && *args.plants < 1)
+    throw BadInput("--plants: expected an integer >= 1, got " + std::to_string(*args.plants));
+  if (!args.K_v.empty()) ParseRange(args.K_v, "--K-v", sc->robustness.K_v);
+  if (!args.B_v.empty()) ParseRange(args.B_v, "--B-v", sc->robustness.B_v);
+  if (!args.grid.empty()) ParseGrid(args.grid, sc->robustness.grid);
+  hri::CertifyOptions options;
+  options.confidence = args.confidence;
+  options.study = hri::StudyOptions(*sc, sc->impedance.reference, ResolveThreads(args.threads));
+  options.study.plants = args.plants.value_or(kDefaultPlants);
+  options.study.seed = args.seed.value_or(sc->robustness.seed);
+  options.study.verdicts_only = true;
+  options.study.keep_radii = false;
+  std::string why;
+  if (!options.study.IsValidFor(sc->num_modes(), &why)) {
+    const std::string grid = args.grid.empty() ? "robustness.grid" : "--grid";
+    const std::string message = RenameField(
+        why, {{"grid", grid}, {"plants", "--plants"}, {"plants x grid", "--plants x " + grid}}, "robustness.");
+    throw BadInput(message.rfind("robustness.", 0) == 0 ? label + ": " + message : message);
+  }
+  return options;
+}
+
+nlohmann::json SpreadJson(const hri::HumanRelativeStd& r) {
+  return {{"J_h", r.J_h}, {"C_h", r.C_h}, {"K_h", r.K_h}};
+}
+
+Eigen::MatrixXd AsMatrix(const Eigen::Matrix3d& M) { return M; }
+
+// What the plants were drawn from: the person's log-normal per mode, or the simple form.
+nlohmann::json DistributionJson(const hri::Scenario& sc) {
+  const hri::HumanDistribution& d = sc.robustness.human_distribution;
+  nlohmann::json out;
+  if (d.empty()) {
+    out["form"] = "relative_std";
+    out["relative_std"] = SpreadJson(sc.robustness.relative_std);
+    out["nominal"] = nlohmann::json::array();
+    for (std::size_t i = 0; i < sc.human_modes.size(); ++i) {
+      const hri::HumanParameters& h = sc.human_modes[i];
+      out["nominal"].push_back({{"mode", i + 1}, {"J_h", h.J_h}, {"C_h", h.C_h}, {"K_h", h.K_h}});
+    }
+    return out;
+  }
+  out["form"] = "lognormal";
+  out["session_relative_std"] = SpreadJson(d.session_relative_std);
+  out["inflation"] = d.inflation;
+  out["modes"] = nlohmann::json::array();
+  for (std::size_t i = 0; i < d.modes.size(); ++i) {
+    const hri::HumanLogNormal& m = d.modes[i];
+    out["modes"].push_back({{"mode", i + 1},
+                            {"mean", {{"J_h", m.mean.J_h}, {"C_h", m.mean.C_h}, {"K_h", m.mean.K_h}}},
+                            {"log_covariance", ToJson(AsMatrix(m.log_covariance))},
+                            {"covariance_drawn", ToJson(AsMatrix(d.Covariance(static_cast<int>(i))))}});
+  }
+  return out;
+}
+
+nlohmann::json CertificateJson(const hri::CertifyResult& r, const hri::Scenario& sc, const std::string& label,
+                               core::DesignMethod method, const std::vector<Eigen::MatrixXd>& K) {
+  const hri::RobustnessResult& s = r.study;
+  nlohmann::json out;
+  out["plants"] = r.plants;
+  out["failures"] = r.failures;
+  out["confidence"] = r.confidence;
+  out["violation_bound"] = r.violation_bound;
+  out["criterion"] = "mss";
+  out["impedance_region"] = {{"K_v", {s.K_v_values.front(), s.K_v_values.back()}},
+                             {"B_v", {s.B_v_values.front(), s.B_v_values.back()}},
+                             {"grid", {s.grid_K, s.grid_B}},
+                             {"reference", hri::ToString(sc.impedance.reference)},
+                             {"epsilon", sc.impedance.epsilon}};
+  out["distribution"] = DistributionJson(sc);
+  out["controller"] = ToString(method);
+  out["seed"] = std::to_string(r.seed);
+  out["stream_seed"] = std::to_string(r.stream_seed);  // hri::CertificateStreamSeed(seed)
+  out["scenario"] = label;
+  out["gains"] = GainsJson(K);
+  out["gain_convention"] = kGainConventionText;
+  out["tolerance"] = s.tolerance;
+  out["tests"] = s.tests;
+  out["verdicts"] = VerdictCountsJson(s);
+  out["statement"] = r.Statement();
+  out["status"] = {{"termination", ToString(r.outcome.termination)},
+                   {"iterations", r.outcome.iterations},
+                   {"message", r.outcome.message},
+                   {"warnings", r.outcome.warnings}};
+  return out;
+}
+
+void PrintCertificate(const hri::CertifyResult& r, core::DesignMethod method, double seconds) {
+  const hri::RobustnessResult& s = r.study;
+  std::cout << "mjls certify: " << ToString(method) << "-DMJLS, " << r.plants << " plants x " << s.num_points()
+            << " grid points = " << s.tests << " tests (" << Format(seconds, 3) << " s, " << s.threads
+            << " threads), seed " << r.seed << "\n";
+  std::cout << "  failures: " << r.failures << " of " << r.plants
+            << " plants are not MSS-stable (r(T) < 1 - tolerance, proved) at one grid point or more\n";
+  std::cout << "  tests: " << DescribeVerdictCounts(s) << "\n";
+  std::cout << "  violation bound eps = " << Format(r.violation_bound, 6) << " (exact Clopper-Pearson, confidence "
+            << Format(r.confidence) << ")\n";
+  std::cout << "  " << r.Statement() << "\n";
+  for (const std::string& w : r.outcome.warnings) std::cout << "  warning: " << w << "\n";
+}
+
+void RunCertifyCommand(const CertifyArgs& args) {
+  CheckOutputPaths({{"--json", args.json}}, {args.scenario});
+  hri::Scenario sc = LoadScenario(args.scenario);
+  const std::string label = args.scenario.empty() ? "scenarios/srpar_paper.yaml (embedded)" : args.scenario;
+  core::DesignMethod method;
+  hri::CertifyOptions options = CheckedOptions(args, &sc, label, &method);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  ProgressReporter progress("mjls certify", args.quiet);
+  progress.Phase("designing " + std::string(ToString(method)) + "-DMJLS on the nominal plant");
+  const hri::ScenarioDesign design = DesignOrFail(sc, method == core::DesignMethod::kRobust);
+  const std::vector<Eigen::MatrixXd>& K = method == core::DesignMethod::kLqr ? design.lqr.K : design.rr.K;
+  options.study.progress = progress.Callback();
+  progress.Phase("certificate on " + std::to_string(options.study.plants) + " plants x " +
+                     std::to_string(static_cast<long long>(options.study.grid_K) * options.study.grid_B) +
+                     " grid points",
+                 options.study.plants, "plants");
+  const hri::CertifyResult result = hri::Certify(hri::StudyProblem(sc, K), options);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  progress.Finish();
+
+  if (!args.json.empty())
+    WriteFileAtomically(args.json, DumpJson(CertificateJson(result, sc, label, method, K)));
+  if (!args.quiet) PrintCertificate(result, method, seconds);
+}
+
+}  // namespace
+
+void RegisterCertifyCommand(CLI::App& app) {
+  auto args = std::make_shared<CertifyArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "certify",
+      "Certificate for a person: N plants drawn afresh from the scenario's robustness.human_distribution (else "
+      "relative_std around human_modes), the designed gains' impedance loop at every point of the K_v x B_v grid; "
+      "a plant fails if one grid point is not proved mean-square stable (undecided counts as failure). Prints the "
+      "exact (Clopper-Pearson) upper bound eps on the probability that a plant from the distribution fails "
+      "somewhere on the region, at the given confidence. See docs/certify.md");
+  cmd->add_option("scenario", args->scenario,
+                  "Scenario file (default: the embedded scenarios/srpar_paper.yaml, whose spread is generic)");
+  cmd->add_option("--controller", args->controller,
+                  "lqr or rr: the design to certify, designed on the scenario's nominal plant (default: the "
+                  "scenario's controller: key, else lqr)");
+  cmd->add_option("--plants", args->plants,
+                  "N, plants drawn for the certificate (default " + std::to_string(kDefaultPlants) +
+                      "; with no failure, eps = 1 - (1 - confidence)^(1/N), about 4.6/N at 0.99)");
+  cmd->add_option("--confidence", args->confidence, "1 - beta, in (0, 1): how sure the bound is")
+      ->capture_default_str();
+  cmd->add_option("--seed", args->seed,
+                  "S (default: robustness.seed); the plants use a stream salted from S, so they are never those "
+                  "of analyze, tune or the RR derivation with the same seed")
+      ->check(kSeed);
+  cmd->add_option("--K-v", args->K_v, "lo:hi, the region's virtual stiffness range (default: robustness.K_v)");
+  cmd->add_option("--B-v", args->B_v, "lo:hi, the region's virtual damping range (default: robustness.B_v)");
+  cmd->add_option("--grid", args->grid, "nK,nB grid points of the region (default: robustness.grid)");
+  cmd->add_option("--threads", args->threads, "worker threads (default: the hardware count); no effect on the result")
+      ->check(kAtLeastOne);
+  cmd->add_option("--json", args->json,
+                  "write the certificate: plants, failures, confidence, violation_bound, impedance_region, "
+                  "distribution, controller, seed, status");
+  cmd->add_flag("--quiet", args->quiet, "No progress on stderr, no certificate on stdout (errors only)");
+  cmd->callback([args] { RunCertifyCommand(*args); });
+}
+
+}  // namespace mjls::apps
