@@ -10,3 +10,7 @@ mjls_add_test(NAME hri_performance_test SOURCES performance_test.cc LIBS mjls::h
 mjls_add_test(NAME hri_diagnosis_test SOURCES diagnosis_test.cc LIBS mjls::hri)
 mjls_add_test(NAME hri_mu_study_test SOURCES mu_study_test.cc LIBS mjls::hri)
 mjls_add_test(NAME hri_robustness_histogram_test SOURCES robustness_histogram_test.cc LIBS mjls::hri)
+mjls_add_test(NAME hri_human_distribution_test SOURCES human_distribution_test.cc LIBS mjls::hri)
+mjls_add_test(NAME hri_certificate_test SOURCES certificate_test.cc LIBS mjls::hri)
+# The certificate's bound against the failure rate of many fresh plants (Monte Carlo).
+mjls_add_test(NAME hri_certificate_honesty_test SOURCES certificate_honesty_test.cc LIBS mjls::hri LABELS slow)

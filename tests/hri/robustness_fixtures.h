@@ -67,6 +67,7 @@ inline void ExpectSameStudy(const hri::RobustnessResult& a, const hri::Robustnes
   EXPECT_EQ(a.per_mode_only, b.per_mode_only);
   EXPECT_EQ(a.mss_only, b.mss_only);
   EXPECT_EQ(a.non_finite, b.non_finite);
+  EXPECT_EQ(a.mss_failed_plants, b.mss_failed_plants);
   ASSERT_EQ(a.grid.size(), b.grid.size());
   for (std::size_t k = 0; k < a.grid.size(); ++k) {
     const hri::GridPointSummary &x = a.grid[k], &y = b.grid[k];

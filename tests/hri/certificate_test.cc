@@ -1,0 +1,88 @@
+// Tests of mjls/hri/certificate.h: the failures are the plants not MSS-stable at some grid
+// point (recounted independently with core::AssessMeanSquare on the closed loops built by
+// ImpedanceClosedLoop), the bound is Clopper–Pearson's, the plants are not the study's
+// of the same seed, and the certificate does not depend on the thread count.
+
+#include "mjls/hri/certificate.h"
+
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+
+#include "mjls/core/markov_chain.h"
+#include "mjls/core/stability.h"
+#include "mjls/core/statistics.h"
+#include "certificate_fixtures.h"
+
+namespace mjls::hri {
+namespace {
+
+using test::RegionReachingInstability;
+
+TEST(Certify, FailuresArePlantsNotMssStableSomewhereOnTheGrid) {
+  const RobustnessProblem problem = test::Problem();
+  const CertifyOptions options = RegionReachingInstability(40, 5);
+  const CertifyResult r = Certify(problem, options);
+  // Independently: each plant's humans from the certificate's stream, its closed loops at
+  // every grid point, the mean-square verdict of the coupled loop; fails unless all stable.
+  const HumanSampler sampler(problem.nominal, options.study.relative_std, options.study.human_distribution);
+  const core::MarkovChain chain(problem.transition);
+  long long failures = 0;
+  for (int p = 0; p < options.study.plants; ++p) {
+    const auto humans = PerturbedPlant(sampler, CertificateStreamSeed(5), static_cast<std::uint64_t>(p));
+    bool fails = false;
+    for (double kv : Linspace(0.0, 90.0, 4))
+      for (double bv : Linspace(0.0, 2.0, 3)) {
+        std::vector<Eigen::MatrixXd> A;
+        for (int i = 0; i < 2; ++i)
+          A.push_back(ImpedanceClosedLoop(BuildSrparDiscrete(problem.robot, humans[i], problem.sample_time),
+                                          problem.K[i], {kv, bv, 0.03, ReferenceConversion::kForce},
+                                          problem.robot.jacobian));
+        fails |= core::AssessMeanSquare(chain, A).verdict != core::Verdict::kStable;
+      }
+    failures += fails;
+  }
+  EXPECT_EQ(r.failures, failures);
+  EXPECT_GT(failures, 0);   // the region discriminates: neither none
+  EXPECT_LT(failures, 40);  // nor all
+  EXPECT_EQ(r.plants, 40);
+  EXPECT_EQ(r.violation_bound, core::ClopperPearsonUpper(failures, 40, 0.99));
+  EXPECT_EQ(r.outcome.termination, core::Termination::kConverged);
+  EXPECT_TRUE(r.outcome.warnings.empty());
+}
+
+TEST(Certify, PlantsAreNotTheStudysOfTheSameSeed) {
+  const RobustnessProblem problem = test::Problem();
+  CertifyOptions options = RegionReachingInstability(5, 11);
+  const CertifyResult r = Certify(problem, options);
+  RobustnessOptions study = options.study;
+  study.verdicts_only = true;
+  const RobustnessResult s = RunRobustnessStudy(problem, study);
+  ASSERT_EQ(r.study.humans.size(), s.humans.size());
+  for (std::size_t k = 0; k < s.humans.size(); ++k) EXPECT_NE(r.study.humans[k].K_h, s.humans[k].K_h);
+  EXPECT_EQ(r.seed, 11u);
+  EXPECT_EQ(r.stream_seed, CertificateStreamSeed(11));
+  EXPECT_NE(CertificateStreamSeed(11), 11u);
+}
+
+TEST(Certify, SameCertificateForAnyThreadCount) {
+  const RobustnessProblem problem = test::Problem();
+  CertifyOptions one = RegionReachingInstability(30, 3), two = one;
+  two.study.threads = 2;
+  const CertifyResult a = Certify(problem, one), b = Certify(problem, two);
+  EXPECT_EQ(a.failures, b.failures);
+  EXPECT_TRUE(test::SameBits(a.violation_bound, b.violation_bound));
+  test::ExpectSameStudy(a.study, b.study, "threads 1 vs 2");
+}
+
+TEST(Certify, GenericSpreadIsWarnedAndBadConfidenceRefused) {
+  const RobustnessProblem problem = test::Problem();
+  CertifyOptions options = RegionReachingInstability(3, 1);
+  options.study.human_distribution = {};
+  EXPECT_FALSE(Certify(problem, options).outcome.warnings.empty());
+  options.confidence = 1.0;
+  EXPECT_THROW((void)Certify(problem, options), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace mjls::hri
