@@ -63,3 +63,4 @@ set_tests_properties(rerun_identity PROPERTIES LABELS slow TIMEOUT 600)
 # 1-2 min of wall time on an idle 2-core machine, 8 min on a loaded one: label slow.
 add_test(NAME hostile_inputs COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/hostile_inputs.sh $<TARGET_FILE:mjls>)
 set_tests_properties(hostile_inputs PROPERTIES LABELS slow TIMEOUT 1500)
+mjls_add_test(NAME certify_command_test SOURCES certify_command_test.cc LIBS nlohmann_json::nlohmann_json CLI)

@@ -186,5 +186,76 @@ TEST(ScenarioModes, PermutingModesMovesEveryPerModeKeyTogether) {
   EXPECT_TRUE(sc["simulation"]["initial_mode"]);  // the input is not changed
 }
 
+// scenarios/person_example.yaml: a person's distribution in place of relative_std.
+YAML::Node Person() { return YAML::LoadFile(std::string(MJLS_SOURCE_DIR) + "/scenarios/person_example.yaml"); }
+
+TEST(ScenarioFile, HumanDistributionIsReadAndRoundTrips) {
+  const hri::Scenario a = ParseScenario(Person());
+  const hri::HumanDistribution& d = a.robustness.human_distribution;
+  ASSERT_EQ(d.modes.size(), 2u);
+  EXPECT_EQ(d.modes[1].mean.K_h, 20.0);
+  EXPECT_EQ(d.modes[0].log_covariance(0, 2), 0.0025);
+  EXPECT_EQ(d.modes[1].log_covariance(2, 1), -0.015);
+  EXPECT_EQ(d.inflation, 1.5);
+  EXPECT_EQ(d.session_relative_std.C_h, 0.05);
+  const std::string text = EmitScenario(a);
+  EXPECT_EQ(text.find("relative_std: {J_h: 0.08"), std::string::npos) << text;  // one form, not both
+  const hri::Scenario b = ParseScenario(YAML::Load(text));
+  ASSERT_EQ(b.robustness.human_distribution.modes.size(), 2u);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(b.robustness.human_distribution.modes[i].log_covariance, d.modes[i].log_covariance);
+    EXPECT_EQ(b.robustness.human_distribution.modes[i].mean.C_h, d.modes[i].mean.C_h);
+  }
+  EXPECT_EQ(b.robustness.human_distribution.inflation, 1.5);
+  EXPECT_EQ(b.robustness.human_distribution.session_relative_std.J_h, 0.02);
+  EXPECT_EQ(EmitScenario(b), text);
+  // Without the optional keys: κ = 1, no session spread.
+  YAML::Node plain = Person();
+  plain["robustness"].remove("inflation");
+  plain["robustness"].remove("session_relative_std");
+  const hri::Scenario c = ParseScenario(plain);
+  EXPECT_EQ(c.robustness.human_distribution.inflation, 1.0);
+  EXPECT_EQ(c.robustness.human_distribution.session_relative_std.K_h, 0.0);
+}
+
+TEST(ScenarioFile, HumanDistributionErrorsNameTheField) {
+  YAML::Node r = Person();
+  r["robustness"]["relative_std"] = YAML::Load("{J_h: 0.08, C_h: 0.2, K_h: 0.2}");
+  ExpectRejected(r, "robustness: expected relative_std or human_distribution, not both");
+  r = Default();
+  r["robustness"]["inflation"] = 2.0;
+  ExpectRejected(r, "robustness.inflation: only with robustness.human_distribution");
+  r = Person();
+  r["robustness"]["human_distribution"].remove(1);
+  ExpectRejected(r, "robustness.human_distribution: expected one entry per mode (2 modes");
+  r = Person();
+  r["robustness"]["human_distribution"][1]["mean"]["J_h"] = -0.02;
+  ExpectRejected(r, "robustness.human_distribution[2].mean.J_h: expected a positive number");
+  r = Person();
+  r["robustness"]["human_distribution"][0]["mean"].remove("K_h");
+  ExpectRejected(r, "robustness.human_distribution[1].mean.K_h: missing required key");
+  r = Person();
+  r["robustness"]["human_distribution"][0]["log_covariance"] = YAML::Load("[[0.01, 0], [0, 0.01]]");
+  ExpectRejected(r, "robustness.human_distribution[1].log_covariance: expected a 3x3 matrix");
+  r = Person();
+  r["robustness"]["human_distribution"][1]["log_covariance"][0][1] = 0.001;
+  ExpectRejected(r, "robustness.human_distribution[2].log_covariance: expected a symmetric 3x3 matrix");
+  r = Person();
+  r["robustness"]["human_distribution"][1]["log_covariance"] = YAML::Load("[[0.01, 0.02, 0], [0.02, 0.01, 0], [0, 0, 0.01]]");
+  ExpectRejected(r, "robustness.human_distribution[2].log_covariance: expected a positive semidefinite matrix");
+  r = Person();
+  r["robustness"]["human_distribution"][0]["spread"] = 1;
+  ExpectRejected(r, "robustness.human_distribution[1]");
+  r = Person();
+  r["robustness"]["inflation"] = -1;
+  ExpectRejected(r, "robustness.inflation: expected a finite number >= 0");
+  r = Person();
+  r["robustness"]["session_relative_std"]["C_h"] = -0.1;
+  ExpectRejected(r, "robustness.session_relative_std.C_h");
+  r = Person();
+  r["robustness"]["human_distribution"] = 3;
+  ExpectRejected(r, "robustness.human_distribution: expected a list of {mean");
+}
+
 }  // namespace
 }  // namespace mjls::apps
