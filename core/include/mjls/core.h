@@ -34,4 +34,5 @@
 #include "mjls/core/robust_regulator.h"
 #include "mjls/core/second_moment.h"
 #include "mjls/core/stability.h"
+#include "mjls/core/statistics.h"
 #include "mjls/core/types.h"

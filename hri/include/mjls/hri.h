@@ -12,8 +12,10 @@
 //   [rad/s per N/s, rad/s per N, rad/s per rad, rad/s per N·s].
 // - Impedance: K_v [N·m/rad] virtual stiffness, B_v [N·m·s/rad] virtual
 //   damping, ε [-]; "minimal impedance" is K_v = B_v = 0.
+#include "mjls/hri/certificate.h"
 #include "mjls/hri/design.h"
 #include "mjls/hri/diagnosis.h"
+#include "mjls/hri/human_distribution.h"
 #include "mjls/hri/interaction.h"
 #include "mjls/hri/mu_study.h"
 #include "mjls/hri/performance.h"
