@@ -12,6 +12,7 @@
 #include "mjls/core/markov_chain.h"
 #include "mjls/core/stability.h"
 #include "mjls/core/statistics.h"
+#include "mjls/hri/design.h"
 #include "certificate_fixtures.h"
 
 namespace mjls::hri {
@@ -82,6 +83,35 @@ TEST(Certify, GenericSpreadIsWarnedAndBadConfidenceRefused) {
   EXPECT_FALSE(Certify(problem, options).outcome.warnings.empty());
   options.confidence = 1.0;
   EXPECT_THROW((void)Certify(problem, options), std::invalid_argument);
+}
+
+TEST(ScenarioDistribution, StudyTuningAndRrDerivationDrawFromIt) {
+  // StudyOptions (analyze, tune) and ResolveUncertainty (the derived RR uncertainty) take the
+  // scenario's distribution: the study's humans are the sampler's, and the derivation is the
+  // sampler overload's, not relative_std's.
+  hri::Scenario sc = test::PaperScenario();
+  hri::UncertaintyBoundOptions bound;
+  bound.samples = 200;
+  sc.rr.has_bound = true;
+  sc.rr.bound = bound;
+  const std::vector<core::ModeUncertainty> generic = ResolveUncertainty(sc);
+  sc.robustness.human_distribution = test::PersonDistribution();
+  sc.Validate();
+  RobustnessOptions o = StudyOptions(sc, ReferenceConversion::kForce, 1);
+  ASSERT_EQ(o.human_distribution.modes.size(), 2u);
+  o.plants = 3;
+  o.grid_K = o.grid_B = 1;
+  const RobustnessResult r = RunRobustnessStudy(StudyProblem(sc, test::LqrGains(sc.robot)), o);
+  const HumanSampler sampler = ScenarioHumanSampler(sc);
+  for (int p = 0; p < 3; ++p)
+    for (int i = 0; i < 2; ++i)
+      EXPECT_EQ(r.humans[2 * p + i].C_h, PerturbedPlant(sampler, sc.robustness.seed, p)[i].C_h);
+  const std::vector<core::ModeUncertainty> person = ResolveUncertainty(sc);
+  const auto expected = DeriveSrparUncertaintyReport(sc.robot, sc.human_modes, sampler, sc.sample_time, bound);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_TRUE(test::SameBits(person[i].H, expected[i].uncertainty.H));
+    EXPECT_FALSE(test::SameBits(person[i].H, generic[i].H));
+  }
 }
 
 }  // namespace
