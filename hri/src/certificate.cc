@@ -30,7 +30,9 @@ std::string CertifyResult::Statement() const {
   const std::string B = "[" + core::FormatNumber(study.B_v_values.front()) + ", " +
                         core::FormatNumber(study.B_v_values.back()) + "]";
   return "With confidence " + core::FormatNumber(100.0 * confidence, 6) +
-         " %, a plant drawn from this person's distribution is mean-square stable at every point of K_v in " + K +
+         " %, a plant drawn from " +
+         (person_distribution ? "this person's distribution" : "the generic relative_std spread around human_modes") +
+         " is mean-square stable at every point of K_v in " + K +
          " x B_v in " + B + " (a " + std::to_string(study.grid_K) + " x " + std::to_string(study.grid_B) +
          " grid) with probability at least 1 - eps = " + core::FormatNumber(1.0 - violation_bound, 6) +
          " (eps = " + core::FormatNumber(violation_bound, 6) + ": exact Clopper-Pearson bound from " +
@@ -54,6 +56,7 @@ CertifyResult Certify(const RobustnessProblem& problem, const CertifyOptions& op
   r.violation_bound = core::ClopperPearsonUpper(r.failures, r.plants, options.confidence);
   r.seed = options.study.seed;
   r.stream_seed = study.seed;
+  r.person_distribution = !options.study.human_distribution.empty();
   r.outcome.termination = core::Termination::kConverged;
   r.outcome.iterations = static_cast<int>(r.plants);
   r.outcome.message = std::to_string(r.failures) + " of " + std::to_string(r.plants) +

@@ -87,6 +87,9 @@ TEST_F(CertifyCommandTest, GenericSpreadIsSaidSo) {
   EXPECT_NEAR(j["violation_bound"].get<double>(), 1.0 - std::pow(0.01, 1.0 / 20), 1e-12);
   ASSERT_EQ(j["status"]["warnings"].size(), 1u);
   EXPECT_NE(r.output.find("warning: no robustness.human_distribution"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("a plant drawn from the generic relative_std spread around human_modes is mean-square"),
+            std::string::npos)
+      << r.output;
 }
 
 TEST_F(CertifyCommandTest, BadInputIsRefusedWithoutAFile) {

@@ -41,6 +41,9 @@ struct CertifyResult {
   double confidence = 0.0;
   double violation_bound = 1.0;  ///< ε (ClopperPearsonUpper)
   std::uint64_t seed = 0, stream_seed = 0;
+  /// True when the plants came from a person's distribution (human_distribution), false for
+  /// the generic relative_std spread (the statement says which).
+  bool person_distribution = false;
   /// The study on the certificate's plants (verdict counts, per-plant fractions, humans).
   RobustnessResult study;
   /// kConverged once every plant is decided (iterations = N); warnings, e.g. the generic
