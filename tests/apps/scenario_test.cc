@@ -241,7 +241,8 @@ TEST(ScenarioFile, HumanDistributionErrorsNameTheField) {
   r["robustness"]["human_distribution"][1]["log_covariance"][0][1] = 0.001;
   ExpectRejected(r, "robustness.human_distribution[2].log_covariance: expected a symmetric 3x3 matrix");
   r = Person();
-  r["robustness"]["human_distribution"][1]["log_covariance"] = YAML::Load("[[0.01, 0.02, 0], [0.02, 0.01, 0], [0, 0, 0.01]]");
+  r["robustness"]["human_distribution"][1]["log_covariance"] =
+      YAML::Load("[[0.01, 0.02, 0], [0.02, 0.01, 0], [0, 0, 0.01]]");  // correlation 2
   ExpectRejected(r, "robustness.human_distribution[2].log_covariance: expected a positive semidefinite matrix");
   r = Person();
   r["robustness"]["human_distribution"][0]["spread"] = 1;
