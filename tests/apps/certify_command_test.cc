@@ -101,6 +101,10 @@ TEST_F(CertifyCommandTest, BadInputIsRefusedWithoutAFile) {
   ExpectRefused(kPerson + " --B-v 5:1", "--B-v: expected lo:hi with 0 <= lo <= hi, got '5:1'");
   ExpectRefused(kPerson + " --grid 3", "--grid: expected two integers >= 1 as nK,nB");
   ExpectRefused(Path("missing.yaml"), "missing.yaml");
+  // An output that cannot be written is refused before any work.
+  const auto r = RunMjls("certify " + kPerson + " --plants 5 --json " + Path("no/such/dir/c.json"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--json"), std::string::npos) << r.output;
   std::string text = ReadFile(kPerson);
   text.replace(text.find("inflation: 1.5"), 14, "inflation: -2");
   ExpectRefused(Write("negative.yaml", text), "robustness.inflation: expected a finite number >= 0");
