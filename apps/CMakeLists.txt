@@ -9,6 +9,7 @@ add_library(mjls_apps STATIC
   output_files.cc
   stability_command.cc
   export_command.cc
+  certify_command.cc
   design_command.cc
   identification_commands.cc
   simulate_command.cc
