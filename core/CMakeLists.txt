@@ -13,6 +13,7 @@ add_library(mjls_core
   src/robust_regulator.cc
   src/stability.cc
   src/batch_stability.cc
+  src/mode_detection.cc
 )
 add_library(mjls::core ALIAS mjls_core)
 set_target_properties(mjls_core PROPERTIES EXPORT_NAME core)
