@@ -1,19 +1,24 @@
-// `mjls stability PROBLEM.yaml [--gains G.json] [--json OUT.json] [--stability-tolerance 1e-9]`:
-// the closed loop x_{k+1} = (F_i + B_i K_i) x_k of given gains on any DMJLS
-// (without gains, or for modes without B, x_{k+1} = F_i x_k), judged by both
-// criteria, with the eigenvalues no gain can move (PBH).
+// `mjls stability PROBLEM.yaml [--gains G.json] [--detector PSI.yaml] [--json OUT.json]
+// [--stability-tolerance 1e-9]`: the closed loop x_{k+1} = (F_i + B_i K_i) x_k of given gains on
+// any DMJLS (without gains, or for modes without B, x_{k+1} = F_i x_k), judged by both criteria,
+// with the eigenvalues no gain can move (PBH); with --detector, also the loop in which the gain is
+// that of a detected mode (core/mode_detection.h) and the detection error it tolerates.
 
+#include <cmath>
 #include <complex>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include <CLI/CLI.hpp>
 
 #include "cli_support.h"
 #include "commands.h"
 #include "gains_file.h"
+#include "mjls/core/mode_detection.h"
 #include "mjls/core/stability.h"
 #include "mjls/io/problem_file.h"
+#include "mjls/io/yaml_fields.h"
 #include "report.h"
 
 namespace mjls::apps {
@@ -22,6 +27,7 @@ namespace {
 struct StabilityArgs {
   std::string problem;
   std::string gains;
+  std::string detector;
   std::string json;
   std::string gain_convention;
   double tolerance = core::kStabilityTolerance;
@@ -34,7 +40,18 @@ struct StabilityCheck {
   std::string loop_kind;
   std::vector<Eigen::MatrixXd> K;
   core::ClosedLoopStability loop;
+  std::optional<core::DetectorStability> detector;  ///< with --detector
 };
+
+// The --detector file: `detector: [[psi_11, ..., psi_1s], ...]` or the bare matrix (a list of rows).
+Eigen::MatrixXd LoadDetector(const std::string& path) {
+  const YAML::Node root = io::LoadYamlFile(path);
+  return io::WithContext(path, [&] {
+    if (!root.IsMap()) return io::ReadMatrix(root, "detector");
+    io::RejectUnknownKeys(root, "", {"detector"});
+    return io::ReadMatrix(io::Require(root, "", "detector"), "detector");
+  });
+}
 
 StabilityCheck Check(const StabilityArgs& args) {
   if (!(args.tolerance >= 0.0) || !(args.tolerance < 1.0))
@@ -55,6 +72,14 @@ StabilityCheck Check(const StabilityArgs& args) {
   }
   c.loop = core::AssessClosedLoop(system, c.K, args.tolerance);
   if (without_input) c.loop.uncontrollable.clear();  // no input: nothing to move, nothing to list
+  if (!args.detector.empty()) {
+    const Eigen::MatrixXd Psi = LoadDetector(args.detector);
+    core::DetectionToleranceOptions options;
+    options.stability_tolerance = args.tolerance;
+    c.detector = io::WithContext(args.detector, [&] {
+      return core::AssessDetector(system.chain(), core::CrossClosedLoop(system, c.K), Psi, options);
+    });
+  }
   return c;
 }
 
@@ -92,7 +117,26 @@ nlohmann::json StabilityJson(const StabilityArgs& args, const StabilityCheck& c)
                      {"magnitude", std::abs(u.eigenvalue)},
                      {"rank_margin", u.rank_margin}});
   out["uncontrollable"] = fixed;
+  if (c.detector) {  // only with --detector: the JSON without it is unchanged
+    out["detector"] = io::ToJson(*c.detector);
+    out["detector"]["file"] = args.detector;
+  }
   return out;
+}
+
+void PrintDetector(const StabilityArgs& args, const core::DetectorStability& d) {
+  const std::size_t s = static_cast<std::size_t>(d.Psi.rows());
+  const core::DetectionTolerance& t = d.tolerance;
+  std::cout << "  detector " << args.detector << ": the gain is K_l of the detected mode l, psi_jl = P(l detected | j); "
+            << "pair chain (i, l) on " << d.pair_modes.size() << " of " << s * s
+            << " modes (psi = 0: never entered), A_(i,l) = F_i + B_i K_l, P[(i,l) -> (j,m)] = p_ij psi_jm\n";
+  std::cout << "  mean-square with the detector (r_sigma(T) on the pair chain against 1 +/- (" << Format(args.tolerance)
+            << " + bound)): " << DescribeVerdict(d.mean_square) << ", r_sigma(T) = " << FormatRadius(d.mean_square)
+            << "\n";
+  std::cout << "  detection tolerance (Psi(e) = (1-e) I + e/(s-1) (11'-I), e in [0, " << Format(t.max_error_rate, 9)
+            << "], undecided counts as not stable): e* = "
+            << (std::isnan(t.error_rate) ? std::string("none") : Format(t.error_rate, 9)) << "; " << t.outcome.message
+            << "\n";
 }
 
 void PrintSummary(const StabilityArgs& args, const StabilityCheck& c) {
@@ -116,12 +160,13 @@ void PrintSummary(const StabilityArgs& args, const StabilityCheck& c) {
             << ", r_sigma(T) = " << FormatRadius(c.loop.mean_square) << "\n";
   for (const auto& u : c.loop.uncontrollable)
     std::cout << "  structural: " << core::Describe(u) << " (r_sigma(F+BK) >= |z| for every gain)\n";
+  if (c.detector) PrintDetector(args, *c.detector);
 }
 
 // The JSON is written before the summary is printed, so that an unwritable
 // --json path ends the command with its one error line.
 void RunStability(const StabilityArgs& args) {
-  CheckOutputPaths({{"--json", args.json}}, {args.problem, args.gains});
+  CheckOutputPaths({{"--json", args.json}}, {args.problem, args.gains, args.detector});
   const StabilityCheck c = Check(args);
   if (!args.json.empty()) WriteFileAtomically(args.json, DumpJson(StabilityJson(args, c)));
   if (!args.quiet) PrintSummary(args, c);
@@ -145,6 +190,10 @@ void RegisterStabilityCommand(CLI::App& app) {
                   "two modes: e.g. on the problem file of `mjls export`). Without --gains: the open loop "
                   "x_{k+1} = F_i x_k (also for modes that give only F, or A with sample_time, and no B)");
   cmd->add_option("--gain-convention", args->gain_convention, kGainConventionHelp);
+  cmd->add_option("--detector", args->detector,
+                  "Mode detector's confusion matrix (YAML: detector: [[psi_11, ...], ...] or the bare matrix; "
+                  "psi_jl = P(mode l detected | mode j), rows sum to 1): also judge the loop that applies the "
+                  "detected mode's gain (pair chain, s^2 modes) and the largest symmetric error rate it tolerates");
   cmd->add_option("--json", args->json, "Write the verdicts and radii as JSON to this file (gains as u = K x)");
   cmd->add_option("--stability-tolerance", args->tolerance,
                   "each radius is stable below 1 - (tolerance + its error bound), unstable above 1 + (tolerance + "

@@ -76,6 +76,34 @@ nlohmann::json ToJson(const core::DesignResult& result) {
   return out;
 }
 
+nlohmann::json ToJson(const core::DetectorStability& d) {
+  const core::DetectionTolerance& t = d.tolerance;
+  const bool crossed = !std::isnan(t.first_not_stable);
+  nlohmann::json pairs = nlohmann::json::array();
+  for (const auto& [i, l] : d.pair_modes) pairs.push_back({i + 1, l + 1});
+  nlohmann::json tolerance = {
+      {"error_rate", t.error_rate},
+      {"first_not_stable", t.first_not_stable},
+      {"verdict_at_error_rate", std::isnan(t.error_rate) ? nlohmann::json(nullptr)
+                                                         : nlohmann::json(ToString(t.at_error_rate.verdict))},
+      {"radius_at_error_rate", std::isnan(t.error_rate) ? nlohmann::json(nullptr)
+                                                        : nlohmann::json(t.at_error_rate.radius)},
+      {"verdict_at_first_not_stable",
+       crossed ? nlohmann::json(ToString(t.at_first_not_stable.verdict)) : nlohmann::json(nullptr)},
+      {"max_error_rate", t.max_error_rate},
+      {"scan_points", t.scan_points},
+      {"resolution", t.resolution},
+      {"rule", kDetectionToleranceRule},
+      {"termination", ToString(t.outcome.termination)},
+      {"iterations", t.outcome.iterations},
+      {"message", t.outcome.message}};
+  return {{"Psi", ToJson(d.Psi)},
+          {"loop", "x_{k+1} = (F_i + B_i K_l) x_k, (theta_k, theta_hat_k) = (i, l), P[(i,l) -> (j,m)] = p_ij psi_jm"},
+          {"pair_modes", pairs},
+          {"mean_square", VerdictJson(d.mean_square, kMeanSquareRule)},
+          {"tolerance", tolerance}};
+}
+
 std::string DumpJson(const nlohmann::json& j) {
   // nlohmann writes non-finite doubles as null already; indent for humans.
   return j.dump(2) + "\n";

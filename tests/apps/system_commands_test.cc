@@ -202,6 +202,76 @@ TEST_F(SystemCommandsTest, ExportRefusesBadInputAndWritesNothing) {
   ExpectRefused("export", "--problem is required", "");
 }
 
+// `stability --detector`: the gain of the detected mode (issue 24, item 5). Scalar modes and an
+// i.i.d. chain (rows π = (0.4, 0.6)) make the pair state i.i.d. with law π_j ψ_jm, so
+// r_σ(𝒯) = Σ_jm π_j ψ_jm a_jm², a_jm = f_j + b_j k_m: a_11 = 1.5, a_12 = 1.8, a_21 = −0.5,
+// a_22 = 0.1. Under Ψ = [0.9 0.1; 0.05 0.95]: 0.4(0.9·2.25 + 0.1·3.24) + 0.6(0.05·0.25 + 0.95·0.01)
+// = 0.9528. Under Ψ(e): 0.906 + 0.54 e, so e* = 0.094/0.54 = 0.1740740…
+const char* kIid = R"(transition: [[0.4, 0.6], [0.4, 0.6]]
+modes:
+  - {F: [[2.0]], B: [[1.0]]}
+  - {F: [[0.5]], B: [[2.0]]}
+)";
+
+TEST_F(SystemCommandsTest, StabilityWithADetector) {
+  const std::string problem = Write("iid.yaml", kIid), gains = Write("g.yaml", "gains: [[-0.5], [-0.2]]\n");
+  const std::string psi = Write("psi.yaml", "detector: [[0.9, 0.1], [0.05, 0.95]]\n");
+  const auto r = RunMjls("stability " + problem + " --gains " + gains + " --detector " + psi + " --json " + Path("d.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json j = Read("d.json");
+  const nlohmann::json& d = j["detector"];
+  EXPECT_NEAR(d["mean_square"]["radius"].get<double>(), 0.9528, 1e-14);
+  EXPECT_EQ(d["mean_square"]["verdict"], "stable");
+  EXPECT_EQ(d["file"], psi);
+  EXPECT_EQ(d["pair_modes"], nlohmann::json::parse("[[1, 1], [1, 2], [2, 1], [2, 2]]"));
+  const nlohmann::json& t = d["tolerance"];
+  const double exact = 0.094 / 0.54;
+  EXPECT_LT(t["error_rate"].get<double>(), exact);
+  EXPECT_GT(t["first_not_stable"].get<double>(), exact - 1e-8);
+  EXPECT_LE(t["first_not_stable"].get<double>() - t["error_rate"].get<double>(), 1e-6);
+  EXPECT_EQ(t["verdict_at_error_rate"], "stable");
+  EXPECT_EQ(t["termination"], "converged");
+  EXPECT_EQ(t["max_error_rate"], 0.5);
+  EXPECT_NE(r.output.find("r_sigma(T) = 0.9528"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("e* = 0.17407"), std::string::npos) << r.output;
+  // The plain verdicts are those without --detector, whose JSON has no "detector".
+  const auto plain = RunMjls("stability " + problem + " --gains " + gains + " --json " + Path("plain.json"));
+  ASSERT_EQ(plain.exit_code, 0) << plain.output;
+  nlohmann::json without = j;
+  without.erase("detector");
+  EXPECT_EQ(Read("plain.json"), without);
+  EXPECT_EQ(plain.output.find("detect"), std::string::npos) << plain.output;
+  // The bare matrix reads the same; a perfect detector gives the plain mean-square radius exactly.
+  const std::string bare = Write("bare.yaml", "[[0.9, 0.1], [0.05, 0.95]]\n");
+  ASSERT_EQ(RunMjls("stability " + problem + " --gains " + gains + " --detector " + bare + " --json " +
+                    Path("bare.json")).exit_code, 0);
+  nlohmann::json b = Read("bare.json")["detector"];
+  b["file"] = psi;
+  EXPECT_EQ(b, d);
+  const std::string perfect = Write("eye.yaml", "detector: [[1, 0], [0, 1]]\n");
+  ASSERT_EQ(RunMjls("stability " + problem + " --gains " + gains + " --detector " + perfect + " --json " +
+                    Path("eye.json")).exit_code, 0);
+  const nlohmann::json eye = Read("eye.json");
+  EXPECT_EQ(eye["detector"]["mean_square"]["radius"], eye["mean_square"]["radius"]);
+  EXPECT_EQ(eye["detector"]["pair_modes"].size(), 2u);
+}
+
+TEST_F(SystemCommandsTest, StabilityRefusesABadDetectorAndWritesNothing) {
+  const std::string problem = Write("iid.yaml", kIid), gains = Write("g.yaml", "gains: [[-0.5], [-0.2]]\n");
+  const std::string out = Path("out.json");
+  const auto refused = [&](const std::string& file, const std::string& text, const std::string& message) {
+    ExpectRefused("stability " + problem + " --gains " + gains + " --detector " + Write(file, text) + " --json " + out,
+                  Path(file) + ": " + message, out);
+  };
+  refused("sum.yaml", "detector: [[0.9, 0.1], [0.2, 0.7]]\n", "detector: row 2 sums to 0.9, expected 1");
+  refused("shape.yaml", "detector: [[1, 0, 0], [0, 1, 0], [0, 0, 1]]\n",
+          "detector: expected 2x2 (one row and column per mode), got 3x3");
+  refused("entry.yaml", "[[1.5, -0.5], [0, 1]]\n", "detector: entry (1, 1) = 1.5, expected a probability in [0, 1]");
+  refused("key.yaml", "detektor: [[1, 0], [0, 1]]\n", "detektor");
+  ExpectRefused("stability " + problem + " --detector " + Path("missing.yaml") + " --json " + out, "cannot open file",
+                out);
+}
+
 // A file handed to the command that does not read it is named, with the command that does.
 TEST_F(SystemCommandsTest, WrongKindOfFileSaysWhichCommandReadsIt) {
   const std::string example = MJLS_SOURCE_DIR "/examples/two_mode_rr.yaml";

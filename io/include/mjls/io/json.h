@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "mjls/core/design.h"
+#include "mjls/core/mode_detection.h"
 
 namespace mjls::io {
 
@@ -36,6 +37,18 @@ nlohmann::json VerdictJson(const core::StabilityVerdict& verdict, const std::str
 /// relative_residual, lyapunov_rcond, warm_start, warmup_iterations; RR's mu, alpha, lambda,
 /// min_rcond, L). The schema of `mjls design --json` (docs/cli.md).
 nlohmann::json ToJson(const core::DesignResult& result);
+
+/// The rule of the detection tolerance, as printed in JSON (`tolerance.rule`).
+inline constexpr const char* kDetectionToleranceRule =
+    "e* = the first crossing from e = 0 of the mean-square verdict 'stable' under Psi(e) = (1 - e) I + e/(s - 1) "
+    "(11' - I) (undecided counts as not stable): a scan of scan_points + 1 equal steps of [0, (s - 1)/s], then a "
+    "bisection to resolution; the stable set need not be an interval";
+/// The controller under a mode detector (`mjls stability --detector`, `mjls.stability(detector=)`):
+/// Psi (rows as used), loop, pair_modes ([i, l], 1-based), mean_square (VerdictJson on the pair
+/// chain) and tolerance {error_rate, first_not_stable, verdict_at_error_rate,
+/// verdict_at_first_not_stable, radius_at_error_rate, max_error_rate, scan_points, resolution,
+/// rule, termination, iterations, message}; NaN (none) is written as null.
+nlohmann::json ToJson(const core::DetectorStability& detector);
 
 /// Serializes with two-space indentation and a final newline, non-finite numbers as null
 /// (JSON has no inf/NaN).
