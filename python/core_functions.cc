@@ -15,6 +15,7 @@
 #include "mjls/core/design.h"
 #include "mjls/core/jump_linear_system.h"
 #include "mjls/core/markov_chain.h"
+#include "mjls/core/mode_detection.h"
 #include "mjls/core/riccati.h"
 #include "mjls/core/stability.h"
 #include "mjls/io/json.h"
@@ -141,14 +142,56 @@ bool MssStable(const py::object& A, const py::object& P, double tol) {
   return core::Assess(chain, matrices, core::StabilityCriterion::kMeanSquare, tol).stable;
 }
 
-// Both criteria's three-valued verdicts of x_{k+1} = A_theta x_k (no structural knowledge: no B).
-py::object Stability(const py::object& A, const py::object& P, double tol) {
+// With detector=: A is s lists of s matrices, A[i][l] = F_i + B_i K_l (true mode i, the gain of
+// detected mode l), flattened in core::CrossClosedLoop's order; the plain loop is A[i][i].
+std::vector<Eigen::MatrixXd> CrossMatrices(const py::object& A) {
+  if (!(py::isinstance<py::list>(A) || py::isinstance<py::tuple>(A)) || py::len(A) == 0)
+    throw BadInput("A: with detector, expected s lists of s matrices A[i][l] = F_i + B_i K_l (true mode i, gain of "
+                   "detected mode l)");
+  const std::size_t s = py::len(A);
+  std::vector<Eigen::MatrixXd> cross;
+  for (std::size_t i = 0; i < s; ++i) {
+    const std::vector<Eigen::MatrixXd> row = ToMatrices(A[py::int_(i)], io::ItemKey("A", i));
+    if (row.size() != s)
+      throw BadInput(io::ItemKey("A", i) + ": with detector, expected " + std::to_string(s) +
+                     " matrices (one per detected mode), got " + std::to_string(row.size()));
+    cross.insert(cross.end(), row.begin(), row.end());
+  }
+  return cross;
+}
+
+// Both criteria's three-valued verdicts of x_{k+1} = A_theta x_k (no structural knowledge: no B);
+// with a detector, also core::AssessDetector encoded by io::ToJson: the CLI's "detector" block.
+py::object Stability(const py::object& A, const py::object& P, double tol, const py::object& detector) {
   if (!(tol >= 0.0 && tol < 1.0)) throw BadInput("tol: expected a number in [0, 1)");
-  const std::vector<Eigen::MatrixXd> matrices = SquareMatrices(A);
+  const bool with_detector = !detector.is_none();
+  const std::vector<Eigen::MatrixXd> cross = with_detector ? CrossMatrices(A) : std::vector<Eigen::MatrixXd>();
+  std::vector<Eigen::MatrixXd> matrices;
+  if (with_detector) {
+    const std::size_t s = static_cast<std::size_t>(py::len(A));
+    for (std::size_t i = 0; i < s; ++i) matrices.push_back(cross[i * s + i]);
+    const Eigen::Index n = cross[0].rows();
+    for (std::size_t k = 0; k < cross.size(); ++k) {
+      const std::string name = "A[" + std::to_string(k / s + 1) + "][" + std::to_string(k % s + 1) + "]";
+      if (cross[k].rows() != n || cross[k].cols() != n)
+        throw BadInput(name + ": expected " + std::to_string(n) + "x" + std::to_string(n) + " (square, as A[1][1]), got " +
+                       std::to_string(cross[k].rows()) + "x" + std::to_string(cross[k].cols()));
+      if (!cross[k].allFinite()) throw BadInput(name + ": expected finite numbers");
+    }
+  } else {
+    matrices = SquareMatrices(A);
+  }
   const core::MarkovChain chain = Chain(matrices, P);
+  const Eigen::MatrixXd Psi = with_detector ? ToMatrix(detector, "detector") : Eigen::MatrixXd();
+  if (with_detector) (void)core::CheckDetector(Psi, chain.num_modes());  // its message names "detector"
   nlohmann::json out;
   {
     py::gil_scoped_release release;
+    if (with_detector) {
+      core::DetectionToleranceOptions options;
+      options.stability_tolerance = tol;
+      out["detector"] = io::ToJson(core::AssessDetector(chain, cross, Psi, options));
+    }
     nlohmann::json modes = nlohmann::json::array();
     std::vector<core::StabilityVerdict> verdicts;
     for (const auto& Ai : matrices) {
@@ -198,10 +241,13 @@ void DefineCoreFunctions(py::module_& m) {
   m.def("mss_stable", &MssStable, arg("A"), arg("P"), py::kw_only(), arg("tol") = core::kStabilityTolerance,
         "True iff mss_radius(A, P) is decided stable: below 1 - (tol + its error bound).");
   m.def("stability", &Stability, arg("A"), arg("P"), py::kw_only(), arg("tol") = core::kStabilityTolerance,
+        arg("detector") = py::none(),
         "Three-valued verdicts of x_{k+1} = A_theta x_k: {'modes': [...], 'per_mode': {...}, 'mean_square': {...}},\n"
         "each {'radius', 'radius_bound', 'verdict': 'stable'|'unstable'|'undecided', 'stable', 'marginal_structural',\n"
         "'jordan_block_at_one', 'rule'}; undecided when the radius is within tol + radius_bound of 1. r(T) is on the\n"
-        "|lambda|^2 scale.");
+        "|lambda|^2 scale. detector=Psi (s x s, Psi[j][l] = P(mode l detected | mode j)): A is then s lists of s\n"
+        "matrices, A[i][l] = F_i + B_i K_l (the gain of the detected mode l), the plain loop A[i][i], and the result\n"
+        "has 'detector': the pair-chain verdict and the detection tolerance, as `mjls stability --detector` writes.");
 }
 
 }  // namespace mjls::python

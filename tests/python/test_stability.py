@@ -1,10 +1,13 @@
 """mjls.mode_radii, mss_radius, mss_stable, stability against an independent NumPy computation."""
 
+import os
+import tempfile
 import unittest
 
 import numpy as np
 
 import mjls
+from mjls_test_support import plain, run_cli
 
 
 def kronecker_radius(A, P):
@@ -91,6 +94,73 @@ class ThreeValuedVerdicts(unittest.TestCase):
             self.assertEqual(result[criterion]["verdict"], "unstable")
             self.assertTrue(result[criterion]["jordan_block_at_one"])
         self.assertEqual(mjls.stability([np.eye(2)], np.ones((1, 1)))["per_mode"]["verdict"], "undecided")
+
+
+def pair_kronecker_radius(P, Psi, A):
+    """r_sigma of the pair chain (i, l) -> (j, m) with probability P[i, j] Psi[j, m], x' = A[i][l] x."""
+    s = len(A)
+    pairs = [(i, l) for i in range(s) for l in range(s)]
+    Pt = np.array([[P[i, j] * Psi[j, m] for (j, m) in pairs] for (i, _) in pairs])
+    return kronecker_radius([A[i][l] for (i, l) in pairs], Pt)
+
+
+class Detector(unittest.TestCase):
+    def test_pair_radius_equals_the_kronecker_operator(self):
+        rng = np.random.default_rng(24)
+        for trial in range(20):
+            s, n = 2 + trial % 2, 2 + trial % 3
+            P = rng.random((s, s)) + 0.05
+            P[np.arange(s), (np.arange(s) + 1) % s] += 2.0  # not symmetric
+            P /= P.sum(axis=1, keepdims=True)
+            Psi = np.eye(s) * 2 + rng.random((s, s))
+            Psi /= Psi.sum(axis=1, keepdims=True)
+            F = [rng.normal(size=(n, n)) * 0.5 for _ in range(s)]
+            B = [rng.normal(size=(n, 1)) for _ in range(s)]
+            K = [rng.normal(size=(1, n)) * 0.3 for _ in range(s)]
+            A = [[F[i] + B[i] @ K[l] for l in range(s)] for i in range(s)]
+            expected = pair_kronecker_radius(P, Psi, A)
+            result = mjls.stability(A, P, detector=Psi)
+            with self.subTest(trial=trial):
+                self.assertLess(abs(result["detector"]["mean_square"]["radius"] - expected), 1e-11 * max(1, expected))
+                plain = mjls.stability([A[i][i] for i in range(s)], P)
+                self.assertEqual(result["mean_square"], plain["mean_square"])
+
+    def test_same_as_the_cli(self):
+        # The scalar i.i.d. case of tests/apps/system_commands_test.cc: a crossing at e* = 0.094 / 0.54.
+        P = np.array([[0.4, 0.6], [0.4, 0.6]])
+        Psi = np.array([[0.9, 0.1], [0.05, 0.95]])
+        f, b, k = [2.0, 0.5], [1.0, 2.0], [-0.5, -0.2]
+        A = [[np.array([[f[i] + b[i] * k[l]]]) for l in range(2)] for i in range(2)]
+        result = mjls.stability(A, P, detector=Psi)
+        with tempfile.TemporaryDirectory() as tmp:
+            problem, gains, psi = (os.path.join(tmp, name) for name in ("p.yaml", "g.yaml", "psi.yaml"))
+            with open(problem, "w") as out:
+                out.write("transition: [[0.4, 0.6], [0.4, 0.6]]\nmodes:\n  - {F: [[2.0]], B: [[1.0]]}\n"
+                          "  - {F: [[0.5]], B: [[2.0]]}\n")
+            with open(gains, "w") as out:
+                out.write("gains: [[-0.5], [-0.2]]\n")
+            with open(psi, "w") as out:
+                out.write("detector: [[0.9, 0.1], [0.05, 0.95]]\n")
+            code, cli, stderr = run_cli("stability", problem, "--gains", gains, "--detector", psi)
+        self.assertEqual(code, 0, stderr)
+        del cli["detector"]["file"]
+        self.assertEqual(plain(result["detector"]), cli["detector"])
+        self.assertLess(result["detector"]["tolerance"]["error_rate"], 0.094 / 0.54)
+
+    def test_bad_detector(self):
+        A = [[np.eye(1) * 0.5, np.eye(1) * 0.6], [np.eye(1) * 0.1, np.eye(1) * 0.2]]
+        P = np.full((2, 2), 0.5)
+        cases = [
+            (lambda: mjls.stability(A, P, detector=[[0.9, 0.1], [0.2, 0.7]]),
+             r"^detector: row 2 sums to 0.9, expected 1"),
+            (lambda: mjls.stability(A, P, detector=np.eye(3)), r"^detector: expected 2x2"),
+            (lambda: mjls.stability([np.eye(1), np.eye(1)], P, detector=np.eye(2)), r"^A\[1\]: expected a non-empty list"),
+            (lambda: mjls.stability([A[0], A[1][:1]], P, detector=np.eye(2)), r"^A\[2\]: with detector, expected 2"),
+        ]
+        for i, (call, message) in enumerate(cases):
+            with self.subTest(case=i):
+                with self.assertRaisesRegex(ValueError, message):
+                    call()
 
 
 if __name__ == "__main__":
