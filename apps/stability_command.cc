@@ -127,7 +127,8 @@ nlohmann::json StabilityJson(const StabilityArgs& args, const StabilityCheck& c)
 void PrintDetector(const StabilityArgs& args, const core::DetectorStability& d) {
   const std::size_t s = static_cast<std::size_t>(d.Psi.rows());
   const core::DetectionTolerance& t = d.tolerance;
-  std::cout << "  detector " << args.detector << ": the gain is K_l of the detected mode l, psi_jl = P(l detected | j); "
+  std::cout << "  detector " << args.detector
+            << ": the gain is K_l of the detected mode l, psi_jl = P(l detected | j); "
             << "pair chain (i, l) on " << d.pair_modes.size() << " of " << s * s
             << " modes (psi = 0: never entered), A_(i,l) = F_i + B_i K_l, P[(i,l) -> (j,m)] = p_ij psi_jm\n";
   std::cout << "  mean-square with the detector (r_sigma(T) on the pair chain against 1 +/- (" << Format(args.tolerance)

@@ -157,6 +157,14 @@ std::vector<Eigen::MatrixXd> CrossMatrices(const py::object& A) {
                      " matrices (one per detected mode), got " + std::to_string(row.size()));
     cross.insert(cross.end(), row.begin(), row.end());
   }
+  const Eigen::Index n = cross[0].rows();
+  for (std::size_t k = 0; k < cross.size(); ++k) {
+    const std::string name = "A[" + std::to_string(k / s + 1) + "][" + std::to_string(k % s + 1) + "]";
+    if (cross[k].rows() != n || cross[k].cols() != n)
+      throw BadInput(name + ": expected " + std::to_string(n) + "x" + std::to_string(n) + " (square, as A[1][1]), got " +
+                     std::to_string(cross[k].rows()) + "x" + std::to_string(cross[k].cols()));
+    if (!cross[k].allFinite()) throw BadInput(name + ": expected finite numbers");
+  }
   return cross;
 }
 
@@ -170,14 +178,6 @@ py::object Stability(const py::object& A, const py::object& P, double tol, const
   if (with_detector) {
     const std::size_t s = static_cast<std::size_t>(py::len(A));
     for (std::size_t i = 0; i < s; ++i) matrices.push_back(cross[i * s + i]);
-    const Eigen::Index n = cross[0].rows();
-    for (std::size_t k = 0; k < cross.size(); ++k) {
-      const std::string name = "A[" + std::to_string(k / s + 1) + "][" + std::to_string(k % s + 1) + "]";
-      if (cross[k].rows() != n || cross[k].cols() != n)
-        throw BadInput(name + ": expected " + std::to_string(n) + "x" + std::to_string(n) + " (square, as A[1][1]), got " +
-                       std::to_string(cross[k].rows()) + "x" + std::to_string(cross[k].cols()));
-      if (!cross[k].allFinite()) throw BadInput(name + ": expected finite numbers");
-    }
   } else {
     matrices = SquareMatrices(A);
   }

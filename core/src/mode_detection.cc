@@ -15,9 +15,7 @@ using internal::Shape;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string PairName(int i, int l) {
-  return "A_(" + std::to_string(i + 1) + "," + std::to_string(l + 1) + ")";
-}
+std::string PairName(int i, int l) { return "A_(" + std::to_string(i + 1) + "," + std::to_string(l + 1) + ")"; }
 
 void CheckCross(const MarkovChain& chain, const std::vector<Eigen::MatrixXd>& cross) {
   const int s = chain.num_modes();
@@ -59,8 +57,8 @@ Eigen::MatrixXd CheckDetector(const Eigen::MatrixXd& Psi, int num_modes) {
     }
     if (!(std::abs(sum - 1.0) <= kDetectorRowSumTolerance))
       throw std::invalid_argument("detector: row " + std::to_string(j + 1) + " sums to " + FormatNumber(sum, 12) +
-                                  ", expected 1 (row-stochastic, within " +
-                                  FormatNumber(kDetectorRowSumTolerance) + ")");
+                                  ", expected 1 (row-stochastic, within " + FormatNumber(kDetectorRowSumTolerance) +
+                                  ")");
     out.row(j) /= sum;
   }
   return out;
@@ -162,7 +160,8 @@ DetectionTolerance FindDetectionTolerance(const MarkovChain& chain, const std::v
     t.error_rate = kNaN;
     t.first_not_stable = 0.0;
     t.at_first_not_stable = t.at_error_rate;
-    t.outcome = {Termination::kNotStabilizing, evaluations,
+    t.outcome = {Termination::kNotStabilizing,
+                 evaluations,
                  std::string("not mean-square stable at e = 0 (perfect detection: ") +
                      ToString(t.at_error_rate.verdict) + "): no detection error is tolerated",
                  {}};
@@ -184,9 +183,11 @@ DetectionTolerance FindDetectionTolerance(const MarkovChain& chain, const std::v
   if (std::isnan(hi)) {
     t.error_rate = t.max_error_rate;
     t.first_not_stable = kNaN;
-    t.outcome = {Termination::kConverged, evaluations,
-                 "stable at every scanned e up to (s-1)/s = " + FormatNumber(t.max_error_rate) + " (" +
-                     std::to_string(N + 1) + " points)",
+    t.outcome = {Termination::kConverged,
+                 evaluations,
+                 N == 0 ? std::string("one mode: nothing to misdetect")
+                        : "stable at every scanned e up to (s-1)/s = " + FormatNumber(t.max_error_rate) + " (" +
+                              std::to_string(N + 1) + " points)",
                  {}};
     return t;
   }
@@ -204,7 +205,8 @@ DetectionTolerance FindDetectionTolerance(const MarkovChain& chain, const std::v
   }
   t.error_rate = lo;
   t.first_not_stable = hi;
-  t.outcome = {Termination::kConverged, evaluations,
+  t.outcome = {Termination::kConverged,
+               evaluations,
                "first crossing from e = 0: stable at e = " + FormatNumber(lo, 9) + ", " +
                    ToString(t.at_first_not_stable.verdict) + " at e = " + FormatNumber(hi, 9) + " (scan of " +
                    std::to_string(N + 1) + " points, bisection to " + FormatNumber(options.resolution) + ")",

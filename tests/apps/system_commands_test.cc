@@ -216,7 +216,8 @@ modes:
 TEST_F(SystemCommandsTest, StabilityWithADetector) {
   const std::string problem = Write("iid.yaml", kIid), gains = Write("g.yaml", "gains: [[-0.5], [-0.2]]\n");
   const std::string psi = Write("psi.yaml", "detector: [[0.9, 0.1], [0.05, 0.95]]\n");
-  const auto r = RunMjls("stability " + problem + " --gains " + gains + " --detector " + psi + " --json " + Path("d.json"));
+  const auto r =
+      RunMjls("stability " + problem + " --gains " + gains + " --detector " + psi + " --json " + Path("d.json"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const nlohmann::json j = Read("d.json");
   const nlohmann::json& d = j["detector"];

@@ -5,13 +5,13 @@
 
 #include "mjls/core/mode_detection.h"
 
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <limits>
 #include <random>
 #include <vector>
-
-#include <Eigen/Eigenvalues>
-#include <gtest/gtest.h>
 
 #include "test_utils.h"
 
@@ -169,7 +169,8 @@ TEST(ModeDetection, SymmetricDetector) {
   EXPECT_TRUE(test::CompareMatrices(SymmetricDetector(2, 0.5), Eigen::MatrixXd::Constant(2, 2, 0.5), 0.0));
   EXPECT_EQ(MaxSymmetricErrorRate(3), 2.0 / 3.0);
   EXPECT_TRUE(test::CompareMatrices(SymmetricDetector(1, 0.0), Eigen::MatrixXd::Ones(1, 1), 0.0));
-  test::ExpectInvalid([] { (void)SymmetricDetector(2, 0.6); }, "error rate: expected a number in [0, (s-1)/s] = [0, 0.5]");
+  test::ExpectInvalid([] { (void)SymmetricDetector(2, 0.6); },
+                      "error rate: expected a number in [0, (s-1)/s] = [0, 0.5]");
   test::ExpectInvalid([] { (void)SymmetricDetector(3, -0.1); }, "got -0.1");
 }
 
@@ -183,7 +184,8 @@ TEST(ModeDetection, SymmetricDetector) {
 TEST(ModeDetection, DetectionToleranceMatchesTheClosedFormOfAnIidChain) {
   const Eigen::MatrixXd P = (Eigen::Matrix2d() << 0.3, 0.7, 0.3, 0.7).finished();
   const auto loop = [&](double f1) {
-    const JumpLinearSystem system(MarkovChain(P), {Eigen::MatrixXd::Constant(1, 1, f1), Eigen::MatrixXd::Constant(1, 1, 0.6)},
+    const JumpLinearSystem system(MarkovChain(P),
+                                  {Eigen::MatrixXd::Constant(1, 1, f1), Eigen::MatrixXd::Constant(1, 1, 0.6)},
                                   {Eigen::MatrixXd::Ones(1, 1), Eigen::MatrixXd::Ones(1, 1)});
     return CrossClosedLoop(system, {Eigen::MatrixXd::Constant(1, 1, -0.8), Eigen::MatrixXd::Constant(1, 1, 0.1)});
   };
@@ -214,6 +216,13 @@ TEST(ModeDetection, DetectionToleranceMatchesTheClosedFormOfAnIidChain) {
   EXPECT_TRUE(std::isnan(none.error_rate));
   EXPECT_EQ(none.first_not_stable, 0.0);
   EXPECT_EQ(none.outcome.termination, Termination::kNotStabilizing);
+  // One mode: nothing to misdetect, one verdict (the plain one).
+  const DetectionTolerance one =
+      FindDetectionTolerance(MarkovChain(Eigen::MatrixXd::Ones(1, 1)), {Eigen::MatrixXd::Constant(1, 1, 0.5)});
+  EXPECT_EQ(one.error_rate, 0.0);
+  EXPECT_TRUE(std::isnan(one.first_not_stable));
+  EXPECT_EQ(one.outcome.iterations, 1);
+  EXPECT_NEAR(one.at_error_rate.radius, 0.25, 1e-15);
 }
 
 TEST(ModeDetection, RefusesABadDetector) {
@@ -223,7 +232,8 @@ TEST(ModeDetection, RefusesABadDetector) {
     test::ExpectInvalid([&] { (void)AssessWithDetector(chain, cross, Psi); }, text);
   };
   refuse((Eigen::Matrix2d() << 0.9, 0.1, 0.2, 0.7).finished(), "detector: row 2 sums to 0.9, expected 1");
-  refuse((Eigen::Matrix2d() << 1.2, -0.2, 0.2, 0.8).finished(), "detector: entry (1, 1) = 1.2, expected a probability in [0, 1]");
+  refuse((Eigen::Matrix2d() << 1.2, -0.2, 0.2, 0.8).finished(),
+         "detector: entry (1, 1) = 1.2, expected a probability in [0, 1]");
   refuse((Eigen::Matrix2d() << 0.5, 0.5, -0.1, 1.1).finished(), "detector: entry (2, 1) = -0.1");
   refuse((Eigen::Matrix2d() << 0.5, 0.5, std::nan(""), 0.5).finished(), "detector: entry (2, 1) = nan");
   refuse(Eigen::MatrixXd::Constant(2, 3, 1.0 / 3), "detector: expected 2x2 (one row and column per mode), got 2x3");
@@ -231,14 +241,21 @@ TEST(ModeDetection, RefusesABadDetector) {
   // Within 1e-9 a row is accepted and divided by its sum.
   const Eigen::MatrixXd near = (Eigen::Matrix2d() << 0.9, 0.1 + 4e-10, 0.2, 0.8).finished();
   EXPECT_NEAR(CheckDetector(near, 2).row(0).sum(), 1.0, 1e-15);
-  test::ExpectInvalid([&] { (void)AssessWithDetector(chain, {cross[0], cross[1], cross[2]}, Eigen::Matrix2d::Identity()); },
-                      "expected s^2 = 4 matrices A_(i,l)");
-  test::ExpectInvalid([&] {
-    (void)AssessWithDetector(chain, {cross[0], cross[1], Eigen::MatrixXd::Zero(2, 2), cross[3]}, Eigen::Matrix2d::Identity());
-  }, "A_(2,1): expected 1x1");
+  test::ExpectInvalid(
+      [&] {
+        (void)AssessWithDetector(chain, {cross[0], cross[1], cross[2]}, Eigen::Matrix2d::Identity());
+      },
+      "expected s^2 = 4 matrices A_(i,l)");
+  test::ExpectInvalid(
+      [&] {
+        (void)AssessWithDetector(chain, {cross[0], cross[1], Eigen::MatrixXd::Zero(2, 2), cross[3]},
+                                 Eigen::Matrix2d::Identity());
+      },
+      "A_(2,1): expected 1x1");
   DetectionToleranceOptions bad;
   bad.resolution = 0.0;
-  test::ExpectInvalid([&] { (void)FindDetectionTolerance(chain, cross, bad); }, "resolution: expected a number in (0, 1)");
+  test::ExpectInvalid([&] { (void)FindDetectionTolerance(chain, cross, bad); },
+                      "resolution: expected a number in (0, 1)");
   bad = {};
   bad.scan_points = 0;
   test::ExpectInvalid([&] { (void)FindDetectionTolerance(chain, cross, bad); }, "scan_points");

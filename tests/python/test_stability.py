@@ -154,7 +154,8 @@ class Detector(unittest.TestCase):
             (lambda: mjls.stability(A, P, detector=[[0.9, 0.1], [0.2, 0.7]]),
              r"^detector: row 2 sums to 0.9, expected 1"),
             (lambda: mjls.stability(A, P, detector=np.eye(3)), r"^detector: expected 2x2"),
-            (lambda: mjls.stability([np.eye(1), np.eye(1)], P, detector=np.eye(2)), r"^A\[1\]: expected a non-empty list"),
+            (lambda: mjls.stability([np.eye(1), np.eye(1)], P, detector=np.eye(2)),
+             r"^A\[1\]: expected a non-empty list"),
             (lambda: mjls.stability([A[0], A[1][:1]], P, detector=np.eye(2)), r"^A\[2\]: with detector, expected 2"),
         ]
         for i, (call, message) in enumerate(cases):

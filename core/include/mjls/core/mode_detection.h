@@ -5,11 +5,10 @@
 // chain on s² states and x_{k+1} = A_(θ,θ̂) x_k is an MJLS on it (DESIGN.md, "Imperfect mode
 // knowledge"; issue 24, item 5).
 
+#include <Eigen/Dense>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Dense>
 
 #include "mjls/core/jump_linear_system.h"
 #include "mjls/core/markov_chain.h"
@@ -65,15 +64,13 @@ struct PairLoop {
 
 /// The mean-square verdict of the pair loop: AssessMeanSquare on its kept states (𝒯 on s² modes,
 /// the |λ|² scale). Throws as BuildPairLoop and for tolerance < 0.
-[[nodiscard]] StabilityVerdict AssessWithDetector(const MarkovChain& chain,
-                                                  const std::vector<Eigen::MatrixXd>& cross,
-                                                  const Eigen::MatrixXd& Psi,
-                                                  double tolerance = kStabilityTolerance);
+[[nodiscard]] StabilityVerdict AssessWithDetector(const MarkovChain& chain, const std::vector<Eigen::MatrixXd>& cross,
+                                                  const Eigen::MatrixXd& Psi, double tolerance = kStabilityTolerance);
 
 /// Options of FindDetectionTolerance.
 struct DetectionToleranceOptions {
-  int scan_points = 32;        ///< e = k·e_max/scan_points, k = 0..scan_points, from e = 0 up
-  double resolution = 1e-6;    ///< the bisection stops when the bracket is this narrow (in e)
+  int scan_points = 32;                              ///< e = k·e_max/scan_points, k = 0..scan_points, from e = 0 up
+  double resolution = 1e-6;                          ///< the bisection stops when the bracket is this narrow (in e)
   double stability_tolerance = kStabilityTolerance;  ///< of every verdict
   /// scan_points in [1, 10⁶], resolution in (0, 1), stability_tolerance in [0, 1).
   bool IsValid(std::string* why) const;
@@ -90,8 +87,8 @@ struct DetectionTolerance {
   double max_error_rate = 0.0;  ///< MaxSymmetricErrorRate(s), the top of the scan
   double resolution = 0.0;
   int scan_points = 0;
-  StabilityVerdict at_error_rate;         ///< the verdict at error_rate (at e = 0 if none)
-  StabilityVerdict at_first_not_stable;   ///< the verdict at first_not_stable (if any)
+  StabilityVerdict at_error_rate;        ///< the verdict at error_rate (at e = 0 if none)
+  StabilityVerdict at_first_not_stable;  ///< the verdict at first_not_stable (if any)
   /// kConverged (a bracket within resolution, or stable on the whole scan) or kNotStabilizing (not
   /// stable at e = 0); iterations = verdicts evaluated; the message says which.
   Outcome outcome;
@@ -99,11 +96,12 @@ struct DetectionTolerance {
 
 /// The detection tolerance of the cross closed loops on `chain` under Ψ(e) (SymmetricDetector):
 /// the first crossing from e = 0 of the verdict "stable" (undecided counts as not stable). The
-/// stable set in e need not be an interval (r_σ(𝒯(e)) is not monotone or convex in e in general),
+/// stable set in e need not be an interval (nothing makes r_σ(𝒯(e)) monotone or convex in e),
 /// so this is a scan of scan_points + 1 equally spaced e from 0 to (s − 1)/s, then a bisection of
 /// the first bracket [stable, not stable] to `resolution`: an unstable window narrower than the
 /// scan step below e* can be missed, and stable e beyond the first crossing are not reported.
-/// Cost: (scan_points + log2(step/resolution)) verdicts on s² modes at most. Throws
+/// One mode: the single verdict at e = 0. Cost: 1 + scan_points + log2(step/resolution) verdicts on
+/// s² modes at most. Throws
 /// std::invalid_argument as BuildPairLoop and for invalid options (the message of IsValid).
 [[nodiscard]] DetectionTolerance FindDetectionTolerance(const MarkovChain& chain,
                                                         const std::vector<Eigen::MatrixXd>& cross,
@@ -111,15 +109,14 @@ struct DetectionTolerance {
 
 /// The stability of a controller under a given detector, and its detection tolerance.
 struct DetectorStability {
-  Eigen::MatrixXd Psi;                 ///< the confusion matrix used (rows divided by their sums)
+  Eigen::MatrixXd Psi;                          ///< the confusion matrix used (rows divided by their sums)
   std::vector<std::pair<int, int>> pair_modes;  ///< PairLoop::modes (0-based)
-  StabilityVerdict mean_square;        ///< AssessWithDetector at Psi
-  DetectionTolerance tolerance;        ///< FindDetectionTolerance
+  StabilityVerdict mean_square;                 ///< AssessWithDetector at Psi
+  DetectionTolerance tolerance;                 ///< FindDetectionTolerance
 };
 
 /// The entry point of `mjls stability --detector` and `mjls.stability(detector=...)`.
-[[nodiscard]] DetectorStability AssessDetector(const MarkovChain& chain,
-                                               const std::vector<Eigen::MatrixXd>& cross,
+[[nodiscard]] DetectorStability AssessDetector(const MarkovChain& chain, const std::vector<Eigen::MatrixXd>& cross,
                                                const Eigen::MatrixXd& Psi,
                                                const DetectionToleranceOptions& options = {});
 
