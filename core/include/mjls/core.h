@@ -28,6 +28,7 @@
 #include "mjls/core/format.h"
 #include "mjls/core/jump_linear_system.h"
 #include "mjls/core/markov_chain.h"
+#include "mjls/core/mode_detection.h"
 #include "mjls/core/parallel_for.h"
 #include "mjls/core/progress.h"
 #include "mjls/core/riccati.h"
