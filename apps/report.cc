@@ -122,9 +122,10 @@ std::string RadiusHistogramCsv(const hri::RobustnessResult& r, int bins) {
   if (bins < 1) return os.str();
   const hri::RadiusHistogram h = hri::RadiusHistogramOf(r, bins);
   if (h.per_mode.empty()) return os.str();  // no finite radius
+  // Edges 1 + k·width: the edge at r = 1 is printed as 1 exactly (k = 0), no bin straddles it.
+  auto edge = [&](int b) { return 1.0 + (b - h.below) * h.width; };
   for (int b = 0; b < bins; ++b)
-    os << Full(h.lo + (h.hi - h.lo) * b / bins) << "," << Full(h.lo + (h.hi - h.lo) * (b + 1) / bins) << ","
-       << h.per_mode[b] << "," << h.mss[b] << "\n";
+    os << Full(edge(b)) << "," << Full(edge(b + 1)) << "," << h.per_mode[b] << "," << h.mss[b] << "\n";
   return os.str();
 }
 

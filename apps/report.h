@@ -38,7 +38,8 @@ std::string FormatRadius(const core::StabilityVerdict& verdict);
 /// per_mode_stable_fraction,mss_stable_fraction (full precision).
 std::string StudyGridCsv(const hri::RobustnessResult& result);
 /// Histogram of the per-test radii: rows lo,hi,count_per_mode,count_mss over
-/// `bins` equal bins spanning [min, max] of both radii (finite tests only).
+/// `bins` equal bins covering [min, max] of both radii (finite tests only), with an edge at
+/// r = 1 printed as 1 exactly (hri::RadiusHistogramLayout): no bin holds radii on both sides of 1.
 std::string RadiusHistogramCsv(const hri::RobustnessResult& result, int bins);
 /// Gains as a list of rows [[K1, K2, K3, Kint], ...].
 nlohmann::json GainsJson(const std::vector<Eigen::MatrixXd>& K);

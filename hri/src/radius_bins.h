@@ -7,12 +7,14 @@
 #include <algorithm>
 #include <vector>
 
+#include "mjls/hri/robustness.h"
+
 namespace mjls::hri::internal {
 
 /// The bin edges as RadiusBin sees them: t_b (b = 1 … bins − 1, at index b − 1)
-/// is the smallest double x with RadiusBin(x, lo, hi, bins) ≥ b. RadiusBin is
+/// is the smallest double x with RadiusBin(x, layout) ≥ b (t_below = 1). RadiusBin is
 /// monotone in x (every rounded operation is), so RadiusBin(x) ≥ b ⇔ x ≥ t_b.
-std::vector<double> BinThresholds(double lo, double hi, int bins);
+std::vector<double> BinThresholds(const RadiusHistogram& layout);
 
 /// The bin of the MSS radius of the loop prepared in `kernel`
 /// (StabilityKernel::PrepareMeanSquareBounds), known to be in [first, last]:

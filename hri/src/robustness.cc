@@ -291,7 +291,7 @@ struct Worker {
     Kernel kernel(problem->transition, 4, options->tolerance);
     std::vector<MatN> A(s);
     PlantLoops<MatN> loops;
-    auto bin = [&](double x) { return RadiusBin(x, range.lo, range.hi, range.bins); };
+    auto bin = [&](double x) { return RadiusBin(x, range); };
     for (int p = begin; p < end; ++p) {
       bool built = false;
       int guess = 0;
@@ -438,14 +438,13 @@ void AllGatherHumans(core::Communicator* comm, int plants, std::vector<HumanPara
 void BinTests(const Worker& worker, const RobustnessOptions& options, const Tally& total, RobustnessResult* result) {
   RadiusHistogram& h = result->histogram;
   h.bins = options.histogram_bins;
-  h.lo = std::min(total.min_pm, total.min_ms);
-  h.hi = std::max(total.max_pm, total.max_ms);
   result->marginal_band = options.marginal_band;
   result->marginal_mss = total.marginal;
   result->histogram_radii = total.histogram_radii;
-  if (!(h.lo <= h.hi)) return;  // no finite radius: no bins
-  if (h.hi == h.lo) h.hi = h.lo + 1e-12;
-  const std::vector<double> thresholds = internal::BinThresholds(h.lo, h.hi, h.bins);
+  const double lo = std::min(total.min_pm, total.min_ms), hi = std::max(total.max_pm, total.max_ms);
+  if (!(lo <= hi)) return;  // no finite radius: no bins
+  h = RadiusHistogramLayout(lo, hi, options.histogram_bins);
+  const std::vector<double> thresholds = internal::BinThresholds(h);
   RadiusHistogram zero = h;
   zero.per_mode.assign(static_cast<std::size_t>(h.bins), 0);
   zero.mss = zero.per_mode;

@@ -1,6 +1,8 @@
 // Tests of the radii histogram of mjls/hri/robustness.h (RobustnessOptions::
 // histogram_bins, RadiusHistogramOf, RadiusBin).
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <utility>
 
@@ -76,12 +78,44 @@ TEST(RobustnessHistogram, CountsByCertificatesEqualTheCountsOfKeptRadii) {
   }
 }
 
-// RadiusBin: the bins of reproduce's histograms, the last one closed.
-TEST(RobustnessHistogram, RadiusBinSplitsTheRangeIntoEqualBins) {
-  EXPECT_EQ(RadiusBin(1.0, 1.0, 2.0, 4), 0);
-  EXPECT_EQ(RadiusBin(1.25, 1.0, 2.0, 4), 1);
-  EXPECT_EQ(RadiusBin(1.7499, 1.0, 2.0, 4), 2);
-  EXPECT_EQ(RadiusBin(2.0, 1.0, 2.0, 4), 3);  // hi belongs to the last bin
+// RadiusBin: equal bins with an edge at 1 exactly (no bin holds radii on both sides of 1, issue
+// 25), every radius inside [lo, hi], the last bin closed. The ranges are reproduce's: radii
+// round-off below and above a structural 1, the LQR study's 0.9 … 3.87, the RR study's 1 … 1.35.
+TEST(RobustnessHistogram, BinsHaveAnEdgeAtOneAndCoverTheRadii) {
+  const double below_one = std::nextafter(1.0, 0.0), above_one = std::nextafter(1.0, 2.0);
+  for (const auto& [lo, hi] : {std::pair{0.8987, 3.8734}, std::pair{0.99999999999999245, 1.3505},
+                               std::pair{0.9987, 1.00017}, std::pair{1.0, 1.0}, std::pair{1.2, 1.5},
+                               std::pair{0.3, 0.7}, std::pair{below_one, above_one}}) {
+    for (int bins : {2, 7, 60}) {
+      SCOPED_TRACE(std::to_string(lo) + " .. " + std::to_string(hi) + ", " + std::to_string(bins) + " bins");
+      const RadiusHistogram h = RadiusHistogramLayout(lo, hi, bins);
+      EXPECT_EQ(h.bins, bins);
+      EXPECT_GT(h.width, 0.0);
+      ASSERT_GE(h.below, 0);
+      ASSERT_LE(h.below, bins);
+      EXPECT_LE(h.lo, std::min(lo, 1.0) * (1 + 1e-15));
+      EXPECT_GE(h.hi, std::max(hi, 1.0) * (1 - 1e-15));
+      // The edge at 1: the largest double below 1 falls below bin `below`, 1 in it (and the
+      // next double above 1 in it or after it: a bin may be narrower than 2.2e-16).
+      if (h.below > 0) EXPECT_LT(RadiusBin(below_one, h), h.below);
+      if (h.below < bins) EXPECT_EQ(RadiusBin(1.0, h), h.below);
+      if (h.below < bins) EXPECT_GE(RadiusBin(above_one, h), h.below);
+      if (h.below < bins && h.width > 1e-15) EXPECT_EQ(RadiusBin(above_one, h), h.below);
+      if (h.below > 0 && h.width > 1e-15) EXPECT_EQ(RadiusBin(below_one, h), h.below - 1);
+      EXPECT_EQ(RadiusBin(hi + 1e3, h), bins - 1);  // the last bin is closed: clamped
+      EXPECT_EQ(RadiusBin(lo - 1e3, h), 0);
+      // The data fill the bins: the smallest radius in the first bin when it is below 1.
+      if (lo < 1.0) EXPECT_EQ(RadiusBin(lo, h), 0);
+    }
+  }
+  // Equal bins: 1 .. 2 in 5 bins of 0.25 (span / (bins − 1)), none below 1.
+  const RadiusHistogram h = RadiusHistogramLayout(1.0, 2.0, 5);
+  EXPECT_EQ(h.below, 0);
+  EXPECT_DOUBLE_EQ(h.width, 0.25);
+  EXPECT_EQ(RadiusBin(1.0, h), 0);
+  EXPECT_EQ(RadiusBin(1.25, h), 1);
+  EXPECT_EQ(RadiusBin(1.7499, h), 2);
+  EXPECT_EQ(RadiusBin(2.0, h), 4);
 }
 
 TEST(RobustnessHistogram, RefusesBadOptions) {

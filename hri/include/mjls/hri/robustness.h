@@ -114,17 +114,28 @@ struct GridPointSummary {
   double mss_stable_fraction = 0.0;
 };
 
-/// Counts of radii in `bins` equal bins on [lo, hi], the smallest and the
-/// largest finite radius of either criterion (hi = lo + 1e-12 when they are
-/// equal); per_mode and mss are empty when no radius is finite.
+/// Counts of radii in `bins` equal bins of width `width` with an edge at r = 1 (so that no bin
+/// mixes radii below 1 with radii at or above it): bin b is [1 + (b − below)·width,
+/// 1 + (b − below + 1)·width), the last one closed; lo = 1 − below·width ≤ the smallest and
+/// hi = 1 + (bins − below)·width ≥ the largest finite radius of either criterion
+/// (RadiusHistogramLayout). per_mode and mss are empty when no radius is finite.
 struct RadiusHistogram {
   int bins = 0;
   double lo = 0.0, hi = 0.0;
+  double width = 0.0;  ///< > 0
+  int below = 0;       ///< bins below r = 1 (bin `below` starts at 1 exactly)
   std::vector<long long> per_mode, mss;
 };
 
-/// The bin of a finite radius x ≥ lo: min(bins − 1, ⌊(x − lo)/(hi − lo)·bins⌋) (at least 0).
-int RadiusBin(double x, double lo, double hi, int bins);
+/// The bins (no counts) for finite radii in [min_radius, max_radius] (min ≤ max): width
+/// = (max(max_radius, 1) − min(min_radius, 1)) / (bins − 1) (1e-12 / (bins − 1) when that span
+/// is 0), below = ⌈(1 − min_radius)/width⌉ bins under 1, the rest above. bins ≥ 2 (with one bin,
+/// width is the span and the bin may hold radii on both sides of 1).
+RadiusHistogram RadiusHistogramLayout(double min_radius, double max_radius, int bins);
+
+/// The bin of a finite radius x: below + ⌊(x − 1)/width⌋, clamped to [0, bins − 1]. Exact at the
+/// edge 1: x < 1 gives a bin < below and x ≥ 1 a bin ≥ below (x − 1 is rounded toward its sign).
+int RadiusBin(double x, const RadiusHistogram& layout);
 
 /// Tests by three-valued verdict under one criterion (core::Verdict). `stable` and `structural`
 /// are disjoint: `structural` counts the tests stable only because of a structural z = 1
