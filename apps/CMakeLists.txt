@@ -37,6 +37,7 @@ add_library(mjls_apps STATIC
   tune_history.cc
   tuned_designs.cc
   tune_command.cc
+  figure_style.cc
   figures.cc
   progress.cc
   report.cc

@@ -29,6 +29,11 @@ struct Figure {
 /// under data/).
 std::vector<Figure> ReproduceFigures(const ReproduceData& data, FigureFormat format);
 
+struct RadiusColourScale;
+/// The one colour scale of the report's heatmaps (figure_style.h): its limit is the largest
+/// signed log over every radius they draw, so the same r has the same colour in each.
+RadiusColourScale ReportRadiusScale(const ReproduceData& data, double band);
+
 /// True if `gnuplot --version` runs (gnuplot looked up on PATH).
 bool GnuplotAvailable();
 /// Runs `gnuplot script` with working directory `dir`, without a shell (the

@@ -55,12 +55,24 @@ std::string DescribeVerdict(const core::StabilityVerdict& v) {
   return text;
 }
 
+std::string RadiusText(double radius, int min_digits) {
+  // %.{d}g rounds by at most half a unit of the last digit (≤ 0.5·10^(1−d) near 1): with
+  // |r − 1| ≥ 10^(2−d) the printed number is at least 9.5 units from 1, on the radius's side.
+  int digits = min_digits;
+  const double distance = std::abs(radius - 1.0);
+  while (digits < 17 && std::isfinite(radius) && distance > 0.0 && distance < std::pow(10.0, 2 - digits)) ++digits;
+  return Format(radius, digits);
+}
+
+std::string RadiusText(const core::StabilityVerdict& v, int min_digits) {
+  if (v.verdict == core::Verdict::kUndecided)
+    return "undecided (" + RadiusText(v.radius, min_digits) + " ± " + Format(v.tolerance + v.radius_bound, 2) + ")";
+  return RadiusText(v.radius, min_digits);
+}
+
 std::string FormatRadius(const core::StabilityVerdict& v) {
   // Enough digits to show the radius's side of 1 (up to 17), and its error bound.
-  int digits = 10;
-  const double distance = std::abs(v.radius - 1.0);
-  while (digits < 17 && std::isfinite(v.radius) && distance > 0.0 && distance < std::pow(10.0, 2 - digits)) ++digits;
-  return Format(v.radius, digits) + " +/- " + Format(v.radius_bound, 2);
+  return RadiusText(v.radius, 10) + " +/- " + Format(v.radius_bound, 2);
 }
 
 nlohmann::json StudyJson(const hri::RobustnessResult& r, bool with_grid) {
