@@ -67,6 +67,8 @@ std::string RadiusText(double radius, int min_digits) {
 std::string RadiusText(const core::StabilityVerdict& v, int min_digits) {
   if (v.verdict == core::Verdict::kUndecided)
     return "undecided (" + RadiusText(v.radius, min_digits) + " ± " + Format(v.tolerance + v.radius_bound, 2) + ")";
+  if (v.structural) return "1 (structural z = 1; computed " + Format(v.radius, 17) + ")";
+  if (v.jordan_at_one) return RadiusText(v.radius, min_digits) + " (a Jordan block at z = 1)";
   return RadiusText(v.radius, min_digits);
 }
 

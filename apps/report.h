@@ -34,8 +34,9 @@ std::string DescribeVerdict(const core::StabilityVerdict& verdict);
 /// A radius with at least min_digits significant digits and enough to show its side of 1 (up to
 /// 17): 1.0000030549630947 → "1.0000031" (never "1"), 0.99924 → "0.9992", 1.194 → "1.194".
 std::string RadiusText(double radius, int min_digits = 4);
-/// The verdict's radius as RadiusText, or "undecided (R ± W)" (W = tolerance + error bound)
-/// when the verdict is undecided: rounding never decides which side of 1 a printed radius is on.
+/// The verdict's radius as RadiusText, "undecided (R ± W)" (W = tolerance + error bound) when
+/// the verdict is undecided (rounding never decides which side of 1 a printed radius is on),
+/// "1 (structural z = 1; computed R)" for a structural one, "R (a Jordan block at z = 1)".
 std::string RadiusText(const core::StabilityVerdict& verdict, int min_digits = 4);
 /// The radius with enough digits to show its side of 1, and its error bound: "0.9999999999 +/- 2.2e-16".
 std::string FormatRadius(const core::StabilityVerdict& verdict);

@@ -27,11 +27,14 @@ void ScoreboardSection(Markdown& md, const ReproduceData& d, const hri::Publishe
         "not give; the missing inputs are named) or **differs**. Fractions are per-mode, as the paper's eq. (19); "
         "the rows \"… gains on our robot\" test the same claims with the paper's own gains (section 4). "
         "**(S)** marks a fraction that rests on structural tests: per-mode radius 1 up to rounding by the "
-        "structural z = 1 at K_v = 0 (marginal, stable under the paper's <= 1 only; how many in \"why\").\n\n"
+        "structural z = 1 at K_v = 0 (marginal, stable under the paper's <= 1 only; how many in \"why\"); "
+        "**reproduced, S only** marks a row that holds only because of them (counted not stable, it would not "
+        "agree). A reproduced gain or metric shows its margin: ours − paper against half a unit of the last "
+        "printed digit.\n\n"
      << "| published number | source | paper | ours | verdict | why |\n|---|---|---:|---:|---|---|\n";
   for (const ScoreRow& r : rows)
     md << "| " << r.number << " | " << r.source << " | " << r.paper << " | " << r.ours << " | **" << ToString(r.verdict)
-       << "** | " << r.detail << " |\n";
+       << (r.structural_only ? ", S only" : "") << "** | " << r.detail << " |\n";
   md << "\n" << ScoreboardSummary(rows) << ".\n\n";
   const std::vector<std::string> warnings = ReproduceWarnings(d);
   for (const auto& w : warnings) md << "- **Warning:** " << w << ".\n";
@@ -171,13 +174,22 @@ void GainsSection(Markdown& md, const ReproduceData& d, const hri::PublishedResu
      << " steps (min rcond " << Format(d.design.rr.min_rcond, 3) << ").\n\n";
 }
 
+// A study's worst radius with the digits that show its side of 1; within the tolerance of 1 (the
+// structural z = 1 per mode at K_v = 0, radius 1 up to rounding) it says so instead of a side.
+std::string WorstRadiusText(double radius, double tolerance) {
+  if (std::abs(radius - 1.0) <= tolerance)
+    return "1 up to rounding (" + Format(radius, 17) + ", within tol of 1: marginal)";
+  return RadiusText(radius, 8);
+}
+
 void RobustnessRow(Markdown& md, const ReproduceData& d, int published_plants, const std::string& name, const hri::PublishedNumber& published,
                    const hri::RobustnessResult& r, const std::string& note) {
   const hri::FractionComparison c = hri::CompareFraction(r, core::StabilityCriterion::kPerMode, published,
                                                          published_plants, d.diagnosis_options);
   md << "| " << name << " | " << Percent(published.value) << " | " << Percent(r.per_mode_stable_fraction) << " | "
      << Format(100.0 * c.difference, 4) << " pp | " << Percent(r.mss_stable_fraction) << " | "
-     << Format(r.worst_per_mode_radius, 8) << " | " << Format(r.worst_mss_radius, 8) << " | "
+     << WorstRadiusText(r.worst_per_mode_radius, r.tolerance) << " | " << WorstRadiusText(r.worst_mss_radius, r.tolerance)
+     << " | "
      << (c.agrees ? "reproduces (within rounding and " + Format(d.diagnosis_options.sampling_sigmas) +
                         " standard errors, " + Format(100.0 * d.diagnosis_options.sampling_sigmas * c.standard_error, 2) +
                         " pp)"
@@ -190,7 +202,7 @@ void RobustnessTable(Markdown& md, const ReproduceData& d, const hri::PublishedR
   const hri::Scenario& sc = *d.scenario;
   const std::string primary = ToString(sc.impedance.reference);
   const hri::ReferenceConversion other = OtherReference(sc.impedance.reference);
-  md << "| controller, case | paper (per-mode) | ours per-mode | ours − paper | ours MSS | worst per-mode radius | worst MSS radius | note |\n"
+  md << "| controller, case | paper (per-mode) | ours per-mode | ours − paper | ours MSS | worst per-mode radius max_i r_σ(A_i) | worst MSS radius r_σ(𝒯) (\\|λ\\|² scale) | note |\n"
      << "|---|---:|---:|---:|---:|---:|---:|---|\n";
   const std::string grid_note =
       "depends on the robot constants (Table I) and on the unpublished K_v × B_v grid (ours " +
@@ -265,11 +277,21 @@ void RobustnessSection(Markdown& md, const ReproduceData& d, const hri::Publishe
   StabilityByDamping(md, d);
 }
 
+// The per-mode radii of a nominal loop as RadiusText: the side of 1, structural, Jordan or undecided.
+std::string VerdictRadii(const std::vector<core::StabilityVerdict>& verdicts) {
+  std::string text;
+  for (std::size_t i = 0; i < verdicts.size(); ++i) {
+    const core::StabilityVerdict& v = verdicts[i];
+    text += (i ? ", " : "") + RadiusText(v);
+  }
+  return text;
+}
+
 // One row of section 4: a published table's gains on our nominal plant and in the study.
 void PublishedGainsRow(Markdown& md, const std::string& name, const PublishedGainsStudies& s,
                        const hri::NominalClosedLoop& nominal, const hri::PublishedNumber& paper_minimal,
                        const hri::PublishedNumber& paper_variable) {
-  md << "| " << name << " | " << List(nominal.mode_radius, 6) << " | " << Format(nominal.mss_radius, 6) << " | "
+  md << "| " << name << " | " << VerdictRadii(nominal.mode_verdict) << " | " << RadiusText(nominal.mean_square) << " | "
      << Percent(s.minimal.per_mode_stable_fraction, 4) << " | " << Percent(s.minimal.mss_stable_fraction, 4) << " | "
      << Percent(s.variable.per_mode_stable_fraction, 4) << " | " << Percent(s.variable.mss_stable_fraction, 4) << " | "
      << Percent(paper_minimal.value) << " / " << Percent(paper_variable.value) << " |\n";
@@ -293,7 +315,7 @@ void PublishedGainsSection(Markdown& md, const ReproduceData& d, const hri::Publ
      << " perturbed plants, " << v.grid_K << " × " << v.grid_B << " grid, " << ToString(sc.impedance.reference)
      << " reference; verdicts by the eigenvalue-free verdict path (`mjls analyze --gains paper-lqr|paper-rr "
         "--fractions-only` gives the same fractions).\n\n"
-     << "| gains | nominal r_σ(F_i + B_iK_i) | nominal MSS radius | minimal, per-mode | minimal, MSS | variable, "
+     << "| gains | nominal r_σ(F_i + B_iK_i) | nominal MSS radius r_σ(𝒯) (\\|λ\\|² scale) | minimal, per-mode | minimal, MSS | variable, "
         "per-mode | variable, MSS | paper (minimal / variable) |\n|---|---:|---:|---:|---:|---:|---:|---:|\n";
   PublishedGainsRow(md, "Table 3 (LQR-DMJLS)", d.published_lqr, d.published_nominal.lqr, paper.lqr_minimal_fraction,
                     paper.lqr_variable_fraction);
@@ -338,7 +360,12 @@ void InteractionSection(Markdown& md, const ReproduceData& d, const hri::Publish
                                : "the chain with the transition's jumps and mean dwell [" + List(so.mean_dwell, 6) +
                                      "] s (simulation.mean_dwell)")
      << " (seed " << so.seed << "), φ_m feedback "
-     << (so.phi_m_feedback ? "on" : "off") << ". Mode occupancy: ";
+     << (so.phi_m_feedback ? "on" : "off") << ". Mode occupancy"
+     << (d.interaction_diagnosis.diverged
+             ? " (over the " + Format(d.interaction_diagnosis.diverged_after, 4) + " s simulated before the run diverged, not the " +
+                   Format(so.duration) + " s test)"
+             : "")
+     << ": ";
   for (std::size_t i = 0; i < d.interaction.mode_occupancy.size(); ++i)
     md << (i ? ", " : "") << "mode " << i + 1 << " " << Percent(d.interaction.mode_occupancy[i]);
   md << ".\n\n| metric (eqs. 24-25) | paper | ours (" << primary << ") | ours − paper | ours (" << other
@@ -373,9 +400,10 @@ void StructureSection(Markdown& md, const ReproduceData& d) {
          << Format(u.rank_margin, 3) << ")\n";
     md << "\n";
   }
-  md << "Nominal closed loop without impedance: LQR r_σ(F_i + B_iK_i) = " << List(d.nominal.lqr.mode_radius, 12)
-     << ", MSS radius " << Format(d.nominal.lqr.mss_radius, 12) << "; RR r_σ = " << List(d.nominal.rr.mode_radius, 12)
-     << ", MSS radius " << Format(d.nominal.rr.mss_radius, 12) << ".\n\n";
+  md << "Nominal closed loop without impedance: LQR r_σ(F_i + B_iK_i) = " << VerdictRadii(d.nominal.lqr.mode_verdict)
+     << ", MSS radius r_σ(𝒯) (|λ|² scale) " << RadiusText(d.nominal.lqr.mean_square, 12) << "; RR r_σ = "
+     << VerdictRadii(d.nominal.rr.mode_verdict) << ", MSS radius " << RadiusText(d.nominal.rr.mean_square, 12)
+     << ".\n\n";
 }
 
 // Section 6: why the default reference conversion is `force`.
@@ -448,7 +476,8 @@ nlohmann::json ScoreboardJson(const ReproduceData& d, const hri::PublishedResult
   nlohmann::json rows = nlohmann::json::array();
   for (const ScoreRow& r : Scoreboard(d, paper))
     rows.push_back({{"number", r.number}, {"source", r.source}, {"paper", r.paper}, {"ours", r.ours},
-                    {"verdict", ToString(r.verdict)}, {"detail", r.detail}, {"structural", r.structural}});
+                    {"verdict", ToString(r.verdict)}, {"detail", r.detail}, {"structural", r.structural},
+                    {"structural_only", r.structural_only}});
   return rows;
 }
 

@@ -70,6 +70,9 @@ struct ScoreRow {
   /// A per-mode fraction that counts tests marginal at a structural z = 1 (radius 1 up to
   /// rounding, stable under the paper's "≤ 1" only): how many, in `detail`; "ours" ends with " (S)".
   bool structural = false;
+  /// Reproduced only because of those structural tests: counted not stable (the strict "< 1"),
+  /// the fraction would not agree. The table's verdict reads "reproduced, structural z = 1 only".
+  bool structural_only = false;
 };
 
 /// Every published number of `paper` (Tables 3 and 5, the four fractions, K_r,
@@ -79,11 +82,15 @@ struct ScoreRow {
 /// the text (it differs and depends on an input the paper omits: Table I,
 /// Table 4, N, the grid, the test trajectory) or differs.
 std::vector<ScoreRow> Scoreboard(const ReproduceData& data, const hri::PublishedResults& paper);
-/// The counts: "6 of 26 comparisons reproduced, 20 not reproducible from the text".
+/// The counts: "6 of 26 comparisons reproduced (2 of them only by the structural z = 1 mode),
+/// 20 not reproducible from the text".
 std::string ScoreboardSummary(const std::vector<ScoreRow>& rows);
 /// What a reader must not miss: a design that does not stabilize its own nominal
 /// plant, an interaction run that diverged (with when). Report, stderr and results.json.
 std::vector<std::string> ReproduceWarnings(const ReproduceData& data);
+/// How far inside (or outside) its bound a reproduced number is: "ours − paper = -0.00467 of
+/// ±0.005", with the digits that show the difference's magnitude on its side of the bound.
+std::string MarginText(double difference, double bound);
 /// "diverged at t = 1.17 s" for a diverged run, else Format(value, digits).
 std::string MetricText(double value, const hri::InteractionResult& run, double sample_time, int digits = 5);
 

@@ -55,7 +55,8 @@ void GainRows(const char* controller, const char* table, const std::vector<std::
       const hri::PublishedNumber& p = published[i][c];
       const double ours = K[i](0, static_cast<Eigen::Index>(c));
       ScoreRow row{std::string(controller) + " " + names[c] + ", mode " + std::to_string(i + 1), table,
-                   Printed(p), Format(ours, 5), ScoreVerdict::kReproduced, "within rounding"};
+                   Printed(p), Format(ours, 5), ScoreVerdict::kReproduced,
+                   "within rounding: " + MarginText(ours - p.value, p.half_unit)};
       rows->push_back(p.WithinRounding(ours) ? row : Differing(row, "ours − paper = " + Format(ours - p.value, 3),
                                                                missing));
     }
@@ -81,6 +82,17 @@ void FractionRow(const std::string& number, const hri::PublishedNumber& publishe
                   " per-mode stable tests are marginal (structural z = 1: radius 1 up to rounding, stable under "
                   "the paper's <= 1 only)";
   }
+  // Reproduced only by the structural tests: with them counted not stable (the strict "< 1"), the
+  // same rounding and sampling band (c.standard_error, of the fraction with them) rejects it.
+  if (row.verdict == ScoreVerdict::kReproduced && v.structural > 0 && ours.tests > 0) {
+    const double strict = static_cast<double>(v.stable) / static_cast<double>(ours.tests);
+    const double band = published.half_unit * (1.0 + 1e-12) + d.diagnosis_options.sampling_sigmas * c.standard_error;
+    if (std::abs(strict - published.value) > band) {
+      row.structural_only = true;
+      row.detail += "; holds only by them: counted not stable, ours would be " + Percent(strict, 4) +
+                    " (ours − paper = " + Format(100.0 * (strict - published.value), 3) + " pp)";
+    }
+  }
   if (v.undecided > 0) row.detail += "; " + std::to_string(v.undecided) + " tests undecided in double precision";
   rows->push_back(row);
 }
@@ -90,7 +102,7 @@ void MetricRow(const std::string& number, const hri::PublishedNumber& published,
   const double Ts = d.scenario->sample_time;
   const std::vector<const char*> missing = {kRobot, kTable4, kHorizon, kTrajectory};
   ScoreRow row{number, "Section 6.1", Printed(published), MetricText(ours, run, Ts),
-               ScoreVerdict::kReproduced, "within rounding"};
+               ScoreVerdict::kReproduced, "within rounding: " + MarginText(ours - published.value, published.half_unit)};
   if (!run.finite) {
     row.verdict = ScoreVerdict::kNotReproducible;
     row.detail = Needs(missing) + "; our run diverged (no metric)";
@@ -100,15 +112,14 @@ void MetricRow(const std::string& number, const hri::PublishedNumber& published,
   rows->push_back(row);
 }
 
-// "mode 2 r_σ = 1.19" for every mode of `loop` that is not per-mode stable.
-// "mode 2 r_σ = 1.19 (unstable)" for every mode of `loop` that is not per-mode stable.
+// "mode 2 r_σ = 1.194, unstable" for every mode of `loop` that is not per-mode stable.
 std::string UnstableModes(const hri::NominalClosedLoop& loop) {
   std::string text;
   for (std::size_t i = 0; i < loop.mode_verdict.size(); ++i)
     if (!loop.mode_verdict[i].stable)
       text += (text.empty() ? "" : ", ") + std::string("mode ") + std::to_string(i + 1) + " r_σ(F_" +
               std::to_string(i + 1) + " + B_" + std::to_string(i + 1) + "K_" + std::to_string(i + 1) +
-              ") = " + Format(loop.mode_radius[i], 4) + " (" + core::ToString(loop.mode_verdict[i].verdict) + ")";
+              ") = " + RadiusText(loop.mode_verdict[i]) + ", " + core::ToString(loop.mode_verdict[i].verdict);
   return text;
 }
 
@@ -119,7 +130,7 @@ void NominalWarning(const std::string& name, const hri::NominalClosedLoop& loop,
     warnings->push_back(name + " does not stabilize its own nominal plant: " + modes);
   } else if (!loop.mean_square.stable) {
     warnings->push_back(name + " is not mean-square stable on its own nominal plant: r_σ(𝒯) = " +
-                        Format(loop.mss_radius, 6));
+                        RadiusText(loop.mean_square, 6) + " (|λ|² scale)");
   }
 }
 
@@ -139,6 +150,16 @@ const char* ToString(ScoreVerdict verdict) {
     case ScoreVerdict::kNotReproducible: return "not reproducible from the text";
   }
   return "?";
+}
+
+std::string MarginText(double difference, double bound) {
+  // The digits of |difference| grow until its printed value is on its side of the bound.
+  const double a = std::abs(difference);
+  int digits = 3;
+  auto printed = [&](int k) { return std::stod(Format(a, k)); };
+  while (digits < 17 && (a < bound ? printed(digits) >= bound : a > bound ? printed(digits) <= bound : false))
+    ++digits;
+  return "ours − paper = " + std::string(difference < 0 ? "-" : "") + Format(a, digits) + " of ±" + Format(bound);
 }
 
 std::string MetricText(double value, const hri::InteractionResult& run, double sample_time, int digits) {
@@ -179,9 +200,14 @@ std::string ScoreboardSummary(const std::vector<ScoreRow>& rows) {
   auto count = [&](ScoreVerdict v) {
     return std::count_if(rows.begin(), rows.end(), [v](const ScoreRow& r) { return r.verdict == v; });
   };
+  const auto structural_only =
+      std::count_if(rows.begin(), rows.end(), [](const ScoreRow& r) { return r.structural_only; });
   std::string text = std::to_string(count(ScoreVerdict::kReproduced)) + " of " + std::to_string(rows.size()) +
-                     " comparisons reproduced, " + std::to_string(count(ScoreVerdict::kNotReproducible)) +
-                     " not reproducible from the text";
+                     " comparisons reproduced" +
+                     (structural_only > 0 ? " (" + std::to_string(structural_only) +
+                                                " of them only by the structural z = 1 mode, marked **S only**)"
+                                          : "") +
+                     ", " + std::to_string(count(ScoreVerdict::kNotReproducible)) + " not reproducible from the text";
   if (const auto differs = count(ScoreVerdict::kDiffers)) text += ", " + std::to_string(differs) + " differ";
   return text;
 }

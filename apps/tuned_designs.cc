@@ -84,7 +84,7 @@ std::string TunedDesignsMarkdown(const std::vector<TunedDesign>& tuned, double l
       dc += (i ? " / " : "") + Format(a.loops[i].dc_gain, 4);
     }
     md << "| " << name << " | " << Percent(a.study.mss_stable_fraction) << " | "
-       << Percent(a.study.per_mode_stable_fraction) << " | " << Format(a.worst_radius, 5) << " | " << ratios << " | "
+       << Percent(a.study.per_mode_stable_fraction) << " | " << RadiusText(a.worst_radius, 5) << " | " << ratios << " | "
        << dc << " | " << t.provenance << " |\n";
   }
   md << "\n";
