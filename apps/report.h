@@ -32,7 +32,7 @@ using io::VerdictJson;
 /// block at z = 1]" or "undecided (radius R within W of 1: tolerance T + error bound B)".
 std::string DescribeVerdict(const core::StabilityVerdict& verdict);
 /// A radius with at least min_digits significant digits and enough to show its side of 1 (up to
-/// 17): 1.0000030549630947 → "1.0000031" (never "1"), 0.99924 → "0.9992", 1.194 → "1.194".
+/// 17): 1.0000030549630947 → "1.0000031" (never "1"), 0.99924 → "0.99924", 1.194 → "1.194".
 std::string RadiusText(double radius, int min_digits = 4);
 /// The verdict's radius as RadiusText, "undecided (R ± W)" (W = tolerance + error bound) when
 /// the verdict is undecided (rounding never decides which side of 1 a printed radius is on),
