@@ -55,12 +55,26 @@ std::string DescribeVerdict(const core::StabilityVerdict& v) {
   return text;
 }
 
+std::string RadiusText(double radius, int min_digits) {
+  // %.{d}g rounds by at most half a unit of the last digit (≤ 0.5·10^(1−d) near 1): with
+  // |r − 1| ≥ 10^(2−d) the printed number is at least 9.5 units from 1, on the radius's side.
+  int digits = min_digits;
+  const double distance = std::abs(radius - 1.0);
+  while (digits < 17 && std::isfinite(radius) && distance > 0.0 && distance < std::pow(10.0, 2 - digits)) ++digits;
+  return Format(radius, digits);
+}
+
+std::string RadiusText(const core::StabilityVerdict& v, int min_digits) {
+  if (v.verdict == core::Verdict::kUndecided)
+    return "undecided (" + RadiusText(v.radius, min_digits) + " ± " + Format(v.tolerance + v.radius_bound, 2) + ")";
+  if (v.structural) return "1 (structural z = 1; computed " + Format(v.radius, 17) + ")";
+  if (v.jordan_at_one) return RadiusText(v.radius, min_digits) + " (a Jordan block at z = 1)";
+  return RadiusText(v.radius, min_digits);
+}
+
 std::string FormatRadius(const core::StabilityVerdict& v) {
   // Enough digits to show the radius's side of 1 (up to 17), and its error bound.
-  int digits = 10;
-  const double distance = std::abs(v.radius - 1.0);
-  while (digits < 17 && std::isfinite(v.radius) && distance > 0.0 && distance < std::pow(10.0, 2 - digits)) ++digits;
-  return Format(v.radius, digits) + " +/- " + Format(v.radius_bound, 2);
+  return RadiusText(v.radius, 10) + " +/- " + Format(v.radius_bound, 2);
 }
 
 nlohmann::json StudyJson(const hri::RobustnessResult& r, bool with_grid) {
@@ -122,9 +136,10 @@ std::string RadiusHistogramCsv(const hri::RobustnessResult& r, int bins) {
   if (bins < 1) return os.str();
   const hri::RadiusHistogram h = hri::RadiusHistogramOf(r, bins);
   if (h.per_mode.empty()) return os.str();  // no finite radius
+  // Edges 1 + k·width: the edge at r = 1 is printed as 1 exactly (k = 0), no bin straddles it.
+  auto edge = [&](int b) { return 1.0 + (b - h.below) * h.width; };
   for (int b = 0; b < bins; ++b)
-    os << Full(h.lo + (h.hi - h.lo) * b / bins) << "," << Full(h.lo + (h.hi - h.lo) * (b + 1) / bins) << ","
-       << h.per_mode[b] << "," << h.mss[b] << "\n";
+    os << Full(edge(b)) << "," << Full(edge(b + 1)) << "," << h.per_mode[b] << "," << h.mss[b] << "\n";
   return os.str();
 }
 

@@ -31,6 +31,13 @@ using io::VerdictJson;
 /// "stable", "marginal (structural z = 1), stable under <= 1", "NOT stable (unstable)[: a Jordan
 /// block at z = 1]" or "undecided (radius R within W of 1: tolerance T + error bound B)".
 std::string DescribeVerdict(const core::StabilityVerdict& verdict);
+/// A radius with at least min_digits significant digits and enough to show its side of 1 (up to
+/// 17): 1.0000030549630947 → "1.0000031" (never "1"), 0.99924 → "0.99924", 1.194 → "1.194".
+std::string RadiusText(double radius, int min_digits = 4);
+/// The verdict's radius as RadiusText, "undecided (R ± W)" (W = tolerance + error bound) when
+/// the verdict is undecided (rounding never decides which side of 1 a printed radius is on),
+/// "1 (structural z = 1; computed R)" for a structural one, "R (a Jordan block at z = 1)".
+std::string RadiusText(const core::StabilityVerdict& verdict, int min_digits = 4);
 /// The radius with enough digits to show its side of 1, and its error bound: "0.9999999999 +/- 2.2e-16".
 std::string FormatRadius(const core::StabilityVerdict& verdict);
 
@@ -38,7 +45,8 @@ std::string FormatRadius(const core::StabilityVerdict& verdict);
 /// per_mode_stable_fraction,mss_stable_fraction (full precision).
 std::string StudyGridCsv(const hri::RobustnessResult& result);
 /// Histogram of the per-test radii: rows lo,hi,count_per_mode,count_mss over
-/// `bins` equal bins spanning [min, max] of both radii (finite tests only).
+/// `bins` equal bins covering [min, max] of both radii (finite tests only), with an edge at
+/// r = 1 printed as 1 exactly (hri::RadiusHistogramLayout): no bin holds radii on both sides of 1.
 std::string RadiusHistogramCsv(const hri::RobustnessResult& result, int bins);
 /// Gains as a list of rows [[K1, K2, K3, Kint], ...].
 nlohmann::json GainsJson(const std::vector<Eigen::MatrixXd>& K);
