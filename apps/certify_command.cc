@@ -19,12 +19,11 @@
 #include "mjls/hri/design.h"
 #include "cli_support.h"
 #include "commands.h"
-#include "gains_file.h"
+#include "file_formats.h"
 #include "output_files.h"
 #include "processes.h"
 #include "progress.h"
 #include "report.h"
-#include "scenario_file.h"
 
 namespace mjls::apps {
 namespace {

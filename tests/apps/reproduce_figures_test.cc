@@ -23,7 +23,7 @@
 #include "figures.h"
 #include "report.h"
 #include "report_reproduce.h"
-#include "scenario_file.h"
+#include "file_formats.h"
 #include "test_utils.h"
 
 namespace mjls::apps {
