@@ -4,6 +4,7 @@
 // numbers, MAT logs and results) live in mjls::io; the commands use their names
 // as their own. What is the CLI's alone stays here.
 
+#include "cli_support.h"
 #include "mjls/hri/design.h"
 #include "mjls/io/gains_file.h"
 #include "mjls/io/mat_file.h"
@@ -40,6 +41,13 @@ using io::kGainConventionHelp;
 using io::kGainConventionText;
 
 /// hri::DesignControllers, with a diverged recursion turned into NumericalFailure (exit 3).
-hri::ScenarioDesign DesignOrFail(const hri::Scenario& scenario, bool with_rr = true);
+inline hri::ScenarioDesign DesignOrFail(const hri::Scenario& scenario, bool with_rr = true) {
+  hri::ScenarioDesign d = hri::DesignControllers(scenario, with_rr);
+  if (d.lqr.termination == core::Termination::kDiverged)
+    throw NumericalFailure("LQR-DMJLS recursion diverged: " + d.lqr.message);
+  if (with_rr && d.rr.termination == core::Termination::kDiverged)
+    throw NumericalFailure("RR-DMJLS recursion diverged: " + d.rr.message);
+  return d;
+}
 
 }  // namespace mjls::apps

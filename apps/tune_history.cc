@@ -10,7 +10,7 @@
 #include <stdexcept>
 
 #include "cli_support.h"
-#include "file_formats.h"
+#include "mjls/io/scenario_file.h"
 
 namespace mjls::apps {
 namespace {
@@ -49,7 +49,7 @@ std::string HistoryFingerprint(const tuning::Evaluator& evaluator) {
     f += std::string(tuning::ToString(r.parameter)) + ":" + Number(r.lower) + ":" + Number(r.upper) +
          (r.log_scale ? ":log;" : ":lin;");
   char hash[32];
-  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(Hash(EmitScenario(p.scenario))));
+  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(Hash(io::EmitScenario(p.scenario))));
   return f + " scenario=" + hash;
 }
 

@@ -10,21 +10,21 @@
 #include <stdexcept>
 #include <string>
 
-#include "cli_support.h"
-#include "file_formats.h"
+#include "mjls/io/gains_file.h"
+#include "mjls/io/yaml_fields.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  using mjls::apps::GainConvention;
+  using mjls::io::GainConvention;
   try {
     const YAML::Node root =
-        mjls::apps::LoadYamlText(std::string(reinterpret_cast<const char*>(data), size), "fuzz.yaml");
+        mjls::io::LoadYamlText(std::string(reinterpret_cast<const char*>(data), size), "fuzz.yaml");
     struct Shape {
       int modes, inputs, states;
     };
     for (const Shape s : {Shape{2, 1, 4}, Shape{3, 2, 3}}) {
       for (const GainConvention c : {GainConvention::kUnspecified, GainConvention::kNegated}) {
         try {
-          const auto K = mjls::apps::ParseGains(root, "fuzz.yaml", s.modes, s.inputs, s.states, c);
+          const auto K = mjls::io::ParseGains(root, "fuzz.yaml", s.modes, s.inputs, s.states, c);
           if (static_cast<int>(K.size()) != s.modes) std::abort();
           for (const auto& k : K)
             if (k.rows() != s.inputs || k.cols() != s.states || !k.allFinite()) std::abort();

@@ -20,7 +20,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "file_formats.h"
+#include "mjls/io/mat_file.h"
 
 namespace {
 
@@ -55,7 +55,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   for (const bool mode_required : {true, false}) {
     try {
-      Check(mjls::apps::ReadLogMat(path, {}, mode_required), mode_required);
+      Check(mjls::io::ReadLogMat(path, {}, mode_required), mode_required);
     } catch (const std::invalid_argument&) {
     }
   }

@@ -11,30 +11,30 @@
 #include <stdexcept>
 #include <string>
 
-#include "cli_support.h"
-#include "file_formats.h"
+#include "mjls/io/scenario_file.h"
+#include "mjls/io/yaml_fields.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   YAML::Node root;
   try {
-    root = mjls::apps::LoadYamlText(std::string(reinterpret_cast<const char*>(data), size), "fuzz.yaml");
+    root = mjls::io::LoadYamlText(std::string(reinterpret_cast<const char*>(data), size), "fuzz.yaml");
   } catch (const std::invalid_argument&) {
     return 0;
   }
   try {
-    if (root.IsMap() && root["robot"]) (void)mjls::apps::ParseRobot(root["robot"]);
+    if (root.IsMap() && root["robot"]) (void)mjls::io::ParseRobot(root["robot"]);
   } catch (const std::invalid_argument&) {
   }
   std::string emitted;
   try {
-    mjls::apps::RefuseProblemFile(root);
-    emitted = mjls::apps::EmitScenario(mjls::apps::ParseScenario(root));
+    mjls::io::RefuseProblemFile(root);
+    emitted = mjls::io::EmitScenario(mjls::io::ParseScenario(root));
   } catch (const std::invalid_argument&) {
     return 0;
   }
   // A parsed scenario must read back: any exception here is a finding.
-  const std::string again = mjls::apps::EmitScenario(
-      mjls::apps::ParseScenario(mjls::apps::LoadYamlText(emitted, "emitted.yaml")));
+  const std::string again = mjls::io::EmitScenario(
+      mjls::io::ParseScenario(mjls::io::LoadYamlText(emitted, "emitted.yaml")));
   if (again != emitted) std::abort();  // the written scenario does not read back as itself
   return 0;
 }

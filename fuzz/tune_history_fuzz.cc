@@ -20,8 +20,8 @@
 #include <string>
 #include <vector>
 
-#include "cli_support.h"
-#include "file_formats.h"
+#include "mjls/io/scenario_file.h"
+#include "mjls/io/yaml_fields.h"
 #include "tune_history.h"
 
 namespace {
@@ -32,8 +32,8 @@ using mjls::tuning::Evaluator;
 const Evaluator& Problem() {
   static const Evaluator evaluator = [] {
     mjls::tuning::TuningProblem p;
-    p.scenario = mjls::apps::ParseScenario(
-        mjls::apps::LoadYamlText(mjls::apps::DefaultScenarioText(), "default scenario"));
+    p.scenario = mjls::io::ParseScenario(
+        mjls::io::LoadYamlText(mjls::io::DefaultScenarioText(), "default scenario"));
     p.controller = mjls::core::DesignMethod::kLqr;
     p.objective = mjls::tuning::Objective::kStableFraction;
     for (auto parameter : mjls::tuning::DefaultParameters(p.controller, p.objective))

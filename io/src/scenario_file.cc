@@ -518,6 +518,7 @@ YAML::Node DropPerModeScenarioKeys(const YAML::Node& root, std::vector<std::stri
       dropped->push_back("lqr." + std::string(key) + " (mode 1's kept for every mode)");
     }
   }
+  drop(out["robustness"], "human_distribution", "robustness.human_distribution");
   if (YAML::Node sim = out["simulation"]; sim && sim.IsMap()) {
     drop(sim, "initial_mode", "simulation.initial_mode");
     if (sim["mean_dwell"] && sim["mean_dwell"].IsSequence()) drop(sim, "mean_dwell", "simulation.mean_dwell");
@@ -540,6 +541,8 @@ YAML::Node PermuteScenarioModes(const YAML::Node& root, const std::vector<int>& 
     for (std::size_t k = 0; k < s; ++k) permute_list(t[k]);
   }
   if (YAML::Node rr = out["rr"]; rr && rr.IsMap()) permute_list(rr["uncertainty"]);
+  if (YAML::Node robustness = out["robustness"]; robustness && robustness.IsMap())
+    permute_list(robustness["human_distribution"]);
   if (YAML::Node lqr = out["lqr"]; lqr && lqr.IsMap()) {
     if (PerModeQDiag(lqr["Q_diag"])) permute_list(lqr["Q_diag"]);  // not a shared [q1, q2, q3, q4]
     permute_list(lqr["R"]);

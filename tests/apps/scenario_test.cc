@@ -193,8 +193,12 @@ TEST(ScenarioModes, PermutingModesMovesEveryPerModeKeyTogether) {
   EXPECT_TRUE(sc["simulation"]["initial_mode"]);  // the input is not changed
   // Four modes: one Q_diag for every mode has four entries too, and stays as it is.
   const YAML::Node four = YAML::Load("{human_modes: [{K_h: 1}, {K_h: 2}, {K_h: 3}, {K_h: 4}], "
-                                     "lqr: {Q_diag: [1, 2, 3, 4], R: [1, 2, 3, 4]}}");
+                                     "lqr: {Q_diag: [1, 2, 3, 4], R: [1, 2, 3, 4]}, "
+                                     "robustness: {human_distribution: [{mean: 1}, {mean: 2}, {mean: 3}, {mean: 4}]}}");
   const YAML::Node reversed = PermuteScenarioModes(four, {3, 2, 1, 0});
+  EXPECT_EQ(reversed["robustness"]["human_distribution"][0]["mean"].as<double>(), 4.0);
+  dropped.clear();
+  EXPECT_FALSE(DropPerModeScenarioKeys(four, &dropped)["robustness"]["human_distribution"]);
   EXPECT_EQ(reversed["lqr"]["Q_diag"][0].as<double>(), 1.0);
   EXPECT_EQ(reversed["lqr"]["R"][0].as<double>(), 4.0);
 }

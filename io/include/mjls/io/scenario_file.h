@@ -42,7 +42,7 @@ std::string EmitScenario(const hri::Scenario& scenario, const std::string& comme
 /// partial one, as identify reads): mode k + 1 of the result is mode
 /// order[k] + 1 of `root`, for every per-mode key present together —
 /// human_modes, transition (rows and columns), rr.uncertainty (a list), lqr.Q_diag and lqr.R in their
-/// per-mode forms (a list of lists, a list),
+/// per-mode forms (a list of lists, a list), robustness.human_distribution,
 /// simulation.initial_mode, simulation.mean_dwell and simulation.human_torque.amplitude. `order` must
 /// be a permutation of 0..s−1 for the s modes of human_modes.
 YAML::Node PermuteScenarioModes(const YAML::Node& root, const std::vector<int>& order);
