@@ -204,6 +204,43 @@ std::string ScenarioWithChain(const ScenarioNode& scenario, const id::Identifica
            (sample_time == logs_sample_time ? "" : ", resampled from the logs' " + Format(logs_sample_time) + " s") +
            ")";
   }
+  // The person's spread: per mode, the estimates (medians) and the fit's covariance of their logs, in place of
+  // the population's relative_std (docs/certify.md), when every mode has a usable covariance.
+  if (YAML::Node robustness = root["robustness"]; robustness && robustness.IsMap()) {
+    YAML::Node distribution(YAML::NodeType::Sequence);
+    std::string unusable;
+    for (const auto& m : result.modes) {
+      bool finite = m.covariance_ok;
+      YAML::Node covariance(YAML::NodeType::Sequence);
+      for (const auto& row : m.log_covariance) {
+        YAML::Node r(YAML::NodeType::Sequence);
+        for (double v : row) {
+          finite = finite && std::isfinite(v);
+          r.push_back(v);
+        }
+        r.SetStyle(YAML::EmitterStyle::Flow);
+        covariance.push_back(r);
+      }
+      if (!finite) unusable += (unusable.empty() ? "" : ", ") + std::to_string(m.mode);
+      YAML::Node mean;
+      mean["J_h"] = m.estimate.J_h;
+      mean["C_h"] = m.estimate.C_h;
+      mean["K_h"] = m.estimate.K_h;
+      mean.SetStyle(YAML::EmitterStyle::Flow);
+      YAML::Node entry;
+      entry["mean"] = mean;
+      entry["log_covariance"] = covariance;
+      distribution.push_back(entry);
+    }
+    if (unusable.empty()) {
+      robustness.remove("relative_std");
+      robustness["human_distribution"] = distribution;
+      what += " and robustness.human_distribution (per mode, the estimates and the fit's covariance of their logs, "
+              "in place of relative_std)";
+    } else {
+      what += "; robustness keeps its spread (no usable covariance of mode(s) " + unusable + ")";
+    }
+  }
   YAML::Emitter out;
   out.SetDoublePrecision(17);
   out << YAML::Comment(what + " identified by `mjls identify` from the logs; other keys copied from " +

@@ -82,6 +82,36 @@ TEST_F(IdentifyCommand, SimulateThenIdentifyWritesTheJsonSchemaAndAScenario) {
   EXPECT_TRUE(s["transition"]);
 }
 
+// With a robustness: section (the default scenario), the identified scenario describes this person: per mode
+// the estimates and the fit's covariance of their logs (robustness.human_distribution) in place of the
+// population's relative_std, and the study and the certificate read it.
+TEST_F(IdentifyCommand, ScenarioOutCarriesThePersonsDistribution) {
+  ASSERT_EQ(RunMjls("simulate --log '" + Path("a.csv") + "' --duration 20 --seed 6 --force-noise 1").exit_code, 0);
+  const auto run = RunMjls("identify '" + Path("a.csv") + "' --json '" + Path("out.json") + "' --scenario-out '" +
+                           Path("person.yaml") + "' --quiet");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  std::ifstream in(Path("out.json"));
+  const nlohmann::json j = nlohmann::json::parse(in);
+  const YAML::Node s = YAML::LoadFile(Path("person.yaml"));
+  EXPECT_FALSE(s["robustness"]["relative_std"]);
+  const YAML::Node d = s["robustness"]["human_distribution"];
+  ASSERT_EQ(d.size(), 2u);
+  const char* names[3] = {"J_h", "C_h", "K_h"};
+  for (int m = 0; m < 2; ++m) {
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_EQ(d[m]["mean"][names[a]].as<double>(), j["modes"][m][names[a]].get<double>());
+      for (int b = 0; b < 3; ++b)
+        EXPECT_EQ(d[m]["log_covariance"][a][b].as<double>(),
+                  j["modes"][m]["log_covariance"]["matrix"][a][b].get<double>());
+    }
+  }
+  const auto study = RunMjls("analyze --scenario '" + Path("person.yaml") + "' --plants 3 --grid 1,1 --quiet");
+  EXPECT_EQ(study.exit_code, 0) << study.output;
+  const auto certificate = RunMjls("certify '" + Path("person.yaml") +
+                                   "' --plants 20 --K-v 0:0 --B-v 5:5 --grid 1,1 --quiet");
+  EXPECT_EQ(certificate.exit_code, 0) << certificate.output;
+}
+
 TEST_F(IdentifyCommand, ScenarioWithOnlyTheRobotIsEnough) {
   const std::string robot_only =
       Write("robot.yaml", "robot: {J_plat: 0.05, C_plat: 0.5, jacobian: 0.1}\n");
