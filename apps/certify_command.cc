@@ -1,11 +1,13 @@
 // `mjls certify [SCENARIO] [--controller lqr|rr] [--plants N] [--confidence 0.99] [--seed S]
-//   [--K-v lo:hi] [--B-v lo:hi] [--grid nK,nB] [--threads T] [--json certificate.json] [--quiet]`:
+//   [--K-v lo:hi] [--B-v lo:hi] [--grid nK,nB] [--region given|safe] [--margin m] [--threads T]
+//   [--json certificate.json] [--quiet]`:
 //   a certificate for the scenario's person (hri::Certify): the gains designed on the nominal
 //   plant, N plants drawn afresh from robustness.human_distribution (or relative_std), every
 //   point of the impedance region's grid; the exact Clopper–Pearson bound on the probability
 //   that a plant is not mean-square stable somewhere on the region. docs/certify.md.
 
 #include <chrono>
+#include <cmath>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -37,6 +39,8 @@ struct CertifyArgs {
   double confidence = 0.99;
   std::optional<std::uint64_t> seed;
   std::string K_v, B_v, grid;
+  std::string region = "given";  ///< "given" (the grid as it is) or "safe" (SafeImpedanceRegion first)
+  double margin = 1e-3;
   int threads = 0;
   std::string json;
   bool quiet = false;
@@ -87,6 +91,10 @@ hri::CertifyOptions CheckedOptions(const CertifyArgs& args, hri::Scenario* sc, c
   if (!args.K_v.empty()) ParseRange(args.K_v, "--K-v", sc->robustness.K_v);
   if (!args.B_v.empty()) ParseRange(args.B_v, "--B-v", sc->robustness.B_v);
   if (!args.grid.empty()) ParseGrid(args.grid, sc->robustness.grid);
+  if (args.region != "given" && args.region != "safe")
+    throw BadInput("--region: expected given or safe, got '" + args.region + "'");
+  if (!(args.margin >= 0.0 && args.margin < 1.0))
+    throw BadInput("--margin: expected a number in [0, 1) (on the |lambda| scale), got " + Format(args.margin));
   hri::CertifyOptions options;
   options.confidence = args.confidence;
   options.study = hri::StudyOptions(*sc, sc->impedance.reference, ResolveThreads(args.threads));
@@ -136,6 +144,20 @@ nlohmann::json DistributionJson(const hri::Scenario& sc) {
                             {"covariance_drawn", ToJson(AsMatrix(d.Covariance(static_cast<int>(i))))}});
   }
   return out;
+}
+
+// The safe region of --region safe: what was searched, on which plants, and where it ends.
+nlohmann::json SafeRegionJson(const hri::SafeRegion& r, const hri::RobustnessResult& search, std::uint64_t seed) {
+  return {{"rule", "the largest K_v,max with every plant of the search MSS-stable and sqrt(r(T)) <= 1 - margin at "
+                   "every grid point of [K_v,lo, K_v,max] x [B_v,lo, B_v,hi]"},
+          {"plants", search.plants},
+          {"seed", std::to_string(seed)},
+          {"margin", r.margin},
+          {"K_v", {r.K_v[0], r.K_v[1]}},
+          {"B_v", {r.B_v[0], r.B_v[1]}},
+          {"K_points", r.K_points},
+          {"worst_mss_radius", r.worst_mss_radius},
+          {"limit", r.limit}};
 }
 
 nlohmann::json CertificateJson(const hri::CertifyResult& r, const hri::Scenario& sc, const std::string& label,
@@ -196,18 +218,49 @@ void RunCertifyCommand(const CertifyArgs& args) {
   progress.Phase("designing " + std::string(ToString(method)) + "-DMJLS on the nominal plant");
   const hri::ScenarioDesign design = DesignOrFail(sc, method == core::DesignMethod::kRobust);
   const std::vector<Eigen::MatrixXd>& K = method == core::DesignMethod::kLqr ? design.lqr.K : design.rr.K;
+  const hri::RobustnessProblem problem = hri::StudyProblem(sc, K);
+  // --region safe: the region from the study's plants (robustness.plants_per_mode, the seed's own stream, as
+  // analyze and tune draw them), then the certificate on plants drawn afresh over it.
+  std::optional<hri::SafeRegion> region;
+  hri::RobustnessResult search;
+  if (args.region == "safe") {
+    hri::RobustnessOptions o = options.study;
+    o.plants = sc.robustness.plants_per_mode;
+    o.verdicts_only = false;
+    o.keep_radii = false;
+    o.progress = progress.Callback();
+    progress.Phase("safe region: " + std::to_string(o.plants) + " plants x " +
+                       std::to_string(static_cast<long long>(o.grid_K) * o.grid_B) + " grid points",
+                   o.plants, "plants");
+    search = hri::RunRobustnessStudy(problem, o);
+    region = hri::SafeImpedanceRegion(search, args.margin);
+    if (!region->found)
+      throw NumericalFailure("no safe impedance region on this grid: " + region->limit +
+                             " (a smaller --B-v range, a smaller --margin or another design)");
+    options.study.grid_K = region->K_points;
+    options.study.K_v_max = region->K_v[1];
+  }
   options.study.progress = progress.Callback();
   progress.Phase("certificate on " + std::to_string(options.study.plants) + " plants x " +
                      std::to_string(static_cast<long long>(options.study.grid_K) * options.study.grid_B) +
                      " grid points",
                  options.study.plants, "plants");
-  const hri::CertifyResult result = hri::Certify(hri::StudyProblem(sc, K), options);
+  const hri::CertifyResult result = hri::Certify(problem, options);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   progress.Finish();
 
-  if (!args.json.empty())
-    WriteFileAtomically(args.json, DumpJson(CertificateJson(result, sc, label, method, K)));
-  if (!args.quiet) PrintCertificate(result, method, seconds);
+  nlohmann::json json = CertificateJson(result, sc, label, method, K);
+  if (region) json["safe_region"] = SafeRegionJson(*region, search, options.study.seed);
+  if (!args.json.empty()) WriteFileAtomically(args.json, DumpJson(json));
+  if (args.quiet) return;
+  if (region) {
+    std::cout << "safe region: K_v in [" << Format(region->K_v[0]) << ", " << Format(region->K_v[1]) << "] x B_v in ["
+              << Format(region->B_v[0]) << ", " << Format(region->B_v[1]) << "]: every one of " << search.plants
+              << " plants MSS-stable with sqrt(r(T)) <= 1 - " << Format(region->margin) << " (worst "
+              << Format(std::sqrt(region->worst_mss_radius), 10) << ")"
+              << (region->limit.empty() ? "; the whole grid" : "; beyond it, " + region->limit) << "\n";
+  }
+  PrintCertificate(result, method, seconds);
 }
 
 }  // namespace
@@ -238,6 +291,14 @@ void RegisterCertifyCommand(CLI::App& app) {
   cmd->add_option("--K-v", args->K_v, "lo:hi, the region's virtual stiffness range (default: robustness.K_v)");
   cmd->add_option("--B-v", args->B_v, "lo:hi, the region's virtual damping range (default: robustness.B_v)");
   cmd->add_option("--grid", args->grid, "nK,nB grid points of the region (default: robustness.grid)");
+  cmd->add_option("--region", args->region,
+                  "given: certify the grid as it is; safe: first find the stiffest safe region, the largest K_v,max "
+                  "with every plant of robustness.plants_per_mode MSS-stable with --margin at every grid point of "
+                  "[K_v,lo, K_v,max] x the B_v range, then certify it on plants drawn afresh")
+      ->capture_default_str();
+  cmd->add_option("--margin", args->margin,
+                  "--region safe: sqrt(r(T)) <= 1 - margin at every point (the |lambda| scale)")
+      ->capture_default_str();
   cmd->add_option("--threads", args->threads, "worker threads (default: the hardware count); no effect on the result")
       ->check(kAtLeastOne);
   cmd->add_option("--json", args->json,

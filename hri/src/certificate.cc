@@ -1,5 +1,6 @@
 #include "mjls/hri/certificate.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -38,6 +39,40 @@ std::string CertifyResult::Statement() const {
          " (eps = " + core::FormatNumber(violation_bound, 6) + ": exact Clopper-Pearson bound from " +
          std::to_string(failures) + " failing plants of " + std::to_string(plants) +
          " drawn afresh; a plant fails when one grid point is not proved MSS-stable, undecided included).";
+}
+
+SafeRegion SafeImpedanceRegion(const RobustnessResult& study, double margin) {
+  if (!(margin >= 0.0 && margin < 1.0))
+    throw std::invalid_argument("margin: expected a number in [0, 1), got " + core::FormatNumber(margin));
+  if (!study.radii) throw std::invalid_argument("study: the safe region needs the radii path (verdicts_only false)");
+  SafeRegion r;
+  r.margin = margin;
+  r.B_v[0] = study.B_v_values.front();
+  r.B_v[1] = study.B_v_values.back();
+  const double limit = (1.0 - margin) * (1.0 - margin);  // √r_σ(𝒯) ≤ 1 − margin, on the |λ|² scale
+  for (int k = 0; k < study.grid_K && r.limit.empty(); ++k) {
+    double worst = 0.0;
+    for (int b = 0; b < study.grid_B; ++b) {
+      const GridPointSummary& p = study.grid[static_cast<std::size_t>(k) * study.grid_B + b];
+      const std::string where = "K_v = " + core::FormatNumber(p.K_v) + ", B_v = " + core::FormatNumber(p.B_v);
+      if (p.mss_stable_fraction < 1.0) {
+        r.limit = where + ": " + core::FormatNumber(100.0 * (1.0 - p.mss_stable_fraction), 6) +
+                  " % of the plants not proved mean-square stable";
+      } else if (!(p.worst_mss_radius <= limit)) {
+        r.limit = where + ": worst sqrt(r(T)) " + core::FormatNumber(std::sqrt(p.worst_mss_radius), 10) + " > 1 - " +
+                  core::FormatNumber(margin);
+      }
+      if (!r.limit.empty()) break;
+      worst = std::max(worst, p.worst_mss_radius);
+    }
+    if (!r.limit.empty()) break;
+    r.found = true;
+    r.K_points = k + 1;
+    r.K_v[0] = study.K_v_values.front();
+    r.K_v[1] = study.K_v_values[k];
+    r.worst_mss_radius = std::max(r.worst_mss_radius, worst);
+  }
+  return r;
 }
 
 CertifyResult Certify(const RobustnessProblem& problem, const CertifyOptions& options) {

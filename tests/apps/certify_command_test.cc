@@ -92,6 +92,32 @@ TEST_F(CertifyCommandTest, GenericSpreadIsSaidSo) {
       << r.output;
 }
 
+// --region safe: the stiffest region on the study's plants, then the certificate on plants drawn afresh over it.
+TEST_F(CertifyCommandTest, SafeRegionIsSearchedThenCertified) {
+  const auto r = RunMjls("certify " + kPerson + " --region safe --K-v 10:80 --B-v 0:0 --grid 8,1 --plants 200 --json " +
+                         Path("s.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json j = Read("s.json");
+  const nlohmann::json& region = j["safe_region"];
+  EXPECT_EQ(region["plants"], 1000);  // robustness.plants_per_mode
+  EXPECT_EQ(region["margin"], 1e-3);
+  const double K_max = region["K_v"][1].get<double>();
+  EXPECT_GE(K_max, 10.0);
+  EXPECT_LT(K_max, 80.0);  // the search stops before the grid's end (it says where)
+  EXPECT_NE(region["limit"].get<std::string>(), "");
+  EXPECT_LE(std::sqrt(region["worst_mss_radius"].get<double>()), 1.0 - 1e-3);
+  // The certificate is on that region, on the same grid spacing.
+  EXPECT_EQ(j["impedance_region"]["K_v"], nlohmann::json({10.0, K_max}));
+  EXPECT_EQ(j["impedance_region"]["grid"][0].get<int>(), region["K_points"].get<int>());
+  EXPECT_EQ(j["plants"], 200);
+  EXPECT_NE(r.output.find("safe region: K_v in [10, "), std::string::npos) << r.output;
+  // No safe region (the paper's spread fails at once on B_v up to 20): exit 3, no file.
+  const auto none = RunMjls("certify --region safe --plants 20 --json " + Path("none.json"));
+  EXPECT_EQ(none.exit_code, 3) << none.output;
+  EXPECT_NE(none.output.find("no safe impedance region on this grid"), std::string::npos) << none.output;
+  EXPECT_FALSE(fs::exists(Path("none.json")));
+}
+
 TEST_F(CertifyCommandTest, BadInputIsRefusedWithoutAFile) {
   ExpectRefused(kPerson + " --confidence 1", "--confidence: expected a number in (0, 1)");
   ExpectRefused(kPerson + " --confidence 0", "--confidence: expected a number in (0, 1)");
@@ -100,6 +126,8 @@ TEST_F(CertifyCommandTest, BadInputIsRefusedWithoutAFile) {
   ExpectRefused(kPerson + " --K-v 10", "--K-v: expected lo:hi with 0 <= lo <= hi, got '10'");
   ExpectRefused(kPerson + " --B-v 5:1", "--B-v: expected lo:hi with 0 <= lo <= hi, got '5:1'");
   ExpectRefused(kPerson + " --grid 3", "--grid: expected two integers >= 1 as nK,nB");
+  ExpectRefused(kPerson + " --region best", "--region: expected given or safe, got 'best'");
+  ExpectRefused(kPerson + " --region safe --margin 1", "--margin: expected a number in [0, 1)");
   ExpectRefused(Path("missing.yaml"), "missing.yaml");
   // An output that cannot be written is refused before any work.
   const auto r = RunMjls("certify " + kPerson + " --plants 5 --json " + Path("no/such/dir/c.json"));

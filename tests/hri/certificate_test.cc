@@ -20,6 +20,57 @@ namespace {
 
 using test::RegionReachingInstability;
 
+// A 3 x 2 study written by hand: the safe region ends at the first K_v column with a point not proved stable
+// for every plant, or above 1 - margin on the |lambda| scale.
+RobustnessResult HandStudy(const double worst[3][2], const double fraction[3][2]) {
+  RobustnessResult r;
+  r.radii = true;
+  r.grid_K = 3;
+  r.grid_B = 2;
+  r.K_v_values = {10.0, 20.0, 30.0};
+  r.B_v_values = {0.0, 1.0};
+  for (int k = 0; k < 3; ++k)
+    for (int b = 0; b < 2; ++b) {
+      GridPointSummary p;
+      p.K_v = r.K_v_values[k];
+      p.B_v = r.B_v_values[b];
+      p.worst_mss_radius = worst[k][b];
+      p.mss_stable_fraction = fraction[k][b];
+      r.grid.push_back(p);
+    }
+  return r;
+}
+
+TEST(SafeImpedanceRegion, EndsAtTheFirstColumnThatIsNotSafe) {
+  const double all[3][2] = {{1, 1}, {1, 1}, {1, 1}};
+  const double worst[3][2] = {{0.90, 0.95}, {0.97, 0.99}, {0.995, 0.90}};
+  // margin 0.004: sqrt(0.99) = 0.99499 <= 0.996, sqrt(0.995) = 0.99750 > 0.996.
+  SafeRegion r = SafeImpedanceRegion(HandStudy(worst, all), 0.004);
+  ASSERT_TRUE(r.found);
+  EXPECT_EQ(r.K_points, 2);
+  EXPECT_EQ(r.K_v[0], 10.0);
+  EXPECT_EQ(r.K_v[1], 20.0);
+  EXPECT_EQ(r.B_v[1], 1.0);
+  EXPECT_EQ(r.worst_mss_radius, 0.99);
+  EXPECT_EQ(r.limit.rfind("K_v = 30, B_v = 0: worst sqrt(r(T)) 0.9974", 0), 0u) << r.limit;
+  // No margin: the whole grid; a larger one: only the first column.
+  r = SafeImpedanceRegion(HandStudy(worst, all), 0.0);
+  EXPECT_EQ(r.K_points, 3);
+  EXPECT_EQ(r.limit, "");
+  EXPECT_EQ(SafeImpedanceRegion(HandStudy(worst, all), 0.02).K_points, 1);
+  // One plant of a point not proved stable ends the region there, whatever its radius.
+  const double one_fails[3][2] = {{1, 1}, {1, 0.999}, {1, 1}};
+  r = SafeImpedanceRegion(HandStudy(worst, one_fails), 0.0);
+  EXPECT_EQ(r.K_points, 1);
+  EXPECT_EQ(r.limit.rfind("K_v = 20, B_v = 1: 0.1 % of the plants not proved", 0), 0u) << r.limit;
+  const double first_fails[3][2] = {{0.5, 1}, {1, 1}, {1, 1}};
+  EXPECT_FALSE(SafeImpedanceRegion(HandStudy(worst, first_fails), 0.0).found);
+  EXPECT_THROW((void)SafeImpedanceRegion(HandStudy(worst, all), 1.0), std::invalid_argument);
+  RobustnessResult verdicts = HandStudy(worst, all);
+  verdicts.radii = false;
+  EXPECT_THROW((void)SafeImpedanceRegion(verdicts, 0.0), std::invalid_argument);
+}
+
 TEST(Certify, FailuresArePlantsNotMssStableSomewhereOnTheGrid) {
   const RobustnessProblem problem = test::Problem();
   const CertifyOptions options = RegionReachingInstability(40, 5);

@@ -54,6 +54,27 @@ struct CertifyResult {
   std::string Statement() const;
 };
 
+/// The safe impedance region of a study (the person's "stiffest virtual impedance"): the largest
+/// K_v,max on the study's grid such that at every point of [K_v,lo, K_v,max] × [B_v,lo, B_v,hi]
+/// (the grid's B_v range, every column from the first) every plant of the study is mean-square
+/// stable with a margin: its verdict stable (study.mss_stable_fraction 1) and √r_σ(𝒯) ≤ 1 − margin
+/// (the |λ| scale: at a step T_s the second moment's envelope decays at least as e^{−2 margin t/T_s}).
+/// Needs the radii path (finite worst radii per grid point).
+struct SafeRegion {
+  bool found = false;          ///< false: the first K_v column is not safe
+  int K_points = 0;            ///< safe columns, from the grid's first K_v
+  double K_v[2] = {0.0, 0.0};  ///< [K_v,lo, K_v,max] (found only)
+  double B_v[2] = {0.0, 0.0};  ///< the grid's B_v range
+  double margin = 0.0;
+  /// max r_σ(𝒯) over the region's points (|λ|² scale; found only).
+  double worst_mss_radius = 0.0;
+  /// The first point beyond the region (or of the first column) that is not safe, and why; "" when
+  /// the whole grid is safe.
+  std::string limit;
+};
+/// Throws std::invalid_argument for a margin outside [0, 1) or a study without radii.
+[[nodiscard]] SafeRegion SafeImpedanceRegion(const RobustnessResult& study, double margin);
+
 /// Runs the study on the certificate's plants and bounds the violation probability.
 /// Throws std::invalid_argument for invalid options or problem (as RunRobustnessStudy, and
 /// "confidence: expected a number in (0, 1)").
