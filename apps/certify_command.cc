@@ -112,86 +112,6 @@ hri::CertifyOptions CheckedOptions(const CertifyArgs& args, hri::Scenario* sc, c
   return options;
 }
 
-nlohmann::json SpreadJson(const hri::HumanRelativeStd& r) {
-  return {{"J_h", r.J_h}, {"C_h", r.C_h}, {"K_h", r.K_h}};
-}
-
-Eigen::MatrixXd AsMatrix(const Eigen::Matrix3d& M) { return M; }
-
-// What the plants were drawn from: the person's log-normal per mode, or the simple form.
-nlohmann::json DistributionJson(const hri::Scenario& sc) {
-  const hri::HumanDistribution& d = sc.robustness.human_distribution;
-  nlohmann::json out;
-  if (d.empty()) {
-    out["form"] = "relative_std";
-    out["relative_std"] = SpreadJson(sc.robustness.relative_std);
-    out["nominal"] = nlohmann::json::array();
-    for (std::size_t i = 0; i < sc.human_modes.size(); ++i) {
-      const hri::HumanParameters& h = sc.human_modes[i];
-      out["nominal"].push_back({{"mode", i + 1}, {"J_h", h.J_h}, {"C_h", h.C_h}, {"K_h", h.K_h}});
-    }
-    return out;
-  }
-  out["form"] = "lognormal";
-  out["session_relative_std"] = SpreadJson(d.session_relative_std);
-  out["inflation"] = d.inflation;
-  out["modes"] = nlohmann::json::array();
-  for (std::size_t i = 0; i < d.modes.size(); ++i) {
-    const hri::HumanLogNormal& m = d.modes[i];
-    out["modes"].push_back({{"mode", i + 1},
-                            {"mean", {{"J_h", m.mean.J_h}, {"C_h", m.mean.C_h}, {"K_h", m.mean.K_h}}},
-                            {"log_covariance", ToJson(AsMatrix(m.log_covariance))},
-                            {"covariance_drawn", ToJson(AsMatrix(d.Covariance(static_cast<int>(i))))}});
-  }
-  return out;
-}
-
-// The safe region of --region safe: what was searched, on which plants, and where it ends.
-nlohmann::json SafeRegionJson(const hri::SafeRegion& r, const hri::RobustnessResult& search, std::uint64_t seed) {
-  return {{"rule", "the largest K_v,max with every plant of the search MSS-stable and sqrt(r(T)) <= 1 - margin at "
-                   "every grid point of [K_v,lo, K_v,max] x [B_v,lo, B_v,hi]"},
-          {"plants", search.plants},
-          {"seed", std::to_string(seed)},
-          {"margin", r.margin},
-          {"K_v", {r.K_v[0], r.K_v[1]}},
-          {"B_v", {r.B_v[0], r.B_v[1]}},
-          {"K_points", r.K_points},
-          {"worst_mss_radius", r.worst_mss_radius},
-          {"limit", r.limit}};
-}
-
-nlohmann::json CertificateJson(const hri::CertifyResult& r, const hri::Scenario& sc, const std::string& label,
-                               core::DesignMethod method, const std::vector<Eigen::MatrixXd>& K) {
-  const hri::RobustnessResult& s = r.study;
-  nlohmann::json out;
-  out["plants"] = r.plants;
-  out["failures"] = r.failures;
-  out["confidence"] = r.confidence;
-  out["violation_bound"] = r.violation_bound;
-  out["criterion"] = "mss";
-  out["impedance_region"] = {{"K_v", {s.K_v_values.front(), s.K_v_values.back()}},
-                             {"B_v", {s.B_v_values.front(), s.B_v_values.back()}},
-                             {"grid", {s.grid_K, s.grid_B}},
-                             {"reference", hri::ToString(sc.impedance.reference)},
-                             {"epsilon", sc.impedance.epsilon}};
-  out["distribution"] = DistributionJson(sc);
-  out["controller"] = ToString(method);
-  out["seed"] = std::to_string(r.seed);
-  out["stream_seed"] = std::to_string(r.stream_seed);  // hri::CertificateStreamSeed(seed)
-  out["scenario"] = label;
-  out["gains"] = GainsJson(K);
-  out["gain_convention"] = kGainConventionText;
-  out["tolerance"] = s.tolerance;
-  out["tests"] = s.tests;
-  out["verdicts"] = VerdictCountsJson(s);
-  out["statement"] = r.Statement();
-  out["status"] = {{"termination", ToString(r.outcome.termination)},
-                   {"iterations", r.outcome.iterations},
-                   {"message", r.outcome.message},
-                   {"warnings", r.outcome.warnings}};
-  return out;
-}
-
 void PrintCertificate(const hri::CertifyResult& r, core::DesignMethod method, double seconds) {
   const hri::RobustnessResult& s = r.study;
   std::cout << "mjls certify: " << ToString(method) << "-DMJLS, " << r.plants << " plants x " << s.num_points()
@@ -210,57 +130,36 @@ void RunCertifyCommand(const CertifyArgs& args) {
   CheckOutputPaths({{"--json", args.json}}, {args.scenario});
   hri::Scenario sc = LoadScenario(args.scenario);
   const std::string label = args.scenario.empty() ? "scenarios/srpar_paper.yaml (embedded)" : args.scenario;
-  core::DesignMethod method;
-  hri::CertifyOptions options = CheckedOptions(args, &sc, label, &method);
+  hri::ScenarioCertifyOptions options;
+  options.certify = CheckedOptions(args, &sc, label, &options.controller);
+  options.safe_region = args.region == "safe";
+  options.margin = args.margin;
 
   const auto t0 = std::chrono::steady_clock::now();
   ProgressReporter progress("mjls certify", args.quiet);
-  progress.Phase("designing " + std::string(ToString(method)) + "-DMJLS on the nominal plant");
-  const hri::ScenarioDesign design = DesignOrFail(sc, method == core::DesignMethod::kRobust);
-  const std::vector<Eigen::MatrixXd>& K = method == core::DesignMethod::kLqr ? design.lqr.K : design.rr.K;
-  const hri::RobustnessProblem problem = hri::StudyProblem(sc, K);
-  // --region safe: the region from the study's plants (robustness.plants_per_mode, the seed's own stream, as
-  // analyze and tune draw them), then the certificate on plants drawn afresh over it.
-  std::optional<hri::SafeRegion> region;
-  hri::RobustnessResult search;
-  if (args.region == "safe") {
-    hri::RobustnessOptions o = options.study;
-    o.plants = sc.robustness.plants_per_mode;
-    o.verdicts_only = false;
-    o.keep_radii = false;
-    o.progress = progress.Callback();
-    progress.Phase("safe region: " + std::to_string(o.plants) + " plants x " +
-                       std::to_string(static_cast<long long>(o.grid_K) * o.grid_B) + " grid points",
-                   o.plants, "plants");
-    search = hri::RunRobustnessStudy(problem, o);
-    region = hri::SafeImpedanceRegion(search, args.margin);
-    if (!region->found)
-      throw NumericalFailure("no safe impedance region on this grid: " + region->limit +
-                             " (a smaller --B-v range, a smaller --margin or another design)");
-    options.study.grid_K = region->K_points;
-    options.study.K_v_max = region->K_v[1];
-  }
-  options.study.progress = progress.Callback();
-  progress.Phase("certificate on " + std::to_string(options.study.plants) + " plants x " +
-                     std::to_string(static_cast<long long>(options.study.grid_K) * options.study.grid_B) +
-                     " grid points",
-                 options.study.plants, "plants");
-  const hri::CertifyResult result = hri::Certify(problem, options);
+  options.certify.study.progress = progress.Callback();
+  options.stage = [&progress](const std::string& stage, long long plants) {
+    progress.Phase(stage, plants, plants > 0 ? "plants" : "");
+  };
+  const hri::ScenarioCertificate certificate = hri::CertifyScenario(sc, options);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (certificate.outcome.termination == core::Termination::kNumericalFailure) {
+    throw NumericalFailure(certificate.outcome.message +
+                           (certificate.region ? " (a smaller --B-v range, a smaller --margin or another design)" : ""));
+  }
   progress.Finish();
 
-  nlohmann::json json = CertificateJson(result, sc, label, method, K);
-  if (region) json["safe_region"] = SafeRegionJson(*region, search, options.study.seed);
-  if (!args.json.empty()) WriteFileAtomically(args.json, DumpJson(json));
+  if (!args.json.empty())
+    WriteFileAtomically(args.json, DumpJson(io::CertificateJson(certificate, sc, label, options.controller)));
   if (args.quiet) return;
-  if (region) {
+  if (const auto& region = certificate.region) {
     std::cout << "safe region: K_v in [" << Format(region->K_v[0]) << ", " << Format(region->K_v[1]) << "] x B_v in ["
-              << Format(region->B_v[0]) << ", " << Format(region->B_v[1]) << "]: every one of " << search.plants
-              << " plants MSS-stable with sqrt(r(T)) <= 1 - " << Format(region->margin) << " (worst "
-              << Format(std::sqrt(region->worst_mss_radius), 10) << ")"
+              << Format(region->B_v[0]) << ", " << Format(region->B_v[1]) << "]: every one of "
+              << certificate.search_plants << " plants MSS-stable with sqrt(r(T)) <= 1 - " << Format(region->margin)
+              << " (worst " << Format(std::sqrt(region->worst_mss_radius), 10) << ")"
               << (region->limit.empty() ? "; the whole grid" : "; beyond it, " + region->limit) << "\n";
   }
-  PrintCertificate(result, method, seconds);
+  PrintCertificate(certificate.result, options.controller, seconds);
 }
 
 }  // namespace

@@ -26,15 +26,6 @@ namespace {
 std::string Full(double v) { return Format(v, 17); }
 }  // namespace
 
-nlohmann::json VerdictCountsJson(const hri::RobustnessResult& r) {
-  const hri::VerdictCounts& p = r.per_mode_verdicts;
-  const hri::VerdictCounts& m = r.mss_verdicts;
-  return {{"per_mode",
-           {{"stable", p.stable}, {"marginal_structural", p.structural}, {"unstable", p.unstable},
-            {"undecided", p.undecided}}},
-          {"mean_square", {{"stable", m.stable}, {"unstable", m.unstable}, {"undecided", m.undecided}}}};
-}
-
 std::string DescribeVerdictCounts(const hri::RobustnessResult& r) {
   const hri::VerdictCounts& p = r.per_mode_verdicts;
   const hri::VerdictCounts& m = r.mss_verdicts;
@@ -141,16 +132,6 @@ std::string RadiusHistogramCsv(const hri::RobustnessResult& r, int bins) {
   for (int b = 0; b < bins; ++b)
     os << Full(edge(b)) << "," << Full(edge(b + 1)) << "," << h.per_mode[b] << "," << h.mss[b] << "\n";
   return os.str();
-}
-
-nlohmann::json GainsJson(const std::vector<Eigen::MatrixXd>& K) {
-  nlohmann::json g = nlohmann::json::array();
-  for (const auto& Ki : K) {
-    nlohmann::json row = nlohmann::json::array();
-    for (Eigen::Index c = 0; c < Ki.cols(); ++c) row.push_back(Ki(0, c));
-    g.push_back(row);
-  }
-  return g;
 }
 
 std::string InteractionCsv(const hri::InteractionResult& r) {

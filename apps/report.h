@@ -13,16 +13,17 @@
 #include "mjls/io/json.h"
 #include "mjls/hri/interaction.h"
 #include "mjls/hri/robustness.h"
+#include "mjls/io/study_json.h"
 
 namespace mjls::apps {
+
+using io::GainsJson;
+using io::VerdictCountsJson;
 
 /// Summary of a study (fractions under both criteria, worst radii, counts);
 /// with_grid adds the per-grid-point worst radii and fractions.
 nlohmann::json StudyJson(const hri::RobustnessResult& result, bool with_grid);
-/// The study's tests by three-valued verdict: {per_mode: {stable, marginal_structural, unstable,
-/// undecided}, mean_square: {stable, unstable, undecided}}.
-nlohmann::json VerdictCountsJson(const hri::RobustnessResult& result);
-/// The same counts as one line of text.
+/// The verdict counts of VerdictCountsJson as one line of text.
 std::string DescribeVerdictCounts(const hri::RobustnessResult& result);
 // The verdict rules and VerdictJson are mjls::io's (json.h).
 using io::kMeanSquareRule;
@@ -48,8 +49,6 @@ std::string StudyGridCsv(const hri::RobustnessResult& result);
 /// `bins` equal bins covering [min, max] of both radii (finite tests only), with an edge at
 /// r = 1 printed as 1 exactly (hri::RadiusHistogramLayout): no bin holds radii on both sides of 1.
 std::string RadiusHistogramCsv(const hri::RobustnessResult& result, int bins);
-/// Gains as a list of rows [[K1, K2, K3, Kint], ...].
-nlohmann::json GainsJson(const std::vector<Eigen::MatrixXd>& K);
 /// Time series of the interaction test as CSV.
 std::string InteractionCsv(const hri::InteractionResult& result);
 

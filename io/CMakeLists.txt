@@ -34,6 +34,7 @@ add_library(mjls_io STATIC
   src/paper_results_file.cc
   src/mat_file.cc
   src/identification_files.cc
+  src/study_json.cc
   src/matio_library.cc
 )
 add_library(mjls::io ALIAS mjls_io)

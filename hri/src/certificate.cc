@@ -6,6 +6,7 @@
 
 #include "mjls/core/format.h"
 #include "mjls/core/statistics.h"
+#include "mjls/hri/design.h"
 
 namespace mjls::hri {
 
@@ -104,6 +105,56 @@ CertifyResult Certify(const RobustnessProblem& problem, const CertifyOptions& op
         "not one person's distribution");
   if (r.failures == r.plants) r.outcome.warnings.push_back("every plant failed: the bound is 1 (nothing certified)");
   return r;
+}
+
+ScenarioCertificate CertifyScenario(const Scenario& sc, const ScenarioCertifyOptions& options) {
+  if (!(options.margin >= 0.0 && options.margin < 1.0))
+    throw std::invalid_argument("margin: expected a number in [0, 1) (on the |lambda| scale), got " +
+                                core::FormatNumber(options.margin));
+  const auto stage = [&](const std::string& what, long long plants) {
+    if (options.stage) options.stage(what, plants);
+  };
+  ScenarioCertificate out;
+  const bool robust = options.controller == core::DesignMethod::kRobust;
+  stage("designing " + std::string(ToString(options.controller)) + "-DMJLS on the nominal plant", 0);
+  const ScenarioDesign design = DesignControllers(sc, robust);
+  const std::string diverged = design.lqr.termination == core::Termination::kDiverged ? "LQR-DMJLS recursion diverged: " + design.lqr.message
+                               : robust && design.rr.termination == core::Termination::kDiverged
+                                   ? "RR-DMJLS recursion diverged: " + design.rr.message
+                                   : "";
+  if (!diverged.empty()) {
+    out.outcome.termination = core::Termination::kNumericalFailure;
+    out.outcome.message = diverged;
+    return out;
+  }
+  out.K = robust ? design.rr.K : design.lqr.K;
+  const RobustnessProblem problem = StudyProblem(sc, out.K);
+  CertifyOptions certify = options.certify;
+  if (options.safe_region) {
+    RobustnessOptions search = certify.study;
+    search.plants = sc.robustness.plants_per_mode;
+    search.verdicts_only = false;
+    search.keep_radii = false;
+    search.histogram_bins = 0;
+    stage("safe region: " + std::to_string(search.plants) + " plants x " +
+              std::to_string(static_cast<long long>(search.grid_K) * search.grid_B) + " grid points",
+          search.plants);
+    out.search_plants = search.plants;
+    out.region = SafeImpedanceRegion(RunRobustnessStudy(problem, search), options.margin);
+    if (!out.region->found) {
+      out.outcome.termination = core::Termination::kNumericalFailure;
+      out.outcome.message = "no safe impedance region on this grid: " + out.region->limit;
+      return out;
+    }
+    certify.study.grid_K = out.region->K_points;
+    certify.study.K_v_max = out.region->K_v[1];
+  }
+  stage("certificate on " + std::to_string(certify.study.plants) + " plants x " +
+            std::to_string(static_cast<long long>(certify.study.grid_K) * certify.study.grid_B) + " grid points",
+        certify.study.plants);
+  out.result = Certify(problem, certify);
+  out.outcome = out.result.outcome;
+  return out;
 }
 
 }  // namespace mjls::hri

@@ -168,10 +168,11 @@ TEST_F(ReproduceFigures, BoundaryNeverTouchesAMaskedCell) {
       std::istringstream in(g.substr(a + std::string(block).size(), g.find("EOD\n", a + 10) - a));
       std::vector<double> p;
       std::string line;
+      const int radius_column = column;  // a structured binding is not captured by a C++17 lambda (clang)
       auto value = [&](double k, double b) {
         for (const auto& row : grid)
           if (std::abs(row[0] - k) < 1e-9 && std::abs(row[1] - b) < 1e-9)
-            return column == 2 ? row[2] : std::sqrt(row[3]);
+            return radius_column == 2 ? row[2] : std::sqrt(row[3]);
         ADD_FAILURE() << "no grid point at " << k << ", " << b;
         return std::nan("");
       };

@@ -13,8 +13,15 @@
 #include <cstdint>
 #include <string>
 
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Dense>
+
 #include "mjls/core/types.h"
 #include "mjls/hri/robustness.h"
+#include "mjls/hri/scenario.h"
 
 namespace mjls::hri {
 
@@ -79,5 +86,31 @@ struct SafeRegion {
 /// Throws std::invalid_argument for invalid options or problem (as RunRobustnessStudy, and
 /// "confidence: expected a number in (0, 1)").
 [[nodiscard]] CertifyResult Certify(const RobustnessProblem& problem, const CertifyOptions& options);
+
+/// A scenario's certificate as `mjls certify` and mjls.certify make it: the gains designed on its
+/// nominal plant, with `safe_region` the region searched first (SafeImpedanceRegion on the study
+/// of robustness.plants_per_mode plants, the seed's own stream), then Certify on that region.
+struct ScenarioCertifyOptions {
+  core::DesignMethod controller = core::DesignMethod::kLqr;
+  /// The certificate's study (the region's grid, N, seed S, threads, progress) and confidence.
+  CertifyOptions certify;
+  bool safe_region = false;
+  double margin = 1e-3;  ///< of the safe region, on the |λ| scale, in [0, 1)
+  /// Called as each stage starts with what it does and its plants (0: no count); empty: none.
+  std::function<void(const std::string& stage, long long plants)> stage;
+};
+
+struct ScenarioCertificate {
+  std::vector<Eigen::MatrixXd> K;  ///< u = K x, designed on the nominal plant
+  std::optional<SafeRegion> region;  ///< with safe_region
+  long long search_plants = 0;       ///< the plants the region was searched on
+  CertifyResult result;              ///< empty unless outcome succeeded
+  /// kConverged; kNumericalFailure when the design diverged or no safe region exists (the message says which;
+  /// nothing is certified then).
+  core::Outcome outcome;
+};
+
+/// Throws std::invalid_argument for an invalid scenario or options (as Certify, and "margin: ...").
+[[nodiscard]] ScenarioCertificate CertifyScenario(const Scenario& scenario, const ScenarioCertifyOptions& options);
 
 }  // namespace mjls::hri

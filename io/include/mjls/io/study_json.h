@@ -1,0 +1,33 @@
+#pragma once
+
+// The JSON of robustness studies and certificates (`mjls analyze`, `mjls certify`,
+// mjls.certify): gains, verdict counts, and a scenario's certificate with its
+// distribution and safe region.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <nlohmann/json.hpp>
+
+#include "mjls/core/types.h"
+#include "mjls/hri/certificate.h"
+#include "mjls/hri/robustness.h"
+#include "mjls/hri/scenario.h"
+
+namespace mjls::io {
+
+/// One 1×n row per mode (u = K x).
+nlohmann::json GainsJson(const std::vector<Eigen::MatrixXd>& K);
+
+/// {"per_mode": {stable, marginal_structural, unstable, undecided}, "mean_square": {stable, unstable, undecided}}.
+nlohmann::json VerdictCountsJson(const hri::RobustnessResult& result);
+
+/// certificate.json (docs/certify.md): plants, failures, confidence, violation_bound, criterion,
+/// impedance_region, distribution, controller, seed, stream_seed, scenario (`label`), gains,
+/// gain_convention, tolerance, tests, verdicts, statement, status, and with a searched region
+/// safe_region. No time or thread count: the same bytes for any number of threads.
+nlohmann::json CertificateJson(const hri::ScenarioCertificate& certificate, const hri::Scenario& scenario,
+                               const std::string& label, core::DesignMethod method);
+
+}  // namespace mjls::io
