@@ -32,19 +32,6 @@ struct AnalyzeArgs {
   std::string gain_convention;  // --gain-convention of the gains file
 };
 
-void ParseGrid(const std::string& text, int grid[2]) {
-  const std::string error = "--grid: expected two integers >= 1 as nK,nB, got '" + text + "'";
-  const auto comma = text.find(',');
-  if (comma == std::string::npos) throw BadInput(error);
-  for (int k = 0; k < 2; ++k) {
-    const std::string part = k == 0 ? text.substr(0, comma) : text.substr(comma + 1);
-    if (part.empty() || part.find_first_not_of("0123456789") != std::string::npos || part.size() > 6)
-      throw BadInput(error);
-    grid[k] = std::stoi(part);
-    if (grid[k] < 1) throw BadInput(error);
-  }
-}
-
 void PrintSummary(const std::string& controller, const std::string& study_case, hri::ReferenceConversion reference,
                   const hri::RobustnessResult& result, double seconds) {
   std::cout << "mjls analyze: " << controller << ", " << study_case << " impedance, reference "

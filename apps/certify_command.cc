@@ -63,20 +63,6 @@ void ParseRange(const std::string& text, const std::string& flag, double range[2
   range[1] = v[1];
 }
 
-// "nK,nB", two integers >= 1.
-void ParseGrid(const std::string& text, int grid[2]) {
-  const std::string error = "--grid: expected two integers >= 1 as nK,nB, got '" + text + "'";
-  const auto comma = text.find(',');
-  if (comma == std::string::npos) throw BadInput(error);
-  for (int k = 0; k < 2; ++k) {
-    const std::string part = k == 0 ? text.substr(0, comma) : text.substr(comma + 1);
-    if (part.empty() || part.find_first_not_of("0123456789") != std::string::npos || part.size() > 6)
-      throw BadInput(error);
-    grid[k] = std::stoi(part);
-    if (grid[k] < 1) throw BadInput(error);
-  }
-}
-
 // The flags' values over the scenario's: controller, region, plants, seed. Every check runs
 // before any computation.
 hri::CertifyOptions CheckedOptions(const CertifyArgs& args, hri::Scenario* sc, const std::string& label,

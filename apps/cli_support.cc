@@ -10,4 +10,17 @@ std::string RenameField(const std::string& why, const std::vector<std::pair<std:
   return otherwise + why;
 }
 
+void ParseGrid(const std::string& text, int grid[2]) {
+  const std::string error = "--grid: expected two integers >= 1 as nK,nB, got '" + text + "'";
+  const auto comma = text.find(',');
+  if (comma == std::string::npos) throw BadInput(error);
+  for (int k = 0; k < 2; ++k) {
+    const std::string part = k == 0 ? text.substr(0, comma) : text.substr(comma + 1);
+    if (part.empty() || part.find_first_not_of("0123456789") != std::string::npos || part.size() > 6)
+      throw BadInput(error);
+    grid[k] = std::stoi(part);
+    if (grid[k] < 1) throw BadInput(error);
+  }
+}
+
 }  // namespace mjls::apps

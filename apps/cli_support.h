@@ -48,6 +48,9 @@ using io::BadInput;
 std::string RenameField(const std::string& why, const std::vector<std::pair<std::string, std::string>>& names,
                         const std::string& otherwise = "");
 
+/// --grid nK,nB: two integers >= 1 (at most 6 digits each); throws BadInput naming --grid.
+void ParseGrid(const std::string& text, int grid[2]);
+
 // The file formats live in mjls::io; the commands read fields with its functions.
 using io::DumpJson;
 using io::EmitMatrix;

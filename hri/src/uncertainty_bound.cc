@@ -79,17 +79,28 @@ bool UncertaintyBoundOptions::IsValid(std::string* why) const {
   return true;
 }
 
-std::vector<ModeUncertaintyReport> DeriveSrparUncertaintyReport(
-    const RobotParameters& robot, const std::vector<HumanParameters>& nominal,
-    const HumanRelativeStd& relative_std, double sample_time,
-    const UncertaintyBoundOptions& options) {
-  // The checks in the order of the sampler overload, relative_std last (its messages unchanged).
+namespace {
+
+// The options, the robot and the nominal humans, checked as both overloads need them.
+void CheckDerivationInputs(const RobotParameters& robot, const std::vector<HumanParameters>& nominal,
+                           const UncertaintyBoundOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument(why);
   robot.Validate();
   if (nominal.empty()) throw std::invalid_argument("human_modes: expected at least one mode");
   for (std::size_t i = 0; i < nominal.size(); ++i)
     nominal[i].Validate(internal::ItemKey("human_modes", static_cast<int>(i)));
+}
+
+}  // namespace
+
+std::vector<ModeUncertaintyReport> DeriveSrparUncertaintyReport(
+    const RobotParameters& robot, const std::vector<HumanParameters>& nominal,
+    const HumanRelativeStd& relative_std, double sample_time,
+    const UncertaintyBoundOptions& options) {
+  // The checks in the order of the sampler overload, relative_std last (its messages unchanged).
+  CheckDerivationInputs(robot, nominal, options);
+  std::string why;
   if (!relative_std.IsValid(&why)) throw std::invalid_argument("robustness.relative_std." + why);
   return DeriveSrparUncertaintyReport(robot, nominal, HumanSampler(nominal, relative_std), sample_time, options);
 }
@@ -97,12 +108,7 @@ std::vector<ModeUncertaintyReport> DeriveSrparUncertaintyReport(
 std::vector<ModeUncertaintyReport> DeriveSrparUncertaintyReport(
     const RobotParameters& robot, const std::vector<HumanParameters>& nominal, const HumanSampler& sampler,
     double sample_time, const UncertaintyBoundOptions& options) {
-  std::string why;
-  if (!options.IsValid(&why)) throw std::invalid_argument(why);
-  robot.Validate();
-  if (nominal.empty()) throw std::invalid_argument("human_modes: expected at least one mode");
-  for (std::size_t i = 0; i < nominal.size(); ++i)
-    nominal[i].Validate(internal::ItemKey("human_modes", static_cast<int>(i)));
+  CheckDerivationInputs(robot, nominal, options);
   if (sampler.num_modes() != static_cast<int>(nominal.size()))
     throw std::invalid_argument("robustness.human_distribution: expected one entry per mode (" +
                                 std::to_string(nominal.size()) + " modes), got " +
