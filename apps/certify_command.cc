@@ -6,6 +6,8 @@
 //   point of the impedance region's grid; the exact Clopper–Pearson bound on the probability
 //   that a plant is not mean-square stable somewhere on the region. docs/certify.md.
 
+#include "certify_command.h"
+
 #include <chrono>
 #include <cmath>
 #include <iostream>
@@ -34,14 +36,7 @@ constexpr int kDefaultPlants = 10000;
 
 struct CertifyArgs {
   std::string scenario;  // empty: the embedded default
-  std::string controller;
-  std::optional<int> plants;
-  double confidence = 0.99;
-  std::optional<std::uint64_t> seed;
-  std::string K_v, B_v, grid;
-  std::string region = "given";  ///< "given" (the grid as it is) or "safe" (SafeImpedanceRegion first)
-  double margin = 1e-3;
-  int threads = 0;
+  CertifySettings settings;
   std::string json;
   bool quiet = false;
 };
@@ -63,10 +58,11 @@ void ParseRange(const std::string& text, const std::string& flag, double range[2
   range[1] = v[1];
 }
 
-// The flags' values over the scenario's: controller, region, plants, seed. Every check runs
-// before any computation.
-hri::CertifyOptions CheckedOptions(const CertifyArgs& args, hri::Scenario* sc, const std::string& label,
-                                   core::DesignMethod* method) {
+}  // namespace
+
+hri::ScenarioCertifyOptions CertifyOptionsFor(const CertifySettings& args, hri::Scenario* sc, const std::string& label) {
+  hri::ScenarioCertifyOptions out;
+  core::DesignMethod* method = &out.controller;
   *method = sc->controller.value_or(core::DesignMethod::kLqr);
   if (!args.controller.empty() && !FromString(args.controller, method))
     throw BadInput("--controller: expected lqr or rr, got '" + args.controller + "'");
@@ -81,7 +77,9 @@ hri::CertifyOptions CheckedOptions(const CertifyArgs& args, hri::Scenario* sc, c
     throw BadInput("--region: expected given or safe, got '" + args.region + "'");
   if (!(args.margin >= 0.0 && args.margin < 1.0))
     throw BadInput("--margin: expected a number in [0, 1) (on the |lambda| scale), got " + Format(args.margin));
-  hri::CertifyOptions options;
+  out.safe_region = args.region == "safe";
+  out.margin = args.margin;
+  hri::CertifyOptions& options = out.certify;
   options.confidence = args.confidence;
   options.study = hri::StudyOptions(*sc, sc->impedance.reference, ResolveThreads(args.threads));
   options.study.plants = args.plants.value_or(kDefaultPlants);
@@ -95,8 +93,10 @@ hri::CertifyOptions CheckedOptions(const CertifyArgs& args, hri::Scenario* sc, c
         why, {{"grid", grid}, {"plants", "--plants"}, {"plants x grid", "--plants x " + grid}}, "robustness.");
     throw BadInput(message.rfind("robustness.", 0) == 0 ? label + ": " + message : message);
   }
-  return options;
+  return out;
 }
+
+namespace {
 
 void PrintCertificate(const hri::CertifyResult& r, core::DesignMethod method, double seconds) {
   const hri::RobustnessResult& s = r.study;
@@ -116,10 +116,7 @@ void RunCertifyCommand(const CertifyArgs& args) {
   CheckOutputPaths({{"--json", args.json}}, {args.scenario});
   hri::Scenario sc = LoadScenario(args.scenario);
   const std::string label = args.scenario.empty() ? "scenarios/srpar_paper.yaml (embedded)" : args.scenario;
-  hri::ScenarioCertifyOptions options;
-  options.certify = CheckedOptions(args, &sc, label, &options.controller);
-  options.safe_region = args.region == "safe";
-  options.margin = args.margin;
+  hri::ScenarioCertifyOptions options = CertifyOptionsFor(args.settings, &sc, label);
 
   const auto t0 = std::chrono::steady_clock::now();
   ProgressReporter progress("mjls certify", args.quiet);
@@ -161,30 +158,30 @@ void RegisterCertifyCommand(CLI::App& app) {
       "somewhere on the region, at the given confidence. See docs/certify.md");
   cmd->add_option("scenario", args->scenario,
                   "Scenario file (default: the embedded scenarios/srpar_paper.yaml, whose spread is generic)");
-  cmd->add_option("--controller", args->controller,
+  cmd->add_option("--controller", args->settings.controller,
                   "lqr or rr: the design to certify, designed on the scenario's nominal plant (default: the "
                   "scenario's controller: key, else lqr)");
-  cmd->add_option("--plants", args->plants,
+  cmd->add_option("--plants", args->settings.plants,
                   "N, plants drawn for the certificate (default " + std::to_string(kDefaultPlants) +
                       "; with no failure, eps = 1 - (1 - confidence)^(1/N), about 4.6/N at 0.99)");
-  cmd->add_option("--confidence", args->confidence, "1 - beta, in (0, 1): how sure the bound is")
+  cmd->add_option("--confidence", args->settings.confidence, "1 - beta, in (0, 1): how sure the bound is")
       ->capture_default_str();
-  cmd->add_option("--seed", args->seed,
+  cmd->add_option("--seed", args->settings.seed,
                   "S (default: robustness.seed); the plants use a stream salted from S, so they are never those "
                   "of analyze, tune or the RR derivation with the same seed")
       ->check(kSeed);
-  cmd->add_option("--K-v", args->K_v, "lo:hi, the region's virtual stiffness range (default: robustness.K_v)");
-  cmd->add_option("--B-v", args->B_v, "lo:hi, the region's virtual damping range (default: robustness.B_v)");
-  cmd->add_option("--grid", args->grid, "nK,nB grid points of the region (default: robustness.grid)");
-  cmd->add_option("--region", args->region,
+  cmd->add_option("--K-v", args->settings.K_v, "lo:hi, the region's virtual stiffness range (default: robustness.K_v)");
+  cmd->add_option("--B-v", args->settings.B_v, "lo:hi, the region's virtual damping range (default: robustness.B_v)");
+  cmd->add_option("--grid", args->settings.grid, "nK,nB grid points of the region (default: robustness.grid)");
+  cmd->add_option("--region", args->settings.region,
                   "given: certify the grid as it is; safe: first find the stiffest safe region, the largest K_v,max "
                   "with every plant of robustness.plants_per_mode MSS-stable with --margin at every grid point of "
                   "[K_v,lo, K_v,max] x the B_v range, then certify it on plants drawn afresh")
       ->capture_default_str();
-  cmd->add_option("--margin", args->margin,
+  cmd->add_option("--margin", args->settings.margin,
                   "--region safe: sqrt(r(T)) <= 1 - margin at every point (the |lambda| scale)")
       ->capture_default_str();
-  cmd->add_option("--threads", args->threads, "worker threads (default: the hardware count); no effect on the result")
+  cmd->add_option("--threads", args->settings.threads, "worker threads (default: the hardware count); no effect on the result")
       ->check(kAtLeastOne);
   cmd->add_option("--json", args->json,
                   "write the certificate: plants, failures, confidence, violation_bound, impedance_region, "

@@ -18,6 +18,7 @@
 #include <pybind11/stl.h>
 
 #include "analyze_command.h"
+#include "certify_command.h"
 #include "cli_support.h"
 #include "bindings.h"
 #include "convert.h"
@@ -32,6 +33,7 @@
 #include "mjls/identification/log.h"
 #include "mjls/io/json.h"
 #include "mjls/io/problem_file.h"
+#include "mjls/io/study_json.h"
 #include "mjls/io/yaml_fields.h"
 #include "progress.h"
 #include "report.h"
@@ -201,6 +203,55 @@ py::dict Analyze(const py::object& scenario, const py::object& controller, const
   py::dict out = FromJson(report.json);
   out["arrays"] = StudyArrays(report.result);
   return out;
+}
+
+// (lo, hi) or "lo:hi", as the text of --K-v / --B-v (their checks give the CLI's messages).
+std::string RangeText(const py::object& range, const std::string& flag) {
+  if (range.is_none()) return "";
+  if (py::isinstance<py::str>(range)) return range.cast<std::string>();
+  if ((py::isinstance<py::tuple>(range) || py::isinstance<py::list>(range)) && py::len(range) == 2)
+    return py::repr(py::float_(range[py::int_(0)])).cast<std::string>() + ":" +
+           py::repr(py::float_(range[py::int_(1)])).cast<std::string>();
+  throw BadInput(flag + ": expected lo:hi with 0 <= lo <= hi, got " + py::repr(range).cast<std::string>());
+}
+
+py::dict Certify(const py::object& scenario, const py::object& controller, const py::object& plants,
+                 double confidence, const py::object& seed, const py::object& K_v, const py::object& B_v,
+                 const py::object& grid, const std::string& region, double margin, const py::object& threads,
+                 const py::object& progress) {
+  apps::CertifySettings settings;
+  if (!controller.is_none()) settings.controller = controller.cast<std::string>();
+  if (!plants.is_none()) settings.plants = IntArgument(plants, "plants", 1, "an integer >= 1");
+  settings.confidence = confidence;
+  if (!seed.is_none()) {
+    if (seed.cast<long long>() < 0) throw BadInput("--seed: expected an integer >= 0");
+    settings.seed = seed.cast<std::uint64_t>();
+  }
+  settings.K_v = RangeText(K_v, "--K-v");
+  settings.B_v = RangeText(B_v, "--B-v");
+  settings.grid = GridText(grid);
+  settings.region = region;
+  settings.margin = margin;
+  settings.threads = Threads(threads);
+  const ScenarioArgument sa = ReadScenarioArgument(scenario);
+  hri::Scenario sc = sa.is_dict ? apps::WithContext("scenario", [&] { return apps::ParseScenario(sa.node); })
+                                : apps::LoadScenario(sa.path);
+  const std::string label = sa.is_dict ? "scenario (dict)"
+                            : sa.path.empty() ? "scenarios/srpar_paper.yaml (embedded)"
+                                              : sa.path;
+  hri::ScenarioCertifyOptions options = apps::CertifyOptionsFor(settings, &sc, label);
+  Watch watch;
+  options.certify.study.progress = watch.OnPlant(/*count=*/true);
+  options.stage = [&watch](const std::string&, long long plants) {
+    watch.done = 0;
+    watch.total = plants;
+  };
+  hri::ScenarioCertificate certificate;
+  RunInterruptibly(&watch.stop, [&] { certificate = hri::CertifyScenario(sc, options); }, watch.Poll(progress));
+  if (certificate.outcome.termination == core::Termination::kNumericalFailure)
+    RaiseNumericalError(certificate.outcome.message, {{"status", {{"termination", "numerical_failure"},
+                                                                  {"message", certificate.outcome.message}}}});
+  return FromJson(io::CertificateJson(certificate, sc, label, options.controller));
 }
 
 std::vector<id::ExperimentLog> ReadLogs(const py::object& logs, const std::string& column_spec) {
@@ -429,6 +480,13 @@ void DefineModule(py::module_& m) {
         "holds 'labels' (arrays t, mode, probability: the decoded mode of every sample, as --labels-out).\n"
         "bootstrap=N, seed: the parametric bootstrap of --bootstrap. scenario_out=True adds 'scenario_out',\n"
         "the YAML of --scenario-out.");
+  m.def("certify", &Certify, arg("scenario") = py::none(), py::kw_only(), arg("controller") = py::none(),
+        arg("plants") = py::none(), arg("confidence") = 0.99, arg("seed") = py::none(), arg("K_v") = py::none(),
+        arg("B_v") = py::none(), arg("grid") = py::none(), arg("region") = "given", arg("margin") = 1e-3,
+        arg("threads") = py::none(), arg("progress") = py::none(),
+        "`mjls certify`: the dict of its --json (certificate.json, docs/certify.md). K_v, B_v: (lo, hi); grid:\n"
+        "(nK, nB); region='safe' searches the stiffest safe K_v range first (safe_region in the result).\n"
+        "mjls.NumericalError when no safe region exists. Ctrl-C raises KeyboardInterrupt within one plant.");
   m.def("tune", &Tune, arg("scenario") = py::none(),
         "`mjls tune` with its flags as keywords (max_evals=..., plants=...); the dict of its --json plus\n"
         "'tuned_scenario', the YAML of --out. Ctrl-C raises KeyboardInterrupt after the current evaluation\n"

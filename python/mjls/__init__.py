@@ -17,7 +17,9 @@ The functions of the ``mjls`` command line, with Python arguments and results:
 - ``identify(logs, scenario=None, modes=None|S|"auto", **options)``: human ankle
   J_h, C_h, K_h per mode; logs without a mode column need ``modes`` (HMM) and
   give ``labels`` (the decoded mode of every sample) too;
-- ``tune(scenario=None, **options)``: design parameters for stability margin.
+- ``tune(scenario=None, **options)``: design parameters for stability margin;
+- ``certify(scenario=None, plants=None, confidence=0.99, region="given"|"safe", **options)``:
+  the Clopper-Pearson certificate of ``mjls certify`` for a person's plant distribution.
 
 Results are the dicts of the CLI's ``--json`` output (matrices as 2-D NumPy
 arrays). Bad input raises ``ValueError`` with the CLI's message; a numerical
@@ -26,8 +28,8 @@ dict the CLI writes before it exits 3). Ctrl-C during ``analyze`` or ``tune``
 raises ``KeyboardInterrupt``.
 """
 
-from ._mjls import (NumericalError, analyze, dare, design, dlqr, identify, mode_radii, mss_radius, mss_stable,
-                   stability, tune)
+from ._mjls import (NumericalError, analyze, certify, dare, design, dlqr, identify, mode_radii, mss_radius,
+                   mss_stable, stability, tune)
 
-__all__ = ["NumericalError", "analyze", "dare", "design", "dlqr", "identify", "mode_radii", "mss_radius", "mss_stable",
-           "stability", "tune"]
+__all__ = ["NumericalError", "analyze", "certify", "dare", "design", "dlqr", "identify", "mode_radii", "mss_radius",
+           "mss_stable", "stability", "tune"]
