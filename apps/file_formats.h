@@ -43,10 +43,7 @@ using io::kGainConventionText;
 /// hri::DesignControllers, with a diverged recursion turned into NumericalFailure (exit 3).
 inline hri::ScenarioDesign DesignOrFail(const hri::Scenario& scenario, bool with_rr = true) {
   hri::ScenarioDesign d = hri::DesignControllers(scenario, with_rr);
-  if (d.lqr.termination == core::Termination::kDiverged)
-    throw NumericalFailure("LQR-DMJLS recursion diverged: " + d.lqr.message);
-  if (with_rr && d.rr.termination == core::Termination::kDiverged)
-    throw NumericalFailure("RR-DMJLS recursion diverged: " + d.rr.message);
+  if (const std::string failure = hri::DesignFailure(d, with_rr); !failure.empty()) throw NumericalFailure(failure);
   return d;
 }
 

@@ -208,9 +208,7 @@ IdentifySetup SetUpIdentify(const IdentifySettings& settings, ScenarioNode scena
 
 IdentifyOutputs RunIdentification(const IdentifySetup& setup, const std::vector<id::ExperimentLog>& logs,
                                   const IdentifyRequest& request, ProgressReporter* progress) {
-  const bool labeled = !setup.options.ignore_mode_column &&
-                       std::all_of(logs.begin(), logs.end(), [](const id::ExperimentLog& log) { return log.has_mode; });
-  if (request.labels && labeled)
+  if (request.labels && id::UsesLabels(logs, setup.options.ignore_mode_column))
     throw BadInput("--labels-out: only for logs without a mode column (or with --ignore-mode-column)");
   id::SessionOptions options = setup.options;
   options.stage = [progress](const std::string& stage) { progress->Phase(stage); };

@@ -118,10 +118,7 @@ ScenarioCertificate CertifyScenario(const Scenario& sc, const ScenarioCertifyOpt
   const bool robust = options.controller == core::DesignMethod::kRobust;
   stage("designing " + std::string(ToString(options.controller)) + "-DMJLS on the nominal plant", 0);
   const ScenarioDesign design = DesignControllers(sc, robust);
-  const std::string diverged = design.lqr.termination == core::Termination::kDiverged ? "LQR-DMJLS recursion diverged: " + design.lqr.message
-                               : robust && design.rr.termination == core::Termination::kDiverged
-                                   ? "RR-DMJLS recursion diverged: " + design.rr.message
-                                   : "";
+  const std::string diverged = DesignFailure(design, robust);
   if (!diverged.empty()) {
     out.outcome.termination = core::Termination::kNumericalFailure;
     out.outcome.message = diverged;

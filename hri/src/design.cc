@@ -62,6 +62,12 @@ ScenarioDesign DesignControllers(const Scenario& sc, bool with_rr) {
   return d;
 }
 
+std::string DesignFailure(const ScenarioDesign& d, bool with_rr) {
+  if (d.lqr.termination == core::Termination::kDiverged) return "LQR-DMJLS recursion diverged: " + d.lqr.message;
+  if (with_rr && d.rr.termination == core::Termination::kDiverged) return "RR-DMJLS recursion diverged: " + d.rr.message;
+  return "";
+}
+
 RobustnessProblem StudyProblem(const Scenario& sc, const std::vector<Eigen::MatrixXd>& K) {
   return RobustnessProblem{sc.robot, sc.human_modes, sc.transition, sc.sample_time, K};
 }

@@ -19,7 +19,7 @@ bool UseLabels(const SessionOptions& options, const std::vector<ExperimentLog>& 
   const ExperimentLog* with = nullptr;
   const ExperimentLog* without = nullptr;
   for (const auto& log : logs) (log.has_mode ? with : without) = &log;
-  if (!options.ignore_mode_column && without == nullptr) {
+  if (UsesLabels(logs, options.ignore_mode_column)) {
     if (options.modes == kChooseModes)
       throw std::invalid_argument(
           "modes auto: the logs have a mode column; add ignore_mode_column to identify the modes from the data");
@@ -92,6 +92,11 @@ SessionResult IdentifyDecoded(const std::vector<ExperimentLog>& logs, const hri:
 }
 
 }  // namespace
+
+bool UsesLabels(const std::vector<ExperimentLog>& logs, bool ignore_mode_column) {
+  return !ignore_mode_column &&
+         std::all_of(logs.begin(), logs.end(), [](const ExperimentLog& log) { return log.has_mode; });
+}
 
 bool SessionOptions::IsValid(std::string* why) const {
   if (modes < kChooseModes) {

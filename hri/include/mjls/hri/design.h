@@ -4,6 +4,7 @@
 // LQR-DMJLS and RR-DMJLS gains designed on it, and the robustness study of
 // those gains.
 
+#include <string>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -57,6 +58,10 @@ struct ScenarioDesign {
 /// the LQR recursion diverged. Gains 1×4 per mode, u = K x (units: mjls/hri.h). Cost: lqr.horizon steps of each
 /// recursion (and DeriveSrparUncertainty if derived). Throws std::invalid_argument for an invalid scenario.
 [[nodiscard]] ScenarioDesign DesignControllers(const Scenario& scenario, bool with_rr = true);
+
+/// Why `design` holds no gains to use ("" when it does): "LQR-DMJLS recursion diverged: ..." (or RR-DMJLS's,
+/// with `with_rr`).
+std::string DesignFailure(const ScenarioDesign& design, bool with_rr);
 
 /// The study problem of `K` (one 1×4 gain per mode, u = K x) on the nominal plant; RunRobustnessStudy validates.
 RobustnessProblem StudyProblem(const Scenario& scenario, const std::vector<Eigen::MatrixXd>& K);

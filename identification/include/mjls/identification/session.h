@@ -74,6 +74,9 @@ struct SessionResult {
 [[nodiscard]] SessionResult IdentifySession(const std::vector<ExperimentLog>& logs, const hri::RobotParameters& robot,
                                             const SessionOptions& options);
 
+/// True when IdentifySession fits on the logs' labels: every log has a mode column and it is not ignored.
+bool UsesLabels(const std::vector<ExperimentLog>& logs, bool ignore_mode_column);
+
 /// Why `fit` holds no usable estimate ("" when every mode has one); SessionResult::failure.
 std::string IdentificationFailure(const IdentificationResult& fit);
 
