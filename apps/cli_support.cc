@@ -20,11 +20,13 @@ std::string FlagNames(const std::string& message, const std::vector<std::string>
   for (std::size_t i = 0; i < head;) {
     if (i == 0 || !word(message[i - 1])) {
       bool renamed = false;
-      for (const std::string& option : options) {
+      for (const std::string& entry : options) {
+        const std::size_t equals = entry.find('=');
+        const std::string option = entry.substr(0, equals);
         const std::size_t end = i + option.size();
         if (end > head || message.compare(i, option.size(), option) != 0 || (end < message.size() && word(message[end])))
           continue;
-        std::string flag = "--" + option;
+        std::string flag = "--" + (equals == std::string::npos ? option : entry.substr(equals + 1));
         std::replace(flag.begin(), flag.end(), '_', '-');
         out += flag;
         i = end;

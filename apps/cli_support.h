@@ -48,7 +48,8 @@ std::string RenameField(const std::string& why, const std::vector<std::pair<std:
 
 /// A library's message with its options named by the command's flags: every whole-word
 /// occurrence of a listed option before the message's first ':' becomes "--" + the option with
-/// '-' for '_' ("plants x grid: ..." → "--plants x --grid: ...", "max_evals: ..." → "--max-evals: ...").
+/// '-' for '_' ("plants x grid: ..." → "--plants x --grid: ...", "max_evals: ..." → "--max-evals: ...");
+/// an entry "option=flag" names a flag that is not the option's name ("tau_h_amplitude=tau_h").
 std::string FlagNames(const std::string& message, const std::vector<std::string>& options);
 
 /// Runs `step`; an std::invalid_argument it throws is rethrown with FlagNames(options), and

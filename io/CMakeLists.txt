@@ -44,6 +44,7 @@ add_library(mjls_io STATIC
   src/matio_library.cc
   src/mat_variables.cc
   src/child_process.cc
+  src/scenario_problem.cc
 )
 add_library(mjls::io ALIAS mjls_io)
 # The default scenario, the published numbers and the tuned designs, built in

@@ -87,11 +87,15 @@ py::dict Design(const py::object& problem, const std::string& method, bool stead
   options.stability_tolerance = tolerance;
   std::string why;
   if (!options.IsValid(&why)) throw BadInput(why);
+  // YAML text (a str with a line break, as mjls.export returns it), a path, or a dict.
+  const bool is_text = py::isinstance<py::str>(problem) && problem.cast<std::string>().find('\n') != std::string::npos;
   std::string path;
-  const bool from_file = AsPath(problem, &path);
-  if (!from_file && !py::isinstance<py::dict>(problem))
-    throw BadInput("problem: expected a path or a dict in the problem-file schema");
-  const YAML::Node node = from_file ? YAML::Node() : ToYaml(problem, "problem");
+  const bool from_file = !is_text && AsPath(problem, &path);
+  if (!from_file && !is_text && !py::isinstance<py::dict>(problem))
+    throw BadInput("problem: expected a path, a dict in the problem-file schema, or its YAML text");
+  const YAML::Node node = from_file ? YAML::Node()
+                          : is_text ? io::LoadYamlText(problem.cast<std::string>(), "problem (YAML text)")
+                                    : ToYaml(problem, "problem");
   core::DesignResult result;
   {
     py::gil_scoped_release release;

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "mjls/core/format.h"
+#include "mjls/core/markov_chain.h"
 #include "mjls/io/json.h"
 #include "mjls/io/scenario_file.h"
 #include "mjls/io/yaml_fields.h"
@@ -99,6 +101,53 @@ void AddUncertaintyJson(const id::ModeEstimate& m, nlohmann::json* json) {
   (*json)["covariance_model"] = model;
   // The full covariance of log θ, from which the intervals come (the personalize step's input).
   (*json)["log_covariance"] = {{"parameters", {"log J_h", "log C_h", "log K_h"}}, {"matrix", log_cov}};
+}
+
+SimulationSetUp SetUpSimulation(SimulationRequest request, ScenarioNode scenario) {
+  SimulationSetUp out;
+  out.robot = ReadRobot(scenario);
+  out.human = ReadHumanModes(scenario);
+  out.transition = ReadMatrix(Require(scenario.root, "", "transition"), "transition");
+  id::SyntheticLogOptions& o = request.log;
+  if (request.segment_min || request.segment_max) {
+    if (!request.mean_dwell.empty())
+      throw std::invalid_argument(
+          "mean_dwell/segment_min/segment_max: a mean dwell or dwell segments, not both (segments set the dwell)");
+    o.switching = id::ModeSwitching::kSegments;
+    if (request.segment_min) o.segment_min = *request.segment_min;
+    if (request.segment_max) o.segment_max = *request.segment_max;
+  }
+  if (request.sample_rate) {
+    if (!(*request.sample_rate > 0 && std::isfinite(*request.sample_rate)))
+      throw std::invalid_argument("sample_rate: expected a finite number > 0 [Hz], got " +
+                                  core::FormatNumber(*request.sample_rate));
+    o.sample_rate = *request.sample_rate;
+  } else if (scenario.root["sample_time"]) {
+    const double ts = ReadDouble(scenario.root["sample_time"], "sample_time");
+    if (!(ts > 0)) throw std::invalid_argument(scenario.name + ": sample_time: expected > 0");
+    o.sample_rate = 1.0 / ts;
+  }
+  if (!(request.encoder_counts >= 0)) throw std::invalid_argument("encoder_counts: expected >= 0");
+  if (request.encoder_counts > 0) o.encoder_resolution = 2.0 * M_PI / request.encoder_counts;
+  std::string why;
+  if (!o.IsValid(&why)) throw std::invalid_argument(why);
+  // The readable dwell converted once to the chain per step (core::PerStepChain).
+  std::vector<double> dwell = request.mean_dwell;
+  std::string where = "mean_dwell";
+  const YAML::Node sim = scenario.root["simulation"];
+  if (dwell.empty() && o.switching == id::ModeSwitching::kPerStep && sim && sim.IsMap() && sim["mean_dwell"]) {
+    where = scenario.name + ": simulation.mean_dwell";
+    const Eigen::VectorXd d = ReadVector(sim["mean_dwell"], where);
+    dwell.assign(d.data(), d.data() + d.size());
+  }
+  if (!dwell.empty()) {
+    Eigen::VectorXd d = Eigen::VectorXd::Constant(out.transition.rows(), dwell.front());
+    if (dwell.size() > 1) d = Eigen::Map<const Eigen::VectorXd>(dwell.data(), static_cast<Eigen::Index>(dwell.size()));
+    out.transition = core::PerStepChain(out.transition, d, 1.0 / o.sample_rate, where);
+  }
+  out.options = o;
+  out.scenario = std::move(scenario);
+  return out;
 }
 
 namespace {

@@ -18,6 +18,10 @@ The functions of the ``mjls`` command line, with Python arguments and results:
   J_h, C_h, K_h per mode; logs without a mode column need ``modes`` (HMM) and
   give ``labels`` (the decoded mode of every sample) too;
 - ``tune(scenario=None, **options)``: design parameters for stability margin;
+- ``simulate(scenario=None, duration=20.0, **options)``: a synthetic log of
+  ``mjls simulate --log`` (columns as arrays, and the CSV text);
+- ``export(scenario=None)``: the scenario's design problem as the YAML text of
+  ``mjls export --problem`` (``design`` reads it back);
 - ``certify(scenario=None, plants=None, confidence=0.99, region="given"|"safe", **options)``:
   the Clopper-Pearson certificate of ``mjls certify`` for a person's plant distribution.
 
@@ -28,8 +32,8 @@ dict the CLI writes before it exits 3). Ctrl-C during ``analyze`` or ``tune``
 raises ``KeyboardInterrupt``.
 """
 
-from ._mjls import (NumericalError, analyze, certify, dare, design, dlqr, identify, mode_radii, mss_radius,
-                   mss_stable, stability, tune)
+from ._mjls import (NumericalError, analyze, certify, dare, design, dlqr, export, identify, mode_radii,
+                   mss_radius, mss_stable, simulate, stability, tune)
 
-__all__ = ["NumericalError", "analyze", "certify", "dare", "design", "dlqr", "identify", "mode_radii", "mss_radius",
-           "mss_stable", "stability", "tune"]
+__all__ = ["NumericalError", "analyze", "certify", "dare", "design", "dlqr", "export", "identify", "mode_radii",
+           "mss_radius", "mss_stable", "simulate", "stability", "tune"]

@@ -28,6 +28,15 @@ TEST(FlagNames, RenamesTheListedOptionsBeforeTheColon) {
   EXPECT_EQ(FlagNames("", options), "");
 }
 
+TEST(FlagNames, AnEntryOptionEqualsFlagNamesAnotherFlag) {
+  const std::vector<std::string> options = {"excitation_phi=excitation", "f_min", "f_max"};
+  EXPECT_EQ(FlagNames("excitation_phi: expected a finite number > 0, got 0", options),
+            "--excitation: expected a finite number > 0, got 0");
+  EXPECT_EQ(FlagNames("f_min/f_max: expected finite 0 < f_min <= f_max", options),
+            "--f-min/--f-max: expected finite 0 < f_min <= f_max");
+  EXPECT_EQ(FlagNames("excitation: expected", options), "excitation: expected");
+}
+
 TEST(OptionText, OneMessagePerValueNamedByTheCaller) {
   auto message = [](auto parse) {
     try {

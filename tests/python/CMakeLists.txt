@@ -1,6 +1,6 @@
 # The Python module under Debian's python3 and NumPy (unittest, nothing else),
 # next to the CLI it must equal.
-foreach(name test_design test_stability test_commands test_identify test_interrupt test_dlqr test_certify)
+foreach(name test_design test_stability test_commands test_identify test_interrupt test_dlqr test_certify test_scenario_functions)
   add_test(NAME python_${name} COMMAND ${Python3_EXECUTABLE} -m unittest -v ${name}
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(python_${name} PROPERTIES LABELS python TIMEOUT 300

@@ -133,7 +133,7 @@ class BadInputIsTheCliMessage(unittest.TestCase):
                                  keyword_message(stderr))
 
     def test_not_a_problem(self):
-        with self.assertRaisesRegex(ValueError, "^problem: expected a path or a dict"):
+        with self.assertRaisesRegex(ValueError, "^problem: expected a path, a dict in the problem-file schema, or its YAML text"):
             mjls.design(42)
         with self.assertRaisesRegex(ValueError, r"^problem\.modes\[1\]\.F: expected a dict, list"):
             mjls.design({"transition": [[1.0]], "modes": [{"F": object()}]})

@@ -6,6 +6,7 @@
 // the identified modes, and the decoded labels of logs without a mode column.
 // What `mjls identify` and mjls.identify write, byte for byte.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,7 @@
 #include "mjls/identification/log.h"
 #include "mjls/identification/session.h"
 #include "mjls/identification/switching.h"
+#include "mjls/identification/synthetic.h"
 
 namespace mjls::io {
 
@@ -50,6 +52,35 @@ struct SessionSetUp {
 };
 /// Throws std::invalid_argument: SessionOptions::IsValid's message (naming the options), or the robot's key.
 SessionSetUp SetUpSession(identification::SessionOptions options, ScenarioNode scenario);
+
+/// A synthetic log as `mjls simulate` and mjls.simulate are asked for it: the log's options
+/// and what is read from the scenario or converted once.
+struct SimulationRequest {
+  identification::SyntheticLogOptions log;
+  /// Hz; unset: 1/sample_time of the scenario when it has one, else log.sample_rate.
+  std::optional<double> sample_rate;
+  /// Dwell segments instead of the chain per step: either bound given sets log.switching to
+  /// kSegments (the other keeps log's value).
+  std::optional<double> segment_min, segment_max;
+  /// s, one for every mode or one per mode: the log's chain per step has these mean dwells and
+  /// the jumps of the scenario's transition (core::PerStepChain). Empty: the scenario's
+  /// simulation.mean_dwell when it has one and the switching is per step, else the
+  /// transition as it is (per sample step).
+  std::vector<double> mean_dwell;
+  double encoder_counts = 0.0;  ///< > 0: log.encoder_resolution = 2 pi / encoder_counts
+};
+
+/// What SimulateLog needs: the scenario's robot, human modes and chain per step, and the options.
+struct SimulationSetUp {
+  ScenarioNode scenario;
+  hri::RobotParameters robot;
+  std::vector<hri::HumanParameters> human;
+  Eigen::MatrixXd transition;  ///< per sample step of options.sample_rate
+  identification::SyntheticLogOptions options;
+};
+/// Throws std::invalid_argument naming the request's fields ("mean_dwell: ...", "sample_rate:
+/// ...", the log options' own as SyntheticLogOptions::IsValid names them) or the scenario's keys.
+SimulationSetUp SetUpSimulation(SimulationRequest request, ScenarioNode scenario);
 
 /// The JSON of an identification (`mjls identify --json`, mjls.identify): per
 /// mode the estimates, std, ci95, covariance_model, log_covariance, segments,
