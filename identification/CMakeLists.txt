@@ -14,6 +14,7 @@ add_library(mjls_identification
   src/diagnostics.cc
   src/synthetic.cc
   src/calibration.cc
+  src/scenario_calibration.cc
   src/hmm.cc
   src/switching_em.cc
   src/switching.cc

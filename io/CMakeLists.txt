@@ -45,6 +45,7 @@ add_library(mjls_io STATIC
   src/mat_variables.cc
   src/child_process.cc
   src/scenario_problem.cc
+  src/calibration_json.cc
 )
 add_library(mjls::io ALIAS mjls_io)
 # The default scenario, the published numbers and the tuned designs, built in

@@ -19,7 +19,7 @@ namespace py = pybind11;
 /// the functions on mjls::core and mjls::io alone.
 void DefineCoreFunctions(py::module_& m);
 
-/// simulate, export (scenario_functions.cc).
+/// simulate, export, calibrate (scenario_functions.cc).
 void DefineScenarioFunctions(py::module_& m);
 
 }  // namespace mjls::python

@@ -1,5 +1,6 @@
-// mjls.simulate and mjls.export: the library calls of `mjls simulate` (io::SetUpSimulation,
-// identification::SimulateLog) and `mjls export` (io::ExportScenarioProblem).
+// mjls.simulate, mjls.export and mjls.calibrate: the library calls of `mjls simulate`
+// (io::SetUpSimulation, identification::SimulateLog), `mjls export` (io::ExportScenarioProblem)
+// and `mjls calibrate` (identification::CalibrateScenario, io::CalibrationJson).
 
 #include <sstream>
 #include <string>
@@ -13,7 +14,11 @@
 #include "convert.h"
 #include "mjls/identification/log.h"
 #include "mjls/identification/synthetic.h"
+#include "mjls/identification/scenario_calibration.h"
+#include "mjls/io/calibration_json.h"
 #include "mjls/io/identification_files.h"
+#include "mjls/io/option_text.h"
+#include "mjls/io/paper_results_file.h"
 #include "mjls/io/json.h"
 #include "mjls/io/scenario_problem.h"
 #include "mjls/io/yaml_fields.h"
@@ -155,6 +160,66 @@ py::dict Export(const py::object& scenario) {
   return out;
 }
 
+// free=None | ["K_s", ...] | "K_s,jacobian".
+std::vector<hri::RobotParameter> FreeArgument(const py::handle& value) {
+  if (py::isinstance<py::str>(value)) return io::ParseRobotParameters(value.cast<std::string>(), "free");
+  std::string text;
+  if (py::hasattr(value, "__iter__"))
+    for (const py::handle item : value) {
+      if (!py::isinstance<py::str>(item))
+        throw BadInput("free: expected robot parameter names, got " + py::repr(item).cast<std::string>());
+      text += (text.empty() ? "" : ",") + item.cast<std::string>();
+    }
+  if (text.empty()) throw BadInput("free: expected a list of robot parameter names, got " + py::repr(value).cast<std::string>());
+  return io::ParseRobotParameters(text, "free");
+}
+
+py::dict Calibrate(const py::object& scenario, const py::kwargs& kwargs) {
+  id::ScenarioCalibrationOptions options;
+  id::CalibrationOptions& c = options.calibration;
+  c.num_threads = Threads(py::none());
+  for (const auto& item : kwargs) {
+    const std::string key = item.first.cast<std::string>();
+    const py::object v = py::reinterpret_borrow<py::object>(item.second);
+    if (v.is_none()) continue;  // the default
+    if (key == "free") c.free = FreeArgument(v);
+    else if (key == "horizon") c.horizon = IntArgument(v, key, 1, "a number of steps >= 1");
+    else if (key == "fit_horizon") c.fit_horizon = BoolArgument(v, key);
+    else if (key == "fit") options.fit = BoolArgument(v, key);
+    else if (key == "min_horizon") c.min_horizon = IntArgument(v, key, 1, "an integer >= 1");
+    else if (key == "max_horizon") c.max_horizon = IntArgument(v, key, 1, "an integer >= 1");
+    else if (key == "bound_factor") c.bound_factor = NumberArgument(v, key);
+    else if (key == "multistarts") c.multistarts = IntArgument(v, key, 1, "an integer >= 1");
+    else if (key == "start_spread") c.start_spread = NumberArgument(v, key);
+    else if (key == "max_iterations") c.max_iterations = IntArgument(v, key, 1, "an integer >= 1");
+    else if (key == "threads") c.num_threads = Threads(v);
+    else if (key == "seed") {
+      if (!py::isinstance<py::int_>(v) || v.cast<long long>() < 0)
+        throw BadInput("seed: expected an integer >= 0, got " + py::repr(v).cast<std::string>());
+      c.seed = v.cast<std::uint64_t>();
+    } else if (key == "mu_sweep") {
+      options.mu_sweep = DwellArgument(v);  // a number or a list of numbers
+    } else {
+      throw py::type_error("calibrate() got an unexpected keyword argument '" + key + "'");
+    }
+  }
+  const ScenarioArgument sa = ReadScenarioArgument(scenario);
+  std::string label;
+  const hri::Scenario sc = LoadScenarioArgument(sa, &label);
+  // The CLI's name of the embedded scenario in this JSON.
+  const std::string source = sa.is_dict || !sa.path.empty() ? label : "embedded scenarios/srpar_paper.yaml";
+  id::ScenarioCalibration calibration;
+  {
+    py::gil_scoped_release release;
+    calibration = InScenario(label, [&] { return id::CalibrateScenario(sc, io::PaperResults(), options); });
+  }
+  const nlohmann::json json = io::CalibrationJson(calibration, source);
+  if (!calibration.result.success) RaiseNumericalError(calibration.result.message, json);
+  py::dict out = FromJson(json);
+  out["scenario_out"] = io::CalibratedScenarioText(calibration, source);
+  return out;
+}
+
 }  // namespace
 
 void DefineScenarioFunctions(py::module_& m) {
@@ -172,6 +237,12 @@ void DefineScenarioFunctions(py::module_& m) {
         "`mjls export`: the scenario's design problem (nominal F_i, B_i, Q, R, RR uncertainty, P_i(N), N, mu,\n"
         "alpha). 'problem' is the YAML text of --problem (mjls.design(result['problem']) gives the gains\n"
         "`mjls reproduce` designs, bit for bit); 'modes', 'states', 'inputs', 'scenario'.");
+  m.def("calibrate", &Calibrate, arg("scenario") = py::none(),
+        "`mjls calibrate`: the robot constants (and N with fit_horizon=True) fitted so that LQR-DMJLS reproduces\n"
+        "the paper's Table 3 gains; keywords named as the flags (free=['K_s', ...] or 'K_s,jacobian', horizon,\n"
+        "fit_horizon, fit=False for --no-fit, min_horizon, max_horizon, bound_factor, multistarts, start_spread,\n"
+        "seed, threads, max_iterations, mu_sweep=[mu, ...]). The dict of its --json plus 'scenario_out', the\n"
+        "YAML of --scenario-out; mjls.NumericalError (with that dict) when no start is usable.");
 }
 
 }  // namespace mjls::python

@@ -113,4 +113,16 @@ std::array<double, 2> ParseRange(const std::string& text, const std::string& nam
   return v;
 }
 
+std::vector<hri::RobotParameter> ParseRobotParameters(const std::string& text, const std::string& name) {
+  std::vector<hri::RobotParameter> out;
+  for (const auto& item : SplitList(text)) {
+    hri::RobotParameter p;
+    if (!hri::FromString(item, &p))
+      throw std::invalid_argument(name + ": unknown robot parameter '" + item +
+                                  "' (expected K_s, jacobian, J_plat, C_plat, J_m, C_m, J_p, C_p, N_p, rho)");
+    out.push_back(p);
+  }
+  return out;
+}
+
 }  // namespace mjls::io

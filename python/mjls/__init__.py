@@ -22,6 +22,8 @@ The functions of the ``mjls`` command line, with Python arguments and results:
   ``mjls simulate --log`` (columns as arrays, and the CSV text);
 - ``export(scenario=None)``: the scenario's design problem as the YAML text of
   ``mjls export --problem`` (``design`` reads it back);
+- ``calibrate(scenario=None, **options)``: the robot constants fitted to the
+  paper's Table 3 gains (``mjls calibrate``);
 - ``certify(scenario=None, plants=None, confidence=0.99, region="given"|"safe", **options)``:
   the Clopper-Pearson certificate of ``mjls certify`` for a person's plant distribution.
 
@@ -32,8 +34,8 @@ dict the CLI writes before it exits 3). Ctrl-C during ``analyze`` or ``tune``
 raises ``KeyboardInterrupt``.
 """
 
-from ._mjls import (NumericalError, analyze, certify, dare, design, dlqr, export, identify, mode_radii,
+from ._mjls import (NumericalError, analyze, calibrate, certify, dare, design, dlqr, export, identify, mode_radii,
                    mss_radius, mss_stable, simulate, stability, tune)
 
-__all__ = ["NumericalError", "analyze", "certify", "dare", "design", "dlqr", "export", "identify", "mode_radii",
+__all__ = ["NumericalError", "analyze", "calibrate", "certify", "dare", "design", "dlqr", "export", "identify", "mode_radii",
            "mss_radius", "mss_stable", "simulate", "stability", "tune"]

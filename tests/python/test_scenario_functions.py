@@ -128,5 +128,34 @@ class Export(unittest.TestCase):
             self.assertEqual(str(raised.exception), keyword_message(stderr))
 
 
+class Calibrate(unittest.TestCase):
+    def test_equals_cli_json_and_scenario(self):
+        for flags, kwargs in ((["--free", "K_s,jacobian", "--multistarts", "2", "--threads", "2"],
+                               {"free": ["K_s", "jacobian"], "multistarts": 2, "threads": 2}),
+                              (["--no-fit", "--mu-sweep", "1,inf", "--scenario", PAPER],
+                               {"fit": False, "mu_sweep": [1, float("inf")], "scenario": PAPER})):
+            with self.subTest(flags=flags), tempfile.TemporaryDirectory() as tmp:
+                yaml_path = os.path.join(tmp, "calibrated.yaml")
+                code, expected, stderr = run_cli("calibrate", "--quiet", "--scenario-out", yaml_path, *flags)
+                self.assertEqual(code, 0, stderr)
+                scenario = kwargs.pop("scenario", None)
+                result = mjls.calibrate(scenario, **kwargs)
+                with open(yaml_path) as f:
+                    self.assertEqual(result.pop("scenario_out"), f.read())
+                self.assertEqual(plain(result), expected)
+
+    def test_bad_input_gives_the_cli_message(self):
+        for flags, kwargs in ((["--free", "K_s,bogus"], {"free": "K_s,bogus"}),
+                              (["--bound-factor", "0.5"], {"bound_factor": 0.5}),
+                              (["--min-horizon", "100", "--max-horizon", "10", "--fit-horizon"],
+                               {"min_horizon": 100, "max_horizon": 10, "fit_horizon": True})):
+            with self.subTest(flags=flags):
+                code, stderr = cli("calibrate", *flags)
+                self.assertEqual(code, 2, stderr)
+                with self.assertRaises(ValueError) as raised:
+                    mjls.calibrate(**kwargs)
+                self.assertEqual(str(raised.exception), keyword_message(stderr))
+
+
 if __name__ == "__main__":
     unittest.main()

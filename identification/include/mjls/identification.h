@@ -12,6 +12,7 @@
 // std::invalid_argument naming the file, line, column or field; a fit that
 // does not converge is reported in the result.
 #include "mjls/identification/calibration.h"
+#include "mjls/identification/scenario_calibration.h"
 #include "mjls/identification/identify.h"
 #include "mjls/identification/log.h"
 #include "mjls/identification/session.h"

@@ -8,9 +8,11 @@
 
 #include <array>
 #include <string>
+#include <vector>
 
 #include "mjls/core/types.h"
 #include "mjls/hri/robustness.h"
+#include "mjls/hri/srpar.h"
 #include "mjls/hri/study.h"
 #include "mjls/identification/identify.h"
 #include "mjls/tuning/scenario_tuning.h"
@@ -23,6 +25,10 @@ identification::CovarianceModel ParseCovariance(const std::string& text, const s
 identification::InputInterpolation ParseInterpolation(const std::string& text, const std::string& name);
 /// identify's number of modes: "" is 0 (not given), "auto" identification::kChooseModes, else S >= 1.
 int ParseModes(const std::string& text, const std::string& name);
+
+/// calibrate's free robot parameters: a comma-separated list of K_s, jacobian, J_plat, C_plat,
+/// J_m, C_m, J_p, C_p, N_p, rho ("<name>: unknown robot parameter 'X' (expected ...)").
+std::vector<hri::RobotParameter> ParseRobotParameters(const std::string& text, const std::string& name);
 
 /// tune's objective: "stable-fraction", "worst-radius", "robust-region" or "impedance-margin".
 tuning::Objective ParseObjective(const std::string& text, const std::string& name);
