@@ -46,6 +46,7 @@ add_library(mjls_io STATIC
   src/child_process.cc
   src/scenario_problem.cc
   src/calibration_json.cc
+  src/personalize.cc
 )
 add_library(mjls::io ALIAS mjls_io)
 # The default scenario, the published numbers and the tuned designs, built in
