@@ -35,6 +35,7 @@
 #include "mjls/io/json.h"
 #include "mjls/io/mat_file.h"
 #include "mjls/io/option_text.h"
+#include "mjls/io/personalize.h"
 #include "mjls/io/scenario_file.h"
 #include "mjls/io/study_json.h"
 #include "mjls/io/tune_history.h"
@@ -310,6 +311,72 @@ py::dict Identify(const py::object& logs, const py::object& scenario, const py::
   return result;
 }
 
+// `mjls personalize`: identify (as Identify, with the CLI's defaults), then io::Personalize.
+py::dict Personalize(const py::object& logs, const py::object& scenario, const py::object& modes,
+                     bool ignore_mode_column, const std::string& columns, int tune_evals, int tune_plants,
+                     const py::object& plants, double confidence, const py::object& seed, const py::object& K_v,
+                     const py::object& B_v, const py::object& grid, double margin, const py::object& threads,
+                     const py::object& progress) {
+  io::PersonalizeOptions options;
+  options.tune_evals = tune_evals;
+  options.tune_plants = tune_plants;
+  std::string why;
+  if (!options.IsValid(&why)) throw BadInput(why);
+  hri::CertifyRequest& request = options.certify;
+  if (!plants.is_none()) request.plants = IntArgument(plants, "plants", 1, "an integer >= 1");
+  request.confidence = confidence;
+  if (!seed.is_none()) {
+    if (seed.cast<long long>() < 0) throw BadInput("seed: expected an integer >= 0");
+    request.seed = seed.cast<std::uint64_t>();
+  }
+  request.K_v = RangeArgument(K_v, "K_v");
+  request.B_v = RangeArgument(B_v, "B_v");
+  request.grid = GridArgument(grid);
+  request.margin = margin;
+  request.threads = Threads(threads);
+  id::SessionOptions session;
+  session.fit.num_threads = request.threads;
+  session.modes = ModesArgument(modes);
+  session.ignore_mode_column = ignore_mode_column;
+  const ScenarioArgument sa = ReadScenarioArgument(scenario);
+  const io::SessionSetUp setup = io::SetUpSession(
+      session, sa.is_dict ? io::ScenarioNode{sa.node, "scenario", "scenario"} : io::LoadScenarioNode(sa.path));
+  const std::vector<id::ExperimentLog> data = ReadLogs(logs, columns);
+  id::SessionResult r;
+  {
+    py::gil_scoped_release release;
+    r = id::IdentifySession(data, setup.robot, setup.options);
+  }
+  if (!r.switching.failure.empty()) throw core::NumericalFailure(r.switching.failure);
+  const nlohmann::json identification = io::SessionJson(r);
+  if (!r.failure.empty()) RaiseNumericalError(r.failure + "; nothing written", identification);
+  Watch watch;
+  options.stop = &watch.stop;
+  options.stage = [&watch](const std::string&, long long count, const std::string&) {
+    watch.done = 0;
+    watch.total = count;
+  };
+  options.on_evaluation = [&watch] { watch.done.fetch_add(1, std::memory_order_relaxed); };
+  options.on_plant = watch.OnPlant(/*count=*/true);
+  io::Personalization p;
+  const std::string person = io::ScenarioWithModes(setup.scenario, r);
+  RunInterruptibly(&watch.stop, [&] { p = io::Personalize(setup.scenario.name, r.fit, identification, person, options); },
+                   watch.Poll(progress));
+  if (p.certificate.outcome.termination == core::Termination::kNumericalFailure)
+    RaiseNumericalError(p.certificate.outcome.message +
+                            " (a smaller B_v range, a smaller margin or tune_evals N); nothing written",
+                        {{"status", io::ToJson(p.certificate.outcome)}});
+  py::dict out, files;
+  for (const auto& [name, text] : p.files) {
+    files[py::str(name)] = text;
+    const std::string key = name.substr(0, name.find('.'));
+    const bool is_json = name.size() > 5 && name.compare(name.size() - 5, 5, ".json") == 0;
+    out[py::str(key)] = is_json ? FromJson(nlohmann::json::parse(text)) : py::object(py::str(text));
+  }
+  out["files"] = files;
+  return out;
+}
+
 // parameters= as a list of names or a comma-separated string.
 std::vector<std::string> ParameterNames(const py::object& parameters) {
   if (py::isinstance<py::str>(parameters)) return io::SplitList(parameters.cast<std::string>());
@@ -463,6 +530,16 @@ void DefineModule(py::module_& m) {
         "`mjls certify`: the dict of its --json (certificate.json, docs/certify.md). K_v, B_v: (lo, hi); grid:\n"
         "(nK, nB); region='safe' searches the stiffest safe K_v range first (safe_region in the result).\n"
         "mjls.NumericalError when no safe region exists. Ctrl-C raises KeyboardInterrupt within one plant.");
+  m.def("personalize", &Personalize, arg("logs"), arg("scenario") = py::none(), py::kw_only(),
+        arg("modes") = py::none(), arg("ignore_mode_column") = false, arg("columns") = "", arg("tune_evals") = 0,
+        arg("tune_plants") = 50, arg("plants") = py::none(), arg("confidence") = 0.99, arg("seed") = py::none(),
+        arg("K_v") = py::none(), arg("B_v") = py::none(), arg("grid") = py::none(), arg("margin") = 1e-3,
+        arg("threads") = py::none(), arg("progress") = py::none(),
+        "`mjls personalize`: identify the person from the logs (as identify), optionally tune Q_diag and R on\n"
+        "the person's plants (tune_evals=N), then find the stiffest safe impedance region and certify it. Returns\n"
+        "'identification' and 'certificate' (dicts), 'person' (YAML), 'summary', with tuning 'tuning' and\n"
+        "'tuned', and 'files' (name -> text: what `mjls personalize --out DIR` writes in DIR, byte for byte).\n"
+        "mjls.NumericalError when no safe region exists. Ctrl-C raises KeyboardInterrupt.");
   m.def("tune", &Tune, arg("scenario") = py::none(),
         "`mjls tune` with its flags as keywords (max_evals=..., plants=...); the dict of its --json plus\n"
         "'tuned_scenario', the YAML of --out. Ctrl-C raises KeyboardInterrupt after the current evaluation\n"

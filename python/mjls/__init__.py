@@ -17,6 +17,8 @@ The functions of the ``mjls`` command line, with Python arguments and results:
 - ``identify(logs, scenario=None, modes=None|S|"auto", **options)``: human ankle
   J_h, C_h, K_h per mode; logs without a mode column need ``modes`` (HMM) and
   give ``labels`` (the decoded mode of every sample) too;
+- ``personalize(logs, scenario=None, tune_evals=0, **options)``: from one
+  person's logs to a certified safe impedance region (``mjls personalize``);
 - ``tune(scenario=None, **options)``: design parameters for stability margin;
 - ``simulate(scenario=None, duration=20.0, **options)``: a synthetic log of
   ``mjls simulate --log`` (columns as arrays, and the CSV text);
@@ -35,7 +37,7 @@ raises ``KeyboardInterrupt``.
 """
 
 from ._mjls import (NumericalError, analyze, calibrate, certify, dare, design, dlqr, export, identify, mode_radii,
-                   mss_radius, mss_stable, simulate, stability, tune)
+                   mss_radius, mss_stable, personalize, simulate, stability, tune)
 
 __all__ = ["NumericalError", "analyze", "calibrate", "certify", "dare", "design", "dlqr", "export", "identify", "mode_radii",
-           "mss_radius", "mss_stable", "simulate", "stability", "tune"]
+           "mss_radius", "mss_stable", "personalize", "simulate", "stability", "tune"]

@@ -157,5 +157,53 @@ class Calibrate(unittest.TestCase):
                 self.assertEqual(str(raised.exception), keyword_message(stderr))
 
 
+class Personalize(unittest.TestCase):
+    REGION = ["--K-v", "10:100", "--B-v", "0:0", "--grid", "5,1", "--plants", "200", "--threads", "2"]
+    KEYWORDS = {"K_v": (10, 100), "B_v": (0, 0), "grid": (5, 1), "plants": 200, "threads": 2}
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        cls.log = os.path.join(cls.tmp.name, "person.csv")
+        code, stderr = cli("simulate", "--log", cls.log, "--quiet", "--duration", "20", "--force-noise", "0.05")
+        assert code == 0, stderr
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def test_files_equal_the_cli_directory(self):
+        for flags, kwargs in (([], {}), (["--tune-evals", "4", "--tune-plants", "5"], {"tune_evals": 4, "tune_plants": 5})):
+            with self.subTest(flags=flags):
+                out = os.path.join(self.tmp.name, "out")
+                code, stderr = cli("personalize", self.log, "--out", out, "--quiet", *self.REGION, *flags)
+                self.assertEqual(code, 0, stderr)
+                result = mjls.personalize(self.log, **self.KEYWORDS, **kwargs)
+                self.assertEqual(sorted(result["files"]), sorted(os.listdir(out)))
+                for name, text in result["files"].items():
+                    with open(os.path.join(out, name)) as f:
+                        expected = f.read()
+                    if name == "tuning.json":  # its wall time differs
+                        self.assertEqual(json.loads(text)["best"], json.loads(expected)["best"])
+                        continue
+                    self.assertEqual(text, expected, name)
+                self.assertEqual(plain(result["certificate"]), json.loads(result["files"]["certificate.json"]))
+                self.assertEqual(result["person"], result["files"]["person.yaml"])
+                self.assertEqual("tuned" in result, bool(kwargs))
+
+    def test_no_safe_region_gives_the_cli_message(self):
+        code, stderr = cli("personalize", self.log, "--out", os.path.join(self.tmp.name, "none"), "--K-v", "0:100",
+                           "--plants", "50", "--grid", "3,2")
+        self.assertEqual(code, 3, stderr)
+        self.assertFalse(os.path.exists(os.path.join(self.tmp.name, "none")))
+        with self.assertRaises(mjls.NumericalError) as raised:
+            mjls.personalize(self.log, K_v=(0, 100), plants=50, grid=(3, 2))
+        self.assertEqual(str(raised.exception), keyword_message(stderr))
+        with self.assertRaises(ValueError) as raised:
+            mjls.personalize(self.log, tune_evals=-1)
+        code, stderr = cli("personalize", self.log, "--out", os.path.join(self.tmp.name, "none"), "--tune-evals", "-1")
+        self.assertEqual(str(raised.exception), keyword_message(stderr))
+
+
 if __name__ == "__main__":
     unittest.main()
