@@ -98,7 +98,9 @@ void RunAnalyzeCommand(const AnalyzeArgs& args) {
   const std::string label = args.scenario.empty() ? "scenarios/srpar_paper.yaml (embedded)" : args.scenario;
   // Given gains are checked before anything is computed.
   if (!args.gains.empty())
-    options.gains = LoadGains(args.gains, sc.num_modes(), 1, 4, GainConventionFlag(args.gain_convention));
+    options.gains = WithFlagNames({"gains", "gain_convention"}, [&] {
+      return LoadGains(args.gains, sc.num_modes(), 1, 4, GainConventionOption(args.gain_convention, "--gain-convention"));
+    });
   ProgressReporter progress("mjls analyze", args.quiet);
   options.progress = progress.Callback();
   options.stage = [&progress](const std::string& stage, long long plants) {

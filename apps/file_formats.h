@@ -18,7 +18,7 @@ using io::DescribeGains;
 using io::DropPerModeScenarioKeys;
 using io::EmitScenario;
 using io::GainConvention;
-using io::GainConventionFlag;
+using io::GainConventionOption;
 using io::IsMatFile;
 using io::LoadGains;
 using io::LoadScenario;

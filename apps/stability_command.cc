@@ -67,8 +67,10 @@ StabilityCheck Check(const StabilityArgs& args) {
     c.K.assign(system.num_modes(), Eigen::MatrixXd::Zero(system.num_inputs(), system.num_states()));
   } else {
     c.loop_kind = "closed";
-    c.K = LoadGains(args.gains, system.num_modes(), system.num_inputs(), system.num_states(),
-                    GainConventionFlag(args.gain_convention));
+    c.K = WithFlagNames({"gains", "gain_convention"}, [&] {
+      return LoadGains(args.gains, system.num_modes(), system.num_inputs(), system.num_states(),
+                       GainConventionOption(args.gain_convention, "--gain-convention"));
+    });
   }
   c.loop = core::AssessClosedLoop(system, c.K, args.tolerance);
   if (without_input) c.loop.uncontrollable.clear();  // no input: nothing to move, nothing to list

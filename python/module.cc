@@ -124,8 +124,8 @@ YAML::Node GainsNode(const py::object& gains) {
 
 py::dict Analyze(const py::object& scenario, const py::object& controller, const std::string& study_case,
                  const py::object& reference, const py::object& grid, const py::object& plants,
-                 const py::object& threads, const py::object& gains, bool fractions_only, bool radii,
-                 const py::object& progress) {
+                 const py::object& threads, const py::object& gains, const std::string& gain_convention,
+                 bool fractions_only, bool radii, const py::object& progress) {
   hri::ScenarioStudyOptions options;
   if (!controller.is_none()) options.controller = io::ParseDesignMethod(controller.cast<std::string>(), "controller");
   options.study_case = io::ParseStudyCase(study_case, "case");
@@ -148,9 +148,11 @@ py::dict Analyze(const py::object& scenario, const py::object& controller, const
   hri::ScenarioStudy study;
   RunInterruptibly(&watch.stop, [&] {
     const hri::Scenario sc = LoadScenarioArgument(sa, &label);
-    if (gains_given)
-      options.gains = gains_as_data ? io::ParseGains(gains_node, "gains", sc.num_modes(), 1, 4)
-                                    : io::LoadGains(gains_source, sc.num_modes(), 1, 4);
+    if (gains_given) {
+      const io::GainConvention declared = io::GainConventionOption(gain_convention, "gain_convention");
+      options.gains = gains_as_data ? io::ParseGains(gains_node, "gains", sc.num_modes(), 1, 4, declared)
+                                    : io::LoadGains(gains_source, sc.num_modes(), 1, 4, declared);
+    }
     watch.total = options.plants.value_or(sc.robustness.plants_per_mode);
     study = InScenario(label, [&] { return hri::StudyScenario(sc, options); });
   }, poll);
@@ -507,7 +509,7 @@ void DefineModule(py::module_& m) {
   DefineScenarioFunctions(m);
   m.def("analyze", &Analyze, arg("scenario") = py::none(), py::kw_only(), arg("controller") = py::none(),
         arg("case") = "variable", arg("reference") = py::none(), arg("grid") = py::none(),
-        arg("plants") = py::none(), arg("threads") = py::none(), arg("gains") = py::none(),
+        arg("plants") = py::none(), arg("threads") = py::none(), arg("gains") = py::none(), arg("gain_convention") = "",
         arg("fractions_only") = false, arg("radii") = false, arg("progress") = py::none(),
         "The robustness study of `mjls analyze` (paper Section 6); the dict of its --json, plus 'arrays'\n"
         "(K_v, B_v, per grid point fractions and worst radii; per test radii with radii=True).\n"

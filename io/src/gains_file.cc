@@ -51,7 +51,7 @@ const char* Describe(GainConvention c) { return c == GainConvention::kNegated ? 
 // The convention that holds: the file's and the flag's must agree when both are given.
 GainConvention Resolve(GainConvention file, GainConvention declared, const std::string& name) {
   if (file != GainConvention::kUnspecified && declared != GainConvention::kUnspecified && file != declared)
-    throw BadInput("--gain-convention " + std::string(Describe(declared)) + " contradicts " + name +
+    throw BadInput("gain_convention: " + std::string(Describe(declared)) + " contradicts " + name +
                    ", whose gains are " + Describe(file));
   return file != GainConvention::kUnspecified ? file : declared;
 }
@@ -68,8 +68,8 @@ GainConvention ParseGainConvention(const std::string& text, const std::string& w
                  "'");
 }
 
-GainConvention GainConventionFlag(const std::string& text) {
-  return text.empty() ? GainConvention::kUnspecified : ParseGainConvention(text, "--gain-convention");
+GainConvention GainConventionOption(const std::string& text, const std::string& name) {
+  return text.empty() ? GainConvention::kUnspecified : ParseGainConvention(text, name);
 }
 
 std::vector<Eigen::MatrixXd> PublishedGains(core::DesignMethod table) {
@@ -86,7 +86,7 @@ std::vector<Eigen::MatrixXd> LoadGains(const std::string& source, int modes, int
     try {
       CheckSizes(K, "gains", modes, inputs, states);
     } catch (const std::invalid_argument& e) {
-      throw BadInput("--gains " + source + ": the published table does not fit this system: " + e.what());
+      throw BadInput("gains " + source + ": the published table does not fit this system: " + e.what());
     }
     return K;
   }

@@ -37,6 +37,17 @@ TEST(FlagNames, AnEntryOptionEqualsFlagNamesAnotherFlag) {
   EXPECT_EQ(FlagNames("excitation: expected", options), "excitation: expected");
 }
 
+TEST(FlagNames, APathThatHoldsAnOptionsNameStaysAsItIs) {
+  const std::vector<std::string> options = {"gains", "gain_convention", "f_min", "f_max"};
+  EXPECT_EQ(FlagNames("gains/matlab.json: gains[2]: expected 1x4", options), "gains/matlab.json: gains[2]: expected 1x4");
+  EXPECT_EQ(FlagNames("out/gains: expected a map", options), "out/gains: expected a map");
+  EXPECT_EQ(FlagNames("/tmp/gains: expected a map", options), "/tmp/gains: expected a map");
+  EXPECT_EQ(FlagNames("gains paper-lqr: the published table does not fit", options),
+            "--gains paper-lqr: the published table does not fit");
+  EXPECT_EQ(FlagNames("gain_convention: u = -K x contradicts a.json", options),
+            "--gain-convention: u = -K x contradicts a.json");
+}
+
 TEST(OptionText, OneMessagePerValueNamedByTheCaller) {
   auto message = [](auto parse) {
     try {

@@ -1,5 +1,6 @@
 """mjls.analyze, mjls.identify and mjls.tune against the CLI's JSON, and their messages."""
 
+import json
 import os
 import re
 import subprocess
@@ -44,6 +45,27 @@ class Analyze(unittest.TestCase):
                     self.assertGreater(verdicts["per_mode"]["marginal_structural"], 0)
                 self.assertLessEqual(verdicts["per_mode"]["marginal_structural"],
                                      tests if kwargs.get("case") == "minimal" else tests // 3)
+
+    def test_gain_convention_declared_as_the_cli_flag(self):
+        paper = mjls.analyze(PAPER, grid=(2, 2), plants=3, threads=1, gains="paper-lqr", fractions_only=True)
+        with tempfile.TemporaryDirectory() as tmp:
+            matlab = os.path.join(tmp, "matlab.json")  # the published gains as MATLAB's dlqr gives them: u = -K x
+            with open(matlab, "w") as f:
+                json.dump({"gains": [(-k).reshape(1, 4).tolist() for k in paper["gains"]]}, f)
+            code, expected, stderr = run_cli("analyze", "--scenario", PAPER, "--grid", "2,2", "--plants", "3",
+                                             "--threads", "1", "--quiet", "--fractions-only", "--gains", matlab,
+                                             "--gain-convention", "u=-Kx")
+            self.assertEqual(code, 0, stderr)
+            result = mjls.analyze(PAPER, grid=(2, 2), plants=3, threads=1, gains=matlab, gain_convention="u=-Kx",
+                                  fractions_only=True)
+            self.assertEqual(without(plain(result), "seconds", "arrays"), without(expected, "seconds"))
+            np.testing.assert_array_equal(result["gains"], paper["gains"])
+            self.assertEqual(result["study"]["grid_points"], paper["study"]["grid_points"])
+        code, _, stderr = run_cli("analyze", "--grid", "2,2", "--gains", "paper-lqr", "--gain-convention", "u=-Kx")
+        self.assertEqual(code, 2, stderr)
+        with self.assertRaises(ValueError) as raised:
+            mjls.analyze(grid=(2, 2), gains="paper-lqr", gain_convention="u=-Kx")
+        self.assertEqual(str(raised.exception), keyword_message(stderr))
 
     def test_radii_on_request_and_given_gains(self):
         design = mjls.design(os.path.join(self.tmp, "p.yaml"))

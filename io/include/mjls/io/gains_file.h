@@ -21,8 +21,9 @@ enum class GainConvention { kUnspecified, kPaper, kNegated };
 /// "u = K x" / "u=Kx" → kPaper, "u = -K x" / "u=-Kx" → kNegated (spaces and '*' ignored);
 /// throws BadInput("<where>: expected u = K x (the paper's) or u = -K x (MATLAB's dlqr), got '...'").
 GainConvention ParseGainConvention(const std::string& text, const std::string& where);
-/// The value of --gain-convention: kUnspecified when not given ("").
-GainConvention GainConventionFlag(const std::string& text);
+/// The value of an option declaring the convention (the CLI's --gain-convention, Python's
+/// gain_convention=): kUnspecified when not given (""), else ParseGainConvention(text, name).
+GainConvention GainConventionOption(const std::string& text, const std::string& name);
 /// The help text of --gain-convention (stability, analyze).
 inline constexpr char kGainConventionHelp[] =
     "sign of the gains file: u=Kx (the paper's and mjls's, the default) or u=-Kx (MATLAB's dlqr, python-control, "
