@@ -5,14 +5,6 @@
 
 namespace mjls::apps {
 
-std::string RenameField(const std::string& why, const std::vector<std::pair<std::string, std::string>>& names,
-                        const std::string& otherwise) {
-  const std::string field = why.substr(0, why.find(':'));
-  for (const auto& [name, shown] : names)
-    if (field == name) return shown + why.substr(field.size());
-  return otherwise + why;
-}
-
 std::string FlagNames(const std::string& message, const std::vector<std::string>& options) {
   const std::size_t head = std::min(message.find(':'), message.size());
   auto word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.' || c == '-'; };

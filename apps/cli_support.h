@@ -40,12 +40,6 @@ class ResourceFailure : public std::runtime_error {
 /// Bad user input is std::invalid_argument (exit 2), as mjls::io throws it.
 using io::BadInput;
 
-/// An options' IsValid message ("field: expected ...") with its field named as
-/// the user wrote it: `names` maps fields to flags or file fields; a field not
-/// listed is prefixed with `otherwise`.
-std::string RenameField(const std::string& why, const std::vector<std::pair<std::string, std::string>>& names,
-                        const std::string& otherwise = "");
-
 /// A library's message with its options named by the command's flags: every whole-word
 /// occurrence of a listed option before the message's first ':' becomes "--" + the option with
 /// '-' for '_' ("plants x grid: ..." → "--plants x --grid: ...", "max_evals: ..." → "--max-evals: ...");

@@ -87,7 +87,7 @@ core::DesignOptions CheckDesignSettings(const DesignSettings& settings) {
   options.stability_tolerance = settings.stability_tolerance;
   std::string why;
   if (!options.IsValid(&why))
-    throw BadInput(RenameField(why, {{"steady_state", "--steady-state"}, {"stability_tolerance", "--stability-tolerance"}}));
+    throw BadInput(FlagNames(why, {"steady_state", "stability_tolerance"}));
   return options;
 }
 

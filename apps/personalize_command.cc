@@ -50,10 +50,10 @@ void RunPersonalize(const PersonalizeArgs& args) {
   io::PersonalizeOptions options;
   options.tune_evals = args.tune_evals;
   options.tune_plants = args.tune_plants;
+  options.certify = CertifyRequestOf(args.certify);
   std::string why;
   if (!options.IsValid(&why)) throw BadInput(FlagNames(why, PersonalizeOptionNames()));
   const identification::SessionOptions session_options = SessionOptionsOf(args.identify);
-  options.certify = CertifyRequestOf(args.certify);
   options.communicator = Processes();
   const identification::LogColumnMap columns = ParseColumnsFlag(args.columns);
   RejectRepeatedInputs(args.logs, "logs");

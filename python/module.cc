@@ -322,8 +322,6 @@ py::dict Personalize(const py::object& logs, const py::object& scenario, const p
   io::PersonalizeOptions options;
   options.tune_evals = tune_evals;
   options.tune_plants = tune_plants;
-  std::string why;
-  if (!options.IsValid(&why)) throw BadInput(why);
   hri::CertifyRequest& request = options.certify;
   if (!plants.is_none()) request.plants = IntArgument(plants, "plants", 1, "an integer >= 1");
   request.confidence = confidence;
@@ -336,6 +334,8 @@ py::dict Personalize(const py::object& logs, const py::object& scenario, const p
   request.grid = GridArgument(grid);
   request.margin = margin;
   request.threads = Threads(threads);
+  std::string why;
+  if (!options.IsValid(&why)) throw BadInput(why);
   id::SessionOptions session;
   session.fit.num_threads = request.threads;
   session.modes = ModesArgument(modes);

@@ -169,25 +169,27 @@ void CheckRange(const std::optional<std::array<double, 2>>& range, const std::st
 
 }  // namespace
 
+bool CertifyRequest::IsValid(std::string* why) const {
+  if (!(confidence > 0.0 && confidence < 1.0))
+    return *why = "confidence: expected a number in (0, 1) (e.g. 0.99), got " + core::FormatNumber(confidence), false;
+  if (plants && *plants < 1) return *why = "plants: expected an integer >= 1, got " + std::to_string(*plants), false;
+  if (!(margin >= 0.0 && margin < 1.0))
+    return *why = "margin: expected a number in [0, 1) (on the |lambda| scale), got " + core::FormatNumber(margin), false;
+  if (threads < 1) return *why = "threads: expected an integer >= 1, got " + std::to_string(threads), false;
+  return true;
+}
+
 ScenarioCertifyOptions CertifyOptionsFor(const CertifyRequest& request, Scenario* sc) {
   ScenarioCertifyOptions out;
   out.controller = request.controller.value_or(sc->controller.value_or(core::DesignMethod::kLqr));
-  if (!(request.confidence > 0.0 && request.confidence < 1.0))
-    throw std::invalid_argument("confidence: expected a number in (0, 1) (e.g. 0.99), got " +
-                                core::FormatNumber(request.confidence));
-  if (request.plants && *request.plants < 1)
-    throw std::invalid_argument("plants: expected an integer >= 1, got " + std::to_string(*request.plants));
+  std::string why;
+  if (!request.IsValid(&why)) throw std::invalid_argument(why);
   CheckRange(request.K_v, "K_v", sc->robustness.K_v);
   CheckRange(request.B_v, "B_v", sc->robustness.B_v);
   if (request.grid) {
     sc->robustness.grid[0] = (*request.grid)[0];
     sc->robustness.grid[1] = (*request.grid)[1];
   }
-  if (!(request.margin >= 0.0 && request.margin < 1.0))
-    throw std::invalid_argument("margin: expected a number in [0, 1) (on the |lambda| scale), got " +
-                                core::FormatNumber(request.margin));
-  if (request.threads < 1)
-    throw std::invalid_argument("threads: expected an integer >= 1, got " + std::to_string(request.threads));
   out.safe_region = request.safe_region;
   out.margin = request.margin;
   CertifyOptions& options = out.certify;
@@ -197,7 +199,6 @@ ScenarioCertifyOptions CertifyOptionsFor(const CertifyRequest& request, Scenario
   options.study.seed = request.seed.value_or(sc->robustness.seed);
   options.study.verdicts_only = true;
   options.study.keep_radii = false;
-  std::string why;
   if (!options.study.IsValidFor(sc->num_modes(), &why))
     throw std::invalid_argument(internal::StudyFieldMessage(why, request.grid.has_value(), true));
   return out;

@@ -57,7 +57,7 @@ auto InPersonScenario(const std::string& label, Step step) {
 bool PersonalizeOptions::IsValid(std::string* why) const {
   if (tune_evals < 0) return *why = "tune_evals: expected an integer >= 0 (0: no tuning)", false;
   if (tune_plants < 1) return *why = "tune_plants: expected an integer >= 1", false;
-  return true;
+  return certify.IsValid(why);
 }
 
 Personalization Personalize(const std::string& scenario_name, const identification::IdentificationResult& fit,

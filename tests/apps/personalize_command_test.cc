@@ -89,6 +89,12 @@ TEST_F(PersonalizeCommandTest, RefusesBadInputAndWritesNothing) {
     EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
     EXPECT_FALSE(fs::exists(Path("bad"))) << flags;
   }
+  // The certificate's options are checked before any log is read (a missing log is not reached).
+  for (const std::string& flags : {std::string(" --margin 1"), std::string(" --confidence 0")}) {
+    const auto r = RunMjls("personalize " + Path("missing.csv") + " --out " + Path("bad") + flags);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find(flags.substr(1, flags.find(' ', 1) - 1) + ": expected"), std::string::npos) << r.output;
+  }
   // K_v = 0 with no margin left: no safe region (exit 3), nothing written.
   const auto r = RunMjls("personalize " + Path("log.csv") + " --out " + Path("none") +
                          " --K-v 0:100 --B-v 0:0 --grid 10,1 --margin 0.5 --threads 2");

@@ -127,6 +127,11 @@ struct CertifyRequest {
   bool safe_region = false;                      ///< search the stiffest safe region first (SafeImpedanceRegion)
   double margin = 1e-3;                          ///< of the safe region, on the |λ| scale, in [0, 1)
   int threads = 1;
+
+  /// The checks that need no scenario (confidence, plants, margin, threads), so that a caller can
+  /// make them before any computation; *why names the field ("margin: ..."). CertifyOptionsFor
+  /// makes them too.
+  bool IsValid(std::string* why) const;
 };
 inline constexpr int kDefaultCertificatePlants = 10000;
 

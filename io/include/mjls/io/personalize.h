@@ -36,7 +36,8 @@ struct PersonalizeOptions {
   core::ProgressCallback on_plant;      ///< per plant of the certificate's studies; may throw to abandon
   const std::atomic<bool>* stop = nullptr;  ///< stops the tuning after the current evaluation
 
-  /// tune_evals >= 0, tune_plants >= 1; *why names the option ("tune_evals: ...").
+  /// tune_evals >= 0, tune_plants >= 1 and the certificate's CertifyRequest::IsValid: every check
+  /// that needs no scenario, made before any computation; *why names the option ("tune_evals: ...").
   bool IsValid(std::string* why) const;
 };
 
