@@ -78,10 +78,11 @@ add_subdirectory(hri)
 add_subdirectory(identification)
 add_subdirectory(tuning)
 add_subdirectory(io)
+add_subdirectory(report)
 add_subdirectory(apps)
 if(MJLS_PYTHON_ENABLED)
   # The extension module links the static libraries into a shared object.
-  set_target_properties(mjls_core mjls_io mjls_hri mjls_identification mjls_tuning mjls_apps
+  set_target_properties(mjls_core mjls_io mjls_hri mjls_identification mjls_tuning mjls_report mjls_apps
                         PROPERTIES POSITION_INDEPENDENT_CODE ON)
   add_subdirectory(python)
 endif()

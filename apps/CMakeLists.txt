@@ -14,14 +14,8 @@ add_library(mjls_apps STATIC
   design_command.cc
   identification_commands.cc
   simulate_command.cc
-  tuned_designs.cc
   tune_command.cc
-  figure_style.cc
-  figures.cc
   progress.cc
-  report.cc
-  report_reproduce.cc
-  report_scoreboard.cc
   analyze_command.cc
   reproduce_command.cc
   calibrate_command.cc
@@ -29,7 +23,7 @@ add_library(mjls_apps STATIC
   processes.cc
 )
 target_include_directories(mjls_apps PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(mjls_apps PUBLIC mjls::io mjls::hri mjls::identification mjls::tuning yaml-cpp
+target_link_libraries(mjls_apps PUBLIC mjls::report mjls::io mjls::hri mjls::identification mjls::tuning yaml-cpp
                       nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_options(mjls_apps PRIVATE -Wall -Wextra)
 

@@ -29,14 +29,6 @@ inline constexpr int kExitNumericalFailure = 3;
 /// main() exit with kExitNumericalFailure and print the message.
 using core::NumericalFailure;
 
-/// A resource or helper program that failed (e.g. gnuplot exiting non-zero on
-/// a figure script): main() exits with kExitNumericalFailure and prints
-/// "mjls: resource failure: <message>" (one line; not a bug of mjls).
-class ResourceFailure : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
 /// Bad user input is std::invalid_argument (exit 2), as mjls::io throws it.
 using io::BadInput;
 

@@ -15,6 +15,7 @@
 
 #include "cli_support.h"
 #include "commands.h"
+#include "mjls/report/figures.h"  // ResourceFailure
 #include "processes.h"
 #ifdef MJLS_WITH_MPI
 #include "mpi_session.h"
@@ -116,7 +117,7 @@ int RunCommandLine(int argc, char** argv) {
   } catch (const mjls::apps::NumericalFailure& e) {
     std::cerr << "mjls: numerical failure: " << Escape(e.what()) << "\n";
     return mjls::apps::kExitNumericalFailure;
-  } catch (const mjls::apps::ResourceFailure& e) {
+  } catch (const mjls::report::ResourceFailure& e) {
     std::cerr << "mjls: resource failure: " << Escape(e.what()) << "\n";
     return mjls::apps::kExitNumericalFailure;
   } catch (const YAML::Exception& e) {

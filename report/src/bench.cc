@@ -1,37 +1,35 @@
-// `mjls bench SUITE.yaml --out DIR [--threads T] [--quiet]`: the benchmark
-// tables of a suite (io/bench_suite.h). Each analyze row is one hri::StudyScenario
+// The benchmark tables of a suite (`mjls bench`, apps/bench_command.cc) (io/bench_suite.h). Each analyze row is one hri::StudyScenario
 // (`mjls analyze`'s function, with the row's design, case and reference), each
 // tune row one tuning::TuneScenario (`mjls tune`'s), the safe region hri::SafeImpedanceRegion
 // on the row's study: a cell holds the number the command prints, bit for bit.
-// Every check runs before any row; DIR is written whole after the last row
-// (WriteDirectoryAtomically); run times go to timings.json only, so that two
-// runs give the same bench.* bytes. Ctrl-C ends the bench after the current
-// row and writes the rows done (status interrupted, exit 3).
+// Every check runs before any row; run times go to timings.json only, so that two
+// runs give the same bench.* bytes. A stop flag ends the bench after the current row.
 
-#include "bench_command.h"
+#include "mjls/report/bench.h"
 
-#include <csignal>
 #include <fstream>
-#include <iostream>
-#include <memory>
 #include <sstream>
 
-#include <CLI/CLI.hpp>
-
-#include "cli_support.h"
-#include "commands.h"
-#include "file_formats.h"
 #include "mjls/hri/certificate.h"
 #include "mjls/hri/study.h"
 #include "mjls/io/option_text.h"
 #include "mjls/io/study_json.h"
 #include "mjls/io/tuning_json.h"
+#include "mjls/io/gains_file.h"
+#include "mjls/io/json.h"
+#include "mjls/io/scenario_file.h"
+#include "mjls/io/yaml_fields.h"
+#include "mjls/report/report.h"
 #include "mjls/tuning.h"
-#include "processes.h"
-#include "progress.h"
-#include "report.h"
 
-namespace mjls::apps {
+namespace mjls::report {
+
+using io::BadInput;
+using io::DumpJson;
+using io::ItemKey;
+using io::WithContext;
+using core::NumericalFailure;
+
 namespace {
 
 constexpr char kNone[] = "—";
@@ -56,7 +54,7 @@ void CheckSuite(const io::BenchSuite& suite) {
       for (std::size_t d = 0; d < a.designs.size(); ++d)
         if (!Designed(a.designs[d]))
           WithContext(ItemKey("analyze.designs", d) + " (scenario " + s.name + ")",
-                      [&] { LoadGains(a.designs[d], s.scenario.num_modes(), 1, 4); });
+                      [&] { io::LoadGains(a.designs[d], s.scenario.num_modes(), 1, 4); });
   }
   if (suite.tune) {
     for (std::size_t k = 0; k < suite.tune->runs.size(); ++k) {
@@ -117,11 +115,11 @@ BenchRow AnalyzeRow(const io::BenchScenario& s, const io::BenchAnalyze& a, std::
   if (!reference.empty()) options.reference = io::ParseReference(reference, "reference");
   if (!a.grid.empty()) options.grid = io::ParseGrid(a.grid, "grid");
   options.plants = a.plants;
-  options.threads = ResolveThreads(settings.threads);
+  options.threads = settings.threads;
   options.fractions_only = a.fractions_only;
-  options.communicator = Processes();
+  options.communicator = settings.communicator;
   options.progress = StopHook(stop);
-  if (!Designed(design)) options.gains = LoadGains(design, s.scenario.num_modes(), 1, 4);
+  if (!Designed(design)) options.gains = io::LoadGains(design, s.scenario.num_modes(), 1, 4);
   nlohmann::json& j = row.json;
   j = {{"id", row.id}, {"kind", "analyze"}, {"scenario", s.name}, {"design", a.design_labels[d]}, {"case", c}};
   try {
@@ -152,14 +150,14 @@ BenchRow TuneRow(const io::BenchScenario& s, const io::BenchTune& tune, const io
   request.controller = io::ParseDesignMethod(run.controller, "controller");
   request.objective = io::ParseObjective(run.objective, "objective");
   request.plants = tune.plants;
-  request.threads = ResolveThreads(settings.threads);
-  request.communicator = Processes();
+  request.threads = settings.threads;
+  request.communicator = settings.communicator;
   tuning::ScenarioTuningOptions options;
   options.search.optimizer = run.optimizer;
   options.search.max_evals = tune.max_evals;
   options.search.seed = tune.seed;
   options.search.stop = stop;
-  options.search.communicator = Processes();
+  options.search.communicator = settings.communicator;
   options.validate_plants = tune.validate_plants.value_or(s.scenario.robustness.plants_per_mode);
   options.on_validation_plant = StopHook(stop);
   nlohmann::json& j = row.json;
@@ -172,7 +170,7 @@ BenchRow TuneRow(const io::BenchScenario& s, const io::BenchTune& tune, const io
     nlohmann::json result = io::TuningJson(evaluator, tuned, run.optimizer);
     result.erase("timing");
     j["tune"] = result;
-    row.tuned_yaml = EmitScenario(tuned.tuned, io::TunedScenarioHeader(evaluator, tuned.result, run.optimizer));
+    row.tuned_yaml = io::EmitScenario(tuned.tuned, io::TunedScenarioHeader(evaluator, tuned.result, run.optimizer));
     // The search's own outcome: max_iterations (the budget spent) is a result, interrupted is not.
     if (tuned.result.outcome.termination == core::Termination::kInterrupted)
       row.failure = "interrupted; the best design so far was written";
@@ -184,7 +182,9 @@ BenchRow TuneRow(const io::BenchScenario& s, const io::BenchTune& tune, const io
   return row;
 }
 
-long long RowCount(const io::BenchSuite& suite) {
+}  // namespace
+
+long long BenchRowCount(const io::BenchSuite& suite) {
   std::size_t per_scenario = suite.tune ? suite.tune->runs.size() : 0;
   if (const auto& a = suite.analyze)
     for (const std::string& c : a->cases)
@@ -192,15 +192,10 @@ long long RowCount(const io::BenchSuite& suite) {
   return static_cast<long long>(per_scenario * suite.scenarios.size());
 }
 
-}  // namespace
-
 std::vector<BenchRow> RunBench(const io::BenchSuite& suite, const std::string& label, const BenchSettings& settings,
                                const std::atomic<bool>* stop) {
   WithContext(label, [&] { CheckSuite(suite); });
-  ResolveThreads(settings.threads);
-  ProgressReporter progress("mjls bench", settings.quiet);
-  const long long total = RowCount(suite);
-  progress.Phase("suite " + suite.name + ", " + std::to_string(total) + " rows", total, "rows");
+  if (settings.on_start) settings.on_start(BenchRowCount(suite));
   std::vector<BenchRow> rows;
   auto stopped = [stop] { return stop != nullptr && stop->load(); };
   try {
@@ -213,19 +208,19 @@ std::vector<BenchRow> RunBench(const io::BenchSuite& suite, const std::string& l
             for (std::size_t k = 0; k < (c == "minimal" ? 1 : references.size()); ++k) {
               if (stopped()) return rows;
               const std::string id = AnalyzeRowId(s, a->design_labels[d], c, references[k]);
-              progress.Detail(id);
+              if (settings.on_row) settings.on_row(id);
               const BenchRow* done = Done(settings, id);
               rows.push_back(done != nullptr ? *done : AnalyzeRow(s, *a, d, c, references[k], settings, stop));
-              progress.Advance();
+              if (settings.on_row_done) settings.on_row_done();
             }
       }
       if (const auto& t = suite.tune) {
         for (const io::BenchTuneRun& run : t->runs) {
           if (stopped()) return rows;
-          progress.Detail(TuneRowId(s, run));
+          if (settings.on_row) settings.on_row(TuneRowId(s, run));
           const BenchRow* done = Done(settings, TuneRowId(s, run));
           rows.push_back(done != nullptr ? *done : TuneRow(s, *t, run, settings, stop));
-          progress.Advance();
+          if (settings.on_row_done) settings.on_row_done();
           if (rows.back().json["status"]["termination"] == "interrupted") return rows;
         }
       }
@@ -233,7 +228,6 @@ std::vector<BenchRow> RunBench(const io::BenchSuite& suite, const std::string& l
   } catch (const Stopped&) {
     // The row under way is dropped: the rows done are the bench's result.
   }
-  progress.Finish();
   return rows;
 }
 
@@ -396,7 +390,7 @@ nlohmann::json BenchStatus(const io::BenchSuite& suite, const std::vector<BenchR
   std::vector<std::string> failures;
   for (const BenchRow& r : rows)
     if (!r.failure.empty()) failures.push_back(r.id + ": " + r.failure);
-  std::string message = std::to_string(rows.size()) + " of " + std::to_string(RowCount(suite)) + " rows";
+  std::string message = std::to_string(rows.size()) + " of " + std::to_string(BenchRowCount(suite)) + " rows";
   core::Termination termination = core::Termination::kConverged;
   if (interrupted) {
     termination = core::Termination::kInterrupted;
@@ -413,7 +407,7 @@ std::vector<std::pair<std::string, std::string>> BenchFiles(const io::BenchSuite
   std::vector<std::pair<std::string, std::string>> files;
   nlohmann::json j;
   j["suite"] = SuiteJson(suite, label);
-  j["gain_convention"] = kGainConventionText;
+  j["gain_convention"] = io::kGainConventionText;
   j["rows"] = nlohmann::json::array();
   nlohmann::json timings = {{"threads", threads}, {"rows", nlohmann::json::array()}};
   double total = 0.0;
@@ -449,17 +443,7 @@ std::vector<std::pair<std::string, std::string>> BenchFiles(const io::BenchSuite
   return files;
 }
 
-namespace {
-
-struct BenchArgs {
-  std::string suite, out, resume;
-  BenchSettings settings;
-};
-
-// The finished rows of an earlier bench of the same suite text (its bench.json, timings.json
-// and tuned/*.yaml): reused as they are, so a resumed bench writes the bytes of one whole run.
-std::vector<BenchRow> ReadDoneRows(const std::string& dir, const io::BenchSuite& suite) {
-  const std::string where = "--resume " + dir;
+std::vector<BenchRow> ReadBenchRows(const std::string& dir, const io::BenchSuite& suite, const std::string& where) {
   auto read = [&](const std::string& name) {
     std::ifstream in(dir + "/" + name, std::ios::binary);
     if (!in) throw BadInput(where + ": cannot read " + name + " (expected the --out of an earlier mjls bench)");
@@ -492,76 +476,5 @@ std::vector<BenchRow> ReadDoneRows(const std::string& dir, const io::BenchSuite&
   }
 }
 
-std::atomic<bool> g_stop{false};
-extern "C" void OnBenchInterrupt(int) { g_stop.store(true); }
 
-// While it lives, SIGINT and SIGTERM set g_stop (the bench ends after the current row); the
-// handlers before it (main's cleanup of temporary files) come back when it ends.
-class StopOnSignal {
- public:
-  StopOnSignal()
-      : int_((g_stop.store(false), std::signal(SIGINT, OnBenchInterrupt))),
-        term_(std::signal(SIGTERM, OnBenchInterrupt)) {}
-  ~StopOnSignal() {
-    std::signal(SIGINT, int_);
-    std::signal(SIGTERM, term_);
-  }
-  StopOnSignal(const StopOnSignal&) = delete;
-  StopOnSignal& operator=(const StopOnSignal&) = delete;
-
- private:
-  void (*int_)(int);
-  void (*term_)(int);
-};
-
-void RunBenchCommand(const BenchArgs& args) {
-  CheckOutputDirectory("--out", args.out, "bench.json");
-  const io::BenchSuite suite = io::LoadBenchSuite(args.suite);
-  const int threads = ResolveThreads(args.settings.threads);
-  BenchSettings settings = args.settings;
-  if (!args.resume.empty()) settings.done = ReadDoneRows(args.resume, suite);
-  std::vector<BenchRow> rows;
-  {
-    const StopOnSignal stop_on_signal;
-    rows = RunBench(suite, args.suite, settings, &g_stop);
-  }
-  // Stopped before the last row ended (a stopped tune row is kept, with status interrupted).
-  bool interrupted = static_cast<long long>(rows.size()) < RowCount(suite);
-  for (const BenchRow& r : rows) interrupted = interrupted || r.json["status"]["termination"] == "interrupted";
-  const auto files = BenchFiles(suite, args.suite, rows, interrupted, threads);
-  WriteDirectoryAtomically(args.out, files);
-  const nlohmann::json status = BenchStatus(suite, rows, interrupted);
-  if (!args.settings.quiet)
-    std::cout << "mjls bench: " << status["message"].get<std::string>() << " of suite " << suite.name << "; wrote "
-              << args.out << "/bench.md, bench.json, bench.tex, bench_*.csv, timings.json\n";
-  if (interrupted) throw NumericalFailure("interrupted; the rows done were written to " + args.out);
-  if (status["termination"] != "converged") {
-    std::string what;
-    for (const auto& f : status["failures"]) what += (what.empty() ? "" : "; ") + f.get<std::string>();
-    throw NumericalFailure(what + " (the other rows were written to " + args.out + ")");
-  }
-}
-
-}  // namespace
-
-void RegisterBenchCommand(CLI::App& app) {
-  auto args = std::make_shared<BenchArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "bench",
-      "Benchmark tables of a suite (docs/bench.md): scenarios x designs x study cases, each row the study of "
-      "mjls analyze, and scenarios x tuning runs, each row a run of mjls tune; Markdown, CSV, LaTeX (booktabs) "
-      "and JSON, the same bytes on every run (run times in timings.json)");
-  cmd->add_option("suite", args->suite, "Suite file (YAML; e.g. benchmarks/suites/paper.yaml)")->required();
-  cmd->add_option("--out", args->out,
-                  "Output directory, replaced as a whole (new, empty, or an earlier bench's: it holds bench.json)")
-      ->required();
-  cmd->add_option("--threads", args->settings.threads, "worker threads (default: the hardware count); no effect on the tables")
-      ->check(kAtLeastOne);
-  cmd->add_option("--resume", args->resume,
-                  "the --out of an earlier, interrupted bench of the same suite: its finished rows are kept as they "
-                  "are, the others computed (the same bytes as one whole run)");
-  cmd->add_flag("--quiet", args->settings.quiet, "No progress on stderr, no summary on stdout (errors only)");
-  cmd->callback([args] { RunBenchCommand(*args); });
-}
-
-}  // namespace mjls::apps
+}  // namespace mjls::report

@@ -1,12 +1,12 @@
-#include "figure_style.h"
+#include "mjls/report/figure_style.h"
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
-#include "report.h"
+#include "mjls/report/report.h"
 
-namespace mjls::apps {
+namespace mjls::report {
 
 std::string Quote(const std::string& text) {
   std::string q = "\"";
@@ -85,4 +85,4 @@ std::string RadiusScaleGnuplot(const RadiusColourScale& scale) {
   return g.str();
 }
 
-}  // namespace mjls::apps
+}  // namespace mjls::report

@@ -1,4 +1,4 @@
-#include "figures.h"
+#include "mjls/report/figures.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -12,14 +12,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "cli_support.h"
-#include "figure_style.h"
+#include "mjls/report/figure_style.h"
 #include "mjls/hri/diagnosis.h"
-#include "report.h"
+#include "mjls/report/report.h"
 
 extern char** environ;
 
-namespace mjls::apps {
+namespace mjls::report {
 
 const char* ToString(FigureFormat format) {
   switch (format) {
@@ -421,4 +420,4 @@ void RunGnuplot(const std::string& dir, const std::string& script) {
                         "); check the gnuplot installation, or pass --no-figures");
 }
 
-}  // namespace mjls::apps
+}  // namespace mjls::report

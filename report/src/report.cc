@@ -1,4 +1,4 @@
-#include "report.h"
+#include "mjls/report/report.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +12,7 @@
 #include "mjls/core/format.h"
 #include "mjls/hri/srpar.h"
 
-namespace mjls::apps {
+namespace mjls::report {
 
 std::string Format(double value, int digits) {
   // printf spells a NaN with its sign bit set "-nan"; a NaN has no sign to report.
@@ -115,4 +115,4 @@ std::string InteractionCsv(const hri::InteractionResult& r) {
   return os.str();
 }
 
-}  // namespace mjls::apps
+}  // namespace mjls::report

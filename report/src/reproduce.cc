@@ -1,115 +1,26 @@
-// `mjls reproduce [--scenario FILE] [--out DIR] [--quiet] [--threads T] [--no-figures] [--format png|svg|pdf]`:
-// the project's main job. Designs LQR-DMJLS and RR-DMJLS on the nominal SRPAR
-// plant, runs the robustness studies of Section 6 (both controllers, minimal
-// and variable impedance, both reference conversions, both stability
-// criteria), the published gains (Tables 3 and 5) on the same robot, the
-// interaction test of Section 6.1, and writes report.md, results.json,
-// timing.json, scenario.yaml, data/*.csv and figures/*.{png,svg,pdf} with
-// their gnuplot scripts (figures.h) into DIR. Run times
-// go to stderr and timing.json only, so that two runs give the same report.md
-// and results.json byte for byte.
-//
-// Order of work: every input is validated and gnuplot is located before
-// anything is computed; all results and figures are produced in memory / a
-// temporary directory; only then are the files written, all staged before any
-// is renamed into place: DIR is staged as a fresh sibling directory and
-// swapped in whole (WriteDirectoryAtomically), old files never mix with new. Each stage below is one call
-// into mjls::hri; the findings the report explains come from hri/diagnosis.h.
+// The computation of `mjls reproduce` (apps/reproduce_command.cc: flags, progress, figures'
+// staging, output): designs LQR-DMJLS and RR-DMJLS on the nominal SRPAR plant, runs the
+// robustness studies of Section 6 (both controllers, minimal and variable impedance, both
+// reference conversions, both stability criteria), the published gains (Tables 3 and 5) on the
+// same robot, the interaction test of Section 6.1 and the shipped tuned designs. Each stage
+// below is one call into mjls::hri; the findings the report explains come from hri/diagnosis.h.
 
-#include <chrono>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <iostream>
-#include <memory>
+#include <functional>
 #include <sstream>
-#include <thread>
+#include <string>
 #include <utility>
 #include <vector>
 
-#include <unistd.h>
-
-#include <CLI/CLI.hpp>
-
-#include "cli_support.h"
-#include "commands.h"
-#include "figures.h"
-#include "file_formats.h"
-#include "mjls/core/parallel_for.h"
 #include "mjls/hri/diagnosis.h"
-#include "processes.h"
-#include "report.h"
-#include "report_reproduce.h"
+#include "mjls/io/gains_file.h"
+#include "mjls/report/report.h"
+#include "mjls/report/reproduce.h"
 
-namespace mjls::apps {
+namespace mjls::report {
 namespace {
 
-struct ReproduceArgs {
-  std::string scenario;
-  std::string out = "reproduction";
-  bool quiet = false;
-  int threads = 0;
-  bool no_figures = false;
-  std::string format = "png";
-};
-
-class Progress {
- public:
-  explicit Progress(bool quiet) : quiet_(quiet), start_(std::chrono::steady_clock::now()) {}
-  void operator()(const std::string& what) const {
-    if (quiet_) return;
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    std::cerr << "mjls reproduce [" << Format(s, 3) << " s] " << what << "\n";
-  }
-  double Elapsed() const {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  }
-
- private:
-  bool quiet_;
-  std::chrono::steady_clock::time_point start_;
-};
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read " + path);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
-
-// A temporary directory removed on scope exit.
-class TempDir {
- public:
-  TempDir() {
-    const char* base = std::getenv("TMPDIR");
-    std::string templ = std::string(base != nullptr && *base ? base : "/tmp") + "/mjls-reproduce-XXXXXX";
-    std::vector<char> buffer(templ.begin(), templ.end());
-    buffer.push_back('\0');
-    if (mkdtemp(buffer.data()) == nullptr)
-      throw BadInput("cannot create a temporary directory in " + templ.substr(0, templ.rfind('/')) + " (TMPDIR)");
-    path_ = buffer.data();
-    slot_ = RegisterTemporaryPath(path_, true);  // removed on SIGINT/SIGTERM too
-    TemporaryPathCreated(slot_);
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    if (!path_.empty()) std::filesystem::remove_all(path_, ignored);
-    ReleaseTemporaryPath(slot_);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-  int slot_ = -1;
-};
-
-void WriteLocal(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  if (!out) throw std::runtime_error("cannot write " + path);
+void Say(const std::function<void(const std::string&)>& progress, const std::string& what) {
+  if (progress) progress(what);
 }
 
 // Per-plant radii of the minimal case (one grid point): plant,per_mode,mss.
@@ -123,23 +34,7 @@ std::string PlantRadiiCsv(const hri::RobustnessResult& r) {
   return os.str();
 }
 
-// Bins of the radius histograms (data/*_histogram.csv).
-constexpr int kHistogramBins = 60;
 
-using Files = std::vector<std::pair<std::string, std::string>>;  // relative path, content
-
-// Every input is checked, and gnuplot located, before anything is computed.
-void CheckArgs(const ReproduceArgs& args) {
-  if (args.out.empty()) throw BadInput("--out: expected a directory");
-  CheckOutputDirectory("--out", args.out, "results.json");
-}
-
-void CheckGnuplot(bool figures) {
-  if (figures && !GnuplotAvailable())
-    throw BadInput(
-        "gnuplot was not found on PATH (install gnuplot-nox), or pass --no-figures to write the report and data "
-        "without figures; nothing was written");
-}
 
 // Both designs on the nominal plant, its structure, and what the RR gains show.
 void DesignStage(const hri::Scenario& sc, ReproduceData* data) {
@@ -151,7 +46,8 @@ void DesignStage(const hri::Scenario& sc, ReproduceData* data) {
 // The three studies of one controller: minimal impedance, the grid with the
 // scenario's reference conversion, and the grid with the other one.
 ControllerStudies StudyStage(const hri::Scenario& sc, const std::vector<Eigen::MatrixXd>& K, const std::string& name,
-                             int threads, const Progress& progress) {
+                             int threads,
+                             const std::function<void(const std::string&)>& progress) {
   const hri::ReferenceConversion primary = sc.impedance.reference;
   const hri::ReferenceConversion other = OtherReference(primary);
   const hri::RobustnessProblem problem = hri::StudyProblem(sc, K);
@@ -163,15 +59,15 @@ ControllerStudies StudyStage(const hri::Scenario& sc, const std::vector<Eigen::M
   binned.histogram_bins = kHistogramBins;
   binned.marginal_band = hri::DiagnosisOptions{}.marginal_band;
   ControllerStudies st;
-  progress(name + ": minimal impedance, " + std::to_string(variable.plants) + " plants");
+  Say(progress, name + ": minimal impedance, " + std::to_string(variable.plants) + " plants");
   st.minimal = hri::RunRobustnessStudy(problem, hri::RobustnessOptions::MinimalImpedance(variable));
-  progress(name + ": variable impedance (" + ToString(primary) + " reference), " + std::to_string(variable.plants) +
+  Say(progress, name + ": variable impedance (" + ToString(primary) + " reference), " + std::to_string(variable.plants) +
            " plants x " + std::to_string(static_cast<long long>(variable.grid_K) * variable.grid_B) + " grid points");
   st.variable = hri::RunRobustnessStudy(problem, binned);
   hri::RobustnessOptions alt = variable;
   alt.reference = other;
   alt.keep_radii = false;
-  progress(name + ": variable impedance (" + ToString(other) + " reference)");
+  Say(progress, name + ": variable impedance (" + ToString(other) + " reference)");
   st.variable_other = hri::RunRobustnessStudy(problem, alt);
   return st;
 }
@@ -179,8 +75,8 @@ ControllerStudies StudyStage(const hri::Scenario& sc, const std::vector<Eigen::M
 // Tables 3 and 5 on the scenario's robot, both cases, by the verdict path.
 void PublishedGainsStage(const hri::Scenario& sc, int threads, ReproduceData* data) {
   hri::ScenarioDesign tables;
-  tables.lqr.K = PublishedGains(core::DesignMethod::kLqr);
-  tables.rr.K = PublishedGains(core::DesignMethod::kRobust);
+  tables.lqr.K = io::PublishedGains(core::DesignMethod::kLqr);
+  tables.rr.K = io::PublishedGains(core::DesignMethod::kRobust);
   const auto modes = static_cast<std::size_t>(sc.transition.rows());
   data->published_applicable = tables.lqr.K.size() == modes && tables.rr.K.size() == modes;
   if (!data->published_applicable) return;
@@ -211,8 +107,9 @@ void InteractionStage(const hri::Scenario& sc, ReproduceData* data) {
   data->interaction_diagnosis = hri::DiagnoseInteraction(data->interaction, sc.sample_time);
 }
 
-// Data files (also the figures' inputs).
-Files DataFiles(const ReproduceData& data) {
+}  // namespace
+
+std::vector<std::pair<std::string, std::string>> ReproduceDataFiles(const ReproduceData& data) {
   const std::string other = ToString(OtherReference(data.scenario->impedance.reference));
   return {
       {"data/lqr_minimal_plants.csv", PlantRadiiCsv(data.lqr.minimal)},
@@ -230,131 +127,26 @@ Files DataFiles(const ReproduceData& data) {
   };
 }
 
-// Runs gnuplot on the figure scripts in a temporary copy of the output's
-// layout (data/*.csv, figures/*.gp, run from figures/ as shipped); returns the
-// figures and appends the scripts to `files`. The gnuplot processes (one
-// script each, single-threaded) run `threads` at a time; each writes its own
-// file, and the first failure in script order is reported.
-Files FigureStage(const ReproduceData& data, FigureFormat format, int threads, Files* files) {
-  TempDir tmp;
-  std::filesystem::create_directories(tmp.path() + "/data");
-  std::filesystem::create_directories(tmp.path() + "/figures");
-  for (const auto& [path, content] : *files)
-    if (path.rfind("data/", 0) == 0) WriteLocal(tmp.path() + "/" + path, content);
-  const std::string dir = tmp.path() + "/figures";
-  const std::vector<Figure> all = ReproduceFigures(data, format);
-  for (const Figure& f : all) WriteLocal(dir + "/" + f.name + ".gp", f.script);
-  core::ParallelFor(static_cast<int>(all.size()), threads, [&](int begin, int end, int) {
-    for (int k = begin; k < end; ++k) RunGnuplot(dir, all[k].name + ".gp");
-  });
-  Files figures;
-  for (const Figure& f : all) {
-    const std::string output = f.name + "." + ToString(format);
-    figures.emplace_back("figures/" + output, ReadFile(dir + "/" + output));
-    files->emplace_back("figures/" + f.name + ".gp", f.script);
-  }
-  return figures;
-}
 
-// The closing summary and the warnings, on stderr (with the run time: stdout
-// and the report carry no time).
-void PrintSummary(const ReproduceArgs& args, const ReproduceData& data, double seconds) {
-  auto fractions = [](const hri::RobustnessResult& minimal, const hri::RobustnessResult& variable) {
-    return "minimal " + Percent(minimal.per_mode_stable_fraction) + " / " + Percent(minimal.mss_stable_fraction) +
-           ", variable " + Percent(variable.per_mode_stable_fraction) + " / " + Percent(variable.mss_stable_fraction);
-  };
-  const hri::Scenario& sc = *data.scenario;
-  std::cerr << "mjls reproduce: wrote " << args.out << "/report.md, results.json, timing.json, scenario.yaml"
-            << (args.no_figures ? " (figures skipped: --no-figures)" : ", figures/*." + args.format) << " in "
-            << Format(seconds, 3) << " s\n";
-  std::cerr << "  scoreboard: " << ScoreboardSummary(Scoreboard(data, PaperResults())) << "\n";
-  std::cerr << "  LQR-DMJLS stable (per-mode / MSS): " << fractions(data.lqr.minimal, data.lqr.variable) << "\n";
-  std::cerr << "  RR-DMJLS  stable (per-mode / MSS): " << fractions(data.rr.minimal, data.rr.variable) << "\n";
-  if (data.published_applicable) {
-    std::cerr << "  Table 3 gains on our robot:        "
-              << fractions(data.published_lqr.minimal, data.published_lqr.variable) << "\n";
-    std::cerr << "  Table 5 gains on our robot:        "
-              << fractions(data.published_rr.minimal, data.published_rr.variable) << "\n";
-  }
-  const double Ts = sc.sample_time;
-  std::cerr << "  interaction (" << (sc.simulation.controller == core::DesignMethod::kRobust ? "RR" : "LQR")
-            << "-DMJLS, K_v = " << Format(sc.simulation.options.impedance.K_v)
-            << ", B_v = " << Format(sc.simulation.options.impedance.B_v) << "): ";
-  if (data.interaction.finite)
-    std::cerr << "K_r = " << Format(data.interaction.K_r, 5) << ", B_r = " << Format(data.interaction.B_r, 5) << "\n";
-  else
-    std::cerr << MetricText(0.0, data.interaction, Ts) << "\n";
-  for (const auto& w : ReproduceWarnings(data)) std::cerr << "  warning: " << w << "\n";
-}
-
-// Run time and threads: they vary between runs, so they stay out of report.md and results.json.
-std::string TimingJson(double seconds, int threads) {
-  return DumpJson({{"seconds", seconds}, {"threads", threads}});
-}
-
-void RunReproduce(const ReproduceArgs& args) {
-  CheckArgs(args);
-  const hri::Scenario sc = LoadScenario(args.scenario);
-  CheckGnuplot(!args.no_figures);
-  const int threads = ResolveThreads(args.threads);
-  Progress progress(args.quiet);
-
+ReproduceData Reproduce(const hri::Scenario& sc, const std::string& scenario_name, const ReproduceOptions& options) {
+  const int threads = options.threads;
+  const auto& progress = options.progress;
   ReproduceData data;
   data.scenario = &sc;
-  data.scenario_name = args.scenario.empty() ? "scenarios/srpar_paper.yaml (embedded default)" : args.scenario;
-  progress("designing LQR-DMJLS and RR-DMJLS on the nominal plant (N = " + std::to_string(sc.lqr.horizon) + ")");
+  data.scenario_name = scenario_name;
+  Say(progress, "designing LQR-DMJLS and RR-DMJLS on the nominal plant (N = " + std::to_string(sc.lqr.horizon) + ")");
   DesignStage(sc, &data);
   data.lqr = StudyStage(sc, data.design.lqr.K, "LQR-DMJLS", threads, progress);
   data.rr = StudyStage(sc, data.design.rr.K, "RR-DMJLS", threads, progress);
-  progress("interaction test (Section 6.1)");
+  Say(progress, "interaction test (Section 6.1)");
   InteractionStage(sc, &data);
-  progress("tuned designs (scenarios/srpar_tuned_*.yaml)");
+  Say(progress, "tuned designs (scenarios/srpar_tuned_*.yaml)");
   data.tuned = AssessTunedDesigns(sc, data.design.lqr.K, threads);
-  progress("the published gains (Tables 3 and 5) on our robot");
+  Say(progress, "the published gains (Tables 3 and 5) on our robot");
   PublishedGainsStage(sc, threads, &data);
-
-  Files files = DataFiles(data);
-  Files pngs;
-  FigureFormat format = FigureFormat::kPng;
-  FromString(args.format, &format);  // checked by the parser (IsMember)
-  if (!args.no_figures) {
-    progress("figures (gnuplot)");
-    pngs = FigureStage(data, format, threads, &files);
-  }
-  std::vector<std::string> figure_names;
-  for (const auto& p : pngs) figure_names.push_back(p.first);
-  const std::string report = ReproduceReportMarkdown(data, PaperResults(), figure_names);
-
-  progress("writing " + args.out + "/");
-  files.insert(files.end(), pngs.begin(), pngs.end());
-  files.emplace_back("scenario.yaml", EmitScenario(sc));
-  files.emplace_back("results.json", DumpJson(ReproduceResultsJson(data, PaperResults())));
-  files.emplace_back("report.md", report);
-  files.emplace_back("timing.json", TimingJson(progress.Elapsed(), threads));
-  WriteDirectoryAtomically(args.out, files);
-  progress("done");
-  if (!args.quiet) PrintSummary(args, data, progress.Elapsed());
+  data.outcome.termination = core::Termination::kConverged;
+  data.outcome.message = "designs, studies, interaction test, tuned designs and published gains computed";
+  return data;
 }
 
-}  // namespace
-
-void RegisterReproduceCommand(CLI::App& app) {
-  auto args = std::make_shared<ReproduceArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "reproduce",
-      "Reproduce the paper end to end: a scoreboard of every published number, gains, robustness studies, the "
-      "published gains on our robot, interaction test, report and figures");
-  cmd->add_option("--scenario", args->scenario, "Scenario file (default: embedded scenarios/srpar_paper.yaml)");
-  cmd->add_option("--out", args->out, "Output directory, replaced as a whole (new, empty, or an earlier reproduction)")->capture_default_str();
-  cmd->add_flag("--quiet", args->quiet, "No progress, summary or warnings on stderr (errors only)");
-  cmd->add_option("--threads", args->threads, "Worker threads (default: the hardware count)")->check(kAtLeastOne);
-  cmd->add_flag("--no-figures", args->no_figures, "Skip the gnuplot figures (data files are still written)");
-  cmd->add_option("--format", args->format,
-                  "Figure file format: png, svg or pdf (vector, for papers); the figures/*.gp scripts regenerate "
-                  "them from their folder (cd OUT/figures && gnuplot NAME.gp)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"png", "svg", "pdf"}));
-  cmd->callback([args] { RunReproduce(*args); });
-}
-
-}  // namespace mjls::apps
+}  // namespace mjls::report

@@ -1,4 +1,4 @@
-#include "report_reproduce.h"
+#include "mjls/report/reproduce.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,10 +6,10 @@
 #include <tuple>
 #include <utility>
 
-#include "cli_support.h"
-#include "report.h"
+#include "mjls/io/json.h"
+#include "mjls/report/report.h"
 
-namespace mjls::apps {
+namespace mjls::report {
 namespace {
 
 using Markdown = std::ostringstream;
@@ -547,7 +547,7 @@ nlohmann::json ReproduceResultsJson(const ReproduceData& d, const hri::Published
               {"iterations", d.design.lqr.iterations}};
   nlohmann::json unc = nlohmann::json::array();
   for (const auto& u : d.design.uncertainty)
-    unc.push_back({{"H", ToJson(u.H)}, {"E_F", ToJson(u.E_F)}, {"E_B", ToJson(u.E_B)}});
+    unc.push_back({{"H", io::ToJson(u.H)}, {"E_F", io::ToJson(u.E_F)}, {"E_B", io::ToJson(u.E_B)}});
   j["rr"] = {{"gains", GainsJson(d.design.rr.K)},
              {"mu", sc.rr.mu},
              {"alpha", sc.rr.alpha},
@@ -584,4 +584,4 @@ nlohmann::json ReproduceResultsJson(const ReproduceData& d, const hri::Published
   return j;
 }
 
-}  // namespace mjls::apps
+}  // namespace mjls::report

@@ -9,10 +9,10 @@
 
 #include "mjls/core/stability.h"
 #include "mjls/hri/diagnosis.h"
-#include "report.h"
-#include "report_reproduce.h"
+#include "mjls/report/report.h"
+#include "mjls/report/reproduce.h"
 
-namespace mjls::apps {
+namespace mjls::report {
 namespace {
 
 // The inputs the paper's text omits (DESIGN.md), as the scoreboard names them.
@@ -227,4 +227,4 @@ std::vector<std::string> ReproduceWarnings(const ReproduceData& d) {
   return warnings;
 }
 
-}  // namespace mjls::apps
+}  // namespace mjls::report

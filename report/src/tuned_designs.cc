@@ -1,14 +1,14 @@
-#include "tuned_designs.h"
+#include "mjls/report/tuned_designs.h"
 
 #include <sstream>
 
 #include <yaml-cpp/yaml.h>
 
-#include "cli_support.h"
-#include "report.h"
-#include "file_formats.h"
+#include "mjls/io/json.h"
+#include "mjls/io/scenario_file.h"
+#include "mjls/report/report.h"
 
-namespace mjls::apps {
+namespace mjls::report {
 namespace {
 
 constexpr double kKvMin = 10.0;  // as `mjls tune --kv-min`'s default
@@ -39,9 +39,9 @@ std::vector<TunedDesign> AssessTunedDesigns(const hri::Scenario& run, const std:
   for (bool robust : {false, true}) {
     TunedDesign t;
     t.method = robust ? core::DesignMethod::kRobust : core::DesignMethod::kLqr;
-    const std::string& text = TunedScenarioText(robust);
+    const std::string& text = io::TunedScenarioText(robust);
     t.provenance = FirstComment(text);
-    hri::Scenario tuned = ParseScenario(YAML::Load(text));
+    hri::Scenario tuned = io::ParseScenario(YAML::Load(text));
     t.applicable = SamePlant(tuned, run);
     if (!t.applicable) {
       t.why_not = "tuned on the default scenario's plant, not this run's";
@@ -105,11 +105,11 @@ nlohmann::json TunedDesignsJson(const std::vector<TunedDesign>& tuned) {
         e["bandwidth"].push_back({{"mode", i + 1}, {"dc_gain", a.loops[i].dc_gain}, {"f3db_hz", a.loops[i].f3db_hz},
                                   {"ratio", a.bandwidth_ratio[i]}});
       e["gains"] = nlohmann::json::array();
-      for (const auto& K : a.K) e["gains"].push_back(ToJson(Eigen::MatrixXd(K)).at(0));
+      for (const auto& K : a.K) e["gains"].push_back(io::ToJson(Eigen::MatrixXd(K)).at(0));
     }
     j.push_back(e);
   }
   return j;
 }
 
-}  // namespace mjls::apps
+}  // namespace mjls::report

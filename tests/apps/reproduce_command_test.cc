@@ -16,11 +16,12 @@
 
 #include "mjls/hri/diagnosis.h"
 #include "file_formats.h"
-#include "figures.h"
+#include "mjls/report/figures.h"
 #include "report.h"
 #include "test_utils.h"
 
 namespace mjls::apps {
+using namespace mjls::report;  // the figures and the report (mjls::report)
 namespace {
 
 // A fresh, empty directory for one test.

@@ -19,14 +19,15 @@
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
-#include "figure_style.h"
-#include "figures.h"
+#include "mjls/report/figure_style.h"
+#include "mjls/report/figures.h"
 #include "report.h"
-#include "report_reproduce.h"
+#include "mjls/report/reproduce.h"
 #include "file_formats.h"
 #include "test_utils.h"
 
 namespace mjls::apps {
+using namespace mjls::report;  // the figures and the report (mjls::report)
 namespace {
 
 std::string Read(const std::string& path) {

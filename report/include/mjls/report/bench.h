@@ -1,21 +1,23 @@
 #pragma once
 
-// `mjls bench SUITE.yaml --out DIR`: a table of scenarios × designs × study
-// cases (each row one hri::StudyScenario, the entry point of `mjls analyze`) and of
+// The bench runner of `mjls bench SUITE.yaml --out DIR` (apps/bench_command.cc: flags,
+// progress, Ctrl-C, output staging): a table of scenarios × designs × study cases (each row one hri::StudyScenario, the entry point of `mjls analyze`) and of
 // scenarios × tuning runs (each row one tuning::TuneScenario, `mjls tune`'s), written as
 // Markdown, CSV, LaTeX and JSON (docs/bench.md).
 
 #include <atomic>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "mjls/core/distribution.h"
 #include "mjls/io/bench_suite.h"
 #include "mjls/io/table_formats.h"
 
-namespace mjls::apps {
+namespace mjls::report {
 
 /// One row of a bench: what was computed and its cells.
 struct BenchRow {
@@ -29,16 +31,24 @@ struct BenchRow {
   std::string failure;     ///< "" or why the row has no result (a diverged design, no feasible design)
 };
 
-/// The options of `mjls bench` that are not files.
+/// How a bench runs (none of it changes a table).
 struct BenchSettings {
-  int threads = 0;     ///< 0: the hardware count; never changes a result
-  bool quiet = false;  ///< no progress on stderr
-  /// Finished rows of an earlier run (--resume), used instead of computing rows with their id.
+  int threads = 1;  ///< study threads per row, >= 1
+  core::Communicator* communicator = nullptr;  ///< nullptr: one process
+  /// Finished rows of an earlier run (ReadBenchRows), used instead of computing rows with their id.
   std::vector<BenchRow> done;
+  /// Progress hooks (may be empty): once, after the suite is checked, with the row count; before
+  /// each row with its id; after each row.
+  std::function<void(long long rows)> on_start;
+  std::function<void(const std::string& id)> on_row;
+  std::function<void()> on_row_done;
 };
 
+/// The rows a whole bench of `suite` has.
+long long BenchRowCount(const io::BenchSuite& suite);
+
 /// Every row of `suite` (checked first: BadInput("<label>: <field>: ...")); `stop` set ends the
-/// bench after the current row, the rows done kept.
+/// bench after the current row, the rows done kept (fewer than BenchRowCount).
 std::vector<BenchRow> RunBench(const io::BenchSuite& suite, const std::string& label, const BenchSettings& settings,
                                const std::atomic<bool>* stop);
 
@@ -53,4 +63,10 @@ std::vector<std::pair<std::string, std::string>> BenchFiles(const io::BenchSuite
                                                             const std::vector<BenchRow>& rows, bool interrupted,
                                                             int threads);
 
-}  // namespace mjls::apps
+/// The finished rows of an earlier bench of the same suite text in `dir` (its bench.json,
+/// timings.json and tuned/*.yaml), to be reused as they are (BenchSettings::done), so that a
+/// resumed bench writes the bytes of one whole run. BadInput("<where>: ...") when `dir` is not
+/// an mjls bench's output or is of another suite.
+std::vector<BenchRow> ReadBenchRows(const std::string& dir, const io::BenchSuite& suite, const std::string& where);
+
+}  // namespace mjls::report

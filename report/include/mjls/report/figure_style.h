@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "figures.h"
+#include "mjls/report/figures.h"
 
-namespace mjls::apps {
+namespace mjls::report {
 
 // Colour-blind-safe colours: Okabe & Ito (2008) for lines and points.
 inline constexpr const char* kBlue = "#0072b2";
@@ -58,4 +58,4 @@ RadiusColourScale RadiusScaleFor(const std::vector<double>& radii, double band);
 /// heatmap of a report starts its radius panels with the same text.
 std::string RadiusScaleGnuplot(const RadiusColourScale& scale);
 
-}  // namespace mjls::apps
+}  // namespace mjls::report

@@ -5,13 +5,21 @@
 // data from ../data/*.csv and writing the figure beside themselves, and the one
 // way mjls runs gnuplot (no shell: an argument vector, posix_spawn).
 
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include "report_reproduce.h"
+#include "mjls/report/reproduce.h"
 
-namespace mjls::apps {
+namespace mjls::report {
+
+/// A resource or helper program that failed (gnuplot exiting non-zero on a figure script): not
+/// a bug of mjls and not bad input; the CLI exits 3 and prints "mjls: resource failure: <message>".
+class ResourceFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 /// The file format of the figures: png (pngcairo), svg or pdf (pdfcairo; vector, for papers).
 enum class FigureFormat { kPng, kSvg, kPdf };
@@ -43,4 +51,4 @@ bool GnuplotAvailable();
 /// exits non-zero.
 void RunGnuplot(const std::string& dir, const std::string& script);
 
-}  // namespace mjls::apps
+}  // namespace mjls::report

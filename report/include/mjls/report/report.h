@@ -15,7 +15,7 @@
 #include "mjls/hri/robustness.h"
 #include "mjls/io/study_json.h"
 
-namespace mjls::apps {
+namespace mjls::report {
 
 using io::GainsJson;
 using io::StudyJson;
@@ -60,4 +60,4 @@ std::string Format(double value, int digits = 6);
 /// A fraction in [0, 1] as a percentage: Format(100 · fraction, digits) + " %".
 std::string Percent(double fraction, int digits = 5);
 
-}  // namespace mjls::apps
+}  // namespace mjls::report

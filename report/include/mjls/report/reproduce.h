@@ -1,8 +1,11 @@
 #pragma once
 
-// report.md and results.json of `mjls reproduce`.
+// The paper reproduced end to end (`mjls reproduce`): the computation (Reproduce), its data
+// files, report.md and results.json.
 
+#include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -13,9 +16,10 @@
 #include "mjls/hri/published.h"
 #include "mjls/hri/robustness.h"
 #include "mjls/hri/scenario.h"
-#include "tuned_designs.h"
+#include "mjls/core/types.h"
+#include "mjls/report/tuned_designs.h"
 
-namespace mjls::apps {
+namespace mjls::report {
 
 /// The robustness studies of one controller (Section 6).
 struct ControllerStudies {
@@ -52,7 +56,31 @@ struct ReproduceData {
   bool published_applicable = false;
   PublishedGainsStudies published_lqr, published_rr;
   hri::NominalAnalysis published_nominal;  ///< lqr = Table 3, rr = Table 5 on the nominal plant
+  core::Outcome outcome;  ///< converged when every stage ran (a failing design throws)
 };
+
+/// How Reproduce runs (neither changes a number).
+struct ReproduceOptions {
+  int threads = 1;  ///< study threads, >= 1
+  /// Called at the start of each stage with what it does ("RR-DMJLS: minimal impedance, 1000 plants").
+  std::function<void(const std::string& what)> progress;
+};
+
+/// Bins of the radius histograms (data/*_histogram.csv).
+inline constexpr int kHistogramBins = 60;
+
+/// Everything `mjls reproduce` computes for `scenario` (validated; `scenario_name` is how the
+/// report names it): both designs on the nominal plant and their diagnosis, the three studies
+/// of each controller (minimal impedance, the grid with each reference conversion), the
+/// interaction test, the shipped tuned designs and Tables 3 and 5 on the scenario's robot.
+/// The result points at `scenario`, which must outlive it. Throws core::NumericalFailure when a
+/// design diverges.
+[[nodiscard]] ReproduceData Reproduce(const hri::Scenario& scenario, const std::string& scenario_name,
+                                      const ReproduceOptions& options);
+
+/// The data files of a reproduction (relative paths data/*.csv, also the figures' inputs): the
+/// minimal case's per-plant radii, the grids, the radius histograms and the interaction runs.
+std::vector<std::pair<std::string, std::string>> ReproduceDataFiles(const ReproduceData& data);
 
 /// How a published number fares (the scoreboard that opens report.md).
 enum class ScoreVerdict { kReproduced, kDiffers, kNotReproducible };
@@ -103,4 +131,4 @@ std::string ReproduceReportMarkdown(const ReproduceData& data, const hri::Publis
 /// results.json (schema in README.md); no run times (two runs give the same bytes).
 nlohmann::json ReproduceResultsJson(const ReproduceData& data, const hri::PublishedResults& paper);
 
-}  // namespace mjls::apps
+}  // namespace mjls::report

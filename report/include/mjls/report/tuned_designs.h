@@ -13,7 +13,7 @@
 #include "mjls/hri/performance.h"
 #include "mjls/hri/scenario.h"
 
-namespace mjls::apps {
+namespace mjls::report {
 
 struct TunedDesign {
   core::DesignMethod method = core::DesignMethod::kLqr;
@@ -33,4 +33,4 @@ std::vector<TunedDesign> AssessTunedDesigns(const hri::Scenario& run, const std:
 std::string TunedDesignsMarkdown(const std::vector<TunedDesign>& tuned, double lqr_fraction, double rr_fraction);
 nlohmann::json TunedDesignsJson(const std::vector<TunedDesign>& tuned);
 
-}  // namespace mjls::apps
+}  // namespace mjls::report
