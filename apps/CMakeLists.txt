@@ -20,6 +20,7 @@ add_library(mjls_apps STATIC
   reproduce_command.cc
   calibrate_command.cc
   bench_command.cc
+  figure_output.cc
   processes.cc
 )
 target_include_directories(mjls_apps PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

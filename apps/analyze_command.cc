@@ -26,6 +26,7 @@
 #include "file_formats.h"
 #include "processes.h"
 #include "progress.h"
+#include "figure_output.h"
 #include "report.h"
 
 namespace mjls::apps {
@@ -43,6 +44,7 @@ struct AnalyzeArgs {
   bool fractions_only = false;
   bool quiet = false;
   std::string json, csv, mat;
+  std::string figures, figure_format = "png";  // --figures DIR (figure_output.h), --figure-format
   std::string gains;            // empty: design on the scenario
   std::string gain_convention;  // --gain-convention of the gains file
 };
@@ -94,6 +96,12 @@ hri::ScenarioStudyOptions StudyOptionsOf(const AnalyzeArgs& args) {
 void RunAnalyzeCommand(const AnalyzeArgs& args) {
   hri::ScenarioStudyOptions options = StudyOptionsOf(args);
   CheckOutputPaths({{"--json", args.json}, {"--csv", args.csv}, {"--mat", args.mat}}, {args.scenario});
+  if (!args.figures.empty()) {
+    if (args.fractions_only) throw BadInput("--figures: the figures draw radii; drop --fractions-only");
+    CheckOutputDirectory("--figures", args.figures, "figures");
+    CheckGnuplot("or drop --figures");
+    options.keep_radii = options.study_case == hri::StudyCase::kMinimal;  // the per-plant radii of one point
+  }
   const hri::Scenario sc = LoadScenario(args.scenario);
   const std::string label = args.scenario.empty() ? "scenarios/srpar_paper.yaml (embedded)" : args.scenario;
   // Given gains are checked before anything is computed.
@@ -117,6 +125,14 @@ void RunAnalyzeCommand(const AnalyzeArgs& args) {
   if (!args.csv.empty()) files.emplace_back(args.csv, StudyGridCsv(study.result));
   if (!args.mat.empty()) files.emplace_back(args.mat, MatFileBytes(json));
   WriteFilesAtomically(files);
+  if (!args.figures.empty()) {
+    report::FigureFormat format = report::FigureFormat::kPng;
+    report::FromString(args.figure_format, &format);  // checked by the parser (IsMember)
+    const std::string design = study.given ? "gains " + DescribeGains(args.gains)
+                                           : std::string(study.method == core::DesignMethod::kRobust ? "RR" : "LQR") +
+                                                 "-DMJLS";
+    WriteFigureDirectory(args.figures, report::StudyFigures(study, design, format), format, options.threads);
+  }
   if (!args.quiet)
     PrintSummary(study.given ? "gains " + DescribeGains(args.gains) : std::string(ToString(study.method)),
                  args.study_case, study.reference, study.result, study.seconds);
@@ -145,6 +161,12 @@ void RegisterAnalyzeCommand(CLI::App& app) {
   cmd->add_option("--json", args->json, "write the study (summary and grid) as JSON");
   cmd->add_option("--csv", args->csv, "write the per-grid-point worst radii and fractions as CSV");
   cmd->add_option("--mat", args->mat, "write the study as MATLAB variables (the JSON's content, .mat v5)");
+  cmd->add_option("--figures", args->figures,
+                  "write the study's figure into this directory, replaced as a whole: data/*.csv, figures/*.gp "
+                  "(cd DIR/figures && gnuplot NAME.gp) and the rendered figures (docs/figures.md)");
+  cmd->add_option("--figure-format", args->figure_format, "png, svg or pdf (with --figures)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"png", "svg", "pdf"}));
   cmd->add_flag("--fractions-only", args->fractions_only,
                 "stable fractions only, by the verdict path (per-mode Jury test, coupled Lyapunov solve + Cholesky, "
                 "eigenvalues only near r = 1): the same verdicts, several times faster; no radii in the outputs");

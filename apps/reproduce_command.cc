@@ -33,6 +33,7 @@
 
 #include "cli_support.h"
 #include "commands.h"
+#include "figure_output.h"
 #include "file_formats.h"
 #include "mjls/core/parallel_for.h"
 #include "mjls/report/figures.h"
@@ -43,7 +44,6 @@
 namespace mjls::apps {
 namespace {
 
-using report::Figure;
 using report::FigureFormat;
 using report::ReproduceData;
 
@@ -73,87 +73,12 @@ class Progress {
   std::chrono::steady_clock::time_point start_;
 };
 
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read " + path);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
-
-// A temporary directory removed on scope exit.
-class TempDir {
- public:
-  TempDir() {
-    const char* base = std::getenv("TMPDIR");
-    std::string templ = std::string(base != nullptr && *base ? base : "/tmp") + "/mjls-reproduce-XXXXXX";
-    std::vector<char> buffer(templ.begin(), templ.end());
-    buffer.push_back('\0');
-    if (mkdtemp(buffer.data()) == nullptr)
-      throw BadInput("cannot create a temporary directory in " + templ.substr(0, templ.rfind('/')) + " (TMPDIR)");
-    path_ = buffer.data();
-    slot_ = RegisterTemporaryPath(path_, true);  // removed on SIGINT/SIGTERM too
-    TemporaryPathCreated(slot_);
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    if (!path_.empty()) std::filesystem::remove_all(path_, ignored);
-    ReleaseTemporaryPath(slot_);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-  int slot_ = -1;
-};
-
-void WriteLocal(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  if (!out) throw std::runtime_error("cannot write " + path);
-}
-
 using Files = std::vector<std::pair<std::string, std::string>>;  // relative path, content
 
 // Every input is checked, and gnuplot located, before anything is computed.
 void CheckArgs(const ReproduceArgs& args) {
   if (args.out.empty()) throw BadInput("--out: expected a directory");
   CheckOutputDirectory("--out", args.out, "results.json");
-}
-
-void CheckGnuplot(bool figures) {
-  if (figures && !report::GnuplotAvailable())
-    throw BadInput(
-        "gnuplot was not found on PATH (install gnuplot-nox), or pass --no-figures to write the report and data "
-        "without figures; nothing was written");
-}
-
-// Runs gnuplot on the figure scripts in a temporary copy of the output's
-// layout (data/*.csv, figures/*.gp, run from figures/ as shipped); returns the
-// figures and appends the scripts to `files`. The gnuplot processes (one
-// script each, single-threaded) run `threads` at a time; each writes its own
-// file, and the first failure in script order is reported.
-Files FigureStage(const ReproduceData& data, FigureFormat format, int threads, Files* files) {
-  TempDir tmp;
-  std::filesystem::create_directories(tmp.path() + "/data");
-  std::filesystem::create_directories(tmp.path() + "/figures");
-  for (const auto& [path, content] : *files)
-    if (path.rfind("data/", 0) == 0) WriteLocal(tmp.path() + "/" + path, content);
-  const std::string dir = tmp.path() + "/figures";
-  const std::vector<Figure> all = report::ReproduceFigures(data, format);
-  for (const Figure& f : all) WriteLocal(dir + "/" + f.name + ".gp", f.script);
-  core::ParallelFor(static_cast<int>(all.size()), threads, [&](int begin, int end, int) {
-    for (int k = begin; k < end; ++k) report::RunGnuplot(dir, all[k].name + ".gp");
-  });
-  Files figures;
-  for (const Figure& f : all) {
-    const std::string output = f.name + "." + report::ToString(format);
-    figures.emplace_back("figures/" + output, ReadFile(dir + "/" + output));
-    files->emplace_back("figures/" + f.name + ".gp", f.script);
-  }
-  return figures;
 }
 
 // The closing summary and the warnings, on stderr (with the run time: stdout
@@ -195,7 +120,7 @@ std::string TimingJson(double seconds, int threads) {
 void RunReproduce(const ReproduceArgs& args) {
   CheckArgs(args);
   const hri::Scenario sc = LoadScenario(args.scenario);
-  CheckGnuplot(!args.no_figures);
+  if (!args.no_figures) CheckGnuplot("or pass --no-figures to write the report and data without figures");
   const int threads = ResolveThreads(args.threads);
   Progress progress(args.quiet);
 
@@ -211,7 +136,7 @@ void RunReproduce(const ReproduceArgs& args) {
   report::FromString(args.format, &format);  // checked by the parser (IsMember)
   if (!args.no_figures) {
     progress("figures (gnuplot)");
-    pngs = FigureStage(data, format, threads, &files);
+    pngs = RenderFigures(report::ReproduceFigures(data, format), format, threads, &files);
   }
   std::vector<std::string> figure_names;
   for (const auto& p : pngs) figure_names.push_back(p.first);

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_support.h"
+#include "figure_output.h"
 #include "commands.h"
 #include "processes.h"
 #include "progress.h"
@@ -52,6 +53,7 @@ struct TuneArgs {
   int threads = 0;
   std::optional<int> validate_plants;  // unset: the scenario's plants_per_mode; 0: skip
   std::string out, json, history, resume;
+  std::string figures, figure_format = "png";  // --figures DIR (figure_output.h), --figure-format
 };
 
 // The flags' names in the library's messages.
@@ -132,6 +134,10 @@ void RunTune(const TuneArgs& args) {
   std::vector<OutputPath> outputs{{"--out", args.out}, {"--json", args.json}};
   if (args.history != args.resume) outputs.push_back({"--history", args.history});
   CheckOutputPaths(outputs, {args.scenario, args.resume});
+  if (!args.figures.empty()) {
+    CheckOutputDirectory("--figures", args.figures, "figures");
+    CheckGnuplot("or drop --figures");
+  }
   if (args.validate_plants && *args.validate_plants < 0)
     throw BadInput("--validate-plants: expected an integer >= 0 (0: no validation), got " +
                    std::to_string(*args.validate_plants));
@@ -161,7 +167,9 @@ void RunTune(const TuneArgs& args) {
   ProgressReporter reporter("mjls tune", args.quiet);
   Progress progress(evaluator, &reporter);
   reporter.Phase("tuning (" + args.optimizer + ")", args.max_evals, "evaluations");
+  std::vector<tuning::HistoryEntry> evaluations;  // the figures' data (--figures)
   search.on_evaluation = [&](const tuning::HistoryEntry& h, bool replayed) {
+    if (!args.figures.empty()) evaluations.push_back(h);
     if (!args.history.empty()) OnReportingProcess([&] { history->Append(h.index, h.evaluation); });  // a collective
     if (Reports()) progress.Report(h, replayed);
   };
@@ -186,6 +194,12 @@ void RunTune(const TuneArgs& args) {
   if (Reports())
     Report(args, tuning, io::TuningJson(evaluator, tuning, args.optimizer),
            EmitScenario(tuning.tuned, io::TunedScenarioHeader(evaluator, tuning.result, args.optimizer)));
+  if (Reports() && !args.figures.empty()) {
+    report::FigureFormat format = report::FigureFormat::kPng;
+    report::FromString(args.figure_format, &format);  // checked by the parser (IsMember)
+    WriteFigureDirectory(args.figures, report::TuneFigures(evaluator.problem(), evaluations, tuning.result, format),
+                         format, request.threads);
+  }
   if (history && !history->Failure().empty()) throw BadInput(FlagNames(history->Failure(), kTuneOptions));
   if (tuning.result.outcome.termination == core::Termination::kInterrupted)
     throw NumericalFailure("interrupted; the best design so far was written");
@@ -237,6 +251,13 @@ void RegisterTuneCommand(CLI::App& app) {
   cmd->add_option("--validate-plants", args->validate_plants,
                   "re-run the start and the best on this many plants per mode (default: robustness.plants_per_mode; 0: skip)");
   cmd->add_option("--out", args->out, "the tuned scenario (YAML, accepted by analyze, reproduce, tune)")->required();
+  cmd->add_option("--figures", args->figures,
+                  "write the convergence of the objective and the chosen parameters into this directory, replaced "
+                  "as a whole: data/*.csv, figures/*.gp (cd DIR/figures && gnuplot NAME.gp) and the rendered "
+                  "figures (docs/figures.md)");
+  cmd->add_option("--figure-format", args->figure_format, "png, svg or pdf (with --figures)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"png", "svg", "pdf"}));
   cmd->add_option("--json", args->json, "the run as JSON (initial, best, bandwidth, gains, validation)");
   cmd->add_option("--history", args->history, "one CSV row per evaluation (written as the run goes)");
   cmd->add_option("--resume", args->resume, "replay a history file, then continue where it ended");

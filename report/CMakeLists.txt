@@ -16,6 +16,7 @@ add_library(mjls_report STATIC
   src/scoreboard.cc
   src/tuned_designs.cc
   src/bench.cc
+  src/tune_figures.cc
 )
 add_library(mjls::report ALIAS mjls_report)
 target_compile_features(mjls_report PUBLIC cxx_std_17)

@@ -351,6 +351,46 @@ std::vector<Figure> ReproduceFigures(const ReproduceData& data, FigureFormat for
   };
 }
 
+std::string PlantRadiiCsv(const hri::RobustnessResult& r) {
+  std::ostringstream os;
+  os << "plant,per_mode_radius,mss_radius\n";
+  const long long points = r.num_points();
+  for (int p = 0; p < r.plants; ++p)
+    os << p + 1 << "," << Format(r.per_mode_radius[p * points], 17) << "," << Format(r.mss_radius[p * points], 17)
+       << "\n";
+  return os.str();
+}
+
+FigureSet StudyFigures(const hri::ScenarioStudy& study, const std::string& design, FigureFormat format) {
+  const hri::RobustnessResult& r = study.result;
+  if (!r.radii)
+    throw std::invalid_argument("figures: the study has no radii (the verdict path, fractions_only): "
+                                "expected a study with radii");
+  const std::string what = design + ", " + std::to_string(r.plants) + " perturbed plants, seed " +
+                           std::to_string(study.seed);
+  FigureSet set;
+  if (study.study_case == hri::StudyCase::kMinimal) {
+    if (r.per_mode_radius.empty())
+      throw std::invalid_argument("figures: the minimal study kept no per-plant radii: expected keep_radii");
+    set.data.emplace_back("data/study_plants.csv", PlantRadiiCsv(r));
+    set.figures.push_back({"study_plants", PlantScatterScript("study_plants", format, "study_plants.csv",
+                                                              what + ", minimal impedance (K_v = B_v = 0)", r, "")});
+    return set;
+  }
+  std::vector<double> radii;
+  for (const auto& p : r.grid) {
+    radii.push_back(GridRadius(p, false));
+    radii.push_back(GridRadius(p, true));
+  }
+  const RadiusColourScale scale = RadiusScaleFor(radii, hri::DiagnosisOptions{}.marginal_band);
+  set.data.emplace_back("data/study_grid.csv", StudyGridCsv(r));
+  set.figures.push_back({"study_grid", HeatmapScript("study_grid", format, "study_grid.csv",
+                                                     what + ", variable impedance (" + ToString(study.reference) +
+                                                         " reference)",
+                                                     r, scale, "")});
+  return set;
+}
+
 namespace {
 
 struct ChildResult {

@@ -13,6 +13,7 @@
 
 #include "mjls/hri/diagnosis.h"
 #include "mjls/io/gains_file.h"
+#include "mjls/report/figures.h"
 #include "mjls/report/report.h"
 #include "mjls/report/reproduce.h"
 
@@ -23,16 +24,6 @@ void Say(const std::function<void(const std::string&)>& progress, const std::str
   if (progress) progress(what);
 }
 
-// Per-plant radii of the minimal case (one grid point): plant,per_mode,mss.
-std::string PlantRadiiCsv(const hri::RobustnessResult& r) {
-  std::ostringstream os;
-  os << "plant,per_mode_radius,mss_radius\n";
-  const long long points = r.num_points();
-  for (int p = 0; p < r.plants; ++p)
-    os << p + 1 << "," << Format(r.per_mode_radius[p * points], 17) << "," << Format(r.mss_radius[p * points], 17)
-       << "\n";
-  return os.str();
-}
 
 
 

@@ -9,6 +9,8 @@ mjls_add_test(NAME scenario_test SOURCES scenario_test.cc LIBS mjls_apps CLI)
 mjls_add_test(NAME reproduce_command_test SOURCES reproduce_command_test.cc LIBS mjls_apps CLI)
 # The radius scales (|λ|, |λ|²) in design/stability outputs; analyze's per-grid-point verdict counts.
 mjls_add_test(NAME output_scales_counts_test SOURCES output_scales_counts_test.cc LIBS nlohmann_json::nlohmann_json CLI)
+# analyze --figures and tune --figures (issue 25).
+mjls_add_test(NAME command_figures_test SOURCES command_figures_test.cc LIBS mjls_apps CLI)
 # The figures and the report as a reviewer reads them (issue 25).
 mjls_add_test(NAME reproduce_figures_test SOURCES reproduce_figures_test.cc LIBS mjls_apps CLI)
 mjls_add_test(NAME reliability_test SOURCES reliability_test.cc LIBS mjls_apps yaml-cpp CLI)

@@ -10,7 +10,9 @@
 #include <utility>
 #include <vector>
 
+#include "mjls/hri/study.h"
 #include "mjls/report/reproduce.h"
+#include "mjls/tuning/tune.h"
 
 namespace mjls::report {
 
@@ -41,6 +43,31 @@ struct RadiusColourScale;
 /// The one colour scale of the report's heatmaps (figure_style.h): its limit is the largest
 /// signed log over every radius they draw, so the same r has the same colour in each.
 RadiusColourScale ReportRadiusScale(const ReproduceData& data, double band);
+
+/// Figures with the data files their scripts read (relative paths data/*.csv; the scripts run
+/// from figures/ and read ../data), as `mjls analyze --figures DIR` and `mjls tune --figures
+/// DIR` write them.
+struct FigureSet {
+  std::vector<std::pair<std::string, std::string>> data;  ///< relative path, content
+  std::vector<Figure> figures;
+};
+
+/// Per-plant radii of a minimal-impedance study (one grid point, per-test radii kept):
+/// plant,per_mode_radius,mss_radius (mss on the |λ|² scale), 17 digits.
+std::string PlantRadiiCsv(const hri::RobustnessResult& result);
+
+/// The figure of one study (`design` names it in the title): the variable case as the heatmap
+/// of Fig. 3(b) (worst radii on a diverging scale of this study's radii, stable plants per grid
+/// point) from data/study_grid.csv, the minimal case as the per-plant radii of Fig. 3(a) from
+/// data/study_plants.csv. Throws std::invalid_argument for a study without radii (the verdict
+/// path) or a minimal study without its per-test radii (keep_radii).
+FigureSet StudyFigures(const hri::ScenarioStudy& study, const std::string& design, FigureFormat format);
+
+/// The figures of a tuning run: the objective of every evaluation and the best feasible value so
+/// far against the evaluation number (infeasible designs marked), and each parameter's value per
+/// evaluation within its bounds with the chosen (best) value marked, from data/tune_history.csv.
+FigureSet TuneFigures(const tuning::TuningProblem& problem, const std::vector<tuning::HistoryEntry>& history,
+                      const tuning::TuneResult& result, FigureFormat format);
 
 /// True if `gnuplot --version` runs (gnuplot looked up on PATH).
 bool GnuplotAvailable();
