@@ -1,5 +1,7 @@
 #include "mjls/io/bench_suite.h"
 
+#include <cmath>
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -79,10 +81,19 @@ BenchScenario DecodeScenario(const YAML::Node& node, const std::string& where, c
   return s;
 }
 
+// A time budget: seconds > 0, finite.
+double ReadSeconds(const YAML::Node& node, const std::string& where) {
+  const double seconds = ReadDouble(node, where);
+  if (!(seconds > 0.0 && std::isfinite(seconds)))
+    throw BadInput(where + ": expected a time budget in seconds > 0, got " + node.Scalar());
+  return seconds;
+}
+
 BenchAnalyze DecodeAnalyze(const YAML::Node& node, const std::string& suite_path) {
   const std::string where = "analyze";
   if (!node.IsMap()) throw BadInput("analyze: expected a mapping {designs, cases, ...}");
-  RejectUnknownKeys(node, where, {"designs", "cases", "references", "plants", "grid", "fractions_only", "safe_region"});
+  RejectUnknownKeys(node, where, {"designs", "cases", "references", "plants", "grid", "fractions_only", "safe_region",
+                                 "max_seconds"});
   BenchAnalyze a;
   a.design_labels = ReadStrings(Require(node, where, "designs"), "analyze.designs");
   for (std::size_t i = 0; i < a.design_labels.size(); ++i) {
@@ -127,6 +138,7 @@ BenchAnalyze DecodeAnalyze(const YAML::Node& node, const std::string& suite_path
       throw BadInput("analyze.safe_region: needs the radii, not fractions_only: true");
     a.safe_region_margin = margin;
   }
+  if (node["max_seconds"]) a.max_seconds = ReadSeconds(node["max_seconds"], "analyze.max_seconds");
   return a;
 }
 
@@ -140,11 +152,13 @@ BenchTune DecodeTune(const YAML::Node& node) {
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const std::string where = ItemKey("tune.runs", i);
     if (!runs[i].IsMap()) throw BadInput(where + ": expected {controller, objective, optimizer}");
-    RejectUnknownKeys(runs[i], where, {"controller", "objective", "optimizer"});
+    RejectUnknownKeys(runs[i], where, {"controller", "objective", "optimizer", "max_evals", "max_seconds"});
     BenchTuneRun r;
     if (runs[i]["controller"]) r.controller = ReadString(runs[i]["controller"], JoinKey(where, "controller"));
     if (runs[i]["objective"]) r.objective = ReadString(runs[i]["objective"], JoinKey(where, "objective"));
     if (runs[i]["optimizer"]) r.optimizer = ReadString(runs[i]["optimizer"], JoinKey(where, "optimizer"));
+    if (runs[i]["max_evals"]) r.max_evals = ReadCount(runs[i]["max_evals"], JoinKey(where, "max_evals"), 1);
+    if (runs[i]["max_seconds"]) r.max_seconds = ReadSeconds(runs[i]["max_seconds"], JoinKey(where, "max_seconds"));
     t.runs.push_back(r);
   }
   if (node["plants"]) t.plants = ReadCount(node["plants"], "tune.plants", 1);

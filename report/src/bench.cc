@@ -7,6 +7,7 @@
 
 #include "mjls/report/bench.h"
 
+#include <chrono>
 #include <fstream>
 #include <sstream>
 
@@ -34,8 +35,10 @@ namespace {
 
 constexpr char kNone[] = "—";
 
-// Thrown from a study's progress callback when the bench is stopped.
+// Thrown from a study's progress callback when the bench is stopped, or when the row's time
+// budget is spent.
 struct Stopped {};
+struct OverBudget {};
 
 nlohmann::json Status(core::Termination termination, const std::string& message) {
   return {{"termination", ToString(termination)}, {"message", message}};
@@ -69,7 +72,8 @@ void CheckSuite(const io::BenchSuite& suite) {
                                "impedance-margin, got '" + r.objective + "'");
       tuning::TuneOptions options;
       options.optimizer = r.optimizer;
-      options.max_evals = suite.tune->max_evals;
+      options.max_evals = r.max_evals.value_or(suite.tune->max_evals);
+      if (r.max_seconds) options.max_seconds = *r.max_seconds;
       std::string why;
       if (!options.IsValid(&why)) throw BadInput(where + "." + why);
       const bool smooth = objective == tuning::Objective::kWorstRadius ||
@@ -80,10 +84,14 @@ void CheckSuite(const io::BenchSuite& suite) {
   }
 }
 
-// The stop flag as a study's progress hook: a stopped bench abandons the study.
-core::ProgressCallback StopHook(const std::atomic<bool>* stop) {
-  return [stop](long long) {
+// The stop flag as a study's progress hook: a stopped bench abandons the study. With a time
+// budget (seconds > 0), a study still running when it is spent is abandoned too.
+core::ProgressCallback StopHook(const std::atomic<bool>* stop, double seconds = 0.0) {
+  const auto start = std::chrono::steady_clock::now();
+  return [stop, seconds, start](long long) {
     if (stop != nullptr && stop->load()) throw Stopped{};
+    if (seconds > 0.0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > seconds)
+      throw OverBudget{};
   };
 }
 
@@ -118,10 +126,11 @@ BenchRow AnalyzeRow(const io::BenchScenario& s, const io::BenchAnalyze& a, std::
   options.threads = settings.threads;
   options.fractions_only = a.fractions_only;
   options.communicator = settings.communicator;
-  options.progress = StopHook(stop);
+  options.progress = StopHook(stop, a.max_seconds.value_or(0.0));
   if (!Designed(design)) options.gains = io::LoadGains(design, s.scenario.num_modes(), 1, 4);
   nlohmann::json& j = row.json;
   j = {{"id", row.id}, {"kind", "analyze"}, {"scenario", s.name}, {"design", a.design_labels[d]}, {"case", c}};
+  if (a.max_seconds) j["budget"] = {{"max_seconds", *a.max_seconds}};
   try {
     const hri::ScenarioStudy study = hri::StudyScenario(s.scenario, options);
     row.seconds = study.seconds;
@@ -134,6 +143,9 @@ BenchRow AnalyzeRow(const io::BenchScenario& s, const io::BenchAnalyze& a, std::
       j["safe_region"] = io::SafeRegionJson(region, study.result.plants, s.scenario.robustness.seed);
     }
     j["status"] = Status(core::Termination::kConverged, "");
+  } catch (const OverBudget&) {
+    j["status"] = Status(core::Termination::kTimeLimit, "budget: the study ran past max_seconds = " +
+                                                            Exact(*a.max_seconds) + " s; no result");
   } catch (const NumericalFailure& e) {
     row.failure = e.what();
     j["status"] = Status(core::Termination::kNumericalFailure, row.failure);
@@ -154,7 +166,8 @@ BenchRow TuneRow(const io::BenchScenario& s, const io::BenchTune& tune, const io
   request.communicator = settings.communicator;
   tuning::ScenarioTuningOptions options;
   options.search.optimizer = run.optimizer;
-  options.search.max_evals = tune.max_evals;
+  options.search.max_evals = run.max_evals.value_or(tune.max_evals);
+  if (run.max_seconds) options.search.max_seconds = *run.max_seconds;
   options.search.seed = tune.seed;
   options.search.stop = stop;
   options.search.communicator = settings.communicator;
@@ -163,6 +176,10 @@ BenchRow TuneRow(const io::BenchScenario& s, const io::BenchTune& tune, const io
   nlohmann::json& j = row.json;
   j = {{"id", row.id}, {"kind", "tune"}, {"scenario", s.name}, {"controller", run.controller},
        {"objective", run.objective}, {"optimizer", run.optimizer}};
+  if (run.max_evals || run.max_seconds) {
+    j["budget"] = {{"max_evals", options.search.max_evals}};
+    if (run.max_seconds) j["budget"]["max_seconds"] = *run.max_seconds;
+  }
   try {
     const tuning::Evaluator evaluator(tuning::MakeTuningProblem(s.scenario, request));
     const tuning::ScenarioTuning tuned = tuning::TuneScenario(evaluator, options);
@@ -195,6 +212,9 @@ long long BenchRowCount(const io::BenchSuite& suite) {
 std::vector<BenchRow> RunBench(const io::BenchSuite& suite, const std::string& label, const BenchSettings& settings,
                                const std::atomic<bool>* stop) {
   WithContext(label, [&] { CheckSuite(suite); });
+  // A study's time budget is this process's clock: under MPI the processes would not agree.
+  if (settings.communicator != nullptr && suite.analyze && suite.analyze->max_seconds)
+    throw BadInput(label + ": analyze.max_seconds: a time budget needs one process (no MPI launcher)");
   if (settings.on_start) settings.on_start(BenchRowCount(suite));
   std::vector<BenchRow> rows;
   auto stopped = [stop] { return stop != nullptr && stop->load(); };
@@ -387,9 +407,11 @@ nlohmann::json SuiteJson(const io::BenchSuite& suite, const std::string& label) 
 }  // namespace
 
 nlohmann::json BenchStatus(const io::BenchSuite& suite, const std::vector<BenchRow>& rows, bool interrupted) {
-  std::vector<std::string> failures;
-  for (const BenchRow& r : rows)
+  std::vector<std::string> failures, over_budget;
+  for (const BenchRow& r : rows) {
     if (!r.failure.empty()) failures.push_back(r.id + ": " + r.failure);
+    if (r.json["status"]["termination"] == "time_limit") over_budget.push_back(r.id);
+  }
   std::string message = std::to_string(rows.size()) + " of " + std::to_string(BenchRowCount(suite)) + " rows";
   core::Termination termination = core::Termination::kConverged;
   if (interrupted) {
@@ -398,7 +420,10 @@ nlohmann::json BenchStatus(const io::BenchSuite& suite, const std::vector<BenchR
   } else if (!failures.empty()) {
     termination = core::Termination::kNumericalFailure;
   }
-  return {{"termination", ToString(termination)}, {"message", message}, {"failures", failures}};
+  nlohmann::json status = {{"termination", ToString(termination)}, {"message", message}, {"failures", failures}};
+  // Rows stopped by their budget (status time_limit) are results, not failures; listed (new key).
+  if (!over_budget.empty()) status["over_budget"] = over_budget;
+  return status;
 }
 
 std::vector<std::pair<std::string, std::string>> BenchFiles(const io::BenchSuite& suite, const std::string& label,

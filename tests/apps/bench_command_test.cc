@@ -259,3 +259,54 @@ TEST(TableFormats, EscapeWhatEachFormatNeeds) {
 
 }  // namespace
 }  // namespace mjls::test
+
+namespace mjls::test {
+namespace {
+
+// Per-row budgets (issue 25): an analyze row past its time budget stops with status time_limit
+// and no result, recorded in the row and in the bench's status; a tune run's own evaluation
+// budget replaces the section's. Neither is a failure (exit 0); a budget <= 0 is refused.
+TEST_F(BenchCommand, RowsOverTheirBudgetStopWithStatusTimeLimitAndAreRecorded) {
+  const std::string suite = Write("budget.yaml", R"(name: budgets
+scenarios:
+  - name: paper
+    scenario: paper
+analyze:
+  designs: [lqr]
+  cases: [variable]
+  plants: 400
+  max_seconds: 0.000001
+tune:
+  plants: 5
+  max_evals: 20
+  validate_plants: 0
+  runs:
+    - {controller: lqr, objective: stable-fraction, max_evals: 3}
+)");
+  const CommandResult r = RunMjls("bench '" + suite + "' --out '" + Path("b") + "' --quiet --threads 2");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json bench = nlohmann::json::parse(ReadText(Path("b/bench.json")));
+  const nlohmann::json& analyze = bench["rows"][0];
+  EXPECT_EQ(analyze["status"]["termination"], "time_limit") << analyze.dump();
+  EXPECT_EQ(analyze["budget"]["max_seconds"], 1e-6);
+  EXPECT_FALSE(analyze.contains("analyze"));
+  EXPECT_EQ(bench["status"]["termination"], "converged");
+  EXPECT_EQ(bench["status"]["over_budget"], nlohmann::json::array({analyze["id"]}));
+  const nlohmann::json& tune = bench["rows"][1];
+  EXPECT_EQ(tune["budget"]["max_evals"], 3);
+  EXPECT_EQ(tune["tune"]["evaluations"], 3);
+  EXPECT_EQ(tune["status"]["termination"], "max_iterations");
+  EXPECT_NE(ReadText(Path("b/bench.md")).find("time_limit"), std::string::npos);
+
+  const std::string bad = Write("bad.yaml", R"(name: bad
+scenarios: [{name: paper, scenario: paper}]
+analyze: {designs: [lqr], max_seconds: 0}
+)");
+  const CommandResult refused = RunMjls("bench '" + bad + "' --out '" + Path("x") + "' --quiet");
+  EXPECT_EQ(refused.exit_code, 2) << refused.output;
+  EXPECT_NE(refused.output.find("analyze.max_seconds"), std::string::npos) << refused.output;
+  EXPECT_FALSE(fs::exists(Path("x")));
+}
+
+}  // namespace
+}  // namespace mjls::test

@@ -42,11 +42,18 @@ struct BenchAnalyze {
   std::string grid;                     ///< "nK,nB"; empty: each scenario's robustness.grid
   bool fractions_only = false;          ///< the verdict path (no radii)
   std::optional<double> safe_region_margin;  ///< set: hri::SafeImpedanceRegion of each variable row
+  /// Each row's time budget [s] (`max_seconds:`): a study still running when it is spent stops,
+  /// its row recorded with status time_limit and no result. Unset: none.
+  std::optional<double> max_seconds;
 };
 
 /// One `mjls tune` run of the `tune:` section (checked by the command, which knows the tuner).
 struct BenchTuneRun {
   std::string controller = "lqr", objective = "stable-fraction", optimizer = "nlopt:LN_BOBYQA";
+  /// The row's budgets: evaluations (`max_evals:`, unset: the section's) and wall time [s]
+  /// (`max_seconds:`, unset: none; spent, the search stops with status time_limit and its best).
+  std::optional<int> max_evals;
+  std::optional<double> max_seconds;
 };
 
 /// The `tune:` section: one row per scenario × run.
