@@ -1,4 +1,4 @@
-# Tuned by `mjls tune --controller lqr --objective stable-fraction --optimizer nlopt:LN_COBYLA`: stable-fraction 0.572149 -> 0.897603 on 100 plants per mode, 200 evaluations (max_evals).
+# Tuned by `mjls tune --controller lqr --objective stable-fraction --optimizer nlopt:LN_COBYLA`: stable-fraction 0.572149 -> 0.897603 on 100 plants per mode, 200 evaluations (max_iterations).
 controller: lqr
 sample_time: 0.002
 robot:
@@ -17,8 +17,8 @@ human_modes:
   - {J_h: 0.02, C_h: 0.5, K_h: 20}
 transition: [[0.6, 0.4], [0.4, 0.6]]
 lqr:
-  Q_diag: [1.3621047282685885, 70.47111854795537, 0.8793965804351831, 13270173.34792823]
-  R: 13.599474423602828
+  Q_diag: [1.3621047282685876, 70.47111854795531, 0.8793965804351832, 13270173.347928224]
+  R: 13.599474423602818
   terminal: 10000000000
   horizon: 2500
 rr:
