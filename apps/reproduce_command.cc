@@ -5,7 +5,8 @@
 // criteria), the published gains (Tables 3 and 5) on the same robot, the
 // interaction test of Section 6.1, and writes report.md, results.json,
 // timing.json, scenario.yaml, data/*.csv and figures/*.{png,svg,pdf} with
-// their gnuplot scripts (figures.h) into DIR. Run times
+// their gnuplot scripts (mjls/report/figures.h) into DIR. The computation is
+// report::Reproduce (mjls/report/reproduce.h); here: flags, progress, figures and output. Run times
 // go to stderr and timing.json only, so that two runs give the same report.md
 // and results.json byte for byte.
 //
@@ -13,8 +14,7 @@
 // anything is computed; all results and figures are produced in memory / a
 // temporary directory; only then are the files written, all staged before any
 // is renamed into place: DIR is staged as a fresh sibling directory and
-// swapped in whole (WriteDirectoryAtomically), old files never mix with new. Each stage below is one call
-// into mjls::hri; the findings the report explains come from hri/diagnosis.h.
+// swapped in whole (WriteDirectoryAtomically), old files never mix with new.
 
 #include <chrono>
 #include <cstdlib>
@@ -33,16 +33,19 @@
 
 #include "cli_support.h"
 #include "commands.h"
-#include "figures.h"
+#include "figure_output.h"
 #include "file_formats.h"
 #include "mjls/core/parallel_for.h"
-#include "mjls/hri/diagnosis.h"
+#include "mjls/report/figures.h"
+#include "mjls/report/reproduce.h"
 #include "processes.h"
 #include "report.h"
-#include "report_reproduce.h"
 
 namespace mjls::apps {
 namespace {
+
+using report::FigureFormat;
+using report::ReproduceData;
 
 struct ReproduceArgs {
   std::string scenario;
@@ -70,190 +73,12 @@ class Progress {
   std::chrono::steady_clock::time_point start_;
 };
 
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read " + path);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
-
-// A temporary directory removed on scope exit.
-class TempDir {
- public:
-  TempDir() {
-    const char* base = std::getenv("TMPDIR");
-    std::string templ = std::string(base != nullptr && *base ? base : "/tmp") + "/mjls-reproduce-XXXXXX";
-    std::vector<char> buffer(templ.begin(), templ.end());
-    buffer.push_back('\0');
-    if (mkdtemp(buffer.data()) == nullptr)
-      throw BadInput("cannot create a temporary directory in " + templ.substr(0, templ.rfind('/')) + " (TMPDIR)");
-    path_ = buffer.data();
-    slot_ = RegisterTemporaryPath(path_, true);  // removed on SIGINT/SIGTERM too
-    TemporaryPathCreated(slot_);
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    if (!path_.empty()) std::filesystem::remove_all(path_, ignored);
-    ReleaseTemporaryPath(slot_);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-  int slot_ = -1;
-};
-
-void WriteLocal(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  if (!out) throw std::runtime_error("cannot write " + path);
-}
-
-// Per-plant radii of the minimal case (one grid point): plant,per_mode,mss.
-std::string PlantRadiiCsv(const hri::RobustnessResult& r) {
-  std::ostringstream os;
-  os << "plant,per_mode_radius,mss_radius\n";
-  const long long points = r.num_points();
-  for (int p = 0; p < r.plants; ++p)
-    os << p + 1 << "," << Format(r.per_mode_radius[p * points], 17) << "," << Format(r.mss_radius[p * points], 17)
-       << "\n";
-  return os.str();
-}
-
-// Bins of the radius histograms (data/*_histogram.csv).
-constexpr int kHistogramBins = 60;
-
 using Files = std::vector<std::pair<std::string, std::string>>;  // relative path, content
 
 // Every input is checked, and gnuplot located, before anything is computed.
 void CheckArgs(const ReproduceArgs& args) {
   if (args.out.empty()) throw BadInput("--out: expected a directory");
   CheckOutputDirectory("--out", args.out, "results.json");
-}
-
-void CheckGnuplot(bool figures) {
-  if (figures && !GnuplotAvailable())
-    throw BadInput(
-        "gnuplot was not found on PATH (install gnuplot-nox), or pass --no-figures to write the report and data "
-        "without figures; nothing was written");
-}
-
-// Both designs on the nominal plant, its structure, and what the RR gains show.
-void DesignStage(const hri::Scenario& sc, ReproduceData* data) {
-  data->design = hri::DesignControllersOrThrow(sc, true);
-  data->nominal = hri::AnalyzeNominal(sc, data->design);
-  data->diagnosis = hri::DiagnoseDesign(data->design, data->nominal, sc.robustness.tolerance, data->diagnosis_options);
-}
-
-// The three studies of one controller: minimal impedance, the grid with the
-// scenario's reference conversion, and the grid with the other one.
-ControllerStudies StudyStage(const hri::Scenario& sc, const std::vector<Eigen::MatrixXd>& K, const std::string& name,
-                             int threads, const Progress& progress) {
-  const hri::ReferenceConversion primary = sc.impedance.reference;
-  const hri::ReferenceConversion other = OtherReference(primary);
-  const hri::RobustnessProblem problem = hri::StudyProblem(sc, K);
-  const hri::RobustnessOptions variable = hri::StudyOptions(sc, primary, threads);
-  // The grid with the scenario's reference: its radii only as the report uses
-  // them (histogram, marginal count, worst radii), not every test's.
-  hri::RobustnessOptions binned = variable;
-  binned.keep_radii = false;
-  binned.histogram_bins = kHistogramBins;
-  binned.marginal_band = hri::DiagnosisOptions{}.marginal_band;
-  ControllerStudies st;
-  progress(name + ": minimal impedance, " + std::to_string(variable.plants) + " plants");
-  st.minimal = hri::RunRobustnessStudy(problem, hri::RobustnessOptions::MinimalImpedance(variable));
-  progress(name + ": variable impedance (" + ToString(primary) + " reference), " + std::to_string(variable.plants) +
-           " plants x " + std::to_string(static_cast<long long>(variable.grid_K) * variable.grid_B) + " grid points");
-  st.variable = hri::RunRobustnessStudy(problem, binned);
-  hri::RobustnessOptions alt = variable;
-  alt.reference = other;
-  alt.keep_radii = false;
-  progress(name + ": variable impedance (" + ToString(other) + " reference)");
-  st.variable_other = hri::RunRobustnessStudy(problem, alt);
-  return st;
-}
-
-// Tables 3 and 5 on the scenario's robot, both cases, by the verdict path.
-void PublishedGainsStage(const hri::Scenario& sc, int threads, ReproduceData* data) {
-  hri::ScenarioDesign tables;
-  tables.lqr.K = PublishedGains(core::DesignMethod::kLqr);
-  tables.rr.K = PublishedGains(core::DesignMethod::kRobust);
-  const auto modes = static_cast<std::size_t>(sc.transition.rows());
-  data->published_applicable = tables.lqr.K.size() == modes && tables.rr.K.size() == modes;
-  if (!data->published_applicable) return;
-  data->published_nominal = hri::AnalyzeNominal(sc, tables);
-  hri::RobustnessOptions variable = hri::StudyOptions(sc, sc.impedance.reference, threads);
-  variable.verdicts_only = true;
-  for (auto [study, K] : {std::pair{&data->published_lqr, &tables.lqr.K}, std::pair{&data->published_rr, &tables.rr.K}}) {
-    study->K = *K;
-    const hri::RobustnessProblem problem = hri::StudyProblem(sc, *K);
-    study->minimal = hri::RunRobustnessStudy(problem, hri::RobustnessOptions::MinimalImpedance(variable));
-    study->variable = hri::RunRobustnessStudy(problem, variable);
-  }
-}
-
-// The interaction test with the scenario's controller and with LQR-DMJLS, both conversions.
-void InteractionStage(const hri::Scenario& sc, ReproduceData* data) {
-  const auto& K = sc.simulation.controller == core::DesignMethod::kRobust ? data->design.rr.K : data->design.lqr.K;
-  const auto& lqr = data->design.lqr.K;
-  hri::InteractionOptions alt = sc.simulation.options;
-  alt.impedance.reference = OtherReference(sc.impedance.reference);
-  auto run = [&](const std::vector<Eigen::MatrixXd>& gains, const hri::InteractionOptions& options) {
-    return hri::SimulateInteraction(sc.robot, sc.human_modes, sc.transition, sc.sample_time, gains, options);
-  };
-  data->interaction = run(K, sc.simulation.options);
-  data->interaction_other = run(K, alt);
-  data->interaction_lqr = run(lqr, sc.simulation.options);
-  data->interaction_lqr_other = run(lqr, alt);
-  data->interaction_diagnosis = hri::DiagnoseInteraction(data->interaction, sc.sample_time);
-}
-
-// Data files (also the figures' inputs).
-Files DataFiles(const ReproduceData& data) {
-  const std::string other = ToString(OtherReference(data.scenario->impedance.reference));
-  return {
-      {"data/lqr_minimal_plants.csv", PlantRadiiCsv(data.lqr.minimal)},
-      {"data/rr_minimal_plants.csv", PlantRadiiCsv(data.rr.minimal)},
-      {"data/lqr_variable_grid.csv", StudyGridCsv(data.lqr.variable)},
-      {"data/rr_variable_grid.csv", StudyGridCsv(data.rr.variable)},
-      {"data/lqr_variable_" + other + "_grid.csv", StudyGridCsv(data.lqr.variable_other)},
-      {"data/rr_variable_" + other + "_grid.csv", StudyGridCsv(data.rr.variable_other)},
-      {"data/lqr_variable_histogram.csv", RadiusHistogramCsv(data.lqr.variable, kHistogramBins)},
-      {"data/rr_variable_histogram.csv", RadiusHistogramCsv(data.rr.variable, kHistogramBins)},
-      {"data/lqr_minimal_histogram.csv", RadiusHistogramCsv(data.lqr.minimal, kHistogramBins)},
-      {"data/rr_minimal_histogram.csv", RadiusHistogramCsv(data.rr.minimal, kHistogramBins)},
-      {"data/interaction.csv", InteractionCsv(data.interaction)},
-      {"data/interaction_lqr.csv", InteractionCsv(data.interaction_lqr)},
-  };
-}
-
-// Runs gnuplot on the figure scripts in a temporary copy of the output's
-// layout (data/*.csv, figures/*.gp, run from figures/ as shipped); returns the
-// figures and appends the scripts to `files`. The gnuplot processes (one
-// script each, single-threaded) run `threads` at a time; each writes its own
-// file, and the first failure in script order is reported.
-Files FigureStage(const ReproduceData& data, FigureFormat format, int threads, Files* files) {
-  TempDir tmp;
-  std::filesystem::create_directories(tmp.path() + "/data");
-  std::filesystem::create_directories(tmp.path() + "/figures");
-  for (const auto& [path, content] : *files)
-    if (path.rfind("data/", 0) == 0) WriteLocal(tmp.path() + "/" + path, content);
-  const std::string dir = tmp.path() + "/figures";
-  const std::vector<Figure> all = ReproduceFigures(data, format);
-  for (const Figure& f : all) WriteLocal(dir + "/" + f.name + ".gp", f.script);
-  core::ParallelFor(static_cast<int>(all.size()), threads, [&](int begin, int end, int) {
-    for (int k = begin; k < end; ++k) RunGnuplot(dir, all[k].name + ".gp");
-  });
-  Files figures;
-  for (const Figure& f : all) {
-    const std::string output = f.name + "." + ToString(format);
-    figures.emplace_back("figures/" + output, ReadFile(dir + "/" + output));
-    files->emplace_back("figures/" + f.name + ".gp", f.script);
-  }
-  return figures;
 }
 
 // The closing summary and the warnings, on stderr (with the run time: stdout
@@ -267,7 +92,7 @@ void PrintSummary(const ReproduceArgs& args, const ReproduceData& data, double s
   std::cerr << "mjls reproduce: wrote " << args.out << "/report.md, results.json, timing.json, scenario.yaml"
             << (args.no_figures ? " (figures skipped: --no-figures)" : ", figures/*." + args.format) << " in "
             << Format(seconds, 3) << " s\n";
-  std::cerr << "  scoreboard: " << ScoreboardSummary(Scoreboard(data, PaperResults())) << "\n";
+  std::cerr << "  scoreboard: " << report::ScoreboardSummary(report::Scoreboard(data, PaperResults())) << "\n";
   std::cerr << "  LQR-DMJLS stable (per-mode / MSS): " << fractions(data.lqr.minimal, data.lqr.variable) << "\n";
   std::cerr << "  RR-DMJLS  stable (per-mode / MSS): " << fractions(data.rr.minimal, data.rr.variable) << "\n";
   if (data.published_applicable) {
@@ -283,8 +108,8 @@ void PrintSummary(const ReproduceArgs& args, const ReproduceData& data, double s
   if (data.interaction.finite)
     std::cerr << "K_r = " << Format(data.interaction.K_r, 5) << ", B_r = " << Format(data.interaction.B_r, 5) << "\n";
   else
-    std::cerr << MetricText(0.0, data.interaction, Ts) << "\n";
-  for (const auto& w : ReproduceWarnings(data)) std::cerr << "  warning: " << w << "\n";
+    std::cerr << report::MetricText(0.0, data.interaction, Ts) << "\n";
+  for (const auto& w : report::ReproduceWarnings(data)) std::cerr << "  warning: " << w << "\n";
 }
 
 // Run time and threads: they vary between runs, so they stay out of report.md and results.json.
@@ -295,41 +120,33 @@ std::string TimingJson(double seconds, int threads) {
 void RunReproduce(const ReproduceArgs& args) {
   CheckArgs(args);
   const hri::Scenario sc = LoadScenario(args.scenario);
-  CheckGnuplot(!args.no_figures);
+  if (!args.no_figures) CheckGnuplot("or pass --no-figures to write the report and data without figures");
   const int threads = ResolveThreads(args.threads);
   Progress progress(args.quiet);
 
-  ReproduceData data;
-  data.scenario = &sc;
-  data.scenario_name = args.scenario.empty() ? "scenarios/srpar_paper.yaml (embedded default)" : args.scenario;
-  progress("designing LQR-DMJLS and RR-DMJLS on the nominal plant (N = " + std::to_string(sc.lqr.horizon) + ")");
-  DesignStage(sc, &data);
-  data.lqr = StudyStage(sc, data.design.lqr.K, "LQR-DMJLS", threads, progress);
-  data.rr = StudyStage(sc, data.design.rr.K, "RR-DMJLS", threads, progress);
-  progress("interaction test (Section 6.1)");
-  InteractionStage(sc, &data);
-  progress("tuned designs (scenarios/srpar_tuned_*.yaml)");
-  data.tuned = AssessTunedDesigns(sc, data.design.lqr.K, threads);
-  progress("the published gains (Tables 3 and 5) on our robot");
-  PublishedGainsStage(sc, threads, &data);
+  report::ReproduceOptions options;
+  options.threads = threads;
+  options.progress = [&progress](const std::string& what) { progress(what); };
+  const ReproduceData data = report::Reproduce(
+      sc, args.scenario.empty() ? "scenarios/srpar_paper.yaml (embedded default)" : args.scenario, options);
 
-  Files files = DataFiles(data);
+  Files files = report::ReproduceDataFiles(data);
   Files pngs;
   FigureFormat format = FigureFormat::kPng;
-  FromString(args.format, &format);  // checked by the parser (IsMember)
+  report::FromString(args.format, &format);  // checked by the parser (IsMember)
   if (!args.no_figures) {
     progress("figures (gnuplot)");
-    pngs = FigureStage(data, format, threads, &files);
+    pngs = RenderFigures(report::ReproduceFigures(data, format), format, threads, &files);
   }
   std::vector<std::string> figure_names;
   for (const auto& p : pngs) figure_names.push_back(p.first);
-  const std::string report = ReproduceReportMarkdown(data, PaperResults(), figure_names);
+  const std::string report_md = report::ReproduceReportMarkdown(data, PaperResults(), figure_names);
 
   progress("writing " + args.out + "/");
   files.insert(files.end(), pngs.begin(), pngs.end());
   files.emplace_back("scenario.yaml", EmitScenario(sc));
-  files.emplace_back("results.json", DumpJson(ReproduceResultsJson(data, PaperResults())));
-  files.emplace_back("report.md", report);
+  files.emplace_back("results.json", DumpJson(report::ReproduceResultsJson(data, PaperResults())));
+  files.emplace_back("report.md", report_md);
   files.emplace_back("timing.json", TimingJson(progress.Elapsed(), threads));
   WriteDirectoryAtomically(args.out, files);
   progress("done");
