@@ -54,7 +54,13 @@ class Paraboloid : public SearchProblem {
 struct Case {
   std::string optimizer;
   int budget;
-  double tolerance;  // on the distance of the best point to the optimum
+  double tolerance;  // per coordinate, of the best point to the unconstrained optimum
+  // Of the best point to the constrained optimum on the disc's boundary: about 3 times
+  // the distance each optimizer reaches there with its budget and seed (measured: BOBYQA
+  // 2.1e-5, COBYLA 9.8e-6, Nelder-Mead and Sbplx 2.6e-3, DIRECT-L 0.027, CRS2 4.7e-4,
+  // ISRES 0.033, MLSL 0.016, Ipopt 1.5e-3), not one loose bound of 0.4-0.6 for all on a
+  // disc of radius 0.8.
+  double point_tolerance;
 };
 
 class EveryOptimizer : public ::testing::TestWithParam<Case> {};
@@ -91,18 +97,22 @@ TEST_P(EveryOptimizer, NeverReturnsAnInfeasiblePoint) {
   EXPECT_GE(r.best.constraints[0], 0.0);
   const double norm = std::hypot(1.3, 0.6);
   // The optimum value is −(|(a, b)| − r)². The penalized optimizers meet a kink
-  // at the boundary and stop nearby along it: compare values tightly, points loosely.
+  // at the boundary and stop nearby along it: each has its own point tolerance.
   EXPECT_NEAR(r.best.value, -(norm - 0.8) * (norm - 0.8), 2 * c.tolerance) << c.optimizer;
-  EXPECT_NEAR(r.best.x[0], 0.8 * 1.3 / norm, 20 * c.tolerance) << c.optimizer;
-  EXPECT_NEAR(r.best.x[1], 0.8 * 0.6 / norm, 20 * c.tolerance) << c.optimizer;
+  EXPECT_LE(std::hypot(r.best.x[0] - 0.8 * 1.3 / norm, r.best.x[1] - 0.8 * 0.6 / norm), c.point_tolerance)
+      << c.optimizer << " stopped at (" << r.best.x[0] << ", " << r.best.x[1] << ")";
 }
 
 INSTANTIATE_TEST_SUITE_P(Tuning, EveryOptimizer,
-                         ::testing::Values(Case{"nlopt:LN_BOBYQA", 200, 1e-3}, Case{"nlopt:LN_COBYLA", 300, 1e-3},
-                                           Case{"nlopt:LN_NELDERMEAD", 300, 1e-2}, Case{"nlopt:LN_SBPLX", 300, 1e-2},
-                                           Case{"nlopt:GN_DIRECT_L", 600, 2e-2}, Case{"nlopt:GN_CRS2_LM", 800, 2e-2},
-                                           Case{"nlopt:GN_ISRES", 3000, 3e-2}, Case{"nlopt:GN_MLSL_LDS", 800, 1e-2},
-                                           Case{"ipopt", 300, 1e-3}),
+                         ::testing::Values(Case{"nlopt:LN_BOBYQA", 200, 1e-3, 1e-4},
+                                           Case{"nlopt:LN_COBYLA", 300, 1e-3, 5e-5},
+                                           Case{"nlopt:LN_NELDERMEAD", 300, 1e-2, 1e-2},
+                                           Case{"nlopt:LN_SBPLX", 300, 1e-2, 1e-2},
+                                           Case{"nlopt:GN_DIRECT_L", 600, 2e-2, 0.08},
+                                           Case{"nlopt:GN_CRS2_LM", 800, 2e-2, 2e-3},
+                                           Case{"nlopt:GN_ISRES", 3000, 3e-2, 0.1},
+                                           Case{"nlopt:GN_MLSL_LDS", 800, 1e-2, 0.05},
+                                           Case{"ipopt", 300, 1e-3, 5e-3}),
                          [](const ::testing::TestParamInfo<Case>& info) {
                            std::string name = info.param.optimizer;
                            for (char& ch : name)
