@@ -9,6 +9,7 @@
 #include <iterator>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -105,17 +106,50 @@ TEST_F(TuneCommandTest, ResumeReplaysTheHistoryAndEndsLikeAnUninterruptedRun) {
 }
 
 // "Which virtual impedance is safe for this person": the margin at the best
-// (K_v, B_v) with K_v at least the target, never worse than at the scenario's point.
-TEST_F(TuneCommandTest, ImpedanceMarginHonoursTheTargetStiffness) {
+// (K_v, B_v) with K_v at least the target. "Best >= initial" would hold by
+// construction (the best starts as the start); instead the result is judged by
+// an independent grid search: `mjls analyze` over K_v in [60, 100] x B_v in
+// [0, 20] (5 x 11 points, the same 6 plants) finds a margin above the start's
+// (so the start is known not to be optimal: at K_v = 60, B_v = 2 beats B_v = 1),
+// and the tuned point must be at least as good as the grid's best (measured:
+// 0.07391 tuned, 0.07387 grid at B_v = 2, 0.06304 start) and equal to analyze's
+// margin at the tuned point. A tuner that returned the start fails.
+TEST_F(TuneCommandTest, ImpedanceMarginBeatsAGridSearchAndTheStart) {
   const auto r = RunMjls(Base() + "--objective impedance-margin --target-stiffness 60 --max-evals 25 "
                          "--validate-plants 0 --out '" + Path("imp.yaml") + "' --json '" + Path("imp.json") + "'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const nlohmann::json j = Json("imp.json");
-  EXPECT_GE(j["best"]["parameters"]["K_v"].get<double>(), 60.0);
-  EXPECT_LE(j["best"]["parameters"]["B_v"].get<double>(), 20.0);
-  EXPECT_GE(j["best"]["value"].get<double>(), j["initial"]["value"].get<double>());
+  const double K_v = j["best"]["parameters"]["K_v"].get<double>(), B_v = j["best"]["parameters"]["B_v"].get<double>();
+  EXPECT_GE(K_v, 60.0);
+  EXPECT_LE(B_v, 20.0);
   const YAML::Node tuned = YAML::LoadFile(Path("imp.yaml"));
-  EXPECT_DOUBLE_EQ(tuned["impedance"]["K_v"].as<double>(), j["best"]["parameters"]["K_v"].get<double>());
+  EXPECT_DOUBLE_EQ(tuned["impedance"]["K_v"].as<double>(), K_v);
+
+  // analyze on a grid (and at the tuned point): margin = 1 − worst mean-square radius over the plants.
+  auto margins = [&](double kv_lo, double kv_hi, double bv_lo, double bv_hi, int nK, int nB) {
+    YAML::Node sc = YAML::LoadFile(Path("scenario.yaml"));
+    sc["robustness"]["K_v"][0] = kv_lo;
+    sc["robustness"]["K_v"][1] = kv_hi;
+    sc["robustness"]["B_v"][0] = bv_lo;
+    sc["robustness"]["B_v"][1] = bv_hi;
+    std::ofstream(Path("grid.yaml")) << sc;
+    const auto a = RunMjls("analyze --scenario '" + Path("grid.yaml") + "' " + kSmall + " --grid " +
+                           std::to_string(nK) + "," + std::to_string(nB) + " --json '" + Path("grid.json") + "'");
+    EXPECT_EQ(a.exit_code, 0) << a.output;
+    const nlohmann::json study = Json("grid.json")["study"];
+    std::vector<double> out;
+    for (const auto& p : study["grid_points"]) out.push_back(1.0 - p["worst_mss_radius"].get<double>());
+    return out;
+  };
+  const std::vector<double> grid = margins(60.0, 100.0, 0.0, 20.0, 5, 11);
+  ASSERT_EQ(grid.size(), 55u);
+  const double grid_best = *std::max_element(grid.begin(), grid.end());
+  const double initial = j["initial"]["value"].get<double>(), best = j["best"]["value"].get<double>();
+  EXPECT_GT(grid_best, initial + 5e-3) << "the start is not optimal";
+  EXPECT_GE(best, grid_best) << "the tuner found less than a 5 x 11 grid search";
+  const std::vector<double> at_best = margins(K_v, K_v, B_v, B_v, 1, 1);
+  ASSERT_EQ(at_best.size(), 1u);
+  EXPECT_NEAR(best, at_best[0], 1e-12);
 }
 
 TEST_F(TuneCommandTest, BadInputExitsTwoWithOneLineAndWritesNothing) {
