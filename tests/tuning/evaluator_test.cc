@@ -5,9 +5,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <limits>
 #include <stdexcept>
 
+#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
 #include "mjls/core/stability.h"
@@ -158,6 +160,72 @@ TEST(Evaluator, TheStartIsTheReferenceDesignOnTheFloor) {
   EXPECT_LT(soft.bandwidth_ratio[0], 0.8);
   EXPECT_FALSE(soft.feasible);
   EXPECT_GT(soft.violation, 0.0);
+}
+
+// The −3 dB force bandwidth of F_s/r for the loop x⁺ = (F + BK)x + B_r r, computed here
+// without hri's resolvent solve: |G(e^{jωT})| from the eigen-decomposition
+// G(z) = Σ_k (C v_k)(w_k B_r)/(z − λ_k) (C = [0 1 0 0], w_k the rows of V⁻¹), a scan of
+// 20 000 log-spaced frequencies from 0.01 Hz to Nyquist, then bisection to 1e-12 relative.
+double IndependentF3db(const hri::SrparDiscrete& plant, const Eigen::MatrixXd& K, double Ts) {
+  const Eigen::MatrixXd A = plant.F + plant.B * K;
+  const Eigen::EigenSolver<Eigen::MatrixXd> eig(A);
+  const Eigen::MatrixXcd V = eig.eigenvectors();
+  const Eigen::VectorXcd lambda = eig.eigenvalues();
+  const Eigen::VectorXcd right = V.row(1).transpose();                     // C v_k
+  const Eigen::VectorXcd left = V.inverse() * plant.B_r.col(0).cast<std::complex<double>>();  // w_k B_r
+  auto gain = [&](double f) {
+    const std::complex<double> z = std::polar(1.0, 2.0 * M_PI * f * Ts);
+    std::complex<double> g = 0.0;
+    for (Eigen::Index k = 0; k < lambda.size(); ++k) g += right(k) * left(k) / (z - lambda(k));
+    return std::abs(g);
+  };
+  const double level = gain(0.01) / std::sqrt(2.0), nyquist = 0.5 / Ts;
+  const int n = 20000;
+  double lo = 0.01;
+  for (int k = 1; k < n; ++k) {
+    const double f = 0.01 * std::pow(nyquist / 0.01, static_cast<double>(k) / (n - 1));
+    if (gain(f) < level) {
+      double hi = f;
+      while (hi - lo > 1e-12 * hi) {
+        const double mid = std::sqrt(lo * hi);
+        (gain(mid) < level ? hi : lo) = mid;
+      }
+      return 0.5 * (lo + hi);
+    }
+    lo = f;
+  }
+  return nyquist;
+}
+
+// The bandwidth ratio at the start is 1 by construction (the start is the
+// reference); at other points it is checked against IndependentF3db: the
+// reference's bandwidths, and the ratio where Q1 × 100 (below the floor) and
+// Q1 / 10 (above it) move it. Tolerance 1e-8 relative: hri bisects to 1e-9 in
+// frequency, here to 1e-12.
+TEST(Evaluator, BandwidthRatiosMatchAnIndependentResponse) {
+  const Evaluator ev(Problem(Objective::kStableFraction));
+  const hri::Scenario sc = ev.ScenarioAt(ev.StartPoint());
+  const Evaluation start = ev.Evaluate(ev.StartPoint());
+  ASSERT_TRUE(start.design_ok);
+  std::vector<double> reference;
+  for (int i = 0; i < 2; ++i) {
+    const hri::SrparDiscrete plant = hri::BuildSrparDiscrete(sc.robot, sc.human_modes[i], sc.sample_time);
+    reference.push_back(IndependentF3db(plant, start.K[i], sc.sample_time));
+    EXPECT_NEAR(ev.reference_f3db()[i], reference[i], 1e-8 * reference[i]) << "mode " << i + 1;
+  }
+  for (const double factor : {100.0, 0.1}) {
+    std::vector<double> x = ev.StartPoint();
+    x[0] *= factor;
+    const Evaluation e = ev.Evaluate(x);
+    ASSERT_TRUE(e.design_ok);
+    const hri::Scenario at = ev.ScenarioAt(x);
+    for (int i = 0; i < 2; ++i) {
+      const hri::SrparDiscrete plant = hri::BuildSrparDiscrete(at.robot, at.human_modes[i], at.sample_time);
+      const double expected = IndependentF3db(plant, e.K[i], at.sample_time) / reference[i];
+      EXPECT_NEAR(e.bandwidth_ratio[i], expected, 1e-8 * expected) << "Q1 x " << factor << ", mode " << i + 1;
+      EXPECT_GT(std::abs(expected - 1.0), 0.01) << "Q1 x " << factor << " does not move the bandwidth";
+    }
+  }
 }
 
 TEST(Evaluator, UncertaintyScaleZeroIsLqr) {
