@@ -2,11 +2,13 @@
 
 #include "mjls/hri/interaction.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
 
 #include "mjls/core/riccati.h"
+#include "mjls/hri/robustness.h"
 #include "srpar_fixtures.h"
 #include "test_utils.h"
 
@@ -75,6 +77,92 @@ TEST(SimulateInteraction, ForceReferenceTracksTheImpedanceLaw) {
   double occupancy = 0.0;
   for (double o : r.mode_occupancy) occupancy += o;
   EXPECT_NEAR(occupancy, 1.0, 1e-12);
+}
+
+// A second simulator of the interaction test, written here: the same sampled
+// controller (u = K_θ x, the impedance law of eq. 1, the integrator of eq. 22) on
+// the continuous plant of eq. (20) with the φ_m feedback, integrated by classical
+// RK4 with `substeps` steps per sample and the inputs held over the sample, where
+// SimulateInteraction takes the exact ZOH (a matrix exponential). K_r and B_r by
+// eqs. (24)-(25) from its own series.
+struct Reference {
+  double K_r, B_r, max_phi_error, max_torque_error;
+};
+Reference ReferenceRun(const std::vector<HumanParameters>& humans, const std::vector<Eigen::MatrixXd>& K,
+                       const InteractionOptions& o, const InteractionResult& lib, int substeps) {
+  const RobotParameters robot = Robot();
+  const double Ts = 0.002, Kv = o.impedance.K_v, Bv = o.impedance.B_v, eps = o.impedance.epsilon;
+  const double c = 1.0 / robot.jacobian;  // force reference
+  std::vector<Eigen::Matrix3d> A;
+  std::vector<Eigen::Vector3d> Bw, Bh;
+  for (const HumanParameters& h : humans) {
+    const SrparContinuous m = BuildSrparContinuous(robot, h);
+    Eigen::Matrix3d a = m.A;
+    // φ_m = ρN_p(𝒥φ_l + F_s/K_s) closed through the human's stiffness in the F̈_s row.
+    const double J_l = robot.J_plat + h.J_h;
+    a(0, 1) += h.K_h / J_l;
+    a(0, 2) += h.K_h * robot.K_s * robot.jacobian / J_l;
+    A.push_back(a);
+    Bw.push_back(m.B.col(0));
+    Bh.push_back(m.B_tau_h.col(0));
+  }
+  const SrparContinuous m0 = BuildSrparContinuous(robot, humans[0]);  // C2, D2: robot only
+  Eigen::Vector3d xa = Eigen::Vector3d::Zero();
+  double x_int = 0.0, s_Kv = 0, s_Bv = 0, s_ep = 0, s_ew = 0, max_phi = 0, max_tau = 0;
+  const double w = 2 * M_PI * o.reference_frequency, wh = 2 * M_PI * o.human_frequency;
+  const std::size_t steps = lib.time.size();
+  for (std::size_t k = 0; k < steps; ++k) {
+    const double t = static_cast<double>(k) * Ts;
+    const int th = lib.mode[k];
+    const double phi_d = o.reference_amplitude * std::sin(w * t);
+    const double omega_d = o.reference_amplitude * w * std::cos(w * t);
+    const double tau_h = o.human_amplitude[th] * std::sin(wh * t);
+    Eigen::Vector4d x;
+    x << xa, x_int;
+    const double u = (K[th] * x)(0, 0);
+    const double omega_l = (m0.C2.row(0) * xa)(0) + m0.D2(0, 0) * u, phi_l = xa(2);
+    const double tau_d = Bv * (omega_d - omega_l) + Kv * (phi_d - phi_l) + Kv * eps * phi_d;
+    const double tau_plat = robot.jacobian * xa(1);
+    const double ep = phi_d - phi_l + eps * phi_l, ew = omega_d - omega_l;
+    s_Kv += (tau_plat - Bv * ew) * (tau_plat - Bv * ew);
+    s_Bv += (tau_plat - Kv * ep) * (tau_plat - Kv * ep);
+    s_ep += ep * ep;
+    s_ew += ew * ew;
+    max_phi = std::max(max_phi, std::abs(phi_l - lib.phi_l[k]));
+    max_tau = std::max(max_tau, std::abs(tau_plat - lib.tau_plat[k]));
+    x_int += Ts * (c * tau_d - xa(1));
+    const double h = Ts / substeps;
+    auto f = [&](const Eigen::Vector3d& y) -> Eigen::Vector3d { return A[th] * y + Bw[th] * u + Bh[th] * tau_h; };
+    for (int j = 0; j < substeps; ++j) {
+      const Eigen::Vector3d k1 = f(xa), k2 = f(xa + 0.5 * h * k1), k3 = f(xa + 0.5 * h * k2), k4 = f(xa + h * k3);
+      xa += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    }
+  }
+  return {std::sqrt(s_Kv / s_ep), std::sqrt(s_Bv / s_ew), max_phi, max_tau};
+}
+
+// SimulateInteraction against the RK4 reference, on humans it was not designed for
+// (plant 4 of the paper scenario's study draws, eq. 23) and on the nominal ones.
+// The reference converges at fourth order (its K_r moves by 1.5e-9 from 20 to 40
+// substeps, by 1e-10 from 40 to the exact ZOH, measured): K_r and B_r within 1e-9
+// relative of the 40-substep run, which is closer to SimulateInteraction than the
+// 20-substep one; the series within 1e-10 rad (φ_l, amplitude 0.2) and 1e-8 N·m (τ_plat).
+// (K_r ≈ 52.97, B_r ≈ 0.708 perturbed; 52.96 and 0.631 nominal: B_r, never checked
+// before, is now pinned to 1e-9 like K_r, which was allowed ±15 %.)
+TEST(SimulateInteraction, MatchesAnRk4ReferenceOnPerturbedHumans) {
+  const std::vector<HumanParameters> perturbed = PerturbedPlant(Humans(), {0.08, 0.2, 0.2}, 20240601, 3);
+  ASSERT_GT(std::abs(perturbed[0].K_h / Humans()[0].K_h - 1.0), 0.05);  // a human the design did not see
+  for (const auto& humans : {perturbed, Humans()}) {
+    const InteractionOptions o = Options();
+    const InteractionResult lib = SimulateInteraction(Robot(), humans, Transition(), 0.002, Gains(), o);
+    ASSERT_TRUE(lib.finite);
+    const Reference fine = ReferenceRun(humans, Gains(), o, lib, 20), finer = ReferenceRun(humans, Gains(), o, lib, 40);
+    EXPECT_NEAR(lib.K_r, finer.K_r, 1e-9 * finer.K_r);
+    EXPECT_NEAR(lib.B_r, finer.B_r, 1e-9 * finer.B_r);
+    EXPECT_LT(std::abs(lib.K_r - finer.K_r), std::abs(lib.K_r - fine.K_r));  // the reference converges to it
+    EXPECT_LT(finer.max_phi_error, 1e-10);
+    EXPECT_LT(finer.max_torque_error, 1e-8);
+  }
 }
 
 // Read literally, eq. (15) commands F_d = τ_d: the platform torque is 𝒥τ_d,
