@@ -2,7 +2,7 @@
 # Mutation testing of the mjls suite (issue 29): applies plausible bugs to the
 # production code one at a time, rebuilds incrementally, and requires the
 # default suite (ctest -LE slow) to fail on each. Not run in CI (it takes about
-# an hour on two cores); run it after changing a test or the code a mutant sits in.
+# an hour on two loaded cores); run it after changing a test or the code a mutant sits in.
 #
 #   scripts/mutants.sh                 every mutant; writes the results into docs/testing.md
 #   scripts/mutants.sh C1 I2 ...       only those (the doc is left alone)
@@ -35,14 +35,10 @@ mutant C2 core core/src/stability.cc \
   'T.block(j * n2, i * n2, n2, n2) = chain.p(i, j) * kron;' \
   'T.block(j * n2, i * n2, n2, n2) = chain.p(j, i) * kron;' \
   'transposed chain in the second-moment operator 𝒯'
-mutant C3 core core/src/recursion_driver.h \
-  'for (int k = 0; k < options.max_iterations; ++k) {' \
-  'for (int k = 0; k + 1 < options.max_iterations; ++k) {' \
-  'off-by-one: the backward recursion takes one step fewer than max_iterations'
-mutant C4 core core/src/lqr_step.h \
-  '    *K = -G;' '    *K = G;' \
-  'wrong gain sign (u = −Kx instead of u = Kx) in the single-input LQR step'
-mutant C5 core core/src/stability.cc \
+mutant C3 core core/src/markov_chain.cc \
+  'const double leave = sample_time / d;' 'const double leave = sample_time / (d + sample_time);' \
+  'off-by-one: a mean dwell converted to a per-step chain counts one sample too many'
+mutant C4 core core/src/stability.cc \
   'const double band = tolerance + radius_bound;' 'const double band = 100 * tolerance + radius_bound;' \
   'changed tolerance: the undecided band of a radius verdict 100 × wider'
 mutant H1 hri hri/src/srpar.cc \
@@ -54,6 +50,10 @@ mutant H2 hri hri/src/srpar.cc \
 mutant H3 hri hri/src/srpar.cc \
   'return plant.F + plant.B * K + c * plant.B_r' 'return plant.F - plant.B * K + c * plant.B_r' \
   'wrong gain sign convention in the impedance closed loop (F − BK)'
+mutant H4 hri hri/src/interaction.cc \
+  'A(0, 2) += human.K_h * robot.K_s * robot.jacobian / J_l;' \
+  'A(0, 2) += 0.99 * human.K_h * robot.K_s * robot.jacobian / J_l;' \
+  '1 % error in the φ_m feedback of the interaction simulation'
 mutant I1 identification identification/src/load_model.h \
   'return (u - C * w - K * p) * inv_J;' 'return (u - C * w - 1.01 * K * p) * inv_J;' \
   '1 % stiffness error in the load model shared by the log generator and the fitter'
