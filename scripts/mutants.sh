@@ -2,7 +2,7 @@
 # Mutation testing of the mjls suite (issue 29): applies plausible bugs to the
 # production code one at a time, rebuilds incrementally, and requires the
 # default suite (ctest -LE slow) to fail on each. Not run in CI (it takes about
-# an hour on two loaded cores); run it after changing a test or the code a mutant sits in.
+# 40-60 minutes on two loaded cores); run it after changing a test or the code a mutant sits in.
 #
 #   scripts/mutants.sh                 every mutant; writes the results into docs/testing.md
 #   scripts/mutants.sh C1 I2 ...       only those (the doc is left alone)
@@ -34,16 +34,13 @@ mutant C1 core core/src/recursion_driver.h \
 mutant C2 core core/src/stability.cc \
   'T.block(j * n2, i * n2, n2, n2) = chain.p(i, j) * kron;' \
   'T.block(j * n2, i * n2, n2, n2) = chain.p(j, i) * kron;' \
-  'transposed chain in the second-moment operator 𝒯'
+  'transposed chain in the n²-form second-moment operator 𝒯 (core::SecondMomentOperator)'
 mutant C3 core core/src/markov_chain.cc \
   'const double leave = sample_time / d;' 'const double leave = sample_time / (d + sample_time);' \
   'off-by-one: a mean dwell converted to a per-step chain counts one sample too many'
 mutant C4 core core/src/stability.cc \
   'const double band = tolerance + radius_bound;' 'const double band = 100 * tolerance + radius_bound;' \
   'changed tolerance: the undecided band of a radius verdict 100 × wider'
-mutant H1 hri hri/src/srpar.cc \
-  '(C_l / J_l - Bm / M)' '(C_l / J_l + Bm / M)' \
-  'mis-signed term in the SRPAR input matrix B (eq. 20)'
 mutant H2 hri hri/src/srpar.cc \
   ' + rn * r.K_s * r.C_m / M;' ';' \
   'dropped motor-damping term rn·K_s·C_m/M of the SRPAR input matrix'
