@@ -1,4 +1,7 @@
 mjls_add_test(NAME identification_log_test SOURCES log_test.cc LIBS mjls::identification)
+# The chain from labels against counts made by hand (3 modes: a transposed count shows).
+mjls_add_test(NAME identification_transition_estimate_test SOURCES transition_estimate_test.cc
+              LIBS mjls::identification)
 mjls_add_test(NAME identification_identify_test SOURCES identify_test.cc LIBS mjls::identification)
 mjls_add_test(NAME identification_synthetic_test SOURCES synthetic_test.cc LIBS mjls::identification)
 mjls_add_test(NAME identification_calibration_test SOURCES calibration_test.cc LIBS mjls::identification)
