@@ -5,7 +5,7 @@
 # 40-60 minutes on two loaded cores); run it after changing a test or the code a mutant sits in.
 #
 #   scripts/mutants.sh                 every mutant; writes the results into docs/testing.md
-#   scripts/mutants.sh C1 I2 ...       only those (the doc is left alone)
+#   scripts/mutants.sh C1 I2 ...       only those; their rows in docs/testing.md are replaced
 #   scripts/mutants.sh --check         only checks that every patch applies (no build)
 #   scripts/mutants.sh --no-baseline   skips the run of the unmutated suite
 #
@@ -163,36 +163,61 @@ build "$LOGS/restored.build.log" || echo "mutants.sh: warning: the restored tree
 minutes=$(( ($(date +%s) - start_all + 59) / 60 ))
 echo "killed $killed of $total mutants in $minutes min"
 
-if (( FULL )); then
-  commit="$(git -C "$ROOT" rev-parse --short HEAD 2>/dev/null || echo unknown)"
-  git -C "$ROOT" diff --quiet HEAD -- . ':!docs/testing.md' 2>/dev/null || commit="$commit + local changes"
-  section="$(mktemp)"
-  {
-    echo "<!-- BEGIN mutants.sh: this section is written by scripts/mutants.sh; do not edit by hand -->"
-    echo "## Mutation testing"
-    echo
-    echo "\`scripts/mutants.sh\` applies each mutant below to the production code alone, rebuilds"
-    echo "incrementally and runs \`ctest -LE slow -j $JOBS --stop-on-failure\`; a mutant is killed when the"
-    echo "suite fails. It is not run in CI (too slow: about ${minutes} minutes here); run it after changing"
-    echo "a test or the code a mutant sits in. It exits non-zero if any mutant survives."
-    echo
-    echo "Last full run: $(date -u '+%Y-%m-%d %H:%M UTC'), commit $commit, $(nproc) cores,"
-    echo "\`scripts/mutants.sh\`: **$killed of $total killed** in $minutes min (baseline suite included: $( ((BASELINE)) && echo yes || echo no ))."
-    echo
-    echo "| id | library | file | mutation | result | first failing test | time |"
-    echo "|---|---|---|---|---|---|---|"
-    printf '%s\n' "${ROWS[@]}"
-    echo "<!-- END mutants.sh -->"
-  } >"$section"
-  python3 - "$DOC" "$section" <<'EOF'
+# The doc's section: a full run rewrites the table; a run of some mutants (after a new
+# test for a survivor) replaces their rows and records the rerun under the full run.
+commit="$(git -C "$ROOT" rev-parse --short HEAD 2>/dev/null || echo unknown)"
+git -C "$ROOT" diff --quiet HEAD -- . ':!docs/testing.md' 2>/dev/null || commit="$commit + local changes"
+rows="$(mktemp)"
+printf '%s\n' "${ROWS[@]}" >"$rows"
+python3 - "$DOC" "$rows" "$FULL" "$JOBS" "$minutes" "$commit" "$(nproc)" "$BASELINE" "${IDS[*]}" \
+  "$(date -u '+%Y-%m-%d %H:%M UTC')" <<'EOF'
 import os, re, sys
-doc, section = sys.argv[1], open(sys.argv[2], encoding="utf-8").read()
+doc, rows_file, full, jobs, minutes, commit, cores, baseline, order, now = sys.argv[1:11]
+full = full == "1"
+new = {r.split("|")[1].strip(): r for r in open(rows_file, encoding="utf-8").read().splitlines() if r}
 text = open(doc, encoding="utf-8").read() if os.path.exists(doc) else "# Testing\n\n"
 pattern = re.compile(r"<!-- BEGIN mutants.sh.*?<!-- END mutants.sh -->\n", re.S)
-text = pattern.sub(lambda m: section, text) if pattern.search(text) else text.rstrip("\n") + "\n\n" + section
+old = pattern.search(text)
+rows, full_line, reruns = {}, None, []
+if old and not full:
+    lines = old.group(0).splitlines()
+    for n, line in enumerate(lines):
+        if line.startswith("| ") and not line.startswith("| id ") and line.split("|")[1].strip():
+            rows[line.split("|")[1].strip()] = line
+        elif line.startswith("Last full run:"):
+            full_line = line
+            if n + 1 < len(lines) and lines[n + 1].startswith("`scripts/mutants.sh`:"):  # an older layout
+                full_line += " " + re.sub(r"\*\*\d+ of \d+ killed\*\* ", "", lines[n + 1])
+        elif line.startswith("Rerun:"):
+            reruns.append(line)
+if not full and full_line is None:
+    sys.exit("mutants.sh: no full run in " + doc + " to update (run every mutant first)")
+rows_before = dict(rows)
+rows.update(new)
+ordered = [rows[i] for i in order.split() if i in rows]
+killed = sum(1 for r in ordered if r.split("|")[5].strip() == "killed")
+if full:
+    full_line = (f"Last full run: {now}, commit {commit}, {cores} cores, {minutes} min "
+                 f"(unmutated suite run first: {'yes' if baseline == '1' else 'no'}).")
+else:
+    was = [f"{i} ({rows_before[i].split('|')[5].strip()} before)" if i in rows_before else i for i in new]
+    reruns.append(f"Rerun: {', '.join(was)} at {now}, commit {commit}, {minutes} min.")
+section = "\n".join([
+    "<!-- BEGIN mutants.sh: this section is written by scripts/mutants.sh; do not edit by hand -->",
+    "## Mutation testing", "",
+    "`scripts/mutants.sh` applies each mutant below to the production code alone, rebuilds",
+    f"incrementally and runs `ctest -LE slow -j {jobs} --stop-on-failure`; a mutant is killed when",
+    "the suite fails. It is not run in CI (too slow: 40-60 minutes on two loaded cores); run it after",
+    "changing a test or the code a mutant sits in (`scripts/mutants.sh ID...` reruns some and updates",
+    "their rows). It exits non-zero if any mutant it ran survived.", "",
+    full_line, *reruns, "",
+    f"**{killed} of {len(ordered)} mutants killed.**", "",
+    "| id | library | file | mutation | result | first failing test | time |",
+    "|---|---|---|---|---|---|---|", *ordered,
+    "<!-- END mutants.sh -->", ""])
+text = pattern.sub(lambda m: section, text) if old else text.rstrip("\n") + "\n\n" + section
 open(doc, "w", encoding="utf-8").write(text)
 EOF
-  rm -f "$section"
-  echo "wrote $DOC"
-fi
+rm -f "$rows"
+echo "updated $DOC"
 (( bad == 0 ))
