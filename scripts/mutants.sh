@@ -138,42 +138,22 @@ if (( BASELINE )); then
   suite "$LOGS/baseline.test.log" || { echo "mutants.sh: the unmutated suite fails ($LOGS/baseline.test.log)" >&2; exit 2; }
 fi
 
-ROWS=() killed=0 total=0 bad=0
-for k in "${!IDS[@]}"; do
-  id="${IDS[$k]}"
-  if (( ! FULL )) && [[ " ${SELECTED[*]} " != *" $id "* ]]; then continue; fi
-  total=$((total + 1))
-  t0=$(date +%s)
-  apply "${FILES[$k]}" "${OLDS[$k]}" "${NEWS[$k]}" || exit 2
-  if ! build "$LOGS/$id.build.log"; then
-    result="did not build" by="" bad=$((bad + 1))
-  elif suite "$LOGS/$id.test.log"; then
-    result="SURVIVED" by="" bad=$((bad + 1))
-  else
-    result="killed" by="$(first_failure "$LOGS/$id.test.log")" killed=$((killed + 1))
-  fi
-  restore
-  secs=$(( $(date +%s) - t0 ))
-  printf '%-3s %-15s %-14s %4ds  %s\n' "$id" "${LIBS[$k]}" "$result" "$secs" "$by"
-  ROWS+=("| $id | ${LIBS[$k]} | \`${FILES[$k]}\` | ${WHATS[$k]} | $result | ${by:+\`$by\`} | $secs s |")
-done
-
-echo "rebuilding the restored source"
-build "$LOGS/restored.build.log" || echo "mutants.sh: warning: the restored tree did not rebuild ($LOGS/restored.build.log)" >&2
-minutes=$(( ($(date +%s) - start_all + 59) / 60 ))
-echo "killed $killed of $total mutants in $minutes min"
-
 # The doc's section: a full run rewrites the table; a run of some mutants (after a new
 # test for a survivor) replaces their rows and records the rerun under the full run.
-commit="$(git -C "$ROOT" rev-parse --short HEAD 2>/dev/null || echo unknown)"
-git -C "$ROOT" diff --quiet HEAD -- . ':!docs/testing.md' 2>/dev/null || commit="$commit + local changes"
-rows="$(mktemp)"
-printf '%s\n' "${ROWS[@]}" >"$rows"
-python3 - "$DOC" "$rows" "$FULL" "$JOBS" "$minutes" "$commit" "$(nproc)" "$BASELINE" "${IDS[*]}" \
+# write_doc MODE: 1 a finished full run, p a full run in progress (after each mutant),
+# 0 a run of some mutants.
+write_doc() {
+  commit="$(git -C "$ROOT" rev-parse --short HEAD 2>/dev/null || echo unknown)"
+  git -C "$ROOT" diff --quiet HEAD -- . ':!docs/testing.md' 2>/dev/null || commit="$commit + local changes"
+  rows="$(mktemp)"
+  printf '%s\n' "${ROWS[@]}" >"$rows"
+  local minutes=$(( ($(date +%s) - start_all + 59) / 60 ))
+  python3 - "$DOC" "$rows" "$1" "$JOBS" "$minutes" "$commit" "$(nproc)" "$BASELINE" "${IDS[*]}" \
   "$(date -u '+%Y-%m-%d %H:%M UTC')" <<'EOF'
 import os, re, sys
 doc, rows_file, full, jobs, minutes, commit, cores, baseline, order, now = sys.argv[1:11]
-full = full == "1"
+progress = full == "p"
+full = full in ("1", "p")
 new = {r.split("|")[1].strip(): r for r in open(rows_file, encoding="utf-8").read().splitlines() if r}
 text = open(doc, encoding="utf-8").read() if os.path.exists(doc) else "# Testing\n\n"
 pattern = re.compile(r"<!-- BEGIN mutants.sh.*?<!-- END mutants.sh -->\n", re.S)
@@ -196,7 +176,10 @@ rows_before = dict(rows)
 rows.update(new)
 ordered = [rows[i] for i in order.split() if i in rows]
 killed = sum(1 for r in ordered if r.split("|")[5].strip() == "killed")
-if full:
+if progress:
+    full_line = (f"Full run in progress: {len(new)} of {len(order.split())} mutants run in {minutes} min "
+                 f"(at {now}, commit {commit}, {cores} cores).")
+elif full:
     full_line = (f"Last full run: {now}, commit {commit}, {cores} cores, {minutes} min "
                  f"(unmutated suite run first: {'yes' if baseline == '1' else 'no'}).")
 else:
@@ -218,6 +201,35 @@ section = "\n".join([
 text = pattern.sub(lambda m: section, text) if old else text.rstrip("\n") + "\n\n" + section
 open(doc, "w", encoding="utf-8").write(text)
 EOF
-rm -f "$rows"
+  rm -f "$rows"
+}
+
+ROWS=() killed=0 total=0 bad=0
+for k in "${!IDS[@]}"; do
+  id="${IDS[$k]}"
+  if (( ! FULL )) && [[ " ${SELECTED[*]} " != *" $id "* ]]; then continue; fi
+  total=$((total + 1))
+  t0=$(date +%s)
+  apply "${FILES[$k]}" "${OLDS[$k]}" "${NEWS[$k]}" || exit 2
+  if ! build "$LOGS/$id.build.log"; then
+    result="did not build" by="" bad=$((bad + 1))
+  elif suite "$LOGS/$id.test.log"; then
+    result="SURVIVED" by="" bad=$((bad + 1))
+  else
+    result="killed" by="$(first_failure "$LOGS/$id.test.log")" killed=$((killed + 1))
+  fi
+  restore
+  secs=$(( $(date +%s) - t0 ))
+  printf '%-3s %-15s %-14s %4ds  %s\n' "$id" "${LIBS[$k]}" "$result" "$secs" "$by"
+  ROWS+=("| $id | ${LIBS[$k]} | \`${FILES[$k]}\` | ${WHATS[$k]} | $result | ${by:+\`$by\`} | $secs s |")
+  if (( FULL )); then write_doc p; fi
+done
+
+echo "rebuilding the restored source"
+build "$LOGS/restored.build.log" || echo "mutants.sh: warning: the restored tree did not rebuild ($LOGS/restored.build.log)" >&2
+minutes=$(( ($(date +%s) - start_all + 59) / 60 ))
+echo "killed $killed of $total mutants in $minutes min"
+
+write_doc "$FULL"
 echo "updated $DOC"
 (( bad == 0 ))
