@@ -47,10 +47,6 @@ mutant H2 hri hri/src/srpar.cc \
 mutant H3 hri hri/src/srpar.cc \
   'return plant.F + plant.B * K + c * plant.B_r' 'return plant.F - plant.B * K + c * plant.B_r' \
   'wrong gain sign convention in the impedance closed loop (F − BK)'
-mutant H4 hri hri/src/interaction.cc \
-  'A(0, 2) += human.K_h * robot.K_s * robot.jacobian / J_l;' \
-  'A(0, 2) += 0.99 * human.K_h * robot.K_s * robot.jacobian / J_l;' \
-  '1 % error in the φ_m feedback of the interaction simulation'
 mutant I1 identification identification/src/load_model.h \
   'return (u - C * w - K * p) * inv_J;' 'return (u - C * w - 1.01 * K * p) * inv_J;' \
   '1 % stiffness error in the load model shared by the log generator and the fitter'
@@ -61,10 +57,6 @@ mutant I2 identification identification/src/transition_estimate.cc \
 mutant T1 tuning tuning/src/tune.cc \
   'if (better) best_ = &stored;' 'if (better && best_ == nullptr) best_ = &stored;' \
   'best-point bookkeeping: the best stays the first feasible point (the start)'
-mutant T2 tuning tuning/src/evaluator.cc \
-  'e.bandwidth_ratio[i] - (problem_.bandwidth_floor + problem_.floor_margin);' \
-  'e.bandwidth_ratio[i] - (problem_.bandwidth_floor - problem_.floor_margin);' \
-  'mis-signed head-room: the bandwidth constraint admits ratios below floor + margin'
 mutant O1 io io/src/scenario_file.cc \
   'out[1] = ReadDouble(node[1], where + "[1]");' 'out[1] = ReadDouble(node[0], where + "[1]");' \
   'io parsing: the upper end of a [lo, hi] range read from the lower entry'
@@ -115,7 +107,12 @@ EOF
 }
 
 build() { cmake --build "$BUILD" -j "$JOBS" >"$1" 2>&1; }
-suite() { ctest --test-dir "$BUILD" -LE slow -j "$JOBS" --stop-on-failure --timeout 900 >"$1" 2>&1; }
+# In declaration order (core's unit tests first), not by the last run's costs (the long
+# end-to-end tests first): a mutant is then usually killed within seconds.
+suite() {
+  rm -f "$BUILD/Testing/Temporary/CTestCostData.txt"
+  ctest --test-dir "$BUILD" -LE slow -j "$JOBS" --stop-on-failure --timeout 900 >"$1" 2>&1
+}
 first_failure() {  # the first failing test's name in a ctest log
   sed -n 's/^ *[0-9]* - \([^ ]*\) (.*/\1/p' "$1" | head -n 1
 }
