@@ -8,13 +8,16 @@ compared with mjls in fractions within sampling error (issue 29: 6 of 8 fraction
 by structure, the other two within 0.0035 against +-0.03). Here it is given the humans
 mjls drew (tests/python/study_humans.cc prints hri::StudyScenario's own draws) and
 the gains mjls studied, and must give every test's per-mode radius max_i r(A_i) and
-mean-square radius r(T) within RADIUS_TOLERANCE, and every verdict (per-mode
+mean-square radius r(T) within the tolerance stated below, and every verdict (per-mode
 r <= 1 + tol, mean-square r < 1 - tol) the same: the count of stable tests at each grid
-point equal.
+point equal (a test whose radius lies within twice that tolerance of the threshold may
+count either way; at most 2 % of the tests).
 
 The cases are not saturated: K_v starts above 0 (the K_v = 0 column is marginal by
 structure, an eigenvalue at 1 for every plant), and the test asserts that under each
-criterion some grid points hold stable and unstable tests alike.
+criterion a grid point holds stable and unstable tests alike and the stable fraction is
+within (0.05, 0.95). Seen failing: a dropped motor-damping term rn K_s C_m / M in the
+SRPAR input matrix (hri/src/srpar.cc) fails all three cases.
 """
 
 import json
@@ -44,9 +47,8 @@ PLANTS = 60
 # entries spanning ten decades; most radii agree to 1e-10 (median 4e-11 to 6e-13). Near
 # a coalescing pair of eigenvalues the first-order bound underestimates: radii differ by
 # up to 2.6e-6 where the bound is 1.4e-6 (the factor 10 covers it), and by 6e-8 where it
-# is 2.5e-9 (the floor, 1e-7, covers that: the largest such difference measured). The
-# mutants of scripts/mutants.sh in the plant, the loop or the chain move radii by 1e-3
-# or more.
+# is 2.5e-9 (the floor, 1e-7, covers that: the largest such difference measured). A
+# dropped plant term moves radii by 2.6e-4 to 4e-2 in these cases.
 BOUND_FACTOR = 10.0
 RELATIVE_FLOOR = 1e-7
 
