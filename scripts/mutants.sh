@@ -8,6 +8,7 @@
 #   scripts/mutants.sh C1 I2 ...       only those; their rows in docs/testing.md are replaced
 #   scripts/mutants.sh --check         only checks that every patch applies (no build)
 #   scripts/mutants.sh --no-baseline   skips the run of the unmutated suite
+#   scripts/mutants.sh --refresh-doc   fills the doc's "first failing test" from the last run's logs
 #
 # Environment: MJLS_MUTANTS_BUILD (a configured build directory, default build/release),
 # MJLS_MUTANTS_JOBS (default 2), MJLS_MUTANTS_DOC (default docs/testing.md).
@@ -63,11 +64,12 @@ mutant O1 io io/src/scenario_file.cc \
 
 usage() { sed -n '2,19p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 2; }
 
-CHECK_ONLY=0 BASELINE=1 SELECTED=()
+CHECK_ONLY=0 BASELINE=1 REFRESH=0 SELECTED=()
 for arg in "$@"; do
   case "$arg" in
     --check) CHECK_ONLY=1 ;;
     --no-baseline) BASELINE=0 ;;
+    --refresh-doc) REFRESH=1 ;;
     -h|--help) usage ;;
     -*) echo "mutants.sh: unknown option $arg" >&2; usage ;;
     *) SELECTED+=("$arg") ;;
@@ -113,9 +115,27 @@ suite() {
   rm -f "$BUILD/Testing/Temporary/CTestCostData.txt"
   ctest --test-dir "$BUILD" -LE slow -j "$JOBS" --stop-on-failure --timeout 900 >"$1" 2>&1
 }
-first_failure() {  # the first failing test's name in a ctest log
-  sed -n 's/^ *[0-9]* - \([^ ]*\) (.*/\1/p' "$1" | head -n 1
+first_failure() {  # the first failing test's name in a ctest log ("\t 23 - Name (Failed)")
+  sed -n 's/^[[:space:]]*[0-9]* - \([^ ]*\) (.*/\1/p' "$1" | head -n 1
 }
+
+if (( REFRESH )); then
+  python3 - "$DOC" "$LOGS" <<'EOF'
+import os, re, sys
+doc, logs = sys.argv[1:3]
+text = open(doc, encoding="utf-8").read()
+def fill(m):
+    cells = m.group(0).split("|")
+    log = os.path.join(logs, cells[1].strip() + ".test.log")
+    if cells[5].strip() == "killed" and not cells[6].strip() and os.path.exists(log):
+        found = re.search(r"^\s*\d+ - (\S+) \(", open(log, encoding="utf-8").read(), re.M)
+        if found:
+            cells[6] = f" `{found.group(1)}` "
+    return "|".join(cells)
+open(doc, "w", encoding="utf-8").write(re.sub(r"^\| [A-Z]\d+ \|.*$", fill, text, flags=re.M))
+EOF
+  exit 0
+fi
 
 if (( CHECK_ONLY )); then
   for k in "${!IDS[@]}"; do
