@@ -87,6 +87,15 @@ TEST(StabilityTest, ToleranceIsExplicit) {
   EXPECT_EQ(Assess(1.0 - 1e-12, StabilityCriterion::kMeanSquare).verdict, Verdict::kUndecided);
   EXPECT_TRUE(Assess(1.0 - 1e-6, StabilityCriterion::kMeanSquare).stable);
   EXPECT_TRUE(Assess(1.0 - 1e-6, StabilityCriterion::kMeanSquare, 0.0).stable);
+  // The band is the tolerance itself (kStabilityTolerance = 1e-9, or the one given), at both
+  // edges: twice the tolerance away decides, half of it does not. (1e-12 and 1e-6 alone
+  // would pass a band 100 times too wide.)
+  for (const double tol : {kStabilityTolerance, 1e-6}) {
+    EXPECT_EQ(Assess(1.0 - 2 * tol, StabilityCriterion::kMeanSquare, tol).verdict, Verdict::kStable) << tol;
+    EXPECT_EQ(Assess(1.0 + 2 * tol, StabilityCriterion::kPerMode, tol).verdict, Verdict::kUnstable) << tol;
+    EXPECT_EQ(Assess(1.0 - 0.5 * tol, StabilityCriterion::kMeanSquare, tol).verdict, Verdict::kUndecided) << tol;
+    EXPECT_EQ(Assess(1.0 + 0.5 * tol, StabilityCriterion::kPerMode, tol).verdict, Verdict::kUndecided) << tol;
+  }
   // The bound widens the band: 1 − 1e-6 with a bound of 2e-6 is undecided.
   EXPECT_EQ(Assess(1.0 - 1e-6, StabilityCriterion::kMeanSquare, 1e-9, 2e-6).verdict, Verdict::kUndecided);
   EXPECT_EQ(Assess(std::nan(""), StabilityCriterion::kMeanSquare).verdict, Verdict::kUnstable);
