@@ -152,6 +152,8 @@ void RunTune(const TuneArgs& args) {
   if (!search.IsValid(&why)) throw BadInput(FlagNames(why, kTuneOptions));
   if (!args.resume.empty())
     search.replay = WithFlagNames(kTuneOptions, [&] { return io::ReadHistory(args.resume, evaluator); });
+  options.validate_plants = args.validate_plants.value_or(evaluator.problem().scenario.robustness.plants_per_mode);
+  WithFlagNames(kTuneOptions, [&] { tuning::CheckValidationStudy(evaluator, options); });  // before the history
   // The history is rank 0's file; every process learns whether writing it failed.
   std::unique_ptr<io::HistoryWriter> history;
   if (!args.history.empty())
@@ -165,7 +167,6 @@ void RunTune(const TuneArgs& args) {
     if (!args.history.empty()) OnReportingProcess([&] { history->Append(h.index, h.evaluation); });  // a collective
     if (Reports()) progress.Report(h, replayed);
   };
-  options.validate_plants = args.validate_plants.value_or(evaluator.problem().scenario.robustness.plants_per_mode);
   options.on_validation = [&reporter] { reporter.Phase("validating the initial and the best design on the scenario's study"); };
   options.history = args.history;
 

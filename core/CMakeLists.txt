@@ -6,6 +6,7 @@ add_library(mjls_core
   src/distribution.cc
   src/types.cc
   src/format.cc
+  src/resource_bounds.cc
   src/statistics.cc
   src/parallel_for.cc
   src/riccati.cc

@@ -3,7 +3,7 @@
 # It links the libraries and mjls::io only, not the CLI (apps/). glog: the module
 # silences it as main.cc does (Ceres logs through it).
 find_package(glog REQUIRED CONFIG)
-pybind11_add_module(mjls_python MODULE module.cc core_functions.cc convert.cc interrupt.cc)
+pybind11_add_module(mjls_python MODULE module.cc core_functions.cc convert.cc argument_checks.cc interrupt.cc)
 set_target_properties(mjls_python PROPERTIES OUTPUT_NAME _mjls LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/mjls)
 target_link_libraries(mjls_python PRIVATE mjls::io glog::glog)
 target_compile_options(mjls_python PRIVATE -Wall -Wextra)

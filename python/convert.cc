@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "argument_checks.h"
 #include "mjls/io/yaml_fields.h"
 
 namespace mjls::python {
@@ -130,14 +131,8 @@ Eigen::MatrixXd ToMatrix(const py::handle& value, const std::string& where) {
     throw std::invalid_argument(where + ": expected a matrix of numbers (NumPy array or list of rows), got " +
                                 TypeName(value));
   }
-  if (a.ndim() == 0) return Eigen::MatrixXd::Constant(1, 1, *a.data());
-  if (a.ndim() != 2)
-    throw std::invalid_argument(where + ": expected a 2-D matrix, got " + std::to_string(a.ndim()) + " dimensions");
-  Eigen::MatrixXd M(a.shape(0), a.shape(1));
-  auto v = a.unchecked<2>();
-  for (py::ssize_t r = 0; r < a.shape(0); ++r)
-    for (py::ssize_t c = 0; c < a.shape(1); ++c) M(r, c) = v(r, c);
-  return M;
+  // c_style: the buffer is C-contiguous, as MatrixOfBuffer reads it.
+  return MatrixOfBuffer(a.data(), static_cast<std::size_t>(a.ndim()), a.shape(), where);
 }
 
 std::vector<Eigen::MatrixXd> ToMatrices(const py::handle& value, const std::string& where) {
@@ -157,34 +152,20 @@ py::array_t<double> ToArray(const std::vector<double>& values) {
 std::string LogCsv(const py::dict& columns, const std::string& where) {
   const py::module_ numpy = py::module_::import("numpy");
   std::vector<std::string> names;
-  std::vector<py::array_t<double>> data;
+  std::vector<std::vector<double>> data;
   for (const char* name : {"t", "mode", "phi_l", "F_s", "omega_l", "tau_h"}) {
     if (!columns.contains(name)) continue;
-    py::array_t<double, py::array::forcecast> a;
+    py::array_t<double, py::array::c_style | py::array::forcecast> a;
     try {
-      a = py::array_t<double, py::array::forcecast>(numpy.attr("ravel")(numpy.attr("asarray")(columns[name], "float64")));
+      a = py::array_t<double, py::array::c_style | py::array::forcecast>(
+          numpy.attr("ravel")(numpy.attr("asarray")(columns[name], "float64")));
     } catch (const py::error_already_set&) {
       throw std::invalid_argument(where + ": column " + name + ": expected a vector of numbers");
     }
-    if (!data.empty() && a.size() != data.front().size())
-      throw std::invalid_argument(where + ": column " + name + ": expected " + std::to_string(data.front().size()) +
-                                  " values (as many as " + names.front() + "), got " + std::to_string(a.size()));
     names.push_back(name);
-    data.push_back(a);
+    data.emplace_back(a.data(), a.data() + a.size());
   }
-  std::string csv;
-  for (std::size_t c = 0; c < names.size(); ++c) csv += (c ? "," : "") + names[c];
-  csv += "\n";
-  char buffer[32];
-  const py::ssize_t rows = data.empty() ? 0 : data.front().size();
-  for (py::ssize_t r = 0; r < rows; ++r) {
-    for (std::size_t c = 0; c < data.size(); ++c) {
-      std::snprintf(buffer, sizeof buffer, "%.17g", data[c].at(r));
-      csv += (c ? "," : "") + std::string(buffer);
-    }
-    csv += "\n";
-  }
-  return csv;
+  return LogColumnsCsv(names, data, where);  // its check of the columns' lengths
 }
 
 }  // namespace mjls::python

@@ -10,6 +10,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include "argument_checks.h"
 #include "bindings.h"
 #include "convert.h"
 #include "mjls/core/design.h"
@@ -105,30 +106,27 @@ py::dict Design(const py::object& problem, const std::string& method, bool stead
   return FromJson(json);
 }
 
-// A, and the chain P checked against it.
+// A, and the chain P checked against it (argument_checks.h).
 core::MarkovChain Chain(const std::vector<Eigen::MatrixXd>& A, const py::object& P) {
-  const Eigen::MatrixXd transition = ToMatrix(P, "P");
-  if (transition.rows() != static_cast<Eigen::Index>(A.size()) || transition.cols() != transition.rows())
-    throw BadInput("P: expected " + std::to_string(A.size()) + "x" + std::to_string(A.size()) +
-                   " (one row and column per matrix of A), got " + std::to_string(transition.rows()) + "x" +
-                   std::to_string(transition.cols()));
-  return io::WithContext("P", [&] { return core::MarkovChain(transition); });
+  return ChainOfTransition(A.size(), ToMatrix(P, "P"));
 }
 
 std::vector<Eigen::MatrixXd> SquareMatrices(const py::object& A) {
   const std::vector<Eigen::MatrixXd> out = ToMatrices(A, "A");
-  for (std::size_t i = 0; i < out.size(); ++i)
-    if (out[i].rows() != out.front().rows() || out[i].cols() != out.front().rows())
-      throw BadInput(io::ItemKey("A", i) + ": expected " + std::to_string(out.front().rows()) + "x" +
-                     std::to_string(out.front().rows()) + " (square, as A[1]), got " + std::to_string(out[i].rows()) +
-                     "x" + std::to_string(out[i].cols()));
-  for (std::size_t i = 0; i < out.size(); ++i)  // a NaN gave r = inf (the CLI's problem files refuse it)
-    if (!out[i].allFinite()) throw BadInput(io::ItemKey("A", i) + ": expected finite numbers");
+  CheckSquareMatrices(out, "A");
+  return out;
+}
+
+// The matrices of a second-moment question (mss_radius, mss_stable, stability): square, finite and
+// within the CLI's bound on s·n² (core::CheckSecondMomentSize, the message of `mjls stability`).
+std::vector<Eigen::MatrixXd> SecondMomentMatrices(const py::object& A) {
+  const std::vector<Eigen::MatrixXd> out = ToMatrices(A, "A");
+  CheckSecondMomentMatrices(out, "A");
   return out;
 }
 
 double MssRadius(const py::object& A, const py::object& P) {
-  const std::vector<Eigen::MatrixXd> matrices = SquareMatrices(A);
+  const std::vector<Eigen::MatrixXd> matrices = SecondMomentMatrices(A);
   const core::MarkovChain chain = Chain(matrices, P);
   py::gil_scoped_release release;
   return core::MeanSquareRadius(chain, matrices);
@@ -136,7 +134,7 @@ double MssRadius(const py::object& A, const py::object& P) {
 
 bool MssStable(const py::object& A, const py::object& P, double tol) {
   if (!(tol >= 0.0 && tol < 1.0)) throw BadInput("tol: expected a number in [0, 1)");
-  const std::vector<Eigen::MatrixXd> matrices = SquareMatrices(A);
+  const std::vector<Eigen::MatrixXd> matrices = SecondMomentMatrices(A);
   const core::MarkovChain chain = Chain(matrices, P);
   py::gil_scoped_release release;
   return core::Assess(chain, matrices, core::StabilityCriterion::kMeanSquare, tol).stable;
@@ -145,27 +143,10 @@ bool MssStable(const py::object& A, const py::object& P, double tol) {
 // With detector=: A is s lists of s matrices, A[i][l] = F_i + B_i K_l (true mode i, the gain of
 // detected mode l), flattened in core::CrossClosedLoop's order; the plain loop is A[i][i].
 std::vector<Eigen::MatrixXd> CrossMatrices(const py::object& A) {
-  if (!(py::isinstance<py::list>(A) || py::isinstance<py::tuple>(A)) || py::len(A) == 0)
-    throw BadInput("A: with detector, expected s lists of s matrices A[i][l] = F_i + B_i K_l (true mode i, gain of "
-                   "detected mode l)");
-  const std::size_t s = py::len(A);
-  std::vector<Eigen::MatrixXd> cross;
-  for (std::size_t i = 0; i < s; ++i) {
-    const std::vector<Eigen::MatrixXd> row = ToMatrices(A[py::int_(i)], io::ItemKey("A", i));
-    if (row.size() != s)
-      throw BadInput(io::ItemKey("A", i) + ": with detector, expected " + std::to_string(s) +
-                     " matrices (one per detected mode), got " + std::to_string(row.size()));
-    cross.insert(cross.end(), row.begin(), row.end());
-  }
-  const Eigen::Index n = cross[0].rows();
-  for (std::size_t k = 0; k < cross.size(); ++k) {
-    const std::string name = "A[" + std::to_string(k / s + 1) + "][" + std::to_string(k % s + 1) + "]";
-    if (cross[k].rows() != n || cross[k].cols() != n)
-      throw BadInput(name + ": expected " + std::to_string(n) + "x" + std::to_string(n) + " (square, as A[1][1]), got " +
-                     std::to_string(cross[k].rows()) + "x" + std::to_string(cross[k].cols()));
-    if (!cross[k].allFinite()) throw BadInput(name + ": expected finite numbers");
-  }
-  return cross;
+  std::vector<std::vector<Eigen::MatrixXd>> rows;  // none: CheckCrossMatrices's message
+  if (py::isinstance<py::list>(A) || py::isinstance<py::tuple>(A))
+    for (std::size_t i = 0; i < py::len(A); ++i) rows.push_back(ToMatrices(A[py::int_(i)], io::ItemKey("A", i)));
+  return CheckCrossMatrices(rows, "A");
 }
 
 // Both criteria's three-valued verdicts of x_{k+1} = A_theta x_k (no structural knowledge: no B);
@@ -179,7 +160,7 @@ py::object Stability(const py::object& A, const py::object& P, double tol, const
     const std::size_t s = static_cast<std::size_t>(py::len(A));
     for (std::size_t i = 0; i < s; ++i) matrices.push_back(cross[i * s + i]);
   } else {
-    matrices = SquareMatrices(A);
+    matrices = SecondMomentMatrices(A);
   }
   const core::MarkovChain chain = Chain(matrices, P);
   const Eigen::MatrixXd Psi = with_detector ? ToMatrix(detector, "detector") : Eigen::MatrixXd();

@@ -7,6 +7,7 @@
 
 #include "matrix_checks.h"
 #include "mjls/core/format.h"
+#include "mjls/core/resource_bounds.h"
 
 namespace mjls::core {
 namespace {
@@ -31,6 +32,8 @@ void CheckCross(const MarkovChain& chain, const std::vector<Eigen::MatrixXd>& cr
         throw std::invalid_argument(PairName(i, l) + ": expected " + Shape(n, n) + " (square, as A_(1,1)), got " +
                                     Shape(A.rows(), A.cols()));
     }
+  // The scan's Ψ(e) enters all s² pairs: its second-moment operator is of size s²·n².
+  CheckSecondMomentSize(static_cast<long long>(s) * s, n, "detector", "pair modes (i, l)");
 }
 
 // The verdict at Ψ(e): the one function the scan and the bisection evaluate.

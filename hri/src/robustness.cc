@@ -10,6 +10,7 @@
 
 #include "mjls/core/batch_stability.h"
 #include "mjls/core/format.h"
+#include "mjls/core/resource_bounds.h"
 #include "mjls/core/parallel_for.h"
 #include "mjls/core/row_family_stability.h"
 #include "checks.h"
@@ -73,11 +74,36 @@ bool RobustnessOptions::IsValidFor(int modes, std::string* why) const {
       return false;
     }
   }
-  if (3.0 * plants * modes <= 2e9) return true;
-  if (why != nullptr)
-    *why = "plants: expected at most " + core::FormatNumber(std::floor(2e9 / (3.0 * modes))) + " plants for " +
-           std::to_string(modes) + " modes (the perturbed humans are kept), got " + std::to_string(plants);
-  return false;
+  if (3.0 * plants * modes > 2e9) {
+    if (why != nullptr)
+      *why = "plants: expected at most " + core::FormatNumber(std::floor(2e9 / (3.0 * modes))) + " plants for " +
+             std::to_string(modes) + " modes (the perturbed humans are kept), got " + std::to_string(plants);
+    return false;
+  }
+  try {
+    core::RequireMemory(EstimatedStudyBytes(*this, modes), "plants", MemoryWhat(*this, modes));
+  } catch (const std::invalid_argument& e) {
+    if (why != nullptr) *why = e.what();
+    return false;
+  }
+  return true;
+}
+
+double EstimatedStudyBytes(const RobustnessOptions& o, int modes) {
+  const double tests = static_cast<double>(o.plants) * o.grid_K * o.grid_B;
+  const double per_test = o.verdicts_only ? 0.0 : o.keep_radii ? 16.0 : o.histogram_bins > 0 ? 24.0 : 0.0;
+  return static_cast<double>(o.plants) * (24.0 * modes + 16.0) + per_test * tests;
+}
+
+std::string MemoryWhat(const RobustnessOptions& o, int modes) {
+  const bool radii = !o.verdicts_only && (o.keep_radii || o.histogram_bins > 0);
+  return std::to_string(o.plants) + " plants of " + std::to_string(modes) + " modes (" +
+         core::FormatNumber(24.0 * modes + 16.0) + " bytes a plant: its perturbed humans and stable fractions" +
+         (radii ? std::string(", and ") + (o.keep_radii ? "16" : "24") + " bytes a test of " +
+                      core::FormatNumber(static_cast<double>(o.plants) * o.grid_K * o.grid_B) +
+                      " for the radii kept or binned"
+                : std::string()) +
+         ")";
 }
 
 std::vector<double> Linspace(double lo, double hi, int n) {

@@ -412,9 +412,12 @@ id::ExperimentLog ReadLogMat(const std::string& path, const id::LogColumnMap& ma
 id::ExperimentLog ReadLogFile(const std::string& path, const id::LogColumnMap& map, bool mode_required) {
   if (IsMatFile(path)) return ReadLogMat(path, map, mode_required);
   std::error_code ec;
-  if (CheckInputFileSize(path, kMaxDataFileBytes, "log file") || !std::filesystem::exists(path, ec))
+  // A binary file (/dev/zero, an image) is refused on its first block, not read up to the 1 GiB bound.
+  if (CheckInputFileSize(path, kMaxDataFileBytes, "log file") || !std::filesystem::exists(path, ec)) {
+    if (std::filesystem::exists(path, ec)) RefuseBinaryFile(path, "CSV log");
     return id::ReadLogCsv(path, map, mode_required);  // its messages for a missing file
-  std::istringstream in(ReadInputFile(path, kMaxDataFileBytes, "log file"));  // a device or a pipe
+  }
+  std::istringstream in(ReadInputFile(path, kMaxDataFileBytes, "log file", /*text_only=*/true));  // a device, a pipe
   return id::ParseLogCsv(in, path, map, mode_required);
 }
 

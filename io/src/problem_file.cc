@@ -323,12 +323,7 @@ core::DesignProblem LoadDesignProblem(const std::string& path) {
 core::JumpLinearSystem ParseProblemSystem(const YAML::Node& root, bool* without_input) {
   CheckKeys(root);
   core::JumpLinearSystem system = ReadSystem(root, without_input);
-  const long long s = system.num_modes(), n = system.num_states();
-  if (s * n * n > kMaxSecondMomentSize)  // before the s·n² × s·n² operator is formed
-    throw BadInput("modes: " + std::to_string(s) + " modes of " + std::to_string(n) +
-                   " states give a second-moment operator of size s*n^2 = " + std::to_string(s * n * n) +
-                   ", more than the limit of mjls, " + std::to_string(kMaxSecondMomentSize) +
-                   " (its eigenvalues take minutes beyond; n = 24, s = 2 took 36 s)");
+  core::CheckSecondMomentSize(system.num_modes(), system.num_states(), "modes");  // before 𝒯 is formed
   return system;
 }
 

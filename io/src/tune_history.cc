@@ -66,13 +66,19 @@ std::string HistoryHeader(const tuning::Evaluator& evaluator) {
     h += ",bandwidth_ratio_" + m + ",dc_gain_" + m + ",f3db_hz_" + m + ",loop_radius_" + m;
   }
   for (int k = 1; k <= evaluator.num_constraints(); ++k) h += ",constraint_" + std::to_string(k);
-  return h;
+  return h + ",check";
+}
+
+std::string HistoryRowCheck(const std::string& fingerprint, const std::string& row) {
+  char hash[32];
+  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(Hash(fingerprint + "\n" + row)));
+  return hash;
 }
 
 HistoryWriter::HistoryWriter(const std::string& path, const tuning::Evaluator& evaluator)
-    : path_(path), out_(path, std::ios::trunc) {
+    : path_(path), fingerprint_(HistoryFingerprint(evaluator)), out_(path, std::ios::trunc) {
   if (!out_) throw BadInput("history " + path + ": cannot open for writing");
-  out_ << HistoryFingerprint(evaluator) << "\n" << HistoryHeader(evaluator) << "\n" << std::flush;
+  out_ << fingerprint_ << "\n" << HistoryHeader(evaluator) << "\n" << std::flush;
   CheckWritten();
   if (!failure_.empty()) throw BadInput(failure_);
 }
@@ -84,7 +90,12 @@ void HistoryWriter::CheckWritten() {
              (error != 0 ? std::strerror(error) : "write error") + "); the history is incomplete";
 }
 
-std::string HistoryRow(int index, const tuning::Evaluation& e) {
+std::string HistoryRow(const std::string& fingerprint, int index, const tuning::Evaluation& e) {
+  const std::string row = HistoryValues(index, e);
+  return row + "," + HistoryRowCheck(fingerprint, row);
+}
+
+std::string HistoryValues(int index, const tuning::Evaluation& e) {
   std::string row = std::to_string(index);
   for (double v : e.x) row += "," + Number(v);
   row += "," + Number(e.value) + "," + Number(e.smooth_value) + "," + (e.feasible ? "1" : "0") + "," +
@@ -101,7 +112,7 @@ std::string HistoryRow(int index, const tuning::Evaluation& e) {
 }
 
 void HistoryWriter::Append(int index, const tuning::Evaluation& e) {
-  const std::string row = HistoryRow(index, e);
+  const std::string row = HistoryRow(fingerprint_, index, e);
   if (!failure_.empty()) return;
   errno = 0;
   out_ << row << "\n" << std::flush;
@@ -132,11 +143,16 @@ std::vector<tuning::Evaluation> ParseHistory(std::istream& in, const std::string
   std::string line;
   if (!std::getline(in, line) || line.rfind("# mjls tune history:", 0) != 0)
     throw BadInput("resume " + path + ": line 1: expected the header of a `mjls tune --history` file");
-  if (line != HistoryFingerprint(evaluator))
+  const std::string fingerprint = HistoryFingerprint(evaluator);
+  if (line != fingerprint)
     throw BadInput("resume " + path + ": written for another problem (scenario, controller, objective, plants, "
                    "floors or bounds differ): " + line.substr(2));
   const std::string expected = HistoryHeader(evaluator);
-  if (!std::getline(in, line) || line != expected)
+  const std::string unchecked = expected.substr(0, expected.size() - std::strlen(",check"));
+  if (std::getline(in, line) && line == unchecked)
+    throw BadInput("resume " + path + ": line 2: a history of an older mjls, whose rows carry no check value (they "
+                   "cannot be told from rows edited by hand); run again without --resume");
+  if (line != expected)
     throw BadInput("resume " + path + ": line 2: expected the header of this run's parameters and modes (" +
                    expected + ")");
   const int d = evaluator.num_parameters();
@@ -187,6 +203,11 @@ std::vector<tuning::Evaluation> ParseHistory(std::istream& in, const std::string
       }
     }
     for (int k = 0; k < m; ++k) e.constraints.push_back(next());
+    // The last cell checks the text before it: a value changed by hand is refused, not replayed.
+    const std::string values = line.substr(0, line.size() - cells.back().size() - 1);
+    if (cells.back() != HistoryRowCheck(fingerprint, values))
+      throw BadInput(where + ": the row does not match its check value (column " + std::to_string(columns) +
+                     "): it was edited or damaged; a history is replayed only as mjls tune wrote it");
     out.push_back(std::move(e));
   }
   return out;

@@ -1,5 +1,6 @@
 #include "mjls/io/yaml_fields.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -126,15 +127,32 @@ bool CheckInputFileSize(const std::string& path, std::uint64_t limit, const std:
   return true;
 }
 
-std::string ReadInputFile(const std::string& path, std::uint64_t limit, const std::string& what) {
+void RefuseBinaryBlock(const std::string& path, const std::string& block, const std::string& what) {
+  const std::size_t nul = block.find('\0');
+  if (nul == std::string::npos) return;
+  const auto line = 1 + std::count(block.begin(), block.begin() + static_cast<std::ptrdiff_t>(nul), '\n');
+  throw BadInput(path + ":" + std::to_string(line) + ": a NUL byte (a binary file, not a text " + what + ")");
+}
+
+void RefuseBinaryFile(const std::string& path, const std::string& what) {
+  std::ifstream in(path, std::ios::binary);
+  std::string block(kTextProbeBytes, '\0');
+  in.read(&block[0], static_cast<std::streamsize>(block.size()));
+  block.resize(static_cast<std::size_t>(in.gcount()));
+  RefuseBinaryBlock(path, block, what);
+}
+
+std::string ReadInputFile(const std::string& path, std::uint64_t limit, const std::string& what,
+                          bool text_only) {
   const auto too_large = [&] { return TooLarge(path, limit, what); };
   (void)CheckInputFileSize(path, limit, what);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw BadInput(path + ": cannot open file (" + std::generic_category().message(errno) + ")");
   std::string text;
-  char buffer[1 << 16];
+  char buffer[kTextProbeBytes];
   while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {  // a device or pipe has no size: read up to the limit
     text.append(buffer, static_cast<std::size_t>(in.gcount()));
+    if (text_only && text.size() == static_cast<std::size_t>(in.gcount())) RefuseBinaryBlock(path, text, what);
     if (text.size() > limit) throw too_large();
   }
   if (in.bad()) throw BadInput(path + ": cannot read file");

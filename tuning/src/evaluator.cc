@@ -37,6 +37,10 @@ Evaluator::Evaluator(TuningProblem problem) : problem_(std::move(problem)) {
     sc.rr.derived = false;
     sc.rr.has_bound = false;
   }
+  // Every evaluation's study has the same size: refuse one that cannot run (the plants' memory)
+  // before the first design.
+  std::string why;
+  if (!StudyOptionsAt(sc).IsValidFor(sc.num_modes(), &why)) throw std::invalid_argument(why);
   // The reference: the scenario's own LQR weights on the same robot.
   const core::RecursionResult reference = hri::DesignControllers(sc, false).lqr;
   if (reference.termination == core::Termination::kDiverged)
@@ -88,12 +92,7 @@ hri::Scenario Evaluator::ScenarioAt(const std::vector<double>& x) const {
   return sc;
 }
 
-Evaluation Evaluator::Evaluate(const std::vector<double>& x) const {
-  Evaluation e;
-  e.x = x;
-  const hri::Scenario sc = ScenarioAt(x);
-  const int s = sc.num_modes();
-  e.value = e.smooth_value = Maximized(problem_.objective) ? 0.0 : kRadiusCap;
+hri::RobustnessOptions Evaluator::StudyOptionsAt(const hri::Scenario& sc) const {
   hri::RobustnessOptions options = hri::StudyOptions(sc, sc.impedance.reference, problem_.threads);
   options.plants = problem_.plants;
   options.communicator = problem_.communicator;
@@ -104,13 +103,31 @@ Evaluation Evaluator::Evaluate(const std::vector<double>& x) const {
   }
   const bool smooth = problem_.objective == Objective::kWorstRadius;
   options.keep_radii = smooth;
-  const double kv_min = problem_.objective == Objective::kImpedanceMargin ? 0.0 : problem_.kv_min;
   // Only worst-radius's smooth max needs every radius. The others take the
   // eigenvalue-free verdict path (same verdicts): the fractions leave
   // worst_radius NaN (not computed); impedance-margin needs only the largest
   // radius, which the bounded path gives with the radii path's bits.
   options.verdicts_only = !smooth;
-  if (problem_.objective == Objective::kImpedanceMargin) options.worst_mss_radius_K_v_min = kv_min;
+  if (problem_.objective == Objective::kImpedanceMargin) options.worst_mss_radius_K_v_min = 0.0;
+  return options;
+}
+
+Evaluation Evaluator::Evaluate(const std::vector<double>& x) const { return EvaluateUnlessStopped(x, nullptr); }
+
+Evaluation Evaluator::EvaluateUnlessStopped(const std::vector<double>& x, const std::atomic<bool>* stop) const {
+  Evaluation e;
+  e.x = x;
+  const hri::Scenario sc = ScenarioAt(x);
+  const int s = sc.num_modes();
+  e.value = e.smooth_value = Maximized(problem_.objective) ? 0.0 : kRadiusCap;
+  hri::RobustnessOptions options = StudyOptionsAt(sc);
+  // The study's per-plant callback may throw to abandon it (rethrown after the join).
+  if (stop != nullptr && problem_.communicator == nullptr)
+    options.progress = [stop](long long) {
+      if (stop->load(std::memory_order_relaxed)) throw Interrupted();
+    };
+  const bool smooth = problem_.objective == Objective::kWorstRadius;
+  const double kv_min = problem_.objective == Objective::kImpedanceMargin ? 0.0 : problem_.kv_min;
   const hri::DesignAssessment a =
       hri::AssessDesign(sc, problem_.controller, reference_f3db_, options, kv_min, problem_.force_loop);
   e.design_ok = a.design_ok;

@@ -1,6 +1,7 @@
 #include "mjls/tuning/scenario_tuning.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -98,16 +99,46 @@ hri::Scenario TunedScenario(const Evaluator& ev, const std::vector<double>& x) {
 
 namespace {
 
-Validation Validate(const Evaluator& ev, const Evaluation& e, const ScenarioTuningOptions& options) {
-  hri::Scenario sc = ev.ScenarioAt(e.x);
+// The validation study of the design at x.
+hri::RobustnessOptions ValidationOptions(const Evaluator& ev, const hri::Scenario& sc,
+                                         const ScenarioTuningOptions& options) {
   hri::RobustnessOptions o = hri::StudyOptions(sc, sc.impedance.reference, ev.problem().threads);
   o.plants = options.validate_plants;
+  o.communicator = ev.problem().communicator;
   o.progress = options.on_validation_plant;
+  // Abandoned on the search's stop flag, as an evaluation (one process only, as
+  // Evaluator::EvaluateUnlessStopped).
+  if (const std::atomic<bool>* stop = options.search.stop; stop != nullptr && o.communicator == nullptr)
+    o.progress = [stop, each = options.on_validation_plant](long long plants) {
+      if (stop->load(std::memory_order_relaxed)) throw Interrupted();
+      if (each) each(plants);
+    };
   // Fractions and the worst radius over K_v >= kv_min only: the verdict path
   // with the bounded worst radius (the radii path's numbers, bit for bit).
   o.verdicts_only = true;
   o.worst_mss_radius_K_v_min = ev.problem().kv_min;
-  o.communicator = ev.problem().communicator;
+  return o;
+}
+
+}  // namespace
+
+void CheckValidationStudy(const Evaluator& ev, const ScenarioTuningOptions& options) {
+  if (options.validate_plants <= 0) return;
+  const hri::Scenario sc = ev.ScenarioAt(ev.StartPoint());
+  std::string why;
+  if (ValidationOptions(ev, sc, options).IsValidFor(sc.num_modes(), &why)) return;
+  const std::string field = why.substr(0, why.find(':'));
+  const std::string named = field == "plants"          ? "validate_plants"
+                            : field == "plants x grid" ? "validate_plants x robustness.grid"
+                                                       : "robustness." + field;
+  throw std::invalid_argument(named + why.substr(field.size()));
+}
+
+namespace {
+
+Validation Validate(const Evaluator& ev, const Evaluation& e, const ScenarioTuningOptions& options) {
+  hri::Scenario sc = ev.ScenarioAt(e.x);
+  const hri::RobustnessOptions o = ValidationOptions(ev, sc, options);
   const hri::RobustnessResult r = hri::RunRobustnessStudy(hri::StudyProblem(sc, e.K), o);
   return {options.validate_plants, sc.robustness.seed, r.mss_stable_fraction, r.per_mode_stable_fraction,
           std::max(0.0, hri::WorstMssRadius(r, ev.problem().kv_min))};
@@ -118,8 +149,11 @@ Validation Validate(const Evaluator& ev, const Evaluation& e, const ScenarioTuni
 ScenarioTuning TuneScenario(const Evaluator& evaluator, const ScenarioTuningOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   ScenarioTuning out;
+  CheckValidationStudy(evaluator, options);
   out.result = Tune(evaluator, options.search);
   const TuneResult& r = out.result;
+  if (r.evaluations == 0)  // interrupted in the first evaluation
+    throw core::NumericalFailure("interrupted during the first evaluation (the start): no design to write");
   if (!r.found_feasible)
     throw core::NumericalFailure("no design holding the performance floor in " + std::to_string(r.evaluations) +
                                  " evaluations (" + ToString(r.outcome.termination) + "); the start violates it by " +
@@ -127,8 +161,14 @@ ScenarioTuning TuneScenario(const Evaluator& evaluator, const ScenarioTuningOpti
                                  (options.history.empty() ? "" : "; history in " + options.history));
   if (options.validate_plants > 0) {
     if (options.on_validation) options.on_validation();
-    out.initial_validation = Validate(evaluator, r.initial, options);
-    out.best_validation = Validate(evaluator, r.best, options);
+    try {
+      out.initial_validation = Validate(evaluator, r.initial, options);
+      out.best_validation = Validate(evaluator, r.best, options);
+    } catch (const Interrupted&) {  // the stop flag: no validation, the search's result stands
+      out.initial_validation.reset();
+      out.result.outcome.termination = core::Termination::kInterrupted;
+      out.result.outcome.message = "interrupted";
+    }
   }
   out.tuned = TunedScenario(evaluator, r.best.x);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -45,7 +45,12 @@ const Evaluation& Run::At(const std::vector<double>& u) {
     replayed = true;
     ++replayed_;
   } else {
-    e = problem_.Evaluate(x);
+    try {
+      e = problem_.EvaluateUnlessStopped(x, options_.stop);
+    } catch (const Interrupted&) {
+      stop_reason_ = "interrupted";  // the optimizer's callback passes it on; Tune catches it
+      throw;
+    }
   }
   const Evaluation& stored = memo_.emplace(x, std::move(e)).first->second;
   unit_.emplace(x, u);
@@ -130,11 +135,15 @@ TuneResult Tune(const SearchProblem& problem, const TuneOptions& options) {
   internal::Run run(problem, options);
   const std::vector<double> start = problem.StartUnit();
   TuneResult result;
-  result.initial = run.At(start);
   std::string termination;
-  if (!run.ShouldStop())
-    termination = ipopt ? internal::RunIpopt(start, &run)
-                        : internal::RunNlopt(options.optimizer.substr(6), start, &run, options);
+  try {
+    result.initial = run.At(start);
+    if (!run.ShouldStop())
+      termination = ipopt ? internal::RunIpopt(start, &run)
+                          : internal::RunNlopt(options.optimizer.substr(6), start, &run, options);
+  } catch (const Interrupted&) {
+    // An evaluation abandoned on `stop` (run.stop_reason() is "interrupted"): the run ends with what it has.
+  }
   result.evaluations = run.evaluations();
   result.outcome = StopOutcome(run.stop_reason().empty() ? termination : run.stop_reason(), result.evaluations);
   result.replayed = run.replayed();
@@ -144,7 +153,7 @@ TuneResult Tune(const SearchProblem& problem, const TuneOptions& options) {
     // A replayed entry carries no gains: recompute them (deterministic).
     if (result.best.K.empty()) result.best = problem.Evaluate(result.best.x);
   }
-  if (result.initial.K.empty()) result.initial = problem.Evaluate(result.initial.x);
+  if (result.evaluations > 0 && result.initial.K.empty()) result.initial = problem.Evaluate(result.initial.x);
   return result;
 }
 

@@ -104,9 +104,18 @@ struct RobustnessOptions {
 
   bool IsValid(std::string* why) const;
   /// IsValid, and the perturbed humans a study keeps (3 numbers per mode and
-  /// plant, gathered with int counts) fit for `modes` human modes.
+  /// plant, gathered with int counts) fit for `modes` human modes, and the
+  /// memory the study keeps (EstimatedStudyBytes) is at most what this process
+  /// can be given (core::AvailableMemory): "plants: ... need about 6.4 GB ...".
   bool IsValidFor(int modes, std::string* why) const;
 };
+
+/// The memory a study of these options keeps for `modes` modes, in bytes: per plant its perturbed
+/// humans (3 doubles a mode) and its two stable fractions, 24·s + 16 (64 for the paper's two
+/// modes); per test 16 more when the radii are kept (keep_radii), 24 when binned (histogram_bins).
+double EstimatedStudyBytes(const RobustnessOptions& options, int modes);
+/// What EstimatedStudyBytes counts, in words, for a message.
+std::string MemoryWhat(const RobustnessOptions& options, int modes);
 
 /// Tests by three-valued verdict under one criterion (core::Verdict). `stable` and `structural`
 /// are disjoint: `structural` counts the tests stable only because of a structural z = 1

@@ -11,6 +11,7 @@
 
 #include "mjls/core/design.h"
 #include "mjls/core/jump_linear_system.h"
+#include "mjls/core/resource_bounds.h"
 
 namespace mjls::io {
 
@@ -22,7 +23,7 @@ core::DesignProblem LoadDesignProblem(const std::string& path);
 
 /// The bound of ParseProblemSystem on s·n², the size of the mean-square
 /// (second-moment) operator whose spectral radius `mjls stability` computes.
-inline constexpr long long kMaxSecondMomentSize = 1024;
+inline constexpr long long kMaxSecondMomentSize = core::kMaxSecondMomentSize;
 
 /// The system alone (transition; each mode's F and B, or A and B with
 /// sample_time; H, E_F, E_B if given): what `mjls stability` reads. The design

@@ -19,8 +19,16 @@ std::string HistoryFingerprint(const tuning::Evaluator& evaluator);
 std::string HistoryHeader(const tuning::Evaluator& evaluator);
 
 /// One row of the history: the evaluation's index, then every value with 17
-/// significant digits (ParseHistory reads it back to the same doubles).
-std::string HistoryRow(int index, const tuning::Evaluation& e);
+/// significant digits (ParseHistory reads it back to the same doubles), then the
+/// row's check value, HistoryRowCheck(fingerprint, the text before it).
+std::string HistoryRow(const std::string& fingerprint, int index, const tuning::Evaluation& e);
+/// The row without its check value.
+std::string HistoryValues(int index, const tuning::Evaluation& e);
+/// A row's last column: 16 hex digits of FNV-1a (64 bits) of the fingerprint line, a newline
+/// and the row's text before ",check". ParseHistory refuses a row whose check differs (a value
+/// edited by hand, or a row of another problem's history): a guard against edits and damage,
+/// not against forgery.
+std::string HistoryRowCheck(const std::string& fingerprint, const std::string& values);
 
 /// Appends rows as evaluations arrive (flushed each time, so a killed run
 /// keeps its history). Throws std::invalid_argument naming the path when the
@@ -39,13 +47,15 @@ class HistoryWriter {
   void CheckWritten();
 
   std::string path_;
+  std::string fingerprint_;
   std::ofstream out_;
   int rows_ = 0;
   std::string failure_;
 };
 
 /// Reads a history written for the same problem; throws std::invalid_argument
-/// naming the path and line when the header or a row does not match.
+/// naming the path and line when the header or a row does not match, a row's
+/// check value differs, or the history is of an older mjls (no check column).
 std::vector<tuning::Evaluation> ReadHistory(const std::string& path, const tuning::Evaluator& evaluator);
 /// ReadHistory on an open stream; `path` names it in messages (fuzz/tune_history_fuzz.cc).
 std::vector<tuning::Evaluation> ParseHistory(std::istream& in, const std::string& path,

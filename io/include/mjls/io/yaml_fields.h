@@ -49,7 +49,14 @@ inline constexpr std::uint64_t kMaxDataFileBytes = std::uint64_t{1} << 30;    //
 /// one of more than `limit` bytes (a regular file by its size, before reading;
 /// a device or pipe, such as /dev/zero, once `limit` bytes are read) are
 /// BadInput "<path>: ... (limit of mjls: <limit> bytes)".
-std::string ReadInputFile(const std::string& path, std::uint64_t limit, const std::string& what);
+/// With `text_only`, a NUL byte in the first kTextProbeBytes is BadInput "<path>:<line>: a NUL
+/// byte (a binary file, not a text <what>)": /dev/zero or an image is refused on its first
+/// block, not read up to the limit.
+std::string ReadInputFile(const std::string& path, std::uint64_t limit, const std::string& what,
+                          bool text_only = false);
+/// ReadInputFile's `text_only` check of a regular file's first kTextProbeBytes, for a reader that streams.
+void RefuseBinaryFile(const std::string& path, const std::string& what);
+inline constexpr std::size_t kTextProbeBytes = std::size_t{1} << 16;  // 64 kB
 /// ReadInputFile's checks without the reading, for a reader that streams:
 /// true when `path` is a regular file of at most `limit` bytes, false when it
 /// is no regular file (a device, a pipe: read it with ReadInputFile).

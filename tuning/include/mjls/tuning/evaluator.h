@@ -3,6 +3,8 @@
 // One evaluation of a candidate design: set the parameters, design the gains
 // on the nominal plant, check the performance floor, run the study.
 
+#include <atomic>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -55,6 +57,18 @@ class SearchProblem {
   /// Natural units from unit coordinates (each clamped into [0, 1] first).
   virtual std::vector<double> FromUnit(const std::vector<double>& u) const = 0;
   [[nodiscard]] virtual Evaluation Evaluate(const std::vector<double>& x) const = 0;
+  /// Evaluate, abandoned soon after *stop becomes true (not null): throws Interrupted. A
+  /// problem whose evaluations are short need not override it (then it is Evaluate).
+  [[nodiscard]] virtual Evaluation EvaluateUnlessStopped(const std::vector<double>& x,
+                                                         const std::atomic<bool>* /*stop*/) const {
+    return Evaluate(x);
+  }
+};
+
+/// Thrown by SearchProblem::EvaluateUnlessStopped when its stop flag is set during the evaluation.
+class Interrupted : public std::runtime_error {
+ public:
+  Interrupted() : std::runtime_error("interrupted") {}
 };
 
 class Evaluator : public SearchProblem {
@@ -82,12 +96,20 @@ class Evaluator : public SearchProblem {
   /// The scenario with the parameters set, RR uncertainty explicit (scale applied).
   hri::Scenario ScenarioAt(const std::vector<double>& x) const;
   [[nodiscard]] Evaluation Evaluate(const std::vector<double>& x) const override;
+  /// The study stops at its next plant once *stop is true (each worker thread within one plant's
+  /// grid, a few milliseconds): throws Interrupted. Not with problem.communicator (the processes'
+  /// flags are agreed between evaluations only, TuneOptions::stop): then it is Evaluate.
+  [[nodiscard]] Evaluation EvaluateUnlessStopped(const std::vector<double>& x,
+                                                 const std::atomic<bool>* stop) const override;
 
   /// Normalized coordinates u ∈ [0, 1]^d (log or linear per parameter) and back.
   std::vector<double> ToUnit(const std::vector<double>& x) const;
   std::vector<double> FromUnit(const std::vector<double>& u) const override;
 
  private:
+  /// The study of one evaluation on `sc` (ScenarioAt): problem.plants, the objective's grid and path.
+  hri::RobustnessOptions StudyOptionsAt(const hri::Scenario& sc) const;
+
   TuningProblem problem_;
   std::vector<double> reference_f3db_;
 };

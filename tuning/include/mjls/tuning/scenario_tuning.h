@@ -83,6 +83,11 @@ struct ScenarioTuning {
 /// (scale applied, written as matrices).
 hri::Scenario TunedScenario(const Evaluator& evaluator, const std::vector<double>& x);
 
+/// Throws std::invalid_argument("validate_plants: ...") when the validation study cannot run
+/// (hri::RobustnessOptions::IsValidFor: the memory its plants keep); TuneScenario calls it
+/// before the search, a caller may call it before creating its outputs.
+void CheckValidationStudy(const Evaluator& evaluator, const ScenarioTuningOptions& options);
+
 /// Tune, then validate. Throws std::invalid_argument for invalid options (as Tune) and
 /// core::NumericalFailure when no evaluated design holds the performance floor. An interrupted
 /// search returns its best so far (result.outcome says so).

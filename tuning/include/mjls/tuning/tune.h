@@ -35,7 +35,9 @@ struct TuneOptions {
   double max_seconds = 0.0;    ///< > 0: wall-clock budget; 0 = none
   std::uint64_t seed = 1;      ///< random starts and NLopt's global algorithms
   int starts = 1;              ///< local algorithms: the start point, then starts − 1 random ones
-  /// Set to true (e.g. from a SIGINT handler) to stop after the current evaluation.
+  /// Set to true (e.g. from a SIGINT handler) to stop: the current evaluation is abandoned
+  /// (SearchProblem::EvaluateUnlessStopped; with a communicator it ends first) and the run
+  /// returns what it has, outcome kInterrupted (evaluations = 0 when the start was abandoned).
   const std::atomic<bool>* stop = nullptr;
   /// Earlier evaluations (from a history file): an evaluation at exactly the
   /// same x is taken from here instead of being recomputed, so a resumed run
