@@ -70,10 +70,14 @@ StabilityCheck Check(const StabilityArgs& args) {
     c.K = LoadGains(args.gains, system.num_modes(), system.num_inputs(), system.num_states(),
                     GainConventionFlag(args.gain_convention));
   }
+  // The detector's pair chain is bounded before anything is computed (s²·n²: the plain loop's
+  // s·n² passes the problem's own bound; its eigenvalues took 36 s at 2 modes of 17 states).
+  const Eigen::MatrixXd Psi = args.detector.empty() ? Eigen::MatrixXd() : LoadDetector(args.detector);
+  if (!args.detector.empty())
+    io::WithContext(args.detector, [&] { core::CheckPairChainSize(system.num_modes(), system.num_states()); });
   c.loop = core::AssessClosedLoop(system, c.K, args.tolerance);
   if (without_input) c.loop.uncontrollable.clear();  // no input: nothing to move, nothing to list
   if (!args.detector.empty()) {
-    const Eigen::MatrixXd Psi = LoadDetector(args.detector);
     core::DetectionToleranceOptions options;
     options.stability_tolerance = args.tolerance;
     c.detector = io::WithContext(args.detector, [&] {

@@ -136,8 +136,9 @@ void RunTune(const TuneArgs& args) {
     throw BadInput("--validate-plants: expected an integer >= 0 (0: no validation), got " +
                    std::to_string(*args.validate_plants));
   const tuning::TuningRequest request = RequestOf(args);
-  const tuning::Evaluator evaluator(
-      WithFlagNames(kTuneOptions, [&] { return tuning::MakeTuningProblem(LoadScenario(args.scenario), request); }));
+  const tuning::Evaluator evaluator = WithFlagNames(kTuneOptions, [&] {
+    return tuning::Evaluator(tuning::MakeTuningProblem(LoadScenario(args.scenario), request));
+  });
 
   tuning::ScenarioTuningOptions options;
   tuning::TuneOptions& search = options.search;

@@ -65,7 +65,16 @@ target_link_libraries(fuzz_mat_log PRIVATE mjls_core yaml-cpp nlohmann_json::nlo
                       ${CMAKE_DL_LIBS})
 target_compile_definitions(fuzz_mat_log PRIVATE "MJLS_MATIO_SONAME=\"${MJLS_MATIO_SONAME}\"")
 
-foreach(t fuzz_log_csv fuzz_problem_file fuzz_scenario_file fuzz_bench_suite fuzz_gains_file fuzz_tune_history fuzz_mat_log)
+# The Python module's argument checks (python/argument_checks.cc: shapes, sizes, values and the
+# CSV of a dict of log columns, read back by identification::ParseLogCsv), without Python.
+add_executable(fuzz_python_arguments python_arguments_fuzz.cc ${PROJECT_SOURCE_DIR}/python/argument_checks.cc
+               ${PROJECT_SOURCE_DIR}/identification/src/log.cc ${MJLS_FUZZ_IO_SOURCES})
+target_include_directories(fuzz_python_arguments PRIVATE ${PROJECT_SOURCE_DIR}/apps ${PROJECT_SOURCE_DIR}/python
+                           ${PROJECT_SOURCE_DIR}/identification/include)
+target_link_libraries(fuzz_python_arguments PRIVATE mjls_core yaml-cpp nlohmann_json::nlohmann_json)
+
+foreach(t fuzz_log_csv fuzz_problem_file fuzz_scenario_file fuzz_bench_suite fuzz_gains_file fuzz_tune_history fuzz_mat_log
+        fuzz_python_arguments)
   target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/io/include)
   target_compile_features(${t} PRIVATE cxx_std_17)
   target_compile_options(${t} PRIVATE ${MJLS_FUZZ_FLAGS})

@@ -4,7 +4,9 @@
 //   1. as the whole file;
 //   2. as rows after this problem's own two header lines (the fingerprint and
 //      the column header, which mutations rarely keep intact);
-//   3. as raw doubles filling one evaluation, written with HistoryRow and read back.
+//   3. as rows after those lines, each line given its correct check value (so that the
+//      reader's number parsing is reached, not only its check);
+//   4. as raw doubles filling one evaluation, written with HistoryRow and read back.
 // A read either gives evaluations of the problem's shape or throws
 // std::invalid_argument; an evaluation read writes back to a row that reads
 // back to the same row (a resumed run replays the history exactly); and every
@@ -44,6 +46,19 @@ const Evaluator& Problem() {
   return evaluator;
 }
 
+const std::string& Fingerprint() {
+  static const std::string fingerprint = mjls::io::HistoryFingerprint(Problem());
+  return fingerprint;
+}
+
+// The text's lines, each followed by ",<its check value>".
+std::string WithChecks(const std::string& text) {
+  std::istringstream in(text);
+  std::string out, line;
+  while (std::getline(in, line)) out += line + "," + mjls::io::HistoryRowCheck(Fingerprint(), line) + "\n";
+  return out;
+}
+
 const std::string& Header() {
   static const std::string header =
       mjls::io::HistoryFingerprint(Problem()) + "\n" + mjls::io::HistoryHeader(Problem()) + "\n";
@@ -58,10 +73,10 @@ void CheckRead(const std::vector<Evaluation>& history) {
     const Evaluation& e = history[k];
     if (e.x.size() != d || e.constraints.size() != m) std::abort();
     if (e.loops.size() != (e.design_ok ? s : 0) || e.bandwidth_ratio.size() != e.loops.size()) std::abort();
-    const std::string row = mjls::io::HistoryRow(static_cast<int>(k), e);
+    const std::string row = mjls::io::HistoryRow(Fingerprint(), static_cast<int>(k), e);
     std::istringstream again(Header() + row + "\n");
     const std::vector<Evaluation> back = mjls::io::ParseHistory(again, "row.csv", ev);  // throws: a finding
-    if (back.size() != 1 || mjls::io::HistoryRow(static_cast<int>(k), back[0]) != row) std::abort();
+    if (back.size() != 1 || mjls::io::HistoryRow(Fingerprint(), static_cast<int>(k), back[0]) != row) std::abort();
   }
 }
 
@@ -98,7 +113,7 @@ void CheckWritten(const std::uint8_t* data, std::size_t size) {
     e.loops.push_back(p);
   }
   for (std::size_t k = 0; k < m; ++k) e.constraints.push_back(next());
-  std::istringstream in(Header() + mjls::io::HistoryRow(1, e) + "\n");
+  std::istringstream in(Header() + mjls::io::HistoryRow(Fingerprint(), 1, e) + "\n");
   const std::vector<Evaluation> back = mjls::io::ParseHistory(in, "written.csv", ev);  // throws: a finding
   if (back.size() != 1) std::abort();
   const Evaluation& b = back[0];
@@ -118,7 +133,7 @@ void CheckWritten(const std::uint8_t* data, std::size_t size) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
-  for (const std::string& file : {text, Header() + text}) {
+  for (const std::string& file : {text, Header() + text, Header() + WithChecks(text)}) {
     std::istringstream in(file);
     std::vector<Evaluation> history;
     try {

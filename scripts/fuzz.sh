@@ -11,7 +11,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
-targets="fuzz_problem_file fuzz_scenario_file fuzz_bench_suite fuzz_gains_file fuzz_log_csv fuzz_tune_history fuzz_mat_log"
+targets="fuzz_problem_file fuzz_scenario_file fuzz_bench_suite fuzz_gains_file fuzz_log_csv fuzz_tune_history fuzz_mat_log
+  fuzz_python_arguments"
 cmake --preset fuzz >/dev/null
 cmake --build --preset fuzz -j2
 seeds=build/fuzz/seeds  # rebuilt on every run from committed files only

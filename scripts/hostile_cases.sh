@@ -80,7 +80,8 @@ fi
 
 # ---- bug 6: caps checked before allocating (exit 2 naming the field)
 LIM="ulimit -v 2000000 2>/dev/null;"
-grep -q __asan_init "$M" 2>/dev/null && LIM=""
+LIM1G="ulimit -v 1000000 2>/dev/null;"
+grep -q __asan_init "$M" 2>/dev/null && LIM="" && LIM1G=""
 c bug6-caps "identify --modes 2000000000" 2 "num_modes" "" "$LIM $ID \$IN/log.csv --modes 2000000000"
 c bug6-caps "identify --modes 101" 2 "num_modes" "" "$ID \$IN/log.csv --modes 101"
 c bug6-caps "simulate --gaps 1e9" 2 "gaps" "" "$LIM $SIM --log l.csv --gaps 1000000000"
@@ -231,11 +232,23 @@ c issue26 "identify --modes 2 on 4 samples: exit 2" 2 "2 mode(s) need at least 4
 # fuzz_mat_log's finding: an element inside a variable claims 3.4 GB (29 s, 1.9 GB before).
 cp "$root/fuzz/findings/fuzz_mat_log/mat_log_timeout_nested_length.mat" "$IN/nested_length.mat"
 c issue26 "a MAT log whose data element claims 3.4 GB (fuzz finding)" 2 "an element claims 3388997760 bytes" "" \
-  "ulimit -v 1000000; $ID \$IN/nested_length.mat --json o.json"
+  "$LIM1G $ID \$IN/nested_length.mat --json o.json"
 # fuzz_tune_history's finding: a subnormal value, written by tune, was refused by --resume.
+# (The last constraint is set; the row's check value, the last column, is then recomputed.)
+cat > "$IN/recheck.py" <<'PY'
+import sys  # recheck.py IN OUT: every row's check value (io::HistoryRowCheck, FNV-1a 64) recomputed
+lines = open(sys.argv[1]).read().splitlines()
+def fnv(text):
+    h = 1469598103934665603
+    for b in text.encode():
+        h = ((h ^ b) * 1099511628211) % (1 << 64)
+    return "%016x" % h
+rows = [row[:row.rfind(",")] for row in lines[2:]]
+open(sys.argv[2], "w").write("".join(l + "\n" for l in lines[:2] + [r + "," + fnv(lines[0] + "\n" + r) for r in rows]))
+PY
 c issue26 "tune --resume a history holding a subnormal value" 0 "" "y.yaml" \
   "\$M tune --scenario \$IN/small.yaml --quiet --plants 2 --max-evals 2 --validate-plants 0 --resume h.csv --out y.yaml" \
-  "\$M tune --scenario \$IN/small.yaml --quiet --plants 2 --max-evals 2 --validate-plants 0 --history h0.csv --out x.yaml && awk -F, 'BEGIN { OFS = \",\" } NR == 3 { \$NF = \"4.9406564584124654e-324\" } { print }' h0.csv > h.csv && rm -f x.yaml"
+  "\$M tune --scenario \$IN/small.yaml --quiet --plants 2 --max-evals 2 --validate-plants 0 --history h0.csv --out x.yaml && awk -F, 'BEGIN { OFS = \",\" } NR == 3 { \$(NF - 1) = \"4.9406564584124654e-324\" } { print }' h0.csv > h1.csv && python3 \$IN/recheck.py h1.csv h.csv && rm -f x.yaml"
 c issue26 "design --json /dev/stdout with stdout a pipe" 0 '"mss_spectral_radius"' "" \
   "\$M design \$IN/p.yaml --quiet --json /dev/stdout | cat; exit \${PIPESTATUS[0]}"
 # Debian's HDF5 overflows a heap buffer reading this v7.3 file (fuzz_mat_log's finding): matio
@@ -254,3 +267,30 @@ awk 'BEGIN { n = 23; print "transition: [[0.6, 0.4], [0.4, 0.6]]\nmodes:";
   > "$IN/n23.yaml"
 c issue26 "stability of 2 modes of 23 states: s*n^2 above its bound" 2 "more than the limit of mjls, 1024" "" \
   "\$M stability \$IN/n23.yaml --json o.json"
+
+# ---- issue 26, third round: memory of --plants, edited histories, binary logs, --detector's bound
+if [ -n "$LIM" ]; then  # an address-space limit of 2 GB (not under ASan)
+  c issue26-r3 "analyze --plants 1e8 (6.4 GB) under a 2 GB limit: refused before allocating" 2 \
+    "--plants: 100000000 plants of 2 modes (64 bytes a plant" "" \
+    "$LIM $AN --grid 1,1 --fractions-only --plants 100000000 --json o.json"
+  c issue26-r3 "tune --plants 1e8 under a 2 GB limit: refused before the first evaluation" 2 \
+    "need about 6.4 GB of memory, more than the 2.0 GB" "" \
+    "$LIM \$M tune --scenario \$IN/small.yaml --quiet --plants 100000000 --max-evals 2 --out t.yaml --history h.csv"
+  c issue26-r3 "tune --validate-plants 1e8 under a 2 GB limit: refused before the search" 2 "--validate-plants: " "" \
+    "$LIM \$M tune --scenario \$IN/small.yaml --quiet --plants 2 --validate-plants 100000000 --out t.yaml --history h.csv"
+fi
+c issue26-r3 "tune --resume of a history whose objective was edited" 2 "line 3: the row does not match its check value" \
+  "" "\$M tune --scenario \$IN/small.yaml --quiet --plants 2 --max-evals 3 --validate-plants 0 --resume h.csv --out y.yaml" \
+  "\$M tune --scenario \$IN/small.yaml --quiet --plants 2 --max-evals 2 --validate-plants 0 --history h0.csv --out x.yaml && awk -F, 'BEGIN { OFS = \",\" } NR == 3 { \$7 = \$7 + 0.125 } { print }' h0.csv > h.csv && rm -f x.yaml h0.csv"
+c issue26-r3 "identify /dev/zero: refused on its first block" 2 "/dev/zero:1: a NUL byte (a binary file" "" \
+  "$ID /dev/zero --json o.json"
+c issue26-r3 "identify a 900 MB file of zeros: refused on its first block" 2 "z.csv:1: a NUL byte (a binary file" "" \
+  "$LIM1G $ID z.csv --json o.json" "truncate -s 900000000 z.csv"
+awk 'BEGIN { n = 17; print "transition: [[0.6, 0.4], [0.4, 0.6]]\nmodes:";
+  for (i = 0; i < 2; i++) { printf "  - F: ["; for (r = 0; r < n; r++) { printf "%s[", r ? ", " : "";
+    for (k = 0; k < n; k++) printf "%s%s", k ? ", " : "", r == k ? 0.1 : 0; printf "]" } print "]" } }' \
+  > "$IN/n17.yaml"
+printf 'detector: [[0.9, 0.1], [0.1, 0.9]]\n' > "$IN/psi.yaml"
+c issue26-r3 "stability --detector: a pair chain of 4 x 17^2 = 1156 above the bound" 2 \
+  "detector: 4 pair modes (i, l) of 17 states give a second-moment operator of size s*n^2 = 1156" "" \
+  "\$M stability \$IN/n17.yaml --detector \$IN/psi.yaml --json o.json"

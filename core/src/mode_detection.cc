@@ -32,8 +32,7 @@ void CheckCross(const MarkovChain& chain, const std::vector<Eigen::MatrixXd>& cr
         throw std::invalid_argument(PairName(i, l) + ": expected " + Shape(n, n) + " (square, as A_(1,1)), got " +
                                     Shape(A.rows(), A.cols()));
     }
-  // The scan's Ψ(e) enters all s² pairs: its second-moment operator is of size s²·n².
-  CheckSecondMomentSize(static_cast<long long>(s) * s, n, "detector", "pair modes (i, l)");
+  CheckPairChainSize(s, static_cast<int>(n));
 }
 
 // The verdict at Ψ(e): the one function the scan and the bisection evaluate.
@@ -96,6 +95,11 @@ std::vector<Eigen::MatrixXd> CrossClosedLoop(const JumpLinearSystem& system, con
 // The pair chain: θ̂_k is drawn from row θ_k of Ψ, independently of everything else, so
 //   P[(θ_{k+1}, θ̂_{k+1}) = (j, m) | (θ_k, θ̂_k) = (i, l)] = p_ij ψ_jm   (no dependence on l),
 // and x_{k+1} = A_(θ_k, θ̂_k) x_k. Only the states with ψ_jm > 0 can be entered.
+void CheckPairChainSize(int modes, int states) {
+  // The scan's Ψ(e) enters all s² pairs: its second-moment operator is of size s²·n².
+  CheckSecondMomentSize(static_cast<long long>(modes) * modes, states, "detector", "pair modes (i, l)");
+}
+
 PairLoop BuildPairLoop(const MarkovChain& chain, const std::vector<Eigen::MatrixXd>& cross,
                        const Eigen::MatrixXd& Psi) {
   const int s = chain.num_modes();

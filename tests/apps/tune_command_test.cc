@@ -209,5 +209,81 @@ TEST_F(TuneCommandTest, VeryWideLogBoundsStartAtTheScenariosValue) {
   EXPECT_NEAR(start, q1, 1e-9 * q1);
 }
 
+// A history's rows carry a check value of their text: a value changed by hand is refused
+// with one line naming the line (it was replayed as data before, e.g. an edited objective), and
+// a history of an older mjls (no check column) is refused as such, not read unverified.
+TEST_F(TuneCommandTest, ResumeRefusesAHistoryEditedByHandOrWithoutCheckValues) {
+  ASSERT_EQ(RunMjls(Base() + "--max-evals 3 --validate-plants 0 --quiet --out '" + Path("p.yaml") + "' --history '" +
+                    Path("p.csv") + "'").exit_code, 0);
+  const auto edit = [&](const std::string& awk, const std::string& name) {
+    const auto r = test::RunCommand("awk -F, 'BEGIN { OFS = \",\" } " + awk + " { print }' '" + Path("p.csv") +
+                                    "' > '" + Path(name) + "'");
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return Path(name);
+  };
+  struct Case {
+    std::string history, message;
+  };
+  const std::vector<Case> cases = {
+      // Row 2's objective (column 7: eval, Q1..Q4, R, objective) raised by 0.125.
+      {edit("NR == 4 { $7 = $7 + 0.125 }", "objective.csv"),
+       "--resume " + Path("objective.csv") + ": line 4: the row does not match its check value"},
+      {edit("NR == 3 { $2 = $2 \"1\" }", "x.csv"), "--resume " + Path("x.csv") + ": line 3: the row does not match"},
+      {edit("{ $NF = \"\"; sub(/,$/, \"\") }", "old.csv"),
+       "--resume " + Path("old.csv") + ": line 2: a history of an older mjls, whose rows carry no check value"},
+  };
+  for (const Case& c : cases) {
+    const auto r = RunMjls(Base() + "--max-evals 4 --validate-plants 0 --resume '" + c.history + "' --out '" +
+                           Path("t.yaml") + "'");
+    EXPECT_EQ(r.exit_code, 2) << c.history << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.message), std::string::npos) << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+    EXPECT_FALSE(fs::exists(Path("t.yaml"))) << c.history;
+  }
+  // The history as written resumes.
+  const auto ok = RunMjls(Base() + "--max-evals 4 --validate-plants 0 --quiet --resume '" + Path("p.csv") + "' --out '" +
+                          Path("t.yaml") + "'");
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+}
+
+// SIGINT inside one long evaluation (30000 plants per mode of the tuning study, seconds each) is
+// honoured within about a second: the study stops at its next plant, tune writes the best design
+// so far (the first evaluation's) and exits 3; the abandoned evaluation leaves no history row.
+// Before, the signal was looked at between evaluations only, so the second evaluation ran to its end.
+// Interrupted in the first evaluation, there is nothing to write: exit 3, one line, no output.
+TEST_F(TuneCommandTest, AnInterruptInsideALongEvaluationIsHonouredWithinASecond) {
+  const auto interrupted = [&](const std::string& name, int rows) {
+    const std::string history = Path(name + ".csv");
+    // Wait for `rows` history rows (+ the two header lines), then SIGINT; print the seconds from the signal to the exit.
+    return test::RunCommand(
+        "'" MJLS_BINARY "' tune --scenario '" + Path("scenario.yaml") + "' --plants 30000 --threads 2 --max-evals 3 "
+        "--validate-plants 0 --quiet --out '" + Path(name + ".yaml") + "' --history '" + history + "' & pid=$!; "
+        "while [ \"$(cat '" + history + "' 2>/dev/null | wc -l)\" -lt " + std::to_string(rows + 2) + " ]; do "
+        "sleep 0.05; done; sleep 0.3; start=$(date +%s.%N); kill -INT $pid; wait $pid; status=$?; "
+        "echo \"exit=$status after $(awk \"BEGIN { print $(date +%s.%N) - $start }\") s\"");
+  };
+  const auto seconds = [](const std::string& output) {
+    const std::size_t at = output.find(" after ");
+    return at == std::string::npos ? 1e9 : std::stod(output.substr(at + 7));
+  };
+  const auto second = interrupted("second", 1);
+  EXPECT_NE(second.output.find("interrupted; the best design so far was written"), std::string::npos)
+      << second.output;
+  EXPECT_NE(second.output.find("exit=3 "), std::string::npos) << second.output;
+  EXPECT_LT(seconds(second.output), 1.5) << second.output;
+  EXPECT_TRUE(fs::exists(Path("second.yaml")));
+  std::ifstream h(Path("second.csv"));
+  int lines = 0;
+  for (std::string line; std::getline(h, line);) ++lines;
+  EXPECT_EQ(lines, 3);  // the fingerprint, the header, the first evaluation's row
+
+  const auto first = interrupted("first", 0);
+  EXPECT_NE(first.output.find("interrupted during the first evaluation (the start): no design to write"),
+            std::string::npos) << first.output;
+  EXPECT_NE(first.output.find("exit=3 "), std::string::npos) << first.output;
+  EXPECT_LT(seconds(first.output), 1.5) << first.output;
+  EXPECT_FALSE(fs::exists(Path("first.yaml")));
+}
+
 }  // namespace
 }  // namespace mjls

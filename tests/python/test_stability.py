@@ -164,5 +164,31 @@ class Detector(unittest.TestCase):
                     call()
 
 
+class SecondMomentBound(unittest.TestCase):
+    """The CLI's bound on s*n^2 (mjls stability; core::CheckSecondMomentSize), with its message.
+
+    Without it, mss_radius of 2 modes of 23 states returned a number after the operator's
+    eigenvalues, and n = 120 took more than 120 s and 3.3 GB."""
+
+    def test_mss_radius_mss_stable_and_stability_refuse_what_the_cli_refuses(self):
+        P = np.array([[0.6, 0.4], [0.4, 0.6]])
+        big = [0.5 * np.eye(23), 0.5 * np.eye(23)]
+        message = (r"^A: 2 modes of 23 states give a second-moment operator of size s\*n\^2 = 1058, "
+                   r"more than the limit of mjls, 1024")
+        for name, call in [("mss_radius", lambda: mjls.mss_radius(big, P)),
+                           ("mss_stable", lambda: mjls.mss_stable(big, P)),
+                           ("stability", lambda: mjls.stability(big, P))]:
+            with self.subTest(function=name):
+                with self.assertRaisesRegex(ValueError, message):
+                    call()
+        # With a detector, the pair chain has s^2 = 4 modes: 4 * 17^2 = 1156 > 1024.
+        cross = [[0.5 * np.eye(17), 0.5 * np.eye(17)], [0.5 * np.eye(17), 0.5 * np.eye(17)]]
+        with self.assertRaisesRegex(ValueError, r"detector: 4 pair modes \(i, l\) of 17 states give a "
+                                                r"second-moment operator of size s\*n\^2 = 1156"):
+            mjls.stability(cross, P, detector=[[0.9, 0.1], [0.1, 0.9]])
+        # At the bound (2 modes of 22 states: 968), a radius.
+        self.assertAlmostEqual(mjls.mss_radius([0.5 * np.eye(22), 0.5 * np.eye(22)], P), 0.25, places=12)
+
+
 if __name__ == "__main__":
     unittest.main()

@@ -107,6 +107,12 @@ struct DetectionTolerance {
                                                         const std::vector<Eigen::MatrixXd>& cross,
                                                         const DetectionToleranceOptions& options = {});
 
+/// Throws std::invalid_argument("detector: 4 pair modes (i, l) of 17 states give a second-moment
+/// operator of size s*n^2 = 1156, more than the limit of mjls, 1024 ...") when the pair chain of
+/// s² modes of n states is above core::CheckSecondMomentSize's bound; every function here that
+/// forms the pair chain checks it first.
+void CheckPairChainSize(int modes, int states);
+
 /// The stability of a controller under a given detector, and its detection tolerance.
 struct DetectorStability {
   Eigen::MatrixXd Psi;                          ///< the confusion matrix used (rows divided by their sums)
