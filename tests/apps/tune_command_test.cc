@@ -229,7 +229,7 @@ TEST_F(TuneCommandTest, ResumeRefusesAHistoryEditedByHandOrWithoutCheckValues) {
       {edit("NR == 4 { $7 = $7 + 0.125 }", "objective.csv"),
        "--resume " + Path("objective.csv") + ": line 4: the row does not match its check value"},
       {edit("NR == 3 { $2 = $2 \"1\" }", "x.csv"), "--resume " + Path("x.csv") + ": line 3: the row does not match"},
-      {edit("{ $NF = \"\"; sub(/,$/, \"\") }", "old.csv"),
+      {edit("NR >= 2 { $NF = \"\"; sub(/,$/, \"\") }", "old.csv"),
        "--resume " + Path("old.csv") + ": line 2: a history of an older mjls, whose rows carry no check value"},
   };
   for (const Case& c : cases) {
@@ -257,7 +257,7 @@ TEST_F(TuneCommandTest, AnInterruptInsideALongEvaluationIsHonouredWithinASecond)
     // Wait for `rows` history rows (+ the two header lines), then SIGINT; print the seconds from the signal to the exit.
     return test::RunCommand(
         "'" MJLS_BINARY "' tune --scenario '" + Path("scenario.yaml") + "' --plants 30000 --threads 2 --max-evals 3 "
-        "--validate-plants 0 --quiet --out '" + Path(name + ".yaml") + "' --history '" + history + "' & pid=$!; "
+        "--validate-plants 0 --quiet --out '" + Path(name + ".yaml") + "' --history '" + history + "' 2>&1 & pid=$!; "
         "while [ \"$(cat '" + history + "' 2>/dev/null | wc -l)\" -lt " + std::to_string(rows + 2) + " ]; do "
         "sleep 0.05; done; sleep 0.3; start=$(date +%s.%N); kill -INT $pid; wait $pid; status=$?; "
         "echo \"exit=$status after $(awk \"BEGIN { print $(date +%s.%N) - $start }\") s\"");

@@ -31,6 +31,7 @@
 #include "mjls/core/mode_detection.h"
 #include "mjls/core/parallel_for.h"
 #include "mjls/core/progress.h"
+#include "mjls/core/resource_bounds.h"
 #include "mjls/core/riccati.h"
 #include "mjls/core/robust_regulator.h"
 #include "mjls/core/second_moment.h"
