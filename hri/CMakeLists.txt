@@ -9,6 +9,7 @@ add_library(mjls_hri
   src/certificate.cc
   src/uncertainty_bound.cc
   src/robustness.cc
+  src/robustness_options.cc
   src/robustness_histogram.cc
   src/interaction.cc
   src/scenario.cc
