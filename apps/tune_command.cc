@@ -142,8 +142,9 @@ void RunTune(const TuneArgs& args) {
     throw BadInput("--validate-plants: expected an integer >= 0 (0: no validation), got " +
                    std::to_string(*args.validate_plants));
   const tuning::TuningRequest request = RequestOf(args);
-  const tuning::Evaluator evaluator(
-      WithFlagNames(kTuneOptions, [&] { return tuning::MakeTuningProblem(LoadScenario(args.scenario), request); }));
+  const tuning::Evaluator evaluator = WithFlagNames(kTuneOptions, [&] {
+    return tuning::Evaluator(tuning::MakeTuningProblem(LoadScenario(args.scenario), request));
+  });
 
   tuning::ScenarioTuningOptions options;
   tuning::TuneOptions& search = options.search;
@@ -158,6 +159,8 @@ void RunTune(const TuneArgs& args) {
   if (!search.IsValid(&why)) throw BadInput(FlagNames(why, kTuneOptions));
   if (!args.resume.empty())
     search.replay = WithFlagNames(kTuneOptions, [&] { return io::ReadHistory(args.resume, evaluator); });
+  options.validate_plants = args.validate_plants.value_or(evaluator.problem().scenario.robustness.plants_per_mode);
+  WithFlagNames(kTuneOptions, [&] { tuning::CheckValidationStudy(evaluator, options); });  // before the history
   // The history is rank 0's file; every process learns whether writing it failed.
   std::unique_ptr<io::HistoryWriter> history;
   if (!args.history.empty())
@@ -173,7 +176,6 @@ void RunTune(const TuneArgs& args) {
     if (!args.history.empty()) OnReportingProcess([&] { history->Append(h.index, h.evaluation); });  // a collective
     if (Reports()) progress.Report(h, replayed);
   };
-  options.validate_plants = args.validate_plants.value_or(evaluator.problem().scenario.robustness.plants_per_mode);
   options.on_validation = [&reporter] { reporter.Phase("validating the initial and the best design on the scenario's study"); };
   options.history = args.history;
 
