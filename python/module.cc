@@ -279,6 +279,24 @@ py::dict LabelArrays(const std::vector<id::ExperimentLog>& logs, const std::vect
   return out;
 }
 
+// The session's set-up with the scenario argument (None, a path, a dict or YAML text).
+io::SessionSetUp SetUpSession(const id::SessionOptions& options, const py::object& scenario) {
+  const ScenarioArgument sa = ReadScenarioArgument(scenario);
+  return io::SetUpSession(
+      options, sa.is_dict ? io::ScenarioNode{sa.node, "scenario", "scenario"} : io::LoadScenarioNode(sa.path));
+}
+
+// identification::IdentifySession without the GIL; a decoder that fails raises its message.
+id::SessionResult IdentifyLogs(const std::vector<id::ExperimentLog>& data, const io::SessionSetUp& setup) {
+  id::SessionResult r;
+  {
+    py::gil_scoped_release release;
+    r = id::IdentifySession(data, setup.robot, setup.options);
+  }
+  if (!r.switching.failure.empty()) throw core::NumericalFailure(r.switching.failure);
+  return r;
+}
+
 py::dict Identify(const py::object& logs, const py::object& scenario, const py::object& modes, bool ignore_mode_column,
                   int bootstrap, long long seed, bool scenario_out, const std::string& loss,
                   const std::string& covariance, const std::string& interpolation, double gap_factor, int substeps,
@@ -295,16 +313,9 @@ py::dict Identify(const py::object& logs, const py::object& scenario, const py::
   options.bootstrap = bootstrap;
   if (seed < 0) throw BadInput("seed: expected an integer >= 0");
   options.seed = static_cast<std::uint64_t>(seed);
-  const ScenarioArgument sa = ReadScenarioArgument(scenario);
-  const io::SessionSetUp setup = io::SetUpSession(
-      options, sa.is_dict ? io::ScenarioNode{sa.node, "scenario", "scenario"} : io::LoadScenarioNode(sa.path));
+  const io::SessionSetUp setup = SetUpSession(options, scenario);
   const std::vector<id::ExperimentLog> data = ReadLogs(logs, columns);
-  id::SessionResult r;
-  {
-    py::gil_scoped_release release;
-    r = id::IdentifySession(data, setup.robot, setup.options);
-  }
-  if (!r.switching.failure.empty()) throw core::NumericalFailure(r.switching.failure);
+  const id::SessionResult r = IdentifyLogs(data, setup);
   const nlohmann::json json = io::SessionJson(r);
   if (!r.failure.empty()) RaiseNumericalError(r.failure, json);
   py::dict result = FromJson(json);
@@ -340,16 +351,9 @@ py::dict Personalize(const py::object& logs, const py::object& scenario, const p
   session.fit.num_threads = request.threads;
   session.modes = ModesArgument(modes);
   session.ignore_mode_column = ignore_mode_column;
-  const ScenarioArgument sa = ReadScenarioArgument(scenario);
-  const io::SessionSetUp setup = io::SetUpSession(
-      session, sa.is_dict ? io::ScenarioNode{sa.node, "scenario", "scenario"} : io::LoadScenarioNode(sa.path));
+  const io::SessionSetUp setup = SetUpSession(session, scenario);
   const std::vector<id::ExperimentLog> data = ReadLogs(logs, columns);
-  id::SessionResult r;
-  {
-    py::gil_scoped_release release;
-    r = id::IdentifySession(data, setup.robot, setup.options);
-  }
-  if (!r.switching.failure.empty()) throw core::NumericalFailure(r.switching.failure);
+  const id::SessionResult r = IdentifyLogs(data, setup);
   const nlohmann::json identification = io::SessionJson(r);
   if (!r.failure.empty()) RaiseNumericalError(r.failure + "; nothing written", identification);
   Watch watch;
