@@ -73,11 +73,11 @@ std::string ConvergenceScript(const tuning::TuningProblem& problem, const tuning
     << "\n"
     << "set xlabel 'evaluation'\nset ylabel " << Quote(objective + " (tuning plants)") << "\n"
     << Range("y", PaddedRange(values)) << "set xrange [0.5 : " << std::max<std::size_t>(values.size(), 1) + 0.5
-    << "]\nset key outside below center horizontal\nset grid lc rgb '#dddddd'\n"
+    << "]\nset bmargin 6\nset key at screen 0.5, 0.015 center bottom horizontal samplen 2 maxcols 3 width -3\nset grid lc rgb '#dddddd'\n"
     << "plot data skip 1 using 1:($3 == 1 ? finite($2) : NaN) with points pt 7 ps 0.7 lc rgb '" << kBlue
-    << "' title 'feasible (bandwidth and DC-gain floors hold)', '' skip 1 using 1:($3 == 0 ? finite($2) : NaN) "
+    << "' title 'feasible (bandwidth, DC-gain floors hold)', '' skip 1 using 1:($3 == 0 ? finite($2) : NaN) "
        "with points pt 6 ps 0.7 lc rgb '"
-    << kVermillion << "' title 'infeasible', '' skip 1 using 1:(finite($4)) with steps lw 2 lc rgb '" << kBlack
+    << kVermillion << "' title 'infeasible (a floor fails)', '' skip 1 using 1:(finite($4)) with steps lw 2 lc rgb '" << kBlack
     << "' title 'best feasible so far'\n";
   return g.str();
 }
@@ -90,8 +90,8 @@ std::string ParametersScript(const tuning::TuningProblem& problem, const tuning:
   g << Preamble("tune_parameters", format, 380 * columns + 120, 300 * rows + 110)
     << "data = " << Quote("../data/tune_history.csv") << "\n"
     << "set multiplot layout " << rows << "," << columns << " title "
-    << Quote("mjls tune: the parameters of every evaluation within their bounds (blue: feasible, red: "
-             "infeasible); dashed: the chosen (best feasible) value")
+    << Quote("mjls tune: the parameters of every evaluation within their bounds (blue dots: feasible, vermillion "
+             "circles: infeasible); dashed: the chosen (best feasible) value")
     << "\nset key off\nset xlabel 'evaluation'\nset grid lc rgb '#dddddd'\nset xrange [0.5 : "
     << std::max<std::size_t>(history_size, 1) + 0.5 << "]\n";
   for (int k = 0; k < n; ++k) {
