@@ -3,7 +3,6 @@
 // The arguments every function of the Python module reads the same way: a scenario (None, a
 // path, a dict or YAML text), integers and threads with the CLI's messages.
 
-#include <stdexcept>
 #include <string>
 
 #include <pybind11/pybind11.h>
@@ -33,16 +32,6 @@ inline constexpr char kEmbeddedLabel[] = "scenarios/srpar_paper.yaml (embedded)"
 
 /// The scenario of an argument and its name in the results and messages (*label).
 hri::Scenario LoadScenarioArgument(const ScenarioArgument& a, std::string* label);
-
-/// A library's message about the scenario's fields prefixed with its name (io::InScenario).
-template <class Step>
-auto InScenario(const std::string& label, Step step) {
-  try {
-    return step();
-  } catch (const std::invalid_argument& e) {
-    throw io::BadInput(io::InScenario(label, e.what()));
-  }
-}
 
 /// An int argument as the CLI's flag reads it: a Python int within `lo`..INT_MAX, with the
 /// CLI's message "<name>: expected <expected>, got <repr>" (not pybind11's "Unable to cast").

@@ -154,7 +154,7 @@ py::dict Analyze(const py::object& scenario, const py::object& controller, const
                                     : io::LoadGains(gains_source, sc.num_modes(), 1, 4, declared);
     }
     watch.total = options.plants.value_or(sc.robustness.plants_per_mode);
-    study = InScenario(label, [&] { return hri::StudyScenario(sc, options); });
+    study = io::WithScenarioLabel(label, [&] { return hri::StudyScenario(sc, options); });
   }, poll);
   py::dict out = FromJson(io::ScenarioStudyJson(study, label, gains_source));
   out["arrays"] = StudyArrays(study.result);
@@ -174,12 +174,11 @@ std::optional<std::array<double, 2>> RangeArgument(const py::object& range, cons
   throw BadInput(name + ": expected (lo, hi) with 0 <= lo <= hi, got " + py::repr(range).cast<std::string>());
 }
 
-py::dict Certify(const py::object& scenario, const py::object& controller, const py::object& plants,
-                 double confidence, const py::object& seed, const py::object& K_v, const py::object& B_v,
-                 const py::object& grid, const std::string& region, double margin, const py::object& threads,
-                 const py::object& progress) {
+// The certificate's keywords shared by certify and personalize, as hri::CertifyRequest.
+hri::CertifyRequest CertifyRequestArgument(const py::object& plants, double confidence, const py::object& seed,
+                                           const py::object& K_v, const py::object& B_v, const py::object& grid,
+                                           double margin, const py::object& threads) {
   hri::CertifyRequest request;
-  if (!controller.is_none()) request.controller = io::ParseDesignMethod(controller.cast<std::string>(), "controller");
   if (!plants.is_none()) request.plants = IntArgument(plants, "plants", 1, "an integer >= 1");
   request.confidence = confidence;
   if (!seed.is_none()) {
@@ -189,15 +188,27 @@ py::dict Certify(const py::object& scenario, const py::object& controller, const
   request.K_v = RangeArgument(K_v, "K_v");
   request.B_v = RangeArgument(B_v, "B_v");
   request.grid = GridArgument(grid);
+  request.margin = margin;
+  request.threads = Threads(threads);
+  return request;
+}
+
+py::dict Certify(const py::object& scenario, const py::object& controller, const py::object& plants,
+                 double confidence, const py::object& seed, const py::object& K_v, const py::object& B_v,
+                 const py::object& grid, const std::string& region, double margin, const py::object& threads,
+                 const py::object& progress) {
+  std::optional<core::DesignMethod> method;  // parsed first, as before the other keywords
+  if (!controller.is_none()) method = io::ParseDesignMethod(controller.cast<std::string>(), "controller");
+  hri::CertifyRequest request = CertifyRequestArgument(plants, confidence, seed, K_v, B_v, grid, margin, threads);
+  request.controller = method;
   if (region != "given" && region != "safe")
     throw BadInput("region: expected given or safe, got '" + io::EscapeControlCharacters(region) + "'");
   request.safe_region = region == "safe";
-  request.margin = margin;
-  request.threads = Threads(threads);
   const ScenarioArgument sa = ReadScenarioArgument(scenario);
   std::string label;
   hri::Scenario sc = LoadScenarioArgument(sa, &label);
-  hri::ScenarioCertifyOptions options = InScenario(label, [&] { return hri::CertifyOptionsFor(request, &sc); });
+  hri::ScenarioCertifyOptions options =
+      io::WithScenarioLabel(label, [&] { return hri::CertifyOptionsFor(request, &sc); });
   Watch watch;
   options.certify.study.progress = watch.OnPlant(/*count=*/true);
   options.stage = [&watch](const std::string&, long long plants) {
@@ -333,18 +344,8 @@ py::dict Personalize(const py::object& logs, const py::object& scenario, const p
   io::PersonalizeOptions options;
   options.tune_evals = tune_evals;
   options.tune_plants = tune_plants;
-  hri::CertifyRequest& request = options.certify;
-  if (!plants.is_none()) request.plants = IntArgument(plants, "plants", 1, "an integer >= 1");
-  request.confidence = confidence;
-  if (!seed.is_none()) {
-    if (seed.cast<long long>() < 0) throw BadInput("seed: expected an integer >= 0");
-    request.seed = seed.cast<std::uint64_t>();
-  }
-  request.K_v = RangeArgument(K_v, "K_v");
-  request.B_v = RangeArgument(B_v, "B_v");
-  request.grid = GridArgument(grid);
-  request.margin = margin;
-  request.threads = Threads(threads);
+  options.certify = CertifyRequestArgument(plants, confidence, seed, K_v, B_v, grid, margin, threads);
+  const hri::CertifyRequest& request = options.certify;
   std::string why;
   if (!options.IsValid(&why)) throw BadInput(why);
   id::SessionOptions session;

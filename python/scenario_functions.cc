@@ -54,15 +54,21 @@ bool BoolArgument(const py::handle& value, const std::string& name) {
   return value.cast<bool>();
 }
 
-std::vector<double> DwellArgument(const py::handle& value) {
-  if (py::isinstance<py::float_>(value) || py::isinstance<py::int_>(value))
-    return {NumberArgument(value, "mean_dwell")};
+// seed=: a Python int >= 0.
+std::uint64_t SeedArgument(const py::handle& value) {
+  if (!py::isinstance<py::int_>(value) || value.cast<long long>() < 0)
+    throw BadInput("seed: expected an integer >= 0, got " + py::repr(value).cast<std::string>());
+  return value.cast<std::uint64_t>();
+}
+
+// A number or a non-empty list of numbers (mean_dwell, mu_sweep); `expected` says what they are.
+std::vector<double> NumbersArgument(const py::handle& value, const std::string& name, const std::string& expected) {
+  if (py::isinstance<py::float_>(value) || py::isinstance<py::int_>(value)) return {NumberArgument(value, name)};
   std::vector<double> out;
   if (py::isinstance<py::str>(value) || !py::hasattr(value, "__iter__"))
-    throw BadInput("mean_dwell: expected seconds, one number or one per mode, got " +
-                   py::repr(value).cast<std::string>());
-  for (const py::handle item : value) out.push_back(NumberArgument(item, "mean_dwell"));
-  if (out.empty()) throw BadInput("mean_dwell: expected seconds, one number or one per mode, got an empty list");
+    throw BadInput(name + ": expected " + expected + ", got " + py::repr(value).cast<std::string>());
+  for (const py::handle item : value) out.push_back(NumberArgument(item, name));
+  if (out.empty()) throw BadInput(name + ": expected " + expected + ", got an empty list");
   return out;
 }
 
@@ -96,9 +102,7 @@ io::SimulationRequest SimulationRequestOf(const py::kwargs& kwargs) {
       if (key == f.name) *f.value = BoolArgument(v, key), known = true;
     if (known) continue;
     if (key == "seed") {
-      if (!py::isinstance<py::int_>(v) || v.cast<long long>() < 0)
-        throw BadInput("seed: expected an integer >= 0, got " + py::repr(v).cast<std::string>());
-      o.seed = v.cast<std::uint64_t>();
+      o.seed = SeedArgument(v);
     } else if (key == "initial_mode") {
       o.initial_mode = IntArgument(v, key, 0, "a mode >= 1 (0: random)");
     } else if (key == "gaps") {
@@ -110,7 +114,7 @@ io::SimulationRequest SimulationRequestOf(const py::kwargs& kwargs) {
     } else if (key == "segment_max") {
       r.segment_max = NumberArgument(v, key);
     } else if (key == "mean_dwell") {
-      r.mean_dwell = DwellArgument(v);
+      r.mean_dwell = NumbersArgument(v, key, "seconds, one number or one per mode");
     } else {
       throw py::type_error("simulate() got an unexpected keyword argument '" + key + "'");
     }
@@ -150,7 +154,8 @@ py::dict Export(const py::object& scenario) {
   const ScenarioArgument sa = ReadScenarioArgument(scenario);
   std::string label;
   const hri::Scenario sc = LoadScenarioArgument(sa, &label);
-  const io::ScenarioProblem exported = InScenario(label, [&] { return io::ExportScenarioProblem(sc, label); });
+  const io::ScenarioProblem exported =
+      io::WithScenarioLabel(label, [&] { return io::ExportScenarioProblem(sc, label); });
   py::dict out;
   out["problem"] = exported.text;
   out["modes"] = exported.problem.system.num_modes();
@@ -194,11 +199,9 @@ py::dict Calibrate(const py::object& scenario, const py::kwargs& kwargs) {
     else if (key == "max_iterations") c.max_iterations = IntArgument(v, key, 1, "an integer >= 1");
     else if (key == "threads") c.num_threads = Threads(v);
     else if (key == "seed") {
-      if (!py::isinstance<py::int_>(v) || v.cast<long long>() < 0)
-        throw BadInput("seed: expected an integer >= 0, got " + py::repr(v).cast<std::string>());
-      c.seed = v.cast<std::uint64_t>();
+      c.seed = SeedArgument(v);
     } else if (key == "mu_sweep") {
-      options.mu_sweep = DwellArgument(v);  // a number or a list of numbers
+      options.mu_sweep = NumbersArgument(v, key, "mu values, one number or a list");
     } else {
       throw py::type_error("calibrate() got an unexpected keyword argument '" + key + "'");
     }
@@ -211,7 +214,7 @@ py::dict Calibrate(const py::object& scenario, const py::kwargs& kwargs) {
   id::ScenarioCalibration calibration;
   {
     py::gil_scoped_release release;
-    calibration = InScenario(label, [&] { return id::CalibrateScenario(sc, io::PaperResults(), options); });
+    calibration = io::WithScenarioLabel(label, [&] { return id::CalibrateScenario(sc, io::PaperResults(), options); });
   }
   const nlohmann::json json = io::CalibrationJson(calibration, source);
   if (!calibration.result.success) RaiseNumericalError(calibration.result.message, json);

@@ -1,6 +1,5 @@
 #include "mjls/io/personalize.h"
 
-#include <memory>
 #include <sstream>
 #include <stdexcept>
 
@@ -43,15 +42,6 @@ std::string Summary(const std::string& scenario_name, const identification::Iden
   return os.str();
 }
 
-template <class Step>
-auto InPersonScenario(const std::string& label, Step step) {
-  try {
-    return step();
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(InScenario(label, e.what()));
-  }
-}
-
 }  // namespace
 
 bool PersonalizeOptions::IsValid(std::string* why) const {
@@ -73,14 +63,14 @@ Personalization Personalize(const std::string& scenario_name, const identificati
                                                          {"person.yaml", person_yaml}};
   // The region applies before tuning, so that tuning maximizes the stable share on the region certified.
   const std::string label = options.tune_evals > 0 ? "tuned.yaml" : "person.yaml";
-  (void)InPersonScenario(label, [&] { return hri::CertifyOptionsFor(request, &p.person); });
+  (void)WithScenarioLabel(label, [&] { return hri::CertifyOptionsFor(request, &p.person); });
   if (options.tune_evals > 0) {
     tuning::TuningRequest tuning_request;
     tuning_request.controller = p.person.controller.value_or(core::DesignMethod::kLqr);
     tuning_request.plants = options.tune_plants;
     tuning_request.threads = request.threads;
     tuning_request.communicator = options.communicator;
-    const auto evaluator = std::make_unique<tuning::Evaluator>(tuning::MakeTuningProblem(p.person, tuning_request));
+    const tuning::Evaluator evaluator(tuning::MakeTuningProblem(p.person, tuning_request));
     tuning::ScenarioTuningOptions tuning_options;
     tuning_options.search.max_evals = options.tune_evals;
     tuning_options.search.communicator = options.communicator;
@@ -90,12 +80,13 @@ Personalization Personalize(const std::string& scenario_name, const identificati
     if (options.stage)
       options.stage(std::string("tuning Q_diag, R on the person's plants (") + kOptimizer + ")", options.tune_evals,
                     "evaluations");
-    p.tuned = tuning::TuneScenario(*evaluator, tuning_options);
+    p.tuned = tuning::TuneScenario(evaluator, tuning_options);
     p.person = p.tuned->tuned;
-    files.emplace_back("tuning.json", DumpJson(TuningJson(*evaluator, *p.tuned, kOptimizer)) + "\n");
-    files.emplace_back("tuned.yaml", EmitScenario(p.person, TunedScenarioHeader(*evaluator, p.tuned->result, kOptimizer)));
+    files.emplace_back("tuning.json", DumpJson(TuningJson(evaluator, *p.tuned, kOptimizer)) + "\n");
+    files.emplace_back("tuned.yaml", EmitScenario(p.person, TunedScenarioHeader(evaluator, p.tuned->result, kOptimizer)));
   }
-  hri::ScenarioCertifyOptions certify = InPersonScenario(label, [&] { return hri::CertifyOptionsFor(request, &p.person); });
+  hri::ScenarioCertifyOptions certify =
+      WithScenarioLabel(label, [&] { return hri::CertifyOptionsFor(request, &p.person); });
   certify.certify.study.progress = options.on_plant;
   if (options.stage)
     certify.stage = [&](const std::string& stage, long long plants) {

@@ -114,4 +114,14 @@ std::string ShortestDecimals(const std::string& yaml);
 /// other message as it is.
 std::string InScenario(const std::string& label, const std::string& message);
 
+/// Runs `fn`; a std::invalid_argument it throws is rethrown with InScenario(label, message).
+template <typename Fn>
+auto WithScenarioLabel(const std::string& label, Fn&& fn) -> decltype(fn()) {
+  try {
+    return fn();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(InScenario(label, e.what()));
+  }
+}
+
 }  // namespace mjls::io
